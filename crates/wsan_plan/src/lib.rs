@@ -1,0 +1,170 @@
+//! Planners for the actor, behind one [`Planner`] trait.
+//!
+//! - [`paper`]: the paper's incremental rule (SPEC §2): move in the [`Direction`] of the
+//!   goal, else search anticlockwise for the first free neighbour; fails with a livelock
+//!   naming the cycle, or with no free neighbour.
+//! - [`astar`]: optimal 8-connected octile paths, with or without corner cutting.
+//!
+//! ```
+//! use wsan_model::{Cell, Grid};
+//! use wsan_plan::{planner, Planner};
+//! use wsan_model::PlannerKind;
+//! let grid = Grid::new(20, 20);
+//! let plan = planner(PlannerKind::Paper, false).plan(&grid, Cell::new(10, 10), Cell::new(8, 12))?;
+//! assert_eq!(plan.path, vec![Cell::new(10, 10), Cell::new(9, 11), Cell::new(8, 12)]);
+//! assert!(plan.reached);
+//! # Ok::<(), wsan_plan::PlanError>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod astar;
+pub mod direction;
+pub mod paper;
+
+use std::fmt;
+
+pub use astar::AStar;
+pub use direction::Direction;
+pub use paper::PaperPlanner;
+use wsan_model::{Cell, Grid, PlannerKind};
+
+/// Why a plan did not reach its goal. A failed plan is a result, not an error.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// The memoryless rule came back to a cell: it would loop through `cycle` forever.
+    Livelock {
+        /// The cells of the loop, in order, starting at the first repeated cell.
+        cycle: Vec<Cell>,
+    },
+    /// Every neighbour of `at` is outside the grid or an obstacle.
+    NoFreeNeighbour {
+        /// Where the planner was stuck.
+        at: Cell,
+    },
+    /// No path exists.
+    Unreachable,
+}
+
+impl Failure {
+    /// The SPEC §5 name: `livelock`, `no-free-neighbour`, `unreachable`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Failure::Livelock { .. } => "livelock",
+            Failure::NoFreeNeighbour { .. } => "no-free-neighbour",
+            Failure::Unreachable => "unreachable",
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Livelock { cycle } => {
+                write!(f, "livelock: the rule loops through ")?;
+                for (i, c) in cycle.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(" -> ")?;
+                    }
+                    write!(f, "{c}")?;
+                }
+                if let Some(first) = cycle.first() {
+                    write!(f, " -> {first}")?;
+                }
+                Ok(())
+            }
+            Failure::NoFreeNeighbour { at } => write!(f, "no free neighbour at {at}"),
+            Failure::Unreachable => f.write_str("unreachable: no path exists"),
+        }
+    }
+}
+
+/// A planned path (or, on failure, the cells visited until the planner stopped).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Planner name.
+    pub planner: &'static str,
+    /// Start cell.
+    pub from: Cell,
+    /// Goal cell.
+    pub to: Cell,
+    /// The cells in order, starting at `from`.
+    pub path: Vec<Cell>,
+    /// Whether the path ends at `to`.
+    pub reached: bool,
+    /// Why not, when it does not.
+    pub failure: Option<Failure>,
+}
+
+impl Plan {
+    /// Number of steps.
+    pub fn moves(&self) -> usize {
+        self.path.len().saturating_sub(1)
+    }
+
+    /// Length in cells: 1 per straight step, √2 per diagonal.
+    pub fn length(&self) -> f64 {
+        path_length(&self.path)
+    }
+}
+
+/// Length in cells of a path of 8-connected steps.
+pub fn path_length(path: &[Cell]) -> f64 {
+    let diagonal = path.windows(2).filter(|w| w[0].row != w[1].row && w[0].col != w[1].col).count();
+    let straight = path.len().saturating_sub(1) - diagonal;
+    straight as f64 + diagonal as f64 * std::f64::consts::SQRT_2
+}
+
+/// A start or goal that no planner can accept.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum PlanError {
+    /// The cell is outside the grid.
+    #[error("{what} {cell} is outside the {rows} x {cols} grid")]
+    Outside {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The cell.
+        cell: Cell,
+        /// Grid rows.
+        rows: u32,
+        /// Grid columns.
+        cols: u32,
+    },
+    /// The cell is an obstacle.
+    #[error("{what} {cell} is an obstacle")]
+    OnObstacle {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The cell.
+        cell: Cell,
+    },
+}
+
+/// Checks that `from` and `to` are free cells of `grid`.
+pub fn check_endpoints(grid: &Grid, from: Cell, to: Cell) -> Result<(), PlanError> {
+    for (what, cell) in [("start", from), ("goal", to)] {
+        if !grid.contains(cell) {
+            return Err(PlanError::Outside { what, cell, rows: grid.rows(), cols: grid.cols() });
+        }
+        if grid.is_blocked(cell) {
+            return Err(PlanError::OnObstacle { what, cell });
+        }
+    }
+    Ok(())
+}
+
+/// A path planner.
+pub trait Planner {
+    /// The planner's name as configs spell it.
+    fn name(&self) -> &'static str;
+
+    /// Plans from `from` to `to` on `grid`. Both must be free cells of the grid.
+    fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError>;
+}
+
+/// The planner a config names.
+pub fn planner(kind: PlannerKind, corner_cutting: bool) -> Box<dyn Planner> {
+    match kind {
+        PlannerKind::Paper => Box::new(PaperPlanner),
+        PlannerKind::Astar => Box::new(AStar { corner_cutting }),
+    }
+}

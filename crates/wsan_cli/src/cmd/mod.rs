@@ -1,0 +1,4 @@
+//! One module per command, each a thin wrapper over library calls.
+
+pub mod plan;
+pub mod run;

@@ -1,0 +1,36 @@
+//! `wsan run`: one scenario, one seed, a summary.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use wsan_kernel::SummaryObserver;
+
+use crate::input::{input, load_scenario, CliError};
+use crate::report;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scenario file.
+    scenario: PathBuf,
+    /// Override the scenario's seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    let (scn, _text) = load_scenario(&a.scenario)?;
+    let seed = a.seed.unwrap_or(scn.seed);
+    let mut obs = SummaryObserver::new(&scn, seed);
+    let stats = wsan_kernel::run(&scn, seed, &mut obs).map_err(input)?;
+    tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, end_ns = stats.end_ns, "run finished");
+    let summary = obs.finish();
+    if a.json {
+        println!("{}", report::summary_json(&summary));
+    } else {
+        print!("{}", report::summary_text(&scn, &summary));
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,85 @@
+//! Everything the CLI reads from disk, and the errors (with exit codes) it reports.
+
+use std::fmt;
+use std::path::Path;
+
+use wsan_model::{Cell, Scenario};
+
+/// A command failure and its exit code: 2 for bad input, 1 for a failed check.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: config, arguments, trace file.
+    Input(String),
+    /// The command ran but a check failed.
+    Check(String),
+}
+
+impl CliError {
+    pub fn code(&self) -> u8 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Check(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Input(m) | CliError::Check(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
+
+pub fn input(msg: impl fmt::Display) -> CliError {
+    CliError::Input(msg.to_string())
+}
+
+/// Reads a text file, naming it in the error.
+pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| input(format_args!("cannot read {what} '{}': {}", path.display(), io_reason(&e))))
+}
+
+fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+        std::io::ErrorKind::InvalidData => "not UTF-8 text".to_string(),
+        _ => {
+            let s = e.to_string();
+            s.split(" (os error").next().unwrap_or(&s).to_lowercase()
+        }
+    }
+}
+
+/// Reads and validates a scenario file; files it names are read relative to it.
+pub fn load_scenario(path: &Path) -> Result<(Scenario, String), CliError> {
+    let text = read_text(path, "scenario")?;
+    let scn = parse_scenario(&text, path)?;
+    Ok((scn, text))
+}
+
+/// Validates scenario text that came from `path`.
+pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let name = path.display().to_string();
+    let mut load = |p: &str| -> Result<String, String> {
+        let full = dir.join(p);
+        std::fs::read_to_string(&full).map_err(|e| io_reason(&e))
+    };
+    Scenario::from_toml_str_with(text, &name, &mut load).map_err(input)
+}
+
+/// Parses `ROW,COL` (1-based).
+pub fn parse_cell(flag: &str, s: &str) -> Result<Cell, CliError> {
+    let bad = || input(format_args!("invalid {flag} '{s}' (expected ROW,COL with 1-based whole numbers, such as 10,10)"));
+    let (r, c) = s.split_once(',').ok_or_else(bad)?;
+    let r: u32 = r.trim().parse().map_err(|_| bad())?;
+    let c: u32 = c.trim().parse().map_err(|_| bad())?;
+    if r == 0 || c == 0 {
+        return Err(bad());
+    }
+    Ok(Cell::new(r, c))
+}

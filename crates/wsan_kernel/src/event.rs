@@ -1,0 +1,258 @@
+//! What happens in a run, reported event by event to an [`Observer`].
+//!
+//! Order: events reach the observer in non-decreasing time. Within one instant the order is
+//! the kernel's documented rule (see the crate docs): world events in the order they were
+//! scheduled, then, node by node in id order, the deliveries to that node (sorted by sender)
+//! followed by what the node did.
+
+use wsan_model::{Cell, SimTime};
+use wsan_plan::Plan;
+
+/// A node: sensors `0..cells` (row-major), then the four corners, then the actors.
+pub type NodeId = u32;
+
+/// Which of the four corner nodes: 0 top-left `(0,0)`, 1 top-right, 2 bottom-left, 3 bottom-right.
+pub type Corner = u8;
+
+/// What a plan was for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Goal {
+    /// Toward an alarmed cell.
+    Fire,
+    /// Back to the actor's start.
+    Home,
+}
+
+/// One thing that happened.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event<'a> {
+    /// A cell caught fire.
+    Ignition {
+        /// The cell.
+        cell: Cell,
+    },
+    /// A cell burned out by itself.
+    BurnOut {
+        /// The cell.
+        cell: Cell,
+    },
+    /// The sensor of a burning cell died.
+    SensorDied {
+        /// Its cell.
+        cell: Cell,
+    },
+    /// A sensor detected fire in its cell.
+    Detection {
+        /// Its cell.
+        cell: Cell,
+        /// Whether the detection raised a new alarm (the alarm policy decides).
+        raised: bool,
+    },
+    /// A node transmitted an alarm: a sensor's broadcast, or a corner's forward to one actor.
+    Transmit {
+        /// The sender.
+        from: NodeId,
+        /// The actor, for a corner's long link; `None` for a broadcast.
+        to: Option<NodeId>,
+        /// The cell the alarm reports.
+        alarm: Cell,
+    },
+    /// A copy of an alarm arrived at a node.
+    Delivery {
+        /// Sender.
+        from: NodeId,
+        /// Receiver.
+        to: NodeId,
+        /// The cell the alarm reports.
+        alarm: Cell,
+        /// Whether the receiver had seen this alarm already.
+        duplicate: bool,
+    },
+    /// A copy of an alarm was lost on its link.
+    Loss {
+        /// Sender.
+        from: NodeId,
+        /// Intended receiver.
+        to: NodeId,
+        /// The cell the alarm reports.
+        alarm: Cell,
+    },
+    /// A corner node forwarded the first copy of an alarm to the actors.
+    CornerForward {
+        /// Which corner.
+        corner: Corner,
+        /// The cell the alarm reports.
+        alarm: Cell,
+    },
+    /// An actor got the first copy of an alarm.
+    ActorAlarm {
+        /// Actor index.
+        actor: u32,
+        /// The cell the alarm reports.
+        alarm: Cell,
+        /// Whether the actor took it (alarms go to the actor whose start is nearest).
+        accepted: bool,
+    },
+    /// An actor planned a path.
+    Plan {
+        /// Actor index.
+        actor: u32,
+        /// What for.
+        goal: Goal,
+        /// The plan.
+        plan: &'a Plan,
+    },
+    /// An actor moved one cell.
+    Move {
+        /// Actor index.
+        actor: u32,
+        /// From.
+        from: Cell,
+        /// To.
+        to: Cell,
+    },
+    /// An actor began extinguishing the cell it stands on.
+    ExtinguishStart {
+        /// Actor index.
+        actor: u32,
+        /// The cell.
+        cell: Cell,
+    },
+    /// An actor put out a cell.
+    Extinguished {
+        /// Actor index.
+        actor: u32,
+        /// The cell.
+        cell: Cell,
+    },
+    /// An actor is back at its start with nothing left to do.
+    Returned {
+        /// Actor index.
+        actor: u32,
+        /// Its start cell.
+        cell: Cell,
+    },
+    /// The run ended.
+    Finished {
+        /// Corners whose every sensor in range died: nothing can reach them any more.
+        isolated_corners: Vec<Corner>,
+        /// Whether `until_s` cut the run short with events still scheduled.
+        cut_short: bool,
+    },
+}
+
+impl Event<'_> {
+    /// A short stable name of the event's kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Event::Ignition { .. } => "ignition",
+            Event::BurnOut { .. } => "burn-out",
+            Event::SensorDied { .. } => "sensor-died",
+            Event::Detection { .. } => "detection",
+            Event::Transmit { .. } => "transmit",
+            Event::Delivery { .. } => "delivery",
+            Event::Loss { .. } => "loss",
+            Event::CornerForward { .. } => "corner-forward",
+            Event::ActorAlarm { .. } => "actor-alarm",
+            Event::Plan { .. } => "plan",
+            Event::Move { .. } => "move",
+            Event::ExtinguishStart { .. } => "extinguish-start",
+            Event::Extinguished { .. } => "extinguished",
+            Event::Returned { .. } => "returned",
+            Event::Finished { .. } => "finished",
+        }
+    }
+}
+
+/// Receives every event of a run, in order.
+pub trait Observer {
+    /// Called once before the first event, with the run's layout.
+    fn start(&mut self, _layout: &Layout) {}
+    /// One event at virtual time `t`.
+    fn event(&mut self, t: SimTime, ev: &Event<'_>);
+}
+
+/// How node ids map to cells, corners and actors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// Grid rows.
+    pub rows: u32,
+    /// Grid columns.
+    pub cols: u32,
+    /// Number of actors.
+    pub actors: u32,
+}
+
+/// What a node id names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Node {
+    /// The sensor of a cell.
+    Sensor(Cell),
+    /// A corner node.
+    Corner(Corner),
+    /// An actor.
+    Actor(u32),
+}
+
+impl Layout {
+    /// Number of sensors (cells).
+    pub fn sensors(&self) -> u32 {
+        self.rows * self.cols
+    }
+
+    /// The id of corner `k`.
+    pub fn corner_id(&self, k: Corner) -> NodeId {
+        self.sensors() + NodeId::from(k)
+    }
+
+    /// The id of actor `i`.
+    pub fn actor_id(&self, i: u32) -> NodeId {
+        self.sensors() + 4 + i
+    }
+
+    /// The sensor id of a cell.
+    pub fn sensor_id(&self, c: Cell) -> NodeId {
+        (c.row - 1) * self.cols + (c.col - 1)
+    }
+
+    /// The cell of a sensor index.
+    pub fn cell(&self, i: u32) -> Cell {
+        Cell::new(i / self.cols + 1, i % self.cols + 1)
+    }
+
+    /// What an id names, if anything.
+    pub fn node(&self, id: NodeId) -> Option<Node> {
+        let n = self.sensors();
+        if id < n {
+            Some(Node::Sensor(self.cell(id)))
+        } else if id < n + 4 {
+            Some(Node::Corner((id - n) as Corner))
+        } else if id < n + 4 + self.actors {
+            Some(Node::Actor(id - n - 4))
+        } else {
+            None
+        }
+    }
+}
+
+/// An observer that ignores everything.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NullObserver;
+
+impl Observer for NullObserver {
+    fn event(&mut self, _t: SimTime, _ev: &Event<'_>) {}
+}
+
+/// Fans events out to two observers.
+pub struct Tee<'a, A: Observer + ?Sized, B: Observer + ?Sized>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
+    fn start(&mut self, layout: &Layout) {
+        self.0.start(layout);
+        self.1.start(layout);
+    }
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        self.0.event(t, ev);
+        self.1.event(t, ev);
+    }
+}

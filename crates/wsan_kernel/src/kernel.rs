@@ -1,0 +1,536 @@
+//! The kernel: owns time, the queue, the world (fire and sensor liveness) and the radio;
+//! drives the node tasks round by round.
+
+use std::cell::{Cell as StdCell, RefCell};
+use std::future::poll_fn;
+use std::rc::Rc;
+use std::task::Poll;
+
+use wsan_model::{Cell, FireModel, Fuel, Neighbourhood, Scenario, SimTime};
+
+use crate::event::{Corner, Event, Layout, NodeId, Observer};
+use crate::nodes;
+use crate::queue::EventQueue;
+use crate::radio::Topology;
+use crate::rng::{Purpose, Streams};
+use crate::runtime::{fire_bits::*, Mail, MailKind, NodeCtx, Output, Shared, Slot, IDLE};
+
+/// The order in which the kernel wakes (and first spawns) the nodes that have mail in a
+/// round. Results never depend on it; it exists so tests can prove that.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WakeOrder {
+    /// Increasing node id (the normal order).
+    #[default]
+    Ascending,
+    /// Decreasing node id.
+    Descending,
+    /// A seeded shuffle per round.
+    Shuffled(u64),
+}
+
+/// Knobs of one run that are not part of the scenario.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// Wake order of node tasks (tests only; results do not depend on it).
+    pub wake_order: WakeOrder,
+}
+
+/// How a run went, besides what the observer saw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunStats {
+    /// Virtual time of the last event.
+    pub end_ns: SimTime,
+    /// Rounds (instants with mail, counted once per round).
+    pub rounds: u64,
+    /// Node tasks spawned.
+    pub tasks: u64,
+}
+
+/// Errors that stop a run before it starts.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The tokio runtime could not be built.
+    #[error("cannot start the simulation runtime: {0}")]
+    Runtime(#[from] std::io::Error),
+}
+
+#[derive(Clone, Copy, Debug)]
+enum World {
+    Ignite(u32),
+    BurnOut(u32),
+    Spread { from: u32, dir: u8 },
+    Sample(u32),
+    SensorDeath(u32),
+}
+
+const VON_NEUMANN: [(i32, i32); 4] = [(-1, 0), (0, -1), (0, 1), (1, 0)];
+const MOORE: [(i32, i32); 8] = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+
+struct Kernel<'s> {
+    scn: &'s Scenario,
+    shared: Rc<Shared>,
+    queue: EventQueue<World, Mail>,
+    topo: Topology,
+    streams: Streams,
+    alive: Vec<bool>,
+    spawned: Vec<bool>,
+    layout: Layout,
+    opts: RunOptions,
+    rounds: u64,
+    tasks: u64,
+    round_mail: Vec<Mail>,
+}
+
+/// Runs `scn` with `seed`, reporting every event to `obs`.
+pub fn run<O: Observer + ?Sized>(scn: &Scenario, seed: u64, obs: &mut O) -> Result<RunStats, RunError> {
+    run_with(scn, seed, obs, RunOptions::default())
+}
+
+/// [`run`] with options.
+pub fn run_with<O: Observer + ?Sized>(
+    scn: &Scenario,
+    seed: u64,
+    obs: &mut O,
+    opts: RunOptions,
+) -> Result<RunStats, RunError> {
+    let rt = tokio::runtime::Builder::new_current_thread().build()?;
+    let local = tokio::task::LocalSet::new();
+    let mut k = Kernel::new(scn, seed, opts);
+    let stats = local.block_on(&rt, k.main(obs));
+    Ok(stats)
+}
+
+impl<'s> Kernel<'s> {
+    fn new(scn: &'s Scenario, seed: u64, opts: RunOptions) -> Self {
+        let g = &scn.grid;
+        let layout = Layout { rows: g.rows(), cols: g.cols(), actors: scn.actors.len() as u32 };
+        let n = layout.sensors() as usize;
+        let total = n + 4 + scn.actors.len();
+        let streams = Streams::new(seed);
+        let mut fire = vec![0u8; n];
+        for (i, f) in fire.iter_mut().enumerate() {
+            if g.is_blocked(g.cell(i)) {
+                *f = OBSTACLE;
+            }
+        }
+        match &scn.fire.model {
+            FireModel::Automaton(a) => match &a.fuel {
+                Fuel::Density(p) => {
+                    let mut d = streams.stream(Purpose::Fuel, 0, 0);
+                    for f in fire.iter_mut() {
+                        // One draw per cell, obstacles included, so the map stays aligned.
+                        let has = d.chance(*p);
+                        if has && *f & OBSTACLE == 0 {
+                            *f |= FUEL;
+                        }
+                    }
+                }
+                Fuel::Map { fuel, .. } => {
+                    for (f, has) in fire.iter_mut().zip(fuel) {
+                        if *has && *f & OBSTACLE == 0 {
+                            *f |= FUEL;
+                        }
+                    }
+                }
+            },
+            _ => {
+                for f in fire.iter_mut() {
+                    if *f & OBSTACLE == 0 {
+                        *f |= FUEL;
+                    }
+                }
+            }
+        }
+        let shared = Rc::new(Shared {
+            now: StdCell::new(0),
+            mail: RefCell::new(Vec::new()),
+            first: RefCell::new(Vec::new()),
+            groups: RefCell::new(Vec::new()),
+            slots: RefCell::new((0..total).map(|_| Slot { waker: None, state: IDLE }).collect()),
+            pending: StdCell::new(0),
+            kernel: RefCell::new(None),
+            out: RefCell::new(Vec::new()),
+            fire: RefCell::new(fire),
+            layout,
+            grid: g.clone(),
+            cell_size_m: scn.cell_size_m,
+            policy: scn.sensors.alarm,
+            actors: scn.actors.clone(),
+        });
+        Self {
+            scn,
+            shared,
+            queue: EventQueue::default(),
+            topo: Topology::new(g, scn.cell_size_m, scn.radio.range_m),
+            streams,
+            alive: vec![true; n],
+            spawned: vec![false; total],
+            layout,
+            opts,
+            rounds: 0,
+            tasks: 0,
+            round_mail: Vec::new(),
+        }
+    }
+
+    fn schedule_fire(&mut self) {
+        let scn = self.scn;
+        match &scn.fire.model {
+            FireModel::Radial { speed_mps, .. } => {
+                let l = scn.cell_size_m;
+                let g = &scn.grid;
+                for i in 0..g.len() {
+                    let c = g.cell(i);
+                    if g.is_blocked(c) {
+                        continue;
+                    }
+                    let t = scn
+                        .fire
+                        .ignitions
+                        .iter()
+                        .map(|ig| {
+                            let dr = f64::from(c.row) - f64::from(ig.cell.row);
+                            let dc = f64::from(c.col) - f64::from(ig.cell.col);
+                            let secs = (dr * dr + dc * dc).sqrt() * l / speed_mps;
+                            ig.at_ns.saturating_add((secs * 1e9).round() as SimTime)
+                        })
+                        .min();
+                    if let Some(t) = t {
+                        self.queue.push_world(t, World::Ignite(i as u32));
+                    }
+                }
+            }
+            _ => {
+                for ig in &scn.fire.ignitions {
+                    let i = self.layout.sensor_id(ig.cell);
+                    self.queue.push_world(ig.at_ns, World::Ignite(i));
+                }
+            }
+        }
+    }
+
+    async fn main<O: Observer + ?Sized>(&mut self, obs: &mut O) -> RunStats {
+        obs.start(&self.layout);
+        self.schedule_fire();
+        let until = self.scn.run.until_ns;
+        let mut end = 0;
+        let mut cut_short = false;
+        while let Some(t) = self.queue.next_time() {
+            if until.is_some_and(|u| t > u) {
+                cut_short = true;
+                end = until.unwrap_or(end);
+                break;
+            }
+            let Some((t, mut bucket)) = self.queue.pop() else { break };
+            end = t;
+            self.shared.now.set(t);
+            for w in bucket.world.drain(..) {
+                self.world(t, w, obs);
+            }
+            if !bucket.mail.is_empty() {
+                std::mem::swap(&mut self.round_mail, &mut bucket.mail);
+                self.round(t, obs).await;
+                std::mem::swap(&mut self.round_mail, &mut bucket.mail);
+            }
+            self.queue.recycle(bucket);
+        }
+        let isolated: Vec<Corner> = (0..4u8)
+            .filter(|&k| self.topo.corner_cells(k).iter().all(|&i| !self.alive[i as usize]))
+            .collect();
+        obs.event(end, &Event::Finished { isolated_corners: isolated, cut_short });
+        RunStats { end_ns: end, rounds: self.rounds, tasks: self.tasks }
+    }
+
+    fn world<O: Observer + ?Sized>(&mut self, t: SimTime, w: World, obs: &mut O) {
+        match w {
+            World::Ignite(i) => self.ignite(t, i, obs),
+            World::BurnOut(i) => {
+                let mut fire = self.shared.fire.borrow_mut();
+                if fire[i as usize] & BURNING != 0 {
+                    fire[i as usize] &= !BURNING;
+                    drop(fire);
+                    obs.event(t, &Event::BurnOut { cell: self.layout.cell(i) });
+                }
+            }
+            World::Spread { from, dir } => {
+                let FireModel::Automaton(a) = &self.scn.fire.model else { return };
+                let offs: &[(i32, i32)] = match a.neighbourhood {
+                    Neighbourhood::VonNeumann => &VON_NEUMANN,
+                    Neighbourhood::Moore => &MOORE,
+                };
+                let (dr, dc) = offs[dir as usize];
+                let Some(to) = self.topo.neighbour(from, (dr, dc)) else { return };
+                {
+                    let fire = self.shared.fire.borrow();
+                    if fire[from as usize] & BURNING == 0 || fire[to as usize] & (FUEL | BURNED) != FUEL {
+                        return;
+                    }
+                }
+                let p = a.wind.map_or(a.spread_probability, |w| w.bias(a.spread_probability, dr, dc));
+                if self.streams.stream(Purpose::Spread, u64::from(from), u32::from(dir)).chance(p) {
+                    self.ignite(t, to, obs);
+                }
+            }
+            World::Sample(i) => {
+                if self.shared.fire.borrow()[i as usize] & BURNING != 0 && self.alive[i as usize] {
+                    let at = t + self.scn.sensors.detection_delay_ns;
+                    self.queue.push_mail(at, Mail { dst: i, from: i, kind: MailKind::Detected });
+                }
+            }
+            World::SensorDeath(i) => {
+                if self.alive[i as usize] {
+                    self.alive[i as usize] = false;
+                    obs.event(t, &Event::SensorDied { cell: self.layout.cell(i) });
+                }
+            }
+        }
+    }
+
+    fn ignite<O: Observer + ?Sized>(&mut self, t: SimTime, i: u32, obs: &mut O) {
+        {
+            let mut fire = self.shared.fire.borrow_mut();
+            let f = &mut fire[i as usize];
+            if *f & (FUEL | BURNED | OBSTACLE) != FUEL {
+                return;
+            }
+            *f |= BURNING | BURNED;
+        }
+        obs.event(t, &Event::Ignition { cell: self.layout.cell(i) });
+        let s = &self.scn.sensors;
+        let sample_at = match s.sample_period_ns {
+            0 => t,
+            p => t.div_ceil(p).saturating_mul(p),
+        };
+        self.queue.push_world(sample_at, World::Sample(i));
+        if let Some(d) = s.survive_burning_ns {
+            self.queue.push_world(t.saturating_add(d), World::SensorDeath(i));
+        }
+        let burn = match &self.scn.fire.model {
+            FireModel::None => None,
+            FireModel::Radial { burn_ns, .. } => *burn_ns,
+            FireModel::Automaton(a) => {
+                let n = match a.neighbourhood {
+                    Neighbourhood::VonNeumann => 4,
+                    Neighbourhood::Moore => 8,
+                };
+                for dir in 0..n {
+                    self.queue.push_world(t.saturating_add(a.spread_ns), World::Spread { from: i, dir });
+                }
+                Some(a.burn_ns)
+            }
+        };
+        if let Some(b) = burn {
+            self.queue.push_world(t.saturating_add(b), World::BurnOut(i));
+        }
+    }
+
+    /// Delivers one round of mail: to each receiver in id order (each node's mail sorted by
+    /// sender), runs the tasks until all are idle, then carries out what they did, node by node.
+    async fn round<O: Observer + ?Sized>(&mut self, t: SimTime, obs: &mut O) {
+        self.rounds += 1;
+        let n = self.layout.sensors();
+        let mut mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
+        mail.clear();
+        mail.extend(self.round_mail.drain(..).filter(|m| m.dst >= n || self.alive[m.dst as usize]));
+        if mail.is_empty() {
+            *self.shared.mail.borrow_mut() = mail;
+            return;
+        }
+        mail.sort_unstable_by_key(|m| (m.dst, m.from, m.kind));
+        let mut groups = std::mem::take(&mut *self.shared.groups.borrow_mut());
+        groups.clear();
+        let mut start = 0usize;
+        for i in 1..=mail.len() {
+            if i == mail.len() || mail[i].dst != mail[start].dst {
+                groups.push((mail[start].dst, start as u32, i as u32));
+                start = i;
+            }
+        }
+        {
+            let mut first = self.shared.first.borrow_mut();
+            first.clear();
+            first.resize(mail.len(), false);
+        }
+        *self.shared.mail.borrow_mut() = mail;
+        let count = groups.len();
+        *self.shared.groups.borrow_mut() = groups;
+        self.shared.pending.set(count as u32);
+
+        let order: Vec<usize> = match self.opts.wake_order {
+            WakeOrder::Ascending => Vec::new(),
+            WakeOrder::Descending => (0..count).rev().collect(),
+            WakeOrder::Shuffled(s) => {
+                let mut v: Vec<usize> = (0..count).collect();
+                let mut d = Streams::new(s).stream(Purpose::WakeOrder, self.rounds, 0);
+                for i in (1..v.len()).rev() {
+                    v.swap(i, d.up_to(i as u64) as usize);
+                }
+                v
+            }
+        };
+        if order.is_empty() {
+            for g in 0..count {
+                self.wake(g);
+            }
+        } else {
+            for g in order {
+                self.wake(g);
+            }
+        }
+        poll_fn(|cx| {
+            if self.shared.pending.get() == 0 {
+                Poll::Ready(())
+            } else {
+                *self.shared.kernel.borrow_mut() = Some(cx.waker().clone());
+                Poll::Pending
+            }
+        })
+        .await;
+
+        // Carry out, node by node in id order: deliveries to it, then its outputs.
+        let mut out = std::mem::take(&mut *self.shared.out.borrow_mut());
+        if !out.is_sorted_by_key(|(id, _)| *id) {
+            out.sort_by_key(|(id, _)| *id);
+        }
+        let groups = std::mem::take(&mut *self.shared.groups.borrow_mut());
+        let mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
+        let first = std::mem::take(&mut *self.shared.first.borrow_mut());
+        let mut outs = out.drain(..).peekable();
+        for &(node, a, b) in &groups {
+            for i in a..b {
+                let m = mail[i as usize];
+                if let MailKind::Alarm(alarm) = m.kind {
+                    let ev = Event::Delivery {
+                        from: m.from,
+                        to: m.dst,
+                        alarm: self.layout.cell(alarm),
+                        duplicate: !first[i as usize],
+                    };
+                    obs.event(t, &ev);
+                }
+            }
+            while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
+                self.output(t, node, o, obs);
+            }
+        }
+        // Outputs of nodes that had no mail cannot happen (a node only runs on mail),
+        // but never lose one.
+        for (node, o) in outs {
+            self.output(t, node, o, obs);
+        }
+        *self.shared.groups.borrow_mut() = groups;
+        *self.shared.mail.borrow_mut() = mail;
+        *self.shared.first.borrow_mut() = first;
+        *self.shared.out.borrow_mut() = out;
+    }
+
+    fn wake(&mut self, g: usize) {
+        let node = self.shared.groups.borrow()[g].0;
+        let waker = {
+            let mut slots = self.shared.slots.borrow_mut();
+            let slot = &mut slots[node as usize];
+            slot.state = g as u32;
+            slot.waker.take()
+        };
+        if let Some(w) = waker {
+            w.wake();
+        } else if !self.spawned[node as usize] {
+            self.spawned[node as usize] = true;
+            self.tasks += 1;
+            let ctx = NodeCtx { id: node, shared: Rc::clone(&self.shared) };
+            let n = self.layout.sensors();
+            if node < n {
+                tokio::task::spawn_local(nodes::sensor(ctx));
+            } else if node < n + 4 {
+                tokio::task::spawn_local(nodes::corner(ctx));
+            } else {
+                tokio::task::spawn_local(nodes::actor(ctx, node - n - 4));
+            }
+        }
+    }
+
+    fn output<O: Observer + ?Sized>(&mut self, t: SimTime, node: NodeId, o: Output, obs: &mut O) {
+        match o {
+            Output::Broadcast { alarm } => self.broadcast(t, node, alarm, obs),
+            Output::Forward { alarm } => self.forward(t, node, alarm, obs),
+            Output::Timer { at } => {
+                self.queue.push_mail(at, Mail { dst: node, from: node, kind: MailKind::Timer });
+            }
+            Output::Extinguish { actor, cell } => {
+                let mut fire = self.shared.fire.borrow_mut();
+                if fire[cell as usize] & BURNING != 0 {
+                    fire[cell as usize] &= !BURNING;
+                    drop(fire);
+                    obs.event(t, &Event::Extinguished { actor, cell: self.layout.cell(cell) });
+                }
+            }
+            Output::Event(ev) => obs.event(t, &ev),
+            Output::Plan { actor, goal, plan } => obs.event(t, &Event::Plan { actor, goal, plan: &plan }),
+        }
+    }
+
+    fn broadcast<O: Observer + ?Sized>(&mut self, t: SimTime, from: NodeId, alarm: u32, obs: &mut O) {
+        let radio = self.scn.radio;
+        if !radio.enabled {
+            return;
+        }
+        let cell = self.layout.cell(alarm);
+        obs.event(t, &Event::Transmit { from, to: None, alarm: cell });
+        let mut loss = (radio.loss > 0.0).then(|| self.streams.stream(Purpose::RadioLoss, u64::from(from), alarm));
+        let mut jitter =
+            (radio.jitter_ns > 0).then(|| self.streams.stream(Purpose::RadioJitter, u64::from(from), alarm));
+        let receivers = self
+            .topo
+            .offsets()
+            .iter()
+            .map(|&o| self.topo.neighbour(from, o))
+            .chain(self.topo.corners_of(from).map(|k| Some(self.layout.corner_id(k))))
+            .collect::<SmallList>();
+        for dst in receivers.0 {
+            // Draw for every potential receiver, so a death elsewhere does not shift the streams.
+            let lost = loss.as_mut().is_some_and(|d| d.chance(radio.loss));
+            let extra = jitter.as_mut().map_or(0, |d| d.up_to(radio.jitter_ns));
+            let Some(dst) = dst else { continue };
+            if dst < self.layout.sensors() && !self.alive[dst as usize] {
+                continue;
+            }
+            if lost {
+                obs.event(t, &Event::Loss { from, to: dst, alarm: cell });
+            } else {
+                let at = t + radio.hop_latency_ns + extra;
+                self.queue.push_mail(at, Mail { dst, from, kind: MailKind::Alarm(alarm) });
+            }
+        }
+    }
+
+    fn forward<O: Observer + ?Sized>(&mut self, t: SimTime, from: NodeId, alarm: u32, obs: &mut O) {
+        let c = self.scn.corners;
+        let cell = self.layout.cell(alarm);
+        let corner = (from - self.layout.sensors()) as Corner;
+        obs.event(t, &Event::CornerForward { corner, alarm: cell });
+        let mut loss = (c.link_loss > 0.0).then(|| self.streams.stream(Purpose::LinkLoss, u64::from(from), alarm));
+        for a in 0..self.layout.actors {
+            let dst = self.layout.actor_id(a);
+            obs.event(t, &Event::Transmit { from, to: Some(dst), alarm: cell });
+            if loss.as_mut().is_some_and(|d| d.chance(c.link_loss)) {
+                obs.event(t, &Event::Loss { from, to: dst, alarm: cell });
+            } else {
+                self.queue.push_mail(t + c.link_latency_ns, Mail { dst, from, kind: MailKind::Alarm(alarm) });
+            }
+        }
+    }
+}
+
+/// Receivers of one broadcast (at most a few dozen with sensible ranges).
+struct SmallList(Vec<Option<NodeId>>);
+
+impl FromIterator<Option<NodeId>> for SmallList {
+    fn from_iter<I: IntoIterator<Item = Option<NodeId>>>(it: I) -> Self {
+        SmallList(it.into_iter().collect())
+    }
+}
+
+/// The cell of a sensor id (re-exported convenience for tests).
+pub fn cell_of(layout: &Layout, id: NodeId) -> Cell {
+    layout.cell(id)
+}

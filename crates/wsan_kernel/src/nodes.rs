@@ -1,0 +1,304 @@
+//! The node tasks: sensors, corner nodes and actors, each an async loop over its inbox.
+
+use wsan_model::{AlarmPolicy, Cell, SimTime};
+use wsan_plan::{planner, Direction, Plan};
+
+use crate::event::{Event, Goal};
+use crate::runtime::{fire_bits, MailKind, NodeCtx, Output};
+
+/// The alarms a node has seen: inline for the common case of one, sorted beyond.
+#[derive(Debug, Default)]
+pub(crate) enum Seen {
+    #[default]
+    None,
+    One(u32),
+    Many(Vec<u32>),
+}
+
+impl Seen {
+    /// Records `a`; true when it was new (a first copy).
+    pub fn insert(&mut self, a: u32) -> bool {
+        match self {
+            Seen::None => {
+                *self = Seen::One(a);
+                true
+            }
+            Seen::One(b) if *b == a => false,
+            Seen::One(b) => {
+                let mut v = vec![*b, a];
+                v.sort_unstable();
+                *self = Seen::Many(v);
+                true
+            }
+            Seen::Many(v) => match v.binary_search(&a) {
+                Ok(_) => false,
+                Err(i) => {
+                    v.insert(i, a);
+                    true
+                }
+            },
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        matches!(self, Seen::None)
+    }
+
+    fn any(&self, mut f: impl FnMut(u32) -> bool) -> bool {
+        match self {
+            Seen::None => false,
+            Seen::One(a) => f(*a),
+            Seen::Many(v) => v.iter().any(|a| f(*a)),
+        }
+    }
+}
+
+/// A sensor: detects fire in its cell, raises alarms per the policy, relays first copies.
+pub(crate) async fn sensor(ctx: NodeCtx) {
+    let mut seen = Seen::None;
+    loop {
+        let batch = ctx.recv().await;
+        for i in batch.range() {
+            match ctx.mail(i).kind {
+                MailKind::Alarm(a) => {
+                    if seen.insert(a) {
+                        ctx.first_copy(i);
+                        ctx.out(Output::Broadcast { alarm: a });
+                    }
+                }
+                MailKind::Detected => {
+                    let me = ctx.id;
+                    let cols = ctx.shared.layout.cols;
+                    let raise = match ctx.shared.policy {
+                        AlarmPolicy::EveryCell => true,
+                        AlarmPolicy::FirstOnly => seen.is_empty(),
+                        AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
+                            let (ar, ac) = (a / cols, a % cols);
+                            let (mr, mc) = (me / cols, me % cols);
+                            ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
+                        }),
+                    } && seen.insert(me);
+                    let cell = ctx.shared.layout.cell(me);
+                    ctx.out(Output::Event(Event::Detection { cell, raised: raise }));
+                    if raise {
+                        ctx.out(Output::Broadcast { alarm: me });
+                    }
+                }
+                MailKind::Timer => {}
+            }
+        }
+    }
+}
+
+/// A corner node: forwards the first copy of each alarm to the actors.
+pub(crate) async fn corner(ctx: NodeCtx) {
+    let mut seen = Seen::None;
+    loop {
+        let batch = ctx.recv().await;
+        for i in batch.range() {
+            if let MailKind::Alarm(a) = ctx.mail(i).kind {
+                if seen.insert(a) {
+                    ctx.first_copy(i);
+                    ctx.out(Output::Forward { alarm: a });
+                }
+            }
+        }
+    }
+}
+
+enum Doing {
+    Idle,
+    Moving { goal: Goal, target: Cell, path: Vec<Cell>, next: usize },
+    Extinguishing { cell: Cell },
+    Failed,
+}
+
+/// Step times of an actor, each rounded to ns once by the rounding rule.
+struct Pace {
+    straight_ns: SimTime,
+    diagonal_ns: SimTime,
+    turn_ns: SimTime,
+}
+
+/// An actor: takes alarms, plans, moves cell by cell, extinguishes, returns home.
+pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
+    let cfg = ctx.shared.actors[index as usize];
+    let planner = planner(cfg.planner, cfg.corner_cutting);
+    let l = ctx.shared.cell_size_m;
+    let secs = |s: f64| (s * 1e9).round() as SimTime;
+    let pace = Pace {
+        straight_ns: secs(l / cfg.speed_mps),
+        diagonal_ns: secs(std::f64::consts::SQRT_2 * l / cfg.speed_mps),
+        turn_ns: cfg.rotation_ns_per_45deg,
+    };
+    let home = cfg.start;
+    let mut pos = home;
+    let mut heading: Option<Direction> = None;
+    let mut seen = Seen::None;
+    let mut pending: Vec<Cell> = Vec::new();
+    let mut doing = Doing::Idle;
+    let mut away = false;
+
+    loop {
+        let batch = ctx.recv().await;
+        let mut timer = false;
+        for i in batch.range() {
+            match ctx.mail(i).kind {
+                MailKind::Alarm(a) => {
+                    if seen.insert(a) {
+                        ctx.first_copy(i);
+                        let cell = ctx.shared.layout.cell(a);
+                        let accepted = nearest_actor(&ctx, cell) == index;
+                        ctx.out(Output::Event(Event::ActorAlarm { actor: index, alarm: cell, accepted }));
+                        if accepted && !matches!(doing, Doing::Failed) {
+                            pending.push(cell);
+                        }
+                    }
+                }
+                MailKind::Timer => timer = true,
+                MailKind::Detected => {}
+            }
+        }
+        if timer {
+            doing = match std::mem::replace(&mut doing, Doing::Idle) {
+                Doing::Moving { goal, target, path, next } => {
+                    let to = path[next];
+                    ctx.out(Output::Event(Event::Move { actor: index, from: pos, to }));
+                    pos = to;
+                    if next + 1 < path.len() {
+                        if goal == Goal::Home && pending.iter().any(|c| burning(&ctx, *c)) {
+                            // A new alarm came in on the way home: go there from here.
+                            Doing::Idle
+                        } else {
+                            let (dt, dir) = step_time(&pace, heading, pos, path[next + 1]);
+                            heading = Some(dir);
+                            ctx.out(Output::Timer { at: ctx.now() + dt });
+                            Doing::Moving { goal, target, path, next: next + 1 }
+                        }
+                    } else {
+                        arrive(&ctx, index, goal, target, &cfg, &mut away)
+                    }
+                }
+                Doing::Extinguishing { cell } => {
+                    ctx.out(Output::Extinguish { actor: index, cell: ctx.shared.layout.sensor_id(cell) });
+                    pending.retain(|c| *c != cell);
+                    Doing::Idle
+                }
+                other => other,
+            };
+        }
+        if matches!(doing, Doing::Idle) {
+            doing = decide(&ctx, index, &*planner, &cfg, &pace, pos, &mut heading, &mut pending, &mut away);
+        }
+    }
+}
+
+fn burning(ctx: &NodeCtx, c: Cell) -> bool {
+    ctx.shared.fire.borrow()[ctx.shared.layout.sensor_id(c) as usize] & fire_bits::BURNING != 0
+}
+
+/// Alarms go to the actor whose start is nearest (octile), ties to the lowest index.
+fn nearest_actor(ctx: &NodeCtx, cell: Cell) -> u32 {
+    let actors = &ctx.shared.actors;
+    (0..actors.len() as u32)
+        .min_by_key(|&i| (wsan_plan::astar::octile_cost(actors[i as usize].start, cell), i))
+        .unwrap_or(0)
+}
+
+fn step_time(pace: &Pace, heading: Option<Direction>, from: Cell, to: Cell) -> (SimTime, Direction) {
+    let dir = Direction::of_step(from, to).unwrap_or(Direction::ALL[0]);
+    let base = if dir.is_diagonal() { pace.diagonal_ns } else { pace.straight_ns };
+    let turns = heading.map_or(0, |h| h.turns_to(dir));
+    (base + SimTime::from(turns) * pace.turn_ns, dir)
+}
+
+fn arrive(ctx: &NodeCtx, index: u32, goal: Goal, target: Cell, cfg: &wsan_model::ActorConfig, away: &mut bool) -> Doing {
+    match goal {
+        Goal::Fire if burning(ctx, target) => {
+            ctx.out(Output::Event(Event::ExtinguishStart { actor: index, cell: target }));
+            ctx.out(Output::Timer { at: ctx.now() + cfg.extinguish_ns_per_cell });
+            Doing::Extinguishing { cell: target }
+        }
+        Goal::Fire => Doing::Idle,
+        Goal::Home => {
+            *away = false;
+            ctx.out(Output::Event(Event::Returned { actor: index, cell: target }));
+            Doing::Idle
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn decide(
+    ctx: &NodeCtx,
+    index: u32,
+    planner: &dyn wsan_plan::Planner,
+    cfg: &wsan_model::ActorConfig,
+    pace: &Pace,
+    pos: Cell,
+    heading: &mut Option<Direction>,
+    pending: &mut Vec<Cell>,
+    away: &mut bool,
+) -> Doing {
+    pending.retain(|c| burning(ctx, *c));
+    let (goal, target) = if let Some(k) = (0..pending.len()).min_by_key(|&k| {
+        let c = pending[k];
+        (wsan_plan::astar::octile_cost(pos, c), c.row, c.col)
+    }) {
+        (Goal::Fire, pending.swap_remove(k))
+    } else if cfg.return_home && *away && pos != cfg.start {
+        (Goal::Home, cfg.start)
+    } else {
+        if pos == cfg.start && *away {
+            *away = false;
+            ctx.out(Output::Event(Event::Returned { actor: index, cell: pos }));
+        }
+        return Doing::Idle;
+    };
+    let plan: Plan = match planner.plan(&ctx.shared.grid, pos, target) {
+        Ok(p) => p,
+        // Alarms name sensor cells and actors stand on free cells, so this cannot happen
+        // with a valid scenario; treat it as the planner's failure all the same.
+        Err(_) => Plan {
+            planner: planner.name(),
+            from: pos,
+            to: target,
+            path: vec![pos],
+            reached: false,
+            failure: Some(wsan_plan::Failure::Unreachable),
+        },
+    };
+    let reached = plan.reached;
+    let path = plan.path.clone();
+    ctx.out(Output::Plan { actor: index, goal, plan: Box::new(plan) });
+    if !reached {
+        pending.clear();
+        return Doing::Failed;
+    }
+    *away = true;
+    if path.len() == 1 {
+        return arrive(ctx, index, goal, target, cfg, away);
+    }
+    let (dt, dir) = step_time(pace, *heading, pos, path[1]);
+    *heading = Some(dir);
+    ctx.out(Output::Timer { at: ctx.now() + dt });
+    Doing::Moving { goal, target, path, next: 1 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seen_deduplicates() {
+        let mut s = Seen::None;
+        assert!(s.insert(5));
+        assert!(!s.insert(5));
+        assert!(s.insert(3));
+        assert!(s.insert(9));
+        assert!(!s.insert(3));
+        assert!(!s.insert(9));
+        assert!(s.any(|a| a == 9));
+        assert!(!s.any(|a| a == 4));
+    }
+}

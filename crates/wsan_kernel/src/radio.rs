@@ -1,0 +1,128 @@
+//! Who hears whom: lattice offsets within radio range, and which sensors each corner hears.
+
+use wsan_model::{Cell, Grid};
+
+/// The radio neighbourhood of the grid.
+#[derive(Clone, Debug)]
+pub struct Topology {
+    rows: u32,
+    cols: u32,
+    /// `(dr, dc)` of every other sensor within range, row-major.
+    offsets: Vec<(i32, i32)>,
+    /// Row-major indices of the sensors within range of each corner.
+    corner_cells: [Vec<u32>; 4],
+    /// How many rows/cols from an edge a sensor can be and still reach a corner.
+    reach: u32,
+}
+
+impl Topology {
+    /// The topology of `grid` with cells of side `l` metres and radio range `range_m`.
+    pub fn new(grid: &Grid, l: f64, range_m: f64) -> Self {
+        let (rows, cols) = (grid.rows(), grid.cols());
+        // Small relative slack so that a neighbour at exactly the range is in range.
+        let r2 = (range_m / l).powi(2) * (1.0 + 1e-12);
+        let k = (range_m / l).floor() as i64;
+        let k = k.min(i64::from(rows.max(cols)));
+        let mut offsets = Vec::new();
+        for dr in -k..=k {
+            for dc in -k..=k {
+                if (dr, dc) != (0, 0) && ((dr * dr + dc * dc) as f64) <= r2 {
+                    offsets.push((dr as i32, dc as i32));
+                }
+            }
+        }
+        // Corner points in cell units: (x, y) = (0,0), (cols,0), (0,rows), (cols,rows).
+        let corners = [(0.0, 0.0), (f64::from(cols), 0.0), (0.0, f64::from(rows)), (f64::from(cols), f64::from(rows))];
+        let reach = ((range_m / l).ceil() as u32 + 1).min(rows.max(cols));
+        let mut corner_cells: [Vec<u32>; 4] = Default::default();
+        for (k, &(cx, cy)) in corners.iter().enumerate() {
+            let near_rows: Vec<u32> = if k < 2 {
+                (1..=reach.min(rows)).collect()
+            } else {
+                (rows.saturating_sub(reach) + 1..=rows).collect()
+            };
+            let near_cols: Vec<u32> = if k % 2 == 0 {
+                (1..=reach.min(cols)).collect()
+            } else {
+                (cols.saturating_sub(reach) + 1..=cols).collect()
+            };
+            for &r in &near_rows {
+                for &c in &near_cols {
+                    let (x, y) = (f64::from(c) - 0.5, f64::from(r) - 0.5);
+                    if (x - cx).powi(2) + (y - cy).powi(2) <= r2 {
+                        corner_cells[k].push((r - 1) * cols + (c - 1));
+                    }
+                }
+            }
+            corner_cells[k].sort_unstable();
+        }
+        Self { rows, cols, offsets, corner_cells, reach }
+    }
+
+    /// Offsets of the sensors a sensor reaches.
+    pub fn offsets(&self) -> &[(i32, i32)] {
+        &self.offsets
+    }
+
+    /// The sensor at `offset` from sensor `i`, if inside the grid.
+    #[inline]
+    pub fn neighbour(&self, i: u32, (dr, dc): (i32, i32)) -> Option<u32> {
+        let r = (i / self.cols) as i64 + i64::from(dr);
+        let c = (i % self.cols) as i64 + i64::from(dc);
+        (r >= 0 && c >= 0 && r < i64::from(self.rows) && c < i64::from(self.cols))
+            .then(|| (r as u32) * self.cols + c as u32)
+    }
+
+    /// The corners sensor `i` reaches.
+    #[inline]
+    pub fn corners_of(&self, i: u32) -> impl Iterator<Item = u8> + '_ {
+        let (r, c) = (i / self.cols + 1, i % self.cols + 1);
+        let near = (r <= self.reach || r + self.reach > self.rows) && (c <= self.reach || c + self.reach > self.cols);
+        (0..4u8).filter(move |k| near && self.corner_cells[*k as usize].binary_search(&i).is_ok())
+    }
+
+    /// The sensors corner `k` hears.
+    pub fn corner_cells(&self, k: u8) -> &[u32] {
+        &self.corner_cells[k as usize]
+    }
+
+    /// The cell of sensor `i`.
+    pub fn cell(&self, i: u32) -> Cell {
+        Cell::new(i / self.cols + 1, i % self.cols + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_range_reaches_eight_neighbours_and_one_corner_cell() {
+        let g = Grid::new(20, 20);
+        let t = Topology::new(&g, 10.0, 15.0);
+        assert_eq!(t.offsets().len(), 8);
+        for k in 0..4 {
+            assert_eq!(t.corner_cells(k).len(), 1, "corner {k}");
+        }
+        assert_eq!(t.corner_cells(0), &[0]);
+        assert_eq!(t.corner_cells(1), &[19]);
+        assert_eq!(t.corner_cells(2), &[380]);
+        assert_eq!(t.corner_cells(3), &[399]);
+        assert_eq!(t.corners_of(0).collect::<Vec<_>>(), vec![0]);
+        assert_eq!(t.corners_of(1).count(), 0);
+    }
+
+    #[test]
+    fn range_exactly_one_cell_reaches_four() {
+        let t = Topology::new(&Grid::new(5, 5), 10.0, 10.0);
+        assert_eq!(t.offsets(), &[(-1, 0), (0, -1), (0, 1), (1, 0)]);
+        // Corner points are √0.5·L from the corner cell's centre, out of reach of nobody else.
+        assert_eq!(t.corner_cells(3), &[24]);
+    }
+
+    #[test]
+    fn one_cell_grid_hears_all_corners() {
+        let t = Topology::new(&Grid::new(1, 1), 10.0, 15.0);
+        assert_eq!(t.corners_of(0).collect::<Vec<_>>(), vec![0, 1, 2, 3]);
+    }
+}

@@ -1,0 +1,117 @@
+//! Seeded randomness: one ChaCha key per purpose, derived from the run's seed, and
+//! counter-addressed streams, so every draw is a function of *what* it decides, never of
+//! the order in which the kernel happens to reach it.
+//!
+//! `stream(purpose, id, counter)` is ChaCha8 keyed by the purpose's key, on stream `id`,
+//! starting at word `counter · 2³²`. Each `(purpose, id, counter)` names a decision
+//! (a sensor's transmission of one alarm, one cell's spread attempts, …).
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::{ChaCha20Rng, ChaCha8Rng};
+
+/// What a random stream decides. The numbers are part of the trace format: never reuse one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u64)]
+pub enum Purpose {
+    /// Fuel present per cell (automaton).
+    Fuel = 1,
+    /// Spread attempts (automaton).
+    Spread = 2,
+    /// Sensor radio losses.
+    RadioLoss = 3,
+    /// Sensor radio jitter.
+    RadioJitter = 4,
+    /// Corner → actor link losses.
+    LinkLoss = 5,
+    /// Test-only: permutation of wake order.
+    WakeOrder = 6,
+}
+
+/// The per-purpose keys of one run.
+#[derive(Clone, Debug)]
+pub struct Streams {
+    keys: [[u8; 32]; 7],
+}
+
+impl Streams {
+    /// Derives every purpose's key from `seed`: ChaCha20 seeded by `seed`, stream = purpose.
+    pub fn new(seed: u64) -> Self {
+        let mut keys = [[0u8; 32]; 7];
+        for (p, key) in keys.iter_mut().enumerate() {
+            let mut master = ChaCha20Rng::seed_from_u64(seed);
+            master.set_stream(p as u64);
+            master.fill_bytes(key);
+        }
+        Self { keys }
+    }
+
+    /// The stream for one decision.
+    pub fn stream(&self, purpose: Purpose, id: u64, counter: u32) -> Draws {
+        let mut rng = ChaCha8Rng::from_seed(self.keys[purpose as usize]);
+        rng.set_stream(id);
+        rng.set_word_pos(u128::from(counter) << 32);
+        Draws(rng)
+    }
+}
+
+/// Draws from one stream, with portable conversions (independent of `rand`'s algorithms).
+pub struct Draws(ChaCha8Rng);
+
+impl Draws {
+    /// A uniform `f64` in `[0, 1)` from 53 random bits.
+    pub fn unit(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// `true` with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        p >= 1.0 || (p > 0.0 && self.unit() < p)
+    }
+
+    /// A uniform integer in `0..=max` (Lemire's method with rejection: unbiased).
+    pub fn up_to(&mut self, max: u64) -> u64 {
+        if max == u64::MAX {
+            return self.0.next_u64();
+        }
+        let range = max + 1;
+        let zone = range.wrapping_neg() % range;
+        loop {
+            let m = u128::from(self.0.next_u64()) * u128::from(range);
+            if (m as u64) >= zone {
+                return (m >> 64) as u64;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streams_are_reproducible_and_separate() {
+        let s = Streams::new(42);
+        let a: Vec<u64> = (0..4).map(|_| s.stream(Purpose::RadioLoss, 7, 3).up_to(1000)).collect();
+        assert!(a.windows(2).all(|w| w[0] == w[1]));
+        let mut x = s.stream(Purpose::RadioLoss, 7, 3);
+        let mut y = s.stream(Purpose::RadioJitter, 7, 3);
+        let mut z = s.stream(Purpose::RadioLoss, 8, 3);
+        let mut w = s.stream(Purpose::RadioLoss, 7, 4);
+        let v = x.unit();
+        assert_ne!(v, y.unit());
+        assert_ne!(v, z.unit());
+        assert_ne!(v, w.unit());
+        assert_ne!(Streams::new(43).stream(Purpose::RadioLoss, 7, 3).unit(), v);
+    }
+
+    #[test]
+    fn chance_respects_its_bounds() {
+        let s = Streams::new(1);
+        let mut d = s.stream(Purpose::Spread, 0, 0);
+        assert!((0..1000).all(|_| d.chance(1.0)));
+        assert!((0..1000).all(|_| !d.chance(0.0)));
+        let hits = (0..10_000).filter(|_| d.chance(0.25)).count();
+        assert!((2200..2800).contains(&hits), "{hits}");
+        assert!((0..1000).all(|_| d.up_to(6) <= 6));
+    }
+}

@@ -1,0 +1,226 @@
+//! The node side of the kernel: per-node inbox slots with a waker, the mail of the current
+//! round, and the context a node task uses to read its mail and act.
+//!
+//! A node task is an ordinary async loop: `let batch = ctx.recv().await; for i in batch { … }`.
+//! `recv` is ready once per round in which the kernel delivered mail to the node; when the
+//! node comes back to `recv` having handled it, the node is idle, and when every woken node
+//! is idle the kernel continues. Nothing here reads tokio time or the wall clock.
+
+use std::cell::{Cell as StdCell, RefCell};
+use std::future::Future;
+use std::ops::Range;
+use std::pin::Pin;
+use std::rc::Rc;
+use std::task::{Context, Poll, Waker};
+
+use wsan_model::{ActorConfig, AlarmPolicy, Grid, SimTime};
+use wsan_plan::Plan;
+
+use crate::event::{Event, Goal, Layout, NodeId};
+
+/// What a piece of mail carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum MailKind {
+    /// An alarm copy; the payload is the row-major index of the cell it reports.
+    Alarm(u32),
+    /// The node's own sensor detected fire in its cell.
+    Detected,
+    /// A timer the node set has expired.
+    Timer,
+}
+
+/// One piece of mail for one node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mail {
+    /// Receiver.
+    pub dst: NodeId,
+    /// Sender (the node itself for `Detected` and `Timer`).
+    pub from: NodeId,
+    /// Content.
+    pub kind: MailKind,
+}
+
+/// Something a node did, for the kernel to carry out after the round.
+#[derive(Debug)]
+pub enum Output {
+    /// A sensor broadcasts an alarm to every live node in range.
+    Broadcast {
+        /// Row-major index of the reported cell.
+        alarm: u32,
+    },
+    /// A corner forwards an alarm over its long links to the actors.
+    Forward {
+        /// Row-major index of the reported cell.
+        alarm: u32,
+    },
+    /// Wake the node at `at`.
+    Timer {
+        /// When.
+        at: SimTime,
+    },
+    /// An actor puts out the cell (row-major index) it stands on.
+    Extinguish {
+        /// Actor index.
+        actor: u32,
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// A plain event for the observer.
+    Event(Event<'static>),
+    /// A plan for the observer.
+    Plan {
+        /// Actor index.
+        actor: u32,
+        /// What for.
+        goal: Goal,
+        /// The plan.
+        plan: Box<Plan>,
+    },
+}
+
+pub(crate) const IDLE: u32 = u32::MAX;
+pub(crate) const TAKEN: u32 = u32::MAX - 1;
+
+/// A node's slot: its waker and where its mail is this round.
+#[derive(Debug)]
+pub(crate) struct Slot {
+    pub waker: Option<Waker>,
+    /// `IDLE`, `TAKEN` (handling its mail) or the index of its group in `groups`.
+    pub state: u32,
+}
+
+/// Fire state bits of a cell, shared read-only with node tasks during a round.
+pub mod fire_bits {
+    /// The cell holds fuel.
+    pub const FUEL: u8 = 1;
+    /// It is burning now.
+    pub const BURNING: u8 = 2;
+    /// It has ever burned.
+    pub const BURNED: u8 = 4;
+    /// It is an obstacle.
+    pub const OBSTACLE: u8 = 8;
+}
+
+/// State shared by the kernel and every node task of one run.
+pub(crate) struct Shared {
+    pub now: StdCell<SimTime>,
+    pub mail: RefCell<Vec<Mail>>,
+    pub first: RefCell<Vec<bool>>,
+    /// This round's receivers: `(node, mail range)`, in id order.
+    pub groups: RefCell<Vec<(NodeId, u32, u32)>>,
+    pub slots: RefCell<Vec<Slot>>,
+    pub pending: StdCell<u32>,
+    pub kernel: RefCell<Option<Waker>>,
+    pub out: RefCell<Vec<(NodeId, Output)>>,
+    pub fire: RefCell<Vec<u8>>,
+    pub layout: Layout,
+    pub grid: Grid,
+    pub cell_size_m: f64,
+    pub policy: AlarmPolicy,
+    pub actors: Vec<ActorConfig>,
+}
+
+impl Shared {
+    /// Called by a node when it is back at `recv` with its mail handled.
+    fn went_idle(&self) {
+        let p = self.pending.get() - 1;
+        self.pending.set(p);
+        if p == 0 {
+            if let Some(w) = self.kernel.borrow_mut().take() {
+                w.wake();
+            }
+        }
+    }
+}
+
+/// The mail a node got this round: indices into the round's mail.
+#[derive(Clone, Copy, Debug)]
+pub struct Batch {
+    start: u32,
+    end: u32,
+}
+
+impl Batch {
+    /// The mail indices.
+    pub fn range(self) -> Range<u32> {
+        self.start..self.end
+    }
+}
+
+/// A node's handle on the kernel.
+pub struct NodeCtx {
+    pub(crate) id: NodeId,
+    pub(crate) shared: Rc<Shared>,
+}
+
+impl NodeCtx {
+    /// This node's id.
+    pub fn id(&self) -> NodeId {
+        self.id
+    }
+
+    /// Waits for this round's mail.
+    pub fn recv(&self) -> Recv<'_> {
+        Recv { ctx: self }
+    }
+
+    /// The current virtual time.
+    pub fn now(&self) -> SimTime {
+        self.shared.now.get()
+    }
+
+    /// Mail number `i` of this round.
+    pub fn mail(&self, i: u32) -> Mail {
+        self.shared.mail.borrow()[i as usize]
+    }
+
+    /// Marks mail `i` as a first copy (anything not marked is a duplicate).
+    pub fn first_copy(&self, i: u32) {
+        self.shared.first.borrow_mut()[i as usize] = true;
+    }
+
+    /// Hands an output to the kernel.
+    pub fn out(&self, o: Output) {
+        self.shared.out.borrow_mut().push((self.id, o));
+    }
+}
+
+/// The future of [`NodeCtx::recv`].
+pub struct Recv<'a> {
+    ctx: &'a NodeCtx,
+}
+
+impl Future for Recv<'_> {
+    type Output = Batch;
+
+    fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Batch> {
+        let shared = &self.ctx.shared;
+        let mut slots = shared.slots.borrow_mut();
+        let slot = &mut slots[self.ctx.id as usize];
+        match slot.state {
+            IDLE => {
+                store_waker(slot, cx);
+                Poll::Pending
+            }
+            TAKEN => {
+                slot.state = IDLE;
+                store_waker(slot, cx);
+                drop(slots);
+                shared.went_idle();
+                Poll::Pending
+            }
+            g => {
+                slot.state = TAKEN;
+                let (_, start, end) = shared.groups.borrow()[g as usize];
+                Poll::Ready(Batch { start, end })
+            }
+        }
+    }
+}
+
+fn store_waker(slot: &mut Slot, cx: &Context<'_>) {
+    match &slot.waker {
+        Some(w) if w.will_wake(cx.waker()) => {}
+        _ => slot.waker = Some(cx.waker().clone()),
+    }
+}

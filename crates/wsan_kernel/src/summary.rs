@@ -1,0 +1,345 @@
+//! The run summary (SPEC §5 `run --json`), folded from the event stream by an observer.
+
+use serde::{Deserialize, Serialize};
+use wsan_model::{Cell, Scenario, SimTime};
+use wsan_plan::path_length;
+
+use crate::event::{Event, Layout, Node, Observer};
+
+/// Rows and columns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GridSize {
+    /// Rows.
+    pub rows: u32,
+    /// Columns.
+    pub cols: u32,
+}
+
+/// A cell and a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CellTime {
+    /// The cell.
+    pub cell: Cell,
+    /// When, in ns.
+    pub time_ns: SimTime,
+}
+
+/// Bounding box of every cell that ever burned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Extent {
+    /// Smallest row.
+    pub min_row: u32,
+    /// Largest row.
+    pub max_row: u32,
+    /// Smallest column.
+    pub min_col: u32,
+    /// Largest column.
+    pub max_col: u32,
+}
+
+/// What the fire did.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FireSummary {
+    /// The scenario's ignitions that took (a cell without fuel does not ignite).
+    pub ignitions: Vec<CellTime>,
+    /// Cells that ever burned.
+    pub burned_cells: u64,
+    /// Cells that burned out by themselves.
+    pub burned_out_cells: u64,
+    /// Cells put out by an actor.
+    pub extinguished_cells: u64,
+    /// Cells still burning at the end.
+    pub burning_at_end: u64,
+    /// Bounding box of the burned cells, `null` if none burned.
+    pub extent: Option<Extent>,
+}
+
+/// Radio traffic.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Messages {
+    /// Transmissions: a broadcast is one; a corner's forward is one per actor link.
+    pub sent: u64,
+    /// Arrivals at any node, duplicates included.
+    pub delivered: u64,
+    /// Arrivals that were not a first copy.
+    pub duplicates: u64,
+    /// Arrivals dropped by link loss.
+    pub lost: u64,
+}
+
+/// What happened to the alarms.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Alarms {
+    /// Detections by sensors.
+    pub detections: u64,
+    /// Alarms raised (detections the alarm policy let through).
+    pub raised: u64,
+    /// Alarms whose first copy reached a corner node.
+    pub reached_corner: u64,
+    /// Alarms whose first copy reached an actor.
+    pub reached_actor: u64,
+    /// Cells whose alarm never reached any corner node, in row-major order.
+    pub undelivered: Vec<Cell>,
+    /// Corner nodes every one of whose in-range sensors died (0 top-left, 1 top-right,
+    /// 2 bottom-left, 3 bottom-right).
+    pub isolated_corners: Vec<u8>,
+}
+
+/// What one actor did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActorSummary {
+    /// Actor index.
+    pub id: u32,
+    /// Start (home) cell.
+    pub start: Cell,
+    /// Planner name.
+    pub planner: String,
+    /// Every cell it stood on, in order, starting at its start.
+    pub path: Vec<Cell>,
+    /// Steps taken.
+    pub moves: u64,
+    /// Length travelled in cells (1 per straight step, √2 per diagonal).
+    pub length: f64,
+    /// Whether every plan it made reached its goal.
+    pub reached: bool,
+    /// The first plan failure, if any.
+    pub failure: Option<String>,
+    /// When it put out its last cell.
+    pub extinguished_ns: Option<SimTime>,
+    /// When it got back to its start.
+    pub returned_ns: Option<SimTime>,
+    /// Every cell it put out, with the time.
+    pub extinguished: Vec<CellTime>,
+    /// Alarms it received (first copies) and took.
+    pub alarms_accepted: u64,
+    /// Plans it made.
+    pub plans: u64,
+}
+
+/// The run summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The seed the run used.
+    pub seed: u64,
+    /// Grid size.
+    pub grid: GridSize,
+    /// The fire.
+    pub fire: FireSummary,
+    /// The first detection by any sensor.
+    pub first_detection: Option<CellTime>,
+    /// When the first alarm reached any actor.
+    pub alarm_at_actor_ns: Option<SimTime>,
+    /// Radio traffic.
+    pub messages: Messages,
+    /// Alarms.
+    pub alarms: Alarms,
+    /// Sensors that died in the fire.
+    pub sensors_dead: u64,
+    /// The actors.
+    pub actors: Vec<ActorSummary>,
+    /// Time of the last event.
+    pub end_ns: SimTime,
+    /// Whether `until_s` stopped the run with events still scheduled.
+    pub cut_short: bool,
+}
+
+/// Builds a [`Summary`] from the event stream.
+#[derive(Debug)]
+pub struct SummaryObserver {
+    s: Summary,
+    layout: Option<Layout>,
+    configured: Vec<(Cell, SimTime)>,
+    // Per-cell flags: 1 burned, 2 burning, 4 alarm raised, 8 alarm reached a corner.
+    cells: Vec<u8>,
+    cols: u32,
+}
+
+const BURNED: u8 = 1;
+const BURNING: u8 = 2;
+const RAISED: u8 = 4;
+const CORNERED: u8 = 8;
+const ACTORED: u8 = 16;
+
+impl SummaryObserver {
+    /// A builder for a run of `scenario` with `seed`.
+    pub fn new(scenario: &Scenario, seed: u64) -> Self {
+        let g = &scenario.grid;
+        let actors = scenario
+            .actors
+            .iter()
+            .enumerate()
+            .map(|(i, a)| ActorSummary {
+                id: i as u32,
+                start: a.start,
+                planner: a.planner.name().to_string(),
+                path: vec![a.start],
+                moves: 0,
+                length: 0.0,
+                reached: true,
+                failure: None,
+                extinguished_ns: None,
+                returned_ns: None,
+                extinguished: Vec::new(),
+                alarms_accepted: 0,
+                plans: 0,
+            })
+            .collect();
+        Self {
+            s: Summary {
+                seed,
+                grid: GridSize { rows: g.rows(), cols: g.cols() },
+                fire: FireSummary {
+                    ignitions: Vec::new(),
+                    burned_cells: 0,
+                    burned_out_cells: 0,
+                    extinguished_cells: 0,
+                    burning_at_end: 0,
+                    extent: None,
+                },
+                first_detection: None,
+                alarm_at_actor_ns: None,
+                messages: Messages::default(),
+                alarms: Alarms::default(),
+                sensors_dead: 0,
+                actors,
+                end_ns: 0,
+                cut_short: false,
+            },
+            layout: None,
+            configured: scenario.fire.ignitions.iter().map(|i| (i.cell, i.at_ns)).collect(),
+            cells: vec![0; g.len()],
+            cols: g.cols(),
+        }
+    }
+
+    fn idx(&self, c: Cell) -> usize {
+        (c.row - 1) as usize * self.cols as usize + (c.col - 1) as usize
+    }
+
+    /// The summary after the last event.
+    pub fn finish(mut self) -> Summary {
+        let s = &mut self.s;
+        s.fire.burning_at_end = self.cells.iter().filter(|f| **f & BURNING != 0).count() as u64;
+        let cols = self.cols as usize;
+        s.alarms.undelivered = self
+            .cells
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| **f & RAISED != 0 && **f & CORNERED == 0)
+            .map(|(i, _)| Cell::new((i / cols) as u32 + 1, (i % cols) as u32 + 1))
+            .collect();
+        for a in &mut s.actors {
+            a.length = (path_length(&a.path) * 1e6).round() / 1e6;
+        }
+        self.s
+    }
+}
+
+impl Observer for SummaryObserver {
+    fn start(&mut self, layout: &Layout) {
+        self.layout = Some(*layout);
+    }
+
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        self.s.end_ns = t;
+        match ev {
+            Event::Ignition { cell } => {
+                let i = self.idx(*cell);
+                self.cells[i] |= BURNED | BURNING;
+                self.s.fire.burned_cells += 1;
+                if self.configured.contains(&(*cell, t)) && !self.s.fire.ignitions.iter().any(|x| x.cell == *cell) {
+                    self.s.fire.ignitions.push(CellTime { cell: *cell, time_ns: t });
+                }
+                let e = self.s.fire.extent.get_or_insert(Extent {
+                    min_row: cell.row,
+                    max_row: cell.row,
+                    min_col: cell.col,
+                    max_col: cell.col,
+                });
+                e.min_row = e.min_row.min(cell.row);
+                e.max_row = e.max_row.max(cell.row);
+                e.min_col = e.min_col.min(cell.col);
+                e.max_col = e.max_col.max(cell.col);
+            }
+            Event::BurnOut { cell } => {
+                let i = self.idx(*cell);
+                self.cells[i] &= !BURNING;
+                self.s.fire.burned_out_cells += 1;
+            }
+            Event::SensorDied { .. } => self.s.sensors_dead += 1,
+            Event::Detection { cell, raised } => {
+                self.s.alarms.detections += 1;
+                if self.s.first_detection.is_none() {
+                    self.s.first_detection = Some(CellTime { cell: *cell, time_ns: t });
+                }
+                if *raised {
+                    self.s.alarms.raised += 1;
+                    let i = self.idx(*cell);
+                    self.cells[i] |= RAISED;
+                }
+            }
+            Event::Transmit { .. } => self.s.messages.sent += 1,
+            Event::Delivery { to, alarm, duplicate, .. } => {
+                self.s.messages.delivered += 1;
+                if *duplicate {
+                    self.s.messages.duplicates += 1;
+                    return;
+                }
+                let node = self.layout.and_then(|l| l.node(*to));
+                let i = self.idx(*alarm);
+                match node {
+                    Some(Node::Corner(_)) if self.cells[i] & CORNERED == 0 => {
+                        self.cells[i] |= CORNERED;
+                        self.s.alarms.reached_corner += 1;
+                    }
+                    Some(Node::Actor(_)) => {
+                        if self.s.alarm_at_actor_ns.is_none() {
+                            self.s.alarm_at_actor_ns = Some(t);
+                        }
+                        if self.cells[i] & ACTORED == 0 {
+                            self.cells[i] |= ACTORED;
+                            self.s.alarms.reached_actor += 1;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::Loss { .. } => self.s.messages.lost += 1,
+            Event::CornerForward { .. } => {}
+            Event::ActorAlarm { actor, accepted, .. } => {
+                if *accepted {
+                    self.s.actors[*actor as usize].alarms_accepted += 1;
+                }
+            }
+            Event::Plan { actor, plan, .. } => {
+                let a = &mut self.s.actors[*actor as usize];
+                a.plans += 1;
+                if let Some(f) = &plan.failure {
+                    if a.failure.is_none() {
+                        a.failure = Some(f.name().to_string());
+                        a.reached = false;
+                    }
+                }
+            }
+            Event::Move { actor, to, .. } => {
+                let a = &mut self.s.actors[*actor as usize];
+                a.path.push(*to);
+                a.moves += 1;
+            }
+            Event::ExtinguishStart { .. } => {}
+            Event::Extinguished { actor, cell } => {
+                let i = self.idx(*cell);
+                self.cells[i] &= !BURNING;
+                self.s.fire.extinguished_cells += 1;
+                let a = &mut self.s.actors[*actor as usize];
+                a.extinguished.push(CellTime { cell: *cell, time_ns: t });
+                a.extinguished_ns = Some(t);
+            }
+            Event::Returned { actor, .. } => self.s.actors[*actor as usize].returned_ns = Some(t),
+            Event::Finished { isolated_corners, cut_short } => {
+                self.s.alarms.isolated_corners = isolated_corners.clone();
+                self.s.cut_short = *cut_short;
+            }
+        }
+    }
+}

@@ -1,1 +1,11 @@
+//! wsan's integration tests, one module per behaviour.
 
+mod config_files;
+mod determinism;
+mod fire;
+mod layering;
+mod movingai;
+mod paper_scenario;
+mod planners;
+mod radio_flood;
+mod robustness;

@@ -1,1 +1,123 @@
-//! helpers
+//! Helpers shared by the integration tests: paths, scenario loading, event recording.
+
+use std::path::{Path, PathBuf};
+
+use wsan_kernel::{Event, Observer, RunOptions, Summary, SummaryObserver};
+use wsan_model::{Scenario, SimTime};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+}
+
+/// The shared folder beside the repository (`../shared`), if present.
+pub fn shared() -> PathBuf {
+    root().join("..").join("shared")
+}
+
+/// Loads a scenario file, resolving the files it names relative to it.
+pub fn load(path: &Path) -> Scenario {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut read = |p: &str| std::fs::read_to_string(dir.join(p)).map_err(|e| e.to_string());
+    Scenario::from_toml_str_with(&text, &path.display().to_string(), &mut read)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Every shipped scenario in `configs/` (not sweeps), sorted.
+pub fn shipped_configs() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("configs"))
+        .expect("configs/ exists")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Parses a scenario given inline.
+pub fn scenario(text: &str) -> Scenario {
+    Scenario::from_toml_str(text, "inline.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Records every event as one line `time kind detail`.
+#[derive(Debug, Default)]
+pub struct Lines(pub Vec<(SimTime, String)>);
+
+impl Observer for Lines {
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        self.0.push((t, format!("{ev:?}")));
+    }
+}
+
+/// Runs a scenario and returns its summary and event lines.
+pub fn run_lines(scn: &Scenario, seed: u64, opts: RunOptions) -> (Summary, Vec<(SimTime, String)>) {
+    let mut sum = SummaryObserver::new(scn, seed);
+    let mut lines = Lines::default();
+    wsan_kernel::run_with(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut lines), opts).expect("runtime starts");
+    (sum.finish(), lines.0)
+}
+
+/// Runs a scenario and returns its summary.
+pub fn run_summary(scn: &Scenario, seed: u64) -> Summary {
+    let mut sum = SummaryObserver::new(scn, seed);
+    wsan_kernel::run(scn, seed, &mut sum).expect("runtime starts");
+    sum.finish()
+}
+
+/// Owned copies of the events of a run, for tests that inspect fields.
+#[derive(Debug, Default)]
+pub struct Events(pub Vec<(SimTime, Owned)>);
+
+/// An owned event.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Owned {
+    /// Any event but a plan.
+    Plain(Event<'static>),
+    /// A plan event.
+    Plan {
+        /// Actor.
+        actor: u32,
+        /// The path.
+        path: Vec<wsan_model::Cell>,
+        /// Reached.
+        reached: bool,
+    },
+}
+
+impl Observer for Events {
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        let o = match ev {
+            Event::Plan { actor, plan, .. } => Owned::Plan { actor: *actor, path: plan.path.clone(), reached: plan.reached },
+            Event::Ignition { cell } => Owned::Plain(Event::Ignition { cell: *cell }),
+            Event::BurnOut { cell } => Owned::Plain(Event::BurnOut { cell: *cell }),
+            Event::SensorDied { cell } => Owned::Plain(Event::SensorDied { cell: *cell }),
+            Event::Detection { cell, raised } => Owned::Plain(Event::Detection { cell: *cell, raised: *raised }),
+            Event::Transmit { from, to, alarm } => Owned::Plain(Event::Transmit { from: *from, to: *to, alarm: *alarm }),
+            Event::Delivery { from, to, alarm, duplicate } => {
+                Owned::Plain(Event::Delivery { from: *from, to: *to, alarm: *alarm, duplicate: *duplicate })
+            }
+            Event::Loss { from, to, alarm } => Owned::Plain(Event::Loss { from: *from, to: *to, alarm: *alarm }),
+            Event::CornerForward { corner, alarm } => Owned::Plain(Event::CornerForward { corner: *corner, alarm: *alarm }),
+            Event::ActorAlarm { actor, alarm, accepted } => {
+                Owned::Plain(Event::ActorAlarm { actor: *actor, alarm: *alarm, accepted: *accepted })
+            }
+            Event::Move { actor, from, to } => Owned::Plain(Event::Move { actor: *actor, from: *from, to: *to }),
+            Event::ExtinguishStart { actor, cell } => Owned::Plain(Event::ExtinguishStart { actor: *actor, cell: *cell }),
+            Event::Extinguished { actor, cell } => Owned::Plain(Event::Extinguished { actor: *actor, cell: *cell }),
+            Event::Returned { actor, cell } => Owned::Plain(Event::Returned { actor: *actor, cell: *cell }),
+            Event::Finished { isolated_corners, cut_short } => {
+                Owned::Plain(Event::Finished { isolated_corners: isolated_corners.clone(), cut_short: *cut_short })
+            }
+        };
+        self.0.push((t, o));
+    }
+}
+
+/// Runs a scenario and returns its summary and owned events.
+pub fn run_events(scn: &Scenario, seed: u64) -> (Summary, Vec<(SimTime, Owned)>) {
+    let mut sum = SummaryObserver::new(scn, seed);
+    let mut evs = Events::default();
+    wsan_kernel::run(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut evs)).expect("runtime starts");
+    (sum.finish(), evs.0)
+}

@@ -61,7 +61,7 @@ impl Planner for AStar {
         check_endpoints(grid, from, to)?;
         let found = pathfinding::directed::astar::astar(
             &from,
-            |c| self.successors(grid, *c).collect::<Vec<_>>(),
+            |c| self.successors(grid, *c),
             |c| octile_cost(*c, to),
             |c| *c == to,
         );

@@ -1,0 +1,49 @@
+//! SPEC §4: same scenario and seed ⇒ the same events and summary, whatever the wake order.
+
+use wsan_kernel::{RunOptions, WakeOrder};
+use wsan_tests::{load, run_lines, shipped_configs};
+
+#[test]
+fn same_seed_same_events_for_every_shipped_config() {
+    for p in shipped_configs() {
+        let scn = load(&p);
+        let (s1, e1) = run_lines(&scn, scn.seed, RunOptions::default());
+        let (s2, e2) = run_lines(&scn, scn.seed, RunOptions::default());
+        assert_eq!(s1, s2, "{}", p.display());
+        assert_eq!(e1, e2, "{}", p.display());
+        assert!(e1.len() > 10, "{}: a real run", p.display());
+    }
+}
+
+#[test]
+fn wake_and_spawn_order_cannot_reach_the_result() {
+    for p in shipped_configs() {
+        let scn = load(&p);
+        let (base_s, base_e) = run_lines(&scn, scn.seed, RunOptions::default());
+        for order in [WakeOrder::Descending, WakeOrder::Shuffled(1), WakeOrder::Shuffled(99)] {
+            let (s, e) = run_lines(&scn, scn.seed, RunOptions { wake_order: order });
+            assert_eq!(s, base_s, "{} with {order:?}", p.display());
+            if let Some(i) = (0..base_e.len().min(e.len())).find(|&i| base_e[i] != e[i]) {
+                panic!("{} with {order:?}: first difference at event {i}:\n  {:?}\n  {:?}", p.display(), base_e[i], e[i]);
+            }
+            assert_eq!(e.len(), base_e.len(), "{} with {order:?}", p.display());
+        }
+    }
+}
+
+#[test]
+fn events_come_in_non_decreasing_time() {
+    for p in shipped_configs() {
+        let scn = load(&p);
+        let (_, e) = run_lines(&scn, scn.seed, RunOptions::default());
+        assert!(e.windows(2).all(|w| w[0].0 <= w[1].0), "{}", p.display());
+    }
+}
+
+#[test]
+fn a_different_seed_changes_a_random_scenario() {
+    let scn = load(&wsan_tests::root().join("configs/dense-forest.toml"));
+    let (a, _) = run_lines(&scn, 1, RunOptions::default());
+    let (b, _) = run_lines(&scn, 2, RunOptions::default());
+    assert_ne!(a, b);
+}

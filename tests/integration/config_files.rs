@@ -6,10 +6,17 @@ use wsan_tests::{load, shipped_configs};
 #[test]
 fn every_shipped_config_parses() {
     let configs = shipped_configs();
-    assert!(configs.len() >= 4, "expected at least four shipped scenarios, found {configs:?}");
+    assert!(
+        configs.len() >= 4,
+        "expected at least four shipped scenarios, found {configs:?}"
+    );
     for p in configs {
         let s = load(&p);
-        assert!(s.grid.len() >= 1, "{}", p.display());
+        assert!(
+            !s.grid.is_empty() && !s.actors.is_empty(),
+            "{}",
+            p.display()
+        );
     }
 }
 

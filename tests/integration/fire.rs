@@ -23,13 +23,19 @@ fn radial_ignition_time_is_distance_over_speed() {
     );
     let (s, ev) = run_events(&scn, 1);
     let ign = ignitions(&ev);
-    assert_eq!(ign.len(), 15 * 12 - 1, "every cell but the obstacle ignites once");
+    assert_eq!(
+        ign.len(),
+        15 * 12 - 1,
+        "every cell but the obstacle ignites once"
+    );
     assert!(!ign.iter().any(|(_, c)| *c == Cell::new(2, 2)));
     for (t, c) in &ign {
         let expect = [(Cell::new(5, 6), 2.0), (Cell::new(12, 2), 30.0)]
             .iter()
             .map(|(o, at)| {
-                let d = ((f64::from(c.row) - f64::from(o.row)).powi(2) + (f64::from(c.col) - f64::from(o.col)).powi(2)).sqrt();
+                let d = ((f64::from(c.row) - f64::from(o.row)).powi(2)
+                    + (f64::from(c.col) - f64::from(o.col)).powi(2))
+                .sqrt();
                 ((at + d * 8.0 / 0.3) * 1e9).round() as u64
             })
             .min()
@@ -54,7 +60,9 @@ fn automaton_without_fuel_never_burns() {
 
 #[test]
 fn full_fuel_von_neumann_burns_a_diamond_one_cell_per_spread() {
-    let scn = scenario(&automaton("fuel_density = 1.0\nneighbourhood = \"von-neumann\"\nspread_probability = 1.0\n"));
+    let scn = scenario(&automaton(
+        "fuel_density = 1.0\nneighbourhood = \"von-neumann\"\nspread_probability = 1.0\n",
+    ));
     let (_, ev) = run_events(&scn, 3);
     let ign = ignitions(&ev);
     assert_eq!(ign.len(), 21 * 21);
@@ -66,10 +74,16 @@ fn full_fuel_von_neumann_burns_a_diamond_one_cell_per_spread() {
 
 #[test]
 fn moore_spread_burns_a_square() {
-    let scn = scenario(&automaton("fuel_density = 1.0\nneighbourhood = \"moore\"\n"));
+    let scn = scenario(&automaton(
+        "fuel_density = 1.0\nneighbourhood = \"moore\"\n",
+    ));
     let (_, ev) = run_events(&scn, 3);
     for (t, c) in ignitions(&ev) {
-        assert_eq!(t, u64::from(c.chebyshev(Cell::new(11, 11))) * 10_000_000_000, "{c}");
+        assert_eq!(
+            t,
+            u64::from(c.chebyshev(Cell::new(11, 11))) * 10_000_000_000,
+            "{c}"
+        );
     }
 }
 
@@ -95,7 +109,10 @@ fn wind_pushes_the_fire_downwind_over_many_seeds() {
 
 #[test]
 fn burned_area_never_shrinks_and_burn_out_follows_ignition() {
-    let scn = scenario(&automaton("fuel_density = 0.8\nspread_probability = 0.7\n").replace("burn_s = 1000.0", "burn_s = 25.0"));
+    let scn = scenario(
+        &automaton("fuel_density = 0.8\nspread_probability = 0.7\n")
+            .replace("burn_s = 1000.0", "burn_s = 25.0"),
+    );
     for seed in 0..10 {
         let (s, ev) = run_events(&scn, seed);
         let mut burned = std::collections::BTreeMap::new();
@@ -107,13 +124,20 @@ fn burned_area_never_shrinks_and_burn_out_follows_ignition() {
                     count += 1;
                 }
                 Owned::Plain(Event::BurnOut { cell }) => {
-                    assert_eq!(burned.get(cell).map(|i| t - i), Some(25_000_000_000), "{cell}");
+                    assert_eq!(
+                        burned.get(cell).map(|i| t - i),
+                        Some(25_000_000_000),
+                        "{cell}"
+                    );
                 }
                 _ => {}
             }
         }
         assert_eq!(count, s.fire.burned_cells);
-        assert_eq!(s.fire.burned_out_cells, s.fire.burned_cells, "every cell burns out by itself");
+        assert_eq!(
+            s.fire.burned_out_cells, s.fire.burned_cells,
+            "every cell burns out by itself"
+        );
     }
 }
 
@@ -129,5 +153,8 @@ fn sampling_period_and_detection_delay() {
         "[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{ cell = [2, 2], at_s = 2.3 }]\n\
          [sensors]\nsample_period_s = 0\ndetection_delay_s = 0.25\n",
     );
-    assert_eq!(run_summary(&scn, 1).first_detection.map(|d| d.time_ns), Some(2_550_000_000));
+    assert_eq!(
+        run_summary(&scn, 1).first_detection.map(|d| d.time_ns),
+        Some(2_550_000_000)
+    );
 }

@@ -5,20 +5,36 @@ use wsan_plan::{AStar, Failure, Planner};
 
 fn check(map: &str, every: usize) -> usize {
     let dir = wsan_tests::shared().join("data/movingai");
-    let grid = parse_map(&std::fs::read_to_string(dir.join(map)).expect("map")).expect("valid map").grid;
-    let scen = parse_scen(&std::fs::read_to_string(dir.join(format!("{map}.scen"))).expect("scen")).expect("valid scen");
+    let grid = parse_map(&std::fs::read_to_string(dir.join(map)).expect("map"))
+        .expect("valid map")
+        .grid;
+    let scen = parse_scen(&std::fs::read_to_string(dir.join(format!("{map}.scen"))).expect("scen"))
+        .expect("valid scen");
     let mut checked = 0;
     for (i, e) in scen.iter().enumerate().filter(|(i, _)| i % every == 0) {
         assert_eq!(e.size, (grid.cols(), grid.rows()), "{map} entry {i}: size");
-        let plan = AStar { corner_cutting: false }.plan(&grid, e.start, e.goal).expect("free endpoints");
+        let plan = AStar {
+            corner_cutting: false,
+        }
+        .plan(&grid, e.start, e.goal)
+        .expect("free endpoints");
         if e.optimal == 0.0 && e.start != e.goal {
             // GPPC-2012 quirk: length 0 for start != goal marks a pair with no path under the
             // benchmark's no-corner-cutting rule.
             assert_eq!(plan.failure, Some(Failure::Unreachable), "{map} entry {i}");
         } else {
-            assert!(plan.reached, "{map} entry {i}: {} -> {} unreachable", e.start, e.goal);
+            assert!(
+                plan.reached,
+                "{map} entry {i}: {} -> {} unreachable",
+                e.start, e.goal
+            );
             let tol = (5e-6 * e.optimal).max(1e-4);
-            assert!((plan.length() - e.optimal).abs() <= tol, "{map} entry {i}: {} vs optimal {}", plan.length(), e.optimal);
+            assert!(
+                (plan.length() - e.optimal).abs() <= tol,
+                "{map} entry {i}: {} vs optimal {}",
+                plan.length(),
+                e.optimal
+            );
             assert_eq!(plan.path.first(), Some(&e.start));
             assert_eq!(plan.path.last(), Some(&e.goal));
         }

@@ -9,7 +9,11 @@ use wsan_tests::{load, run_events, run_summary, scenario, Owned};
 fn step_ns(scn: &Scenario, a: Cell, b: Cell) -> u64 {
     let v = scn.actors[0].speed_mps;
     let l = scn.cell_size_m;
-    let s = if a.row != b.row && a.col != b.col { std::f64::consts::SQRT_2 * l / v } else { l / v };
+    let s = if a.row != b.row && a.col != b.col {
+        std::f64::consts::SQRT_2 * l / v
+    } else {
+        l / v
+    };
     (s * 1e9).round() as u64
 }
 
@@ -33,7 +37,10 @@ fn check(scn: &Scenario) {
     let a = &s.actors[0];
     let mut expect_path = go.path.clone();
     expect_path.extend_from_slice(&back.path[1..]);
-    assert_eq!(a.path, expect_path, "the actor walks the planner's path there and back");
+    assert_eq!(
+        a.path, expect_path,
+        "the actor walks the planner's path there and back"
+    );
 
     let plans: Vec<&Vec<Cell>> = events
         .iter()
@@ -57,7 +64,10 @@ fn check(scn: &Scenario) {
     assert_eq!(start, Some(arrive));
     let out = arrive + scn.actors[0].extinguish_ns_per_cell;
     assert_eq!(a.extinguished_ns, Some(out));
-    assert_eq!(a.returned_ns, Some(out + sum(&back.path) + turns_back * rot));
+    assert_eq!(
+        a.returned_ns,
+        Some(out + sum(&back.path) + turns_back * rot)
+    );
     assert_eq!(s.end_ns, out + sum(&back.path) + turns_back * rot);
     assert_eq!(s.fire.extinguished_cells, 1);
     assert_eq!(s.fire.burning_at_end, 0);
@@ -113,7 +123,10 @@ fn pending_alarms_are_visited_nearest_first() {
     );
     let s = run_summary(&scn, 1);
     let order: Vec<Cell> = s.actors[0].extinguished.iter().map(|e| e.cell).collect();
-    assert_eq!(order, vec![Cell::new(2, 2), Cell::new(3, 5), Cell::new(8, 8)]);
+    assert_eq!(
+        order,
+        vec![Cell::new(2, 2), Cell::new(3, 5), Cell::new(8, 8)]
+    );
     assert!(s.actors[0].returned_ns.is_some());
 }
 
@@ -126,10 +139,19 @@ fn alarms_are_split_between_actors_by_nearest_start() {
          [[actors]]\nstart = [5, 5]\nplanner = \"astar\"\n[[actors]]\nstart = [16, 16]\nplanner = \"astar\"\n",
     );
     let s = run_summary(&scn, 1);
-    let cells = |i: usize| s.actors[i].extinguished.iter().map(|e| e.cell).collect::<Vec<_>>();
+    let cells = |i: usize| {
+        s.actors[i]
+            .extinguished
+            .iter()
+            .map(|e| e.cell)
+            .collect::<Vec<_>>()
+    };
     assert_eq!(cells(0), vec![Cell::new(2, 2)]);
     assert_eq!(cells(1), vec![Cell::new(19, 19)]);
-    assert!(s.actors.iter().all(|a| a.returned_ns.is_some() && a.alarms_accepted == 1));
+    assert!(s
+        .actors
+        .iter()
+        .all(|a| a.returned_ns.is_some() && a.alarms_accepted == 1));
     assert_eq!(s.fire.burning_at_end, 0);
 }
 

@@ -35,7 +35,9 @@ fn dijkstra(g: &Grid, from: Cell, to: Cell, cut: bool) -> Option<f64> {
                 if (dr, dc) == (0, 0) {
                     continue;
                 }
-                let Some(nb) = c.offset(dr, dc).filter(|x| g.is_free(*x)) else { continue };
+                let Some(nb) = c.offset(dr, dc).filter(|x| g.is_free(*x)) else {
+                    continue;
+                };
                 let diag = dr != 0 && dc != 0;
                 if diag && !cut {
                     let a = c.offset(dr, 0).is_some_and(|x| g.is_free(x));
@@ -56,7 +58,13 @@ fn dijkstra(g: &Grid, from: Cell, to: Cell, cut: bool) -> Option<f64> {
     None
 }
 
-fn check_path(g: &Grid, from: Cell, to: Cell, path: &[Cell], reached: bool) -> Result<(), TestCaseError> {
+fn check_path(
+    g: &Grid,
+    from: Cell,
+    to: Cell,
+    path: &[Cell],
+    reached: bool,
+) -> Result<(), TestCaseError> {
     prop_assert_eq!(path.first(), Some(&from));
     if reached {
         prop_assert_eq!(path.last(), Some(&to));
@@ -66,7 +74,13 @@ fn check_path(g: &Grid, from: Cell, to: Cell, path: &[Cell], reached: bool) -> R
         prop_assert!(g.is_free(*c), "{} on an obstacle", c);
     }
     for w in path.windows(2) {
-        prop_assert_eq!(w[0].chebyshev(w[1]), 1, "{} -> {} is not one 8-connected step", w[0], w[1]);
+        prop_assert_eq!(
+            w[0].chebyshev(w[1]),
+            1,
+            "{} -> {} is not one 8-connected step",
+            w[0],
+            w[1]
+        );
     }
     Ok(())
 }
@@ -156,7 +170,11 @@ fn paper_claim_holds_on_random_20x20_grids_with_9_obstacles() {
             }
         };
         let p = PaperPlanner.plan(&g, start, goal).expect("free endpoints");
-        assert!(p.reached, "seed {seed}: {:?} from {start} to {goal}", p.failure);
+        assert!(
+            p.reached,
+            "seed {seed}: {:?} from {start} to {goal}",
+            p.failure
+        );
         reached += 1;
     }
     assert_eq!(reached, trials);
@@ -170,21 +188,54 @@ fn crafted_failures() {
     for c in [(3, 4), (3, 5), (3, 6), (4, 4), (4, 6), (5, 4), (5, 6)] {
         g.set_blocked(Cell::new(c.0, c.1), true);
     }
-    let p = PaperPlanner.plan(&g, Cell::new(7, 5), Cell::new(1, 5)).expect("valid");
-    assert!(matches!(p.failure, Some(Failure::Livelock { .. })), "{:?}", p.failure);
-    assert!(AStar::default().plan(&g, Cell::new(7, 5), Cell::new(1, 5)).expect("valid").reached);
+    let p = PaperPlanner
+        .plan(&g, Cell::new(7, 5), Cell::new(1, 5))
+        .expect("valid");
+    assert!(
+        matches!(p.failure, Some(Failure::Livelock { .. })),
+        "{:?}",
+        p.failure
+    );
+    assert!(
+        AStar::default()
+            .plan(&g, Cell::new(7, 5), Cell::new(1, 5))
+            .expect("valid")
+            .reached
+    );
 
     // No free neighbour: the start is walled in.
     let mut g = Grid::new(5, 5);
-    for c in [(1, 1), (1, 2), (1, 3), (2, 1), (2, 3), (3, 1), (3, 2), (3, 3)] {
+    for c in [
+        (1, 1),
+        (1, 2),
+        (1, 3),
+        (2, 1),
+        (2, 3),
+        (3, 1),
+        (3, 2),
+        (3, 3),
+    ] {
         g.set_blocked(Cell::new(c.0, c.1), true);
     }
-    let p = PaperPlanner.plan(&g, Cell::new(2, 2), Cell::new(5, 5)).expect("valid");
-    assert_eq!(p.failure, Some(Failure::NoFreeNeighbour { at: Cell::new(2, 2) }));
-    let p = AStar::default().plan(&g, Cell::new(2, 2), Cell::new(5, 5)).expect("valid");
+    let p = PaperPlanner
+        .plan(&g, Cell::new(2, 2), Cell::new(5, 5))
+        .expect("valid");
+    assert_eq!(
+        p.failure,
+        Some(Failure::NoFreeNeighbour {
+            at: Cell::new(2, 2)
+        })
+    );
+    let p = AStar::default()
+        .plan(&g, Cell::new(2, 2), Cell::new(5, 5))
+        .expect("valid");
     assert_eq!(p.failure, Some(Failure::Unreachable));
 
     // Outside or on an obstacle is not a plan at all.
-    assert!(PaperPlanner.plan(&g, Cell::new(6, 1), Cell::new(5, 5)).is_err());
-    assert!(AStar::default().plan(&g, Cell::new(4, 4), Cell::new(1, 1)).is_err());
+    assert!(PaperPlanner
+        .plan(&g, Cell::new(6, 1), Cell::new(5, 5))
+        .is_err());
+    assert!(AStar::default()
+        .plan(&g, Cell::new(4, 4), Cell::new(1, 1))
+        .is_err());
 }

@@ -27,7 +27,11 @@ fn worked_example_for_several_sizes_sources_and_latencies() {
     for (n, src, h, k) in cases {
         let scn = scenario(&flood(n, src, h, k));
         let (s, events) = run_events(&scn, 1);
-        let layout = Layout { rows: n, cols: n, actors: 1 };
+        let layout = Layout {
+            rows: n,
+            cols: n,
+            actors: 1,
+        };
         let n64 = u64::from(n);
         let sensor_deliveries = 2 * (2 * n64 * (n64 - 1) + 2 * (n64 - 1) * (n64 - 1));
         let mut to_sensors = 0;
@@ -44,18 +48,42 @@ fn worked_example_for_several_sizes_sources_and_latencies() {
             }
         }
         let what = format!("{n}x{n} from {src}, h = {h} ms, k = {k} ms");
-        assert_eq!(to_sensors, sensor_deliveries, "{what}: sensor-to-sensor deliveries");
+        assert_eq!(
+            to_sensors, sensor_deliveries,
+            "{what}: sensor-to-sensor deliveries"
+        );
         // On a 1 x 1 grid the one sensor is the corner cell of all four corners.
-        assert_eq!(to_corners, [1, 1, 1, 1], "{what}: each corner hears one copy");
+        assert_eq!(
+            to_corners,
+            [1, 1, 1, 1],
+            "{what}: each corner hears one copy"
+        );
         assert_eq!(to_actor.len(), 4, "{what}: the actor receives four copies");
-        let corners = [Cell::new(1, 1), Cell::new(1, n), Cell::new(n, 1), Cell::new(n, n)];
-        let hops = corners.iter().map(|c| u64::from(src.chebyshev(*c))).min().unwrap_or(0);
+        let corners = [
+            Cell::new(1, 1),
+            Cell::new(1, n),
+            Cell::new(n, 1),
+            Cell::new(n, n),
+        ];
+        let hops = corners
+            .iter()
+            .map(|c| u64::from(src.chebyshev(*c)))
+            .min()
+            .unwrap_or(0);
         let (h_ns, k_ns) = ((h * 1e6) as u64, (k * 1e6) as u64);
         let expect = h_ns * (1 + hops) + k_ns;
-        assert_eq!(s.alarm_at_actor_ns, Some(expect), "{what}: first copy at the actor");
+        assert_eq!(
+            s.alarm_at_actor_ns,
+            Some(expect),
+            "{what}: first copy at the actor"
+        );
         assert_eq!(to_actor.iter().min(), Some(&expect));
         let cells = n64 * n64;
-        assert_eq!(s.messages.sent, cells + 4, "{what}: every sensor broadcasts once, every corner forwards once");
+        assert_eq!(
+            s.messages.sent,
+            cells + 4,
+            "{what}: every sensor broadcasts once, every corner forwards once"
+        );
         assert_eq!(s.messages.delivered, sensor_deliveries + 4 + 4);
         assert_eq!(s.messages.duplicates, sensor_deliveries - (cells - 1) + 3);
         assert_eq!(s.messages.lost, 0);
@@ -66,7 +94,11 @@ fn worked_example_for_several_sizes_sources_and_latencies() {
 fn every_node_kind_deduplicates() {
     let scn = scenario(&flood(12, Cell::new(5, 7), 1.0, 1.0));
     let (_, events) = run_events(&scn, 1);
-    let layout = Layout { rows: 12, cols: 12, actors: 1 };
+    let layout = Layout {
+        rows: 12,
+        cols: 12,
+        actors: 1,
+    };
     let mut transmits = vec![0u32; 144 + 5];
     let mut forwards = [0; 4];
     let mut actor_firsts = 0;
@@ -74,15 +106,27 @@ fn every_node_kind_deduplicates() {
         match e {
             Owned::Plain(Event::Transmit { from, to: None, .. }) => transmits[*from as usize] += 1,
             Owned::Plain(Event::CornerForward { corner, .. }) => forwards[*corner as usize] += 1,
-            Owned::Plain(Event::Delivery { to, duplicate: false, .. }) if layout.node(*to) == Some(Node::Actor(0)) => {
-                actor_firsts += 1
-            }
+            Owned::Plain(Event::Delivery {
+                to,
+                duplicate: false,
+                ..
+            }) if layout.node(*to) == Some(Node::Actor(0)) => actor_firsts += 1,
             _ => {}
         }
     }
-    assert!(transmits[..144].iter().all(|&t| t == 1), "each sensor rebroadcasts exactly once");
-    assert_eq!(forwards, [1, 1, 1, 1], "each corner forwards the first copy only");
-    assert_eq!(actor_firsts, 1, "the actor acts on one copy and counts three duplicates");
+    assert!(
+        transmits[..144].iter().all(|&t| t == 1),
+        "each sensor rebroadcasts exactly once"
+    );
+    assert_eq!(
+        forwards,
+        [1, 1, 1, 1],
+        "each corner forwards the first copy only"
+    );
+    assert_eq!(
+        actor_firsts, 1,
+        "the actor acts on one copy and counts three duplicates"
+    );
 }
 
 #[test]
@@ -99,9 +143,18 @@ fn lossy_links_reproduce_per_seed_and_differ_across_seeds() {
     assert_ne!(a.messages, c.messages, "another seed loses other copies");
     // Every scheduled copy is either delivered or lost, and each is an event.
     let (_, ev) = run_events(&scn, 11);
-    let deliveries = ev.iter().filter(|(_, e)| matches!(e, Owned::Plain(Event::Delivery { .. }))).count() as u64;
-    let losses = ev.iter().filter(|(_, e)| matches!(e, Owned::Plain(Event::Loss { .. }))).count() as u64;
-    assert_eq!((deliveries, losses), (a.messages.delivered, a.messages.lost));
+    let deliveries = ev
+        .iter()
+        .filter(|(_, e)| matches!(e, Owned::Plain(Event::Delivery { .. })))
+        .count() as u64;
+    let losses = ev
+        .iter()
+        .filter(|(_, e)| matches!(e, Owned::Plain(Event::Loss { .. })))
+        .count() as u64;
+    assert_eq!(
+        (deliveries, losses),
+        (a.messages.delivered, a.messages.lost)
+    );
 }
 
 fn flood_no_radio(n: u32, src: Cell) -> String {
@@ -116,7 +169,9 @@ fn flood_no_radio(n: u32, src: Cell) -> String {
 fn detour_around_a_dead_wall_takes_the_long_way_to_the_far_corner() {
     // Dead wall down column 5, rows 1..9: those cells ignite at 0 s and their sensors die at
     // 5 s; the source [3,3] ignites at 10 s and detects at once (sample period 0).
-    let mut ign: Vec<String> = (1..=9).map(|r| format!("{{ cell = [{r}, 5], at_s = 0.0 }}")).collect();
+    let mut ign: Vec<String> = (1..=9)
+        .map(|r| format!("{{ cell = [{r}, 5], at_s = 0.0 }}"))
+        .collect();
     ign.push("{ cell = [3, 3], at_s = 10.0 }".to_string());
     let text = format!(
         "[grid]\nrows = 10\ncols = 10\n[fire]\nignitions = [{}]\n\
@@ -127,17 +182,22 @@ fn detour_around_a_dead_wall_takes_the_long_way_to_the_far_corner() {
     let mut scn = scenario(&text);
     scn.actors.clear();
     let (s, events) = run_events(&scn, 1);
-    let layout = Layout { rows: 10, cols: 10, actors: 0 };
+    let layout = Layout {
+        rows: 10,
+        cols: 10,
+        actors: 0,
+    };
     let src = Cell::new(3, 3);
     let t0 = 10_000_000_000u64;
     let h = 1_000_000u64;
     let first_at_corner = |k: u8| {
         events.iter().find_map(|(t, e)| match e {
-            Owned::Plain(Event::Delivery { to, alarm, duplicate: false, .. })
-                if *alarm == src && layout.node(*to) == Some(Node::Corner(k)) =>
-            {
-                Some(*t)
-            }
+            Owned::Plain(Event::Delivery {
+                to,
+                alarm,
+                duplicate: false,
+                ..
+            }) if *alarm == src && layout.node(*to) == Some(Node::Corner(k)) => Some(*t),
             _ => None,
         })
     };
@@ -151,8 +211,13 @@ fn detour_around_a_dead_wall_takes_the_long_way_to_the_far_corner() {
     let dead_at = 5_000_000_000u64;
     for (t, e) in &events {
         if let Owned::Plain(Event::Delivery { to, .. }) = e {
-            let wall = layout.node(*to).is_some_and(|n| matches!(n, Node::Sensor(c) if c.col == 5 && c.row <= 9));
-            assert!(!(wall && *t >= dead_at), "delivery to a dead sensor {to} at {t}");
+            let wall = layout
+                .node(*to)
+                .is_some_and(|n| matches!(n, Node::Sensor(c) if c.col == 5 && c.row <= 9));
+            assert!(
+                !(wall && *t >= dead_at),
+                "delivery to a dead sensor {to} at {t}"
+            );
         }
     }
 }
@@ -169,7 +234,10 @@ fn an_enclosed_alarm_and_an_isolated_corner_are_reported() {
         }
     }
     dead.push((1, 1));
-    let mut ign: Vec<String> = dead.iter().map(|(r, c)| format!("{{ cell = [{r}, {c}], at_s = 0.0 }}")).collect();
+    let mut ign: Vec<String> = dead
+        .iter()
+        .map(|(r, c)| format!("{{ cell = [{r}, {c}], at_s = 0.0 }}"))
+        .collect();
     ign.push("{ cell = [5, 3], at_s = 10.0 }".to_string());
     let scn = scenario(&format!(
         "[grid]\nrows = 10\ncols = 10\n[fire]\nignitions = [{}]\n\
@@ -178,7 +246,11 @@ fn an_enclosed_alarm_and_an_isolated_corner_are_reported() {
         ign.join(", ")
     ));
     let s = run_summary(&scn, 1);
-    assert!(s.alarms.undelivered.contains(&Cell::new(5, 3)), "{:?}", s.alarms);
+    assert!(
+        s.alarms.undelivered.contains(&Cell::new(5, 3)),
+        "{:?}",
+        s.alarms
+    );
     assert_eq!(s.alarms.isolated_corners, vec![0]);
 }
 

@@ -7,7 +7,10 @@ use wsan_model::{Scenario, SimTime};
 
 /// The repository root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ has a parent")
+        .to_path_buf()
 }
 
 /// The shared folder beside the repository (`../shared`), if present.
@@ -54,7 +57,8 @@ impl Observer for Lines {
 pub fn run_lines(scn: &Scenario, seed: u64, opts: RunOptions) -> (Summary, Vec<(SimTime, String)>) {
     let mut sum = SummaryObserver::new(scn, seed);
     let mut lines = Lines::default();
-    wsan_kernel::run_with(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut lines), opts).expect("runtime starts");
+    wsan_kernel::run_with(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut lines), opts)
+        .expect("runtime starts");
     (sum.finish(), lines.0)
 }
 
@@ -88,27 +92,76 @@ pub enum Owned {
 impl Observer for Events {
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         let o = match ev {
-            Event::Plan { actor, plan, .. } => Owned::Plan { actor: *actor, path: plan.path.clone(), reached: plan.reached },
+            Event::Plan { actor, plan, .. } => Owned::Plan {
+                actor: *actor,
+                path: plan.path.clone(),
+                reached: plan.reached,
+            },
             Event::Ignition { cell } => Owned::Plain(Event::Ignition { cell: *cell }),
             Event::BurnOut { cell } => Owned::Plain(Event::BurnOut { cell: *cell }),
             Event::SensorDied { cell } => Owned::Plain(Event::SensorDied { cell: *cell }),
-            Event::Detection { cell, raised } => Owned::Plain(Event::Detection { cell: *cell, raised: *raised }),
-            Event::Transmit { from, to, alarm } => Owned::Plain(Event::Transmit { from: *from, to: *to, alarm: *alarm }),
-            Event::Delivery { from, to, alarm, duplicate } => {
-                Owned::Plain(Event::Delivery { from: *from, to: *to, alarm: *alarm, duplicate: *duplicate })
-            }
-            Event::Loss { from, to, alarm } => Owned::Plain(Event::Loss { from: *from, to: *to, alarm: *alarm }),
-            Event::CornerForward { corner, alarm } => Owned::Plain(Event::CornerForward { corner: *corner, alarm: *alarm }),
-            Event::ActorAlarm { actor, alarm, accepted } => {
-                Owned::Plain(Event::ActorAlarm { actor: *actor, alarm: *alarm, accepted: *accepted })
-            }
-            Event::Move { actor, from, to } => Owned::Plain(Event::Move { actor: *actor, from: *from, to: *to }),
-            Event::ExtinguishStart { actor, cell } => Owned::Plain(Event::ExtinguishStart { actor: *actor, cell: *cell }),
-            Event::Extinguished { actor, cell } => Owned::Plain(Event::Extinguished { actor: *actor, cell: *cell }),
-            Event::Returned { actor, cell } => Owned::Plain(Event::Returned { actor: *actor, cell: *cell }),
-            Event::Finished { isolated_corners, cut_short } => {
-                Owned::Plain(Event::Finished { isolated_corners: isolated_corners.clone(), cut_short: *cut_short })
-            }
+            Event::Detection { cell, raised } => Owned::Plain(Event::Detection {
+                cell: *cell,
+                raised: *raised,
+            }),
+            Event::Transmit { from, to, alarm } => Owned::Plain(Event::Transmit {
+                from: *from,
+                to: *to,
+                alarm: *alarm,
+            }),
+            Event::Delivery {
+                from,
+                to,
+                alarm,
+                duplicate,
+            } => Owned::Plain(Event::Delivery {
+                from: *from,
+                to: *to,
+                alarm: *alarm,
+                duplicate: *duplicate,
+            }),
+            Event::Loss { from, to, alarm } => Owned::Plain(Event::Loss {
+                from: *from,
+                to: *to,
+                alarm: *alarm,
+            }),
+            Event::CornerForward { corner, alarm } => Owned::Plain(Event::CornerForward {
+                corner: *corner,
+                alarm: *alarm,
+            }),
+            Event::ActorAlarm {
+                actor,
+                alarm,
+                accepted,
+            } => Owned::Plain(Event::ActorAlarm {
+                actor: *actor,
+                alarm: *alarm,
+                accepted: *accepted,
+            }),
+            Event::Move { actor, from, to } => Owned::Plain(Event::Move {
+                actor: *actor,
+                from: *from,
+                to: *to,
+            }),
+            Event::ExtinguishStart { actor, cell } => Owned::Plain(Event::ExtinguishStart {
+                actor: *actor,
+                cell: *cell,
+            }),
+            Event::Extinguished { actor, cell } => Owned::Plain(Event::Extinguished {
+                actor: *actor,
+                cell: *cell,
+            }),
+            Event::Returned { actor, cell } => Owned::Plain(Event::Returned {
+                actor: *actor,
+                cell: *cell,
+            }),
+            Event::Finished {
+                isolated_corners,
+                cut_short,
+            } => Owned::Plain(Event::Finished {
+                isolated_corners: isolated_corners.clone(),
+                cut_short: *cut_short,
+            }),
         };
         self.0.push((t, o));
     }

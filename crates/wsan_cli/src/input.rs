@@ -5,20 +5,17 @@ use std::path::Path;
 
 use wsan_model::{Cell, Scenario};
 
-/// A command failure and its exit code: 2 for bad input, 1 for a failed check.
+/// A command failure and its exit code: 2 for bad input.
 #[derive(Debug)]
 pub enum CliError {
     /// Bad input: config, arguments, trace file.
     Input(String),
-    /// The command ran but a check failed.
-    Check(String),
 }
 
 impl CliError {
     pub fn code(&self) -> u8 {
         match self {
             CliError::Input(_) => 2,
-            CliError::Check(_) => 1,
         }
     }
 }
@@ -26,7 +23,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Input(m) | CliError::Check(m) => f.write_str(m),
+            CliError::Input(m) => f.write_str(m),
         }
     }
 }
@@ -39,7 +36,13 @@ pub fn input(msg: impl fmt::Display) -> CliError {
 
 /// Reads a text file, naming it in the error.
 pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|e| input(format_args!("cannot read {what} '{}': {}", path.display(), io_reason(&e))))
+    std::fs::read_to_string(path).map_err(|e| {
+        input(format_args!(
+            "cannot read {what} '{}': {}",
+            path.display(),
+            io_reason(&e)
+        ))
+    })
 }
 
 fn io_reason(e: &std::io::Error) -> String {
@@ -74,7 +77,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
 
 /// Parses `ROW,COL` (1-based).
 pub fn parse_cell(flag: &str, s: &str) -> Result<Cell, CliError> {
-    let bad = || input(format_args!("invalid {flag} '{s}' (expected ROW,COL with 1-based whole numbers, such as 10,10)"));
+    let bad = || {
+        input(format_args!(
+            "invalid {flag} '{s}' (expected ROW,COL with 1-based whole numbers, such as 10,10)"
+        ))
+    };
     let (r, c) = s.split_once(',').ok_or_else(bad)?;
     let r: u32 = r.trim().parse().map_err(|_| bad())?;
     let c: u32 = c.trim().parse().map_err(|_| bad())?;

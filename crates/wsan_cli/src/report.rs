@@ -36,7 +36,12 @@ pub fn plan_json(p: &Plan) -> String {
 /// An ASCII picture of the grid around the path, then the figures.
 pub fn plan_text(grid: &Grid, p: &Plan) -> String {
     let mut s = String::new();
-    let (mut r0, mut r1, mut c0, mut c1) = (p.from.row.min(p.to.row), p.from.row.max(p.to.row), p.from.col.min(p.to.col), p.from.col.max(p.to.col));
+    let (mut r0, mut r1, mut c0, mut c1) = (
+        p.from.row.min(p.to.row),
+        p.from.row.max(p.to.row),
+        p.from.col.min(p.to.col),
+        p.from.col.max(p.to.col),
+    );
     for c in &p.path {
         r0 = r0.min(c.row);
         r1 = r1.max(c.row);
@@ -50,7 +55,12 @@ pub fn plan_text(grid: &Grid, p: &Plan) -> String {
     let (r1, c1) = (r1.min(r0 + MAX - 1), c1.min(c0 + MAX - 1));
     let full = (r0, r1, c0, c1) == (1, grid.rows(), 1, grid.cols());
     if !full {
-        let _ = writeln!(s, "rows {r0}..{r1}, cols {c0}..{c1} of {} x {}", grid.rows(), grid.cols());
+        let _ = writeln!(
+            s,
+            "rows {r0}..{r1}, cols {c0}..{c1} of {} x {}",
+            grid.rows(),
+            grid.cols()
+        );
     }
     let on_path: std::collections::BTreeSet<Cell> = p.path.iter().copied().collect();
     for r in r0..=r1 {
@@ -72,10 +82,17 @@ pub fn plan_text(grid: &Grid, p: &Plan) -> String {
         s.push('\n');
     }
     let _ = writeln!(s, "A start {}  F goal {}  # obstacle  * path", p.from, p.to);
-    let _ = writeln!(s, "planner {}: {} moves, length {:.6}, {}", p.planner, p.moves(), p.length(), match &p.failure {
-        None => "reached".to_string(),
-        Some(f) => format!("not reached: {f}"),
-    });
+    let _ = writeln!(
+        s,
+        "planner {}: {} moves, length {:.6}, {}",
+        p.planner,
+        p.moves(),
+        p.length(),
+        match &p.failure {
+            None => "reached".to_string(),
+            Some(f) => format!("not reached: {f}"),
+        }
+    );
     s
 }
 
@@ -91,21 +108,49 @@ fn secs(t: u64) -> String {
 /// A readable summary.
 pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "wsan run: {} x {} grid, {} obstacles, seed {}", s.grid.rows, s.grid.cols, scn.grid.obstacle_count(), s.seed);
+    let _ = writeln!(
+        o,
+        "wsan run: {} x {} grid, {} obstacles, seed {}",
+        s.grid.rows,
+        s.grid.cols,
+        scn.grid.obstacle_count(),
+        s.seed
+    );
     let f = &s.fire;
-    let ign: Vec<String> = f.ignitions.iter().map(|i| format!("{} at {}", i.cell, secs(i.time_ns))).collect();
-    let _ = writeln!(o, "fire:      ignitions {}", if ign.is_empty() { "none".into() } else { ign.join(", ") });
+    let ign: Vec<String> = f
+        .ignitions
+        .iter()
+        .map(|i| format!("{} at {}", i.cell, secs(i.time_ns)))
+        .collect();
+    let _ = writeln!(
+        o,
+        "fire:      ignitions {}",
+        if ign.is_empty() {
+            "none".into()
+        } else {
+            ign.join(", ")
+        }
+    );
     let _ = writeln!(
         o,
         "           {} cells burned ({} burned out, {} extinguished, {} still burning)",
         f.burned_cells, f.burned_out_cells, f.extinguished_cells, f.burning_at_end
     );
     if let Some(e) = f.extent {
-        let _ = writeln!(o, "           extent rows {}..{}, cols {}..{}", e.min_row, e.max_row, e.min_col, e.max_col);
+        let _ = writeln!(
+            o,
+            "           extent rows {}..{}, cols {}..{}",
+            e.min_row, e.max_row, e.min_col, e.max_col
+        );
     }
     match s.first_detection {
         Some(d) => {
-            let _ = writeln!(o, "detection: first by the sensor of {} at {}", d.cell, secs(d.time_ns));
+            let _ = writeln!(
+                o,
+                "detection: first by the sensor of {} at {}",
+                d.cell,
+                secs(d.time_ns)
+            );
         }
         None => {
             let _ = writeln!(o, "detection: none");
@@ -119,19 +164,39 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     );
     if !a.undelivered.is_empty() {
         let cells: Vec<String> = a.undelivered.iter().take(10).map(Cell::to_string).collect();
-        let more = if a.undelivered.len() > 10 { format!(" and {} more", a.undelivered.len() - 10) } else { String::new() };
-        let _ = writeln!(o, "           alarms that never reached a corner: {}{more}", cells.join(", "));
+        let more = if a.undelivered.len() > 10 {
+            format!(" and {} more", a.undelivered.len() - 10)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            o,
+            "           alarms that never reached a corner: {}{more}",
+            cells.join(", ")
+        );
     }
     if !a.isolated_corners.is_empty() {
         let names = ["top-left", "top-right", "bottom-left", "bottom-right"];
-        let v: Vec<&str> = a.isolated_corners.iter().map(|k| names[*k as usize]).collect();
-        let _ = writeln!(o, "           isolated corners (every sensor in range dead): {}", v.join(", "));
+        let v: Vec<&str> = a
+            .isolated_corners
+            .iter()
+            .map(|k| names[*k as usize])
+            .collect();
+        let _ = writeln!(
+            o,
+            "           isolated corners (every sensor in range dead): {}",
+            v.join(", ")
+        );
     }
     if let Some(t) = s.alarm_at_actor_ns {
         let _ = writeln!(o, "           first alarm at an actor at {}", secs(t));
     }
     let m = &s.messages;
-    let _ = writeln!(o, "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} sensors died", m.sent, m.delivered, m.duplicates, m.lost, s.sensors_dead);
+    let _ = writeln!(
+        o,
+        "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} sensors died",
+        m.sent, m.delivered, m.duplicates, m.lost, s.sensors_dead
+    );
     for act in &s.actors {
         let _ = writeln!(
             o,
@@ -147,12 +212,26 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             }
         );
         for e in &act.extinguished {
-            let _ = writeln!(o, "           extinguished {} at {}", e.cell, secs(e.time_ns));
+            let _ = writeln!(
+                o,
+                "           extinguished {} at {}",
+                e.cell,
+                secs(e.time_ns)
+            );
         }
         if let Some(t) = act.returned_ns {
             let _ = writeln!(o, "           back at {} at {}", act.start, secs(t));
         }
     }
-    let _ = writeln!(o, "end:       {}{}", secs(s.end_ns), if s.cut_short { " (stopped by run.until_s)" } else { "" });
+    let _ = writeln!(
+        o,
+        "end:       {}{}",
+        secs(s.end_ns),
+        if s.cut_short {
+            " (stopped by run.until_s)"
+        } else {
+            ""
+        }
+    );
     o
 }

@@ -64,7 +64,16 @@ enum World {
 }
 
 const VON_NEUMANN: [(i32, i32); 4] = [(-1, 0), (0, -1), (0, 1), (1, 0)];
-const MOORE: [(i32, i32); 8] = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+const MOORE: [(i32, i32); 8] = [
+    (-1, -1),
+    (-1, 0),
+    (-1, 1),
+    (0, -1),
+    (0, 1),
+    (1, -1),
+    (1, 0),
+    (1, 1),
+];
 
 struct Kernel<'s> {
     scn: &'s Scenario,
@@ -82,7 +91,11 @@ struct Kernel<'s> {
 }
 
 /// Runs `scn` with `seed`, reporting every event to `obs`.
-pub fn run<O: Observer + ?Sized>(scn: &Scenario, seed: u64, obs: &mut O) -> Result<RunStats, RunError> {
+pub fn run<O: Observer + ?Sized>(
+    scn: &Scenario,
+    seed: u64,
+    obs: &mut O,
+) -> Result<RunStats, RunError> {
     run_with(scn, seed, obs, RunOptions::default())
 }
 
@@ -103,7 +116,11 @@ pub fn run_with<O: Observer + ?Sized>(
 impl<'s> Kernel<'s> {
     fn new(scn: &'s Scenario, seed: u64, opts: RunOptions) -> Self {
         let g = &scn.grid;
-        let layout = Layout { rows: g.rows(), cols: g.cols(), actors: scn.actors.len() as u32 };
+        let layout = Layout {
+            rows: g.rows(),
+            cols: g.cols(),
+            actors: scn.actors.len() as u32,
+        };
         let n = layout.sensors() as usize;
         let total = n + 4 + scn.actors.len();
         let streams = Streams::new(seed);
@@ -146,7 +163,14 @@ impl<'s> Kernel<'s> {
             mail: RefCell::new(Vec::new()),
             first: RefCell::new(Vec::new()),
             groups: RefCell::new(Vec::new()),
-            slots: RefCell::new((0..total).map(|_| Slot { waker: None, state: IDLE }).collect()),
+            slots: RefCell::new(
+                (0..total)
+                    .map(|_| Slot {
+                        waker: None,
+                        state: IDLE,
+                    })
+                    .collect(),
+            ),
             pending: StdCell::new(0),
             kernel: RefCell::new(None),
             out: RefCell::new(Vec::new()),
@@ -221,7 +245,9 @@ impl<'s> Kernel<'s> {
                 end = until.unwrap_or(end);
                 break;
             }
-            let Some((t, mut bucket)) = self.queue.pop() else { break };
+            let Some((t, mut bucket)) = self.queue.pop() else {
+                break;
+            };
             end = t;
             self.shared.now.set(t);
             for w in bucket.world.drain(..) {
@@ -235,10 +261,25 @@ impl<'s> Kernel<'s> {
             self.queue.recycle(bucket);
         }
         let isolated: Vec<Corner> = (0..4u8)
-            .filter(|&k| self.topo.corner_cells(k).iter().all(|&i| !self.alive[i as usize]))
+            .filter(|&k| {
+                self.topo
+                    .corner_cells(k)
+                    .iter()
+                    .all(|&i| !self.alive[i as usize])
+            })
             .collect();
-        obs.event(end, &Event::Finished { isolated_corners: isolated, cut_short });
-        RunStats { end_ns: end, rounds: self.rounds, tasks: self.tasks }
+        obs.event(
+            end,
+            &Event::Finished {
+                isolated_corners: isolated,
+                cut_short,
+            },
+        );
+        RunStats {
+            end_ns: end,
+            rounds: self.rounds,
+            tasks: self.tasks,
+        }
     }
 
     fn world<O: Observer + ?Sized>(&mut self, t: SimTime, w: World, obs: &mut O) {
@@ -249,38 +290,67 @@ impl<'s> Kernel<'s> {
                 if fire[i as usize] & BURNING != 0 {
                     fire[i as usize] &= !BURNING;
                     drop(fire);
-                    obs.event(t, &Event::BurnOut { cell: self.layout.cell(i) });
+                    obs.event(
+                        t,
+                        &Event::BurnOut {
+                            cell: self.layout.cell(i),
+                        },
+                    );
                 }
             }
             World::Spread { from, dir } => {
-                let FireModel::Automaton(a) = &self.scn.fire.model else { return };
+                let FireModel::Automaton(a) = &self.scn.fire.model else {
+                    return;
+                };
                 let offs: &[(i32, i32)] = match a.neighbourhood {
                     Neighbourhood::VonNeumann => &VON_NEUMANN,
                     Neighbourhood::Moore => &MOORE,
                 };
                 let (dr, dc) = offs[dir as usize];
-                let Some(to) = self.topo.neighbour(from, (dr, dc)) else { return };
+                let Some(to) = self.topo.neighbour(from, (dr, dc)) else {
+                    return;
+                };
                 {
                     let fire = self.shared.fire.borrow();
-                    if fire[from as usize] & BURNING == 0 || fire[to as usize] & (FUEL | BURNED) != FUEL {
+                    if fire[from as usize] & BURNING == 0
+                        || fire[to as usize] & (FUEL | BURNED) != FUEL
+                    {
                         return;
                     }
                 }
-                let p = a.wind.map_or(a.spread_probability, |w| w.bias(a.spread_probability, dr, dc));
-                if self.streams.stream(Purpose::Spread, u64::from(from), u32::from(dir)).chance(p) {
+                let p = a.wind.map_or(a.spread_probability, |w| {
+                    w.bias(a.spread_probability, dr, dc)
+                });
+                if self
+                    .streams
+                    .stream(Purpose::Spread, u64::from(from), u32::from(dir))
+                    .chance(p)
+                {
                     self.ignite(t, to, obs);
                 }
             }
             World::Sample(i) => {
                 if self.shared.fire.borrow()[i as usize] & BURNING != 0 && self.alive[i as usize] {
                     let at = t + self.scn.sensors.detection_delay_ns;
-                    self.queue.push_mail(at, Mail { dst: i, from: i, kind: MailKind::Detected });
+                    self.queue.push_mail(
+                        at,
+                        Mail {
+                            dst: i,
+                            from: i,
+                            kind: MailKind::Detected,
+                        },
+                    );
                 }
             }
             World::SensorDeath(i) => {
                 if self.alive[i as usize] {
                     self.alive[i as usize] = false;
-                    obs.event(t, &Event::SensorDied { cell: self.layout.cell(i) });
+                    obs.event(
+                        t,
+                        &Event::SensorDied {
+                            cell: self.layout.cell(i),
+                        },
+                    );
                 }
             }
         }
@@ -295,7 +365,12 @@ impl<'s> Kernel<'s> {
             }
             *f |= BURNING | BURNED;
         }
-        obs.event(t, &Event::Ignition { cell: self.layout.cell(i) });
+        obs.event(
+            t,
+            &Event::Ignition {
+                cell: self.layout.cell(i),
+            },
+        );
         let s = &self.scn.sensors;
         let sample_at = match s.sample_period_ns {
             0 => t,
@@ -303,7 +378,8 @@ impl<'s> Kernel<'s> {
         };
         self.queue.push_world(sample_at, World::Sample(i));
         if let Some(d) = s.survive_burning_ns {
-            self.queue.push_world(t.saturating_add(d), World::SensorDeath(i));
+            self.queue
+                .push_world(t.saturating_add(d), World::SensorDeath(i));
         }
         let burn = match &self.scn.fire.model {
             FireModel::None => None,
@@ -314,13 +390,17 @@ impl<'s> Kernel<'s> {
                     Neighbourhood::Moore => 8,
                 };
                 for dir in 0..n {
-                    self.queue.push_world(t.saturating_add(a.spread_ns), World::Spread { from: i, dir });
+                    self.queue.push_world(
+                        t.saturating_add(a.spread_ns),
+                        World::Spread { from: i, dir },
+                    );
                 }
                 Some(a.burn_ns)
             }
         };
         if let Some(b) = burn {
-            self.queue.push_world(t.saturating_add(b), World::BurnOut(i));
+            self.queue
+                .push_world(t.saturating_add(b), World::BurnOut(i));
         }
     }
 
@@ -331,7 +411,11 @@ impl<'s> Kernel<'s> {
         let n = self.layout.sensors();
         let mut mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         mail.clear();
-        mail.extend(self.round_mail.drain(..).filter(|m| m.dst >= n || self.alive[m.dst as usize]));
+        mail.extend(
+            self.round_mail
+                .drain(..)
+                .filter(|m| m.dst >= n || self.alive[m.dst as usize]),
+        );
         if mail.is_empty() {
             *self.shared.mail.borrow_mut() = mail;
             return;
@@ -437,7 +521,10 @@ impl<'s> Kernel<'s> {
         } else if !self.spawned[node as usize] {
             self.spawned[node as usize] = true;
             self.tasks += 1;
-            let ctx = NodeCtx { id: node, shared: Rc::clone(&self.shared) };
+            let ctx = NodeCtx {
+                id: node,
+                shared: Rc::clone(&self.shared),
+            };
             let n = self.layout.sensors();
             if node < n {
                 tokio::task::spawn_local(nodes::sensor(ctx));
@@ -454,37 +541,79 @@ impl<'s> Kernel<'s> {
             Output::Broadcast { alarm } => self.broadcast(t, node, alarm, obs),
             Output::Forward { alarm } => self.forward(t, node, alarm, obs),
             Output::Timer { at } => {
-                self.queue.push_mail(at, Mail { dst: node, from: node, kind: MailKind::Timer });
+                self.queue.push_mail(
+                    at,
+                    Mail {
+                        dst: node,
+                        from: node,
+                        kind: MailKind::Timer,
+                    },
+                );
             }
             Output::Extinguish { actor, cell } => {
                 let mut fire = self.shared.fire.borrow_mut();
                 if fire[cell as usize] & BURNING != 0 {
                     fire[cell as usize] &= !BURNING;
                     drop(fire);
-                    obs.event(t, &Event::Extinguished { actor, cell: self.layout.cell(cell) });
+                    obs.event(
+                        t,
+                        &Event::Extinguished {
+                            actor,
+                            cell: self.layout.cell(cell),
+                        },
+                    );
                 }
             }
             Output::Event(ev) => obs.event(t, &ev),
-            Output::Plan { actor, goal, plan } => obs.event(t, &Event::Plan { actor, goal, plan: &plan }),
+            Output::Plan { actor, goal, plan } => obs.event(
+                t,
+                &Event::Plan {
+                    actor,
+                    goal,
+                    plan: &plan,
+                },
+            ),
         }
     }
 
-    fn broadcast<O: Observer + ?Sized>(&mut self, t: SimTime, from: NodeId, alarm: u32, obs: &mut O) {
+    fn broadcast<O: Observer + ?Sized>(
+        &mut self,
+        t: SimTime,
+        from: NodeId,
+        alarm: u32,
+        obs: &mut O,
+    ) {
         let radio = self.scn.radio;
         if !radio.enabled {
             return;
         }
         let cell = self.layout.cell(alarm);
-        obs.event(t, &Event::Transmit { from, to: None, alarm: cell });
-        let mut loss = (radio.loss > 0.0).then(|| self.streams.stream(Purpose::RadioLoss, u64::from(from), alarm));
-        let mut jitter =
-            (radio.jitter_ns > 0).then(|| self.streams.stream(Purpose::RadioJitter, u64::from(from), alarm));
+        obs.event(
+            t,
+            &Event::Transmit {
+                from,
+                to: None,
+                alarm: cell,
+            },
+        );
+        let mut loss = (radio.loss > 0.0).then(|| {
+            self.streams
+                .stream(Purpose::RadioLoss, u64::from(from), alarm)
+        });
+        let mut jitter = (radio.jitter_ns > 0).then(|| {
+            self.streams
+                .stream(Purpose::RadioJitter, u64::from(from), alarm)
+        });
         let receivers = self
             .topo
             .offsets()
             .iter()
             .map(|&o| self.topo.neighbour(from, o))
-            .chain(self.topo.corners_of(from).map(|k| Some(self.layout.corner_id(k))))
+            .chain(
+                self.topo
+                    .corners_of(from)
+                    .map(|k| Some(self.layout.corner_id(k))),
+            )
             .collect::<SmallList>();
         for dst in receivers.0 {
             // Draw for every potential receiver, so a death elsewhere does not shift the streams.
@@ -495,10 +624,24 @@ impl<'s> Kernel<'s> {
                 continue;
             }
             if lost {
-                obs.event(t, &Event::Loss { from, to: dst, alarm: cell });
+                obs.event(
+                    t,
+                    &Event::Loss {
+                        from,
+                        to: dst,
+                        alarm: cell,
+                    },
+                );
             } else {
                 let at = t + radio.hop_latency_ns + extra;
-                self.queue.push_mail(at, Mail { dst, from, kind: MailKind::Alarm(alarm) });
+                self.queue.push_mail(
+                    at,
+                    Mail {
+                        dst,
+                        from,
+                        kind: MailKind::Alarm(alarm),
+                    },
+                );
             }
         }
     }
@@ -507,15 +650,45 @@ impl<'s> Kernel<'s> {
         let c = self.scn.corners;
         let cell = self.layout.cell(alarm);
         let corner = (from - self.layout.sensors()) as Corner;
-        obs.event(t, &Event::CornerForward { corner, alarm: cell });
-        let mut loss = (c.link_loss > 0.0).then(|| self.streams.stream(Purpose::LinkLoss, u64::from(from), alarm));
+        obs.event(
+            t,
+            &Event::CornerForward {
+                corner,
+                alarm: cell,
+            },
+        );
+        let mut loss = (c.link_loss > 0.0).then(|| {
+            self.streams
+                .stream(Purpose::LinkLoss, u64::from(from), alarm)
+        });
         for a in 0..self.layout.actors {
             let dst = self.layout.actor_id(a);
-            obs.event(t, &Event::Transmit { from, to: Some(dst), alarm: cell });
+            obs.event(
+                t,
+                &Event::Transmit {
+                    from,
+                    to: Some(dst),
+                    alarm: cell,
+                },
+            );
             if loss.as_mut().is_some_and(|d| d.chance(c.link_loss)) {
-                obs.event(t, &Event::Loss { from, to: dst, alarm: cell });
+                obs.event(
+                    t,
+                    &Event::Loss {
+                        from,
+                        to: dst,
+                        alarm: cell,
+                    },
+                );
             } else {
-                self.queue.push_mail(t + c.link_latency_ns, Mail { dst, from, kind: MailKind::Alarm(alarm) });
+                self.queue.push_mail(
+                    t + c.link_latency_ns,
+                    Mail {
+                        dst,
+                        from,
+                        kind: MailKind::Alarm(alarm),
+                    },
+                );
             }
         }
     }

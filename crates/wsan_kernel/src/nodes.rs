@@ -79,7 +79,10 @@ pub(crate) async fn sensor(ctx: NodeCtx) {
                         }),
                     } && seen.insert(me);
                     let cell = ctx.shared.layout.cell(me);
-                    ctx.out(Output::Event(Event::Detection { cell, raised: raise }));
+                    ctx.out(Output::Event(Event::Detection {
+                        cell,
+                        raised: raise,
+                    }));
                     if raise {
                         ctx.out(Output::Broadcast { alarm: me });
                     }
@@ -108,8 +111,15 @@ pub(crate) async fn corner(ctx: NodeCtx) {
 
 enum Doing {
     Idle,
-    Moving { goal: Goal, target: Cell, path: Vec<Cell>, next: usize },
-    Extinguishing { cell: Cell },
+    Moving {
+        goal: Goal,
+        target: Cell,
+        path: Vec<Cell>,
+        next: usize,
+    },
+    Extinguishing {
+        cell: Cell,
+    },
     Failed,
 }
 
@@ -149,7 +159,11 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                         ctx.first_copy(i);
                         let cell = ctx.shared.layout.cell(a);
                         let accepted = nearest_actor(&ctx, cell) == index;
-                        ctx.out(Output::Event(Event::ActorAlarm { actor: index, alarm: cell, accepted }));
+                        ctx.out(Output::Event(Event::ActorAlarm {
+                            actor: index,
+                            alarm: cell,
+                            accepted,
+                        }));
                         if accepted && !matches!(doing, Doing::Failed) {
                             pending.push(cell);
                         }
@@ -161,9 +175,18 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
         }
         if timer {
             doing = match std::mem::replace(&mut doing, Doing::Idle) {
-                Doing::Moving { goal, target, path, next } => {
+                Doing::Moving {
+                    goal,
+                    target,
+                    path,
+                    next,
+                } => {
                     let to = path[next];
-                    ctx.out(Output::Event(Event::Move { actor: index, from: pos, to }));
+                    ctx.out(Output::Event(Event::Move {
+                        actor: index,
+                        from: pos,
+                        to,
+                    }));
                     pos = to;
                     if next + 1 < path.len() {
                         if goal == Goal::Home && pending.iter().any(|c| burning(&ctx, *c)) {
@@ -173,14 +196,22 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                             let (dt, dir) = step_time(&pace, heading, pos, path[next + 1]);
                             heading = Some(dir);
                             ctx.out(Output::Timer { at: ctx.now() + dt });
-                            Doing::Moving { goal, target, path, next: next + 1 }
+                            Doing::Moving {
+                                goal,
+                                target,
+                                path,
+                                next: next + 1,
+                            }
                         }
                     } else {
                         arrive(&ctx, index, goal, target, &cfg, &mut away)
                     }
                 }
                 Doing::Extinguishing { cell } => {
-                    ctx.out(Output::Extinguish { actor: index, cell: ctx.shared.layout.sensor_id(cell) });
+                    ctx.out(Output::Extinguish {
+                        actor: index,
+                        cell: ctx.shared.layout.sensor_id(cell),
+                    });
                     pending.retain(|c| *c != cell);
                     Doing::Idle
                 }
@@ -188,7 +219,17 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
             };
         }
         if matches!(doing, Doing::Idle) {
-            doing = decide(&ctx, index, &*planner, &cfg, &pace, pos, &mut heading, &mut pending, &mut away);
+            doing = decide(
+                &ctx,
+                index,
+                &*planner,
+                &cfg,
+                &pace,
+                pos,
+                &mut heading,
+                &mut pending,
+                &mut away,
+            );
         }
     }
 }
@@ -201,28 +242,57 @@ fn burning(ctx: &NodeCtx, c: Cell) -> bool {
 fn nearest_actor(ctx: &NodeCtx, cell: Cell) -> u32 {
     let actors = &ctx.shared.actors;
     (0..actors.len() as u32)
-        .min_by_key(|&i| (wsan_plan::astar::octile_cost(actors[i as usize].start, cell), i))
+        .min_by_key(|&i| {
+            (
+                wsan_plan::astar::octile_cost(actors[i as usize].start, cell),
+                i,
+            )
+        })
         .unwrap_or(0)
 }
 
-fn step_time(pace: &Pace, heading: Option<Direction>, from: Cell, to: Cell) -> (SimTime, Direction) {
+fn step_time(
+    pace: &Pace,
+    heading: Option<Direction>,
+    from: Cell,
+    to: Cell,
+) -> (SimTime, Direction) {
     let dir = Direction::of_step(from, to).unwrap_or(Direction::ALL[0]);
-    let base = if dir.is_diagonal() { pace.diagonal_ns } else { pace.straight_ns };
+    let base = if dir.is_diagonal() {
+        pace.diagonal_ns
+    } else {
+        pace.straight_ns
+    };
     let turns = heading.map_or(0, |h| h.turns_to(dir));
     (base + SimTime::from(turns) * pace.turn_ns, dir)
 }
 
-fn arrive(ctx: &NodeCtx, index: u32, goal: Goal, target: Cell, cfg: &wsan_model::ActorConfig, away: &mut bool) -> Doing {
+fn arrive(
+    ctx: &NodeCtx,
+    index: u32,
+    goal: Goal,
+    target: Cell,
+    cfg: &wsan_model::ActorConfig,
+    away: &mut bool,
+) -> Doing {
     match goal {
         Goal::Fire if burning(ctx, target) => {
-            ctx.out(Output::Event(Event::ExtinguishStart { actor: index, cell: target }));
-            ctx.out(Output::Timer { at: ctx.now() + cfg.extinguish_ns_per_cell });
+            ctx.out(Output::Event(Event::ExtinguishStart {
+                actor: index,
+                cell: target,
+            }));
+            ctx.out(Output::Timer {
+                at: ctx.now() + cfg.extinguish_ns_per_cell,
+            });
             Doing::Extinguishing { cell: target }
         }
         Goal::Fire => Doing::Idle,
         Goal::Home => {
             *away = false;
-            ctx.out(Output::Event(Event::Returned { actor: index, cell: target }));
+            ctx.out(Output::Event(Event::Returned {
+                actor: index,
+                cell: target,
+            }));
             Doing::Idle
         }
     }
@@ -251,7 +321,10 @@ fn decide(
     } else {
         if pos == cfg.start && *away {
             *away = false;
-            ctx.out(Output::Event(Event::Returned { actor: index, cell: pos }));
+            ctx.out(Output::Event(Event::Returned {
+                actor: index,
+                cell: pos,
+            }));
         }
         return Doing::Idle;
     };
@@ -270,7 +343,11 @@ fn decide(
     };
     let reached = plan.reached;
     let path = plan.path.clone();
-    ctx.out(Output::Plan { actor: index, goal, plan: Box::new(plan) });
+    ctx.out(Output::Plan {
+        actor: index,
+        goal,
+        plan: Box::new(plan),
+    });
     if !reached {
         pending.clear();
         return Doing::Failed;
@@ -282,7 +359,12 @@ fn decide(
     let (dt, dir) = step_time(pace, *heading, pos, path[1]);
     *heading = Some(dir);
     ctx.out(Output::Timer { at: ctx.now() + dt });
-    Doing::Moving { goal, target, path, next: 1 }
+    Doing::Moving {
+        goal,
+        target,
+        path,
+        next: 1,
+    }
 }
 
 #[cfg(test)]

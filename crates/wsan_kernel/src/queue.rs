@@ -21,7 +21,10 @@ pub struct Bucket<W, M> {
 
 impl<W, M> Default for Bucket<W, M> {
     fn default() -> Self {
-        Self { world: Vec::new(), mail: Vec::new() }
+        Self {
+            world: Vec::new(),
+            mail: Vec::new(),
+        }
     }
 }
 
@@ -35,14 +38,20 @@ pub struct EventQueue<W, M> {
 
 impl<W, M> Default for EventQueue<W, M> {
     fn default() -> Self {
-        Self { buckets: BTreeMap::new(), spare: Vec::new(), len: 0 }
+        Self {
+            buckets: BTreeMap::new(),
+            spare: Vec::new(),
+            len: 0,
+        }
     }
 }
 
 impl<W, M> EventQueue<W, M> {
     fn bucket(&mut self, at: SimTime) -> &mut Bucket<W, M> {
         let spare = &mut self.spare;
-        self.buckets.entry(at).or_insert_with(|| spare.pop().unwrap_or_default())
+        self.buckets
+            .entry(at)
+            .or_insert_with(|| spare.pop().unwrap_or_default())
     }
 
     /// Schedules a world event.

@@ -32,7 +32,12 @@ impl Topology {
             }
         }
         // Corner points in cell units: (x, y) = (0,0), (cols,0), (0,rows), (cols,rows).
-        let corners = [(0.0, 0.0), (f64::from(cols), 0.0), (0.0, f64::from(rows)), (f64::from(cols), f64::from(rows))];
+        let corners = [
+            (0.0, 0.0),
+            (f64::from(cols), 0.0),
+            (0.0, f64::from(rows)),
+            (f64::from(cols), f64::from(rows)),
+        ];
         let reach = ((range_m / l).ceil() as u32 + 1).min(rows.max(cols));
         let mut corner_cells: [Vec<u32>; 4] = Default::default();
         for (k, &(cx, cy)) in corners.iter().enumerate() {
@@ -56,7 +61,13 @@ impl Topology {
             }
             corner_cells[k].sort_unstable();
         }
-        Self { rows, cols, offsets, corner_cells, reach }
+        Self {
+            rows,
+            cols,
+            offsets,
+            corner_cells,
+            reach,
+        }
     }
 
     /// Offsets of the sensors a sensor reaches.
@@ -77,7 +88,8 @@ impl Topology {
     #[inline]
     pub fn corners_of(&self, i: u32) -> impl Iterator<Item = u8> + '_ {
         let (r, c) = (i / self.cols + 1, i % self.cols + 1);
-        let near = (r <= self.reach || r + self.reach > self.rows) && (c <= self.reach || c + self.reach > self.cols);
+        let near = (r <= self.reach || r + self.reach > self.rows)
+            && (c <= self.reach || c + self.reach > self.cols);
         (0..4u8).filter(move |k| near && self.corner_cells[*k as usize].binary_search(&i).is_ok())
     }
 

@@ -91,7 +91,9 @@ mod tests {
     #[test]
     fn streams_are_reproducible_and_separate() {
         let s = Streams::new(42);
-        let a: Vec<u64> = (0..4).map(|_| s.stream(Purpose::RadioLoss, 7, 3).up_to(1000)).collect();
+        let a: Vec<u64> = (0..4)
+            .map(|_| s.stream(Purpose::RadioLoss, 7, 3).up_to(1000))
+            .collect();
         assert!(a.windows(2).all(|w| w[0] == w[1]));
         let mut x = s.stream(Purpose::RadioLoss, 7, 3);
         let mut y = s.stream(Purpose::RadioJitter, 7, 3);

@@ -187,7 +187,10 @@ impl SummaryObserver {
         Self {
             s: Summary {
                 seed,
-                grid: GridSize { rows: g.rows(), cols: g.cols() },
+                grid: GridSize {
+                    rows: g.rows(),
+                    cols: g.cols(),
+                },
                 fire: FireSummary {
                     ignitions: Vec::new(),
                     burned_cells: 0,
@@ -206,7 +209,12 @@ impl SummaryObserver {
                 cut_short: false,
             },
             layout: None,
-            configured: scenario.fire.ignitions.iter().map(|i| (i.cell, i.at_ns)).collect(),
+            configured: scenario
+                .fire
+                .ignitions
+                .iter()
+                .map(|i| (i.cell, i.at_ns))
+                .collect(),
             cells: vec![0; g.len()],
             cols: g.cols(),
         }
@@ -247,8 +255,13 @@ impl Observer for SummaryObserver {
                 let i = self.idx(*cell);
                 self.cells[i] |= BURNED | BURNING;
                 self.s.fire.burned_cells += 1;
-                if self.configured.contains(&(*cell, t)) && !self.s.fire.ignitions.iter().any(|x| x.cell == *cell) {
-                    self.s.fire.ignitions.push(CellTime { cell: *cell, time_ns: t });
+                if self.configured.contains(&(*cell, t))
+                    && !self.s.fire.ignitions.iter().any(|x| x.cell == *cell)
+                {
+                    self.s.fire.ignitions.push(CellTime {
+                        cell: *cell,
+                        time_ns: t,
+                    });
                 }
                 let e = self.s.fire.extent.get_or_insert(Extent {
                     min_row: cell.row,
@@ -270,7 +283,10 @@ impl Observer for SummaryObserver {
             Event::Detection { cell, raised } => {
                 self.s.alarms.detections += 1;
                 if self.s.first_detection.is_none() {
-                    self.s.first_detection = Some(CellTime { cell: *cell, time_ns: t });
+                    self.s.first_detection = Some(CellTime {
+                        cell: *cell,
+                        time_ns: t,
+                    });
                 }
                 if *raised {
                     self.s.alarms.raised += 1;
@@ -279,7 +295,12 @@ impl Observer for SummaryObserver {
                 }
             }
             Event::Transmit { .. } => self.s.messages.sent += 1,
-            Event::Delivery { to, alarm, duplicate, .. } => {
+            Event::Delivery {
+                to,
+                alarm,
+                duplicate,
+                ..
+            } => {
                 self.s.messages.delivered += 1;
                 if *duplicate {
                     self.s.messages.duplicates += 1;
@@ -306,7 +327,9 @@ impl Observer for SummaryObserver {
             }
             Event::Loss { .. } => self.s.messages.lost += 1,
             Event::CornerForward { .. } => {}
-            Event::ActorAlarm { actor, accepted, .. } => {
+            Event::ActorAlarm {
+                actor, accepted, ..
+            } => {
                 if *accepted {
                     self.s.actors[*actor as usize].alarms_accepted += 1;
                 }
@@ -332,11 +355,17 @@ impl Observer for SummaryObserver {
                 self.cells[i] &= !BURNING;
                 self.s.fire.extinguished_cells += 1;
                 let a = &mut self.s.actors[*actor as usize];
-                a.extinguished.push(CellTime { cell: *cell, time_ns: t });
+                a.extinguished.push(CellTime {
+                    cell: *cell,
+                    time_ns: t,
+                });
                 a.extinguished_ns = Some(t);
             }
             Event::Returned { actor, .. } => self.s.actors[*actor as usize].returned_ns = Some(t),
-            Event::Finished { isolated_corners, cut_short } => {
+            Event::Finished {
+                isolated_corners,
+                cut_short,
+            } => {
                 self.s.alarms.isolated_corners = isolated_corners.clone();
                 self.s.cut_short = *cut_short;
             }

@@ -29,7 +29,9 @@ impl Cell {
 
     /// Chebyshev distance in cells (the number of 8-connected hops with no obstacles).
     pub fn chebyshev(self, other: Cell) -> u32 {
-        self.row.abs_diff(other.row).max(self.col.abs_diff(other.col))
+        self.row
+            .abs_diff(other.row)
+            .max(self.col.abs_diff(other.col))
     }
 
     /// Octile distance in cells: 1 per straight step, √2 per diagonal step.
@@ -74,7 +76,11 @@ impl Grid {
     /// An obstacle-free grid. `rows * cols` must be at least 1 and at most [`MAX_CELLS`].
     pub fn new(rows: u32, cols: u32) -> Self {
         assert!(rows >= 1 && cols >= 1 && u64::from(rows) * u64::from(cols) <= MAX_CELLS);
-        Self { rows, cols, blocked: vec![false; rows as usize * cols as usize] }
+        Self {
+            rows,
+            cols,
+            blocked: vec![false; rows as usize * cols as usize],
+        }
     }
 
     /// Number of rows.
@@ -137,7 +143,11 @@ impl Grid {
 
     /// The obstacles in row-major order.
     pub fn obstacles(&self) -> impl Iterator<Item = Cell> + '_ {
-        self.blocked.iter().enumerate().filter(|(_, b)| **b).map(|(i, _)| self.cell(i))
+        self.blocked
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| **b)
+            .map(|(i, _)| self.cell(i))
     }
 
     /// The number of obstacle cells.

@@ -40,7 +40,10 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
     let before = &text[..offset];
     let line = before.bytes().filter(|b| *b == b'\n').count() + 1;
-    let col = before.rfind('\n').map_or(before.chars().count(), |i| before[i + 1..].chars().count()) + 1;
+    let col = before
+        .rfind('\n')
+        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
+        + 1;
     (line, col)
 }
 
@@ -134,7 +137,13 @@ mod tests {
         let t = "[grid]\nrows = 5\nobstacles = [[1, 2], [3, 4]]\n\n[[actors]]\nspeed_mps = 1\n\n[[actors]]\nspeed_mps = -1\n";
         let at = |p: &[Seg]| line_col(t, locate(t, p).expect("found").start);
         assert_eq!(at(&[Seg::Key("grid"), Seg::Key("rows")]), (2, 8));
-        assert_eq!(at(&[Seg::Key("grid"), Seg::Key("obstacles"), Seg::Index(1)]), (3, 22));
-        assert_eq!(at(&[Seg::Key("actors"), Seg::Index(1), Seg::Key("speed_mps")]), (9, 13));
+        assert_eq!(
+            at(&[Seg::Key("grid"), Seg::Key("obstacles"), Seg::Index(1)]),
+            (3, 22)
+        );
+        assert_eq!(
+            at(&[Seg::Key("actors"), Seg::Index(1), Seg::Key("speed_mps")]),
+            (9, 13)
+        );
     }
 }

@@ -25,7 +25,8 @@ pub mod time;
 pub use cell::{Cell, Grid, MAX_CELLS};
 pub use error::ConfigError;
 pub use scenario::{
-    ActorConfig, AlarmPolicy, AutomatonConfig, CornerConfig, FireConfig, FireModel, Fuel, Ignition, MapSource,
-    Neighbourhood, PlannerKind, RadioConfig, RunConfig, Scenario, SensorConfig, TraceConfig, TraceDetail, Wind,
+    ActorConfig, AlarmPolicy, AutomatonConfig, CornerConfig, FireConfig, FireModel, Fuel, Ignition,
+    MapSource, Neighbourhood, PlannerKind, RadioConfig, RunConfig, Scenario, SensorConfig,
+    TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

@@ -26,7 +26,11 @@ impl fmt::Display for MapError {
 }
 
 fn err(line: usize, col: Option<usize>, message: impl Into<String>) -> MapError {
-    MapError { line, col, message: message.into() }
+    MapError {
+        line,
+        col,
+        message: message.into(),
+    }
 }
 
 /// Whether a map character is passable terrain.
@@ -49,26 +53,44 @@ pub struct MovingAiMap {
 
 /// Parses a Moving AI `.map` text.
 pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     let mut header = |want: &str| -> Result<(usize, String), MapError> {
-        let (n, line) = lines
-            .next()
-            .ok_or_else(|| err(1, None, format!("bad header: file ends before the '{want}' line")))?;
+        let (n, line) = lines.next().ok_or_else(|| {
+            err(
+                1,
+                None,
+                format!("bad header: file ends before the '{want}' line"),
+            )
+        })?;
         let mut words = line.split_whitespace();
         match words.next() {
             Some(w) if w == want => Ok((n, words.collect::<Vec<_>>().join(" "))),
-            _ => Err(err(n, Some(1), format!("bad header: expected '{want} …', found '{line}'"))),
+            _ => Err(err(
+                n,
+                Some(1),
+                format!("bad header: expected '{want} …', found '{line}'"),
+            )),
         }
     };
     let (n, kind) = header("type")?;
     if kind != "octile" {
-        return Err(err(n, Some(6), format!("bad header: expected 'type octile', found 'type {kind}'")));
+        return Err(err(
+            n,
+            Some(6),
+            format!("bad header: expected 'type octile', found 'type {kind}'"),
+        ));
     }
     let dim = |(n, v): (usize, String), what: &str| -> Result<u32, MapError> {
-        v.parse::<u32>()
-            .ok()
-            .filter(|x| *x >= 1)
-            .ok_or_else(|| err(n, None, format!("bad header: {what} must be a whole number of at least 1, found '{v}'")))
+        v.parse::<u32>().ok().filter(|x| *x >= 1).ok_or_else(|| {
+            err(
+                n,
+                None,
+                format!("bad header: {what} must be a whole number of at least 1, found '{v}'"),
+            )
+        })
     };
     let height = dim(header("height")?, "height")?;
     let width = dim(header("width")?, "width")?;
@@ -100,19 +122,32 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
             return Err(err(
                 n,
                 Some(bytes.len() + 1),
-                format!("short row: {} characters, expected width {width}", bytes.len()),
+                format!(
+                    "short row: {} characters, expected width {width}",
+                    bytes.len()
+                ),
             ));
         }
         if bytes.len() > width as usize {
             return Err(err(
                 n,
                 Some(width as usize + 1),
-                format!("long row: {} characters, expected width {width}", bytes.len()),
+                format!(
+                    "long row: {} characters, expected width {width}",
+                    bytes.len()
+                ),
             ));
         }
         for (x, &ch) in bytes.iter().enumerate() {
             let free = passable(ch).ok_or_else(|| {
-                err(n, Some(x + 1), format!("unknown terrain {:?} (expected one of . G S @ O T W)", ch as char))
+                err(
+                    n,
+                    Some(x + 1),
+                    format!(
+                        "unknown terrain {:?} (expected one of . G S @ O T W)",
+                        ch as char
+                    ),
+                )
             })?;
             if !free {
                 grid.set_blocked(Cell::new(y + 1, x as u32 + 1), true);
@@ -121,7 +156,11 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
         }
     }
     if let Some((n, line)) = lines.find(|(_, l)| !l.trim().is_empty()) {
-        return Err(err(n, Some(1), format!("map has more rows than its height {height}: '{line}'")));
+        return Err(err(
+            n,
+            Some(1),
+            format!("map has more rows than its height {height}: '{line}'"),
+        ));
     }
     Ok(MovingAiMap { grid, terrain })
 }
@@ -154,13 +193,24 @@ pub fn parse_scen(text: &str) -> Result<Vec<ScenEntry>, MapError> {
         }
         let f: Vec<&str> = line.split_whitespace().collect();
         if f.len() != 9 {
-            return Err(err(n, None, format!("expected 9 fields, found {}", f.len())));
+            return Err(err(
+                n,
+                None,
+                format!("expected 9 fields, found {}", f.len()),
+            ));
         }
         let num = |k: usize| -> Result<u32, MapError> {
-            f[k].parse().map_err(|_| err(n, None, format!("field {} is not a whole number: '{}'", k + 1, f[k])))
+            f[k].parse().map_err(|_| {
+                err(
+                    n,
+                    None,
+                    format!("field {} is not a whole number: '{}'", k + 1, f[k]),
+                )
+            })
         };
-        let optimal: f64 =
-            f[8].parse().map_err(|_| err(n, None, format!("field 9 is not a number: '{}'", f[8])))?;
+        let optimal: f64 = f[8]
+            .parse()
+            .map_err(|_| err(n, None, format!("field 9 is not a number: '{}'", f[8])))?;
         out.push(ScenEntry {
             bucket: num(0)?,
             map: f[1].to_string(),
@@ -197,13 +247,41 @@ mod tests {
         let cases: &[(&str, usize, &str)] = &[
             ("", 1, "bad header"),
             ("type grid\nheight 1\nwidth 1\nmap\n.\n", 1, "type octile"),
-            ("type octile\nheight x\nwidth 1\nmap\n.\n", 2, "height must be"),
-            ("type octile\nheight 1\nwidth 0\nmap\n.\n", 3, "width must be"),
-            ("type octile\nheight 1\nwidth 1\nmop\n.\n", 4, "expected 'map"),
-            ("type octile\nheight 3\nwidth 2\nmap\n..\n..\n", 7, "fewer than its height"),
-            ("type octile\nheight 2\nwidth 3\nmap\n...\n..\n", 6, "short row"),
-            ("type octile\nheight 1\nwidth 2\nmap\n.x\n", 5, "unknown terrain"),
-            ("type octile\nheight 1\nwidth 1\nmap\n.\n.\n", 6, "more rows"),
+            (
+                "type octile\nheight x\nwidth 1\nmap\n.\n",
+                2,
+                "height must be",
+            ),
+            (
+                "type octile\nheight 1\nwidth 0\nmap\n.\n",
+                3,
+                "width must be",
+            ),
+            (
+                "type octile\nheight 1\nwidth 1\nmop\n.\n",
+                4,
+                "expected 'map",
+            ),
+            (
+                "type octile\nheight 3\nwidth 2\nmap\n..\n..\n",
+                7,
+                "fewer than its height",
+            ),
+            (
+                "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
+                6,
+                "short row",
+            ),
+            (
+                "type octile\nheight 1\nwidth 2\nmap\n.x\n",
+                5,
+                "unknown terrain",
+            ),
+            (
+                "type octile\nheight 1\nwidth 1\nmap\n.\n.\n",
+                6,
+                "more rows",
+            ),
         ];
         for (text, line, msg) in cases {
             let e = parse_map(text).expect_err(text);

@@ -403,12 +403,18 @@ impl Scenario {
     /// Parses and validates a scenario that names no files.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Scenario, ConfigError> {
         Self::from_toml_str_with(text, file, &mut |p: &str| {
-            Err(format!("cannot read '{p}': this scenario was given without a file system"))
+            Err(format!(
+                "cannot read '{p}': this scenario was given without a file system"
+            ))
         })
     }
 
     /// Parses and validates a scenario; `load` reads files it names (`grid.map`, `fire.fuel_map`).
-    pub fn from_toml_str_with(text: &str, file: &str, load: &mut LoadFile<'_>) -> Result<Scenario, ConfigError> {
+    pub fn from_toml_str_with(
+        text: &str,
+        file: &str,
+        load: &mut LoadFile<'_>,
+    ) -> Result<Scenario, ConfigError> {
         let raw: RawScenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
         Validator { text, file }.scenario(raw, load)
     }
@@ -423,12 +429,26 @@ impl Scenario {
 pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
     let pos = e.span().map(|s| line_col(text, s.start));
     let msg = e.message().trim().replace('\n', " ");
-    let mut err = ConfigError { file: file.to_string(), pos, what: msg.clone(), expected: None, hint: None };
+    let mut err = ConfigError {
+        file: file.to_string(),
+        pos,
+        what: msg.clone(),
+        expected: None,
+        hint: None,
+    };
     // serde: "unknown field `obstacle`, expected one of `rows`, `cols`" / "expected `rows`"
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         if let Some((key, tail)) = rest.split_once('`') {
-            let options: Vec<String> = tail.split('`').skip(1).step_by(2).map(str::to_string).collect();
-            let table = e.span().map(|s| enclosing_table(text, s.start)).unwrap_or_default();
+            let options: Vec<String> = tail
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .map(str::to_string)
+                .collect();
+            let table = e
+                .span()
+                .map(|s| enclosing_table(text, s.start))
+                .unwrap_or_default();
             err.what = if table.is_empty() {
                 format!("unknown key '{key}'")
             } else {
@@ -443,7 +463,12 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
         }
     } else if let Some(rest) = msg.strip_prefix("unknown variant `") {
         if let Some((val, tail)) = rest.split_once('`') {
-            let options: Vec<String> = tail.split('`').skip(1).step_by(2).map(str::to_string).collect();
+            let options: Vec<String> = tail
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .map(str::to_string)
+                .collect();
             err.what = format!("unknown value \"{val}\"");
             err.expected = Some(format!("one of: {}", options.join(", ")));
             if let Some(best) = did_you_mean(val, &options) {
@@ -494,11 +519,21 @@ type R<T> = Result<T, ConfigError>;
 impl Validator<'_> {
     fn err(&self, path: &[Seg], what: String, expected: impl Into<Option<String>>) -> ConfigError {
         let pos = locate(self.text, path).map(|s| line_col(self.text, s.start));
-        ConfigError { file: self.file.to_string(), pos, what, expected: expected.into(), hint: None }
+        ConfigError {
+            file: self.file.to_string(),
+            pos,
+            what,
+            expected: expected.into(),
+            hint: None,
+        }
     }
 
     fn bad(&self, path: &[Seg], value: impl std::fmt::Display, expected: &str) -> ConfigError {
-        self.err(path, format!("invalid value {value} for '{}'", dotted(path)), expected.to_string())
+        self.err(
+            path,
+            format!("invalid value {value} for '{}'", dotted(path)),
+            expected.to_string(),
+        )
     }
 
     fn positive(&self, path: &[Seg], v: f64) -> R<f64> {
@@ -555,7 +590,11 @@ impl Validator<'_> {
             Err(self.err(
                 path,
                 format!("cell [{r}, {c}] of '{}' is outside the grid", dotted(path)),
-                format!("a cell [row, col] with row in 1..={} and col in 1..={}", grid.rows(), grid.cols()),
+                format!(
+                    "a cell [row, col] with row in 1..={} and col in 1..={}",
+                    grid.rows(),
+                    grid.cols()
+                ),
             ))
         }
     }
@@ -570,7 +609,10 @@ impl Validator<'_> {
 
         // [grid]
         let g = raw.grid.unwrap_or_default();
-        let cell_size_m = self.positive(&[Key("grid"), Key("cell_size_m")], g.cell_size_m.unwrap_or(10.0))?;
+        let cell_size_m = self.positive(
+            &[Key("grid"), Key("cell_size_m")],
+            g.cell_size_m.unwrap_or(10.0),
+        )?;
         let dim = |key: &'static str, v: i64| -> R<u32> {
             if (1..=i64::from(u32::MAX)).contains(&v) {
                 Ok(v as u32)
@@ -587,7 +629,8 @@ impl Validator<'_> {
                     "either a list of obstacles or a map".to_string(),
                 ));
             }
-            let text = load(&path).map_err(|e| self.err(&at, format!("cannot read map '{path}': {e}"), None))?;
+            let text = load(&path)
+                .map_err(|e| self.err(&at, format!("cannot read map '{path}': {e}"), None))?;
             let parsed = movingai::parse_map(&text).map_err(|e| {
                 let place = match e.col {
                     Some(c) => format!("{path}:{}:{c}", e.line),
@@ -595,7 +638,10 @@ impl Validator<'_> {
                 };
                 self.err(&at, format!("malformed map {place}: {}", e.message), None)
             })?;
-            for (key, want, v) in [("rows", parsed.grid.rows(), g.rows), ("cols", parsed.grid.cols(), g.cols)] {
+            for (key, want, v) in [
+                ("rows", parsed.grid.rows(), g.rows),
+                ("cols", parsed.grid.cols(), g.cols),
+            ] {
                 if let Some(v) = v {
                     if v != i64::from(want) {
                         return Err(self.bad(
@@ -613,7 +659,10 @@ impl Validator<'_> {
             if u64::from(rows) * u64::from(cols) > MAX_CELLS {
                 return Err(self.err(
                     &[Key("grid"), Key("rows")],
-                    format!("grid of {rows} x {cols} = {} cells is too large to simulate", u64::from(rows) * u64::from(cols)),
+                    format!(
+                        "grid of {rows} x {cols} = {} cells is too large to simulate",
+                        u64::from(rows) * u64::from(cols)
+                    ),
                     format!("at most {MAX_CELLS} cells (for example 4096 x 4096)"),
                 ));
             }
@@ -640,9 +689,15 @@ impl Validator<'_> {
         let allowed: &[&str] = match model_name {
             RawModel::None => &[],
             RawModel::Radial => &["speed_mps", "burn_s"],
-            RawModel::Automaton => {
-                &["fuel_density", "fuel_map", "neighbourhood", "spread_s", "spread_probability", "burn_s", "wind"]
-            }
+            RawModel::Automaton => &[
+                "fuel_density",
+                "fuel_map",
+                "neighbourhood",
+                "spread_s",
+                "spread_probability",
+                "burn_s",
+                "wind",
+            ],
         };
         let present = [
             ("speed_mps", f.speed_mps.is_some()),
@@ -677,11 +732,18 @@ impl Validator<'_> {
             RawModel::None => FireModel::None,
             RawModel::Radial => {
                 let speed = f.speed_mps.ok_or_else(|| {
-                    self.err(&[Key("fire")], "missing key 'fire.speed_mps' for model = \"radial\"".into(), "a front speed in m/s".to_string())
+                    self.err(
+                        &[Key("fire")],
+                        "missing key 'fire.speed_mps' for model = \"radial\"".into(),
+                        "a front speed in m/s".to_string(),
+                    )
                 })?;
                 FireModel::Radial {
                     speed_mps: self.positive(&fk("speed_mps"), speed)?,
-                    burn_ns: f.burn_s.map(|v| self.seconds(&fk("burn_s"), v, false)).transpose()?,
+                    burn_ns: f
+                        .burn_s
+                        .map(|v| self.seconds(&fk("burn_s"), v, false))
+                        .transpose()?,
                 }
             }
             RawModel::Automaton => {
@@ -695,10 +757,15 @@ impl Validator<'_> {
                     }
                     (_, Some(path)) => {
                         let at = fk("fuel_map");
-                        let text =
-                            load(&path).map_err(|e| self.err(&at, format!("cannot read fuel map '{path}': {e}"), None))?;
+                        let text = load(&path).map_err(|e| {
+                            self.err(&at, format!("cannot read fuel map '{path}': {e}"), None)
+                        })?;
                         let parsed = movingai::parse_map(&text).map_err(|e| {
-                            self.err(&at, format!("malformed fuel map {path}:{}: {}", e.line, e.message), None)
+                            self.err(
+                                &at,
+                                format!("malformed fuel map {path}:{}: {}", e.line, e.message),
+                                None,
+                            )
                         })?;
                         if (parsed.grid.rows(), parsed.grid.cols()) != (grid.rows(), grid.cols()) {
                             return Err(self.err(
@@ -708,13 +775,26 @@ impl Validator<'_> {
                                     parsed.grid.rows(),
                                     parsed.grid.cols()
                                 ),
-                                format!("a map of the grid's {} x {} cells", grid.rows(), grid.cols()),
+                                format!(
+                                    "a map of the grid's {} x {} cells",
+                                    grid.rows(),
+                                    grid.cols()
+                                ),
                             ));
                         }
-                        let fuel = parsed.terrain.iter().map(|t| matches!(t, b'.' | b'G' | b'T')).collect();
-                        Fuel::Map { source: MapSource { path, text }, fuel }
+                        let fuel = parsed
+                            .terrain
+                            .iter()
+                            .map(|t| matches!(t, b'.' | b'G' | b'T'))
+                            .collect();
+                        Fuel::Map {
+                            source: MapSource { path, text },
+                            fuel,
+                        }
                     }
-                    (d, None) => Fuel::Density(self.probability(&fk("fuel_density"), d.unwrap_or(1.0))?),
+                    (d, None) => {
+                        Fuel::Density(self.probability(&fk("fuel_density"), d.unwrap_or(1.0))?)
+                    }
                 };
                 let spread = f.spread_s.unwrap_or(60.0);
                 let wind = match f.wind {
@@ -724,17 +804,24 @@ impl Validator<'_> {
                         if !w.to_deg.is_finite() {
                             return Err(self.bad(&p, w.to_deg, "a finite angle in degrees"));
                         }
-                        let strength =
-                            self.probability(&[Key("fire"), Key("wind"), Key("strength")], w.strength)?;
-                        Some(Wind { to_deg: w.to_deg.rem_euclid(360.0), strength })
+                        let strength = self.probability(
+                            &[Key("fire"), Key("wind"), Key("strength")],
+                            w.strength,
+                        )?;
+                        Some(Wind {
+                            to_deg: w.to_deg.rem_euclid(360.0),
+                            strength,
+                        })
                     }
                 };
                 FireModel::Automaton(AutomatonConfig {
                     fuel,
                     neighbourhood: f.neighbourhood.unwrap_or(Neighbourhood::VonNeumann),
                     spread_ns: self.seconds(&fk("spread_s"), spread, false)?,
-                    spread_probability: self
-                        .probability(&fk("spread_probability"), f.spread_probability.unwrap_or(1.0))?,
+                    spread_probability: self.probability(
+                        &fk("spread_probability"),
+                        f.spread_probability.unwrap_or(1.0),
+                    )?,
                     burn_ns: self.seconds(&fk("burn_s"), f.burn_s.unwrap_or(600.0), false)?,
                     wind,
                 })
@@ -743,7 +830,11 @@ impl Validator<'_> {
         let mut ignitions: Vec<Ignition> = Vec::new();
         for (i, ig) in f.ignitions.unwrap_or_default().into_iter().enumerate() {
             let base = [Key("fire"), Key("ignitions"), Index(i)];
-            let cell = self.cell(&[base[0].clone(), base[1].clone(), Index(i), Key("cell")], &grid, ig.cell)?;
+            let cell = self.cell(
+                &[base[0].clone(), base[1].clone(), Index(i), Key("cell")],
+                &grid,
+                ig.cell,
+            )?;
             if grid.is_blocked(cell) {
                 return Err(self.err(
                     &[base[0].clone(), base[1].clone(), Index(i), Key("cell")],
@@ -758,7 +849,11 @@ impl Validator<'_> {
                     "each ignition cell listed once".to_string(),
                 ));
             }
-            let at_ns = self.seconds(&[base[0].clone(), base[1].clone(), Index(i), Key("at_s")], ig.at_s.unwrap_or(0.0), true)?;
+            let at_ns = self.seconds(
+                &[base[0].clone(), base[1].clone(), Index(i), Key("at_s")],
+                ig.at_s.unwrap_or(0.0),
+                true,
+            )?;
             ignitions.push(Ignition { cell, at_ns });
         }
 
@@ -777,16 +872,32 @@ impl Validator<'_> {
             RawAlarm::EveryCell => AlarmPolicy::EveryCell,
             RawAlarm::FirstOnly => AlarmPolicy::FirstOnly,
             RawAlarm::NewArea => {
-                let r = s.alarm_radius_cells.unwrap_or(i64::from(DEFAULT_ALARM_RADIUS_CELLS));
+                let r = s
+                    .alarm_radius_cells
+                    .unwrap_or(i64::from(DEFAULT_ALARM_RADIUS_CELLS));
                 if !(0..=i64::from(u32::MAX)).contains(&r) {
-                    return Err(self.bad(&sk("alarm_radius_cells"), r, "a whole number of cells, at least 0"));
+                    return Err(self.bad(
+                        &sk("alarm_radius_cells"),
+                        r,
+                        "a whole number of cells, at least 0",
+                    ));
                 }
-                AlarmPolicy::NewArea { radius_cells: r as u32 }
+                AlarmPolicy::NewArea {
+                    radius_cells: r as u32,
+                }
             }
         };
         let sensors = SensorConfig {
-            sample_period_ns: self.seconds(&sk("sample_period_s"), s.sample_period_s.unwrap_or(1.0), true)?,
-            detection_delay_ns: self.seconds(&sk("detection_delay_s"), s.detection_delay_s.unwrap_or(0.0), true)?,
+            sample_period_ns: self.seconds(
+                &sk("sample_period_s"),
+                s.sample_period_s.unwrap_or(1.0),
+                true,
+            )?,
+            detection_delay_ns: self.seconds(
+                &sk("detection_delay_s"),
+                s.detection_delay_s.unwrap_or(0.0),
+                true,
+            )?,
             survive_burning_ns: s
                 .survive_burning_s
                 .map(|v| self.seconds(&sk("survive_burning_s"), v, true))
@@ -800,7 +911,11 @@ impl Validator<'_> {
         let radio = RadioConfig {
             enabled: r.enabled.unwrap_or(true),
             range_m: self.positive(&rk("range_m"), r.range_m.unwrap_or(1.5 * cell_size_m))?,
-            hop_latency_ns: self.millis(&rk("hop_latency_ms"), r.hop_latency_ms.unwrap_or(5.0), false)?,
+            hop_latency_ns: self.millis(
+                &rk("hop_latency_ms"),
+                r.hop_latency_ms.unwrap_or(5.0),
+                false,
+            )?,
             jitter_ns: self.millis(&rk("jitter_ms"), r.jitter_ms.unwrap_or(0.0), true)?,
             loss: self.probability(&rk("loss"), r.loss.unwrap_or(0.0))?,
         };
@@ -813,7 +928,10 @@ impl Validator<'_> {
                 c.link_latency_ms.unwrap_or(10.0),
                 true,
             )?,
-            link_loss: self.probability(&[Key("corners"), Key("link_loss")], c.link_loss.unwrap_or(0.0))?,
+            link_loss: self.probability(
+                &[Key("corners"), Key("link_loss")],
+                c.link_loss.unwrap_or(0.0),
+            )?,
         };
 
         // [[actors]]
@@ -831,8 +949,16 @@ impl Validator<'_> {
                 } else {
                     format!("actor {i} would start at the centre {start}, which is an obstacle")
                 };
-                let at = if a.start.is_some() { ak("start").to_vec() } else { vec![Key("actors"), Index(i)] };
-                return Err(self.err(&at, what, "a start cell that is not an obstacle (set 'start')".to_string()));
+                let at = if a.start.is_some() {
+                    ak("start").to_vec()
+                } else {
+                    vec![Key("actors"), Index(i)]
+                };
+                return Err(self.err(
+                    &at,
+                    what,
+                    "a start cell that is not an obstacle (set 'start')".to_string(),
+                ));
             }
             actors.push(ActorConfig {
                 start,
@@ -872,7 +998,19 @@ impl Validator<'_> {
                 .transpose()?,
         };
 
-        Ok(Scenario { seed, grid, cell_size_m, map, fire: FireConfig { model, ignitions }, sensors, radio, corners, actors, trace, run })
+        Ok(Scenario {
+            seed,
+            grid,
+            cell_size_m,
+            map,
+            fire: FireConfig { model, ignitions },
+            sensors,
+            radio,
+            corners,
+            actors,
+            trace,
+            run,
+        })
     }
 }
 
@@ -896,15 +1034,22 @@ mod tests {
 
     #[test]
     fn unknown_key_names_table_line_and_suggestion() {
-        let e = Scenario::from_toml_str("[grid]\nrows = 5\nobstacle = []\n", "x.toml").expect_err("bad");
+        let e = Scenario::from_toml_str("[grid]\nrows = 5\nobstacle = []\n", "x.toml")
+            .expect_err("bad");
         let m = e.to_string();
-        assert!(m.starts_with("unknown key 'obstacle' in [grid] at x.toml:3:1"), "{m}");
+        assert!(
+            m.starts_with("unknown key 'obstacle' in [grid] at x.toml:3:1"),
+            "{m}"
+        );
         assert!(m.contains("did you mean 'obstacles'?"), "{m}");
     }
 
     #[test]
     fn wind_bias_favours_downwind() {
-        let w = Wind { to_deg: 90.0, strength: 0.5 };
+        let w = Wind {
+            to_deg: 90.0,
+            strength: 0.5,
+        };
         assert!((w.bias(0.5, 0, 1) - 0.75).abs() < 1e-12);
         assert!((w.bias(0.5, 0, -1) - 0.25).abs() < 1e-12);
         assert!((w.bias(0.5, -1, 0) - 0.5).abs() < 1e-12);

@@ -23,7 +23,11 @@ pub struct AStar {
 
 impl AStar {
     /// The free neighbours of `c` reachable in one step, with their costs, in direction order.
-    pub fn successors<'g>(&self, grid: &'g Grid, c: Cell) -> impl Iterator<Item = (Cell, u64)> + 'g {
+    pub fn successors<'g>(
+        &self,
+        grid: &'g Grid,
+        c: Cell,
+    ) -> impl Iterator<Item = (Cell, u64)> + 'g {
         let cut = self.corner_cutting;
         Direction::ALL.into_iter().filter_map(move |d| {
             let (dr, dc) = d.offset();
@@ -66,8 +70,22 @@ impl Planner for AStar {
             |c| *c == to,
         );
         Ok(match found {
-            Some((path, _)) => Plan { planner: "astar", from, to, path, reached: true, failure: None },
-            None => Plan { planner: "astar", from, to, path: vec![from], reached: false, failure: Some(Failure::Unreachable) },
+            Some((path, _)) => Plan {
+                planner: "astar",
+                from,
+                to,
+                path,
+                reached: true,
+                failure: None,
+            },
+            None => Plan {
+                planner: "astar",
+                from,
+                to,
+                path: vec![from],
+                reached: false,
+                failure: Some(Failure::Unreachable),
+            },
         })
     }
 }
@@ -78,7 +96,9 @@ mod tests {
 
     #[test]
     fn octile_length_in_open_grid() {
-        let p = AStar::default().plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(3, 17)).expect("valid");
+        let p = AStar::default()
+            .plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(3, 17))
+            .expect("valid");
         assert!(p.reached);
         assert!((p.length() - 7.0 * std::f64::consts::SQRT_2).abs() < 1e-9);
     }
@@ -89,9 +109,17 @@ mod tests {
         g.set_blocked(Cell::new(1, 2), true);
         g.set_blocked(Cell::new(2, 1), true);
         // [1,1] is enclosed unless diagonals may squeeze past corners.
-        let no_cut = AStar { corner_cutting: false }.plan(&g, Cell::new(1, 1), Cell::new(3, 3)).expect("valid");
+        let no_cut = AStar {
+            corner_cutting: false,
+        }
+        .plan(&g, Cell::new(1, 1), Cell::new(3, 3))
+        .expect("valid");
         assert_eq!(no_cut.failure, Some(Failure::Unreachable));
-        let cut = AStar { corner_cutting: true }.plan(&g, Cell::new(1, 1), Cell::new(3, 3)).expect("valid");
+        let cut = AStar {
+            corner_cutting: true,
+        }
+        .plan(&g, Cell::new(1, 1), Cell::new(3, 3))
+        .expect("valid");
         assert!(cut.reached);
         assert_eq!(cut.moves(), 2);
     }

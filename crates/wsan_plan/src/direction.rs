@@ -8,8 +8,16 @@ pub struct Direction(u8);
 
 impl Direction {
     /// All eight, in the paper's order.
-    pub const ALL: [Direction; 8] =
-        [Direction(1), Direction(2), Direction(3), Direction(4), Direction(5), Direction(6), Direction(7), Direction(8)];
+    pub const ALL: [Direction; 8] = [
+        Direction(1),
+        Direction(2),
+        Direction(3),
+        Direction(4),
+        Direction(5),
+        Direction(6),
+        Direction(7),
+        Direction(8),
+    ];
 
     /// The direction numbered `d` (1..=8).
     pub fn new(d: u8) -> Option<Direction> {
@@ -37,7 +45,16 @@ impl Direction {
 
     /// The paper's name.
     pub fn name(self) -> &'static str {
-        ["up-right", "up", "up-left", "left", "down-left", "down", "down-right", "right"][self.0 as usize - 1]
+        [
+            "up-right",
+            "up",
+            "up-left",
+            "left",
+            "down-left",
+            "down",
+            "down-right",
+            "right",
+        ][self.0 as usize - 1]
     }
 
     /// The direction `k` steps further anticlockwise (wrapping 8 → 1).
@@ -109,7 +126,10 @@ mod tests {
             assert_eq!(dir.offset(), off, "offset of {d}");
             let (dr, dc) = off;
             let next = s.offset(dr, dc).expect("inside");
-            assert!(next.chebyshev(g) < s.chebyshev(g), "direction {d} must move toward the goal");
+            assert!(
+                next.chebyshev(g) < s.chebyshev(g),
+                "direction {d} must move toward the goal"
+            );
         }
         assert_eq!(Direction::toward(s, s), None);
     }
@@ -118,9 +138,15 @@ mod tests {
     fn erratum_rows_6_and_8_down_left_and_down_right() {
         // The paper's table calls dx<0, dy>0 "Diagonal Down Right"; it must move down-left.
         let d = Direction::toward(Cell::new(1, 5), Cell::new(4, 2)).expect("differs");
-        assert_eq!((d.number(), d.name(), d.offset()), (5, "down-left", (1, -1)));
+        assert_eq!(
+            (d.number(), d.name(), d.offset()),
+            (5, "down-left", (1, -1))
+        );
         let d = Direction::toward(Cell::new(1, 1), Cell::new(4, 4)).expect("differs");
-        assert_eq!((d.number(), d.name(), d.offset()), (7, "down-right", (1, 1)));
+        assert_eq!(
+            (d.number(), d.name(), d.offset()),
+            (7, "down-right", (1, 1))
+        );
     }
 
     #[test]

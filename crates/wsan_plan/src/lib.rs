@@ -109,7 +109,10 @@ impl Plan {
 
 /// Length in cells of a path of 8-connected steps.
 pub fn path_length(path: &[Cell]) -> f64 {
-    let diagonal = path.windows(2).filter(|w| w[0].row != w[1].row && w[0].col != w[1].col).count();
+    let diagonal = path
+        .windows(2)
+        .filter(|w| w[0].row != w[1].row && w[0].col != w[1].col)
+        .count();
     let straight = path.len().saturating_sub(1) - diagonal;
     straight as f64 + diagonal as f64 * std::f64::consts::SQRT_2
 }
@@ -143,7 +146,12 @@ pub enum PlanError {
 pub fn check_endpoints(grid: &Grid, from: Cell, to: Cell) -> Result<(), PlanError> {
     for (what, cell) in [("start", from), ("goal", to)] {
         if !grid.contains(cell) {
-            return Err(PlanError::Outside { what, cell, rows: grid.rows(), cols: grid.cols() });
+            return Err(PlanError::Outside {
+                what,
+                cell,
+                rows: grid.rows(),
+                cols: grid.cols(),
+            });
         }
         if grid.is_blocked(cell) {
             return Err(PlanError::OnObstacle { what, cell });

@@ -41,13 +41,22 @@ impl Planner for PaperPlanner {
                 break Some(Failure::NoFreeNeighbour { at: s });
             };
             if let Some(&i) = seen.get(&next) {
-                break Some(Failure::Livelock { cycle: path[i..].to_vec() });
+                break Some(Failure::Livelock {
+                    cycle: path[i..].to_vec(),
+                });
             }
             seen.insert(next, path.len());
             path.push(next);
             s = next;
         };
-        Ok(Plan { planner: "paper", from, to, reached: failure.is_none(), failure, path })
+        Ok(Plan {
+            planner: "paper",
+            from,
+            to,
+            reached: failure.is_none(),
+            failure,
+            path,
+        })
     }
 }
 
@@ -65,13 +74,27 @@ mod tests {
 
     #[test]
     fn straight_diagonal_then_straight() {
-        let p = PaperPlanner.plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(3, 17)).expect("valid");
+        let p = PaperPlanner
+            .plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(3, 17))
+            .expect("valid");
         assert!(p.reached);
         assert_eq!(p.moves(), 7);
         assert_eq!(p.path.last(), Some(&Cell::new(3, 17)));
-        let p = PaperPlanner.plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(4, 12)).expect("valid");
-        let expect: Vec<Cell> =
-            [(10, 10), (9, 11), (8, 12), (7, 12), (6, 12), (5, 12), (4, 12)].iter().map(|&(r, c)| Cell::new(r, c)).collect();
+        let p = PaperPlanner
+            .plan(&Grid::new(20, 20), Cell::new(10, 10), Cell::new(4, 12))
+            .expect("valid");
+        let expect: Vec<Cell> = [
+            (10, 10),
+            (9, 11),
+            (8, 12),
+            (7, 12),
+            (6, 12),
+            (5, 12),
+            (4, 12),
+        ]
+        .iter()
+        .map(|&(r, c)| Cell::new(r, c))
+        .collect();
         assert_eq!(p.path, expect);
     }
 
@@ -79,7 +102,9 @@ mod tests {
     fn erratum_loop_runs_until_both_coordinates_match() {
         // The printed loop `while (xs−xg ≠ 0) and (ys−yg ≠ 0)` stops at [10, 12] here, level
         // with the goal; wsan keeps going until both match.
-        let p = PaperPlanner.plan(&Grid::new(20, 20), Cell::new(8, 10), Cell::new(10, 15)).expect("valid");
+        let p = PaperPlanner
+            .plan(&Grid::new(20, 20), Cell::new(8, 10), Cell::new(10, 15))
+            .expect("valid");
         assert!(p.path.contains(&Cell::new(10, 12)));
         assert_eq!(p.path.last(), Some(&Cell::new(10, 15)));
         assert!(p.reached);
@@ -89,13 +114,22 @@ mod tests {
     fn free_space_search_goes_anticlockwise() {
         // Goal straight up (d = 2) blocked: next anticlockwise is d = 3, up-left.
         let g = grid(10, 10, &[(4, 5)]);
-        assert_eq!(step(&g, Cell::new(5, 5), Cell::new(1, 5)), Some(Cell::new(4, 4)));
+        assert_eq!(
+            step(&g, Cell::new(5, 5), Cell::new(1, 5)),
+            Some(Cell::new(4, 4))
+        );
         // Up and up-left blocked: left (d = 4).
         let g = grid(10, 10, &[(4, 5), (4, 4)]);
-        assert_eq!(step(&g, Cell::new(5, 5), Cell::new(1, 5)), Some(Cell::new(5, 4)));
+        assert_eq!(
+            step(&g, Cell::new(5, 5), Cell::new(1, 5)),
+            Some(Cell::new(5, 4))
+        );
         // At the left edge the search wraps past 8 → 1.
         let g = grid(10, 10, &[(5, 2), (6, 2), (6, 1)]);
-        assert_eq!(step(&g, Cell::new(5, 1), Cell::new(9, 1)), Some(Cell::new(4, 2)));
+        assert_eq!(
+            step(&g, Cell::new(5, 1), Cell::new(9, 1)),
+            Some(Cell::new(4, 2))
+        );
     }
 
     #[test]
@@ -103,14 +137,19 @@ mod tests {
         // The printed procedure is a single switch: it only retries direction d. wsan searches
         // d+1 … d+7; here six directions are blocked and the seventh is taken.
         let g = grid(10, 10, &[(4, 6), (4, 5), (4, 4), (5, 4), (6, 4), (6, 5)]);
-        assert_eq!(step(&g, Cell::new(5, 5), Cell::new(1, 9)), Some(Cell::new(6, 6)));
+        assert_eq!(
+            step(&g, Cell::new(5, 5), Cell::new(1, 9)),
+            Some(Cell::new(6, 6))
+        );
     }
 
     #[test]
     fn diagonals_squeeze_between_touching_obstacles() {
         // No corner-cutting rule in the paper: [5,5] → [4,6] although [4,5] and [5,6] are blocked.
         let g = grid(10, 10, &[(4, 5), (5, 6)]);
-        let p = PaperPlanner.plan(&g, Cell::new(5, 5), Cell::new(1, 9)).expect("valid");
+        let p = PaperPlanner
+            .plan(&g, Cell::new(5, 5), Cell::new(1, 9))
+            .expect("valid");
         assert_eq!(p.path[1], Cell::new(4, 6));
     }
 
@@ -118,23 +157,65 @@ mod tests {
     fn livelock_names_the_cycle() {
         // A wall across the goal's column: the rule walks into the pocket and oscillates.
         let g = grid(7, 7, &[(3, 3), (3, 4), (3, 5), (4, 3), (4, 5)]);
-        let p = PaperPlanner.plan(&g, Cell::new(5, 4), Cell::new(1, 4)).expect("valid");
+        let p = PaperPlanner
+            .plan(&g, Cell::new(5, 4), Cell::new(1, 4))
+            .expect("valid");
         assert!(!p.reached);
-        let Some(Failure::Livelock { cycle }) = &p.failure else { panic!("expected livelock, got {:?}", p.failure) };
+        let Some(Failure::Livelock { cycle }) = &p.failure else {
+            panic!("expected livelock, got {:?}", p.failure)
+        };
         assert!(cycle.len() >= 2, "{cycle:?}");
-        assert!(p.failure.as_ref().map(|f| f.to_string()).unwrap_or_default().starts_with("livelock: the rule loops through"));
+        assert!(p
+            .failure
+            .as_ref()
+            .map(|f| f.to_string())
+            .unwrap_or_default()
+            .starts_with("livelock: the rule loops through"));
     }
 
     #[test]
     fn no_free_neighbour() {
-        let g = grid(3, 3, &[(1, 1), (1, 2), (1, 3), (2, 1), (2, 3), (3, 1), (3, 3), (3, 2)]);
+        let g = grid(
+            3,
+            3,
+            &[
+                (1, 1),
+                (1, 2),
+                (1, 3),
+                (2, 1),
+                (2, 3),
+                (3, 1),
+                (3, 3),
+                (3, 2),
+            ],
+        );
         let mut g2 = g.clone();
         g2.set_blocked(Cell::new(3, 2), false);
         let p = PaperPlanner.plan(&g, Cell::new(2, 2), Cell::new(3, 2));
         assert!(p.is_err(), "goal on an obstacle is rejected");
-        let g3 = grid(3, 5, &[(1, 1), (1, 2), (1, 3), (2, 1), (2, 3), (3, 1), (3, 2), (3, 3)]);
-        let p = PaperPlanner.plan(&g3, Cell::new(2, 2), Cell::new(2, 5)).expect("valid");
-        assert_eq!(p.failure, Some(Failure::NoFreeNeighbour { at: Cell::new(2, 2) }));
+        let g3 = grid(
+            3,
+            5,
+            &[
+                (1, 1),
+                (1, 2),
+                (1, 3),
+                (2, 1),
+                (2, 3),
+                (3, 1),
+                (3, 2),
+                (3, 3),
+            ],
+        );
+        let p = PaperPlanner
+            .plan(&g3, Cell::new(2, 2), Cell::new(2, 5))
+            .expect("valid");
+        assert_eq!(
+            p.failure,
+            Some(Failure::NoFreeNeighbour {
+                at: Cell::new(2, 2)
+            })
+        );
         assert_eq!(p.path, vec![Cell::new(2, 2)]);
     }
 }

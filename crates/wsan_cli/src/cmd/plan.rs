@@ -32,7 +32,10 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let kind = PlannerKind::from_name(&a.planner).ok_or_else(|| {
-        input(format_args!("unknown planner '{}' for --planner (expected one of: paper, astar)", a.planner))
+        input(format_args!(
+            "unknown planner '{}' for --planner (expected one of: paper, astar)",
+            a.planner
+        ))
     })?;
     let grid: Grid = if a.map.extension().is_some_and(|e| e == "toml") {
         load_scenario(&a.map)?.0.grid
@@ -40,15 +43,23 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         let text = read_text(&a.map, "map")?;
         movingai::parse_map(&text)
             .map_err(|e| {
-                let at = e.col.map_or(format!("{}", e.line), |c| format!("{}:{c}", e.line));
-                input(format_args!("malformed map at {}:{at}: {}", a.map.display(), e.message))
+                let at = e
+                    .col
+                    .map_or(format!("{}", e.line), |c| format!("{}:{c}", e.line));
+                input(format_args!(
+                    "malformed map at {}:{at}: {}",
+                    a.map.display(),
+                    e.message
+                ))
             })?
             .grid
     };
     let from = parse_cell("--from", &a.from)?;
     let to = parse_cell("--to", &a.to)?;
     let planner = wsan_plan::planner(kind, a.corner_cutting);
-    let plan = planner.plan(&grid, from, to).map_err(|e| input(format_args!("{e} in '{}'", a.map.display())))?;
+    let plan = planner
+        .plan(&grid, from, to)
+        .map_err(|e| input(format_args!("{e} in '{}'", a.map.display())))?;
     if a.json {
         println!("{}", report::plan_json(&plan));
     } else {

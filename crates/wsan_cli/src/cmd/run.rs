@@ -13,7 +13,7 @@ pub struct Args {
     /// The scenario file.
     scenario: PathBuf,
     /// Override the scenario's seed.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     seed: Option<u64>,
     /// Print the summary as one JSON object.
     #[arg(long)]

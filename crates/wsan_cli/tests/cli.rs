@@ -1,0 +1,418 @@
+//! The `wsan` binary end to end: shipped configs, plan output, and one clear line with
+//! exit code 2 for every kind of bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn wsan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args(args)
+        .output()
+        .expect("wsan runs")
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn configs() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("configs"))
+        .expect("configs/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn run_plays_every_shipped_config() {
+    for p in configs() {
+        let o = wsan(&["run", p.to_str().expect("utf-8 path"), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{}: {}", p.display(), stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+        for key in [
+            "seed",
+            "grid",
+            "fire",
+            "first_detection",
+            "alarm_at_actor_ns",
+            "messages",
+            "actors",
+            "end_ns",
+        ] {
+            assert!(v.get(key).is_some(), "{}: missing {key}", p.display());
+        }
+        let text = wsan(&["run", p.to_str().expect("utf-8 path")]);
+        assert_eq!(text.status.code(), Some(0));
+        assert!(stdout(&text).contains("radio:"), "{}", stdout(&text));
+        assert!(
+            stderr(&text).is_empty(),
+            "quiet by default: {}",
+            stderr(&text)
+        );
+    }
+}
+
+#[test]
+fn run_seed_overrides_the_scenario() {
+    let p = root().join("configs/dense-forest.toml");
+    let p = p.to_str().expect("utf-8");
+    let a: serde_json::Value =
+        serde_json::from_str(&stdout(&wsan(&["run", p, "--json", "--seed", "5"]))).expect("json");
+    let b: serde_json::Value =
+        serde_json::from_str(&stdout(&wsan(&["run", p, "--json", "--seed", "5"]))).expect("json");
+    let c: serde_json::Value =
+        serde_json::from_str(&stdout(&wsan(&["run", p, "--json", "--seed", "6"]))).expect("json");
+    assert_eq!(a["seed"], 5);
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}
+
+#[test]
+fn plan_json_has_the_spec_shape() {
+    let p = root().join("configs/paper-20x20.toml");
+    let o = wsan(&[
+        "plan",
+        "--map",
+        p.to_str().expect("utf-8"),
+        "--from",
+        "10,10",
+        "--to",
+        "3,17",
+        "--planner",
+        "paper",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    assert_eq!(v["planner"], "paper");
+    assert_eq!(v["from"], serde_json::json!([10, 10]));
+    assert_eq!(v["to"], serde_json::json!([3, 17]));
+    assert_eq!(v["reached"], true);
+    assert_eq!(v["failure"], serde_json::Value::Null);
+    let path = v["path"].as_array().expect("path");
+    assert_eq!(path.first(), Some(&serde_json::json!([10, 10])));
+    assert_eq!(path.last(), Some(&serde_json::json!([3, 17])));
+    assert_eq!(v["moves"].as_u64(), Some(path.len() as u64 - 1));
+    // The open-grid example of SPEC §5.
+    let open = root().join("configs/savannah.toml");
+    let o = wsan(&[
+        "plan",
+        "--map",
+        open.to_str().expect("utf-8"),
+        "--from",
+        "10,10",
+        "--to",
+        "8,12",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    assert_eq!(v["path"], serde_json::json!([[10, 10], [9, 11], [8, 12]]));
+    assert_eq!(v["length"], 2.828427);
+}
+
+#[test]
+fn plan_works_on_every_config_and_every_moving_ai_map() {
+    for p in configs() {
+        for planner in ["paper", "astar"] {
+            let o = wsan(&[
+                "plan",
+                "--map",
+                p.to_str().expect("utf-8"),
+                "--from",
+                "2,2",
+                "--to",
+                "5,5",
+                "--planner",
+                planner,
+                "--json",
+            ]);
+            // [2,2] or [5,5] may be an obstacle on a map; that is exit 2, anything else exit 0.
+            assert!(
+                matches!(o.status.code(), Some(0) | Some(2)),
+                "{}: {}",
+                p.display(),
+                stderr(&o)
+            );
+        }
+        let o = wsan(&[
+            "plan",
+            "--map",
+            p.to_str().expect("utf-8"),
+            "--from",
+            "10,10",
+            "--to",
+            "12,12",
+        ]);
+        assert!(
+            o.status.code() == Some(0) || stderr(&o).contains("obstacle"),
+            "{}: {}",
+            p.display(),
+            stderr(&o)
+        );
+    }
+    let maps = root().join("../shared/data/movingai");
+    for (map, from, to) in [
+        ("arena.map", "4,2", "46,47"),
+        ("lak507d.map", "43,11", "43,11"),
+        ("rmtst01.map", "24,2", "23,4"),
+        ("maze512-32-9.map", "287,223", "10,393"),
+    ] {
+        let m = maps.join(map);
+        let o = wsan(&[
+            "plan",
+            "--map",
+            m.to_str().expect("utf-8"),
+            "--from",
+            from,
+            "--to",
+            to,
+            "--planner",
+            "astar",
+            "--json",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{map}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+        assert_eq!(v["reached"], true, "{map}");
+        let o = wsan(&[
+            "plan",
+            "--map",
+            m.to_str().expect("utf-8"),
+            "--from",
+            from,
+            "--to",
+            to,
+        ]);
+        assert!(
+            stdout(&o).contains("planner paper"),
+            "{map}: ascii picture and figures"
+        );
+    }
+}
+
+#[test]
+fn a_failed_plan_is_a_result() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = dir.path().join("pocket.toml");
+    std::fs::write(&p, "[grid]\nrows = 9\ncols = 9\nobstacles = [[3, 4], [3, 5], [3, 6], [4, 4], [4, 6], [5, 4], [5, 6]]\n").expect("write");
+    let o = wsan(&[
+        "plan",
+        "--map",
+        p.to_str().expect("utf-8"),
+        "--from",
+        "7,5",
+        "--to",
+        "1,5",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    assert_eq!(v["reached"], false);
+    assert_eq!(v["failure"], "livelock");
+    assert!(v["cycle"].as_array().is_some_and(|c| c.len() >= 2));
+    let o = wsan(&[
+        "plan",
+        "--map",
+        p.to_str().expect("utf-8"),
+        "--from",
+        "7,5",
+        "--to",
+        "1,5",
+    ]);
+    assert!(
+        stdout(&o).contains("not reached: livelock"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+/// `(file contents, expected message pieces)`: each must exit 2 with one line holding them all.
+fn bad_scenarios() -> Vec<(&'static str, String, Vec<&'static str>)> {
+    let base = "[grid]\nrows = 20\ncols = 20\n";
+    vec![
+        ("unknown key", "[grid]\nrows = 20\nobstacle = [[1, 1]]\n".into(), vec!["unknown key 'obstacle' in [grid]", ":3:1", "did you mean 'obstacles'?", "expected one of"]),
+        ("unknown table", "[radoi]\nloss = 0.1\n".into(), vec!["unknown key 'radoi'", ":1:", "did you mean 'radio'?"]),
+        ("wrong type", "[grid]\nrows = \"20\"\n".into(), vec!["invalid type: string \"20\"", ":2:8", "expected"]),
+        ("zero rows", "[grid]\nrows = 0\n".into(), vec!["invalid value 0 for 'grid.rows'", ":2:8", "at least 1"]),
+        ("negative cols", "[grid]\ncols = -3\n".into(), vec!["invalid value -3 for 'grid.cols'", ":2:8"]),
+        ("nan size", "[grid]\ncell_size_m = nan\n".into(), vec!["invalid value NaN for 'grid.cell_size_m'", ":2:15", "greater than 0"]),
+        ("negative size", "[grid]\ncell_size_m = -1.0\n".into(), vec!["'grid.cell_size_m'", "greater than 0"]),
+        ("zero hop latency", format!("{base}[radio]\nhop_latency_ms = 0\n"), vec!["'radio.hop_latency_ms'", ":5:18", "greater than 0"]),
+        ("negative duration", format!("{base}[sensors]\nsample_period_s = -1\n"), vec!["'sensors.sample_period_s'", "at least 0"]),
+        ("nan duration", format!("{base}[[actors]]\nextinguish_s_per_cell = nan\n"), vec!["'actors.0.extinguish_s_per_cell'", ":5:25"]),
+        ("loss above 1", format!("{base}[radio]\nloss = 1.5\n"), vec!["invalid value 1.5 for 'radio.loss'", "probability from 0 to 1"]),
+        ("negative link loss", format!("{base}[corners]\nlink_loss = -0.1\n"), vec!["'corners.link_loss'", "probability"]),
+        ("obstacle outside", "[grid]\nrows = 20\ncols = 20\nobstacles = [[4, 5], [21, 3]]\n".into(), vec!["cell [21, 3] of 'grid.obstacles.1' is outside the grid", ":4:22", "row in 1..=20"]),
+        ("duplicate obstacle", "[grid]\nrows = 5\ncols = 5\nobstacles = [[2, 2], [3, 3], [2, 2]]\n".into(), vec!["duplicate obstacle [2, 2]", ":4:30"]),
+        ("fire on obstacle", "[grid]\nrows = 5\ncols = 5\nobstacles = [[2, 2]]\n[fire]\nignitions = [{ cell = [2, 2] }]\n".into(), vec!["fire ignition [2, 2] is on an obstacle", ":6:"]),
+        ("fire outside", format!("{base}[fire]\nignitions = [{{ cell = [0, 3] }}]\n"), vec!["cell [0, 3] of 'fire.ignitions.0.cell' is outside the grid"]),
+        ("actor on obstacle", "[grid]\nrows = 5\ncols = 5\nobstacles = [[1, 1]]\n[[actors]]\nstart = [1, 1]\n".into(), vec!["actor 0 starts on an obstacle at [1, 1]", ":6:9"]),
+        ("centre on obstacle", "[grid]\nrows = 5\ncols = 5\nobstacles = [[3, 3]]\n".into(), vec!["actor 0 would start at the centre [3, 3], which is an obstacle", "set 'start'"]),
+        ("too large", "[grid]\nrows = 5000\ncols = 5000\n".into(), vec!["grid of 5000 x 5000 = 25000000 cells is too large to simulate", "at most 16777216 cells"]),
+        ("unknown planner", format!("{base}[[actors]]\nplanner = \"astra\"\n"), vec!["unknown value \"astra\"", ":5:11", "one of: paper, astar", "did you mean \"astar\"?"]),
+        ("model mismatch", format!("{base}[fire]\nspread_s = 5.0\n"), vec!["key 'fire.spread_s' does not apply to model = \"none\"", ":5:1"]),
+        ("radial without speed", format!("{base}[fire]\nmodel = \"radial\"\n"), vec!["missing key 'fire.speed_mps'"]),
+        ("wind too strong", format!("{base}[fire]\nmodel = \"automaton\"\nwind = {{ to_deg = 10.0, strength = 2.0 }}\n"), vec!["'fire.wind.strength'", "probability"]),
+        ("syntax error", "[grid\nrows = 3\n".into(), vec![":1:"]),
+        ("negative seed", "seed = -4\n".into(), vec!["invalid value -4 for 'seed'", ":1:8"]),
+        ("missing map", "[grid]\nmap = \"nowhere.map\"\n".into(), vec!["cannot read map 'nowhere.map': no such file", ":2:7"]),
+        ("bad map header", "[grid]\nmap = \"bad-header.map\"\n".into(), vec!["malformed map bad-header.map:1:6: bad header", ":2:7"]),
+        ("short map", "[grid]\nmap = \"short.map\"\n".into(), vec!["malformed map short.map:7", "fewer than its height 3"]),
+        ("short row", "[grid]\nmap = \"short-row.map\"\n".into(), vec!["malformed map short-row.map:6:3", "short row: 2 characters, expected width 3"]),
+        ("map size mismatch", "[grid]\nrows = 4\nmap = \"ok.map\"\n".into(), vec!["invalid value 4 for 'grid.rows'", "as in the map 'ok.map'"]),
+    ]
+}
+
+#[test]
+fn every_bad_scenario_is_exit_2_with_one_clear_line() {
+    let dir = tempfile::tempdir().expect("tmp");
+    std::fs::write(
+        dir.path().join("bad-header.map"),
+        "type grid\nheight 1\nwidth 1\nmap\n.\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("short.map"),
+        "type octile\nheight 3\nwidth 3\nmap\n...\n...\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("short-row.map"),
+        "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("ok.map"),
+        "type octile\nheight 2\nwidth 3\nmap\n...\n...\n",
+    )
+    .expect("write");
+    let cases = bad_scenarios();
+    assert!(cases.len() >= 20);
+    for (name, text, want) in cases {
+        let p = dir.path().join(format!("{}.toml", name.replace(' ', "-")));
+        std::fs::write(&p, &text).expect("write");
+        for args in [
+            vec!["run", p.to_str().expect("utf-8")],
+            vec![
+                "plan",
+                "--map",
+                p.to_str().expect("utf-8"),
+                "--from",
+                "1,1",
+                "--to",
+                "2,2",
+            ],
+        ] {
+            let o = wsan(&args);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+            assert!(stdout(&o).is_empty(), "{name}: nothing on stdout");
+            assert_eq!(err.lines().count(), 1, "{name}: one line, got {err:?}");
+            assert!(err.starts_with("wsan: error: "), "{name}: {err}");
+            assert!(!err.contains("panicked"), "{name}: {err}");
+            for w in &want {
+                assert!(err.contains(w), "{name}: expected {w:?} in {err:?}");
+            }
+            if want.iter().any(|w| w.starts_with(':')) {
+                assert!(
+                    err.contains(&format!("{}:", p.display())),
+                    "{name}: names the file: {err}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_arguments_are_exit_2_with_one_line() {
+    let paper = root().join("configs/paper-20x20.toml");
+    let paper = paper.to_str().expect("utf-8");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["run", "--sed", "3", paper],
+            "unexpected argument '--sed'",
+        ),
+        (
+            vec!["run", "/nonexistent/x.toml"],
+            "cannot read scenario '/nonexistent/x.toml': no such file",
+        ),
+        (
+            vec!["run", paper, "--seed", "-1"],
+            "invalid value '-1' for '--seed <SEED>'",
+        ),
+        (vec!["frobnicate"], "unrecognized subcommand 'frobnicate'"),
+        (
+            vec!["plan", "--map", paper, "--from", "0,5", "--to", "3,3"],
+            "invalid --from '0,5'",
+        ),
+        (
+            vec!["plan", "--map", paper, "--from", "10;10", "--to", "3,3"],
+            "expected ROW,COL",
+        ),
+        (
+            vec!["plan", "--map", paper, "--from", "10,10", "--to", "21,3"],
+            "goal [21, 3] is outside the 20 x 20 grid",
+        ),
+        (
+            vec!["plan", "--map", paper, "--from", "7,13", "--to", "3,3"],
+            "start [7, 13] is an obstacle",
+        ),
+        (
+            vec![
+                "plan",
+                "--map",
+                paper,
+                "--from",
+                "10,10",
+                "--to",
+                "3,3",
+                "--planner",
+                "bfs",
+            ],
+            "unknown planner 'bfs'",
+        ),
+        (
+            vec![
+                "plan",
+                "--map",
+                "/nonexistent.map",
+                "--from",
+                "1,1",
+                "--to",
+                "2,2",
+            ],
+            "cannot read map '/nonexistent.map'",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = wsan(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err:?}");
+        assert!(err.contains(want), "{args:?}: expected {want:?} in {err:?}");
+    }
+    assert_eq!(wsan(&["--help"]).status.code(), Some(0));
+    assert_eq!(wsan(&["--version"]).status.code(), Some(0));
+}
+
+#[test]
+fn verbose_flag_and_rust_log_turn_logs_on() {
+    let paper = root().join("configs/paper-20x20.toml");
+    let o = wsan(&["-v", "run", paper.to_str().expect("utf-8")]);
+    assert!(stderr(&o).contains("run finished"), "{}", stderr(&o));
+    let o = Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args(["run", paper.to_str().expect("utf-8")])
+        .env("RUST_LOG", "wsan_cli=info")
+        .output()
+        .expect("runs");
+    assert!(stderr(&o).contains("run finished"));
+}

@@ -3,9 +3,11 @@
 mod config_files;
 mod determinism;
 mod fire;
+mod golden;
 mod layering;
 mod movingai;
 mod paper_scenario;
 mod planners;
 mod radio_flood;
 mod robustness;
+mod trace;

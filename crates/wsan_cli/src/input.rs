@@ -5,17 +5,20 @@ use std::path::Path;
 
 use wsan_model::{Cell, Scenario};
 
-/// A command failure and its exit code: 2 for bad input.
+/// A command failure and its exit code: 2 for bad input, 1 for a failed check.
 #[derive(Debug)]
 pub enum CliError {
     /// Bad input: config, arguments, trace file.
     Input(String),
+    /// The command ran but a check failed.
+    Check(String),
 }
 
 impl CliError {
     pub fn code(&self) -> u8 {
         match self {
             CliError::Input(_) => 2,
+            CliError::Check(_) => 1,
         }
     }
 }
@@ -23,9 +26,21 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Input(m) => f.write_str(m),
+            CliError::Input(m) | CliError::Check(m) => f.write_str(m),
         }
     }
+}
+
+/// Reads and validates a trace file, naming it in the error.
+pub fn load_trace(path: &Path) -> Result<wsan_trace::Trace, CliError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        input(format_args!(
+            "cannot read trace '{}': {}",
+            path.display(),
+            io_reason(&e)
+        ))
+    })?;
+    wsan_trace::read(&bytes).map_err(|e| input(format_args!("{e} in trace '{}'", path.display())))
 }
 
 impl std::error::Error for CliError {}

@@ -25,6 +25,10 @@ enum Command {
     Run(cmd::run::Args),
     /// Plan one path on a scenario's grid or a Moving AI map.
     Plan(cmd::plan::Args),
+    /// Print a recorded run from its trace alone: summary and timeline.
+    Replay(cmd::replay::Args),
+    /// Re-run each trace's stored scenario and seed and compare event by event.
+    Verify(cmd::verify::Args),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +54,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(a) => cmd::run::run(a),
         Command::Plan(a) => cmd::plan::run(a),
+        Command::Replay(a) => cmd::replay::run(a),
+        Command::Verify(a) => cmd::verify::run(a),
     };
     match result {
         Ok(code) => code,

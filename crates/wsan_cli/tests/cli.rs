@@ -416,3 +416,221 @@ fn verbose_flag_and_rust_log_turn_logs_on() {
         .expect("runs");
     assert!(stderr(&o).contains("run finished"));
 }
+
+#[test]
+fn trace_replay_and_verify_end_to_end() {
+    let dir = tempfile::tempdir().expect("tmp");
+    for p in configs() {
+        let out = dir.path().join("t.mcap");
+        let run = wsan(&[
+            "run",
+            p.to_str().expect("utf-8"),
+            "--json",
+            "--trace",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{}: {}",
+            p.display(),
+            stderr(&run)
+        );
+        assert!(!dir.path().join("t.mcap.partial").exists());
+        let replay = wsan(&["replay", out.to_str().expect("utf-8"), "--json"]);
+        assert_eq!(replay.status.code(), Some(0), "{}", stderr(&replay));
+        assert_eq!(
+            stdout(&replay),
+            stdout(&run),
+            "{}: replay --json prints what run --json printed",
+            p.display()
+        );
+        let v = wsan(&["verify", out.to_str().expect("utf-8")]);
+        assert_eq!(v.status.code(), Some(0), "{}", stderr(&v));
+        let text = wsan(&[
+            "replay",
+            out.to_str().expect("utf-8"),
+            "--topic",
+            "actors,ignition",
+            "--from",
+            "0",
+            "--to",
+            "100000",
+        ]);
+        assert_eq!(text.status.code(), Some(0));
+        assert!(stdout(&text).contains("timeline of"), "{}", stdout(&text));
+        assert!(!stdout(&text).contains("/radio/"), "filtered by topic");
+    }
+}
+
+#[test]
+fn golden_traces_verify() {
+    let mut traces: Vec<String> = std::fs::read_dir(root().join("traces"))
+        .expect("traces/")
+        .map(|e| e.expect("entry").path().display().to_string())
+        .filter(|p| p.ends_with(".mcap"))
+        .collect();
+    traces.sort();
+    assert!(traces.len() >= 4);
+    let mut args = vec!["verify"];
+    args.extend(traces.iter().map(String::as_str));
+    let o = wsan(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), traces.len());
+}
+
+#[test]
+fn verify_exits_1_naming_the_first_difference() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("t.mcap");
+    let paper = root().join("configs/paper-20x20.toml");
+    assert_eq!(
+        wsan(&[
+            "run",
+            paper.to_str().expect("utf-8"),
+            "--trace",
+            out.to_str().expect("utf-8")
+        ])
+        .status
+        .code(),
+        Some(0)
+    );
+    let trace = wsan_trace::read(&std::fs::read(&out).expect("read")).expect("valid");
+    let meta = wsan_trace::RunMeta {
+        scenario: trace
+            .meta
+            .scenario
+            .replace("link_latency_ms = 10.0", "link_latency_ms = 11.0"),
+        ..trace.meta.clone()
+    };
+    let tampered = dir.path().join("tampered.mcap");
+    let bytes =
+        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
+            .expect("writes")
+            .into_inner();
+    std::fs::write(&tampered, bytes).expect("write");
+    let o = wsan(&[
+        "verify",
+        out.to_str().expect("utf-8"),
+        tampered.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("tampered.mcap: message"), "{err}");
+    assert!(
+        err.contains("on /radio/delivery at 0.030000000 s differs: recorded 30000000 ns"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_trace_files_are_exit_2() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let good = dir.path().join("good.mcap");
+    let paper = root().join("configs/paper-20x20.toml");
+    assert_eq!(
+        wsan(&[
+            "run",
+            paper.to_str().expect("utf-8"),
+            "--trace",
+            good.to_str().expect("utf-8")
+        ])
+        .status
+        .code(),
+        Some(0)
+    );
+    let bytes = std::fs::read(&good).expect("read");
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        (
+            "not-mcap.mcap",
+            b"PK\x03\x04 a zip file".to_vec(),
+            "not an MCAP file",
+        ),
+        ("empty.mcap", Vec::new(), "not an MCAP file"),
+        (
+            "truncated.mcap",
+            bytes[..bytes.len() / 2].to_vec(),
+            "truncated",
+        ),
+        (
+            "flipped.mcap",
+            {
+                let mut b = bytes.clone();
+                let i = b.len() / 3;
+                b[i] ^= 0x40;
+                b
+            },
+            "corrupt at byte",
+        ),
+        (
+            "no-footer.mcap",
+            bytes[..bytes.len() - 20].to_vec(),
+            "trace",
+        ),
+    ];
+    for (name, content, want) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, content).expect("write");
+        for cmd in ["replay", "verify"] {
+            let o = wsan(&[cmd, p.to_str().expect("utf-8")]);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{cmd} {name}: {err}");
+            assert_eq!(err.lines().count(), 1, "{cmd} {name}: {err}");
+            assert!(
+                err.contains(want) && err.contains(name),
+                "{cmd} {name}: {err}"
+            );
+        }
+    }
+    let o = wsan(&[
+        "replay",
+        good.to_str().expect("utf-8"),
+        "--topic",
+        "nonsense",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown topic 'nonsense'"));
+    let o = wsan(&["replay", "/nonexistent.mcap"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot read trace '/nonexistent.mcap': no such file"));
+}
+
+#[test]
+fn a_killed_run_leaves_no_complete_looking_trace() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let scn = dir.path().join("big.toml");
+    std::fs::write(
+        &scn,
+        "[grid]\nrows = 600\ncols = 600\n[fire]\nignitions = [{ cell = [151, 151] }]\n[sensors]\nsample_period_s = 0\nalarm = \"every-cell\"\n[radio]\nhop_latency_ms = 1.0\n",
+    )
+    .expect("write");
+    let out = dir.path().join("big.mcap");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args([
+            "run",
+            scn.to_str().expect("utf-8"),
+            "--trace",
+            out.to_str().expect("utf-8"),
+        ])
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    child.kill().expect("kill -9");
+    let _ = child.wait();
+    assert!(
+        !out.exists(),
+        "a killed run must not leave {}",
+        out.display()
+    );
+    let partial = dir.path().join("big.mcap.partial");
+    if partial.exists() {
+        let o = wsan(&["replay", partial.to_str().expect("utf-8")]);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "a partial trace is refused: {}",
+            stderr(&o)
+        );
+    }
+}

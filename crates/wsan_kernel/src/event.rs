@@ -166,8 +166,9 @@ impl Event<'_> {
 
 /// Receives every event of a run, in order.
 pub trait Observer {
-    /// Called once before the first event, with the run's layout.
-    fn start(&mut self, _layout: &Layout) {}
+    /// Called once before the first event, with the run's layout and which cells hold fuel
+    /// (row-major; obstacles never do).
+    fn start(&mut self, _layout: &Layout, _fuel: &[bool]) {}
     /// One event at virtual time `t`.
     fn event(&mut self, t: SimTime, ev: &Event<'_>);
 }
@@ -247,9 +248,9 @@ impl Observer for NullObserver {
 pub struct Tee<'a, A: Observer + ?Sized, B: Observer + ?Sized>(pub &'a mut A, pub &'a mut B);
 
 impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
-    fn start(&mut self, layout: &Layout) {
-        self.0.start(layout);
-        self.1.start(layout);
+    fn start(&mut self, layout: &Layout, fuel: &[bool]) {
+        self.0.start(layout, fuel);
+        self.1.start(layout, fuel);
     }
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         self.0.event(t, ev);

@@ -234,7 +234,14 @@ impl<'s> Kernel<'s> {
     }
 
     async fn main<O: Observer + ?Sized>(&mut self, obs: &mut O) -> RunStats {
-        obs.start(&self.layout);
+        let fuel: Vec<bool> = self
+            .shared
+            .fire
+            .borrow()
+            .iter()
+            .map(|f| f & FUEL != 0)
+            .collect();
+        obs.start(&self.layout, &fuel);
         self.schedule_fire();
         let until = self.scn.run.until_ns;
         let mut end = 0;

@@ -7,7 +7,7 @@ use wsan_plan::path_length;
 use crate::event::{Event, Layout, Node, Observer};
 
 /// Rows and columns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct GridSize {
     /// Rows.
     pub rows: u32,
@@ -16,7 +16,7 @@ pub struct GridSize {
 }
 
 /// A cell and a time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct CellTime {
     /// The cell.
     pub cell: Cell,
@@ -25,7 +25,7 @@ pub struct CellTime {
 }
 
 /// Bounding box of every cell that ever burned.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Extent {
     /// Smallest row.
     pub min_row: u32,
@@ -38,7 +38,7 @@ pub struct Extent {
 }
 
 /// What the fire did.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FireSummary {
     /// The scenario's ignitions that took (a cell without fuel does not ignite).
     pub ignitions: Vec<CellTime>,
@@ -55,7 +55,9 @@ pub struct FireSummary {
 }
 
 /// Radio traffic.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 pub struct Messages {
     /// Transmissions: a broadcast is one; a corner's forward is one per actor link.
     pub sent: u64,
@@ -68,7 +70,7 @@ pub struct Messages {
 }
 
 /// What happened to the alarms.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Alarms {
     /// Detections by sensors.
     pub detections: u64,
@@ -86,7 +88,7 @@ pub struct Alarms {
 }
 
 /// What one actor did.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ActorSummary {
     /// Actor index.
     pub id: u32,
@@ -117,7 +119,7 @@ pub struct ActorSummary {
 }
 
 /// The run summary.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Summary {
     /// The seed the run used.
     pub seed: u64,
@@ -244,7 +246,7 @@ impl SummaryObserver {
 }
 
 impl Observer for SummaryObserver {
-    fn start(&mut self, layout: &Layout) {
+    fn start(&mut self, layout: &Layout, _fuel: &[bool]) {
         self.layout = Some(*layout);
     }
 

@@ -1,1 +1,105 @@
-//! placeholder
+//! MCAP traces of wsan runs: record every event, read a trace back with every check, replay
+//! its timeline and verify it against a fresh run.
+//!
+//! - [`recorder`]: [`Recorder`] (an observer) and [`record_to_file`] (temp file, then rename).
+//! - [`topics`]: one topic per event kind, JSON messages with schemas generated from the types.
+//! - [`view`]: the Foxglove `foxglove.Grid` and `foxglove.SceneUpdate` view topics.
+//! - [`reader`]: [`read`] validates CRCs, footer and the `wsan.run` record.
+//! - [`replay`]: a readable timeline; [`verify`]: re-run and compare message by message;
+//!   [`digest`]: canonical one-line-per-message text for golden tests.
+//!
+//! ```
+//! use wsan_model::Scenario;
+//! use wsan_trace::{read, record_run, RunMeta};
+//! let text = "[grid]\nrows = 4\ncols = 4\n[fire]\nignitions = [{ cell = [1, 1] }]\n";
+//! let scn = Scenario::from_toml_str(text, "demo.toml")?;
+//! let meta = RunMeta::new(text, "demo.toml", &scn, 7);
+//! let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
+//! let trace = read(&out.into_inner())?;
+//! assert_eq!(trace.meta.seed, 7);
+//! assert!(wsan_trace::verify(&trace)?.is_none());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod digest;
+pub mod reader;
+pub mod recorder;
+pub mod replay;
+pub mod topics;
+pub mod verify;
+pub mod view;
+
+pub use reader::{read, Trace, TraceMessage};
+pub use recorder::{
+    record_run, record_to_file, write_messages, Recorder, RunMeta, FORMAT_VERSION,
+    LOG_TIME_OFFSET_NS,
+};
+pub use topics::Topic;
+pub use verify::{verify, Mismatch};
+
+/// Why a trace could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum TraceError {
+    /// The file does not start with the MCAP magic.
+    #[error("not an MCAP file (no MCAP magic at byte 0)")]
+    NotMcap,
+    /// The file ends before its footer.
+    #[error("truncated: the file ends at byte {len}, before its footer and end magic")]
+    Truncated {
+        /// File length.
+        len: usize,
+    },
+    /// A CRC, a record or the layout is wrong.
+    #[error("corrupt at byte {offset}: {reason}")]
+    Corrupt {
+        /// Byte offset at or just after the fault.
+        offset: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A valid MCAP file that is not a wsan trace.
+    #[error("not a wsan trace: an MCAP file without the 'wsan.run' metadata record")]
+    NotWsan,
+    /// Written by a newer wsan.
+    #[error("trace format version {found} is newer than this wsan reads (up to {supported})")]
+    NewerFormat {
+        /// The file's version.
+        found: u32,
+        /// Ours.
+        supported: u32,
+    },
+    /// A `wsan.run` field is missing or wrong.
+    #[error("bad '{key}' in the 'wsan.run' metadata: {reason}")]
+    BadMeta {
+        /// The field.
+        key: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A message's JSON does not fit its topic.
+    #[error("bad message on {topic} at {time_ns} ns: {reason}")]
+    BadMessage {
+        /// The topic.
+        topic: &'static str,
+        /// Its time.
+        time_ns: u64,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The stored scenario no longer parses.
+    #[error("the trace's stored scenario is invalid: {0}")]
+    Scenario(#[from] wsan_model::ConfigError),
+    /// Writing failed.
+    #[error("cannot write the trace: {0}")]
+    Write(String),
+    /// The file system failed.
+    #[error("cannot write the trace: {0}")]
+    Io(String),
+}
+
+impl From<mcap::McapError> for TraceError {
+    fn from(e: mcap::McapError) -> Self {
+        TraceError::Write(e.to_string())
+    }
+}

@@ -1,4 +1,6 @@
 //! One module per command, each a thin wrapper over library calls.
 
 pub mod plan;
+pub mod replay;
 pub mod run;
+pub mod verify;

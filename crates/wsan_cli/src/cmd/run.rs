@@ -18,15 +18,30 @@ pub struct Args {
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
+    /// Record the run to this MCAP file (written to FILE.partial, renamed when complete).
+    #[arg(long, value_name = "OUT.mcap")]
+    trace: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
-    let (scn, _text) = load_scenario(&a.scenario)?;
+    let (scn, text) = load_scenario(&a.scenario)?;
     let seed = a.seed.unwrap_or(scn.seed);
-    let mut obs = SummaryObserver::new(&scn, seed);
-    let stats = wsan_kernel::run(&scn, seed, &mut obs).map_err(input)?;
-    tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, end_ns = stats.end_ns, "run finished");
-    let summary = obs.finish();
+    let summary = match &a.trace {
+        Some(out) => {
+            let meta =
+                wsan_trace::RunMeta::new(&text, &a.scenario.display().to_string(), &scn, seed);
+            let (summary, messages) =
+                wsan_trace::record_to_file(&scn, &meta, out).map_err(input)?;
+            tracing::info!(target: "wsan_cli", messages, trace = %out.display(), "trace written");
+            summary
+        }
+        None => {
+            let mut obs = SummaryObserver::new(&scn, seed);
+            let stats = wsan_kernel::run(&scn, seed, &mut obs).map_err(input)?;
+            tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, end_ns = stats.end_ns, "run finished");
+            obs.finish()
+        }
+    };
     if a.json {
         println!("{}", report::summary_json(&summary));
     } else {

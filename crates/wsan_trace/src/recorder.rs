@@ -1,0 +1,361 @@
+//! Recording a run to MCAP: an [`Observer`] that writes every event as a JSON message.
+
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+
+use base64::Engine as _;
+use wsan_kernel::{Event, Layout, Observer, Summary, SummaryObserver, Tee};
+use wsan_model::{Cell, Scenario, SimTime, TraceDetail};
+
+use crate::topics::{encode, ActorStart, RunStart, Topic};
+use crate::view::{grid_message, scene_message, ViewState};
+use crate::TraceError;
+
+/// The trace format version this build writes (and the newest it reads).
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Every message's `log_time` is virtual time plus this, so none is 0 (read as "no time").
+pub const LOG_TIME_OFFSET_NS: u64 = 1;
+
+/// Target uncompressed chunk size: a crash loses at most about this much.
+pub const CHUNK_SIZE: u64 = 256 * 1024;
+
+/// Name of the metadata record that makes a file a wsan trace.
+pub const RUN_METADATA: &str = "wsan.run";
+
+/// What a trace needs to re-run itself: the exact scenario text and the files it names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunMeta {
+    /// The scenario text, byte for byte.
+    pub scenario: String,
+    /// The scenario's path as the user gave it.
+    pub scenario_path: String,
+    /// The seed of the run.
+    pub seed: u64,
+    /// Files the scenario names (`grid.map`, `fire.fuel_map`), by the name written in it.
+    pub files: BTreeMap<String, String>,
+    /// The wsan version that wrote the trace.
+    pub wsan_version: String,
+    /// The trace format version.
+    pub format_version: u32,
+}
+
+impl RunMeta {
+    /// The metadata of a run of `scn` (parsed from `text` at `path`) with `seed`.
+    pub fn new(text: &str, path: &str, scn: &Scenario, seed: u64) -> Self {
+        let mut files = BTreeMap::new();
+        if let Some(m) = &scn.map {
+            files.insert(m.path.clone(), m.text.clone());
+        }
+        if let wsan_model::FireModel::Automaton(a) = &scn.fire.model {
+            if let wsan_model::Fuel::Map { source, .. } = &a.fuel {
+                files.insert(source.path.clone(), source.text.clone());
+            }
+        }
+        Self {
+            scenario: text.to_string(),
+            scenario_path: path.to_string(),
+            seed,
+            files,
+            wsan_version: env!("CARGO_PKG_VERSION").to_string(),
+            format_version: FORMAT_VERSION,
+        }
+    }
+
+    /// As the `wsan.run` metadata map.
+    pub fn to_map(&self) -> BTreeMap<String, String> {
+        let mut m = BTreeMap::new();
+        m.insert("format_version".into(), self.format_version.to_string());
+        m.insert("wsan_version".into(), self.wsan_version.clone());
+        m.insert("seed".into(), self.seed.to_string());
+        m.insert("scenario".into(), self.scenario.clone());
+        m.insert("scenario_path".into(), self.scenario_path.clone());
+        m.insert("log_time_offset_ns".into(), LOG_TIME_OFFSET_NS.to_string());
+        for (name, text) in &self.files {
+            m.insert(format!("file:{name}"), text.clone());
+        }
+        m
+    }
+
+    /// Parses the scenario again, its files served from the trace.
+    pub fn scenario(&self) -> Result<Scenario, wsan_model::ConfigError> {
+        let mut load = |p: &str| {
+            self.files
+                .get(p)
+                .cloned()
+                .ok_or_else(|| format!("'{p}' is not stored in the trace"))
+        };
+        Scenario::from_toml_str_with(&self.scenario, &self.scenario_path, &mut load)
+    }
+}
+
+/// Opens an MCAP writer with the pinned options (library string, chunk size, single-threaded
+/// zstd: byte-identical output), writes the `wsan.run` metadata, and adds every channel.
+fn open<W: Write + Seek>(
+    out: W,
+    meta: &RunMeta,
+) -> Result<(mcap::Writer<W>, Vec<u16>), TraceError> {
+    let opts = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_threads(0)
+        .chunk_size(Some(CHUNK_SIZE))
+        .library(format!("wsan {}", meta.wsan_version))
+        .profile("wsan");
+    let mut w = opts.create(out)?;
+    w.write_metadata(&mcap::records::Metadata {
+        name: RUN_METADATA.into(),
+        metadata: meta.to_map(),
+    })?;
+    let mut ids = Vec::with_capacity(Topic::ALL.len());
+    for t in Topic::ALL {
+        let schema = w.add_schema(t.schema_name(), "jsonschema", &t.schema())?;
+        ids.push(w.add_channel(schema, t.name(), "json", &BTreeMap::new())?);
+    }
+    Ok((w, ids))
+}
+
+/// Writes a run as MCAP. Use it as an observer, then call [`Recorder::finish`].
+pub struct Recorder<W: Write + Seek> {
+    writer: mcap::Writer<W>,
+    channels: Vec<u16>,
+    seqs: Vec<u32>,
+    detail: TraceDetail,
+    frame_ns: SimTime,
+    buf: Vec<u8>,
+    view: Option<ViewState>,
+    obstacles: Vec<bool>,
+    starts: Vec<Cell>,
+    planners: Vec<String>,
+    cell_size_m: f64,
+    dirty_since: Option<SimTime>,
+    last_t: SimTime,
+    error: Option<TraceError>,
+    messages: u64,
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Starts a trace: header, the `wsan.run` metadata, schemas and channels.
+    pub fn new(out: W, meta: &RunMeta, scn: &Scenario) -> Result<Self, TraceError> {
+        let (writer, channels) = open(out, meta)?;
+        let g = &scn.grid;
+        Ok(Self {
+            writer,
+            channels,
+            seqs: vec![0; Topic::ALL.len()],
+            detail: scn.trace.detail,
+            frame_ns: scn.trace.frame_interval_ns,
+            buf: Vec::with_capacity(256),
+            view: None,
+            obstacles: (0..g.len()).map(|i| g.is_blocked(g.cell(i))).collect(),
+            starts: scn.actors.iter().map(|a| a.start).collect(),
+            planners: scn
+                .actors
+                .iter()
+                .map(|a| a.planner.name().to_string())
+                .collect(),
+            cell_size_m: scn.cell_size_m,
+            dirty_since: None,
+            last_t: 0,
+            error: None,
+            messages: 0,
+        })
+    }
+
+    fn write(&mut self, topic: Topic, t: SimTime, data: &[u8]) {
+        if self.error.is_some() {
+            return;
+        }
+        let i = topic.index();
+        let header = mcap::records::MessageHeader {
+            channel_id: self.channels[i],
+            sequence: self.seqs[i],
+            log_time: t + LOG_TIME_OFFSET_NS,
+            publish_time: t + LOG_TIME_OFFSET_NS,
+        };
+        self.seqs[i] = self.seqs[i].wrapping_add(1);
+        self.messages += 1;
+        if let Err(e) = self.writer.write_to_known_channel(&header, data) {
+            self.error = Some(e.into());
+        }
+    }
+
+    fn frame(&mut self, t: SimTime) {
+        if let Some(v) = &self.view {
+            let msg = grid_message(v, t);
+            self.write(Topic::ViewGrid, t, &msg);
+        }
+        self.dirty_since = None;
+    }
+
+    /// Ends the trace with the run summary and returns the writer and the message count.
+    pub fn finish(mut self, summary: &Summary) -> Result<(W, u64), TraceError> {
+        let t = self.last_t.max(summary.end_ns);
+        if self.dirty_since.is_some() {
+            self.frame(t);
+        }
+        let json = serde_json::to_vec(summary).map_err(|e| TraceError::Write(e.to_string()))?;
+        self.write(Topic::Summary, t, &json);
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.writer.finish()?;
+        Ok((self.writer.into_inner(), self.messages))
+    }
+}
+
+impl<W: Write + Seek> Observer for Recorder<W> {
+    fn start(&mut self, layout: &Layout, fuel: &[bool]) {
+        let mut bits = vec![0u8; fuel.len().div_ceil(8)];
+        for (i, f) in fuel.iter().enumerate() {
+            if *f {
+                bits[i / 8] |= 1 << (i % 8);
+            }
+        }
+        let obstacles: Vec<Cell> = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| **b)
+            .map(|(i, _)| layout.cell(i as u32))
+            .collect();
+        let start = RunStart {
+            rows: layout.rows,
+            cols: layout.cols,
+            cell_size_m: self.cell_size_m,
+            obstacles,
+            fuel: base64::engine::general_purpose::STANDARD.encode(&bits),
+            actors: self
+                .starts
+                .iter()
+                .zip(&self.planners)
+                .map(|(s, p)| ActorStart {
+                    start: *s,
+                    planner: p.clone(),
+                })
+                .collect(),
+            detail: match self.detail {
+                TraceDetail::Full => "full",
+                TraceDetail::FirstCopies => "first-copies",
+                TraceDetail::Off => "off",
+            }
+            .into(),
+            frame_interval_ns: self.frame_ns,
+        };
+        match serde_json::to_vec(&start) {
+            Ok(json) => self.write(Topic::Start, 0, &json),
+            Err(e) => self.error = Some(TraceError::Write(e.to_string())),
+        }
+        self.view = Some(ViewState::new(
+            layout,
+            self.cell_size_m,
+            fuel,
+            &self.obstacles,
+            &self.starts,
+        ));
+        self.frame(0);
+        if !self.starts.is_empty() {
+            if let Some(v) = &self.view {
+                let msg = scene_message(v, 0);
+                self.write(Topic::ViewScene, 0, &msg);
+            }
+        }
+    }
+
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        // A frame shows the forest after every event up to its boundary: emit it once the
+        // first later event arrives.
+        if let Some(since) = self.dirty_since {
+            let boundary = since.div_ceil(self.frame_ns).saturating_mul(self.frame_ns);
+            if boundary < t {
+                self.frame(boundary);
+            }
+        }
+        self.last_t = t;
+        let mut buf = std::mem::take(&mut self.buf);
+        if let Some(topic) = encode(ev, &mut buf) {
+            if topic.recorded(self.detail) {
+                self.write(topic, t, &buf);
+            }
+        }
+        self.buf = buf;
+        let (grid, scene) = self.view.as_mut().map_or((false, false), |v| v.apply(ev));
+        if scene {
+            if let Some(v) = &self.view {
+                let msg = scene_message(v, t);
+                self.write(Topic::ViewScene, t, &msg);
+            }
+        }
+        if grid && self.dirty_since.is_none() {
+            self.dirty_since = Some(t);
+        }
+    }
+}
+
+/// Runs `scn` with `seed`, recording to `out`; returns the summary, the writer and the
+/// number of messages.
+pub fn record_run<W: Write + Seek>(
+    scn: &Scenario,
+    meta: &RunMeta,
+    out: W,
+) -> Result<(Summary, W, u64), TraceError> {
+    let mut rec = Recorder::new(out, meta, scn)?;
+    let mut sum = SummaryObserver::new(scn, meta.seed);
+    wsan_kernel::run(scn, meta.seed, &mut Tee(&mut sum, &mut rec))
+        .map_err(|e| TraceError::Write(e.to_string()))?;
+    let summary = sum.finish();
+    let (w, n) = rec.finish(&summary)?;
+    Ok((summary, w, n))
+}
+
+/// Records a run into `path` safely: written to `path.partial`, flushed and synced, then
+/// renamed; on any failure the partial file is removed. A run killed midway leaves only a
+/// `.partial` file without an MCAP footer, which no reader takes for a complete trace.
+pub fn record_to_file(
+    scn: &Scenario,
+    meta: &RunMeta,
+    path: &std::path::Path,
+) -> Result<(Summary, u64), TraceError> {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = std::path::PathBuf::from(partial);
+    let io = |e: std::io::Error| TraceError::Io(format!("{}: {e}", partial.display()));
+    let result = (|| {
+        let file = std::fs::File::create(&partial).map_err(io)?;
+        let (summary, w, n) =
+            record_run(scn, meta, std::io::BufWriter::with_capacity(1 << 20, file))?;
+        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        drop(file);
+        std::fs::rename(&partial, path)
+            .map_err(|e| TraceError::Io(format!("{}: {e}", path.display())))?;
+        Ok((summary, n))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    result
+}
+
+/// Writes `messages` under `meta` as a trace, with the recorder's options: for tools that
+/// filter or re-stamp a trace, and for tests that need a trace which lies about its run.
+pub fn write_messages<W: Write + Seek>(
+    meta: &RunMeta,
+    messages: &[crate::TraceMessage],
+    out: W,
+) -> Result<W, TraceError> {
+    let (mut w, ids) = open(out, meta)?;
+    let mut seqs = vec![0u32; Topic::ALL.len()];
+    for m in messages {
+        let i = m.topic.index();
+        let header = mcap::records::MessageHeader {
+            channel_id: ids[i],
+            sequence: seqs[i],
+            log_time: m.time_ns + LOG_TIME_OFFSET_NS,
+            publish_time: m.time_ns + LOG_TIME_OFFSET_NS,
+        };
+        seqs[i] = seqs[i].wrapping_add(1);
+        w.write_to_known_channel(&header, &m.data)?;
+    }
+    w.finish()?;
+    Ok(w.into_inner())
+}

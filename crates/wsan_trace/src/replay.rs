@@ -1,0 +1,267 @@
+//! Replaying a trace: a readable timeline from the messages alone.
+
+use serde::de::DeserializeOwned;
+use wsan_kernel::{Layout, Node};
+
+use crate::reader::{Trace, TraceMessage};
+use crate::topics::*;
+use crate::TraceError;
+
+/// Which messages a timeline shows.
+#[derive(Clone, Debug, Default)]
+pub struct Filter {
+    /// Topic names or prefixes (`/actors`, `/radio/loss`) or last segments (`move`); empty: all
+    /// but the view topics.
+    pub topics: Vec<String>,
+    /// Earliest time shown, ns.
+    pub from_ns: Option<u64>,
+    /// Latest time shown, ns.
+    pub to_ns: Option<u64>,
+}
+
+/// Whether topic `name` is selected by `pattern`: the name itself, a group (`/actors` or
+/// `actors`) or its last segment (`move`).
+fn selects(pattern: &str, name: &str) -> bool {
+    let p = pattern.trim_end_matches('/');
+    let p = if p.starts_with('/') {
+        p.to_string()
+    } else {
+        format!("/{p}")
+    };
+    name == p || name.starts_with(&format!("{p}/")) || name.rsplit('/').next() == Some(pattern)
+}
+
+impl Filter {
+    fn shows(&self, m: &TraceMessage) -> bool {
+        let name = m.topic.name();
+        let topic_ok = if self.topics.is_empty() {
+            !matches!(m.topic, Topic::ViewGrid | Topic::ViewScene)
+        } else {
+            self.topics.iter().any(|t| selects(t, name))
+        };
+        topic_ok
+            && self.from_ns.is_none_or(|f| m.time_ns >= f)
+            && self.to_ns.is_none_or(|t| m.time_ns <= t)
+    }
+}
+
+/// Whether `s` names a topic or a group of topics.
+pub fn known_topic_filter(s: &str) -> bool {
+    Topic::ALL.iter().any(|t| selects(s, t.name()))
+}
+
+fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
+    serde_json::from_slice(&m.data).map_err(|e| TraceError::BadMessage {
+        topic: m.topic.name(),
+        time_ns: m.time_ns,
+        reason: e.to_string(),
+    })
+}
+
+/// The layout recorded in the trace's `/run/start` message.
+pub fn start(trace: &Trace) -> Result<RunStart, TraceError> {
+    let first = trace
+        .messages
+        .first()
+        .ok_or(TraceError::Truncated { len: 0 })?;
+    parse(first)
+}
+
+const CORNERS: [&str; 4] = ["top-left", "top-right", "bottom-left", "bottom-right"];
+
+fn node(layout: &Layout, id: u32) -> String {
+    match layout.node(id) {
+        Some(Node::Sensor(c)) => format!("sensor {c}"),
+        Some(Node::Corner(k)) => format!("corner {}", CORNERS[k as usize]),
+        Some(Node::Actor(a)) => format!("actor {a}"),
+        None => format!("node {id}"),
+    }
+}
+
+/// One readable line for a message.
+pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError> {
+    Ok(match m.topic {
+        Topic::Start => {
+            let s: RunStart = parse(m)?;
+            format!(
+                "run starts: {} x {} grid, {} obstacles, {} actors (detail {}, frames every {:.3} s)",
+                s.rows,
+                s.cols,
+                s.obstacles.len(),
+                s.actors.len(),
+                s.detail,
+                s.frame_interval_ns as f64 / 1e9
+            )
+        }
+        Topic::Ignition => format!("{} ignites", parse::<CellEvent>(m)?.cell),
+        Topic::BurnOut => format!("{} burns out", parse::<CellEvent>(m)?.cell),
+        Topic::SensorDied => format!("sensor {} dies in the fire", parse::<CellEvent>(m)?.cell),
+        Topic::Detection => {
+            let d: Detection = parse(m)?;
+            format!(
+                "sensor {} detects fire{}",
+                d.cell,
+                if d.raised {
+                    " and raises an alarm"
+                } else {
+                    " (no new alarm: policy)"
+                }
+            )
+        }
+        Topic::Transmit => {
+            let t: Transmit = parse(m)?;
+            match t.to {
+                None => format!("{} broadcasts alarm {}", node(layout, t.from), t.alarm),
+                Some(to) => format!(
+                    "{} sends alarm {} to {}",
+                    node(layout, t.from),
+                    t.alarm,
+                    node(layout, to)
+                ),
+            }
+        }
+        Topic::Delivery => {
+            let c: Copy = parse(m)?;
+            format!(
+                "{} gets alarm {} from {}",
+                node(layout, c.to),
+                c.alarm,
+                node(layout, c.from)
+            )
+        }
+        Topic::Duplicate => {
+            let c: Copy = parse(m)?;
+            format!(
+                "{} gets a duplicate of alarm {} from {}",
+                node(layout, c.to),
+                c.alarm,
+                node(layout, c.from)
+            )
+        }
+        Topic::Loss => {
+            let c: Copy = parse(m)?;
+            format!(
+                "copy of alarm {} from {} to {} is lost",
+                c.alarm,
+                node(layout, c.from),
+                node(layout, c.to)
+            )
+        }
+        Topic::CornerForward => {
+            let c: CornerForward = parse(m)?;
+            format!(
+                "corner {} forwards alarm {}",
+                CORNERS.get(c.corner as usize).unwrap_or(&"?"),
+                c.alarm
+            )
+        }
+        Topic::ActorAlarm => {
+            let a: ActorAlarm = parse(m)?;
+            format!(
+                "actor {} receives alarm {}{}",
+                a.actor,
+                a.alarm,
+                if a.accepted {
+                    ""
+                } else {
+                    " (another actor starts nearer)"
+                }
+            )
+        }
+        Topic::Plan => {
+            let p: PlanMsg = parse(m)?;
+            let goal = if p.goal == "home" { "home" } else { "the fire" };
+            format!(
+                "actor {} plans from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
+                p.actor,
+                p.from,
+                p.to,
+                p.planner,
+                p.moves,
+                p.length,
+                match &p.detail {
+                    None => String::new(),
+                    Some(d) => format!(" — fails: {d}"),
+                }
+            )
+        }
+        Topic::Move => {
+            let v: Move = parse(m)?;
+            format!("actor {} moves {} -> {}", v.actor, v.from, v.to)
+        }
+        Topic::ExtinguishStart => {
+            let a: ActorCell = parse(m)?;
+            format!("actor {} starts putting out {}", a.actor, a.cell)
+        }
+        Topic::Extinguished => {
+            let a: ActorCell = parse(m)?;
+            format!("actor {} has put out {}", a.actor, a.cell)
+        }
+        Topic::Returned => {
+            let a: ActorCell = parse(m)?;
+            format!("actor {} is back at {}", a.actor, a.cell)
+        }
+        Topic::Finished => {
+            let f: Finished = parse(m)?;
+            let mut s = "run ends".to_string();
+            if f.cut_short {
+                s.push_str(", stopped by run.until_s");
+            }
+            if !f.isolated_corners.is_empty() {
+                let names: Vec<&str> = f
+                    .isolated_corners
+                    .iter()
+                    .filter_map(|k| CORNERS.get(*k as usize).copied())
+                    .collect();
+                s.push_str(&format!("; isolated corners: {}", names.join(", ")));
+            }
+            s
+        }
+        Topic::Summary => {
+            let _: wsan_kernel::Summary = parse(m)?;
+            "summary".to_string()
+        }
+        Topic::ViewGrid => {
+            let v: serde_json::Value = parse(m)?;
+            format!("view frame ({} columns)", v["column_count"])
+        }
+        Topic::ViewScene => {
+            let v: serde_json::Value = parse(m)?;
+            format!(
+                "scene update ({} entities)",
+                v["entities"].as_array().map_or(0, Vec::len)
+            )
+        }
+    })
+}
+
+/// The timeline lines the filter shows, after checking that every message parses.
+pub fn timeline(trace: &Trace, filter: &Filter) -> Result<Vec<String>, TraceError> {
+    let s = start(trace)?;
+    let layout = Layout {
+        rows: s.rows,
+        cols: s.cols,
+        actors: s.actors.len() as u32,
+    };
+    let mut out = Vec::new();
+    for m in &trace.messages {
+        let line = describe(&layout, m)?;
+        if filter.shows(m) {
+            out.push(format!(
+                "{:>14.6} s  {:<24}  {line}",
+                m.time_ns as f64 / 1e9,
+                m.topic.name()
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// The stored summary, parsed.
+pub fn summary(trace: &Trace) -> Result<wsan_kernel::Summary, TraceError> {
+    let m = trace
+        .messages
+        .last()
+        .ok_or(TraceError::Truncated { len: 0 })?;
+    parse(m)
+}

@@ -1,0 +1,280 @@
+//! The Foxglove view: the forest as a `foxglove.Grid` colour image and the actors with their
+//! planned paths as a `foxglove.SceneUpdate`, rebuilt from the event stream.
+
+use base64::Engine as _;
+use serde_json::{json, Value};
+use wsan_kernel::{Event, Layout};
+use wsan_model::{Cell, SimTime};
+
+/// Colours (RGBA) of the view, as in the paper's figures where it has one.
+pub mod colour {
+    /// Fuel, not burning.
+    pub const FUEL: [u8; 4] = [144, 200, 120, 255];
+    /// No fuel (bare ground).
+    pub const BARE: [u8; 4] = [235, 225, 200, 255];
+    /// Burning (the paper's red).
+    pub const BURNING: [u8; 4] = [230, 30, 30, 255];
+    /// Burned out by itself.
+    pub const BURNED: [u8; 4] = [70, 60, 55, 255];
+    /// Put out by an actor.
+    pub const EXTINGUISHED: [u8; 4] = [110, 140, 190, 255];
+    /// Obstacle (the paper's yellow).
+    pub const OBSTACLE: [u8; 4] = [255, 215, 0, 255];
+    /// An actor (the paper's green oval).
+    pub const ACTOR: [u8; 4] = [0, 200, 0, 255];
+    /// A planned path (the paper's cyan line).
+    pub const PATH: [u8; 4] = [0, 255, 255, 255];
+    /// Darkening factor (out of 256) of a cell whose sensor died.
+    pub const DEAD_SHADE: u16 = 140;
+}
+
+/// The state of a cell, as far as the view is concerned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CellState {
+    /// Holds fuel.
+    Fuel,
+    /// No fuel.
+    Bare,
+    /// Obstacle.
+    Obstacle,
+    /// Burning.
+    Burning,
+    /// Burned out.
+    Burned,
+    /// Extinguished.
+    Extinguished,
+}
+
+/// The forest as the events so far describe it.
+#[derive(Clone, Debug)]
+pub struct ViewState {
+    /// Grid rows.
+    pub rows: u32,
+    /// Grid columns.
+    pub cols: u32,
+    /// Cell side in metres.
+    pub cell_size_m: f64,
+    /// Per-cell state, row-major.
+    pub cells: Vec<CellState>,
+    /// Per-cell: sensor dead.
+    pub dead: Vec<bool>,
+    /// Each actor's cell.
+    pub actors: Vec<Cell>,
+    /// Each actor's current plan.
+    pub paths: Vec<Vec<Cell>>,
+}
+
+impl ViewState {
+    /// The state before the first event.
+    pub fn new(
+        layout: &Layout,
+        cell_size_m: f64,
+        fuel: &[bool],
+        obstacles: &[bool],
+        starts: &[Cell],
+    ) -> Self {
+        let cells = fuel
+            .iter()
+            .zip(obstacles)
+            .map(|(f, o)| match (*o, *f) {
+                (true, _) => CellState::Obstacle,
+                (false, true) => CellState::Fuel,
+                (false, false) => CellState::Bare,
+            })
+            .collect();
+        Self {
+            rows: layout.rows,
+            cols: layout.cols,
+            cell_size_m,
+            cells,
+            dead: vec![false; fuel.len()],
+            actors: starts.to_vec(),
+            paths: vec![Vec::new(); starts.len()],
+        }
+    }
+
+    fn idx(&self, c: Cell) -> usize {
+        (c.row - 1) as usize * self.cols as usize + (c.col - 1) as usize
+    }
+
+    /// Applies one event; returns (grid changed, scene changed).
+    pub fn apply(&mut self, ev: &Event<'_>) -> (bool, bool) {
+        match ev {
+            Event::Ignition { cell } => {
+                let i = self.idx(*cell);
+                self.cells[i] = CellState::Burning;
+                (true, false)
+            }
+            Event::BurnOut { cell } => {
+                let i = self.idx(*cell);
+                self.cells[i] = CellState::Burned;
+                (true, false)
+            }
+            Event::Extinguished { cell, .. } => {
+                let i = self.idx(*cell);
+                self.cells[i] = CellState::Extinguished;
+                (true, false)
+            }
+            Event::SensorDied { cell } => {
+                let i = self.idx(*cell);
+                self.dead[i] = true;
+                (true, false)
+            }
+            Event::Move { actor, to, .. } => {
+                self.actors[*actor as usize] = *to;
+                (true, true)
+            }
+            Event::Plan { actor, plan, .. } => {
+                self.paths[*actor as usize] = if plan.reached {
+                    plan.path.clone()
+                } else {
+                    Vec::new()
+                };
+                (true, true)
+            }
+            Event::Returned { actor, .. } => {
+                self.paths[*actor as usize].clear();
+                (true, true)
+            }
+            _ => (false, false),
+        }
+    }
+
+    /// The colour of a cell with everything drawn on it.
+    pub fn colour(&self, c: Cell) -> [u8; 4] {
+        if self.actors.contains(&c) {
+            return colour::ACTOR;
+        }
+        let i = self.idx(c);
+        let base = match self.cells[i] {
+            CellState::Fuel => colour::FUEL,
+            CellState::Bare => colour::BARE,
+            CellState::Obstacle => colour::OBSTACLE,
+            CellState::Burning => colour::BURNING,
+            CellState::Burned => colour::BURNED,
+            CellState::Extinguished => colour::EXTINGUISHED,
+        };
+        let base =
+            if self.cells[i] != CellState::Burning && self.paths.iter().any(|p| p.contains(&c)) {
+                colour::PATH
+            } else {
+                base
+            };
+        if self.dead[i] {
+            let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
+            [d(base[0]), d(base[1]), d(base[2]), 255]
+        } else {
+            base
+        }
+    }
+
+    /// Scene position of a cell centre: x to the right, y up, row 1 at the top.
+    pub fn position(&self, c: Cell) -> (f64, f64) {
+        let l = self.cell_size_m;
+        (
+            (f64::from(c.col) - 0.5) * l,
+            (f64::from(self.rows - c.row) + 0.5) * l,
+        )
+    }
+}
+
+fn timestamp(t: SimTime) -> Value {
+    json!({"sec": t / 1_000_000_000, "nsec": t % 1_000_000_000})
+}
+
+fn pose(x: f64, y: f64, z: f64) -> Value {
+    json!({"position": {"x": x, "y": y, "z": z}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}})
+}
+
+/// A `foxglove.Grid` message of the whole forest at `t` (row 1 drawn at the top).
+pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
+    let (rows, cols) = (v.rows, v.cols);
+    let mut data = Vec::with_capacity(rows as usize * cols as usize * 4);
+    // Grid data runs along +y row by row from the pose origin: start with the bottom row.
+    for r in (1..=rows).rev() {
+        for c in 1..=cols {
+            data.extend_from_slice(&v.colour(Cell::new(r, c)));
+        }
+    }
+    let l = v.cell_size_m;
+    let msg = json!({
+        "timestamp": timestamp(t),
+        "frame_id": "forest",
+        "pose": pose(0.0, 0.0, 0.0),
+        "column_count": cols,
+        "cell_size": {"x": l, "y": l},
+        "row_stride": cols * 4,
+        "cell_stride": 4,
+        "fields": [
+            {"name": "red", "offset": 0, "type": 1},
+            {"name": "green", "offset": 1, "type": 1},
+            {"name": "blue", "offset": 2, "type": 1},
+            {"name": "alpha", "offset": 3, "type": 1},
+        ],
+        "data": base64::engine::general_purpose::STANDARD.encode(&data),
+    });
+    serde_json::to_vec(&msg).unwrap_or_default()
+}
+
+fn entity(t: SimTime, id: String) -> serde_json::Map<String, Value> {
+    let mut e = serde_json::Map::new();
+    e.insert("timestamp".into(), timestamp(t));
+    e.insert("frame_id".into(), json!("forest"));
+    e.insert("id".into(), json!(id));
+    e.insert("lifetime".into(), json!({"sec": 0, "nsec": 0}));
+    e.insert("frame_locked".into(), json!(false));
+    for k in [
+        "metadata",
+        "arrows",
+        "cubes",
+        "spheres",
+        "cylinders",
+        "lines",
+        "triangles",
+        "texts",
+        "models",
+    ] {
+        e.insert(k.into(), json!([]));
+    }
+    e
+}
+
+fn rgba(c: [u8; 4]) -> Value {
+    json!({"r": f64::from(c[0]) / 255.0, "g": f64::from(c[1]) / 255.0, "b": f64::from(c[2]) / 255.0, "a": f64::from(c[3]) / 255.0})
+}
+
+/// A `foxglove.SceneUpdate` with every actor (a green sphere and a label) and its planned
+/// path (a cyan line strip through cell centres).
+pub fn scene_message(v: &ViewState, t: SimTime) -> Vec<u8> {
+    let l = v.cell_size_m;
+    let mut entities = Vec::new();
+    for (i, (pos, path)) in v.actors.iter().zip(&v.paths).enumerate() {
+        let (x, y) = v.position(*pos);
+        let mut a = entity(t, format!("actor/{i}"));
+        a.insert(
+            "spheres".into(),
+            json!([{"pose": pose(x, y, 0.5 * l), "size": {"x": 0.8 * l, "y": 0.6 * l, "z": 0.4 * l}, "color": rgba(colour::ACTOR)}]),
+        );
+        a.insert(
+            "texts".into(),
+            json!([{"pose": pose(x, y, 1.2 * l), "billboard": true, "font_size": 14.0, "scale_invariant": true,
+                     "color": rgba([255, 255, 255, 255]), "text": format!("actor {i}")}]),
+        );
+        entities.push(Value::Object(a));
+        let mut p = entity(t, format!("path/{i}"));
+        let points: Vec<Value> = path
+            .iter()
+            .map(|c| {
+                let (x, y) = v.position(*c);
+                json!({"x": x, "y": y, "z": 0.3 * l})
+            })
+            .collect();
+        p.insert(
+            "lines".into(),
+            json!([{"type": 0, "pose": pose(0.0, 0.0, 0.0), "thickness": 0.15 * l, "scale_invariant": false,
+                     "points": points, "color": rgba(colour::PATH), "colors": [], "indices": []}]),
+        );
+        entities.push(Value::Object(p));
+    }
+    serde_json::to_vec(&json!({"deletions": [], "entities": entities})).unwrap_or_default()
+}

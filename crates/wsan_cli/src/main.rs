@@ -8,6 +8,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// A million small node tasks: mimalloc packs tokio's 128-byte task cells tightly.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// wsan — a deterministic simulator of wireless sensor and actor networks fighting forest fires.
 #[derive(Parser, Debug)]
 #[command(name = "wsan", version, about, propagate_version = true)]

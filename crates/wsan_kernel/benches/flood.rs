@@ -10,6 +10,9 @@ use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
 use wsan_kernel::SummaryObserver;
+
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use wsan_model::Scenario;
 
 /// What a flood counts: sent, delivered, duplicates, first alarm at the actor (ns).

@@ -88,6 +88,9 @@ struct Kernel<'s> {
     rounds: u64,
     tasks: u64,
     round_mail: Vec<Mail>,
+    sort_tmp: Vec<Mail>,
+    scratch: Vec<Mail>,
+    deaths: u64,
 }
 
 /// Runs `scn` with `seed`, reporting every event to `obs`.
@@ -109,6 +112,7 @@ pub fn run_with<O: Observer + ?Sized>(
     let rt = tokio::runtime::Builder::new_current_thread().build()?;
     let local = tokio::task::LocalSet::new();
     let mut k = Kernel::new(scn, seed, opts);
+    let _run = crate::runtime::install(Rc::clone(&k.shared));
     let stats = local.block_on(&rt, k.main(obs));
     Ok(stats)
 }
@@ -194,6 +198,9 @@ impl<'s> Kernel<'s> {
             rounds: 0,
             tasks: 0,
             round_mail: Vec::new(),
+            sort_tmp: Vec::new(),
+            scratch: Vec::new(),
+            deaths: 0,
         }
     }
 
@@ -352,6 +359,7 @@ impl<'s> Kernel<'s> {
             World::SensorDeath(i) => {
                 if self.alive[i as usize] {
                     self.alive[i as usize] = false;
+                    self.deaths += 1;
                     obs.event(
                         t,
                         &Event::SensorDied {
@@ -418,16 +426,23 @@ impl<'s> Kernel<'s> {
         let n = self.layout.sensors();
         let mut mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         mail.clear();
-        mail.extend(
-            self.round_mail
-                .drain(..)
-                .filter(|m| m.dst >= n || self.alive[m.dst as usize]),
-        );
+        if self.deaths == 0 {
+            mail.append(&mut self.round_mail);
+        } else {
+            let alive = &self.alive;
+            mail.extend(
+                self.round_mail
+                    .drain(..)
+                    .filter(|m| m.dst >= n || alive[m.dst as usize]),
+            );
+        }
         if mail.is_empty() {
             *self.shared.mail.borrow_mut() = mail;
             return;
         }
-        mail.sort_unstable_by_key(|m| (m.dst, m.from, m.kind));
+        // Each receiver's mail in sender order. The sort is stable, so copies from one sender
+        // keep the order it sent them in.
+        sort_mail(&mut mail, &mut self.sort_tmp);
         let mut groups = std::mem::take(&mut *self.shared.groups.borrow_mut());
         groups.clear();
         let mut start = 0usize;
@@ -528,15 +543,12 @@ impl<'s> Kernel<'s> {
         } else if !self.spawned[node as usize] {
             self.spawned[node as usize] = true;
             self.tasks += 1;
-            let ctx = NodeCtx {
-                id: node,
-                shared: Rc::clone(&self.shared),
-            };
+            let ctx = NodeCtx { id: node };
             let n = self.layout.sensors();
             if node < n {
-                tokio::task::spawn_local(nodes::sensor(ctx));
+                tokio::task::spawn_local(nodes::sensor(nodes::Seen::new(node)));
             } else if node < n + 4 {
-                tokio::task::spawn_local(nodes::corner(ctx));
+                tokio::task::spawn_local(nodes::corner(nodes::Seen::new(node)));
             } else {
                 tokio::task::spawn_local(nodes::actor(ctx, node - n - 4));
             }
@@ -611,23 +623,21 @@ impl<'s> Kernel<'s> {
             self.streams
                 .stream(Purpose::RadioJitter, u64::from(from), alarm)
         });
-        let receivers = self
+        let at = t + radio.hop_latency_ns;
+        let n = self.layout.sensors();
+        let mut batch = std::mem::take(&mut self.scratch);
+        batch.clear();
+        let sensors = self.topo.neighbours(from);
+        let corners = self
             .topo
-            .offsets()
-            .iter()
-            .map(|&o| self.topo.neighbour(from, o))
-            .chain(
-                self.topo
-                    .corners_of(from)
-                    .map(|k| Some(self.layout.corner_id(k))),
-            )
-            .collect::<SmallList>();
-        for dst in receivers.0 {
+            .corners_of(from)
+            .map(|k| Some(self.layout.corner_id(k)));
+        for dst in sensors.chain(corners) {
             // Draw for every potential receiver, so a death elsewhere does not shift the streams.
             let lost = loss.as_mut().is_some_and(|d| d.chance(radio.loss));
             let extra = jitter.as_mut().map_or(0, |d| d.up_to(radio.jitter_ns));
             let Some(dst) = dst else { continue };
-            if dst < self.layout.sensors() && !self.alive[dst as usize] {
+            if dst < n && !self.alive[dst as usize] {
                 continue;
             }
             if lost {
@@ -639,10 +649,15 @@ impl<'s> Kernel<'s> {
                         alarm: cell,
                     },
                 );
+            } else if extra == 0 {
+                batch.push(Mail {
+                    dst,
+                    from,
+                    kind: MailKind::Alarm(alarm),
+                });
             } else {
-                let at = t + radio.hop_latency_ns + extra;
                 self.queue.push_mail(
-                    at,
+                    at + extra,
                     Mail {
                         dst,
                         from,
@@ -651,6 +666,8 @@ impl<'s> Kernel<'s> {
                 );
             }
         }
+        self.queue.extend_mail(at, batch.drain(..));
+        self.scratch = batch;
     }
 
     fn forward<O: Observer + ?Sized>(&mut self, t: SimTime, from: NodeId, alarm: u32, obs: &mut O) {
@@ -701,12 +718,54 @@ impl<'s> Kernel<'s> {
     }
 }
 
-/// Receivers of one broadcast (at most a few dozen with sensible ranges).
-struct SmallList(Vec<Option<NodeId>>);
+/// Sorts one round's mail by receiver, then sender, stably: an LSD radix sort (11-bit
+/// digits) on the sender unless the mail already comes in sender order (the usual case:
+/// outputs are carried out in node order), then on the receiver.
+fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
+    if mail.len() < 64 {
+        mail.sort_by_key(|m| (m.dst, m.from));
+        return;
+    }
+    if !mail.is_sorted_by_key(|m| m.from) {
+        radix(mail, tmp, |m| m.from);
+    }
+    if !mail.is_sorted_by_key(|m| m.dst) {
+        radix(mail, tmp, |m| m.dst);
+    }
+}
 
-impl FromIterator<Option<NodeId>> for SmallList {
-    fn from_iter<I: IntoIterator<Item = Option<NodeId>>>(it: I) -> Self {
-        SmallList(it.into_iter().collect())
+fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
+    const BITS: u32 = 11;
+    let max = v.iter().map(&key).max().unwrap_or(0);
+    let passes = (32 - max.leading_zeros()).div_ceil(BITS).max(1);
+    let mut counts = [0usize; 1 << BITS];
+    for p in 0..passes {
+        let shift = p * BITS;
+        counts.fill(0);
+        for m in v.iter() {
+            counts[((key(m) >> shift) & ((1 << BITS) - 1)) as usize] += 1;
+        }
+        let mut sum = 0;
+        for c in counts.iter_mut() {
+            let n = *c;
+            *c = sum;
+            sum += n;
+        }
+        tmp.clear();
+        tmp.resize(
+            v.len(),
+            Mail {
+                dst: 0,
+                from: 0,
+                kind: MailKind::Timer,
+            },
+        );
+        for m in v.iter() {
+            let d = ((key(m) >> shift) & ((1 << BITS) - 1)) as usize;
+            tmp[counts[d]] = *m;
+            counts[d] += 1;
+        }
+        std::mem::swap(v, tmp);
     }
 }
 

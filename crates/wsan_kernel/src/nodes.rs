@@ -3,106 +3,141 @@
 use wsan_model::{AlarmPolicy, Cell, SimTime};
 use wsan_plan::{planner, Direction, Plan};
 
-use crate::event::{Event, Goal};
-use crate::runtime::{fire_bits, MailKind, NodeCtx, Output};
+use crate::event::{Event, Goal, NodeId};
+use crate::runtime::{fire_bits, with, MailKind, NodeCtx, Output};
 
-/// The alarms a node has seen: inline for the common case of one, sorted beyond.
-#[derive(Debug, Default)]
-pub(crate) enum Seen {
-    #[default]
-    None,
-    One(u32),
-    Many(Vec<u32>),
+/// The alarms a node has seen: the first inline, the rest (rare) sorted on the heap.
+#[derive(Debug)]
+pub(crate) struct Seen {
+    // A boxed Vec is one word where a Vec is three: the size of every sensor task depends on it.
+    #[allow(clippy::box_collection)]
+    more: Option<Box<Vec<u32>>>,
+    first: u32,
+    /// The node's own id shares the word: 16 bytes in all, so that a sensor's future is 24
+    /// bytes and its whole task fits one 128-byte tokio cell.
+    pub(crate) owner: NodeId,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Default for Seen {
+    fn default() -> Self {
+        Seen {
+            more: None,
+            first: NONE,
+            owner: 0,
+        }
+    }
 }
 
 impl Seen {
+    /// An empty set for node `owner`.
+    pub fn new(owner: NodeId) -> Self {
+        Seen {
+            owner,
+            ..Seen::default()
+        }
+    }
+
     /// Records `a`; true when it was new (a first copy).
     pub fn insert(&mut self, a: u32) -> bool {
-        match self {
-            Seen::None => {
-                *self = Seen::One(a);
+        if self.first == NONE {
+            self.first = a;
+            return true;
+        }
+        if self.first == a {
+            return false;
+        }
+        let v = self.more.get_or_insert_with(Default::default);
+        match v.binary_search(&a) {
+            Ok(_) => false,
+            Err(i) => {
+                v.insert(i, a);
                 true
             }
-            Seen::One(b) if *b == a => false,
-            Seen::One(b) => {
-                let mut v = vec![*b, a];
-                v.sort_unstable();
-                *self = Seen::Many(v);
-                true
-            }
-            Seen::Many(v) => match v.binary_search(&a) {
-                Ok(_) => false,
-                Err(i) => {
-                    v.insert(i, a);
-                    true
-                }
-            },
         }
     }
 
     fn is_empty(&self) -> bool {
-        matches!(self, Seen::None)
+        self.first == NONE
     }
 
     fn any(&self, mut f: impl FnMut(u32) -> bool) -> bool {
-        match self {
-            Seen::None => false,
-            Seen::One(a) => f(*a),
-            Seen::Many(v) => v.iter().any(|a| f(*a)),
-        }
+        !self.is_empty()
+            && (f(self.first) || self.more.as_ref().is_some_and(|v| v.iter().any(|a| f(*a))))
     }
 }
 
 /// A sensor: detects fire in its cell, raises alarms per the policy, relays first copies.
-pub(crate) async fn sensor(ctx: NodeCtx) {
-    let mut seen = Seen::None;
-    loop {
-        let batch = ctx.recv().await;
-        for i in batch.range() {
-            match ctx.mail(i).kind {
-                MailKind::Alarm(a) => {
-                    if seen.insert(a) {
-                        ctx.first_copy(i);
-                        ctx.out(Output::Broadcast { alarm: a });
-                    }
+/// Its whole state is `seen` (which carries its id).
+#[allow(clippy::manual_async_fn)]
+pub(crate) fn sensor(mut seen: Seen) -> impl std::future::Future<Output = ()> {
+    // An `async move` block over the captured state (rather than an `async fn`, which would
+    // keep a second copy of its argument) keeps the future at 24 bytes.
+    async move {
+        loop {
+            let batch = NodeCtx { id: seen.owner }.recv().await;
+            // One look-up of the run for the whole batch.
+            with(|s| sensor_batch(s, &mut seen, batch));
+        }
+    }
+}
+
+/// A sensor's handling of one round's mail.
+fn sensor_batch(s: &crate::runtime::Shared, seen: &mut Seen, batch: crate::runtime::Batch) {
+    let me = seen.owner;
+    let mail = s.mail.borrow();
+    let mut first = s.first.borrow_mut();
+    let mut out = s.out.borrow_mut();
+    for i in batch.range() {
+        match mail[i as usize].kind {
+            MailKind::Alarm(a) => {
+                if seen.insert(a) {
+                    first[i as usize] = true;
+                    out.push((me, Output::Broadcast { alarm: a }));
                 }
-                MailKind::Detected => {
-                    let me = ctx.id;
-                    let cols = ctx.shared.layout.cols;
-                    let raise = match ctx.shared.policy {
-                        AlarmPolicy::EveryCell => true,
-                        AlarmPolicy::FirstOnly => seen.is_empty(),
-                        AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
-                            let (ar, ac) = (a / cols, a % cols);
-                            let (mr, mc) = (me / cols, me % cols);
-                            ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
-                        }),
-                    } && seen.insert(me);
-                    let cell = ctx.shared.layout.cell(me);
-                    ctx.out(Output::Event(Event::Detection {
+            }
+            MailKind::Detected => {
+                let cols = s.layout.cols;
+                let raise = match s.policy {
+                    AlarmPolicy::EveryCell => true,
+                    AlarmPolicy::FirstOnly => seen.is_empty(),
+                    AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
+                        let (ar, ac) = (a / cols, a % cols);
+                        let (mr, mc) = (me / cols, me % cols);
+                        ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
+                    }),
+                } && seen.insert(me);
+                let cell = s.layout.cell(me);
+                out.push((
+                    me,
+                    Output::Event(Event::Detection {
                         cell,
                         raised: raise,
-                    }));
-                    if raise {
-                        ctx.out(Output::Broadcast { alarm: me });
-                    }
+                    }),
+                ));
+                if raise {
+                    out.push((me, Output::Broadcast { alarm: me }));
                 }
-                MailKind::Timer => {}
             }
+            MailKind::Timer => {}
         }
     }
 }
 
 /// A corner node: forwards the first copy of each alarm to the actors.
-pub(crate) async fn corner(ctx: NodeCtx) {
-    let mut seen = Seen::None;
-    loop {
-        let batch = ctx.recv().await;
-        for i in batch.range() {
-            if let MailKind::Alarm(a) = ctx.mail(i).kind {
-                if seen.insert(a) {
-                    ctx.first_copy(i);
-                    ctx.out(Output::Forward { alarm: a });
+#[allow(clippy::manual_async_fn)]
+pub(crate) fn corner(mut seen: Seen) -> impl std::future::Future<Output = ()> {
+    async move {
+        loop {
+            let batch = NodeCtx { id: seen.owner }.recv().await;
+            let ctx = NodeCtx { id: seen.owner };
+            for i in batch.range() {
+                if let MailKind::Alarm(a) = ctx.mail(i).kind {
+                    if seen.insert(a) {
+                        ctx.first_copy(i);
+                        ctx.out(Output::Forward { alarm: a });
+                    }
                 }
             }
         }
@@ -132,9 +167,8 @@ struct Pace {
 
 /// An actor: takes alarms, plans, moves cell by cell, extinguishes, returns home.
 pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
-    let cfg = ctx.shared.actors[index as usize];
+    let (cfg, l) = with(|s| (s.actors[index as usize], s.cell_size_m));
     let planner = planner(cfg.planner, cfg.corner_cutting);
-    let l = ctx.shared.cell_size_m;
     let secs = |s: f64| (s * 1e9).round() as SimTime;
     let pace = Pace {
         straight_ns: secs(l / cfg.speed_mps),
@@ -144,7 +178,7 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
     let home = cfg.start;
     let mut pos = home;
     let mut heading: Option<Direction> = None;
-    let mut seen = Seen::None;
+    let mut seen = Seen::default();
     let mut pending: Vec<Cell> = Vec::new();
     let mut doing = Doing::Idle;
     let mut away = false;
@@ -157,8 +191,8 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                 MailKind::Alarm(a) => {
                     if seen.insert(a) {
                         ctx.first_copy(i);
-                        let cell = ctx.shared.layout.cell(a);
-                        let accepted = nearest_actor(&ctx, cell) == index;
+                        let cell = with(|s| s.layout.cell(a));
+                        let accepted = nearest_actor(cell) == index;
                         ctx.out(Output::Event(Event::ActorAlarm {
                             actor: index,
                             alarm: cell,
@@ -189,7 +223,7 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                     }));
                     pos = to;
                     if next + 1 < path.len() {
-                        if goal == Goal::Home && pending.iter().any(|c| burning(&ctx, *c)) {
+                        if goal == Goal::Home && pending.iter().any(|c| burning(*c)) {
                             // A new alarm came in on the way home: go there from here.
                             Doing::Idle
                         } else {
@@ -204,13 +238,13 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                             }
                         }
                     } else {
-                        arrive(&ctx, index, goal, target, &cfg, &mut away)
+                        arrive(ctx, index, goal, target, &cfg, &mut away)
                     }
                 }
                 Doing::Extinguishing { cell } => {
                     ctx.out(Output::Extinguish {
                         actor: index,
-                        cell: ctx.shared.layout.sensor_id(cell),
+                        cell: with(|s| s.layout.sensor_id(cell)),
                     });
                     pending.retain(|c| *c != cell);
                     Doing::Idle
@@ -220,7 +254,7 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
         }
         if matches!(doing, Doing::Idle) {
             doing = decide(
-                &ctx,
+                ctx,
                 index,
                 &*planner,
                 &cfg,
@@ -234,21 +268,22 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
     }
 }
 
-fn burning(ctx: &NodeCtx, c: Cell) -> bool {
-    ctx.shared.fire.borrow()[ctx.shared.layout.sensor_id(c) as usize] & fire_bits::BURNING != 0
+fn burning(c: Cell) -> bool {
+    with(|s| s.fire.borrow()[s.layout.sensor_id(c) as usize] & fire_bits::BURNING != 0)
 }
 
 /// Alarms go to the actor whose start is nearest (octile), ties to the lowest index.
-fn nearest_actor(ctx: &NodeCtx, cell: Cell) -> u32 {
-    let actors = &ctx.shared.actors;
-    (0..actors.len() as u32)
-        .min_by_key(|&i| {
-            (
-                wsan_plan::astar::octile_cost(actors[i as usize].start, cell),
-                i,
-            )
-        })
-        .unwrap_or(0)
+fn nearest_actor(cell: Cell) -> u32 {
+    with(|s| {
+        (0..s.actors.len() as u32)
+            .min_by_key(|&i| {
+                (
+                    wsan_plan::astar::octile_cost(s.actors[i as usize].start, cell),
+                    i,
+                )
+            })
+            .unwrap_or(0)
+    })
 }
 
 fn step_time(
@@ -268,7 +303,7 @@ fn step_time(
 }
 
 fn arrive(
-    ctx: &NodeCtx,
+    ctx: NodeCtx,
     index: u32,
     goal: Goal,
     target: Cell,
@@ -276,7 +311,7 @@ fn arrive(
     away: &mut bool,
 ) -> Doing {
     match goal {
-        Goal::Fire if burning(ctx, target) => {
+        Goal::Fire if burning(target) => {
             ctx.out(Output::Event(Event::ExtinguishStart {
                 actor: index,
                 cell: target,
@@ -300,7 +335,7 @@ fn arrive(
 
 #[allow(clippy::too_many_arguments)]
 fn decide(
-    ctx: &NodeCtx,
+    ctx: NodeCtx,
     index: u32,
     planner: &dyn wsan_plan::Planner,
     cfg: &wsan_model::ActorConfig,
@@ -310,7 +345,7 @@ fn decide(
     pending: &mut Vec<Cell>,
     away: &mut bool,
 ) -> Doing {
-    pending.retain(|c| burning(ctx, *c));
+    pending.retain(|c| burning(*c));
     let (goal, target) = if let Some(k) = (0..pending.len()).min_by_key(|&k| {
         let c = pending[k];
         (wsan_plan::astar::octile_cost(pos, c), c.row, c.col)
@@ -328,7 +363,7 @@ fn decide(
         }
         return Doing::Idle;
     };
-    let plan: Plan = match planner.plan(&ctx.shared.grid, pos, target) {
+    let plan: Plan = match with(|s| planner.plan(&s.grid, pos, target)) {
         Ok(p) => p,
         // Alarms name sensor cells and actors stand on free cells, so this cannot happen
         // with a valid scenario; treat it as the planner's failure all the same.
@@ -372,8 +407,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_sensor_task_fits_one_128_byte_tokio_cell() {
+        // tokio aligns each task to 128 bytes; its header, core and trailer take 96, leaving
+        // 32 for the future's stage.
+        let f = sensor(Seen::new(0));
+        assert!(
+            std::mem::size_of_val(&f) <= 24,
+            "sensor future is {} bytes",
+            std::mem::size_of_val(&f)
+        );
+        let f = corner(Seen::new(0));
+        assert!(
+            std::mem::size_of_val(&f) <= 24,
+            "corner future is {} bytes",
+            std::mem::size_of_val(&f)
+        );
+    }
+
+    #[test]
     fn seen_deduplicates() {
-        let mut s = Seen::None;
+        let mut s = Seen::default();
         assert!(s.insert(5));
         assert!(!s.insert(5));
         assert!(s.insert(3));

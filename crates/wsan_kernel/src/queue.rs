@@ -66,6 +66,15 @@ impl<W, M> EventQueue<W, M> {
         self.bucket(at).mail.push(m);
     }
 
+    /// Schedules several pieces of mail for one instant (one lookup for all).
+    pub fn extend_mail(&mut self, at: SimTime, m: impl ExactSizeIterator<Item = M>) {
+        if m.len() == 0 {
+            return;
+        }
+        self.len += m.len();
+        self.bucket(at).mail.extend(m);
+    }
+
     /// The earliest instant with events.
     pub fn next_time(&self) -> Option<SimTime> {
         self.buckets.keys().next().copied()

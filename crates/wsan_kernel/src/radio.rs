@@ -84,6 +84,17 @@ impl Topology {
             .then(|| (r as u32) * self.cols + c as u32)
     }
 
+    /// Every sensor offset from sensor `i`, in offset order: `Some(id)` inside the grid.
+    #[inline]
+    pub fn neighbours(&self, i: u32) -> impl Iterator<Item = Option<u32>> + '_ {
+        let (r, c) = (i64::from(i / self.cols), i64::from(i % self.cols));
+        let (rows, cols) = (i64::from(self.rows), i64::from(self.cols));
+        self.offsets.iter().map(move |&(dr, dc)| {
+            let (rr, cc) = (r + i64::from(dr), c + i64::from(dc));
+            (rr >= 0 && cc >= 0 && rr < rows && cc < cols).then(|| (rr * cols + cc) as u32)
+        })
+    }
+
     /// The corners sensor `i` reaches.
     #[inline]
     pub fn corners_of(&self, i: u32) -> impl Iterator<Item = u8> + '_ {

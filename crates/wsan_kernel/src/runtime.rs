@@ -133,6 +133,37 @@ impl Shared {
     }
 }
 
+thread_local! {
+    /// The state of the run in progress on this thread. Node tasks reach it through here
+    /// rather than holding a pointer, which keeps a sensor's future small enough that tokio
+    /// allocates each task in one 128-byte cell.
+    static SHARED: RefCell<Option<Rc<Shared>>> = const { RefCell::new(None) };
+}
+
+/// Installs `shared` as this thread's run until the guard drops.
+pub(crate) fn install(shared: Rc<Shared>) -> RunGuard {
+    SHARED.with(|s| *s.borrow_mut() = Some(shared));
+    RunGuard
+}
+
+/// Clears the thread's run when dropped (also on unwinding).
+pub(crate) struct RunGuard;
+
+impl Drop for RunGuard {
+    fn drop(&mut self) {
+        SHARED.with(|s| *s.borrow_mut() = None);
+    }
+}
+
+/// Calls `f` with the run in progress.
+#[inline]
+pub(crate) fn with<R>(f: impl FnOnce(&Shared) -> R) -> R {
+    SHARED.with(|s| match s.borrow().as_deref() {
+        Some(shared) => f(shared),
+        None => unreachable!("a node task runs only inside a run"),
+    })
+}
+
 /// The mail a node got this round: indices into the round's mail.
 #[derive(Clone, Copy, Debug)]
 pub struct Batch {
@@ -147,74 +178,80 @@ impl Batch {
     }
 }
 
-/// A node's handle on the kernel.
+/// A node's handle on the kernel: just its id (the run is reached through a thread-local).
+#[derive(Clone, Copy, Debug)]
 pub struct NodeCtx {
     pub(crate) id: NodeId,
-    pub(crate) shared: Rc<Shared>,
 }
 
 impl NodeCtx {
     /// This node's id.
-    pub fn id(&self) -> NodeId {
+    pub fn id(self) -> NodeId {
         self.id
     }
 
     /// Waits for this round's mail.
-    pub fn recv(&self) -> Recv<'_> {
-        Recv { ctx: self }
+    pub fn recv(self) -> Recv {
+        Recv { id: self.id }
     }
 
     /// The current virtual time.
-    pub fn now(&self) -> SimTime {
-        self.shared.now.get()
+    pub fn now(self) -> SimTime {
+        with(|s| s.now.get())
     }
 
     /// Mail number `i` of this round.
-    pub fn mail(&self, i: u32) -> Mail {
-        self.shared.mail.borrow()[i as usize]
+    #[inline]
+    pub fn mail(self, i: u32) -> Mail {
+        with(|s| s.mail.borrow()[i as usize])
     }
 
     /// Marks mail `i` as a first copy (anything not marked is a duplicate).
-    pub fn first_copy(&self, i: u32) {
-        self.shared.first.borrow_mut()[i as usize] = true;
+    #[inline]
+    pub fn first_copy(self, i: u32) {
+        with(|s| s.first.borrow_mut()[i as usize] = true);
     }
 
     /// Hands an output to the kernel.
-    pub fn out(&self, o: Output) {
-        self.shared.out.borrow_mut().push((self.id, o));
+    #[inline]
+    pub fn out(self, o: Output) {
+        let id = self.id;
+        with(|s| s.out.borrow_mut().push((id, o)));
     }
 }
 
 /// The future of [`NodeCtx::recv`].
-pub struct Recv<'a> {
-    ctx: &'a NodeCtx,
+pub struct Recv {
+    id: NodeId,
 }
 
-impl Future for Recv<'_> {
+impl Future for Recv {
     type Output = Batch;
 
     fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Batch> {
-        let shared = &self.ctx.shared;
-        let mut slots = shared.slots.borrow_mut();
-        let slot = &mut slots[self.ctx.id as usize];
-        match slot.state {
-            IDLE => {
-                store_waker(slot, cx);
-                Poll::Pending
+        let id = self.id as usize;
+        with(|shared| {
+            let mut slots = shared.slots.borrow_mut();
+            let slot = &mut slots[id];
+            match slot.state {
+                IDLE => {
+                    store_waker(slot, cx);
+                    Poll::Pending
+                }
+                TAKEN => {
+                    slot.state = IDLE;
+                    store_waker(slot, cx);
+                    drop(slots);
+                    shared.went_idle();
+                    Poll::Pending
+                }
+                g => {
+                    slot.state = TAKEN;
+                    let (_, start, end) = shared.groups.borrow()[g as usize];
+                    Poll::Ready(Batch { start, end })
+                }
             }
-            TAKEN => {
-                slot.state = IDLE;
-                store_waker(slot, cx);
-                drop(slots);
-                shared.went_idle();
-                Poll::Pending
-            }
-            g => {
-                slot.state = TAKEN;
-                let (_, start, end) = shared.groups.borrow()[g as usize];
-                Poll::Ready(Batch { start, end })
-            }
-        }
+        })
     }
 }
 

@@ -203,7 +203,28 @@ fn time<F: FnMut() -> Counts>(reps: usize, mut f: F) -> (Duration, Counts) {
     (median(times), last.expect("at least one run"))
 }
 
+/// Runs per second of a scenario, traces off, on this one thread.
+fn runs_per_second(scn: &Scenario, seconds: f64) -> f64 {
+    let start = Instant::now();
+    let mut runs = 0u64;
+    while start.elapsed().as_secs_f64() < seconds {
+        let mut obs = SummaryObserver::new(scn, scn.seed + runs);
+        wsan_kernel::run(scn, scn.seed + runs, &mut obs).expect("runtime");
+        std::hint::black_box(obs.finish());
+        runs += 1;
+    }
+    runs as f64 / start.elapsed().as_secs_f64()
+}
+
 fn main() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+    let paper = root.join("paper-20x20.toml");
+    let text = std::fs::read_to_string(&paper).expect("paper scenario");
+    let scn = Scenario::from_toml_str(&text, "paper-20x20.toml").expect("valid");
+    println!(
+        "paper-20x20: {:.0} runs per second on one core (traces off)",
+        runs_per_second(&scn, 3.0)
+    );
     let args: Vec<u32> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())
@@ -213,7 +234,7 @@ fn main() {
     } else {
         args
     };
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/bench");
+    let root = root.join("bench");
     println!(
         "{:>6} {:>12} {:>12} {:>12} {:>12} {:>10}",
         "N", "deliveries", "heap ref", "bucket floor", "wsan kernel", "kernel/heap"

@@ -109,12 +109,25 @@ pub fn run_with<O: Observer + ?Sized>(
     obs: &mut O,
     opts: RunOptions,
 ) -> Result<RunStats, RunError> {
-    let rt = tokio::runtime::Builder::new_current_thread().build()?;
-    let local = tokio::task::LocalSet::new();
-    let mut k = Kernel::new(scn, seed, opts);
-    let _run = crate::runtime::install(Rc::clone(&k.shared));
-    let stats = local.block_on(&rt, k.main(obs));
-    Ok(stats)
+    // One current-thread runtime per thread, reused by every run on it: building one costs
+    // more than a whole small run.
+    thread_local! {
+        static RUNTIME: std::cell::OnceCell<tokio::runtime::Runtime> = const { std::cell::OnceCell::new() };
+    }
+    RUNTIME.with(|cell| {
+        let rt = match cell.get() {
+            Some(rt) => rt,
+            None => {
+                let built = tokio::runtime::Builder::new_current_thread().build()?;
+                cell.get_or_init(|| built)
+            }
+        };
+        let local = tokio::task::LocalSet::new();
+        let mut k = Kernel::new(scn, seed, opts);
+        let _run = crate::runtime::install(Rc::clone(&k.shared));
+        let stats = local.block_on(rt, k.main(obs));
+        Ok(stats)
+    })
 }
 
 impl<'s> Kernel<'s> {
@@ -718,11 +731,12 @@ impl<'s> Kernel<'s> {
     }
 }
 
-/// Sorts one round's mail by receiver, then sender, stably: an LSD radix sort (11-bit
-/// digits) on the sender unless the mail already comes in sender order (the usual case:
+/// Sorts one round's mail by receiver, then sender, stably: for large rounds an LSD radix
+/// sort (11-bit digits) on the sender unless the mail already comes in sender order (the usual case:
 /// outputs are carried out in node order), then on the receiver.
 fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
-    if mail.len() < 64 {
+    // Below a few thousand entries a merge sort beats clearing 2048 counters per pass.
+    if mail.len() < 4096 {
         mail.sort_by_key(|m| (m.dst, m.from));
         return;
     }

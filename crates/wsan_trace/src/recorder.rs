@@ -89,14 +89,15 @@ impl RunMeta {
     }
 }
 
-/// Opens an MCAP writer with the pinned options (library string, chunk size, single-threaded
-/// zstd: byte-identical output), writes the `wsan.run` metadata, and adds every channel.
+/// Opens an MCAP writer with the pinned options (library string, chunk size, zstd level 1
+/// single-threaded: byte-identical output, and fast enough for millions of messages), writes the `wsan.run` metadata, and adds every channel.
 fn open<W: Write + Seek>(
     out: W,
     meta: &RunMeta,
 ) -> Result<(mcap::Writer<W>, Vec<u16>), TraceError> {
     let opts = mcap::WriteOptions::new()
         .compression(Some(mcap::Compression::Zstd))
+        .compression_level(1)
         .compression_threads(0)
         .chunk_size(Some(CHUNK_SIZE))
         .library(format!("wsan {}", meta.wsan_version))

@@ -254,6 +254,13 @@ impl<'s> Kernel<'s> {
     }
 
     async fn main<O: Observer + ?Sized>(&mut self, obs: &mut O) -> RunStats {
+        tracing::debug!(
+            target: "wsan_kernel",
+            rows = self.layout.rows,
+            cols = self.layout.cols,
+            actors = self.layout.actors,
+            "run starts"
+        );
         let fuel: Vec<bool> = self
             .shared
             .fire
@@ -436,6 +443,7 @@ impl<'s> Kernel<'s> {
     /// sender), runs the tasks until all are idle, then carries out what they did, node by node.
     async fn round<O: Observer + ?Sized>(&mut self, t: SimTime, obs: &mut O) {
         self.rounds += 1;
+        tracing::trace!(target: "wsan_kernel", t_ns = t, mail = self.round_mail.len(), "round");
         let n = self.layout.sensors();
         let mut mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         mail.clear();

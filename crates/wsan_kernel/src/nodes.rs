@@ -377,6 +377,16 @@ fn decide(
         },
     };
     let reached = plan.reached;
+    tracing::debug!(
+        target: "wsan_kernel",
+        actor = index,
+        t_ns = ctx.now(),
+        from = %pos,
+        to = %target,
+        moves = plan.moves(),
+        reached,
+        "actor plans"
+    );
     let path = plan.path.clone();
     ctx.out(Output::Plan {
         actor: index,

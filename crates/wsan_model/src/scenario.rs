@@ -553,32 +553,31 @@ impl Validator<'_> {
     }
 
     fn seconds(&self, path: &[Seg], v: f64, allow_zero: bool) -> R<SimTime> {
-        match seconds_to_ns(v) {
-            Some(ns) if allow_zero || ns > 0 => Ok(ns),
-            _ => Err(self.bad(
-                path,
-                v,
-                if allow_zero {
-                    "a duration in seconds, at least 0"
-                } else {
-                    "a duration in seconds, greater than 0"
-                },
-            )),
-        }
+        self.duration(path, v, seconds_to_ns(v), "seconds", allow_zero)
     }
 
     fn millis(&self, path: &[Seg], v: f64, allow_zero: bool) -> R<SimTime> {
-        match millis_to_ns(v) {
+        self.duration(path, v, millis_to_ns(v), "milliseconds", allow_zero)
+    }
+
+    fn duration(
+        &self,
+        path: &[Seg],
+        v: f64,
+        ns: Option<SimTime>,
+        unit: &str,
+        allow_zero: bool,
+    ) -> R<SimTime> {
+        match ns {
             Some(ns) if allow_zero || ns > 0 => Ok(ns),
-            _ => Err(self.bad(
-                path,
-                v,
-                if allow_zero {
-                    "a duration in milliseconds, at least 0"
+            _ => {
+                let bound = if allow_zero {
+                    "at least 0"
                 } else {
-                    "a duration in milliseconds, greater than 0"
-                },
-            )),
+                    "greater than 0"
+                };
+                Err(self.bad(path, v, &format!("a duration in {unit}, {bound}")))
+            }
         }
     }
 

@@ -51,11 +51,124 @@ fn corrupt(offset: usize, reason: impl Into<String>) -> TraceError {
     }
 }
 
+fn u32_at(b: &[u8], at: usize) -> Option<u32> {
+    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+}
+
+fn u64_at(b: &[u8], at: usize) -> Option<u64> {
+    Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?))
+}
+
+/// Checks the footer, the data section CRC and the summary section CRC from the end of the
+/// file, before a single record is parsed: a flipped byte anywhere is caught here.
+fn precheck(bytes: &[u8]) -> Result<(), TraceError> {
+    const MAGIC: usize = 8;
+    const FOOTER: usize = 1 + 8 + 20;
+    const DATA_END: usize = 1 + 8 + 4;
+    let len = bytes.len();
+    if len < 2 * MAGIC + FOOTER + DATA_END || bytes[len - MAGIC..] != *mcap::MAGIC {
+        return Err(TraceError::Truncated { len });
+    }
+    let footer = len - MAGIC - FOOTER;
+    if bytes[footer] != 0x02 || u64_at(bytes, footer + 1) != Some(20) {
+        return Err(corrupt(footer, "no MCAP footer before the end magic"));
+    }
+    let summary_start = u64_at(bytes, footer + 9).unwrap_or(0) as usize;
+    let summary_crc = u32_at(bytes, footer + 25).unwrap_or(0);
+    if summary_start > footer || (summary_start != 0 && summary_start < MAGIC + DATA_END) {
+        return Err(corrupt(
+            footer + 9,
+            format!("footer puts the summary at byte {summary_start}, outside the file"),
+        ));
+    }
+    let data_end = if summary_start != 0 {
+        summary_start
+    } else {
+        footer
+    } - DATA_END;
+    if bytes[data_end] != 0x0F || u64_at(bytes, data_end + 1) != Some(4) {
+        return Err(corrupt(
+            data_end,
+            "no data end record where the footer says the summary starts",
+        ));
+    }
+    let data_crc = u32_at(bytes, data_end + 9).unwrap_or(0);
+    if data_crc == 0 {
+        return Err(corrupt(data_end, "data section has no CRC"));
+    }
+    let computed = crc32fast::hash(&bytes[..data_end]);
+    if computed != data_crc {
+        return Err(corrupt(
+            data_end,
+            format!(
+                "data section CRC mismatch (stored {data_crc:#010x}, computed {computed:#010x})"
+            ),
+        ));
+    }
+    if summary_start != 0 {
+        if summary_crc == 0 {
+            return Err(corrupt(footer + 25, "summary section has no CRC"));
+        }
+        let computed = crc32fast::hash(&bytes[summary_start..footer + 25]);
+        if computed != summary_crc {
+            return Err(corrupt(
+                footer + 25,
+                format!("summary section CRC mismatch (stored {summary_crc:#010x}, computed {computed:#010x})"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Whether the length-prefixed strings of a record fit inside it (the MCAP parser would
+/// otherwise allocate whatever a length field claims).
+fn strings_fit(opcode: u8, d: &[u8]) -> bool {
+    fn skip(d: &[u8], p: &mut usize, n: usize) -> bool {
+        if d.len().saturating_sub(*p) >= n {
+            *p += n;
+            true
+        } else {
+            false
+        }
+    }
+    fn string(d: &[u8], p: &mut usize) -> bool {
+        let Some(n) = u32_at(d, *p) else { return false };
+        *p += 4;
+        skip(d, p, n as usize)
+    }
+    fn map(d: &[u8], p: &mut usize) -> bool {
+        let Some(n) = u32_at(d, *p) else { return false };
+        *p += 4;
+        let end = *p + n as usize;
+        if end > d.len() {
+            return false;
+        }
+        while *p < end {
+            if !(string(d, p) && string(d, p)) {
+                return false;
+            }
+        }
+        *p == end
+    }
+    let mut p = 0;
+    match opcode {
+        0x01 => string(d, &mut p) && string(d, &mut p),
+        0x03 => skip(d, &mut p, 2) && string(d, &mut p) && string(d, &mut p) && string(d, &mut p),
+        0x04 => skip(d, &mut p, 4) && string(d, &mut p) && string(d, &mut p) && map(d, &mut p),
+        0x0C => string(d, &mut p) && map(d, &mut p),
+        _ => true,
+    }
+}
+
+/// The records the reader uses; the rest (indexes, attachments) are skipped unparsed.
+const USED: [u8; 9] = [0x01, 0x02, 0x03, 0x04, 0x05, 0x0B, 0x0C, 0x0E, 0x0F];
+
 /// Reads and validates a trace.
 pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
     if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != *mcap::MAGIC {
         return Err(TraceError::NotMcap);
     }
+    precheck(bytes)?;
     let opts = LinearReaderOptions::default()
         .with_validate_chunk_crcs(true)
         .with_prevalidate_chunk_crcs(true)
@@ -96,6 +209,15 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
             LinearReadEvent::Record { opcode, data } => {
                 let start = prev_end;
                 prev_end = pos;
+                if !USED.contains(&opcode) {
+                    continue;
+                }
+                if !strings_fit(opcode, data) {
+                    return Err(corrupt(
+                        start,
+                        format!("record {opcode:#04x} holds a string longer than itself"),
+                    ));
+                }
                 let record =
                     mcap::parse_record(opcode, data).map_err(|e| corrupt(start, e.to_string()))?;
                 match record {

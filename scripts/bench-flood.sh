@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The Performance numbers of the README: the SPEC §3 flood at N = 100, 300, 1000, 2000.
+#  1. `cargo bench -p wsan_kernel --bench flood`: the lean heap reference, the bucket floor
+#     and wsan's kernel, in-process, median of 5 (3 at 2000), counts checked equal; and the
+#     paper scenario's runs per second on one core.
+#  2. `wsan run configs/bench/flood-N.toml` as a whole process, traces off: median wall time
+#     and peak RSS of 5 runs (GNU time).
+#  3. The 1000 x 1000 flood with `--trace` (detail = full): messages per second.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+sizes=${SIZES:-"100 300 1000 2000"}
+cargo build --release -q -p wsan_cli
+cargo bench -q -p wsan_kernel --bench flood -- $sizes
+
+median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+echo
+printf "%6s %14s %14s\n" N "wsan run (s)" "peak RSS (MiB)"
+for n in $sizes; do
+  times=(); rss=0
+  for _ in 1 2 3 4 5; do
+    out=$( { /usr/bin/time -f "%e %M" target/release/wsan run "configs/bench/flood-$n.toml" > /dev/null; } 2>&1 | tail -1)
+    times+=("${out% *}")
+    r=${out#* }; [ "$r" -gt "$rss" ] && rss=$r
+  done
+  printf "%6s %14s %14s\n" "$n" "$(printf '%s\n' "${times[@]}" | median)" "$((rss / 1024))"
+done
+
+echo
+trace=$(mktemp --suffix=.mcap)
+start=$(date +%s.%N)
+target/release/wsan -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
+end=$(date +%s.%N)
+msgs=$(grep -o 'messages=[0-9]*' "$trace.log" | grep -o '[0-9]*' | tail -1)
+awk -v m="$msgs" -v s="$start" -v e="$end" 'BEGIN { printf "traced 1000 x 1000 flood: %d messages in %.2f s = %.2f million messages per second\n", m, e - s, m / (e - s) / 1e6 }'
+ls -l "$trace" | awk '{ printf "trace size: %.1f MiB\n", $5 / 1048576 }'
+rm -f "$trace" "$trace.log"

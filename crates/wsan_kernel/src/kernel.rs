@@ -6,7 +6,7 @@ use std::future::poll_fn;
 use std::rc::Rc;
 use std::task::Poll;
 
-use wsan_model::{Cell, FireModel, Fuel, Neighbourhood, Scenario, SimTime};
+use wsan_model::{FireModel, Fuel, Neighbourhood, Scenario, SimTime};
 
 use crate::event::{Corner, Event, Layout, NodeId, Observer};
 use crate::nodes;
@@ -789,9 +789,4 @@ fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
         }
         std::mem::swap(v, tmp);
     }
-}
-
-/// The cell of a sensor id (re-exported convenience for tests).
-pub fn cell_of(layout: &Layout, id: NodeId) -> Cell {
-    layout.cell(id)
 }

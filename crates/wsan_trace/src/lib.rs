@@ -5,7 +5,7 @@
 //! - [`topics`]: one topic per event kind, JSON messages with schemas generated from the types.
 //! - [`view`]: the Foxglove `foxglove.Grid` and `foxglove.SceneUpdate` view topics.
 //! - [`reader`]: [`read`] validates CRCs, footer and the `wsan.run` record.
-//! - [`replay`]: a readable timeline; [`verify`]: re-run and compare message by message;
+//! - [`replay`]: a readable timeline; [`mod@verify`]: re-run and compare message by message;
 //!   [`digest`]: canonical one-line-per-message text for golden tests.
 //!
 //! ```

@@ -39,13 +39,16 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) if e.use_stderr() => {
-            // One line, like every other bad input: clap's first line, without its prefix.
+            // One line, like every other bad input: clap's first paragraph (up to its first
+            // blank line) joined, without its prefix.
             let text = e.to_string();
-            let first = text
+            let para: Vec<&str> = text
                 .lines()
-                .next()
-                .unwrap_or("bad arguments")
-                .trim_start_matches("error: ");
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let joined = para.join(" ");
+            let first = joined.trim_start_matches("error: ");
             eprintln!("wsan: error: {first} (see 'wsan --help')");
             return ExitCode::from(2);
         }

@@ -21,10 +21,10 @@ pub struct Args {
     #[arg(long, value_delimiter = ',')]
     topic: Vec<String>,
     /// Only events at or after this time, seconds.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     from: Option<f64>,
     /// Only events at or before this time, seconds.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     to: Option<f64>,
     /// Print the summary only, no timeline.
     #[arg(long)]

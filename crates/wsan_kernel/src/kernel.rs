@@ -553,15 +553,18 @@ impl<'s> Kernel<'s> {
 
     fn wake(&mut self, g: usize) {
         let node = self.shared.groups.borrow()[g].0;
-        let waker = {
+        let woken = {
             let mut slots = self.shared.slots.borrow_mut();
             let slot = &mut slots[node as usize];
             slot.state = g as u32;
-            slot.waker.take()
+            // Wake by reference: the slot keeps its waker, so an idle node does not clone a
+            // fresh one every round (a reference-count round trip per wake-up).
+            slot.waker
+                .as_ref()
+                .map(std::task::Waker::wake_by_ref)
+                .is_some()
         };
-        if let Some(w) = waker {
-            w.wake();
-        } else if !self.spawned[node as usize] {
+        if !woken && !self.spawned[node as usize] {
             self.spawned[node as usize] = true;
             self.tasks += 1;
             let ctx = NodeCtx { id: node };

@@ -479,22 +479,24 @@ fn golden_traces_verify() {
     assert_eq!(stdout(&o).lines().count(), traces.len());
 }
 
+/// Records the paper scenario to `dir/name` through the binary.
+fn traced_paper(dir: &Path, name: &str) -> PathBuf {
+    let out = dir.join(name);
+    let paper = root().join("configs/paper-20x20.toml");
+    let o = wsan(&[
+        "run",
+        paper.to_str().expect("utf-8"),
+        "--trace",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    out
+}
+
 #[test]
 fn verify_exits_1_naming_the_first_difference() {
     let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("t.mcap");
-    let paper = root().join("configs/paper-20x20.toml");
-    assert_eq!(
-        wsan(&[
-            "run",
-            paper.to_str().expect("utf-8"),
-            "--trace",
-            out.to_str().expect("utf-8")
-        ])
-        .status
-        .code(),
-        Some(0)
-    );
+    let out = traced_paper(dir.path(), "t.mcap");
     let trace = wsan_trace::read(&std::fs::read(&out).expect("read")).expect("valid");
     let meta = wsan_trace::RunMeta {
         scenario: trace
@@ -527,19 +529,7 @@ fn verify_exits_1_naming_the_first_difference() {
 #[test]
 fn bad_trace_files_are_exit_2() {
     let dir = tempfile::tempdir().expect("tmp");
-    let good = dir.path().join("good.mcap");
-    let paper = root().join("configs/paper-20x20.toml");
-    assert_eq!(
-        wsan(&[
-            "run",
-            paper.to_str().expect("utf-8"),
-            "--trace",
-            good.to_str().expect("utf-8")
-        ])
-        .status
-        .code(),
-        Some(0)
-    );
+    let good = traced_paper(dir.path(), "good.mcap");
     let bytes = std::fs::read(&good).expect("read");
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         (

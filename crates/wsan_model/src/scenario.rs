@@ -439,12 +439,7 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
     // serde: "unknown field `obstacle`, expected one of `rows`, `cols`" / "expected `rows`"
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         if let Some((key, tail)) = rest.split_once('`') {
-            let options: Vec<String> = tail
-                .split('`')
-                .skip(1)
-                .step_by(2)
-                .map(str::to_string)
-                .collect();
+            let options = backticked(tail);
             let table = e
                 .span()
                 .map(|s| enclosing_table(text, s.start))
@@ -463,12 +458,7 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
         }
     } else if let Some(rest) = msg.strip_prefix("unknown variant `") {
         if let Some((val, tail)) = rest.split_once('`') {
-            let options: Vec<String> = tail
-                .split('`')
-                .skip(1)
-                .step_by(2)
-                .map(str::to_string)
-                .collect();
+            let options = backticked(tail);
             err.what = format!("unknown value \"{val}\"");
             err.expected = Some(format!("one of: {}", options.join(", ")));
             if let Some(best) = did_you_mean(val, &options) {
@@ -480,6 +470,15 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
         err.expected = Some(exp.to_string());
     }
     err
+}
+
+/// The words a serde message lists in backticks: "expected one of `a`, `b`" → [a, b].
+fn backticked(tail: &str) -> Vec<String> {
+    tail.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
 }
 
 /// The closest option by edit distance, if it is close enough to be a likely typo.

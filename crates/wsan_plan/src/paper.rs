@@ -175,25 +175,8 @@ mod tests {
 
     #[test]
     fn no_free_neighbour() {
+        // [2,2] is walled in on all eight sides; the goal lies beyond the wall.
         let g = grid(
-            3,
-            3,
-            &[
-                (1, 1),
-                (1, 2),
-                (1, 3),
-                (2, 1),
-                (2, 3),
-                (3, 1),
-                (3, 3),
-                (3, 2),
-            ],
-        );
-        let mut g2 = g.clone();
-        g2.set_blocked(Cell::new(3, 2), false);
-        let p = PaperPlanner.plan(&g, Cell::new(2, 2), Cell::new(3, 2));
-        assert!(p.is_err(), "goal on an obstacle is rejected");
-        let g3 = grid(
             3,
             5,
             &[
@@ -208,7 +191,7 @@ mod tests {
             ],
         );
         let p = PaperPlanner
-            .plan(&g3, Cell::new(2, 2), Cell::new(2, 5))
+            .plan(&g, Cell::new(2, 2), Cell::new(2, 5))
             .expect("valid");
         assert_eq!(
             p.failure,
@@ -217,5 +200,9 @@ mod tests {
             })
         );
         assert_eq!(p.path, vec![Cell::new(2, 2)]);
+        // A goal on an obstacle is not a plan at all.
+        assert!(PaperPlanner
+            .plan(&g, Cell::new(2, 2), Cell::new(3, 2))
+            .is_err());
     }
 }

@@ -1,4 +1,4 @@
-//! Dependencies run one way: model ← plan ← kernel ← trace ← cli (checked from the manifests).
+//! Dependencies run one way: model ← plan ← kernel ← trace ← batch ← cli (checked from the manifests).
 
 use std::collections::BTreeMap;
 
@@ -20,6 +20,7 @@ fn crates_depend_only_downward() {
         "wsan_plan",
         "wsan_kernel",
         "wsan_trace",
+        "wsan_batch",
         "wsan_cli",
     ];
     let rank: BTreeMap<&str, usize> = order.iter().enumerate().map(|(i, n)| (*n, i)).collect();
@@ -34,7 +35,7 @@ fn crates_depend_only_downward() {
                 rank[name],
                 rank.get(d.as_str()).copied().unwrap_or(usize::MAX),
             );
-            assert!(b < a, "{name} must not depend on {d} (dependencies run model ← plan ← kernel ← trace ← cli)");
+            assert!(b < a, "{name} must not depend on {d} (dependencies run model ← plan ← kernel ← trace ← batch ← cli)");
         }
     }
 }

@@ -33,6 +33,10 @@ enum Command {
     Replay(cmd::replay::Args),
     /// Re-run each trace's stored scenario and seed and compare event by event.
     Verify(cmd::verify::Args),
+    /// Run a sweep: many seeded runs over worker threads, resumable, shardable.
+    Batch(cmd::batch::Args),
+    /// Merge the output folders of a sharded batch.
+    Merge(cmd::batch::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +67,8 @@ fn main() -> ExitCode {
         Command::Plan(a) => cmd::plan::run(a),
         Command::Replay(a) => cmd::replay::run(a),
         Command::Verify(a) => cmd::verify::run(a),
+        Command::Batch(a) => cmd::batch::run(a),
+        Command::Merge(a) => cmd::batch::merge(a),
     };
     match result {
         Ok(code) => code,

@@ -624,3 +624,195 @@ fn a_killed_run_leaves_no_complete_looking_trace() {
         );
     }
 }
+
+/// A small sweep over the paper scenario, written next to nothing but naming it absolutely.
+fn small_sweep(dir: &Path, seeds: u32, extra: &str) -> PathBuf {
+    let p = dir.join("sweep.toml");
+    let scenario = root()
+        .join("configs/paper-20x20.toml")
+        .canonicalize()
+        .expect("config");
+    std::fs::write(
+        &p,
+        format!(
+            "scenario = \"{}\"\nseeds = {seeds}\n[axes]\n\"actors.0.planner\" = [\"paper\", \"astar\"]\n\"grid.obstacles\" = [[]]\n\"obstacles.density\" = [0.1, 0.3]\n\"fire.random_ignition\" = [true]\n{extra}",
+            scenario.display()
+        ),
+    )
+    .expect("write");
+    p
+}
+
+fn batch(args: &[&str]) -> Output {
+    let o = wsan(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    o
+}
+
+#[test]
+fn batch_results_do_not_depend_on_jobs_or_shards() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = small_sweep(dir.path(), 15, "");
+    let s = sweep.to_str().expect("utf-8");
+    let out = |n: &str| dir.path().join(n).display().to_string();
+    batch(&["batch", s, "--out", &out("j1"), "--jobs", "1"]);
+    batch(&["batch", s, "--out", &out("j2"), "--jobs", "2"]);
+    batch(&["batch", s, "--out", &out("a"), "--shard", "1/3"]);
+    batch(&[
+        "batch",
+        s,
+        "--out",
+        &out("b"),
+        "--shard",
+        "2/3",
+        "--jobs",
+        "1",
+    ]);
+    batch(&["batch", s, "--out", &out("c"), "--shard", "3/3"]);
+    batch(&["merge", "--out", &out("m"), &out("a"), &out("b"), &out("c")]);
+    let read = |d: &str, f: &str| std::fs::read(dir.path().join(d).join(f)).expect("output");
+    for f in ["runs.csv", "summary.json"] {
+        assert_eq!(read("j1", f), read("j2", f), "{f}: --jobs 1 and 2");
+        assert_eq!(read("j1", f), read("m", f), "{f}: sharded then merged");
+    }
+    let csv = String::from_utf8(read("j1", "runs.csv")).expect("utf-8");
+    assert_eq!(csv.lines().count(), 1 + 2 * 2 * 15);
+    assert!(csv.lines().next().is_some_and(|h| h.starts_with("run,actors.0.planner,fire.random_ignition,grid.obstacles,obstacles.density,seed,detection_latency_s")));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&read("j1", "summary.json")).expect("json");
+    assert_eq!(
+        summary.as_array().map(Vec::len),
+        Some(4),
+        "one entry per axis point"
+    );
+    assert_eq!(summary[0]["runs"], 15);
+    // A merge that misses a shard is refused.
+    let o = wsan(&["merge", "--out", &out("m2"), &out("a"), &out("b")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("is in none of the shard folders"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_killed_batch_resumes_and_loses_nothing() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = small_sweep(dir.path(), 400, "");
+    let s = sweep.to_str().expect("utf-8");
+    let out = dir.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args([
+            "batch",
+            s,
+            "--out",
+            out.to_str().expect("utf-8"),
+            "--jobs",
+            "2",
+        ])
+        .stderr(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    child.kill().expect("kill -9");
+    let _ = child.wait();
+    let finished = std::fs::read_dir(out.join("runs")).map_or(0, |d| {
+        d.filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
+        })
+        .count()
+    });
+    let o = batch(&[
+        "batch",
+        s,
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--jobs",
+        "2",
+    ]);
+    assert!(
+        stdout(&o).contains(&format!("{finished} already done")),
+        "{}",
+        stdout(&o)
+    );
+    let fresh = dir.path().join("fresh");
+    batch(&["batch", s, "--out", fresh.to_str().expect("utf-8")]);
+    for f in ["runs.csv", "summary.json"] {
+        assert_eq!(
+            std::fs::read(out.join(f)).expect("out"),
+            std::fs::read(fresh.join(f)).expect("fresh"),
+            "{f}"
+        );
+    }
+}
+
+#[test]
+fn bad_sweeps_are_exit_2_before_any_run() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let cases: Vec<(&str, &str)> = vec![
+        ("\"radio.los\" = [0.1]\n", "unknown key 'los' in [radio]"),
+        (
+            "\"radio.loss\" = [1.5]\n",
+            "invalid value 1.5 for 'radio.loss'",
+        ),
+        (
+            "\"radio.loss\" = { from = 0.3, to = 0.1, step = 0.1 }\n",
+            "invalid range for axis 'radio.loss'",
+        ),
+        (
+            "\"actors.3.speed_mps\" = [1.0]\n",
+            "index 3 is past the 1 entries",
+        ),
+        (
+            "\"obstacles.count\" = [1000]\n",
+            "invalid axis 'obstacles.count': 1000 obstacles do not fit",
+        ),
+        ("\"radio.loss\" = []\n", "invalid axis 'radio.loss'"),
+    ];
+    for (i, (extra, want)) in cases.into_iter().enumerate() {
+        let d = dir.path().join(format!("c{i}"));
+        std::fs::create_dir_all(&d).expect("dir");
+        let sweep = small_sweep(&d, 2, extra);
+        let text = std::fs::read_to_string(&sweep).expect("read");
+        // Drop the density axis where the case brings its own obstacle count.
+        if extra.contains("obstacles.count") {
+            std::fs::write(
+                &sweep,
+                text.replace("\"obstacles.density\" = [0.1, 0.3]\n", ""),
+            )
+            .expect("write");
+        }
+        let out = d.join("out");
+        let o = wsan(&[
+            "batch",
+            sweep.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{extra}: {err}");
+        assert_eq!(err.lines().count(), 1, "{extra}: {err}");
+        assert!(err.contains(want), "{extra}: expected {want:?} in {err}");
+        assert!(!out.join("runs").exists(), "{extra}: no run may start");
+    }
+    let sweep = small_sweep(dir.path(), 2, "");
+    for (args, want) in [
+        (vec!["--shard", "0/2"], "invalid --shard '0/2'"),
+        (vec!["--shard", "3/2"], "invalid --shard '3/2'"),
+        (vec!["--jobs", "0"], "invalid --jobs 0"),
+    ] {
+        let mut a = vec![
+            "batch",
+            sweep.to_str().expect("utf-8"),
+            "--out",
+            "/tmp/never",
+        ];
+        a.extend(args);
+        let o = wsan(&a);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    }
+}

@@ -25,18 +25,22 @@ pub enum Purpose {
     LinkLoss = 5,
     /// Test-only: permutation of wake order.
     WakeOrder = 6,
+    /// Sweeps: generated obstacle fields.
+    SweepObstacles = 7,
+    /// Sweeps: generated ignition cells.
+    SweepIgnition = 8,
 }
 
 /// The per-purpose keys of one run.
 #[derive(Clone, Debug)]
 pub struct Streams {
-    keys: [[u8; 32]; 7],
+    keys: [[u8; 32]; 9],
 }
 
 impl Streams {
     /// Derives every purpose's key from `seed`: ChaCha20 seeded by `seed`, stream = purpose.
     pub fn new(seed: u64) -> Self {
-        let mut keys = [[0u8; 32]; 7];
+        let mut keys = [[0u8; 32]; 9];
         for (p, key) in keys.iter_mut().enumerate() {
             let mut master = ChaCha20Rng::seed_from_u64(seed);
             master.set_stream(p as u64);

@@ -1,5 +1,6 @@
 //! One module per command, each a thin wrapper over library calls.
 
+pub mod batch;
 pub mod plan;
 pub mod replay;
 pub mod run;

@@ -314,8 +314,12 @@ fn one_run(
             wsan_trace::RunMeta::new(&sweep.scenario_text, &sweep.scenario_path, &scn, run.seed);
         let path = dir.join("traces").join(format!("{:08}.mcap", run.index));
         // The trace re-runs from its stored scenario: store the run's own (generated) one.
+        let (scenario, extra) = scenario_text(&scn, sweep, run)?;
+        let mut files = meta.files.clone();
+        files.extend(extra);
         let meta = wsan_trace::RunMeta {
-            scenario: scenario_text(&scn, sweep, run)?,
+            scenario,
+            files,
             ..meta
         };
         wsan_trace::record_to_file(&scn, &meta, &path)
@@ -336,8 +340,15 @@ fn one_run(
     write_atomic(&run_file(dir, run.index), &json)
 }
 
-/// The exact scenario text of one run (axis values applied, generated fields written out).
-fn scenario_text(scn: &Scenario, sweep: &Sweep, run: &RunSpec) -> Result<String, BatchError> {
+/// The exact scenario text of one run (axis values applied, generated fields written out),
+/// and any file it needs besides the base's: on a map, the run's obstacles become a map of
+/// their own.
+fn scenario_text(
+    scn: &Scenario,
+    sweep: &Sweep,
+    run: &RunSpec,
+) -> Result<(String, Vec<(String, String)>), BatchError> {
+    let mut extra = Vec::new();
     let mut t: toml::Table =
         toml::from_str(&sweep.scenario_text).map_err(|e| BatchError::Io(e.to_string()))?;
     for (k, v) in &run.point {
@@ -355,7 +366,28 @@ fn scenario_text(scn: &Scenario, sweep: &Sweep, run: &RunSpec) -> Result<String,
         .entry("grid")
         .or_insert_with(|| toml::Value::Table(Default::default()));
     if let toml::Value::Table(g) = grid {
-        if g.get("map").is_none() {
+        if g.get("map").is_some() {
+            let name = format!("run-{:08}.map", run.index);
+            let mut map = format!(
+                "type octile\nheight {}\nwidth {}\nmap\n",
+                scn.grid.rows(),
+                scn.grid.cols()
+            );
+            for r in 1..=scn.grid.rows() {
+                for c in 1..=scn.grid.cols() {
+                    map.push(if scn.grid.is_blocked(wsan_model::Cell::new(r, c)) {
+                        '@'
+                    } else {
+                        '.'
+                    });
+                }
+                map.push('\n');
+            }
+            g.insert("map".into(), toml::Value::String(name.clone()));
+            g.remove("rows");
+            g.remove("cols");
+            extra.push((name, map));
+        } else {
             let obs: Vec<toml::Value> = scn
                 .grid
                 .obstacles()
@@ -392,7 +424,8 @@ fn scenario_text(scn: &Scenario, sweep: &Sweep, run: &RunSpec) -> Result<String,
             .collect();
         f.insert("ignitions".into(), toml::Value::Array(ign));
     }
-    toml::to_string(&t).map_err(|e| BatchError::Io(e.to_string()))
+    let text = toml::to_string(&t).map_err(|e| BatchError::Io(e.to_string()))?;
+    Ok((text, extra))
 }
 
 fn set_path(doc: &mut toml::Value, key: &str, v: toml::Value) {

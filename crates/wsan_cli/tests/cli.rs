@@ -816,3 +816,51 @@ fn bad_sweeps_are_exit_2_before_any_run() {
         assert!(stderr(&o).contains(want), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn batch_traces_verify_on_their_own_including_generated_obstacles_on_a_map() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let arena = root()
+        .join("configs/arena.toml")
+        .canonicalize()
+        .expect("config");
+    let sweep = dir.path().join("s.toml");
+    std::fs::write(
+        &sweep,
+        format!("scenario = \"{}\"\nseeds = 2\n[axes]\n\"obstacles.count\" = [25]\n\"fire.random_ignition\" = [true]\n", arena.display()),
+    )
+    .expect("write");
+    let out = dir.path().join("out");
+    batch(&[
+        "batch",
+        sweep.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--traces",
+    ]);
+    let traces: Vec<String> = (0..2)
+        .map(|i| {
+            out.join(format!("traces/{i:08}.mcap"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut args = vec!["verify"];
+    args.extend(traces.iter().map(String::as_str));
+    let o = wsan(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let paper = small_sweep(dir.path(), 2, "");
+    let out2 = dir.path().join("out2");
+    batch(&[
+        "batch",
+        paper.to_str().expect("utf-8"),
+        "--out",
+        out2.to_str().expect("utf-8"),
+        "--traces",
+    ]);
+    let o = wsan(&[
+        "verify",
+        out2.join("traces/00000007.mcap").to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

@@ -864,3 +864,30 @@ fn batch_traces_verify_on_their_own_including_generated_obstacles_on_a_map() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+#[test]
+fn every_shipped_sweep_runs() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mut sweeps: Vec<PathBuf> = std::fs::read_dir(root().join("configs/sweeps"))
+        .expect("configs/sweeps/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    sweeps.sort();
+    assert!(sweeps.len() >= 3);
+    for s in sweeps {
+        // A slice of each (shard 1 of 40) end to end: every run is validated first anyway.
+        let out = dir.path().join(s.file_stem().expect("name"));
+        let o = batch(&[
+            "batch",
+            s.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+            "--shard",
+            "1/40",
+        ]);
+        assert!(stdout(&o).contains("runs in"), "{}", stdout(&o));
+        let csv = std::fs::read_to_string(out.join("runs.csv")).expect("runs.csv");
+        assert!(csv.lines().count() > 1, "{}: rows", s.display());
+    }
+}

@@ -190,14 +190,25 @@ fn run_file(dir: &Path, index: usize) -> PathBuf {
     dir.join("runs").join(format!("{index:08}.json"))
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
+/// Writes `bytes` to a temporary name and renames it into place, so a reader (or a resumed
+/// batch) sees the whole file or none of it; with `sync`, the data is on disk first.
+///
+/// Per-run files are not synced: a killed process loses nothing that `write` returned, and
+/// after a power loss an empty or torn file does not parse and its run is simply redone.
+fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result<(), BatchError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".partial");
     let tmp = PathBuf::from(tmp);
     std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
-    let f = std::fs::File::open(&tmp).map_err(|e| io(&tmp, e))?;
-    f.sync_all().map_err(|e| io(&tmp, e))?;
+    if sync {
+        let f = std::fs::File::open(&tmp).map_err(|e| io(&tmp, e))?;
+        f.sync_all().map_err(|e| io(&tmp, e))?;
+    }
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
+    write_atomic_with(path, bytes, true)
 }
 
 /// The runs of `sweep` this invocation owns (its shard), in run-list order.
@@ -249,17 +260,34 @@ pub fn run_batch(
         .collect();
     let skipped = owned.len() - todo.len();
     tracing::info!(target: "wsan_batch", runs = owned.len(), skipped, jobs = opts.jobs, "batch starts");
+    // One scenario per axis point (runs of a point differ only in their seed).
+    let per_point = sweep.seeds.len();
+    let mut loader = |p: &str| load(p);
+    let mut bases: Vec<Option<Scenario>> =
+        vec![None; owned.last().map_or(0, |r| r.index / per_point + 1)];
+    for r in &todo {
+        let slot = &mut bases[r.index / per_point];
+        if slot.is_none() {
+            *slot = Some(sweep.point_scenario(r, &mut loader)?);
+        }
+    }
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<Result<(), BatchError>>();
     let mut first_error = None;
     std::thread::scope(|s| {
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
-            let (next, todo) = (&next, &todo);
+            let (next, todo, bases) = (&next, &todo, &bases);
             s.spawn(move || loop {
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(run) = todo.get(k) else { break };
-                let r = one_run(sweep, dir, run, opts.traces, load);
+                let r = match &bases[run.index / per_point] {
+                    Some(base) => one_run(sweep, dir, run, base, opts.traces),
+                    None => Err(BatchError::Io(format!(
+                        "run {}: no scenario for its point",
+                        run.index
+                    ))),
+                };
                 let failed = r.is_err();
                 if tx.send(r).is_err() || failed {
                     // Stop taking work after an error; the others finish theirs.
@@ -304,11 +332,10 @@ fn one_run(
     sweep: &Sweep,
     dir: &Path,
     run: &RunSpec,
+    base: &Scenario,
     traces: bool,
-    load: &(dyn Fn(&str) -> Result<String, String> + Sync),
 ) -> Result<(), BatchError> {
-    let mut loader = |p: &str| load(p);
-    let scn = sweep.scenario_for(run, &mut loader)?;
+    let scn = sweep.generate(base.clone(), run)?;
     let summary = if traces {
         let meta =
             wsan_trace::RunMeta::new(&sweep.scenario_text, &sweep.scenario_path, &scn, run.seed);
@@ -337,7 +364,7 @@ fn one_run(
         metrics: metrics(&scn, &summary),
     };
     let json = serde_json::to_vec(&result).map_err(|e| BatchError::Io(e.to_string()))?;
-    write_atomic(&run_file(dir, run.index), &json)
+    write_atomic_with(&run_file(dir, run.index), &json, false)
 }
 
 /// The exact scenario text of one run (axis values applied, generated fields written out),

@@ -244,32 +244,51 @@ impl Sweep {
         run: &RunSpec,
         load: &mut LoadFile<'_>,
     ) -> Result<Scenario, ConfigError> {
+        let scn = self.point_scenario(run, load)?;
+        self.generate(scn, run)
+    }
+
+    /// The scenario of a run's axis point, before anything is drawn from its seed: the same
+    /// for every seed of the point, so a batch builds it once.
+    pub fn point_scenario(
+        &self,
+        run: &RunSpec,
+        load: &mut LoadFile<'_>,
+    ) -> Result<Scenario, ConfigError> {
         let mut doc = Value::Table(self.base.clone());
-        let mut generated = BTreeMap::new();
         for (key, v) in &run.point {
             if GENERATED.contains(&key.as_str()) {
-                generated.insert(key.as_str(), v.clone());
                 continue;
             }
             set(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, m))?;
         }
         let text =
             toml::to_string(&doc).map_err(|e| self.axis_err(&run.point[0].0, e.to_string()))?;
-        let mut scn =
-            Scenario::from_toml_str_with(&text, &self.scenario_path, load).map_err(|e| {
-                let keys: Vec<&str> = run.point.iter().map(|(k, _)| k.as_str()).collect();
-                ConfigError {
-                    file: self.file.clone(),
-                    pos: None,
-                    what: format!(
-                        "axes {} make an invalid scenario: {}",
-                        keys.join(", "),
-                        e.what
-                    ),
-                    expected: e.expected,
-                    hint: e.hint,
-                }
-            })?;
+        let scn = Scenario::from_toml_str_with(&text, &self.scenario_path, load).map_err(|e| {
+            let keys: Vec<&str> = run.point.iter().map(|(k, _)| k.as_str()).collect();
+            ConfigError {
+                file: self.file.clone(),
+                pos: None,
+                what: format!(
+                    "axes {} make an invalid scenario: {}",
+                    keys.join(", "),
+                    e.what
+                ),
+                expected: e.expected,
+                hint: e.hint,
+            }
+        })?;
+        Ok(scn)
+    }
+
+    /// Draws a run's generated fields (obstacles, fire) from its seed into its point's scenario.
+    pub fn generate(&self, mut scn: Scenario, run: &RunSpec) -> Result<Scenario, ConfigError> {
+        let generated: BTreeMap<&str, Value> = run
+            .point
+            .iter()
+            .filter(|(k, _)| GENERATED.contains(&k.as_str()))
+            .map(|(k, v)| (k.as_str(), v.clone()))
+            .collect();
         scn.seed = run.seed;
         let streams = Streams::new(run.seed);
         if generated

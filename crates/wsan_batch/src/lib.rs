@@ -381,7 +381,7 @@ fn scenario_text(
     for (k, v) in &run.point {
         if !sweep::GENERATED.contains(&k.as_str()) {
             let mut doc = toml::Value::Table(t);
-            set_path(&mut doc, k, v.clone());
+            sweep::set(&mut doc, k, v.clone()).map_err(BatchError::Io)?;
             t = match doc {
                 toml::Value::Table(t) => t,
                 _ => unreachable!("a document stays a table"),
@@ -453,32 +453,6 @@ fn scenario_text(
     }
     let text = toml::to_string(&t).map_err(|e| BatchError::Io(e.to_string()))?;
     Ok((text, extra))
-}
-
-fn set_path(doc: &mut toml::Value, key: &str, v: toml::Value) {
-    let parts: Vec<&str> = key.split('.').collect();
-    let mut cur = doc;
-    for (i, p) in parts.iter().enumerate() {
-        let last = i + 1 == parts.len();
-        cur = match cur {
-            toml::Value::Table(t) if last => {
-                t.insert((*p).to_string(), v);
-                return;
-            }
-            toml::Value::Table(t) => t
-                .entry((*p).to_string())
-                .or_insert_with(|| toml::Value::Table(Default::default())),
-            toml::Value::Array(a) => match p.parse::<usize>().ok().and_then(|n| a.get_mut(n)) {
-                Some(item) if last => {
-                    *item = v;
-                    return;
-                }
-                Some(item) => item,
-                None => return,
-            },
-            _ => return,
-        };
-    }
 }
 
 /// Writes `runs.csv` and `summary.json` for `results` (in run-list order).

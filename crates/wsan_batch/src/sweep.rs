@@ -419,7 +419,7 @@ fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
 }
 
 /// Sets `key` (dotted; numbers index arrays) in a TOML document, creating tables as needed.
-fn set(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
+pub(crate) fn set(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
     let parts: Vec<&str> = key.split('.').collect();
     let mut cur = doc;
     for (i, part) in parts.iter().enumerate() {

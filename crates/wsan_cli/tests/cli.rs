@@ -275,26 +275,20 @@ fn bad_scenarios() -> Vec<(&'static str, String, Vec<&'static str>)> {
 #[test]
 fn every_bad_scenario_is_exit_2_with_one_clear_line() {
     let dir = tempfile::tempdir().expect("tmp");
-    std::fs::write(
-        dir.path().join("bad-header.map"),
-        "type grid\nheight 1\nwidth 1\nmap\n.\n",
-    )
-    .expect("write");
-    std::fs::write(
-        dir.path().join("short.map"),
-        "type octile\nheight 3\nwidth 3\nmap\n...\n...\n",
-    )
-    .expect("write");
-    std::fs::write(
-        dir.path().join("short-row.map"),
-        "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
-    )
-    .expect("write");
-    std::fs::write(
-        dir.path().join("ok.map"),
-        "type octile\nheight 2\nwidth 3\nmap\n...\n...\n",
-    )
-    .expect("write");
+    for (name, map) in [
+        ("bad-header.map", "type grid\nheight 1\nwidth 1\nmap\n.\n"),
+        (
+            "short.map",
+            "type octile\nheight 3\nwidth 3\nmap\n...\n...\n",
+        ),
+        (
+            "short-row.map",
+            "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
+        ),
+        ("ok.map", "type octile\nheight 2\nwidth 3\nmap\n...\n...\n"),
+    ] {
+        std::fs::write(dir.path().join(name), map).expect("write");
+    }
     let cases = bad_scenarios();
     assert!(cases.len() >= 20);
     for (name, text, want) in cases {

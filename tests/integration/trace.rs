@@ -281,3 +281,49 @@ fn detail_levels_record_what_they_say() {
         "actor events are always recorded"
     );
 }
+
+#[test]
+fn view_state_rebuilt_from_messages_reproduces_every_recorded_frame() {
+    use wsan_trace::view::{grid_message, ViewState};
+    for path in shipped_configs() {
+        let (_, bytes) = record_config(&path);
+        let trace = read(&bytes).expect("reads");
+        let start = wsan_trace::replay::start(&trace).expect("start");
+        let mut v = ViewState::from_start(&start).expect("layout");
+        let mut frames = 0;
+        for m in &trace.messages {
+            if m.topic == Topic::ViewGrid {
+                // A frame shows every event before it (events at its own instant come first).
+                assert!(
+                    grid_message(&v, m.time_ns) == m.data,
+                    "{}: frame at {} ns differs from the state rebuilt from the messages",
+                    path.display(),
+                    m.time_ns
+                );
+                frames += 1;
+            } else {
+                v.apply_message(m).expect("message applies");
+            }
+        }
+        assert!(frames > 1, "{}: only {frames} frames", path.display());
+    }
+}
+
+#[test]
+fn view_state_refuses_cells_outside_the_grid() {
+    use wsan_trace::view::ViewState;
+    let text = std::fs::read_to_string(root().join("configs/paper-20x20.toml")).expect("config");
+    let trace = read(&record(&text, 42)).expect("reads");
+    let start = wsan_trace::replay::start(&trace).expect("start");
+    let mut v = ViewState::from_start(&start).expect("layout");
+    let m = wsan_trace::TraceMessage {
+        topic: Topic::Ignition,
+        time_ns: 5,
+        data: br#"{"cell":[21,3]}"#.to_vec(),
+    };
+    let e = v.apply_message(&m).expect_err("outside");
+    assert!(e.to_string().contains("[21, 3]") || e.to_string().contains("21"), "{e}");
+    let mut bad = start.clone();
+    bad.fuel = "AAAA".into();
+    assert!(ViewState::from_start(&bad).is_err());
+}

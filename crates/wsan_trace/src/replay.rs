@@ -50,7 +50,7 @@ pub fn known_topic_filter(s: &str) -> bool {
     Topic::ALL.iter().any(|t| selects(s, t.name()))
 }
 
-fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
+pub(crate) fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
     serde_json::from_slice(&m.data).map_err(|e| TraceError::BadMessage {
         topic: m.topic.name(),
         time_ns: m.time_ns,

@@ -6,6 +6,11 @@ use serde_json::{json, Value};
 use wsan_kernel::{Event, Layout};
 use wsan_model::{Cell, SimTime};
 
+use crate::reader::TraceMessage;
+use crate::replay::parse;
+use crate::topics::{ActorCell, CellEvent, Move, PlanMsg, RunStart, Topic};
+use crate::TraceError;
+
 /// Colours (RGBA) of the view, as in the paper's figures where it has one.
 pub mod colour {
     /// Fuel, not burning.
@@ -91,6 +96,127 @@ impl ViewState {
             actors: starts.to_vec(),
             paths: vec![Vec::new(); starts.len()],
         }
+    }
+
+    /// The state before the first event, from a trace's `/run/start` message; every cell
+    /// and count in it is checked against the grid.
+    pub fn from_start(s: &RunStart) -> Result<Self, TraceError> {
+        let bad = |reason: String| TraceError::BadMessage {
+            topic: Topic::Start.name(),
+            time_ns: 0,
+            reason,
+        };
+        let n = u64::from(s.rows) * u64::from(s.cols);
+        if s.rows == 0 || s.cols == 0 || n > wsan_model::MAX_CELLS {
+            return Err(bad(format!(
+                "a {} x {} grid (expected 1 to {} cells)",
+                s.rows,
+                s.cols,
+                wsan_model::MAX_CELLS
+            )));
+        }
+        if !(s.cell_size_m.is_finite() && s.cell_size_m > 0.0) {
+            return Err(bad(format!(
+                "cell_size_m {} (expected a positive number)",
+                s.cell_size_m
+            )));
+        }
+        let n = n as usize;
+        let bits = base64::engine::general_purpose::STANDARD
+            .decode(&s.fuel)
+            .map_err(|e| bad(format!("fuel is not base64: {e}")))?;
+        if bits.len() != n.div_ceil(8) {
+            return Err(bad(format!(
+                "fuel holds {} bytes (expected {} for {n} cells)",
+                bits.len(),
+                n.div_ceil(8)
+            )));
+        }
+        let fuel: Vec<bool> = (0..n).map(|i| bits[i / 8] >> (i % 8) & 1 == 1).collect();
+        let layout = Layout {
+            rows: s.rows,
+            cols: s.cols,
+            actors: s.actors.len() as u32,
+        };
+        let inside = |c: Cell| (1..=s.rows).contains(&c.row) && (1..=s.cols).contains(&c.col);
+        let mut obstacles = vec![false; n];
+        for &c in &s.obstacles {
+            if !inside(c) {
+                return Err(bad(format!("obstacle {c} lies outside the grid")));
+            }
+            obstacles[(c.row - 1) as usize * s.cols as usize + (c.col - 1) as usize] = true;
+        }
+        let starts: Vec<Cell> = s.actors.iter().map(|a| a.start).collect();
+        if let Some(c) = starts.iter().find(|c| !inside(**c)) {
+            return Err(bad(format!("actor start {c} lies outside the grid")));
+        }
+        Ok(Self::new(&layout, s.cell_size_m, &fuel, &obstacles, &starts))
+    }
+
+    /// Applies one trace message as [`ViewState::apply`] applies the event it records;
+    /// returns whether the state changed. A cell outside the grid or an unknown actor is an
+    /// error, not a panic.
+    pub fn apply_message(&mut self, m: &TraceMessage) -> Result<bool, TraceError> {
+        let bad = |reason: String| TraceError::BadMessage {
+            topic: m.topic.name(),
+            time_ns: m.time_ns,
+            reason,
+        };
+        let cell = |v: &Self, c: Cell| -> Result<usize, TraceError> {
+            if (1..=v.rows).contains(&c.row) && (1..=v.cols).contains(&c.col) {
+                Ok(v.idx(c))
+            } else {
+                Err(bad(format!("cell {c} lies outside the grid")))
+            }
+        };
+        let actor = |v: &Self, a: u32| -> Result<usize, TraceError> {
+            if (a as usize) < v.actors.len() {
+                Ok(a as usize)
+            } else {
+                Err(bad(format!(
+                    "actor {a} (the trace has {} actors)",
+                    v.actors.len()
+                )))
+            }
+        };
+        match m.topic {
+            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => {
+                let e: CellEvent = parse(m)?;
+                let i = cell(self, e.cell)?;
+                match m.topic {
+                    Topic::Ignition => self.cells[i] = CellState::Burning,
+                    Topic::BurnOut => self.cells[i] = CellState::Burned,
+                    _ => self.dead[i] = true,
+                }
+            }
+            Topic::Extinguished => {
+                let e: ActorCell = parse(m)?;
+                let i = cell(self, e.cell)?;
+                actor(self, e.actor)?;
+                self.cells[i] = CellState::Extinguished;
+            }
+            Topic::Move => {
+                let e: Move = parse(m)?;
+                cell(self, e.to)?;
+                let a = actor(self, e.actor)?;
+                self.actors[a] = e.to;
+            }
+            Topic::Plan => {
+                let p: PlanMsg = parse(m)?;
+                let a = actor(self, p.actor)?;
+                for &c in &p.path {
+                    cell(self, c)?;
+                }
+                self.paths[a] = if p.reached { p.path } else { Vec::new() };
+            }
+            Topic::Returned => {
+                let e: ActorCell = parse(m)?;
+                let a = actor(self, e.actor)?;
+                self.paths[a].clear();
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
     }
 
     fn idx(&self, c: Cell) -> usize {

@@ -322,7 +322,10 @@ fn view_state_refuses_cells_outside_the_grid() {
         data: br#"{"cell":[21,3]}"#.to_vec(),
     };
     let e = v.apply_message(&m).expect_err("outside");
-    assert!(e.to_string().contains("[21, 3]") || e.to_string().contains("21"), "{e}");
+    assert!(
+        e.to_string().contains("[21, 3]") || e.to_string().contains("21"),
+        "{e}"
+    );
     let mut bad = start.clone();
     bad.fuel = "AAAA".into();
     assert!(ViewState::from_start(&bad).is_err());

@@ -60,6 +60,43 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
     })
 }
 
+/// Reads a binary file, naming it in the error.
+pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, CliError> {
+    std::fs::read(path).map_err(|e| {
+        input(format_args!(
+            "cannot read {what} '{}': {}",
+            path.display(),
+            io_reason(&e)
+        ))
+    })
+}
+
+/// Writes an output file safely: to `path.partial`, synced, then renamed, so an interrupted
+/// command never leaves a file that looks complete.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = std::path::PathBuf::from(partial);
+    let fail = |p: &Path, e: std::io::Error| {
+        input(format_args!(
+            "cannot write '{}': {}",
+            p.display(),
+            io_reason(&e)
+        ))
+    };
+    let result = (|| {
+        let mut f = std::fs::File::create(&partial).map_err(|e| fail(&partial, e))?;
+        f.write_all(bytes).map_err(|e| fail(&partial, e))?;
+        f.sync_all().map_err(|e| fail(&partial, e))?;
+        std::fs::rename(&partial, path).map_err(|e| fail(path, e))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    result
+}
+
 fn io_reason(e: &std::io::Error) -> String {
     match e.kind() {
         std::io::ErrorKind::NotFound => "no such file".to_string(),

@@ -37,6 +37,10 @@ enum Command {
     Batch(cmd::batch::Args),
     /// Merge the output folders of a sharded batch.
     Merge(cmd::batch::MergeArgs),
+    /// Draw a trace as the paper draws its figures (PNG, SVG) or animate it (GIF).
+    Render(cmd::render::Args),
+    /// Plot a metric of a batch's runs.csv against an axis, with 95% error bars.
+    Plot(cmd::plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +73,8 @@ fn main() -> ExitCode {
         Command::Verify(a) => cmd::verify::run(a),
         Command::Batch(a) => cmd::batch::run(a),
         Command::Merge(a) => cmd::batch::merge(a),
+        Command::Render(a) => cmd::render::run(a),
+        Command::Plot(a) => cmd::plot::run(a),
     };
     match result {
         Ok(code) => code,

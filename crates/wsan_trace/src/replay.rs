@@ -58,6 +58,11 @@ pub(crate) fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceErr
     })
 }
 
+/// A message's JSON as its topic's type, or an error naming the topic and time.
+pub fn parse_message<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
+    parse(m)
+}
+
 /// The layout recorded in the trace's `/run/start` message.
 pub fn start(trace: &Trace) -> Result<RunStart, TraceError> {
     let first = trace

@@ -150,7 +150,13 @@ impl ViewState {
         if let Some(c) = starts.iter().find(|c| !inside(**c)) {
             return Err(bad(format!("actor start {c} lies outside the grid")));
         }
-        Ok(Self::new(&layout, s.cell_size_m, &fuel, &obstacles, &starts))
+        Ok(Self::new(
+            &layout,
+            s.cell_size_m,
+            &fuel,
+            &obstacles,
+            &starts,
+        ))
     }
 
     /// Applies one trace message as [`ViewState::apply`] applies the event it records;

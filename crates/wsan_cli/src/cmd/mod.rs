@@ -2,6 +2,8 @@
 
 pub mod batch;
 pub mod plan;
+pub mod plot;
+pub mod render;
 pub mod replay;
 pub mod run;
 pub mod verify;

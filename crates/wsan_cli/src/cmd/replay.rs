@@ -31,7 +31,7 @@ pub struct Args {
     summary_only: bool,
 }
 
-fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
+pub fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
     v.map(|s| {
         wsan_model::time::seconds_to_ns(s).ok_or_else(|| {
             input(format_args!(

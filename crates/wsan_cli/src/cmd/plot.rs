@@ -1,0 +1,70 @@
+//! `wsan plot`: a metric of a batch's `runs.csv` against an axis, with 95% error bars.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use wsan_view::plot::{data, png, svg, PlotSpec, Table};
+use wsan_view::Format;
+
+use crate::input::{input, read_bytes, write_file, CliError};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A batch's runs.csv.
+    csv: PathBuf,
+    /// The column along x: an axis (obstacles.density) or a metric.
+    #[arg(long)]
+    x: String,
+    /// The metric along y (stretch, burned_cells, …; success for the success rate).
+    #[arg(long)]
+    y: String,
+    /// One series per value of this column (actors.0.planner).
+    #[arg(long)]
+    by: Option<String>,
+    /// The plot: .svg or .png.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Title (default: "Y against X").
+    #[arg(long)]
+    title: Option<String>,
+    /// Size in pixels, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", default_value = "900x560")]
+    size: String,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), CliError> {
+    let bad = || {
+        input(format_args!("invalid --size '{s}' (expected WIDTHxHEIGHT in pixels, each 200 to 8192, such as 900x560)"))
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !(200..=8192).contains(&w) || !(200..=8192).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    let format = Format::from_path(&a.out, &[Format::Svg, Format::Png]).map_err(input)?;
+    let spec = PlotSpec {
+        x: a.x,
+        y: a.y,
+        by: a.by,
+        title: a.title,
+        size: parse_size(&a.size)?,
+    };
+    let bytes = read_bytes(&a.csv, "table")?;
+    let table = Table::parse(&a.csv.display().to_string(), &bytes).map_err(input)?;
+    let d = data(&table, &spec).map_err(input)?;
+    let doc = svg(&d, &spec).map_err(input)?;
+    let out = match format {
+        Format::Png => png(&doc).map_err(input)?,
+        _ => doc.into_bytes(),
+    };
+    write_file(&a.out, &out)?;
+    tracing::info!(target: "wsan_cli", series = d.series.len(), skipped = d.skipped, out = %a.out.display(), "plot written");
+    Ok(ExitCode::SUCCESS)
+}

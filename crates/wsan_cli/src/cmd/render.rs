@@ -1,0 +1,66 @@
+//! `wsan render`: a trace as the paper's figure (PNG, SVG) or an animated GIF.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use wsan_view::{render, Format, RenderOptions};
+
+use crate::cmd::replay::seconds;
+use crate::input::{input, load_trace, write_file, CliError};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The trace.
+    trace: PathBuf,
+    /// The picture: .png or .svg (one instant) or .gif (the whole run).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// The instant drawn, seconds (default: the end of the run). PNG and SVG only.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    at: Option<f64>,
+    /// Width in pixels; the grid fits a square this wide, the legend goes under it
+    /// (default 800, GIF 480).
+    #[arg(long, value_name = "PX")]
+    size: Option<u32>,
+    /// GIF: virtual seconds between frames (default: the run's length / 120).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    every: Option<f64>,
+    /// GIF: virtual seconds per real second (default: the run plays in about 12 s).
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    speedup: Option<f64>,
+    /// GIF: refuse to write more frames than this.
+    #[arg(long, value_name = "N", default_value_t = wsan_view::anim::DEFAULT_MAX_FRAMES)]
+    max_frames: u64,
+}
+
+pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    let format =
+        Format::from_path(&a.out, &[Format::Png, Format::Svg, Format::Gif]).map_err(input)?;
+    if format == Format::Gif && a.at.is_some() {
+        return Err(input(
+            "--at draws one instant (expected a .png or .svg --out; a .gif animates the whole run)",
+        ));
+    }
+    if format != Format::Gif && (a.every.is_some() || a.speedup.is_some()) {
+        return Err(input(
+            "--every and --speedup animate a run (expected a .gif --out)",
+        ));
+    }
+    let opts = RenderOptions {
+        at_ns: seconds("--at", a.at)?,
+        size: a.size,
+        every_ns: seconds("--every", a.every)?,
+        speedup: a.speedup,
+        max_frames: Some(a.max_frames),
+    };
+    let trace = load_trace(&a.trace)?;
+    let pic = render(&trace, format, &opts).map_err(|e| {
+        input(format_args!(
+            "{e} (rendering trace '{}')",
+            a.trace.display()
+        ))
+    })?;
+    write_file(&a.out, &pic.bytes)?;
+    tracing::info!(target: "wsan_cli", width = pic.width, height = pic.height, frames = pic.frames, out = %a.out.display(), "picture written");
+    Ok(ExitCode::SUCCESS)
+}

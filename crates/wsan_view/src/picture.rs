@@ -1,0 +1,547 @@
+//! One picture of a run, drawn the way the paper draws its figures: the grid, obstacles in
+//! yellow, fire in red, the actor as a green oval and its path as a cyan line through cell
+//! centres, with the corner nodes, dead sensors and a legend with the time.
+//!
+//! The cells are one layer, everything else (lines, marks, ovals, text) another, written as
+//! SVG. An SVG file holds both; a raster paints the cells straight into pixels (so a million
+//! cells cost no SVG parsing) and renders the other layer over them with `resvg`.
+
+use std::fmt::Write as _;
+
+use resvg::tiny_skia;
+use wsan_model::Cell;
+use wsan_trace::view::{colour, CellState};
+
+use crate::font;
+use crate::story::Snapshot;
+use crate::ViewError;
+
+/// Default width of a PNG or SVG, pixels.
+pub const DEFAULT_SIZE: u32 = 800;
+/// Smallest width a picture may have, pixels.
+pub const MIN_SIZE: u32 = 120;
+/// Largest width a picture may have, pixels.
+pub const MAX_SIZE: u32 = 8192;
+
+/// Cells at least this many pixels wide get grid lines.
+const GRID_LINES_FROM: f64 = 8.0;
+/// Cells at least this many pixels wide show a dead sensor as a cross; smaller ones darken.
+const DEAD_CROSS_FROM: f64 = 5.0;
+
+/// Outline of the actor oval and dark edge of the path line.
+const INK: &str = "#0b3d2e";
+const PATH_EDGE: &str = "#0b5563";
+const CORNER: &str = "#1f3a93";
+
+/// What a legend entry shows.
+#[derive(Clone, Copy, Debug)]
+enum Key {
+    Fill([u8; 4]),
+    Actor,
+    Path,
+    Planned,
+    Dead,
+    Corner,
+}
+
+const LEGEND: [(Key, &str); 11] = [
+    (Key::Fill(colour::FUEL), "fuel"),
+    (Key::Fill(colour::BARE), "no fuel"),
+    (Key::Fill(colour::BURNING), "burning"),
+    (Key::Fill(colour::BURNED), "burned out"),
+    (Key::Fill(colour::EXTINGUISHED), "put out"),
+    (Key::Fill(colour::OBSTACLE), "obstacle"),
+    (Key::Actor, "actor"),
+    (Key::Path, "path so far"),
+    (Key::Planned, "planned"),
+    (Key::Dead, "dead sensor"),
+    (Key::Corner, "corner node"),
+];
+
+/// Where everything goes in a picture `width` pixels wide.
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    /// Picture width, pixels.
+    pub width: u32,
+    /// Picture height, pixels.
+    pub height: u32,
+    /// Grid rows.
+    pub rows: u32,
+    /// Grid columns.
+    pub cols: u32,
+    /// Side of a cell, pixels.
+    pub cell: f64,
+    /// Left edge of the grid.
+    pub gx: f64,
+    /// Top edge of the grid.
+    pub gy: f64,
+    margin: f64,
+    font: f64,
+    legend_y: f64,
+    /// Legend entries with their top-left positions.
+    legend: Vec<(Key, &'static str, f64, f64)>,
+}
+
+/// A rough width of `text` at `font` pixels (DejaVu Sans averages about 0.6 em a letter).
+fn text_width(text: &str, font: f64) -> f64 {
+    text.chars().count() as f64 * 0.62 * font
+}
+
+impl Geometry {
+    /// The grid fits a square `width` pixels wide (less margins), centred; the legend goes
+    /// under it. `width` must lie in [`MIN_SIZE`]`..=`[`MAX_SIZE`].
+    pub fn new(rows: u32, cols: u32, width: u32) -> Self {
+        let w = f64::from(width);
+        let margin = (w * 0.03).round().max(8.0);
+        let span = w - 2.0 * margin;
+        let cell = span / f64::from(rows.max(cols));
+        let (gw, gh) = (cell * f64::from(cols), cell * f64::from(rows));
+        let gx = margin + (span - gw) / 2.0;
+        let gy = margin;
+        let font = (w / 50.0).round().clamp(9.0, 20.0);
+        let line = 1.7 * font;
+        let legend_y = gy + gh + margin;
+        // The first legend line holds the time; entries flow below it.
+        let mut legend = Vec::new();
+        let (mut x, mut y) = (margin, legend_y + line);
+        for (key, label) in LEGEND {
+            let item = 1.4 * font + text_width(label, font) + 1.2 * font;
+            if x + item > w - margin && x > margin {
+                x = margin;
+                y += line;
+            }
+            legend.push((key, label, x, y));
+            x += item;
+        }
+        let height = (y + line + margin * 0.5).ceil() as u32;
+        Self {
+            width,
+            height,
+            rows,
+            cols,
+            cell,
+            gx,
+            gy,
+            margin,
+            font,
+            legend_y,
+            legend,
+        }
+    }
+
+    /// Pixel position of a cell's centre.
+    pub fn centre(&self, c: Cell) -> (f64, f64) {
+        (
+            self.gx + (f64::from(c.col) - 0.5) * self.cell,
+            self.gy + (f64::from(c.row) - 0.5) * self.cell,
+        )
+    }
+
+    fn actor_radii(&self) -> (f64, f64) {
+        ((0.42 * self.cell).max(7.0), (0.3 * self.cell).max(5.0))
+    }
+
+    fn line_width(&self) -> f64 {
+        (0.16 * self.cell).clamp(2.0, 12.0)
+    }
+}
+
+/// A number for SVG: at most two decimals, no trailing zeros.
+fn num(x: f64) -> String {
+    let s = format!("{x:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+fn hex(c: [u8; 4]) -> String {
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The colour a cell is filled with (dead sensors darken it when too small for a cross).
+fn cell_colour(snap: &Snapshot, geo: &Geometry, i: usize) -> [u8; 4] {
+    let base = match snap.view.cells[i] {
+        CellState::Fuel => colour::FUEL,
+        CellState::Bare => colour::BARE,
+        CellState::Obstacle => colour::OBSTACLE,
+        CellState::Burning => colour::BURNING,
+        CellState::Burned => colour::BURNED,
+        CellState::Extinguished => colour::EXTINGUISHED,
+    };
+    if snap.view.dead[i] && geo.cell < DEAD_CROSS_FROM {
+        let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
+        [d(base[0]), d(base[1]), d(base[2]), 255]
+    } else {
+        base
+    }
+}
+
+/// Runs of equal colour along each row: (row, first column, last column, colour).
+fn cell_runs(snap: &Snapshot, geo: &Geometry) -> Vec<(u32, u32, u32, [u8; 4])> {
+    let cols = geo.cols as usize;
+    let mut runs = Vec::new();
+    for r in 0..geo.rows {
+        let row = r as usize * cols;
+        let mut first = 0;
+        let mut current = cell_colour(snap, geo, row);
+        for c in 1..=cols {
+            let next = (c < cols).then(|| cell_colour(snap, geo, row + c));
+            if next != Some(current) {
+                runs.push((r + 1, first as u32 + 1, c as u32, current));
+                if let Some(n) = next {
+                    current = n;
+                    first = c;
+                }
+            }
+        }
+    }
+    runs
+}
+
+fn run_rect(geo: &Geometry, run: &(u32, u32, u32, [u8; 4])) -> (f64, f64, f64, f64) {
+    let (r, c0, c1, _) = *run;
+    (
+        geo.gx + f64::from(c0 - 1) * geo.cell,
+        geo.gy + f64::from(r - 1) * geo.cell,
+        f64::from(c1 - c0 + 1) * geo.cell,
+        geo.cell,
+    )
+}
+
+/// Path data through the centres of `cells`, broken at burning cells: a line stops at the
+/// edge of a cell on fire (half-way to its centre), so the fire stays visible.
+fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
+    let cols = geo.cols as usize;
+    let burning = |c: Cell| {
+        snap.view.cells[(c.row - 1) as usize * cols + (c.col - 1) as usize] == CellState::Burning
+    };
+    let mut d = String::new();
+    let mut pen: Option<(f64, f64)> = None;
+    for w in cells.windows(2) {
+        let (a, b) = (geo.centre(w[0]), geo.centre(w[1]));
+        let mid = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
+        let (ba, bb) = (burning(w[0]), burning(w[1]));
+        if ba && bb {
+            pen = None;
+            continue;
+        }
+        let from = if ba { mid } else { a };
+        let to = if bb { mid } else { b };
+        if pen != Some(from) {
+            let _ = write!(d, "M{} {}", num(from.0), num(from.1));
+        }
+        let _ = write!(d, "L{} {}", num(to.0), num(to.1));
+        pen = if bb { None } else { Some(to) };
+    }
+    d
+}
+
+fn path_line(out: &mut String, d: &str, width: f64, dashed: bool) {
+    if d.is_empty() {
+        return;
+    }
+    let dash = if dashed {
+        format!(
+            " stroke-dasharray=\"{} {}\"",
+            num(width * 3.0),
+            num(width * 2.0)
+        )
+    } else {
+        String::new()
+    };
+    let _ = write!(
+        out,
+        "<path d=\"{d}\" fill=\"none\" stroke=\"{PATH_EDGE}\" stroke-width=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"{dash}/>\
+         <path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"{dash}/>",
+        num(width * 1.6),
+        hex(colour::PATH),
+        num(width)
+    );
+}
+
+fn corner_square(out: &mut String, x: f64, y: f64, side: f64) {
+    let _ = write!(
+        out,
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{CORNER}\" stroke=\"#ffffff\" stroke-width=\"1\"/>",
+        num(x - side / 2.0),
+        num(y - side / 2.0),
+        num(side),
+        num(side)
+    );
+}
+
+fn actor_oval(out: &mut String, x: f64, y: f64, rx: f64, ry: f64) {
+    let _ = write!(
+        out,
+        "<ellipse cx=\"{}\" cy=\"{}\" rx=\"{}\" ry=\"{}\" fill=\"{}\" stroke=\"{INK}\" stroke-width=\"{}\"/>",
+        num(x),
+        num(y),
+        num(rx),
+        num(ry),
+        hex(colour::ACTOR),
+        num((rx * 0.08).clamp(1.0, 3.0))
+    );
+}
+
+fn cross(d: &mut String, x: f64, y: f64, half: f64) {
+    let _ = write!(
+        d,
+        "M{} {}L{} {}M{} {}L{} {}",
+        num(x - half),
+        num(y - half),
+        num(x + half),
+        num(y + half),
+        num(x - half),
+        num(y + half),
+        num(x + half),
+        num(y - half)
+    );
+}
+
+/// Everything but the cells, as SVG elements.
+fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
+    let mut out = String::new();
+    let (cell, gx, gy) = (geo.cell, geo.gx, geo.gy);
+    let (gw, gh) = (cell * f64::from(geo.cols), cell * f64::from(geo.rows));
+    if cell >= GRID_LINES_FROM {
+        let mut d = String::new();
+        for c in 1..geo.cols {
+            let x = gx + f64::from(c) * cell;
+            let _ = write!(d, "M{} {}V{}", num(x), num(gy), num(gy + gh));
+        }
+        for r in 1..geo.rows {
+            let y = gy + f64::from(r) * cell;
+            let _ = write!(d, "M{} {}H{}", num(gx), num(y), num(gx + gw));
+        }
+        let _ = write!(
+            out,
+            "<path d=\"{d}\" fill=\"none\" stroke=\"#000000\" stroke-opacity=\"0.14\" stroke-width=\"1\"/>"
+        );
+    }
+    let _ = write!(
+        out,
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444444\" stroke-width=\"1\"/>",
+        num(gx),
+        num(gy),
+        num(gw),
+        num(gh)
+    );
+    if cell >= DEAD_CROSS_FROM {
+        // A cross in the cell's upper-left quarter, clear of its centre: white on burned
+        // (dark) cells, black elsewhere.
+        let (mut dark, mut light) = (String::new(), String::new());
+        for (i, dead) in snap.view.dead.iter().enumerate() {
+            if *dead {
+                let (r, c) = (i as u32 / geo.cols + 1, i as u32 % geo.cols + 1);
+                let (x, y) = geo.centre(Cell::new(r, c));
+                let d = if snap.view.cells[i] == CellState::Burned {
+                    &mut light
+                } else {
+                    &mut dark
+                };
+                cross(d, x - 0.25 * cell, y - 0.25 * cell, 0.14 * cell);
+            }
+        }
+        for (d, ink) in [(dark, "#111111"), (light, "#ffffff")] {
+            if !d.is_empty() {
+                let _ = write!(
+                    out,
+                    "<path d=\"{d}\" stroke=\"{ink}\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
+                    num((0.07 * cell).max(1.0))
+                );
+            }
+        }
+    }
+    let lw = geo.line_width();
+    for (a, trail) in snap.trails.iter().enumerate() {
+        path_line(&mut out, &polyline(snap, geo, trail), lw, false);
+        path_line(
+            &mut out,
+            &polyline(snap, geo, snap.ahead(a)),
+            lw * 0.75,
+            true,
+        );
+    }
+    let side = (0.6 * cell).clamp(10.0, geo.margin * 1.2);
+    for (x, y) in [(gx, gy), (gx + gw, gy), (gx, gy + gh), (gx + gw, gy + gh)] {
+        corner_square(&mut out, x, y, side);
+    }
+    let (rx, ry) = geo.actor_radii();
+    for c in &snap.view.actors {
+        let (x, y) = geo.centre(*c);
+        actor_oval(&mut out, x, y, rx, ry);
+    }
+    legend(&mut out, geo, snap.time_ns, caption);
+    out
+}
+
+fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
+    let f = geo.font;
+    let family = font::SVG_FAMILY;
+    let _ = write!(
+        out,
+        "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#111111\"><tspan font-weight=\"bold\">t = {:.3} s</tspan> · {}</text>",
+        num(geo.margin),
+        num(geo.legend_y + f),
+        num(f),
+        time_ns as f64 / 1e9,
+        escape(caption)
+    );
+    for (key, label, x, y) in &geo.legend {
+        let (sx, sy, s) = (*x, *y + 0.15 * f, f);
+        match key {
+            Key::Fill(c) => {
+                let _ = write!(
+                    out,
+                    "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" stroke=\"#444444\" stroke-width=\"0.8\"/>",
+                    num(sx),
+                    num(sy),
+                    num(s),
+                    num(s),
+                    hex(*c)
+                );
+            }
+            Key::Actor => actor_oval(out, sx + s / 2.0, sy + s / 2.0, s * 0.5, s * 0.36),
+            Key::Path | Key::Planned => {
+                let d = format!(
+                    "M{} {}L{} {}",
+                    num(sx),
+                    num(sy + s / 2.0),
+                    num(sx + s),
+                    num(sy + s / 2.0)
+                );
+                let w = (s * 0.22).max(2.0);
+                match key {
+                    Key::Path => path_line(out, &d, w, false),
+                    _ => path_line(out, &d, w * 0.75, true),
+                }
+            }
+            Key::Dead => {
+                let mut d = String::new();
+                cross(&mut d, sx + s / 2.0, sy + s / 2.0, s * 0.35);
+                let _ = write!(
+                    out,
+                    "<path d=\"{d}\" stroke=\"#111111\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
+                    num((s * 0.12).max(1.0))
+                );
+            }
+            Key::Corner => corner_square(out, sx + s / 2.0, sy + s / 2.0, s * 0.8),
+        }
+        let _ = write!(
+            out,
+            "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#222222\">{}</text>",
+            num(sx + 1.4 * f),
+            num(*y + f),
+            num(f * 0.9),
+            escape(label)
+        );
+    }
+}
+
+fn document(geo: &Geometry, body: &str) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">{body}</svg>\n",
+        w = geo.width,
+        h = geo.height
+    )
+}
+
+/// The picture as an SVG document: cells as rectangles (runs of equal colour merged).
+pub fn svg(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
+    let mut body = format!(
+        "<rect width=\"{}\" height=\"{}\" fill=\"#ffffff\"/><g shape-rendering=\"crispEdges\">",
+        geo.width, geo.height
+    );
+    for run in cell_runs(snap, geo) {
+        let (x, y, w, h) = run_rect(geo, &run);
+        let _ = write!(
+            body,
+            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"/>",
+            num(x),
+            num(y),
+            num(w),
+            num(h),
+            hex(run.3)
+        );
+    }
+    body.push_str("</g>");
+    body.push_str(&overlay(snap, geo, caption));
+    document(geo, &body)
+}
+
+/// The picture as pixels.
+pub fn raster(
+    snap: &Snapshot,
+    geo: &Geometry,
+    caption: &str,
+) -> Result<tiny_skia::Pixmap, ViewError> {
+    let mut pixmap = tiny_skia::Pixmap::new(geo.width, geo.height).ok_or_else(|| {
+        ViewError::Render(format!(
+            "cannot allocate a {} x {} picture",
+            geo.width, geo.height
+        ))
+    })?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let mut paint = tiny_skia::Paint {
+        anti_alias: false,
+        ..tiny_skia::Paint::default()
+    };
+    for run in cell_runs(snap, geo) {
+        let (x, y, w, h) = run_rect(geo, &run);
+        let c = run.3;
+        paint.set_color_rgba8(c[0], c[1], c[2], c[3]);
+        if let Some(rect) = tiny_skia::Rect::from_xywh(x as f32, y as f32, w as f32, h as f32) {
+            pixmap.fill_rect(rect, &paint, tiny_skia::Transform::identity(), None);
+        }
+    }
+    let tree = font::parse_svg(&document(geo, &overlay(snap, geo, caption)))
+        .map_err(|e| ViewError::Render(format!("the picture's own SVG does not parse: {e}")))?;
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
+    );
+    Ok(pixmap)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn geometry_fits_the_grid_in_the_width_and_grows_the_legend_downward() {
+        for (rows, cols) in [(20, 20), (1, 100), (100, 1), (1000, 1000), (3, 7)] {
+            for width in [MIN_SIZE, 480, DEFAULT_SIZE, 2000] {
+                let g = Geometry::new(rows, cols, width);
+                assert_eq!(g.width, width);
+                assert!(g.gx >= 0.0 && g.gx + g.cell * f64::from(cols) <= f64::from(width) + 1e-9);
+                assert!(g.gy + g.cell * f64::from(rows) < g.legend_y);
+                let last = g.legend.last().expect("entries");
+                assert!(last.3 < f64::from(g.height));
+                assert!(g
+                    .legend
+                    .iter()
+                    .all(|e| e.2 + 1.4 * g.font <= f64::from(width)));
+            }
+        }
+    }
+
+    #[test]
+    fn numbers_are_short_and_stable() {
+        assert_eq!(num(1.0), "1");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(-0.001), "0");
+        assert_eq!(num(12.346), "12.35");
+        assert_eq!(escape("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
+    }
+}

@@ -1,0 +1,98 @@
+//! A run told from its trace alone: the forest, the actors, where they have been and where
+//! they are going, at any instant.
+
+use wsan_model::{Cell, SimTime};
+use wsan_trace::replay::{parse_message, start};
+use wsan_trace::topics::{Move, PlanMsg, RunStart};
+use wsan_trace::view::ViewState;
+use wsan_trace::{Topic, Trace, TraceError};
+
+/// The state of a run at one instant, after every message at or before it.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    /// The instant, ns.
+    pub time_ns: SimTime,
+    /// Cells, dead sensors, actor positions and their current plans.
+    pub view: ViewState,
+    /// Every cell each actor has stood on, in order, from its start.
+    pub trails: Vec<Vec<Cell>>,
+    /// Per actor: the index in its current plan of the cell it stands on.
+    pub progress: Vec<usize>,
+}
+
+impl Snapshot {
+    /// The part of actor `a`'s plan still ahead of it, from the cell it stands on.
+    pub fn ahead(&self, a: usize) -> &[Cell] {
+        let plan = &self.view.paths[a];
+        plan.get(self.progress[a]..).unwrap_or(&[])
+    }
+}
+
+/// Walks a trace forward in time, one snapshot at a time.
+pub struct Story<'a> {
+    trace: &'a Trace,
+    start: RunStart,
+    next: usize,
+    snap: Snapshot,
+}
+
+impl<'a> Story<'a> {
+    /// The run before its first event. Fails if the trace's layout is malformed.
+    pub fn new(trace: &'a Trace) -> Result<Self, TraceError> {
+        let start = start(trace)?;
+        let view = ViewState::from_start(&start)?;
+        let actors = view.actors.len();
+        let snap = Snapshot {
+            time_ns: 0,
+            trails: view.actors.iter().map(|c| vec![*c]).collect(),
+            progress: vec![0; actors],
+            view,
+        };
+        Ok(Self {
+            trace,
+            start,
+            next: 1,
+            snap,
+        })
+    }
+
+    /// The layout the trace starts with.
+    pub fn layout(&self) -> &RunStart {
+        &self.start
+    }
+
+    /// The time of the trace's last message, ns.
+    pub fn end_ns(&self) -> SimTime {
+        self.trace.messages.last().map_or(0, |m| m.time_ns)
+    }
+
+    /// Applies every message at or before `t` (which must not go back in time).
+    pub fn advance_to(&mut self, t: SimTime) -> Result<&Snapshot, TraceError> {
+        while let Some(m) = self.trace.messages.get(self.next) {
+            if m.time_ns > t {
+                break;
+            }
+            // Checks every cell and actor index the message names, so indexing below is safe.
+            self.snap.view.apply_message(m)?;
+            match m.topic {
+                Topic::Plan => {
+                    let p: PlanMsg = parse_message(m)?;
+                    self.snap.progress[p.actor as usize] = 0;
+                }
+                Topic::Move => {
+                    let v: Move = parse_message(m)?;
+                    let a = v.actor as usize;
+                    self.snap.trails[a].push(v.to);
+                    let p = self.snap.progress[a];
+                    if self.snap.view.paths[a].get(p + 1) == Some(&v.to) {
+                        self.snap.progress[a] = p + 1;
+                    }
+                }
+                _ => {}
+            }
+            self.next += 1;
+        }
+        self.snap.time_ns = self.snap.time_ns.max(t);
+        Ok(&self.snap)
+    }
+}

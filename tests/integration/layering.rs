@@ -1,4 +1,4 @@
-//! Dependencies run one way: model ← plan ← kernel ← trace ← batch ← cli (checked from the manifests).
+//! Dependencies run one way: model ← plan ← kernel ← trace ← batch ← view ← cli (checked from the manifests).
 
 use std::collections::BTreeMap;
 
@@ -21,6 +21,7 @@ fn crates_depend_only_downward() {
         "wsan_kernel",
         "wsan_trace",
         "wsan_batch",
+        "wsan_view",
         "wsan_cli",
     ];
     let rank: BTreeMap<&str, usize> = order.iter().enumerate().map(|(i, n)| (*n, i)).collect();
@@ -35,7 +36,7 @@ fn crates_depend_only_downward() {
                 rank[name],
                 rank.get(d.as_str()).copied().unwrap_or(usize::MAX),
             );
-            assert!(b < a, "{name} must not depend on {d} (dependencies run model ← plan ← kernel ← trace ← batch ← cli)");
+            assert!(b < a, "{name} must not depend on {d} (dependencies run model ← plan ← kernel ← trace ← batch ← view ← cli)");
         }
     }
 }

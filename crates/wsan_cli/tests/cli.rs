@@ -1,27 +1,12 @@
 //! The `wsan` binary end to end: shipped configs, plan output, and one clear line with
 //! exit code 2 for every kind of bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn wsan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wsan"))
-        .args(args)
-        .output()
-        .expect("wsan runs")
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{root, stderr, stdout, traced_paper, wsan};
 
 fn configs() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("configs"))
@@ -474,19 +459,6 @@ fn golden_traces_verify() {
 }
 
 /// Records the paper scenario to `dir/name` through the binary.
-fn traced_paper(dir: &Path, name: &str) -> PathBuf {
-    let out = dir.join(name);
-    let paper = root().join("configs/paper-20x20.toml");
-    let o = wsan(&[
-        "run",
-        paper.to_str().expect("utf-8"),
-        "--trace",
-        out.to_str().expect("utf-8"),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    out
-}
-
 #[test]
 fn verify_exits_1_naming_the_first_difference() {
     let dir = tempfile::tempdir().expect("tmp");

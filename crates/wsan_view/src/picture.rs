@@ -372,7 +372,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             true,
         );
     }
-    let side = (0.6 * cell).clamp(10.0, geo.margin * 1.2);
+    let side = (0.6 * cell).clamp(10.0, (geo.margin * 1.2).max(10.0));
     for (x, y) in [(gx, gy), (gx + gw, gy), (gx, gy + gh), (gx + gw, gy + gh)] {
         corner_square(&mut out, x, y, side);
     }

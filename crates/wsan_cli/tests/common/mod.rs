@@ -1,0 +1,42 @@
+//! Helpers shared by the binary's end-to-end tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Runs the `wsan` binary built for these tests.
+pub fn wsan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args(args)
+        .output()
+        .expect("wsan runs")
+}
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// What the command printed on stdout.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// What the command printed on stderr.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Records the shipped paper scenario to `dir/name`.
+pub fn traced_paper(dir: &Path, name: &str) -> PathBuf {
+    let out = dir.join(name);
+    let paper = root().join("configs/paper-20x20.toml");
+    let o = wsan(&[
+        "run",
+        paper.to_str().expect("utf-8"),
+        "--trace",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    out
+}

@@ -1,8 +1,6 @@
 //! The trace's topics: one per event kind, each a JSON message type whose JSON Schema is
 //! generated from the Rust type (the one source of truth for writers and readers).
 
-use std::io::Write as _;
-
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use wsan_kernel::{Event, Goal};
@@ -324,8 +322,30 @@ pub struct Finished {
     pub cut_short: bool,
 }
 
+fn int(buf: &mut Vec<u8>, n: u32) {
+    buf.extend_from_slice(itoa::Buffer::new().format(n).as_bytes());
+}
+
 fn cell_json(buf: &mut Vec<u8>, c: Cell) {
-    let _ = write!(buf, "[{},{}]", c.row, c.col);
+    buf.push(b'[');
+    int(buf, c.row);
+    buf.push(b',');
+    int(buf, c.col);
+    buf.push(b']');
+}
+
+/// `{"from":F,"to":T,"alarm":[R,C]}` (`to` null when absent).
+fn copy_json(buf: &mut Vec<u8>, from: u32, to: Option<u32>, alarm: Cell) {
+    buf.extend_from_slice(b"{\"from\":");
+    int(buf, from);
+    buf.extend_from_slice(b",\"to\":");
+    match to {
+        Some(t) => int(buf, t),
+        None => buf.extend_from_slice(b"null"),
+    }
+    buf.extend_from_slice(b",\"alarm\":");
+    cell_json(buf, alarm);
+    buf.push(b'}');
 }
 
 /// Encodes an event as its topic and JSON message into `buf` (cleared first).
@@ -342,9 +362,7 @@ pub fn encode(ev: &Event<'_>, buf: &mut Vec<u8>) -> Option<Topic> {
             alarm,
             duplicate,
         } => {
-            let _ = write!(buf, "{{\"from\":{from},\"to\":{to},\"alarm\":");
-            cell_json(buf, *alarm);
-            buf.push(b'}');
+            copy_json(buf, *from, Some(*to), *alarm);
             return Some(if *duplicate {
                 Topic::Duplicate
             } else {
@@ -352,22 +370,11 @@ pub fn encode(ev: &Event<'_>, buf: &mut Vec<u8>) -> Option<Topic> {
             });
         }
         Event::Loss { from, to, alarm } => {
-            let _ = write!(buf, "{{\"from\":{from},\"to\":{to},\"alarm\":");
-            cell_json(buf, *alarm);
-            buf.push(b'}');
+            copy_json(buf, *from, Some(*to), *alarm);
             return Some(Topic::Loss);
         }
         Event::Transmit { from, to, alarm } => {
-            match to {
-                Some(t) => {
-                    let _ = write!(buf, "{{\"from\":{from},\"to\":{t},\"alarm\":");
-                }
-                None => {
-                    let _ = write!(buf, "{{\"from\":{from},\"to\":null,\"alarm\":");
-                }
-            }
-            cell_json(buf, *alarm);
-            buf.push(b'}');
+            copy_json(buf, *from, *to, *alarm);
             return Some(Topic::Transmit);
         }
         Event::Ignition { cell } => {

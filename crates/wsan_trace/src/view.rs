@@ -272,31 +272,38 @@ impl ViewState {
         }
     }
 
-    /// The colour of a cell with everything drawn on it.
-    pub fn colour(&self, c: Cell) -> [u8; 4] {
-        if self.actors.contains(&c) {
-            return colour::ACTOR;
-        }
-        let i = self.idx(c);
-        let base = match self.cells[i] {
+    /// The colour of cell `i`'s state.
+    fn base(&self, i: usize) -> [u8; 4] {
+        match self.cells[i] {
             CellState::Fuel => colour::FUEL,
             CellState::Bare => colour::BARE,
             CellState::Obstacle => colour::OBSTACLE,
             CellState::Burning => colour::BURNING,
             CellState::Burned => colour::BURNED,
             CellState::Extinguished => colour::EXTINGUISHED,
-        };
-        let base =
-            if self.cells[i] != CellState::Burning && self.paths.iter().any(|p| p.contains(&c)) {
-                colour::PATH
-            } else {
-                base
-            };
+        }
+    }
+
+    /// `c` darkened if cell `i`'s sensor is dead.
+    fn shaded(&self, i: usize, c: [u8; 4]) -> [u8; 4] {
         if self.dead[i] {
             let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
-            [d(base[0]), d(base[1]), d(base[2]), 255]
+            [d(c[0]), d(c[1]), d(c[2]), 255]
         } else {
-            base
+            c
+        }
+    }
+
+    /// The colour of a cell with everything drawn on it.
+    pub fn colour(&self, c: Cell) -> [u8; 4] {
+        if self.actors.contains(&c) {
+            return colour::ACTOR;
+        }
+        let i = self.idx(c);
+        if self.cells[i] != CellState::Burning && self.paths.iter().any(|p| p.contains(&c)) {
+            self.shaded(i, colour::PATH)
+        } else {
+            self.shaded(i, self.base(i))
         }
     }
 
@@ -321,12 +328,28 @@ fn pose(x: f64, y: f64, z: f64) -> Value {
 /// A `foxglove.Grid` message of the whole forest at `t` (row 1 drawn at the top).
 pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
     let (rows, cols) = (v.rows, v.cols);
-    let mut data = Vec::with_capacity(rows as usize * cols as usize * 4);
     // Grid data runs along +y row by row from the pose origin: start with the bottom row.
-    for r in (1..=rows).rev() {
+    // Cells first, then paths and actors over them: the colours of [`ViewState::colour`],
+    // without searching every path for every cell.
+    let at = |c: Cell| ((rows - c.row) as usize * cols as usize + (c.col - 1) as usize) * 4;
+    let mut data = vec![0u8; rows as usize * cols as usize * 4];
+    for r in 1..=rows {
         for c in 1..=cols {
-            data.extend_from_slice(&v.colour(Cell::new(r, c)));
+            let i = v.idx(Cell::new(r, c));
+            let k = at(Cell::new(r, c));
+            data[k..k + 4].copy_from_slice(&v.shaded(i, v.base(i)));
         }
+    }
+    for c in v.paths.iter().flatten() {
+        let i = v.idx(*c);
+        if v.cells[i] != CellState::Burning {
+            let k = at(*c);
+            data[k..k + 4].copy_from_slice(&v.shaded(i, colour::PATH));
+        }
+    }
+    for c in &v.actors {
+        let k = at(*c);
+        data[k..k + 4].copy_from_slice(&colour::ACTOR);
     }
     let l = v.cell_size_m;
     let msg = json!({

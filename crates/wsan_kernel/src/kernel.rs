@@ -746,9 +746,20 @@ impl<'s> Kernel<'s> {
 /// sort (11-bit digits) on the sender unless the mail already comes in sender order (the usual case:
 /// outputs are carried out in node order), then on the receiver.
 fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
-    // Below a few thousand entries a merge sort beats clearing 2048 counters per pass.
     if mail.len() < 4096 {
-        mail.sort_by_key(|m| (m.dst, m.from));
+        if !mail.is_sorted_by_key(|m| m.from) {
+            mail.sort_by_key(|m| m.from);
+        }
+        let (lo, hi) = mail
+            .iter()
+            .fold((u32::MAX, 0), |(lo, hi), m| (lo.min(m.dst), hi.max(m.dst)));
+        if (hi - lo) as usize <= 4 * mail.len() + 64 {
+            // Receivers close together (a small grid, a flood's ring): one counting pass.
+            counting(mail, tmp, lo, (hi - lo) as usize + 1);
+        } else {
+            // Below a few thousand entries a merge sort beats clearing 2048 counters per pass.
+            mail.sort_by_key(|m| m.dst);
+        }
         return;
     }
     if !mail.is_sorted_by_key(|m| m.from) {
@@ -757,6 +768,38 @@ fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
     if !mail.is_sorted_by_key(|m| m.dst) {
         radix(mail, tmp, |m| m.dst);
     }
+}
+
+/// A stable counting sort on the receiver, for receivers within `lo .. lo + span`.
+fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
+    thread_local! {
+        static COUNTS: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    COUNTS.with_borrow_mut(|counts| {
+        counts.clear();
+        counts.resize(span + 1, 0);
+        for m in v.iter() {
+            counts[(m.dst - lo) as usize + 1] += 1;
+        }
+        for i in 1..counts.len() {
+            counts[i] += counts[i - 1];
+        }
+        tmp.clear();
+        tmp.resize(
+            v.len(),
+            Mail {
+                dst: 0,
+                from: 0,
+                kind: MailKind::Timer,
+            },
+        );
+        for m in v.iter() {
+            let d = (m.dst - lo) as usize;
+            tmp[counts[d] as usize] = *m;
+            counts[d] += 1;
+        }
+    });
+    std::mem::swap(v, tmp);
 }
 
 fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
@@ -791,5 +834,35 @@ fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
             counts[d] += 1;
         }
         std::mem::swap(v, tmp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Every path of the mail sort (counting, merge, radix; sender order given or not)
+        /// equals a stable sort by (receiver, sender).
+        #[test]
+        fn sort_mail_is_a_stable_sort_by_receiver_then_sender(
+            raw in proptest::collection::vec((0u32..6000, 0u32..6000, 0u32..4), 0..9000),
+            spread in 1u32..3000,
+            by_sender in any::<bool>(),
+        ) {
+            let mut mail: Vec<Mail> = raw
+                .iter()
+                .map(|&(d, f, a)| Mail { dst: d % spread, from: f, kind: MailKind::Alarm(a) })
+                .collect();
+            if by_sender {
+                mail.sort_by_key(|m| m.from);
+            }
+            let mut want = mail.clone();
+            want.sort_by_key(|m| (m.dst, m.from));
+            let mut tmp = Vec::new();
+            sort_mail(&mut mail, &mut tmp);
+            prop_assert_eq!(mail, want);
+        }
     }
 }

@@ -100,6 +100,13 @@ pub enum TraceError {
 
 impl From<mcap::McapError> for TraceError {
     fn from(e: mcap::McapError) -> Self {
-        TraceError::Write(e.to_string())
+        // The writer's messages name the stage; the cause (a full disk, say) is its source.
+        let mut msg = e.to_string();
+        let mut source = std::error::Error::source(&e);
+        while let Some(s) = source {
+            msg.push_str(&format!(": {s}"));
+            source = s.source();
+        }
+        TraceError::Write(msg)
     }
 }

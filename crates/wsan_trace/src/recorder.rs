@@ -2,6 +2,8 @@
 
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
+use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
 
 use base64::Engine as _;
 use wsan_kernel::{Event, Layout, Observer, Summary, SummaryObserver, Tee};
@@ -90,7 +92,8 @@ impl RunMeta {
 }
 
 /// Opens an MCAP writer with the pinned options (library string, chunk size, zstd level 1
-/// single-threaded: byte-identical output, and fast enough for millions of messages), writes the `wsan.run` metadata, and adds every channel.
+/// without zstd's own worker threads: byte-identical output), writes the `wsan.run`
+/// metadata, and adds every channel.
 fn open<W: Write + Seek>(
     out: W,
     meta: &RunMeta,
@@ -115,9 +118,102 @@ fn open<W: Write + Seek>(
     Ok((w, ids))
 }
 
+/// Messages on their way to the writer thread: their bytes end to end, and per message its
+/// channel, sequence number, log time and where its bytes end.
+#[derive(Default)]
+struct Batch {
+    data: Vec<u8>,
+    msgs: Vec<(u16, u32, u64, u32)>,
+}
+
+/// A batch is handed over when it holds this many messages or bytes.
+const BATCH_MESSAGES: usize = 8192;
+const BATCH_BYTES: usize = 1 << 20;
+/// Batches in flight before the simulation waits for the writer.
+const BATCHES_IN_FLIGHT: usize = 4;
+
+/// The MCAP writer (and its compressor) on a thread of its own, fed in batches, so the run
+/// and the compression overlap. The bytes written are the same as writing inline: one
+/// thread calls the writer, in message order.
+struct Pipe<W: Write + Seek + Send + 'static> {
+    tx: Option<SyncSender<Batch>>,
+    back: Receiver<Batch>,
+    thread: Option<JoinHandle<Result<mcap::Writer<W>, TraceError>>>,
+    batch: Batch,
+}
+
+impl<W: Write + Seek + Send + 'static> Pipe<W> {
+    fn new(mut writer: mcap::Writer<W>) -> Result<Self, TraceError> {
+        let (tx, rx) = sync_channel::<Batch>(BATCHES_IN_FLIGHT);
+        let (back_tx, back) = channel::<Batch>();
+        let thread = std::thread::Builder::new()
+            .name("wsan-trace-writer".into())
+            .spawn(move || {
+                for mut b in rx {
+                    let mut start = 0;
+                    for &(channel_id, sequence, time, end) in &b.msgs {
+                        let header = mcap::records::MessageHeader {
+                            channel_id,
+                            sequence,
+                            log_time: time,
+                            publish_time: time,
+                        };
+                        writer.write_to_known_channel(&header, &b.data[start..end as usize])?;
+                        start = end as usize;
+                    }
+                    b.data.clear();
+                    b.msgs.clear();
+                    // The recorder may be gone already; then the batch is simply dropped.
+                    let _ = back_tx.send(b);
+                }
+                Ok(writer)
+            })
+            .map_err(|e| TraceError::Write(format!("cannot start the trace writer: {e}")))?;
+        Ok(Self {
+            tx: Some(tx),
+            back,
+            thread: Some(thread),
+            batch: Batch::default(),
+        })
+    }
+
+    /// Queues one message; false if the writer thread has stopped (its error comes with
+    /// [`Pipe::finish`]).
+    fn push(&mut self, channel: u16, seq: u32, time: u64, data: &[u8]) -> bool {
+        self.batch.data.extend_from_slice(data);
+        let end = self.batch.data.len() as u32;
+        self.batch.msgs.push((channel, seq, time, end));
+        if self.batch.msgs.len() >= BATCH_MESSAGES || self.batch.data.len() >= BATCH_BYTES {
+            return self.hand_over();
+        }
+        true
+    }
+
+    fn hand_over(&mut self) -> bool {
+        let fresh = self.back.try_recv().unwrap_or_default();
+        let full = std::mem::replace(&mut self.batch, fresh);
+        match &self.tx {
+            Some(tx) => tx.send(full).is_ok(),
+            None => false,
+        }
+    }
+
+    /// Hands over what is left and takes the writer back.
+    fn finish(mut self) -> Result<mcap::Writer<W>, TraceError> {
+        if !self.batch.msgs.is_empty() {
+            self.hand_over();
+        }
+        drop(self.tx.take());
+        match self.thread.take().map(JoinHandle::join) {
+            Some(Ok(result)) => result,
+            _ => Err(TraceError::Write("the trace writer thread failed".into())),
+        }
+    }
+}
+
 /// Writes a run as MCAP. Use it as an observer, then call [`Recorder::finish`].
-pub struct Recorder<W: Write + Seek> {
-    writer: mcap::Writer<W>,
+pub struct Recorder<W: Write + Seek + Send + 'static> {
+    pipe: Pipe<W>,
     channels: Vec<u16>,
     seqs: Vec<u32>,
     detail: TraceDetail,
@@ -134,13 +230,13 @@ pub struct Recorder<W: Write + Seek> {
     messages: u64,
 }
 
-impl<W: Write + Seek> Recorder<W> {
+impl<W: Write + Seek + Send + 'static> Recorder<W> {
     /// Starts a trace: header, the `wsan.run` metadata, schemas and channels.
     pub fn new(out: W, meta: &RunMeta, scn: &Scenario) -> Result<Self, TraceError> {
         let (writer, channels) = open(out, meta)?;
         let g = &scn.grid;
         Ok(Self {
-            writer,
+            pipe: Pipe::new(writer)?,
             channels,
             seqs: vec![0; Topic::ALL.len()],
             detail: scn.trace.detail,
@@ -167,16 +263,14 @@ impl<W: Write + Seek> Recorder<W> {
             return;
         }
         let i = topic.index();
-        let header = mcap::records::MessageHeader {
-            channel_id: self.channels[i],
-            sequence: self.seqs[i],
-            log_time: t + LOG_TIME_OFFSET_NS,
-            publish_time: t + LOG_TIME_OFFSET_NS,
-        };
-        self.seqs[i] = self.seqs[i].wrapping_add(1);
+        let seq = self.seqs[i];
+        self.seqs[i] = seq.wrapping_add(1);
         self.messages += 1;
-        if let Err(e) = self.writer.write_to_known_channel(&header, data) {
-            self.error = Some(e.into());
+        if !self
+            .pipe
+            .push(self.channels[i], seq, t + LOG_TIME_OFFSET_NS, data)
+        {
+            self.error = Some(TraceError::Write("the trace writer stopped".into()));
         }
     }
 
@@ -196,15 +290,17 @@ impl<W: Write + Seek> Recorder<W> {
         }
         let json = serde_json::to_vec(summary).map_err(|e| TraceError::Write(e.to_string()))?;
         self.write(Topic::Summary, t, &json);
+        // The writer's own error, if it stopped, says more than "it stopped".
+        let mut writer = self.pipe.finish()?;
         if let Some(e) = self.error.take() {
             return Err(e);
         }
-        self.writer.finish()?;
-        Ok((self.writer.into_inner(), self.messages))
+        writer.finish()?;
+        Ok((writer.into_inner(), self.messages))
     }
 }
 
-impl<W: Write + Seek> Observer for Recorder<W> {
+impl<W: Write + Seek + Send + 'static> Observer for Recorder<W> {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         let mut bits = vec![0u8; fuel.len().div_ceil(8)];
         for (i, f) in fuel.iter().enumerate() {
@@ -294,7 +390,7 @@ impl<W: Write + Seek> Observer for Recorder<W> {
 
 /// Runs `scn` with `seed`, recording to `out`; returns the summary, the writer and the
 /// number of messages.
-pub fn record_run<W: Write + Seek>(
+pub fn record_run<W: Write + Seek + Send + 'static>(
     scn: &Scenario,
     meta: &RunMeta,
     out: W,
@@ -359,4 +455,64 @@ pub fn write_messages<W: Write + Seek>(
     }
     w.finish()?;
     Ok(w.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::{Cursor, SeekFrom};
+
+    /// A file that fills up after `limit` bytes.
+    struct Full {
+        inner: Cursor<Vec<u8>>,
+        limit: u64,
+    }
+
+    impl Write for Full {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            if self.inner.position() + b.len() as u64 > self.limit {
+                return Err(std::io::Error::other("no space left on device"));
+            }
+            self.inner.write(b)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    impl Seek for Full {
+        fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
+            self.inner.seek(to)
+        }
+    }
+
+    const FLOOD: &str = "[grid]\nrows = 60\ncols = 60\n[fire]\nignitions = [{ cell = [5, 5] }]\n[trace]\ndetail = \"full\"\n";
+
+    #[test]
+    fn a_writer_failure_midway_is_reported_not_lost() {
+        let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
+        let meta = RunMeta::new(FLOOD, "flood.toml", &scn, 1);
+        let out = Full {
+            inner: Cursor::new(Vec::new()),
+            limit: 40_000,
+        };
+        let e = record_run(&scn, &meta, out)
+            .err()
+            .expect("the disk fills up");
+        assert!(e.to_string().contains("no space left on device"), "{e}");
+    }
+
+    #[test]
+    fn the_writer_thread_writes_what_inline_writing_would() {
+        let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
+        let meta = RunMeta::new(FLOOD, "flood.toml", &scn, 1);
+        let (_, out, n) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
+        let trace = crate::read(&out.into_inner()).expect("reads");
+        assert_eq!(trace.messages.len() as u64, n);
+        assert!(n > 2 * BATCH_MESSAGES as u64, "several batches: {n}");
+        let again =
+            write_messages(&meta, &trace.messages, Cursor::new(Vec::new())).expect("writes inline");
+        let (_, out2, _) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
+        assert_eq!(out2.into_inner(), again.into_inner());
+    }
 }

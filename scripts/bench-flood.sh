@@ -26,11 +26,24 @@ for n in $sizes; do
 done
 
 echo
+# Traced: median of 3 runs; the last file is checked by the reference reader when the
+# Python mcap package is at hand (pip install mcap zstandard lz4).
 trace=$(mktemp --suffix=.mcap)
-start=$(date +%s.%N)
-target/release/wsan -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
-end=$(date +%s.%N)
-msgs=$(grep -o 'messages=[0-9]*' "$trace.log" | grep -o '[0-9]*' | tail -1)
-awk -v m="$msgs" -v s="$start" -v e="$end" 'BEGIN { printf "traced 1000 x 1000 flood: %d messages in %.2f s = %.2f million messages per second\n", m, e - s, m / (e - s) / 1e6 }'
+rates=()
+for _ in 1 2 3; do
+  start=$(date +%s.%N)
+  target/release/wsan -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
+  end=$(date +%s.%N)
+  msgs=$(grep -o 'messages=[0-9]*' "$trace.log" | grep -o '[0-9]*' | tail -1)
+  rate=$(awk -v m="$msgs" -v s="$start" -v e="$end" 'BEGIN { printf "%.2f", m / (e - s) / 1e6 }')
+  secs=$(awk -v s="$start" -v e="$end" 'BEGIN { printf "%.2f", e - s }')
+  echo "traced 1000 x 1000 flood: $msgs messages in $secs s = $rate million messages per second"
+  rates+=("$rate")
+done
+echo "median: $(printf '%s\n' "${rates[@]}" | median) million messages per second"
 ls -l "$trace" | awk '{ printf "trace size: %.1f MiB\n", $5 / 1048576 }'
+if python3 -c "import mcap, zstandard" 2> /dev/null; then
+  python3 ../shared/tools/mcap_check.py --require-index --require-crc "$trace" |
+    python3 -c 'import json, sys; d = json.load(sys.stdin); print("mcap_check: ok" if d["ok"] else "mcap_check: errors %s" % d["errors"])' 
+fi
 rm -f "$trace" "$trace.log"

@@ -742,30 +742,31 @@ impl<'s> Kernel<'s> {
     }
 }
 
-/// Sorts one round's mail by receiver, then sender, stably: for large rounds an LSD radix
-/// sort (11-bit digits) on the sender unless the mail already comes in sender order (the usual case:
-/// outputs are carried out in node order), then on the receiver.
+/// Sorts one round's mail by receiver, then sender, stably. The mail usually comes in
+/// sender order already (outputs are carried out in node order); then one stable pass on
+/// the receiver suffices: a counting sort when the receivers lie close together (a small
+/// grid), an LSD radix sort over the receivers' span when there are many, a merge sort
+/// when there are few.
 fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
-    if mail.len() < 4096 {
-        if !mail.is_sorted_by_key(|m| m.from) {
-            mail.sort_by_key(|m| m.from);
-        }
-        let (lo, hi) = mail
-            .iter()
-            .fold((u32::MAX, 0), |(lo, hi), m| (lo.min(m.dst), hi.max(m.dst)));
-        if (hi - lo) as usize <= 4 * mail.len() + 64 {
-            // Receivers close together (a small grid, a flood's ring): one counting pass.
-            counting(mail, tmp, lo, (hi - lo) as usize + 1);
-        } else {
-            // Below a few thousand entries a merge sort beats clearing 2048 counters per pass.
-            mail.sort_by_key(|m| m.dst);
-        }
+    if mail.len() < 2 {
         return;
     }
     if !mail.is_sorted_by_key(|m| m.from) {
-        radix(mail, tmp, |m| m.from);
+        if mail.len() < 256 {
+            mail.sort_by_key(|m| m.from);
+        } else {
+            radix(mail, tmp, |m| m.from);
+        }
     }
-    if !mail.is_sorted_by_key(|m| m.dst) {
+    let (lo, hi) = mail
+        .iter()
+        .fold((u32::MAX, 0), |(lo, hi), m| (lo.min(m.dst), hi.max(m.dst)));
+    let span = (hi - lo) as usize + 1;
+    if span <= 4 * mail.len() + 64 {
+        counting(mail, tmp, lo, span);
+    } else if mail.len() < 256 {
+        mail.sort_by_key(|m| m.dst);
+    } else {
         radix(mail, tmp, |m| m.dst);
     }
 }
@@ -802,16 +803,22 @@ fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
     std::mem::swap(v, tmp);
 }
 
+/// A stable LSD radix sort on `key`, over the keys' span, in as few passes of at most
+/// 11 bits as it takes.
 fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
-    const BITS: u32 = 11;
-    let max = v.iter().map(&key).max().unwrap_or(0);
-    let passes = (32 - max.leading_zeros()).div_ceil(BITS).max(1);
-    let mut counts = [0usize; 1 << BITS];
+    let (lo, hi) = v.iter().fold((u32::MAX, 0), |(lo, hi), m| {
+        (lo.min(key(m)), hi.max(key(m)))
+    });
+    let bits = 32 - (hi - lo).leading_zeros();
+    let passes = bits.div_ceil(11).max(1);
+    let width = bits.div_ceil(passes).max(1);
+    let mask = (1u32 << width) - 1;
+    let mut counts = vec![0usize; 1 << width];
     for p in 0..passes {
-        let shift = p * BITS;
+        let shift = p * width;
         counts.fill(0);
         for m in v.iter() {
-            counts[((key(m) >> shift) & ((1 << BITS) - 1)) as usize] += 1;
+            counts[(((key(m) - lo) >> shift) & mask) as usize] += 1;
         }
         let mut sum = 0;
         for c in counts.iter_mut() {
@@ -829,7 +836,7 @@ fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
             },
         );
         for m in v.iter() {
-            let d = ((key(m) >> shift) & ((1 << BITS) - 1)) as usize;
+            let d = (((key(m) - lo) >> shift) & mask) as usize;
             tmp[counts[d]] = *m;
             counts[d] += 1;
         }

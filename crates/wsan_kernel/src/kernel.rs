@@ -523,14 +523,24 @@ impl<'s> Kernel<'s> {
         let mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         let first = std::mem::take(&mut *self.shared.first.borrow_mut());
         let mut outs = out.drain(..).peekable();
+        // A round's mail mostly carries one alarm: name its cell once.
+        let mut named: Option<(u32, wsan_model::Cell)> = None;
         for &(node, a, b) in &groups {
             for i in a..b {
                 let m = mail[i as usize];
                 if let MailKind::Alarm(alarm) = m.kind {
+                    let cell = match named {
+                        Some((id, c)) if id == alarm => c,
+                        _ => {
+                            let c = self.layout.cell(alarm);
+                            named = Some((alarm, c));
+                            c
+                        }
+                    };
                     let ev = Event::Delivery {
                         from: m.from,
                         to: m.dst,
-                        alarm: self.layout.cell(alarm),
+                        alarm: cell,
                         duplicate: !first[i as usize],
                     };
                     obs.event(t, &ev);
@@ -690,7 +700,7 @@ impl<'s> Kernel<'s> {
                 );
             }
         }
-        self.queue.extend_mail(at, batch.drain(..));
+        self.queue.extend_mail(at, &batch);
         self.scratch = batch;
     }
 

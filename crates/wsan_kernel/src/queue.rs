@@ -66,13 +66,16 @@ impl<W, M> EventQueue<W, M> {
         self.bucket(at).mail.push(m);
     }
 
-    /// Schedules several pieces of mail for one instant (one lookup for all).
-    pub fn extend_mail(&mut self, at: SimTime, m: impl ExactSizeIterator<Item = M>) {
-        if m.len() == 0 {
+    /// Schedules several pieces of mail for one instant (one lookup and one copy for all).
+    pub fn extend_mail(&mut self, at: SimTime, m: &[M])
+    where
+        M: Copy,
+    {
+        if m.is_empty() {
             return;
         }
         self.len += m.len();
-        self.bucket(at).mail.extend(m);
+        self.bucket(at).mail.extend_from_slice(m);
     }
 
     /// The earliest instant with events.

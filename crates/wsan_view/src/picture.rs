@@ -27,6 +27,8 @@ pub const MAX_SIZE: u32 = 8192;
 const GRID_LINES_FROM: f64 = 8.0;
 /// Cells at least this many pixels wide show a dead sensor as a cross; smaller ones darken.
 const DEAD_CROSS_FROM: f64 = 5.0;
+/// A burning cell is drawn at least this many pixels wide.
+const MIN_FIRE_PX: f64 = 2.0;
 
 /// Outline of the actor oval and dark edge of the path line.
 const INK: &str = "#0b3d2e";
@@ -362,6 +364,26 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             }
         }
     }
+    if cell < MIN_FIRE_PX {
+        // Cells under a pixel or so would let a small fire vanish: burning cells are drawn
+        // again, at least this wide, over their neighbours.
+        let d = MIN_FIRE_PX;
+        for (i, state) in snap.view.cells.iter().enumerate() {
+            if *state == CellState::Burning {
+                let (r, c) = (i as u32 / geo.cols + 1, i as u32 % geo.cols + 1);
+                let (x, y) = geo.centre(Cell::new(r, c));
+                let _ = write!(
+                    out,
+                    "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"/>",
+                    num(x - d / 2.0),
+                    num(y - d / 2.0),
+                    num(d),
+                    num(d),
+                    hex(colour::BURNING)
+                );
+            }
+        }
+    }
     let lw = geo.line_width();
     for (a, trail) in snap.trails.iter().enumerate() {
         path_line(&mut out, &polyline(snap, geo, trail), lw, false);
@@ -534,6 +556,58 @@ mod tests {
                     .all(|e| e.2 + 1.4 * g.font <= f64::from(width)));
             }
         }
+    }
+
+    /// A snapshot of an empty `n x n` forest (no fuel, no actors) with one burning cell.
+    fn one_fire(n: u32, fire: Cell) -> Snapshot {
+        let bytes = (n as usize * n as usize).div_ceil(8);
+        let mut fuel = "AAAA".repeat(bytes / 3);
+        match bytes % 3 {
+            1 => fuel.push_str("AA=="),
+            2 => fuel.push_str("AAA="),
+            _ => {}
+        }
+        let start = wsan_trace::topics::RunStart {
+            rows: n,
+            cols: n,
+            cell_size_m: 10.0,
+            obstacles: Vec::new(),
+            fuel,
+            actors: Vec::new(),
+            detail: "full".into(),
+            frame_interval_ns: 1,
+        };
+        let mut view = wsan_trace::view::ViewState::from_start(&start).expect("layout");
+        view.cells[((fire.row - 1) * n + fire.col - 1) as usize] = CellState::Burning;
+        Snapshot {
+            time_ns: 0,
+            view,
+            trails: Vec::new(),
+            progress: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_fire_in_a_cell_under_a_pixel_stays_visible() {
+        let fire = Cell::new(357, 642);
+        let snap = one_fire(1000, fire);
+        let geo = Geometry::new(1000, 1000, 400);
+        assert!(geo.cell < 0.5);
+        let p = raster(&snap, &geo, "t").expect("raster");
+        let (x, y) = geo.centre(fire);
+        let red = (-1..=1)
+            .flat_map(|dx| (-1..=1).map(move |dy| (dx, dy)))
+            .any(|(dx, dy)| {
+                let c = p
+                    .pixel(
+                        (x.floor() as i64 + dx) as u32,
+                        (y.floor() as i64 + dy) as u32,
+                    )
+                    .expect("inside");
+                (c.red(), c.green(), c.blue())
+                    == (colour::BURNING[0], colour::BURNING[1], colour::BURNING[2])
+            });
+        assert!(red, "the burning cell shows");
     }
 
     #[test]

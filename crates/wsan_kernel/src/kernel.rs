@@ -781,6 +781,19 @@ fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
     }
 }
 
+/// `tmp` as `len` placeholder entries, to be overwritten by a sort's scatter pass.
+fn scratch(tmp: &mut Vec<Mail>, len: usize) {
+    tmp.clear();
+    tmp.resize(
+        len,
+        Mail {
+            dst: 0,
+            from: 0,
+            kind: MailKind::Timer,
+        },
+    );
+}
+
 /// A stable counting sort on the receiver, for receivers within `lo .. lo + span`.
 fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
     thread_local! {
@@ -795,15 +808,7 @@ fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
         for i in 1..counts.len() {
             counts[i] += counts[i - 1];
         }
-        tmp.clear();
-        tmp.resize(
-            v.len(),
-            Mail {
-                dst: 0,
-                from: 0,
-                kind: MailKind::Timer,
-            },
-        );
+        scratch(tmp, v.len());
         for m in v.iter() {
             let d = (m.dst - lo) as usize;
             tmp[counts[d] as usize] = *m;
@@ -836,15 +841,7 @@ fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
             *c = sum;
             sum += n;
         }
-        tmp.clear();
-        tmp.resize(
-            v.len(),
-            Mail {
-                dst: 0,
-                from: 0,
-                kind: MailKind::Timer,
-            },
-        );
+        scratch(tmp, v.len());
         for m in v.iter() {
             let d = (((key(m) - lo) >> shift) & mask) as usize;
             tmp[counts[d]] = *m;

@@ -272,8 +272,8 @@ impl ViewState {
         }
     }
 
-    /// The colour of cell `i`'s state.
-    fn base(&self, i: usize) -> [u8; 4] {
+    /// The colour of cell `i`'s state (row-major index), nothing drawn over it.
+    pub fn base(&self, i: usize) -> [u8; 4] {
         match self.cells[i] {
             CellState::Fuel => colour::FUEL,
             CellState::Bare => colour::BARE,
@@ -285,7 +285,7 @@ impl ViewState {
     }
 
     /// `c` darkened if cell `i`'s sensor is dead.
-    fn shaded(&self, i: usize, c: [u8; 4]) -> [u8; 4] {
+    pub fn shaded(&self, i: usize, c: [u8; 4]) -> [u8; 4] {
         if self.dead[i] {
             let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
             [d(c[0]), d(c[1]), d(c[2]), 255]

@@ -131,6 +131,12 @@ impl Geometry {
         }
     }
 
+    /// Pixel position of the centre of the cell with row-major index `i`.
+    fn centre_of(&self, i: usize) -> (f64, f64) {
+        let i = i as u32;
+        self.centre(Cell::new(i / self.cols + 1, i % self.cols + 1))
+    }
+
     /// Pixel position of a cell's centre.
     pub fn centre(&self, c: Cell) -> (f64, f64) {
         (
@@ -172,17 +178,9 @@ fn escape(s: &str) -> String {
 
 /// The colour a cell is filled with (dead sensors darken it when too small for a cross).
 fn cell_colour(snap: &Snapshot, geo: &Geometry, i: usize) -> [u8; 4] {
-    let base = match snap.view.cells[i] {
-        CellState::Fuel => colour::FUEL,
-        CellState::Bare => colour::BARE,
-        CellState::Obstacle => colour::OBSTACLE,
-        CellState::Burning => colour::BURNING,
-        CellState::Burned => colour::BURNED,
-        CellState::Extinguished => colour::EXTINGUISHED,
-    };
-    if snap.view.dead[i] && geo.cell < DEAD_CROSS_FROM {
-        let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
-        [d(base[0]), d(base[1]), d(base[2]), 255]
+    let base = snap.view.base(i);
+    if geo.cell < DEAD_CROSS_FROM {
+        snap.view.shaded(i, base)
     } else {
         base
     }
@@ -344,8 +342,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         let (mut dark, mut light) = (String::new(), String::new());
         for (i, dead) in snap.view.dead.iter().enumerate() {
             if *dead {
-                let (r, c) = (i as u32 / geo.cols + 1, i as u32 % geo.cols + 1);
-                let (x, y) = geo.centre(Cell::new(r, c));
+                let (x, y) = geo.centre_of(i);
                 let d = if snap.view.cells[i] == CellState::Burned {
                     &mut light
                 } else {
@@ -370,8 +367,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         let d = MIN_FIRE_PX;
         for (i, state) in snap.view.cells.iter().enumerate() {
             if *state == CellState::Burning {
-                let (r, c) = (i as u32 / geo.cols + 1, i as u32 % geo.cols + 1);
-                let (x, y) = geo.centre(Cell::new(r, c));
+                let (x, y) = geo.centre_of(i);
                 let _ = write!(
                     out,
                     "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"/>",

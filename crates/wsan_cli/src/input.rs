@@ -127,6 +127,18 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
     Scenario::from_toml_str_with(text, &name, &mut load).map_err(input)
 }
 
+/// A `--flag SECONDS` value as virtual ns, or an error naming the flag.
+pub fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
+    v.map(|s| {
+        wsan_model::time::seconds_to_ns(s).ok_or_else(|| {
+            input(format_args!(
+                "invalid {flag} {s} (expected seconds, at least 0)"
+            ))
+        })
+    })
+    .transpose()
+}
+
 /// Parses `ROW,COL` (1-based).
 pub fn parse_cell(flag: &str, s: &str) -> Result<Cell, CliError> {
     let bad = || {

@@ -1,8 +1,6 @@
 //! A whole run as an animated GIF: one frame every `every` of virtual time, shown for
 //! `every / speedup` of real time, the last frame held so the loop pauses at the end.
 
-use wsan_trace::Trace;
-
 use crate::picture::{raster, Geometry};
 use crate::story::Story;
 use crate::ViewError;
@@ -101,13 +99,13 @@ impl Animation {
     }
 }
 
-/// Encodes the run as a looping GIF; returns the bytes and the frame plan used.
+/// Encodes the run `story` tells (from its start) as a looping GIF; returns the bytes and
+/// the frame plan used.
 pub fn gif(
-    trace: &Trace,
+    mut story: Story<'_>,
     caption: &str,
     anim: &Animation,
 ) -> Result<(Vec<u8>, FramePlan), ViewError> {
-    let mut story = Story::new(trace)?;
     let end = story.end_ns();
     let plan = anim.plan(end)?;
     let (rows, cols) = (story.layout().rows, story.layout().cols);

@@ -161,7 +161,7 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
         };
         let geo = picture::Geometry::new(rows, cols, anim.size);
-        let (bytes, plan) = anim::gif(trace, &caption, &anim)?;
+        let (bytes, plan) = anim::gif(story, &caption, &anim)?;
         return Ok(Rendered {
             bytes,
             width: geo.width,

@@ -5,8 +5,7 @@ use std::process::ExitCode;
 
 use wsan_view::{render, Format, RenderOptions};
 
-use crate::cmd::replay::seconds;
-use crate::input::{input, load_trace, write_file, CliError};
+use crate::input::{input, load_trace, seconds, write_file, CliError};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use wsan_trace::replay::{known_topic_filter, summary, timeline, Filter};
 
-use crate::input::{input, load_trace, CliError};
+use crate::input::{input, load_trace, seconds, CliError};
 use crate::report;
 
 #[derive(clap::Args, Debug)]
@@ -29,17 +29,6 @@ pub struct Args {
     /// Print the summary only, no timeline.
     #[arg(long)]
     summary_only: bool,
-}
-
-pub fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
-    v.map(|s| {
-        wsan_model::time::seconds_to_ns(s).ok_or_else(|| {
-            input(format_args!(
-                "invalid {flag} {s} (expected seconds, at least 0)"
-            ))
-        })
-    })
-    .transpose()
 }
 
 pub fn run(a: Args) -> Result<ExitCode, CliError> {

@@ -406,14 +406,27 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
 fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
     let f = geo.font;
     let family = font::SVG_FAMILY;
+    // The time and caption on one line: a smaller font if they do not fit, and the caption
+    // cut short (with an ellipsis) if even that is not enough.
+    let time = format!("t = {:.3} s", time_ns as f64 / 1e9);
+    let room = f64::from(geo.width) - 2.0 * geo.margin;
+    let chars = |c: &str| time.chars().count() + 3 + c.chars().count();
+    let size = (room / (chars(caption) as f64 * 0.62)).clamp(7.0, f);
+    let fits = ((room / (size * 0.62)) as usize).saturating_sub(time.chars().count() + 3);
+    let caption: String = if caption.chars().count() > fits {
+        let mut c: String = caption.chars().take(fits.saturating_sub(1)).collect();
+        c.push('…');
+        c
+    } else {
+        caption.to_string()
+    };
     let _ = write!(
         out,
-        "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#111111\"><tspan font-weight=\"bold\">t = {:.3} s</tspan> · {}</text>",
+        "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#111111\"><tspan font-weight=\"bold\">{time}</tspan> · {}</text>",
         num(geo.margin),
         num(geo.legend_y + f),
-        num(f),
-        time_ns as f64 / 1e9,
-        escape(caption)
+        num(size),
+        escape(&caption)
     );
     for (key, label, x, y) in &geo.legend {
         let (sx, sy, s) = (*x, *y + 0.15 * f, f);
@@ -604,6 +617,19 @@ mod tests {
                     == (colour::BURNING[0], colour::BURNING[1], colour::BURNING[2])
             });
         assert!(red, "the burning cell shows");
+    }
+
+    #[test]
+    fn a_long_caption_shrinks_then_is_cut_to_fit() {
+        let snap = one_fire(4, Cell::new(1, 1));
+        let long = "a-scenario-with-a-rather-long-name.toml, seed 12345678, 4 × 4 cells";
+        let wide = svg(&snap, &Geometry::new(4, 4, 2000), long);
+        assert!(wide.contains(long), "room enough at 2000 px");
+        let narrow = svg(&snap, &Geometry::new(4, 4, MIN_SIZE), long);
+        assert!(
+            !narrow.contains(long) && narrow.contains("· a-scen") && narrow.contains("…<"),
+            "cut at 120 px"
+        );
     }
 
     #[test]

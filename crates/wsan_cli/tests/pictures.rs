@@ -538,3 +538,31 @@ fn the_readme_picture_is_what_render_draws() {
         "docs/paper-20x20.png is stale: rerun with WSAN_BLESS=1"
     );
 }
+
+#[test]
+fn every_golden_trace_renders_in_every_format() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mut traces: Vec<_> = std::fs::read_dir(root().join("traces"))
+        .expect("traces/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "mcap"))
+        .collect();
+    traces.sort();
+    assert!(traces.len() >= 4, "{traces:?}");
+    for t in &traces {
+        let start = wsan_trace::replay::start(&trace(t)).expect("start");
+        for ext in ["png", "svg", "gif"] {
+            let out = dir.path().join(format!("x.{ext}"));
+            ok(&["render", s(t), "--out", s(&out), "--size", "320"]);
+            let bytes = std::fs::read(&out).expect("picture");
+            let geo = Geometry::new(start.rows, start.cols, 320);
+            match ext {
+                "png" => assert_eq!((png(&out).width(), png(&out).height()), (320, geo.height)),
+                "svg" => assert!(String::from_utf8(bytes)
+                    .expect("utf-8")
+                    .contains("width=\"320\"")),
+                _ => assert!(bytes.starts_with(b"GIF89a"), "{}", t.display()),
+            }
+        }
+    }
+}

@@ -330,3 +330,31 @@ fn view_state_refuses_cells_outside_the_grid() {
     bad.fuel = "AAAA".into();
     assert!(ViewState::from_start(&bad).is_err());
 }
+
+#[test]
+fn reading_some_topics_keeps_those_and_still_checks_everything() {
+    let text = std::fs::read_to_string(root().join("configs/paper-20x20.toml")).expect("config");
+    let bytes = record(&text, 42);
+    let all = read(&bytes).expect("reads");
+    let keep = |t: Topic| t == Topic::Move;
+    let some = wsan_trace::read_topics(&bytes, keep).expect("reads");
+    let want: Vec<_> = all
+        .messages
+        .iter()
+        .enumerate()
+        .filter(|(i, m)| keep(m.topic) || *i == 0 || *i == all.messages.len() - 1)
+        .map(|(_, m)| m.clone())
+        .collect();
+    assert_eq!(
+        some.messages, want,
+        "the moves, and the first and last message"
+    );
+    assert_eq!(some.meta, all.meta);
+    // Nothing is taken on trust for the messages it drops.
+    for at in [bytes.len() / 3, bytes.len() / 2] {
+        let mut bad = bytes.clone();
+        bad[at] ^= 0x20;
+        assert!(wsan_trace::read_topics(&bad, keep).is_err(), "flip at {at}");
+    }
+    assert!(wsan_trace::read_topics(&bytes[..bytes.len() - 100], keep).is_err());
+}

@@ -33,6 +33,14 @@ impl fmt::Display for CliError {
 
 /// Reads and validates a trace file, naming it in the error.
 pub fn load_trace(path: &Path) -> Result<wsan_trace::Trace, CliError> {
+    load_trace_topics(path, |_| true)
+}
+
+/// Reads and validates a whole trace file, keeping the messages on topics `keep` accepts.
+pub fn load_trace_topics(
+    path: &Path,
+    keep: impl Fn(wsan_trace::Topic) -> bool,
+) -> Result<wsan_trace::Trace, CliError> {
     let bytes = std::fs::read(path).map_err(|e| {
         input(format_args!(
             "cannot read trace '{}': {}",
@@ -40,7 +48,8 @@ pub fn load_trace(path: &Path) -> Result<wsan_trace::Trace, CliError> {
             io_reason(&e)
         ))
     })?;
-    wsan_trace::read(&bytes).map_err(|e| input(format_args!("{e} in trace '{}'", path.display())))
+    wsan_trace::read_topics(&bytes, keep)
+        .map_err(|e| input(format_args!("{e} in trace '{}'", path.display())))
 }
 
 impl std::error::Error for CliError {}

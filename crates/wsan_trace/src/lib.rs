@@ -30,7 +30,7 @@ pub mod topics;
 pub mod verify;
 pub mod view;
 
-pub use reader::{read, Trace, TraceMessage};
+pub use reader::{read, read_topics, Trace, TraceMessage};
 pub use recorder::{
     record_run, record_to_file, write_messages, Recorder, RunMeta, FORMAT_VERSION,
     LOG_TIME_OFFSET_NS,

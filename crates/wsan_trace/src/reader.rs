@@ -165,6 +165,13 @@ const USED: [u8; 9] = [0x01, 0x02, 0x03, 0x04, 0x05, 0x0B, 0x0C, 0x0E, 0x0F];
 
 /// Reads and validates a trace.
 pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
+    read_topics(bytes, |_| true)
+}
+
+/// Reads and validates a trace as [`read`] does, every message included, but keeps only
+/// the messages on topics `keep` accepts (and always the first and the last): for tools
+/// that need the story of a run, not its millions of radio copies.
+pub fn read_topics(bytes: &[u8], keep: impl Fn(Topic) -> bool) -> Result<Trace, TraceError> {
     if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != *mcap::MAGIC {
         return Err(TraceError::NotMcap);
     }
@@ -183,6 +190,11 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
     let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
     let mut channels: BTreeMap<u16, Topic> = BTreeMap::new();
     let mut messages: Vec<TraceMessage> = Vec::new();
+    // Of every message, kept or not: how many, the last time, the first and last topic.
+    let mut count = 0u64;
+    let mut last_time: Option<u64> = None;
+    let mut first_topic: Option<Topic> = None;
+    let mut tail: Option<TraceMessage> = None;
     let mut data_end_at: Option<usize> = None;
     let mut first_summary_offset: Option<usize> = None;
     let mut footer: Option<mcap::records::Footer> = None;
@@ -223,7 +235,7 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
                 match record {
                     Record::Header(h) if h.profile != "wsan" => return Err(TraceError::NotWsan),
                     Record::Metadata(m) if m.name == RUN_METADATA => {
-                        if !messages.is_empty() || meta.is_some() {
+                        if count > 0 || meta.is_some() {
                             return Err(corrupt(
                                 start,
                                 "the 'wsan.run' metadata must come once, before every message",
@@ -271,17 +283,34 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
                                 .ok_or_else(|| {
                                     corrupt(start, "message log_time before the run's start")
                                 })?;
-                        if messages.last().is_some_and(|m| m.time_ns > time_ns) {
+                        if last_time.is_some_and(|t| t > time_ns) {
                             return Err(corrupt(
                                 start,
                                 format!("message on {} goes back in time", topic.name()),
                             ));
                         }
-                        messages.push(TraceMessage {
-                            topic,
-                            time_ns,
-                            data: data.into_owned(),
-                        });
+                        count += 1;
+                        last_time = Some(time_ns);
+                        first_topic.get_or_insert(topic);
+                        if keep(topic) || messages.is_empty() {
+                            messages.push(TraceMessage {
+                                topic,
+                                time_ns,
+                                data: data.into_owned(),
+                            });
+                            tail = None;
+                        } else {
+                            // Not kept, but it may be the last message, which always is.
+                            let t = tail.get_or_insert_with(|| TraceMessage {
+                                topic,
+                                time_ns,
+                                data: Vec::new(),
+                            });
+                            t.topic = topic;
+                            t.time_ns = time_ns;
+                            t.data.clear();
+                            t.data.extend_from_slice(&data);
+                        }
                     }
                     Record::DataEnd(d) => {
                         if d.data_section_crc == 0 {
@@ -321,7 +350,8 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
             ));
         }
     }
-    if stats_count.is_some_and(|c| c != messages.len() as u64) {
+    messages.extend(tail);
+    if stats_count.is_some_and(|c| c != count) {
         return Err(corrupt(
             data_end,
             "statistics disagree with the messages in the file",
@@ -329,7 +359,7 @@ pub fn read(bytes: &[u8]) -> Result<Trace, TraceError> {
     }
     let map = meta.ok_or(TraceError::NotWsan)?;
     let meta = parse_meta(map)?;
-    if messages.first().map(|m| m.topic) != Some(Topic::Start) {
+    if first_topic != Some(Topic::Start) {
         return Err(corrupt(0, "the first message is not /run/start"));
     }
     if messages.last().map(|m| m.topic) != Some(Topic::Summary) {

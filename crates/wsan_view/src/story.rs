@@ -7,6 +7,20 @@ use wsan_trace::topics::{Move, PlanMsg, RunStart};
 use wsan_trace::view::ViewState;
 use wsan_trace::{Topic, Trace, TraceError};
 
+/// Whether a story needs a topic's messages: not the radio copies nor the Foxglove views,
+/// which are most of a big trace (pass to [`wsan_trace::read_topics`]).
+pub fn needs(topic: Topic) -> bool {
+    !matches!(
+        topic,
+        Topic::Transmit
+            | Topic::Delivery
+            | Topic::Duplicate
+            | Topic::Loss
+            | Topic::ViewGrid
+            | Topic::ViewScene
+    )
+}
+
 /// The state of a run at one instant, after every message at or before it.
 #[derive(Clone, Debug)]
 pub struct Snapshot {

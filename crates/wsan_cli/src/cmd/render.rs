@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use wsan_view::{render, Format, RenderOptions};
 
-use crate::input::{input, load_trace, seconds, write_file, CliError};
+use crate::input::{input, load_trace_topics, seconds, write_file, CliError};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -52,7 +52,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         speedup: a.speedup,
         max_frames: Some(a.max_frames),
     };
-    let trace = load_trace(&a.trace)?;
+    // The radio copies and view frames are most of a big trace and no part of a picture.
+    let trace = load_trace_topics(&a.trace, wsan_view::story::needs)?;
     let pic = render(&trace, format, &opts).map_err(|e| {
         input(format_args!(
             "{e} (rendering trace '{}')",

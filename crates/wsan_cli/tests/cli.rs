@@ -6,16 +6,10 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{root, stderr, stdout, traced_paper, wsan};
+use common::{files, root, stderr, stdout, traced_paper, wsan};
 
 fn configs() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("configs"))
-        .expect("configs/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    v.sort();
-    v
+    files("configs", "toml")
 }
 
 #[test]
@@ -444,12 +438,10 @@ fn trace_replay_and_verify_end_to_end() {
 
 #[test]
 fn golden_traces_verify() {
-    let mut traces: Vec<String> = std::fs::read_dir(root().join("traces"))
-        .expect("traces/")
-        .map(|e| e.expect("entry").path().display().to_string())
-        .filter(|p| p.ends_with(".mcap"))
+    let traces: Vec<String> = files("traces", "mcap")
+        .iter()
+        .map(|p| p.display().to_string())
         .collect();
-    traces.sort();
     assert!(traces.len() >= 4);
     let mut args = vec!["verify"];
     args.extend(traces.iter().map(String::as_str));
@@ -834,12 +826,7 @@ fn batch_traces_verify_on_their_own_including_generated_obstacles_on_a_map() {
 #[test]
 fn every_shipped_sweep_runs() {
     let dir = tempfile::tempdir().expect("tmp");
-    let mut sweeps: Vec<PathBuf> = std::fs::read_dir(root().join("configs/sweeps"))
-        .expect("configs/sweeps/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    sweeps.sort();
+    let sweeps = files("configs/sweeps", "toml");
     assert!(sweeps.len() >= 3);
     for s in sweeps {
         // A slice of each (shard 1 of 40) end to end: every run is validated first anyway.

@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{root, stderr, traced_paper, wsan};
+use common::{files, root, stderr, traced_paper, wsan};
 use resvg::tiny_skia::Pixmap;
 use wsan_model::Cell;
 use wsan_trace::topics::{Move, PlanMsg};
@@ -542,12 +542,7 @@ fn the_readme_picture_is_what_render_draws() {
 #[test]
 fn every_golden_trace_renders_in_every_format() {
     let dir = tempfile::tempdir().expect("tmp");
-    let mut traces: Vec<_> = std::fs::read_dir(root().join("traces"))
-        .expect("traces/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "mcap"))
-        .collect();
-    traces.sort();
+    let traces = files("traces", "mcap");
     assert!(traces.len() >= 4, "{traces:?}");
     for t in &traces {
         let start = wsan_trace::replay::start(&trace(t)).expect("start");

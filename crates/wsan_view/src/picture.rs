@@ -269,14 +269,26 @@ fn path_line(out: &mut String, d: &str, width: f64, dashed: bool) {
     );
 }
 
-fn corner_square(out: &mut String, x: f64, y: f64, side: f64) {
+/// A square of side `side` centred on `(x, y)`; `extra` adds attributes (a stroke).
+fn square(out: &mut String, x: f64, y: f64, side: f64, fill: &str, extra: &str) {
     let _ = write!(
         out,
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{CORNER}\" stroke=\"#ffffff\" stroke-width=\"1\"/>",
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{fill}\"{extra}/>",
         num(x - side / 2.0),
         num(y - side / 2.0),
         num(side),
         num(side)
+    );
+}
+
+fn corner_square(out: &mut String, x: f64, y: f64, side: f64) {
+    square(
+        out,
+        x,
+        y,
+        side,
+        CORNER,
+        " stroke=\"#ffffff\" stroke-width=\"1\"",
     );
 }
 
@@ -363,20 +375,12 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
     }
     if cell < MIN_FIRE_PX {
         // Cells under a pixel or so would let a small fire vanish: burning cells are drawn
-        // again, at least this wide, over their neighbours.
-        let d = MIN_FIRE_PX;
+        // again, MIN_FIRE_PX wide, over their neighbours.
+        let fire = hex(colour::BURNING);
         for (i, state) in snap.view.cells.iter().enumerate() {
             if *state == CellState::Burning {
                 let (x, y) = geo.centre_of(i);
-                let _ = write!(
-                    out,
-                    "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"/>",
-                    num(x - d / 2.0),
-                    num(y - d / 2.0),
-                    num(d),
-                    num(d),
-                    hex(colour::BURNING)
-                );
+                square(&mut out, x, y, MIN_FIRE_PX, &fire, "");
             }
         }
     }
@@ -431,17 +435,14 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
     for (key, label, x, y) in &geo.legend {
         let (sx, sy, s) = (*x, *y + 0.15 * f, f);
         match key {
-            Key::Fill(c) => {
-                let _ = write!(
-                    out,
-                    "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" stroke=\"#444444\" stroke-width=\"0.8\"/>",
-                    num(sx),
-                    num(sy),
-                    num(s),
-                    num(s),
-                    hex(*c)
-                );
-            }
+            Key::Fill(c) => square(
+                out,
+                sx + s / 2.0,
+                sy + s / 2.0,
+                s,
+                &hex(*c),
+                " stroke=\"#444444\" stroke-width=\"0.8\"",
+            ),
             Key::Actor => actor_oval(out, sx + s / 2.0, sy + s / 2.0, s * 0.5, s * 0.36),
             Key::Path | Key::Planned => {
                 let d = format!(

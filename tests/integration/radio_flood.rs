@@ -265,3 +265,24 @@ fn radio_disabled_means_no_alarm_reaches_an_actor() {
     assert_eq!(s.alarm_at_actor_ns, None);
     assert_eq!(s.actors[0].moves, 0);
 }
+
+#[test]
+fn an_inbox_wakes_its_node_only_for_alarms_new_to_it() {
+    // In a flood a sensor hears copies in three rounds, but only the first round's are new
+    // to it: every node is woken exactly once, however many duplicates it counts.
+    for (n, src) in [
+        (12, Cell::new(5, 7)),
+        (20, Cell::new(1, 1)),
+        (1, Cell::new(1, 1)),
+    ] {
+        let mut scn = scenario(&flood(n, src, 1.0, 1.0));
+        scn.actors.clear();
+        let mut sum = wsan_kernel::SummaryObserver::new(&scn, 1);
+        let stats = wsan_kernel::run(&scn, 1, &mut sum).expect("runtime starts");
+        let s = sum.finish();
+        let nodes = u64::from(n * n) + 4;
+        assert!(s.messages.duplicates > 0 || n == 1, "{n}x{n}: duplicates");
+        assert_eq!(stats.tasks, nodes, "{n}x{n}: every node is a task");
+        assert_eq!(stats.wakes, nodes, "{n}x{n}: one wake-up per node");
+    }
+}

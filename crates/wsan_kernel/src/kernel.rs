@@ -13,7 +13,7 @@ use crate::nodes;
 use crate::queue::EventQueue;
 use crate::radio::Topology;
 use crate::rng::{Purpose, Streams};
-use crate::runtime::{fire_bits::*, Mail, MailKind, NodeCtx, Output, Shared, Slot, IDLE};
+use crate::runtime::{fire_bits::*, Mail, MailKind, NodeCtx, Output, SeenMore, Shared, Slot};
 
 /// The order in which the kernel wakes (and first spawns) the nodes that have mail in a
 /// round. Results never depend on it; it exists so tests can prove that.
@@ -44,6 +44,9 @@ pub struct RunStats {
     pub rounds: u64,
     /// Node tasks spawned.
     pub tasks: u64,
+    /// Times a node was handed mail (at most once per node per round; never for a round
+    /// that brought it only copies of alarms it had seen).
+    pub wakes: u64,
 }
 
 /// Errors that stop a run before it starts.
@@ -87,6 +90,7 @@ struct Kernel<'s> {
     opts: RunOptions,
     rounds: u64,
     tasks: u64,
+    wakes: u64,
     round_mail: Vec<Mail>,
     sort_tmp: Vec<Mail>,
     scratch: Vec<Mail>,
@@ -179,15 +183,10 @@ impl<'s> Kernel<'s> {
             now: StdCell::new(0),
             mail: RefCell::new(Vec::new()),
             first: RefCell::new(Vec::new()),
+            passed: RefCell::new(Vec::new()),
             groups: RefCell::new(Vec::new()),
-            slots: RefCell::new(
-                (0..total)
-                    .map(|_| Slot {
-                        waker: None,
-                        state: IDLE,
-                    })
-                    .collect(),
-            ),
+            slots: RefCell::new((0..total).map(|_| Slot::new()).collect()),
+            seen_more: RefCell::new(SeenMore::default()),
             pending: StdCell::new(0),
             kernel: RefCell::new(None),
             out: RefCell::new(Vec::new()),
@@ -210,6 +209,7 @@ impl<'s> Kernel<'s> {
             opts,
             rounds: 0,
             tasks: 0,
+            wakes: 0,
             round_mail: Vec::new(),
             sort_tmp: Vec::new(),
             scratch: Vec::new(),
@@ -313,6 +313,7 @@ impl<'s> Kernel<'s> {
             end_ns: end,
             rounds: self.rounds,
             tasks: self.tasks,
+            wakes: self.wakes,
         }
     }
 
@@ -464,15 +465,32 @@ impl<'s> Kernel<'s> {
         // Each receiver's mail in sender order. The sort is stable, so copies from one sender
         // keep the order it sent them in.
         sort_mail(&mut mail, &mut self.sort_tmp);
+        // The inboxes: a copy of an alarm its receiver had seen before this round is a
+        // duplicate and stays behind; everything else is passed on, and wakes its receiver.
         let mut groups = std::mem::take(&mut *self.shared.groups.borrow_mut());
         groups.clear();
-        let mut start = 0usize;
-        for i in 1..=mail.len() {
-            if i == mail.len() || mail[i].dst != mail[start].dst {
-                groups.push((mail[start].dst, start as u32, i as u32));
-                start = i;
+        let mut passed = std::mem::take(&mut *self.shared.passed.borrow_mut());
+        passed.clear();
+        {
+            let slots = self.shared.slots.borrow();
+            let more = self.shared.seen_more.borrow();
+            let mut i = 0;
+            while i < mail.len() {
+                let dst = mail[i].dst;
+                let seen = slots[dst as usize].seen;
+                let start = passed.len();
+                while i < mail.len() && mail[i].dst == dst {
+                    if !matches!(mail[i].kind, MailKind::Alarm(a) if more.contains(seen, a)) {
+                        passed.push(i as u32);
+                    }
+                    i += 1;
+                }
+                if passed.len() > start {
+                    groups.push((dst, start as u32, passed.len() as u32));
+                }
             }
         }
+        *self.shared.passed.borrow_mut() = passed;
         {
             let mut first = self.shared.first.borrow_mut();
             first.clear();
@@ -480,6 +498,7 @@ impl<'s> Kernel<'s> {
         }
         *self.shared.mail.borrow_mut() = mail;
         let count = groups.len();
+        self.wakes += count as u64;
         *self.shared.groups.borrow_mut() = groups;
         self.shared.pending.set(count as u32);
 
@@ -525,9 +544,14 @@ impl<'s> Kernel<'s> {
         let mut outs = out.drain(..).peekable();
         // A round's mail mostly carries one alarm: name its cell once.
         let mut named: Option<(u32, wsan_model::Cell)> = None;
-        for &(node, a, b) in &groups {
-            for i in a..b {
-                let m = mail[i as usize];
+        let mut i = 0;
+        while i < mail.len() {
+            let node = mail[i].dst;
+            let mut end = i + 1;
+            while end < mail.len() && mail[end].dst == node {
+                end += 1;
+            }
+            for (m, first) in mail[i..end].iter().zip(&first[i..end]) {
                 if let MailKind::Alarm(alarm) = m.kind {
                     let cell = match named {
                         Some((id, c)) if id == alarm => c,
@@ -541,11 +565,12 @@ impl<'s> Kernel<'s> {
                         from: m.from,
                         to: m.dst,
                         alarm: cell,
-                        duplicate: !first[i as usize],
+                        duplicate: !first,
                     };
                     obs.event(t, &ev);
                 }
             }
+            i = end;
             while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
                 self.output(t, node, o, obs);
             }
@@ -580,9 +605,9 @@ impl<'s> Kernel<'s> {
             let ctx = NodeCtx { id: node };
             let n = self.layout.sensors();
             if node < n {
-                tokio::task::spawn_local(nodes::sensor(nodes::Seen::new(node)));
+                tokio::task::spawn_local(nodes::sensor(node));
             } else if node < n + 4 {
-                tokio::task::spawn_local(nodes::corner(nodes::Seen::new(node)));
+                tokio::task::spawn_local(nodes::corner(node));
             } else {
                 tokio::task::spawn_local(nodes::actor(ctx, node - n - 4));
             }
@@ -661,6 +686,21 @@ impl<'s> Kernel<'s> {
         let n = self.layout.sensors();
         let mut batch = std::mem::take(&mut self.scratch);
         batch.clear();
+        // The common case, every draw and check a no-op: no loss, no jitter, no sensor dead,
+        // and the whole range inside the grid.
+        if loss.is_none() && jitter.is_none() && self.deaths == 0 && from < n {
+            if let Some(sensors) = self.topo.inner_neighbours(from) {
+                let kind = MailKind::Alarm(alarm);
+                batch.extend(sensors.map(|dst| Mail { dst, from, kind }));
+                for k in self.topo.corners_of(from) {
+                    let dst = self.layout.corner_id(k);
+                    batch.push(Mail { dst, from, kind });
+                }
+                self.queue.extend_mail(at, &batch);
+                self.scratch = batch;
+                return;
+            }
+        }
         let sensors = self.topo.neighbours(from);
         let corners = self
             .topo
@@ -765,25 +805,31 @@ fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
         if mail.len() < 256 {
             mail.sort_by_key(|m| m.from);
         } else {
-            radix(mail, tmp, |m| m.from);
+            let (lo, hi) = bounds(mail, |m| m.from);
+            radix(mail, tmp, lo, hi, |m| m.from);
         }
     }
-    let (lo, hi) = mail
-        .iter()
-        .fold((u32::MAX, 0), |(lo, hi), m| (lo.min(m.dst), hi.max(m.dst)));
+    let (lo, hi) = bounds(mail, |m| m.dst);
     let span = (hi - lo) as usize + 1;
     if span <= 4 * mail.len() + 64 {
         counting(mail, tmp, lo, span);
     } else if mail.len() < 256 {
         mail.sort_by_key(|m| m.dst);
     } else {
-        radix(mail, tmp, |m| m.dst);
+        radix(mail, tmp, lo, hi, |m| m.dst);
     }
 }
 
-/// `tmp` as `len` placeholder entries, to be overwritten by a sort's scatter pass.
+/// The least and greatest key.
+fn bounds(v: &[Mail], key: impl Fn(&Mail) -> u32) -> (u32, u32) {
+    v.iter().fold((u32::MAX, 0), |(lo, hi), m| {
+        (lo.min(key(m)), hi.max(key(m)))
+    })
+}
+
+/// `tmp` as `len` entries, all to be overwritten by a sort's scatter pass (only entries past
+/// its current length are written here).
 fn scratch(tmp: &mut Vec<Mail>, len: usize) {
-    tmp.clear();
     tmp.resize(
         len,
         Mail {
@@ -818,34 +864,43 @@ fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
     std::mem::swap(v, tmp);
 }
 
-/// A stable LSD radix sort on `key`, over the keys' span, in as few passes of at most
-/// 11 bits as it takes.
-fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, key: impl Fn(&Mail) -> u32) {
-    let (lo, hi) = v.iter().fold((u32::MAX, 0), |(lo, hi), m| {
-        (lo.min(key(m)), hi.max(key(m)))
-    });
+/// A stable LSD radix sort on `key`, whose values lie in `lo ..= hi`, in as few passes of
+/// at most 11 bits as it takes (three at most); one read counts the digits of every pass.
+fn radix(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, hi: u32, key: impl Fn(&Mail) -> u32) {
+    const SIZE: usize = 1 << 11;
     let bits = 32 - (hi - lo).leading_zeros();
     let passes = bits.div_ceil(11).max(1);
     let width = bits.div_ceil(passes).max(1);
     let mask = (1u32 << width) - 1;
-    let mut counts = vec![0usize; 1 << width];
-    for p in 0..passes {
-        let shift = p * width;
-        counts.fill(0);
-        for m in v.iter() {
-            counts[(((key(m) - lo) >> shift) & mask) as usize] += 1;
-        }
+    let digit = |k: u32, p: u32| ((k >> (p * width)) & mask) as usize & (SIZE - 1);
+    let mut counts = vec![[0u32; SIZE]; passes as usize];
+    match &mut counts[..] {
+        [c0] => v.iter().for_each(|m| c0[digit(key(m) - lo, 0)] += 1),
+        [c0, c1] => v.iter().for_each(|m| {
+            let k = key(m) - lo;
+            c0[digit(k, 0)] += 1;
+            c1[digit(k, 1)] += 1;
+        }),
+        [c0, c1, c2] => v.iter().for_each(|m| {
+            let k = key(m) - lo;
+            c0[digit(k, 0)] += 1;
+            c1[digit(k, 1)] += 1;
+            c2[digit(k, 2)] += 1;
+        }),
+        _ => unreachable!("32-bit keys take at most three passes of 11 bits"),
+    }
+    for (p, c) in counts.iter_mut().enumerate() {
         let mut sum = 0;
-        for c in counts.iter_mut() {
+        for c in c[..=mask as usize].iter_mut() {
             let n = *c;
             *c = sum;
             sum += n;
         }
         scratch(tmp, v.len());
         for m in v.iter() {
-            let d = (((key(m) - lo) >> shift) & mask) as usize;
-            tmp[counts[d]] = *m;
-            counts[d] += 1;
+            let d = digit(key(m) - lo, p as u32);
+            tmp[c[d] as usize] = *m;
+            c[d] += 1;
         }
         std::mem::swap(v, tmp);
     }

@@ -10,14 +10,18 @@
 //!        ▲                                                   │ sorted by (receiver, sender)
 //!        │                                                   ▼
 //!   radio: broadcast ◄── outputs, node by node ◄── tasks run until all idle
-//!   (range, loss, jitter)      in id order          (one wake-up per node per round)
+//!   (range, loss, jitter)      in id order          (one wake-up per node per round,
+//!                                                    none for mail already seen)
 //! ```
 //!
 //! **Simultaneous events.** At one instant the kernel first applies world events (ignition,
 //! burn-out, spread, sampling, sensor death) in the order they were scheduled, then delivers
 //! the instant's mail: each receiver gets all its mail at once, sorted by sender, and the
-//! receivers run; when every one is idle the kernel takes what they did, node by node in id
-//! order (deliveries to the node, then its outputs), and schedules the results. Mail
+//! receivers run. Each node's inbox keeps the alarms the node has seen: a copy of one it had
+//! seen before the round is a duplicate there and then, and a round that brings a node only
+//! such copies does not wake it. When every woken node is idle the kernel takes what they
+//! did, node by node in id order (deliveries to the node, then its outputs), and schedules
+//! the results. Mail
 //! scheduled for the same instant is delivered in a further round at that instant. Nothing
 //! depends on the order tokio polls tasks in: see [`WakeOrder`].
 //!

@@ -4,96 +4,36 @@ use wsan_model::{AlarmPolicy, Cell, SimTime};
 use wsan_plan::{planner, Direction, Plan};
 
 use crate::event::{Event, Goal, NodeId};
-use crate::runtime::{fire_bits, with, MailKind, NodeCtx, Output};
-
-/// The alarms a node has seen: the first inline, the rest (rare) sorted on the heap.
-#[derive(Debug)]
-pub(crate) struct Seen {
-    // A boxed Vec is one word where a Vec is three: the size of every sensor task depends on it.
-    #[allow(clippy::box_collection)]
-    more: Option<Box<Vec<u32>>>,
-    first: u32,
-    /// The node's own id shares the word: 16 bytes in all, so that a sensor's future is 24
-    /// bytes and its whole task fits one 128-byte tokio cell.
-    pub(crate) owner: NodeId,
-}
-
-const NONE: u32 = u32::MAX;
-
-impl Default for Seen {
-    fn default() -> Self {
-        Seen {
-            more: None,
-            first: NONE,
-            owner: 0,
-        }
-    }
-}
-
-impl Seen {
-    /// An empty set for node `owner`.
-    pub fn new(owner: NodeId) -> Self {
-        Seen {
-            owner,
-            ..Seen::default()
-        }
-    }
-
-    /// Records `a`; true when it was new (a first copy).
-    pub fn insert(&mut self, a: u32) -> bool {
-        if self.first == NONE {
-            self.first = a;
-            return true;
-        }
-        if self.first == a {
-            return false;
-        }
-        let v = self.more.get_or_insert_with(Default::default);
-        match v.binary_search(&a) {
-            Ok(_) => false,
-            Err(i) => {
-                v.insert(i, a);
-                true
-            }
-        }
-    }
-
-    fn is_empty(&self) -> bool {
-        self.first == NONE
-    }
-
-    fn any(&self, mut f: impl FnMut(u32) -> bool) -> bool {
-        !self.is_empty()
-            && (f(self.first) || self.more.as_ref().is_some_and(|v| v.iter().any(|a| f(*a))))
-    }
-}
+use crate::runtime::{fire_bits, with, MailKind, NodeCtx, Output, SeenMore};
 
 /// A sensor: detects fire in its cell, raises alarms per the policy, relays first copies.
-/// Its whole state is `seen` (which carries its id).
+/// Its state, the alarms it has seen, lives in its inbox; the future holds only its id.
 #[allow(clippy::manual_async_fn)]
-pub(crate) fn sensor(mut seen: Seen) -> impl std::future::Future<Output = ()> {
-    // An `async move` block over the captured state (rather than an `async fn`, which would
-    // keep a second copy of its argument) keeps the future at 24 bytes.
+pub(crate) fn sensor(me: NodeId) -> impl std::future::Future<Output = ()> {
     async move {
         loop {
-            let batch = NodeCtx { id: seen.owner }.recv().await;
+            let batch = NodeCtx { id: me }.recv().await;
             // One look-up of the run for the whole batch.
-            with(|s| sensor_batch(s, &mut seen, batch));
+            with(|s| sensor_batch(s, me, batch));
         }
     }
 }
 
 /// A sensor's handling of one round's mail.
-fn sensor_batch(s: &crate::runtime::Shared, seen: &mut Seen, batch: crate::runtime::Batch) {
-    let me = seen.owner;
+fn sensor_batch(s: &crate::runtime::Shared, me: NodeId, batch: crate::runtime::Batch) {
     let mail = s.mail.borrow();
+    let passed = s.passed.borrow();
     let mut first = s.first.borrow_mut();
     let mut out = s.out.borrow_mut();
-    for i in batch.range() {
-        match mail[i as usize].kind {
+    let mut slots = s.slots.borrow_mut();
+    let mut more = s.seen_more.borrow_mut();
+    let seen = &mut slots[me as usize].seen;
+    for k in batch.range() {
+        let i = passed[k as usize] as usize;
+        match mail[i].kind {
             MailKind::Alarm(a) => {
-                if seen.insert(a) {
-                    first[i as usize] = true;
+                if more.insert(seen, a) {
+                    first[i] = true;
                     out.push((me, Output::Broadcast { alarm: a }));
                 }
             }
@@ -101,13 +41,13 @@ fn sensor_batch(s: &crate::runtime::Shared, seen: &mut Seen, batch: crate::runti
                 let cols = s.layout.cols;
                 let raise = match s.policy {
                     AlarmPolicy::EveryCell => true,
-                    AlarmPolicy::FirstOnly => seen.is_empty(),
-                    AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
+                    AlarmPolicy::FirstOnly => SeenMore::is_empty(*seen),
+                    AlarmPolicy::NewArea { radius_cells } => !more.any(*seen, |a| {
                         let (ar, ac) = (a / cols, a % cols);
                         let (mr, mc) = (me / cols, me % cols);
                         ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
                     }),
-                } && seen.insert(me);
+                } && more.insert(seen, me);
                 let cell = s.layout.cell(me);
                 out.push((
                     me,
@@ -127,15 +67,15 @@ fn sensor_batch(s: &crate::runtime::Shared, seen: &mut Seen, batch: crate::runti
 
 /// A corner node: forwards the first copy of each alarm to the actors.
 #[allow(clippy::manual_async_fn)]
-pub(crate) fn corner(mut seen: Seen) -> impl std::future::Future<Output = ()> {
+pub(crate) fn corner(me: NodeId) -> impl std::future::Future<Output = ()> {
     async move {
+        let ctx = NodeCtx { id: me };
         loop {
-            let batch = NodeCtx { id: seen.owner }.recv().await;
-            let ctx = NodeCtx { id: seen.owner };
-            for i in batch.range() {
-                if let MailKind::Alarm(a) = ctx.mail(i).kind {
-                    if seen.insert(a) {
-                        ctx.first_copy(i);
+            let batch = ctx.recv().await;
+            for k in batch.range() {
+                if let MailKind::Alarm(a) = ctx.mail(k).kind {
+                    if ctx.see(a) {
+                        ctx.first_copy(k);
                         ctx.out(Output::Forward { alarm: a });
                     }
                 }
@@ -178,7 +118,6 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
     let home = cfg.start;
     let mut pos = home;
     let mut heading: Option<Direction> = None;
-    let mut seen = Seen::default();
     let mut pending: Vec<Cell> = Vec::new();
     let mut doing = Doing::Idle;
     let mut away = false;
@@ -186,11 +125,11 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
     loop {
         let batch = ctx.recv().await;
         let mut timer = false;
-        for i in batch.range() {
-            match ctx.mail(i).kind {
+        for k in batch.range() {
+            match ctx.mail(k).kind {
                 MailKind::Alarm(a) => {
-                    if seen.insert(a) {
-                        ctx.first_copy(i);
+                    if ctx.see(a) {
+                        ctx.first_copy(k);
                         let cell = with(|s| s.layout.cell(a));
                         let accepted = nearest_actor(cell) == index;
                         ctx.out(Output::Event(Event::ActorAlarm {
@@ -420,13 +359,13 @@ mod tests {
     fn a_sensor_task_fits_one_128_byte_tokio_cell() {
         // tokio aligns each task to 128 bytes; its header, core and trailer take 96, leaving
         // 32 for the future's stage.
-        let f = sensor(Seen::new(0));
+        let f = sensor(0);
         assert!(
             std::mem::size_of_val(&f) <= 24,
             "sensor future is {} bytes",
             std::mem::size_of_val(&f)
         );
-        let f = corner(Seen::new(0));
+        let f = corner(0);
         assert!(
             std::mem::size_of_val(&f) <= 24,
             "corner future is {} bytes",
@@ -436,14 +375,25 @@ mod tests {
 
     #[test]
     fn seen_deduplicates() {
-        let mut s = Seen::default();
-        assert!(s.insert(5));
-        assert!(!s.insert(5));
-        assert!(s.insert(3));
-        assert!(s.insert(9));
-        assert!(!s.insert(3));
-        assert!(!s.insert(9));
-        assert!(s.any(|a| a == 9));
-        assert!(!s.any(|a| a == 4));
+        let mut more = SeenMore::default();
+        let (mut s, mut t) = (crate::runtime::NO_ALARM, crate::runtime::NO_ALARM);
+        assert!(SeenMore::is_empty(s));
+        assert!(more.insert(&mut s, 5));
+        assert!(!more.insert(&mut s, 5));
+        assert!(more.contains(s, 5) && !more.contains(s, 3));
+        assert!(more.insert(&mut s, 3));
+        assert!(more.insert(&mut t, 7));
+        assert!(more.insert(&mut t, 2));
+        assert!(more.insert(&mut s, 9));
+        assert!(!more.insert(&mut s, 3));
+        assert!(!more.insert(&mut s, 9));
+        assert!(!more.insert(&mut t, 7));
+        assert!(more.any(s, |a| a == 9));
+        assert!(!more.any(s, |a| a == 4));
+        assert!(!more.any(s, |a| a == 7) && more.any(t, |a| a == 7));
+        for a in [3, 5, 9] {
+            assert!(more.contains(s, a) && !more.contains(t, a));
+        }
+        assert!(!SeenMore::is_empty(t));
     }
 }

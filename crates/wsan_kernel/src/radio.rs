@@ -9,6 +9,11 @@ pub struct Topology {
     cols: u32,
     /// `(dr, dc)` of every other sensor within range, row-major.
     offsets: Vec<(i32, i32)>,
+    /// The same offsets as steps in the row-major index, for sensors whose whole range lies
+    /// inside the grid.
+    steps: Vec<i64>,
+    /// Largest `|dr|` (and `|dc|`) of an offset.
+    k: u32,
     /// Row-major indices of the sensors within range of each corner.
     corner_cells: [Vec<u32>; 4],
     /// How many rows/cols from an edge a sensor can be and still reach a corner.
@@ -61,10 +66,16 @@ impl Topology {
             }
             corner_cells[k].sort_unstable();
         }
+        let steps = offsets
+            .iter()
+            .map(|&(dr, dc)| i64::from(dr) * i64::from(cols) + i64::from(dc))
+            .collect();
         Self {
             rows,
             cols,
             offsets,
+            steps,
+            k: k as u32,
             corner_cells,
             reach,
         }
@@ -93,6 +104,15 @@ impl Topology {
             let (rr, cc) = (r + i64::from(dr), c + i64::from(dc));
             (rr >= 0 && cc >= 0 && rr < rows && cc < cols).then(|| (rr * cols + cc) as u32)
         })
+    }
+
+    /// Every sensor sensor `i` reaches, in offset order, when its whole range lies inside
+    /// the grid (as for all but a rim of sensors); `None` otherwise.
+    #[inline]
+    pub fn inner_neighbours(&self, i: u32) -> Option<impl Iterator<Item = u32> + '_> {
+        let (r, c) = (i / self.cols, i % self.cols);
+        let inside = r >= self.k && c >= self.k && r + self.k < self.rows && c + self.k < self.cols;
+        inside.then(|| self.steps.iter().map(move |&d| (i64::from(i) + d) as u32))
     }
 
     /// The corners sensor `i` reaches.
@@ -133,6 +153,28 @@ mod tests {
         assert_eq!(t.corner_cells(3), &[399]);
         assert_eq!(t.corners_of(0).collect::<Vec<_>>(), vec![0]);
         assert_eq!(t.corners_of(1).count(), 0);
+    }
+
+    #[test]
+    fn inner_neighbours_are_the_neighbours_inside_the_grid() {
+        let g = Grid::new(7, 9);
+        for range in [10.0, 15.0, 25.0] {
+            let t = Topology::new(&g, 10.0, range);
+            let mut inner = 0;
+            for i in 0..g.len() as u32 {
+                let all: Vec<Option<u32>> = t.neighbours(i).collect();
+                if let Some(n) = t.inner_neighbours(i) {
+                    inner += 1;
+                    let n: Vec<Option<u32>> = n.map(Some).collect();
+                    assert_eq!(n, all, "sensor {i} at range {range}");
+                } else {
+                    let (k, (r, c)) = (t.k, (i / 9, i % 9));
+                    assert!(r < k || c < k || r + k >= 7 || c + k >= 9, "sensor {i}");
+                }
+            }
+            let k = t.k;
+            assert_eq!(inner, (7 - 2 * k) * (9 - 2 * k), "range {range}");
+        }
     }
 
     #[test]

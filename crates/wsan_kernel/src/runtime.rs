@@ -5,6 +5,12 @@
 //! `recv` is ready once per round in which the kernel delivered mail to the node; when the
 //! node comes back to `recv` having handled it, the node is idle, and when every woken node
 //! is idle the kernel continues. Nothing here reads tokio time or the wall clock.
+//!
+//! The inbox deduplicates: it keeps the alarms its node has seen (the node records each first
+//! copy with [`NodeCtx::see`]), and a copy of an alarm the node had already seen before the
+//! round is counted and traced as a duplicate but never wakes the node — handing it over
+//! would change nothing, since a node ignores such copies. Copies of an alarm new to the node
+//! are all handed over, in sender order, and the node keeps the first.
 
 use std::cell::{Cell as StdCell, RefCell};
 use std::future::Future;
@@ -81,12 +87,95 @@ pub enum Output {
 pub(crate) const IDLE: u32 = u32::MAX;
 pub(crate) const TAKEN: u32 = u32::MAX - 1;
 
-/// A node's slot: its waker and where its mail is this round.
+/// A node's slot: its waker, where its mail is this round, and the alarms it has seen.
 #[derive(Debug)]
 pub(crate) struct Slot {
     pub waker: Option<Waker>,
     /// `IDLE`, `TAKEN` (handling its mail) or the index of its group in `groups`.
     pub state: u32,
+    /// The alarms the node has seen, a word of [`SeenMore`] (it fills the slot's padding).
+    pub seen: u32,
+}
+
+impl Slot {
+    pub(crate) fn new() -> Self {
+        Slot {
+            waker: None,
+            state: IDLE,
+            seen: NO_ALARM,
+        }
+    }
+}
+
+/// A seen word that holds no alarm.
+pub(crate) const NO_ALARM: u32 = u32::MAX;
+/// The tag of a seen word that indexes a list of [`SeenMore`]. Alarms are cell indices,
+/// below `MAX_CELLS` = 2²⁴, so they never carry it.
+const MANY: u32 = 1 << 31;
+
+/// The alarms each node has seen (first-message deduplication), kept with its inbox. A node's
+/// word in its slot is `NO_ALARM`, the one alarm it has seen, or `MANY | k` for the sorted
+/// list `k` here: one word per node however large the grid, a list only for nodes that have
+/// seen several alarms.
+#[derive(Debug, Default)]
+pub(crate) struct SeenMore(Vec<Vec<u32>>);
+
+impl SeenMore {
+    /// Whether the node with seen word `word` has seen alarm `a`.
+    #[inline]
+    pub fn contains(&self, word: u32, a: u32) -> bool {
+        if word == NO_ALARM {
+            false
+        } else if word & MANY == 0 {
+            word == a
+        } else {
+            self.0[(word & !MANY) as usize].binary_search(&a).is_ok()
+        }
+    }
+
+    /// Records alarm `a` in `word`; true when it was new (a first copy).
+    #[inline]
+    pub fn insert(&mut self, word: &mut u32, a: u32) -> bool {
+        debug_assert!(a & MANY == 0);
+        if *word == NO_ALARM {
+            *word = a;
+            true
+        } else if *word & MANY == 0 {
+            if *word == a {
+                return false;
+            }
+            let one = *word;
+            let pair = if a < one { vec![a, one] } else { vec![one, a] };
+            *word = MANY | self.0.len() as u32;
+            self.0.push(pair);
+            true
+        } else {
+            let v = &mut self.0[(*word & !MANY) as usize];
+            match v.binary_search(&a) {
+                Ok(_) => false,
+                Err(i) => {
+                    v.insert(i, a);
+                    true
+                }
+            }
+        }
+    }
+
+    /// Whether the node has seen no alarm.
+    pub fn is_empty(word: u32) -> bool {
+        word == NO_ALARM
+    }
+
+    /// Whether `f` holds for any alarm the node has seen.
+    pub fn any(&self, word: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        if word == NO_ALARM {
+            false
+        } else if word & MANY == 0 {
+            f(word)
+        } else {
+            self.0[(word & !MANY) as usize].iter().any(|a| f(*a))
+        }
+    }
 }
 
 /// Fire state bits of a cell, shared read-only with node tasks during a round.
@@ -104,11 +193,17 @@ pub mod fire_bits {
 /// State shared by the kernel and every node task of one run.
 pub(crate) struct Shared {
     pub now: StdCell<SimTime>,
+    /// This round's mail, sorted by receiver, then sender.
     pub mail: RefCell<Vec<Mail>>,
+    /// Which of this round's mail was a first copy.
     pub first: RefCell<Vec<bool>>,
-    /// This round's receivers: `(node, mail range)`, in id order.
+    /// The indices into `mail` of what the inboxes pass on to their nodes: everything but
+    /// copies of alarms a node had already seen before the round, grouped by receiver.
+    pub passed: RefCell<Vec<u32>>,
+    /// This round's woken receivers: `(node, range in passed)`, in id order.
     pub groups: RefCell<Vec<(NodeId, u32, u32)>>,
     pub slots: RefCell<Vec<Slot>>,
+    pub seen_more: RefCell<SeenMore>,
     pub pending: StdCell<u32>,
     pub kernel: RefCell<Option<Waker>>,
     pub out: RefCell<Vec<(NodeId, Output)>>,
@@ -164,7 +259,7 @@ pub(crate) fn with<R>(f: impl FnOnce(&Shared) -> R) -> R {
     })
 }
 
-/// The mail a node got this round: indices into the round's mail.
+/// The mail a node got this round: indices into the round's passed mail.
 #[derive(Clone, Copy, Debug)]
 pub struct Batch {
     start: u32,
@@ -200,16 +295,26 @@ impl NodeCtx {
         with(|s| s.now.get())
     }
 
-    /// Mail number `i` of this round.
+    /// Mail number `k` of this node's batch.
     #[inline]
-    pub fn mail(self, i: u32) -> Mail {
-        with(|s| s.mail.borrow()[i as usize])
+    pub fn mail(self, k: u32) -> Mail {
+        with(|s| s.mail.borrow()[s.passed.borrow()[k as usize] as usize])
     }
 
-    /// Marks mail `i` as a first copy (anything not marked is a duplicate).
+    /// Marks mail `k` of the batch as a first copy (anything not marked is a duplicate).
     #[inline]
-    pub fn first_copy(self, i: u32) {
-        with(|s| s.first.borrow_mut()[i as usize] = true);
+    pub fn first_copy(self, k: u32) {
+        with(|s| s.first.borrow_mut()[s.passed.borrow()[k as usize] as usize] = true);
+    }
+
+    /// Records that this node has seen alarm `a`; true when it had not before.
+    #[inline]
+    pub fn see(self, a: u32) -> bool {
+        with(|s| {
+            s.seen_more
+                .borrow_mut()
+                .insert(&mut s.slots.borrow_mut()[self.id as usize].seen, a)
+        })
     }
 
     /// Hands an output to the kernel.

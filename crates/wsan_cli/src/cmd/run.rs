@@ -38,7 +38,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         None => {
             let mut obs = SummaryObserver::new(&scn, seed);
             let stats = wsan_kernel::run(&scn, seed, &mut obs).map_err(input)?;
-            tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, end_ns = stats.end_ns, "run finished");
+            tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, wakes = stats.wakes, end_ns = stats.end_ns, "run finished");
             obs.finish()
         }
     };

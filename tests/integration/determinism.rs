@@ -56,3 +56,33 @@ fn a_different_seed_changes_a_random_scenario() {
     let (b, _) = run_lines(&scn, 2, RunOptions::default());
     assert_ne!(a, b);
 }
+
+/// The summary fed one event at a time: every delivery through `Observer::event`, as the
+/// trace recorder and replay feed it, instead of the batches the kernel hands out.
+struct OneByOne(wsan_kernel::SummaryObserver);
+
+impl wsan_kernel::Observer for OneByOne {
+    fn start(&mut self, layout: &wsan_kernel::Layout, fuel: &[bool]) {
+        self.0.start(layout, fuel);
+    }
+    fn event(&mut self, t: wsan_kernel::SimTime, ev: &wsan_kernel::Event<'_>) {
+        self.0.event(t, ev);
+    }
+}
+
+#[test]
+fn the_summary_is_the_same_from_batched_and_single_deliveries() {
+    for p in shipped_configs() {
+        let scn = load(&p);
+        let mut single = OneByOne(wsan_kernel::SummaryObserver::new(&scn, scn.seed));
+        wsan_kernel::run(&scn, scn.seed, &mut single).expect("runtime starts");
+        let single = single.0.finish();
+        assert!(single.messages.delivered > 0, "{}", p.display());
+        assert_eq!(
+            wsan_tests::run_summary(&scn, scn.seed),
+            single,
+            "{}",
+            p.display()
+        );
+    }
+}

@@ -171,6 +171,87 @@ pub trait Observer {
     fn start(&mut self, _layout: &Layout, _fuel: &[bool]) {}
     /// One event at virtual time `t`.
     fn event(&mut self, t: SimTime, ev: &Event<'_>);
+    /// The alarm copies delivered to one node at `t`, in order: one [`Event::Delivery`] each,
+    /// which is what the default hands to [`Observer::event`]. An observer that only counts
+    /// most of them can take them in one go.
+    fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        for ev in d.events() {
+            self.event(t, &ev);
+        }
+    }
+}
+
+/// The alarm copies one node got in one round, in sender order, and which were first copies.
+#[derive(Clone, Copy, Debug)]
+pub struct Deliveries<'a> {
+    layout: &'a Layout,
+    to: NodeId,
+    mail: &'a [crate::runtime::Mail],
+    first: &'a [bool],
+}
+
+impl<'a> Deliveries<'a> {
+    /// The copies among `mail` (all to `to`), with `first` telling first copies.
+    pub(crate) fn new(
+        layout: &'a Layout,
+        to: NodeId,
+        mail: &'a [crate::runtime::Mail],
+        first: &'a [bool],
+    ) -> Self {
+        debug_assert_eq!(mail.len(), first.len());
+        Deliveries {
+            layout,
+            to,
+            mail,
+            first,
+        }
+    }
+
+    /// The receiver.
+    pub fn to(&self) -> NodeId {
+        self.to
+    }
+
+    /// How many copies were delivered, and how many of them were duplicates.
+    pub fn counts(&self) -> (u64, u64) {
+        let mut n = 0;
+        let mut dup = 0;
+        for (m, f) in self.mail.iter().zip(self.first) {
+            if matches!(m.kind, crate::runtime::MailKind::Alarm(_)) {
+                n += 1;
+                dup += u64::from(!*f);
+            }
+        }
+        (n, dup)
+    }
+
+    /// The deliveries as events, in order.
+    pub fn events(&self) -> impl Iterator<Item = Event<'static>> + '_ {
+        // A node's copies mostly carry one alarm: name its cell once.
+        let mut named: Option<(u32, Cell)> = None;
+        self.mail
+            .iter()
+            .zip(self.first)
+            .filter_map(move |(m, first)| match m.kind {
+                crate::runtime::MailKind::Alarm(alarm) => {
+                    let cell = match named {
+                        Some((id, c)) if id == alarm => c,
+                        _ => {
+                            let c = self.layout.cell(alarm);
+                            named = Some((alarm, c));
+                            c
+                        }
+                    };
+                    Some(Event::Delivery {
+                        from: m.from,
+                        to: m.dst,
+                        alarm: cell,
+                        duplicate: !*first,
+                    })
+                }
+                _ => None,
+            })
+    }
 }
 
 /// How node ids map to cells, corners and actors.
@@ -255,5 +336,9 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         self.0.event(t, ev);
         self.1.event(t, ev);
+    }
+    fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        self.0.deliveries(t, d);
+        self.1.deliveries(t, d);
     }
 }

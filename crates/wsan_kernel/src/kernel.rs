@@ -8,7 +8,7 @@ use std::task::Poll;
 
 use wsan_model::{FireModel, Fuel, Neighbourhood, Scenario, SimTime};
 
-use crate::event::{Corner, Event, Layout, NodeId, Observer};
+use crate::event::{Corner, Deliveries, Event, Layout, NodeId, Observer};
 use crate::nodes;
 use crate::queue::EventQueue;
 use crate::radio::Topology;
@@ -449,7 +449,7 @@ impl<'s> Kernel<'s> {
         let mut mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         mail.clear();
         if self.deaths == 0 {
-            mail.append(&mut self.round_mail);
+            std::mem::swap(&mut mail, &mut self.round_mail);
         } else {
             let alive = &self.alive;
             mail.extend(
@@ -542,8 +542,6 @@ impl<'s> Kernel<'s> {
         let mail = std::mem::take(&mut *self.shared.mail.borrow_mut());
         let first = std::mem::take(&mut *self.shared.first.borrow_mut());
         let mut outs = out.drain(..).peekable();
-        // A round's mail mostly carries one alarm: name its cell once.
-        let mut named: Option<(u32, wsan_model::Cell)> = None;
         let mut i = 0;
         while i < mail.len() {
             let node = mail[i].dst;
@@ -551,25 +549,10 @@ impl<'s> Kernel<'s> {
             while end < mail.len() && mail[end].dst == node {
                 end += 1;
             }
-            for (m, first) in mail[i..end].iter().zip(&first[i..end]) {
-                if let MailKind::Alarm(alarm) = m.kind {
-                    let cell = match named {
-                        Some((id, c)) if id == alarm => c,
-                        _ => {
-                            let c = self.layout.cell(alarm);
-                            named = Some((alarm, c));
-                            c
-                        }
-                    };
-                    let ev = Event::Delivery {
-                        from: m.from,
-                        to: m.dst,
-                        alarm: cell,
-                        duplicate: !first,
-                    };
-                    obs.event(t, &ev);
-                }
-            }
+            obs.deliveries(
+                t,
+                &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
+            );
             i = end;
             while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
                 self.output(t, node, o, obs);
@@ -684,23 +667,22 @@ impl<'s> Kernel<'s> {
         });
         let at = t + radio.hop_latency_ns;
         let n = self.layout.sensors();
-        let mut batch = std::mem::take(&mut self.scratch);
-        batch.clear();
         // The common case, every draw and check a no-op: no loss, no jitter, no sensor dead,
         // and the whole range inside the grid.
         if loss.is_none() && jitter.is_none() && self.deaths == 0 && from < n {
             if let Some(sensors) = self.topo.inner_neighbours(from) {
                 let kind = MailKind::Alarm(alarm);
-                batch.extend(sensors.map(|dst| Mail { dst, from, kind }));
-                for k in self.topo.corners_of(from) {
-                    let dst = self.layout.corner_id(k);
-                    batch.push(Mail { dst, from, kind });
-                }
-                self.queue.extend_mail(at, &batch);
-                self.scratch = batch;
+                let layout = self.layout;
+                let corners = self.topo.corners_of(from).map(|k| layout.corner_id(k));
+                self.queue.extend_mail_from(
+                    at,
+                    sensors.chain(corners).map(|dst| Mail { dst, from, kind }),
+                );
                 return;
             }
         }
+        let mut batch = std::mem::take(&mut self.scratch);
+        batch.clear();
         let sensors = self.topo.neighbours(from);
         let corners = self
             .topo

@@ -52,7 +52,7 @@ pub mod rng;
 pub mod runtime;
 pub mod summary;
 
-pub use event::{Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee};
+pub use event::{Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee};
 pub use kernel::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
 pub use summary::{Summary, SummaryObserver};
 pub use wsan_model::SimTime;

@@ -78,6 +78,14 @@ impl<W, M> EventQueue<W, M> {
         self.bucket(at).mail.extend_from_slice(m);
     }
 
+    /// Schedules the mail `m` yields for one instant, straight into its bucket.
+    pub fn extend_mail_from(&mut self, at: SimTime, m: impl IntoIterator<Item = M>) {
+        let mail = &mut self.bucket(at).mail;
+        let before = mail.len();
+        mail.extend(m);
+        self.len += mail.len() - before;
+    }
+
     /// The earliest instant with events.
     pub fn next_time(&self) -> Option<SimTime> {
         self.buckets.keys().next().copied()

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use wsan_model::{Cell, Scenario, SimTime};
 use wsan_plan::path_length;
 
-use crate::event::{Event, Layout, Node, Observer};
+use crate::event::{Deliveries, Event, Layout, Node, NodeId, Observer};
 
 /// Rows and columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -226,6 +226,32 @@ impl SummaryObserver {
         (c.row - 1) as usize * self.cols as usize + (c.col - 1) as usize
     }
 
+    /// A first copy of `alarm` reached node `to` at `t`.
+    fn first_copy(&mut self, t: SimTime, to: NodeId, alarm: Cell) {
+        // At a sensor it changes nothing more here (most of a flood).
+        let node = match self.layout {
+            Some(l) if to >= l.sensors() => l.node(to),
+            _ => return,
+        };
+        let i = self.idx(alarm);
+        match node {
+            Some(Node::Corner(_)) if self.cells[i] & CORNERED == 0 => {
+                self.cells[i] |= CORNERED;
+                self.s.alarms.reached_corner += 1;
+            }
+            Some(Node::Actor(_)) => {
+                if self.s.alarm_at_actor_ns.is_none() {
+                    self.s.alarm_at_actor_ns = Some(t);
+                }
+                if self.cells[i] & ACTORED == 0 {
+                    self.cells[i] |= ACTORED;
+                    self.s.alarms.reached_actor += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;
@@ -248,6 +274,30 @@ impl SummaryObserver {
 impl Observer for SummaryObserver {
     fn start(&mut self, layout: &Layout, _fuel: &[bool]) {
         self.layout = Some(*layout);
+    }
+
+    fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        let (n, dup) = d.counts();
+        if n == 0 {
+            return;
+        }
+        self.s.end_ns = t;
+        self.s.messages.delivered += n;
+        self.s.messages.duplicates += dup;
+        // Only first copies at corner nodes and actors change anything more.
+        if self.layout.is_some_and(|l| d.to() >= l.sensors()) && dup < n {
+            for ev in d.events() {
+                if let Event::Delivery {
+                    to,
+                    alarm,
+                    duplicate: false,
+                    ..
+                } = ev
+                {
+                    self.first_copy(t, to, alarm);
+                }
+            }
+        }
     }
 
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
@@ -306,25 +356,8 @@ impl Observer for SummaryObserver {
                 self.s.messages.delivered += 1;
                 if *duplicate {
                     self.s.messages.duplicates += 1;
-                    return;
-                }
-                let node = self.layout.and_then(|l| l.node(*to));
-                let i = self.idx(*alarm);
-                match node {
-                    Some(Node::Corner(_)) if self.cells[i] & CORNERED == 0 => {
-                        self.cells[i] |= CORNERED;
-                        self.s.alarms.reached_corner += 1;
-                    }
-                    Some(Node::Actor(_)) => {
-                        if self.s.alarm_at_actor_ns.is_none() {
-                            self.s.alarm_at_actor_ns = Some(t);
-                        }
-                        if self.cells[i] & ACTORED == 0 {
-                            self.cells[i] |= ACTORED;
-                            self.s.alarms.reached_actor += 1;
-                        }
-                    }
-                    _ => {}
+                } else {
+                    self.first_copy(t, *to, *alarm);
                 }
             }
             Event::Loss { .. } => self.s.messages.lost += 1,

@@ -1,16 +1,17 @@
 //! Batch runs and parameter sweeps: the run list of a [`Sweep`], executed over worker
-//! threads (each run single-threaded and deterministic), one result file per run so an
-//! interrupted batch resumes, then `runs.csv` and `summary.json` in run-list order — the
-//! same bytes for any `--jobs`, and for sharded runs once merged.
+//! threads (each run single-threaded and deterministic), each finished run appended to a
+//! journal so an interrupted batch resumes, then `runs.csv` and `summary.json` in run-list
+//! order — the same bytes for any `--jobs`, and for sharded runs once merged.
 //!
-//! Layout of an output folder: `sweep.toml` (the sweep's text), `runs/NNNNNNNN.json` (one
-//! per finished run, written to a temporary name and renamed), `runs.csv`, `summary.json`,
-//! and with traces `traces/NNNNNNNN.mcap`.
+//! Layout of an output folder: `sweep.toml` (the sweep's text), `runs.jsonl` (the journal:
+//! one JSON line per finished run, in the order they finished, each appended with one
+//! write), `runs.csv`, `summary.json`, and with traces `traces/NNNNNNNN.mcap`.
 #![warn(missing_docs)]
 
 pub mod stats;
 pub mod sweep;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -186,29 +187,65 @@ pub trait Progress: Sync {
     fn update(&self, done: usize, total: usize, skipped: usize);
 }
 
-fn run_file(dir: &Path, index: usize) -> PathBuf {
-    dir.join("runs").join(format!("{index:08}.json"))
+/// The journal of an output folder.
+pub const JOURNAL: &str = "runs.jsonl";
+
+/// The finished runs in an output folder's journal, by index, and the length of its
+/// whole lines. Only the last line can be cut short (by a kill during its write); it is
+/// dropped, to be rerun. Anything else that is not a run of `sweep` is an error.
+fn read_journal(
+    sweep: &Sweep,
+    dir: &Path,
+) -> Result<(std::collections::BTreeMap<usize, RunResult>, u64), BatchError> {
+    let path = dir.join(JOURNAL);
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(io(&path, e)),
+    };
+    let runs = sweep.runs();
+    let mut done = std::collections::BTreeMap::new();
+    let mut good = 0;
+    for (n, line) in bytes.split_inclusive(|b| *b == b'\n').enumerate() {
+        if !line.ends_with(b"\n") {
+            tracing::warn!(target: "wsan_batch", journal = %path.display(), line = n + 1, "last line cut short; its run is redone");
+            break;
+        }
+        let bad = |why: String| {
+            BatchError::Mismatch(format!("{}: line {}: {why}", path.display(), n + 1))
+        };
+        let r: RunResult =
+            serde_json::from_slice(line).map_err(|e| bad(format!("not a run result ({e})")))?;
+        match runs.get(r.index) {
+            Some(spec) if spec.seed == r.seed && spec.point == r.point => {}
+            _ => return Err(bad(format!("run {} is not a run of this sweep", r.index))),
+        }
+        if done.get(&r.index).is_some_and(|old| *old != r) {
+            return Err(bad(format!("run {} is there twice, differently", r.index)));
+        }
+        done.insert(r.index, r);
+        good += line.len() as u64;
+    }
+    Ok((done, good))
 }
 
-/// Writes `bytes` to a temporary name and renames it into place, so a reader (or a resumed
-/// batch) sees the whole file or none of it; with `sync`, the data is on disk first.
-///
-/// Per-run files are not synced: a killed process loses nothing that `write` returned, and
-/// after a power loss an empty or torn file does not parse and its run is simply redone.
-fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result<(), BatchError> {
+/// One journal line.
+fn journal_line(r: &RunResult) -> Result<Vec<u8>, BatchError> {
+    let mut json = serde_json::to_vec(r).map_err(|e| BatchError::Io(e.to_string()))?;
+    json.push(b'\n');
+    Ok(json)
+}
+
+/// Writes `bytes` to a temporary name, syncs it and renames it into place, so a reader
+/// (or a resumed batch) sees the whole file or none of it.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".partial");
     let tmp = PathBuf::from(tmp);
     std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
-    if sync {
-        let f = std::fs::File::open(&tmp).map_err(|e| io(&tmp, e))?;
-        f.sync_all().map_err(|e| io(&tmp, e))?;
-    }
+    let f = std::fs::File::open(&tmp).map_err(|e| io(&tmp, e))?;
+    f.sync_all().map_err(|e| io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
-    write_atomic_with(path, bytes, true)
 }
 
 /// The runs of `sweep` this invocation owns (its shard), in run-list order.
@@ -221,7 +258,7 @@ pub fn owned_runs(sweep: &Sweep, shard: Option<(usize, usize)>) -> Vec<RunSpec> 
 }
 
 fn prepare_dir(sweep: &Sweep, dir: &Path) -> Result<(), BatchError> {
-    std::fs::create_dir_all(dir.join("runs")).map_err(|e| io(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let stamp = dir.join("sweep.toml");
     match std::fs::read_to_string(&stamp) {
         Ok(old) if old != sweep.text => {
@@ -234,10 +271,6 @@ fn prepare_dir(sweep: &Sweep, dir: &Path) -> Result<(), BatchError> {
         Err(_) => write_atomic(&stamp, sweep.text.as_bytes())?,
     }
     Ok(())
-}
-
-fn read_result(path: &Path) -> Option<RunResult> {
-    serde_json::from_slice(&std::fs::read(path).ok()?).ok()
 }
 
 /// Runs (or resumes) a batch into `dir`; then writes `runs.csv` and `summary.json` of the
@@ -254,9 +287,10 @@ pub fn run_batch(
         std::fs::create_dir_all(dir.join("traces")).map_err(|e| io(dir, e))?;
     }
     let owned = owned_runs(sweep, opts.shard);
+    let (mut done_runs, good) = read_journal(sweep, dir)?;
     let todo: Vec<&RunSpec> = owned
         .iter()
-        .filter(|r| read_result(&run_file(dir, r.index)).is_none())
+        .filter(|r| !done_runs.contains_key(&r.index))
         .collect();
     let skipped = owned.len() - todo.len();
     tracing::info!(target: "wsan_batch", runs = owned.len(), skipped, jobs = opts.jobs, "batch starts");
@@ -271,8 +305,18 @@ pub fn run_batch(
             *slot = Some(sweep.point_scenario(r, &mut loader)?);
         }
     }
+    let path = dir.join(JOURNAL);
+    let mut journal = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .map_err(|e| io(&path, e))?;
+    // Drop a last line a kill cut short, so the next line starts on its own.
+    if journal.metadata().map_err(|e| io(&path, e))?.len() > good {
+        journal.set_len(good).map_err(|e| io(&path, e))?;
+    }
     let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<Result<(), BatchError>>();
+    let (tx, rx) = mpsc::channel::<Result<RunResult, BatchError>>();
     let mut first_error = None;
     std::thread::scope(|s| {
         for _ in 0..opts.jobs.max(1) {
@@ -299,12 +343,22 @@ pub fn run_batch(
         let mut done = 0;
         progress.update(0, todo.len(), skipped);
         for r in rx {
-            match r {
+            // One write per finished run: a kill loses nothing a write returned.
+            let logged = r.and_then(|r| {
+                journal_line(&r).and_then(|line| {
+                    journal.write_all(&line).map_err(|e| io(&path, e))?;
+                    done_runs.insert(r.index, r);
+                    Ok(())
+                })
+            });
+            match logged {
                 Ok(()) => {
                     done += 1;
                     progress.update(done, todo.len(), skipped);
                 }
                 Err(e) => {
+                    // Stop handing out work; the workers finish what they hold.
+                    next.store(todo.len(), Ordering::Relaxed);
                     first_error.get_or_insert(e);
                 }
             }
@@ -313,13 +367,15 @@ pub fn run_batch(
     if let Some(e) = first_error {
         return Err(e);
     }
+    journal.sync_all().map_err(|e| io(&path, e))?;
     let results: Vec<RunResult> = owned
         .iter()
         .map(|r| {
-            read_result(&run_file(dir, r.index)).ok_or_else(|| {
+            done_runs.remove(&r.index).ok_or_else(|| {
                 BatchError::Io(format!(
-                    "{}: missing after the run",
-                    run_file(dir, r.index).display()
+                    "{}: run {} missing after the batch",
+                    path.display(),
+                    r.index
                 ))
             })
         })
@@ -334,7 +390,7 @@ fn one_run(
     run: &RunSpec,
     base: &Scenario,
     traces: bool,
-) -> Result<(), BatchError> {
+) -> Result<RunResult, BatchError> {
     let scn = sweep.generate(base.clone(), run)?;
     let summary = if traces {
         let meta =
@@ -357,14 +413,12 @@ fn one_run(
         wsan_kernel::run(&scn, run.seed, &mut obs).map_err(|e| BatchError::Io(e.to_string()))?;
         obs.finish()
     };
-    let result = RunResult {
+    Ok(RunResult {
         index: run.index,
         point: run.point.clone(),
         seed: run.seed,
         metrics: metrics(&scn, &summary),
-    };
-    let json = serde_json::to_vec(&result).map_err(|e| BatchError::Io(e.to_string()))?;
-    write_atomic_with(&run_file(dir, run.index), &json, false)
+    })
 }
 
 /// The exact scenario text of one run (axis values applied, generated fields written out),
@@ -497,13 +551,13 @@ pub fn value_text(v: &toml::Value) -> String {
 
 /// Merges shard folders into `out`: every run of the sweep must be in exactly one of them.
 pub fn merge(sweep: &Sweep, shards: &[PathBuf], out: &Path) -> Result<usize, BatchError> {
-    prepare_dir(sweep, out)?;
+    let journals: Vec<_> = shards
+        .iter()
+        .map(|d| read_journal(sweep, d).map(|(runs, _)| runs))
+        .collect::<Result<_, _>>()?;
     let mut results = Vec::new();
     for r in sweep.runs() {
-        let found: Vec<RunResult> = shards
-            .iter()
-            .filter_map(|d| read_result(&run_file(d, r.index)))
-            .collect();
+        let found: Vec<&RunResult> = journals.iter().filter_map(|j| j.get(&r.index)).collect();
         let Some(first) = found.first() else {
             return Err(BatchError::Mismatch(format!(
                 "run {} is in none of the shard folders",
@@ -516,13 +570,14 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], out: &Path) -> Result<usize, Bat
                 r.index
             )));
         }
-        let path = run_file(out, r.index);
-        if read_result(&path).as_ref() != Some(first) {
-            let json = serde_json::to_vec(first).map_err(|e| BatchError::Io(e.to_string()))?;
-            write_atomic(&path, &json)?;
-        }
-        results.push(first.clone());
+        results.push((*first).clone());
     }
+    prepare_dir(sweep, out)?;
+    let mut all = Vec::new();
+    for r in &results {
+        all.extend(journal_line(r)?);
+    }
+    write_atomic(&out.join(JOURNAL), &all)?;
     write_outputs(sweep, out, &results)?;
     Ok(results.len())
 }

@@ -676,13 +676,9 @@ fn a_killed_batch_resumes_and_loses_nothing() {
     std::thread::sleep(std::time::Duration::from_millis(700));
     child.kill().expect("kill -9");
     let _ = child.wait();
-    let finished = std::fs::read_dir(out.join("runs")).map_or(0, |d| {
-        d.filter(|e| {
-            e.as_ref()
-                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
-        })
-        .count()
-    });
+    // Finished runs are the journal's whole lines.
+    let finished = std::fs::read(out.join("runs.jsonl"))
+        .map_or(0, |b| b.iter().filter(|c| **c == b'\n').count());
     let o = batch(&[
         "batch",
         s,
@@ -705,6 +701,52 @@ fn a_killed_batch_resumes_and_loses_nothing() {
             "{f}"
         );
     }
+}
+
+#[test]
+fn a_journal_cut_mid_line_is_redone_and_a_garbled_one_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = small_sweep(dir.path(), 5, "");
+    let s = sweep.to_str().expect("utf-8");
+    let out = dir.path().join("out");
+    let o = out.to_str().expect("utf-8");
+    batch(&["batch", s, "--out", o]);
+    let journal = out.join("runs.jsonl");
+    let whole = std::fs::read(&journal).expect("journal");
+    let lines = whole.iter().filter(|c| **c == b'\n').count();
+    let csv = std::fs::read(out.join("runs.csv")).expect("csv");
+    // As if killed while writing its third line: two whole lines and half of the third.
+    let cut: usize = whole
+        .split_inclusive(|c| *c == b'\n')
+        .take(2)
+        .map(<[u8]>::len)
+        .sum::<usize>()
+        + 20;
+    std::fs::write(&journal, &whole[..cut]).expect("cut");
+    let r = batch(&["batch", s, "--out", o]);
+    assert!(
+        stdout(&r).contains(&format!("{} runs in", lines - 2))
+            && stdout(&r).contains("2 already done"),
+        "{}",
+        stdout(&r)
+    );
+    assert_eq!(std::fs::read(out.join("runs.csv")).expect("csv"), csv);
+    let again = std::fs::read(&journal).expect("journal");
+    assert_eq!(again.iter().filter(|c| **c == b'\n').count(), lines);
+    assert!(again.ends_with(b"\n"));
+    // A line that is not a run of this sweep is refused, naming the file and line.
+    let mut bad = again.clone();
+    let second = bad.iter().position(|c| *c == b'\n').expect("a line") + 1;
+    bad.splice(second..second, b"{\"index\":9999}\n".iter().copied());
+    std::fs::write(&journal, &bad).expect("garble");
+    let e = wsan(&["batch", s, "--out", o]);
+    assert_eq!(e.status.code(), Some(2), "{}", stderr(&e));
+    assert_eq!(stderr(&e).lines().count(), 1, "{}", stderr(&e));
+    assert!(
+        stderr(&e).contains("runs.jsonl: line 2: not a run result"),
+        "{}",
+        stderr(&e)
+    );
 }
 
 #[test]
@@ -754,7 +796,10 @@ fn bad_sweeps_are_exit_2_before_any_run() {
         assert_eq!(o.status.code(), Some(2), "{extra}: {err}");
         assert_eq!(err.lines().count(), 1, "{extra}: {err}");
         assert!(err.contains(want), "{extra}: expected {want:?} in {err}");
-        assert!(!out.join("runs").exists(), "{extra}: no run may start");
+        assert!(
+            !out.join("runs.jsonl").exists(),
+            "{extra}: no run may start"
+        );
     }
     let sweep = small_sweep(dir.path(), 2, "");
     for (args, want) in [

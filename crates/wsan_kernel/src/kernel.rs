@@ -791,6 +791,11 @@ fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
             radix(mail, tmp, lo, hi, |m| m.from);
         }
     }
+    if mail.len() <= 32 {
+        // A few pieces (a timer, one sender's broadcast): insertion beats counting.
+        mail.sort_by_key(|m| m.dst);
+        return;
+    }
     let (lo, hi) = bounds(mail, |m| m.dst);
     let span = (hi - lo) as usize + 1;
     if span <= 4 * mail.len() + 64 {

@@ -31,27 +31,37 @@ pub enum Purpose {
     SweepIgnition = 8,
 }
 
-/// The per-purpose keys of one run.
+/// The per-purpose keys of one run, each derived when first needed (a run without loss,
+/// jitter or a random fire needs none).
 #[derive(Clone, Debug)]
 pub struct Streams {
-    keys: [[u8; 32]; 9],
+    seed: u64,
+    keys: [std::cell::OnceCell<[u8; 32]>; 9],
 }
 
 impl Streams {
-    /// Derives every purpose's key from `seed`: ChaCha20 seeded by `seed`, stream = purpose.
+    /// The keys of `seed`: purpose `p`'s is ChaCha20 seeded by `seed` on stream `p`.
     pub fn new(seed: u64) -> Self {
-        let mut keys = [[0u8; 32]; 9];
-        for (p, key) in keys.iter_mut().enumerate() {
-            let mut master = ChaCha20Rng::seed_from_u64(seed);
-            master.set_stream(p as u64);
-            master.fill_bytes(key);
+        Self {
+            seed,
+            keys: Default::default(),
         }
-        Self { keys }
+    }
+
+    fn key(&self, purpose: Purpose) -> [u8; 32] {
+        let p = purpose as usize;
+        *self.keys[p].get_or_init(|| {
+            let mut key = [0u8; 32];
+            let mut master = ChaCha20Rng::seed_from_u64(self.seed);
+            master.set_stream(p as u64);
+            master.fill_bytes(&mut key);
+            key
+        })
     }
 
     /// The stream for one decision.
     pub fn stream(&self, purpose: Purpose, id: u64, counter: u32) -> Draws {
-        let mut rng = ChaCha8Rng::from_seed(self.keys[purpose as usize]);
+        let mut rng = ChaCha8Rng::from_seed(self.key(purpose));
         rng.set_stream(id);
         rng.set_word_pos(u128::from(counter) << 32);
         Draws(rng)

@@ -6,6 +6,8 @@
 #  2. `wsan run configs/bench/flood-N.toml` as a whole process, traces off: median wall time
 #     and peak RSS of 5 runs (GNU time).
 #  3. The 1000 x 1000 flood with `--trace` (detail = full): messages per second.
+#  4. `wsan batch` on the paper-claim sweep with 5 000 seeds (10 000 runs), traces off,
+#     with --jobs 1 and 2: runs per second, median of 3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes=${SIZES:-"100 300 1000 2000"}
@@ -47,3 +49,18 @@ if python3 -c "import mcap, zstandard" 2> /dev/null; then
     python3 -c 'import json, sys; d = json.load(sys.stdin); print("mcap_check: ok" if d["ok"] else "mcap_check: errors %s" % d["errors"])' 
 fi
 rm -f "$trace" "$trace.log"
+
+echo
+# Batch: paper-claim with 5 000 seeds per planner, each run's result journalled as usual.
+work=$(mktemp -d)
+sed "s/^seeds = .*/seeds = 5000/; s#^scenario = .*#scenario = \"$PWD/configs/paper-20x20.toml\"#" \
+  configs/sweeps/paper-claim.toml > "$work/sweep.toml"
+for jobs in 1 2; do
+  rates=()
+  for i in 1 2 3; do
+    out=$(target/release/wsan batch "$work/sweep.toml" --out "$work/out-$jobs-$i" --jobs "$jobs" 2> /dev/null)
+    rates+=("$(echo "$out" | grep -o '([0-9]* runs/s)' | grep -o '[0-9]*')")
+  done
+  echo "wsan batch paper-claim, 10 000 runs, --jobs $jobs: median $(printf '%s\n' "${rates[@]}" | median) runs per second"
+done
+rm -rf "$work"

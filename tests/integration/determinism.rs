@@ -25,7 +25,14 @@ fn wake_and_spawn_order_cannot_reach_the_result() {
             WakeOrder::Shuffled(1),
             WakeOrder::Shuffled(99),
         ] {
-            let (s, e) = run_lines(&scn, scn.seed, RunOptions { wake_order: order });
+            let (s, e) = run_lines(
+                &scn,
+                scn.seed,
+                RunOptions {
+                    wake_order: order,
+                    ..RunOptions::default()
+                },
+            );
             assert_eq!(s, base_s, "{} with {order:?}", p.display());
             if let Some(i) = (0..base_e.len().min(e.len())).find(|&i| base_e[i] != e[i]) {
                 panic!(
@@ -85,4 +92,20 @@ fn the_summary_is_the_same_from_batched_and_single_deliveries() {
             p.display()
         );
     }
+}
+
+#[test]
+fn a_run_that_skips_its_teardown_gives_the_same_result_and_leaves_the_thread_usable() {
+    let scn = load(&wsan_tests::root().join("configs/paper-20x20.toml"));
+    let base = wsan_tests::run_summary(&scn, scn.seed);
+    let mut obs = wsan_kernel::SummaryObserver::new(&scn, scn.seed);
+    let opts = RunOptions {
+        skip_teardown: true,
+        ..RunOptions::default()
+    };
+    let stats = wsan_kernel::run_with(&scn, scn.seed, &mut obs, opts).expect("runtime starts");
+    assert!(stats.tasks > 400);
+    assert_eq!(obs.finish(), base);
+    // The same thread runs on as before.
+    assert_eq!(wsan_tests::run_summary(&scn, scn.seed), base);
 }

@@ -33,6 +33,11 @@ pub enum WakeOrder {
 pub struct RunOptions {
     /// Wake order of node tasks (tests only; results do not depend on it).
     pub wake_order: WakeOrder,
+    /// Leave the run's tasks and state in memory when it ends instead of tearing them down:
+    /// for the last run of a process, whose exit hands the memory back anyway (tearing down
+    /// a million tasks takes tokio about a tenth of a second). Each such run keeps its
+    /// memory until the process ends, so never set it for runs in a loop.
+    pub skip_teardown: bool,
 }
 
 /// How a run went, besides what the observer saw.
@@ -128,8 +133,14 @@ pub fn run_with<O: Observer + ?Sized>(
         };
         let local = tokio::task::LocalSet::new();
         let mut k = Kernel::new(scn, seed, opts);
-        let _run = crate::runtime::install(Rc::clone(&k.shared));
+        let run = crate::runtime::install(Rc::clone(&k.shared));
         let stats = local.block_on(rt, k.main(obs));
+        drop(run);
+        if opts.skip_teardown {
+            // The tasks stay parked, never to be woken: no task, waker or slot is dropped.
+            std::mem::forget(local);
+            std::mem::forget(k);
+        }
         Ok(stats)
     })
 }

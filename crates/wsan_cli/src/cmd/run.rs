@@ -37,7 +37,12 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         }
         None => {
             let mut obs = SummaryObserver::new(&scn, seed);
-            let stats = wsan_kernel::run(&scn, seed, &mut obs).map_err(input)?;
+            // The process's only run: its exit reclaims the tasks faster than a teardown.
+            let opts = wsan_kernel::RunOptions {
+                skip_teardown: true,
+                ..Default::default()
+            };
+            let stats = wsan_kernel::run_with(&scn, seed, &mut obs, opts).map_err(input)?;
             tracing::info!(target: "wsan_cli", rounds = stats.rounds, tasks = stats.tasks, wakes = stats.wakes, end_ns = stats.end_ns, "run finished");
             obs.finish()
         }

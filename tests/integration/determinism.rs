@@ -104,8 +104,49 @@ fn a_run_that_skips_its_teardown_gives_the_same_result_and_leaves_the_thread_usa
         ..RunOptions::default()
     };
     let stats = wsan_kernel::run_with(&scn, scn.seed, &mut obs, opts).expect("runtime starts");
-    assert!(stats.tasks > 400);
+    assert!(stats.wakes > 400, "every sensor took part");
     assert_eq!(obs.finish(), base);
     // The same thread runs on as before.
     assert_eq!(wsan_tests::run_summary(&scn, scn.seed), base);
+}
+
+#[test]
+fn runs_on_one_thread_reuse_its_parked_tasks_without_changing_a_result() {
+    let paper = load(&wsan_tests::root().join("configs/paper-20x20.toml"));
+    let forest = load(&wsan_tests::root().join("configs/dense-forest.toml"));
+    // Each run as a fresh thread does it, with no task kept from an earlier run.
+    let fresh = |scn: &wsan_model::Scenario, seed: u64| {
+        let scn = scn.clone();
+        std::thread::spawn(move || run_lines(&scn, seed, RunOptions::default()))
+            .join()
+            .expect("a fresh thread runs")
+    };
+    let mut spawned = Vec::new();
+    for (scn, seed) in [
+        (&paper, 1),
+        (&paper, 2),
+        (&forest, 1),
+        (&paper, 1),
+        (&paper, 1),
+    ] {
+        let mut sum = wsan_kernel::SummaryObserver::new(scn, seed);
+        let mut lines = wsan_tests::Lines::default();
+        let stats = wsan_kernel::run_with(
+            scn,
+            seed,
+            &mut wsan_kernel::Tee(&mut sum, &mut lines),
+            RunOptions::default(),
+        )
+        .expect("runtime starts");
+        let (s, e) = fresh(scn, seed);
+        assert_eq!(sum.finish(), s, "seed {seed}");
+        assert_eq!(lines.0, e, "seed {seed}");
+        spawned.push(stats.tasks);
+    }
+    // 400 sensors, 4 corners and the actor; then only the actor, until the layout changes.
+    assert_eq!(spawned[0], 405);
+    assert_eq!(spawned[1], 1);
+    assert!(spawned[2] > 1);
+    assert_eq!(spawned[3], 405);
+    assert_eq!(spawned[4], 1);
 }

@@ -174,10 +174,18 @@ fn bucket_floor(f: &Flood) -> Counts {
     c
 }
 
+/// One fresh run: on a thread of its own, so no task parked by an earlier run of the layout
+/// is reused and the tasks' teardown (when the thread ends) is part of the time.
 fn kernel(scn: &Scenario) -> Counts {
-    let mut obs = SummaryObserver::new(scn, scn.seed);
-    wsan_kernel::run(scn, scn.seed, &mut obs).expect("runtime");
-    let s = obs.finish();
+    let s = std::thread::scope(|t| {
+        t.spawn(|| {
+            let mut obs = SummaryObserver::new(scn, scn.seed);
+            wsan_kernel::run(scn, scn.seed, &mut obs).expect("runtime");
+            obs.finish()
+        })
+        .join()
+        .expect("the run's thread")
+    });
     Counts {
         sent: s.messages.sent,
         delivered: s.messages.delivered,

@@ -47,7 +47,8 @@ pub struct RunStats {
     pub end_ns: SimTime,
     /// Rounds (instants with mail, counted once per round).
     pub rounds: u64,
-    /// Node tasks spawned.
+    /// Node tasks spawned by this run. Sensor and corner tasks parked by an earlier run of
+    /// the same layout on this thread are woken again instead, and not counted.
     pub tasks: u64,
     /// Times a node was handed mail (at most once per node per round; never for a round
     /// that brought it only copies of alarms it had seen).
@@ -91,6 +92,7 @@ struct Kernel<'s> {
     streams: Streams,
     alive: Vec<bool>,
     spawned: Vec<bool>,
+    actor_tasks: Vec<tokio::task::JoinHandle<()>>,
     layout: Layout,
     opts: RunOptions,
     rounds: u64,
@@ -131,22 +133,114 @@ pub fn run_with<O: Observer + ?Sized>(
                 cell.get_or_init(|| built)
             }
         };
-        let local = tokio::task::LocalSet::new();
-        let mut k = Kernel::new(scn, seed, opts);
+        let layout = Layout {
+            rows: scn.grid.rows(),
+            cols: scn.grid.cols(),
+            actors: scn.actors.len() as u32,
+        };
+        let pool = match POOL.with(|p| p.borrow_mut().take()) {
+            Some(pool) if pool.layout == layout => pool,
+            // Another layout: the old pool's tasks are torn down here.
+            _ => Pool::new(layout),
+        };
+        let Pool {
+            local,
+            mut slots,
+            mut spawned,
+            ..
+        } = pool;
+        let n = layout.sensors() as usize;
+        for (i, slot) in slots.iter_mut().enumerate() {
+            slot.state = crate::runtime::IDLE;
+            slot.seen = crate::runtime::NO_ALARM;
+            if i >= n + 4 {
+                // Actors carry state of their own: a fresh task each run.
+                slot.waker = None;
+                spawned[i] = false;
+            }
+        }
+        let bufs = BUFFERS.with(|b| b.borrow_mut().take()).unwrap_or_default();
+        let mut k = Kernel::new(scn, seed, opts, slots, spawned, bufs);
         let run = crate::runtime::install(Rc::clone(&k.shared));
         let stats = local.block_on(rt, k.main(obs));
         drop(run);
+        for a in k.actor_tasks.drain(..) {
+            a.abort();
+        }
         if opts.skip_teardown {
             // The tasks stay parked, never to be woken: no task, waker or slot is dropped.
             std::mem::forget(local);
             std::mem::forget(k);
+        } else {
+            let bufs = k.buffers();
+            BUFFERS.with(|b| *b.borrow_mut() = Some(bufs));
+            let slots = std::mem::take(&mut *k.shared.slots.borrow_mut());
+            let spawned = std::mem::take(&mut k.spawned);
+            POOL.with(|p| {
+                *p.borrow_mut() = Some(Pool {
+                    layout,
+                    local,
+                    slots,
+                    spawned,
+                })
+            });
         }
         Ok(stats)
     })
 }
 
+/// A thread's sensor and corner tasks, parked between runs of one layout: they keep no state
+/// of their own (a node's seen alarms are in its inbox slot, reset each run), so the next
+/// run of that layout wakes them instead of spawning and tearing down a task per node.
+/// Actors, which do keep state, get a fresh task each run.
+struct Pool {
+    layout: Layout,
+    local: tokio::task::LocalSet,
+    slots: Vec<Slot>,
+    spawned: Vec<bool>,
+}
+
+impl Pool {
+    fn new(layout: Layout) -> Self {
+        let total = layout.sensors() as usize + 4 + layout.actors as usize;
+        Pool {
+            layout,
+            local: tokio::task::LocalSet::new(),
+            slots: (0..total).map(|_| Slot::new()).collect(),
+            spawned: vec![false; total],
+        }
+    }
+}
+
+/// The allocations a run grows (the queue's buckets, a round's mail), handed from one run
+/// on a thread to the next, empty, so a small run does not regrow them every time.
+#[derive(Default)]
+struct Buffers {
+    queue: EventQueue<World, Mail>,
+    mail: Vec<Mail>,
+    first: Vec<bool>,
+    passed: Vec<u32>,
+    groups: Vec<(NodeId, u32, u32)>,
+    out: Vec<(NodeId, Output)>,
+    round_mail: Vec<Mail>,
+    sort_tmp: Vec<Mail>,
+    scratch: Vec<Mail>,
+}
+
+thread_local! {
+    static POOL: RefCell<Option<Pool>> = const { RefCell::new(None) };
+    static BUFFERS: RefCell<Option<Buffers>> = const { RefCell::new(None) };
+}
+
 impl<'s> Kernel<'s> {
-    fn new(scn: &'s Scenario, seed: u64, opts: RunOptions) -> Self {
+    fn new(
+        scn: &'s Scenario,
+        seed: u64,
+        opts: RunOptions,
+        slots: Vec<Slot>,
+        spawned: Vec<bool>,
+        bufs: Buffers,
+    ) -> Self {
         let g = &scn.grid;
         let layout = Layout {
             rows: g.rows(),
@@ -155,6 +249,7 @@ impl<'s> Kernel<'s> {
         };
         let n = layout.sensors() as usize;
         let total = n + 4 + scn.actors.len();
+        debug_assert_eq!((slots.len(), spawned.len()), (total, total));
         let streams = Streams::new(seed);
         let mut fire = vec![0u8; n];
         for (i, f) in fire.iter_mut().enumerate() {
@@ -192,15 +287,15 @@ impl<'s> Kernel<'s> {
         }
         let shared = Rc::new(Shared {
             now: StdCell::new(0),
-            mail: RefCell::new(Vec::new()),
-            first: RefCell::new(Vec::new()),
-            passed: RefCell::new(Vec::new()),
-            groups: RefCell::new(Vec::new()),
-            slots: RefCell::new((0..total).map(|_| Slot::new()).collect()),
+            mail: RefCell::new(bufs.mail),
+            first: RefCell::new(bufs.first),
+            passed: RefCell::new(bufs.passed),
+            groups: RefCell::new(bufs.groups),
+            slots: RefCell::new(slots),
             seen_more: RefCell::new(SeenMore::default()),
             pending: StdCell::new(0),
             kernel: RefCell::new(None),
-            out: RefCell::new(Vec::new()),
+            out: RefCell::new(bufs.out),
             fire: RefCell::new(fire),
             layout,
             grid: g.clone(),
@@ -211,21 +306,48 @@ impl<'s> Kernel<'s> {
         Self {
             scn,
             shared,
-            queue: EventQueue::default(),
+            queue: bufs.queue,
             topo: Topology::new(g, scn.cell_size_m, scn.radio.range_m),
             streams,
             alive: vec![true; n],
-            spawned: vec![false; total],
+            spawned,
+            actor_tasks: Vec::new(),
             layout,
             opts,
             rounds: 0,
             tasks: 0,
             wakes: 0,
-            round_mail: Vec::new(),
-            sort_tmp: Vec::new(),
-            scratch: Vec::new(),
+            round_mail: bufs.round_mail,
+            sort_tmp: bufs.sort_tmp,
+            scratch: bufs.scratch,
             deaths: 0,
         }
+    }
+
+    /// The run's growable allocations, emptied, for the next run on the thread.
+    fn buffers(&mut self) -> Buffers {
+        let sh = &self.shared;
+        let mut b = Buffers {
+            queue: std::mem::take(&mut self.queue),
+            mail: std::mem::take(&mut *sh.mail.borrow_mut()),
+            first: std::mem::take(&mut *sh.first.borrow_mut()),
+            passed: std::mem::take(&mut *sh.passed.borrow_mut()),
+            groups: std::mem::take(&mut *sh.groups.borrow_mut()),
+            out: std::mem::take(&mut *sh.out.borrow_mut()),
+            round_mail: std::mem::take(&mut self.round_mail),
+            sort_tmp: std::mem::take(&mut self.sort_tmp),
+            scratch: std::mem::take(&mut self.scratch),
+        };
+        b.queue.clear();
+        b.mail.clear();
+        b.first.clear();
+        b.passed.clear();
+        b.groups.clear();
+        b.out.clear();
+        b.round_mail.clear();
+        b.sort_tmp.clear();
+        b.scratch.clear();
+        b
     }
 
     fn schedule_fire(&mut self) {
@@ -603,7 +725,8 @@ impl<'s> Kernel<'s> {
             } else if node < n + 4 {
                 tokio::task::spawn_local(nodes::corner(node));
             } else {
-                tokio::task::spawn_local(nodes::actor(ctx, node - n - 4));
+                let task = tokio::task::spawn_local(nodes::actor(ctx, node - n - 4));
+                self.actor_tasks.push(task);
             }
         }
     }

@@ -25,6 +25,13 @@
 //! scheduled for the same instant is delivered in a further round at that instant. Nothing
 //! depends on the order tokio polls tasks in: see [`WakeOrder`].
 //!
+//! **Runs in a row.** A sensor or corner task keeps no state of its own (its seen alarms are
+//! in its inbox, reset each run), so when a run ends its thread keeps those tasks parked,
+//! and the next run of the same layout (rows, columns, actors) on that thread wakes them
+//! instead of spawning a task per node again; actors get a fresh task every run. A run of
+//! another layout tears the parked tasks down first, and so does the thread's end. Results
+//! are those of a fresh thread, event for event (a test holds them equal).
+//!
 //! - [`kernel`]: [`run`], the main loop; [`event`]: [`Event`], [`Observer`];
 //!   [`summary`]: [`Summary`] folded from events; [`queue`], [`radio`], [`rng`]: the pieces.
 //!

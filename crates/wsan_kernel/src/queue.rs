@@ -107,6 +107,14 @@ impl<W, M> EventQueue<W, M> {
         }
     }
 
+    /// Drops every scheduled event, keeping the buckets' allocations for reuse.
+    pub fn clear(&mut self) {
+        while let Some((_, b)) = self.buckets.pop_first() {
+            self.recycle(b);
+        }
+        self.len = 0;
+    }
+
     /// Number of scheduled events.
     pub fn len(&self) -> usize {
         self.len

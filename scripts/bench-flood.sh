@@ -7,7 +7,7 @@
 #     and peak RSS of 5 runs (GNU time).
 #  3. The 1000 x 1000 flood with `--trace` (detail = full): messages per second.
 #  4. `wsan batch` on the paper-claim sweep with 5 000 seeds (10 000 runs), traces off,
-#     with --jobs 1 and 2: runs per second, median of 3.
+#     with --jobs 1 and 2: runs per second, median of 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes=${SIZES:-"100 300 1000 2000"}
@@ -57,7 +57,7 @@ sed "s/^seeds = .*/seeds = 5000/; s#^scenario = .*#scenario = \"$PWD/configs/pap
   configs/sweeps/paper-claim.toml > "$work/sweep.toml"
 for jobs in 1 2; do
   rates=()
-  for i in 1 2 3; do
+  for i in 1 2 3 4 5; do
     out=$(target/release/wsan batch "$work/sweep.toml" --out "$work/out-$jobs-$i" --jobs "$jobs" 2> /dev/null)
     rates+=("$(echo "$out" | grep -o '([0-9]* runs/s)' | grep -o '[0-9]*')")
   done

@@ -14,7 +14,6 @@ pub mod sweep;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
 
 use serde::{Deserialize, Serialize};
 use wsan_kernel::{Summary, SummaryObserver};
@@ -306,7 +305,7 @@ pub fn run_batch(
         }
     }
     let path = dir.join(JOURNAL);
-    let mut journal = std::fs::OpenOptions::new()
+    let journal = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
         .open(&path)
@@ -315,57 +314,70 @@ pub fn run_batch(
     if journal.metadata().map_err(|e| io(&path, e))?.len() > good {
         journal.set_len(good).map_err(|e| io(&path, e))?;
     }
+    // Each worker appends its runs' lines to the journal itself, one write per finished run
+    // (so a kill loses nothing a write returned, and no run waits on another thread); the
+    // calling thread only reports progress.
     let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<Result<RunResult, BatchError>>();
-    let mut first_error = None;
-    std::thread::scope(|s| {
-        for _ in 0..opts.jobs.max(1) {
-            let tx = tx.clone();
-            let (next, todo, bases) = (&next, &todo, &bases);
-            s.spawn(move || loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some(run) = todo.get(k) else { break };
-                let r = match &bases[run.index / per_point] {
-                    Some(base) => one_run(sweep, dir, run, base, opts.traces),
-                    None => Err(BatchError::Io(format!(
-                        "run {}: no scenario for its point",
-                        run.index
-                    ))),
-                };
-                let failed = r.is_err();
-                if tx.send(r).is_err() || failed {
-                    // Stop taking work after an error; the others finish theirs.
-                    next.store(todo.len(), Ordering::Relaxed);
-                }
-            });
-        }
-        drop(tx);
-        let mut done = 0;
-        progress.update(0, todo.len(), skipped);
-        for r in rx {
-            // One write per finished run: a kill loses nothing a write returned.
-            let logged = r.and_then(|r| {
-                journal_line(&r).and_then(|line| {
-                    journal.write_all(&line).map_err(|e| io(&path, e))?;
-                    done_runs.insert(r.index, r);
-                    Ok(())
+    let done = AtomicUsize::new(0);
+    let first_error = std::sync::Mutex::new(None);
+    let journal = &journal;
+    let finished: Vec<Vec<RunResult>> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..opts.jobs.max(1))
+            .map(|_| {
+                let (next, done, todo, bases, first_error, path) =
+                    (&next, &done, &todo, &bases, &first_error, &path);
+                s.spawn(move || {
+                    let mut mine = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        let Some(run) = todo.get(k) else { break };
+                        let r = match &bases[run.index / per_point] {
+                            Some(base) => one_run(sweep, dir, run, base, opts.traces),
+                            None => Err(BatchError::Io(format!(
+                                "run {}: no scenario for its point",
+                                run.index
+                            ))),
+                        }
+                        .and_then(|r| {
+                            let line = journal_line(&r)?;
+                            (&*journal).write_all(&line).map_err(|e| io(path, e))?;
+                            Ok(r)
+                        });
+                        match r {
+                            Ok(r) => {
+                                mine.push(r);
+                                done.fetch_add(1, Ordering::Relaxed);
+                            }
+                            Err(e) => {
+                                // Stop handing out work; the others finish what they hold.
+                                next.store(todo.len(), Ordering::Relaxed);
+                                if let Ok(mut first) = first_error.lock() {
+                                    first.get_or_insert(e);
+                                }
+                                break;
+                            }
+                        }
+                    }
+                    mine
                 })
-            });
-            match logged {
-                Ok(()) => {
-                    done += 1;
-                    progress.update(done, todo.len(), skipped);
-                }
-                Err(e) => {
-                    // Stop handing out work; the workers finish what they hold.
-                    next.store(todo.len(), Ordering::Relaxed);
-                    first_error.get_or_insert(e);
-                }
-            }
+            })
+            .collect();
+        progress.update(0, todo.len(), skipped);
+        while !workers.iter().all(|w| w.is_finished()) {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            progress.update(done.load(Ordering::Relaxed), todo.len(), skipped);
         }
+        workers
+            .into_iter()
+            .map(|w| w.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
     });
-    if let Some(e) = first_error {
+    progress.update(done.load(Ordering::Relaxed), todo.len(), skipped);
+    if let Some(e) = first_error.into_inner().ok().flatten() {
         return Err(e);
+    }
+    for r in finished.into_iter().flatten() {
+        done_runs.insert(r.index, r);
     }
     journal.sync_all().map_err(|e| io(&path, e))?;
     let results: Vec<RunResult> = owned

@@ -88,7 +88,8 @@ fn load_sweep(path: &Path) -> Result<(Sweep, SweepFiles), CliError> {
 
 struct Bar {
     bar: Option<indicatif::ProgressBar>,
-    last: Mutex<(usize, std::time::Instant)>,
+    /// The last count printed, when, and whether anything was.
+    last: Mutex<(usize, std::time::Instant, bool)>,
 }
 
 impl Progress for Bar {
@@ -106,8 +107,12 @@ impl Progress for Bar {
                 let Ok(mut last) = self.last.lock() else {
                     return;
                 };
+                // Updates come several times a second, the last one more than once.
                 let step = (total / 10).max(1);
-                if done == total || done >= last.0 + step || last.1.elapsed().as_secs() >= 10 {
+                let quiet = last.1.elapsed().as_secs() >= 10;
+                let due = done == total || done >= last.0 + step || quiet;
+                let news = done != last.0 || !last.2;
+                if due && (news || quiet) {
                     eprintln!(
                         "batch: {done}/{total} runs{}",
                         if skipped > 0 {
@@ -116,7 +121,7 @@ impl Progress for Bar {
                             String::new()
                         }
                     );
-                    *last = (done, std::time::Instant::now());
+                    *last = (done, std::time::Instant::now(), true);
                 }
             }
         }
@@ -163,7 +168,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     };
     let progress = Bar {
         bar,
-        last: Mutex::new((0, std::time::Instant::now())),
+        last: Mutex::new((0, std::time::Instant::now(), false)),
     };
     let opts = BatchOptions {
         jobs,

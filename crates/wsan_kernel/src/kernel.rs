@@ -326,28 +326,25 @@ impl<'s> Kernel<'s> {
 
     /// The run's growable allocations, emptied, for the next run on the thread.
     fn buffers(&mut self) -> Buffers {
+        fn emptied<T>(v: &mut Vec<T>) -> Vec<T> {
+            let mut v = std::mem::take(v);
+            v.clear();
+            v
+        }
         let sh = &self.shared;
-        let mut b = Buffers {
-            queue: std::mem::take(&mut self.queue),
-            mail: std::mem::take(&mut *sh.mail.borrow_mut()),
-            first: std::mem::take(&mut *sh.first.borrow_mut()),
-            passed: std::mem::take(&mut *sh.passed.borrow_mut()),
-            groups: std::mem::take(&mut *sh.groups.borrow_mut()),
-            out: std::mem::take(&mut *sh.out.borrow_mut()),
-            round_mail: std::mem::take(&mut self.round_mail),
-            sort_tmp: std::mem::take(&mut self.sort_tmp),
-            scratch: std::mem::take(&mut self.scratch),
-        };
-        b.queue.clear();
-        b.mail.clear();
-        b.first.clear();
-        b.passed.clear();
-        b.groups.clear();
-        b.out.clear();
-        b.round_mail.clear();
-        b.sort_tmp.clear();
-        b.scratch.clear();
-        b
+        let mut queue = std::mem::take(&mut self.queue);
+        queue.clear();
+        Buffers {
+            queue,
+            mail: emptied(&mut sh.mail.borrow_mut()),
+            first: emptied(&mut sh.first.borrow_mut()),
+            passed: emptied(&mut sh.passed.borrow_mut()),
+            groups: emptied(&mut sh.groups.borrow_mut()),
+            out: emptied(&mut sh.out.borrow_mut()),
+            round_mail: emptied(&mut self.round_mail),
+            sort_tmp: emptied(&mut self.sort_tmp),
+            scratch: emptied(&mut self.scratch),
+        }
     }
 
     fn schedule_fire(&mut self) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Performance numbers of the README: the SPEC §3 flood at N = 100, 300, 1000, 2000.
+# The Performance numbers of the README: the flood benchmark at N = 100, 300, 1000, 2000.
 #  1. `cargo bench -p wsan_kernel --bench flood`: the lean heap reference, the bucket floor
 #     and wsan's kernel, in-process, median of 5 (3 at 2000), counts checked equal; and the
 #     paper scenario's runs per second on one core.

@@ -1,4 +1,4 @@
-//! Every shipped scenario parses, and the SPEC §7 example parses with its documented meaning.
+//! Every shipped scenario parses, and the example of `docs/scenario.md` parses with its documented meaning.
 
 use wsan_model::{AlarmPolicy, Cell, FireModel, PlannerKind, Scenario};
 use wsan_tests::{load, shipped_configs};
@@ -77,7 +77,7 @@ return_home = true
 detail = "full"
 frame_interval_s = 1.0
 "#;
-    let s = Scenario::from_toml_str(text, "spec.toml").expect("the SPEC example is valid");
+    let s = Scenario::from_toml_str(text, "spec.toml").expect("the reference example is valid");
     assert_eq!(s.seed, 42);
     assert_eq!(s.radio.range_m, 15.0);
     assert_eq!(s.fire.ignitions[0].cell, Cell::new(3, 17));

@@ -1,4 +1,4 @@
-//! SPEC §4: same scenario and seed ⇒ the same events and summary, whatever the wake order.
+//! Same scenario and seed ⇒ the same events and summary, whatever the wake order.
 
 use wsan_kernel::{RunOptions, WakeOrder};
 use wsan_tests::{load, run_lines, shipped_configs};
@@ -81,8 +81,8 @@ impl wsan_kernel::Observer for OneByOne {
 fn the_summary_is_the_same_from_batched_and_single_deliveries() {
     for p in shipped_configs() {
         let scn = load(&p);
-        let mut single = OneByOne(wsan_kernel::SummaryObserver::new(&scn, scn.seed));
-        wsan_kernel::run(&scn, scn.seed, &mut single).expect("runtime starts");
+        let mut single = OneByOne(wsan_kernel::SummaryObserver::new(&scn));
+        wsan_kernel::run(&scn, &mut single).expect("runtime starts");
         let single = single.0.finish();
         assert!(single.messages.delivered > 0, "{}", p.display());
         assert_eq!(
@@ -98,12 +98,12 @@ fn the_summary_is_the_same_from_batched_and_single_deliveries() {
 fn a_run_that_skips_its_teardown_gives_the_same_result_and_leaves_the_thread_usable() {
     let scn = load(&wsan_tests::root().join("configs/paper-20x20.toml"));
     let base = wsan_tests::run_summary(&scn, scn.seed);
-    let mut obs = wsan_kernel::SummaryObserver::new(&scn, scn.seed);
+    let mut obs = wsan_kernel::SummaryObserver::new(&scn);
     let opts = RunOptions {
         skip_teardown: true,
         ..RunOptions::default()
     };
-    let stats = wsan_kernel::run_with(&scn, scn.seed, &mut obs, opts).expect("runtime starts");
+    let stats = wsan_kernel::run_with(&scn, &mut obs, opts).expect("runtime starts");
     assert!(stats.wakes > 400, "every sensor took part");
     assert_eq!(obs.finish(), base);
     // The same thread runs on as before.
@@ -129,11 +129,14 @@ fn runs_on_one_thread_reuse_its_parked_tasks_without_changing_a_result() {
         (&paper, 1),
         (&paper, 1),
     ] {
-        let mut sum = wsan_kernel::SummaryObserver::new(scn, seed);
+        let scn = &wsan_model::Scenario {
+            seed,
+            ..scn.clone()
+        };
+        let mut sum = wsan_kernel::SummaryObserver::new(scn);
         let mut lines = wsan_tests::Lines::default();
         let stats = wsan_kernel::run_with(
             scn,
-            seed,
             &mut wsan_kernel::Tee(&mut sum, &mut lines),
             RunOptions::default(),
         )

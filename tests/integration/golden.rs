@@ -25,7 +25,7 @@ fn record(config: &Path) -> (RunMeta, Vec<u8>) {
         "configs/{}",
         config.file_name().and_then(|s| s.to_str()).expect("utf-8")
     );
-    let meta = RunMeta::new(&text, &rel, &scn, scn.seed);
+    let meta = RunMeta::new(&text, &rel, &scn);
     let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new())).expect("records");
     (meta, out.into_inner())
 }

@@ -9,5 +9,6 @@ mod movingai;
 mod paper_scenario;
 mod planners;
 mod radio_flood;
+mod reference;
 mod robustness;
 mod trace;

@@ -4,7 +4,7 @@ use wsan_model::movingai::{parse_map, parse_scen};
 use wsan_plan::{AStar, Failure, Planner};
 
 fn check(map: &str, every: usize) -> usize {
-    let dir = wsan_tests::shared().join("data/movingai");
+    let dir = wsan_tests::movingai();
     let grid = parse_map(&std::fs::read_to_string(dir.join(map)).expect("map"))
         .expect("valid map")
         .grid;

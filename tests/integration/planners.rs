@@ -148,11 +148,11 @@ proptest! {
 /// The paper (§4, §5): on 20 × 20 with 9 single-cell obstacles the path always reaches the fire.
 #[test]
 fn paper_claim_holds_on_random_20x20_grids_with_9_obstacles() {
-    use wsan_kernel::rng::{Purpose, Streams};
+    use wsan_world::rng::{Purpose, Streams};
     let mut reached = 0;
     let trials = 2000;
     for seed in 0..trials {
-        let mut d = Streams::new(seed).stream(Purpose::Fuel, 0, 0);
+        let mut d = Streams::new(seed).stream(Purpose::FUEL, 0, 0);
         let mut g = Grid::new(20, 20);
         let start = g.centre();
         let mut placed = 0;

@@ -1,4 +1,4 @@
-//! SPEC §3: the flood worked example, deduplication at every node kind, loss, dead sensors.
+//! The flood worked example, deduplication at every node kind, loss, dead sensors.
 
 use wsan_kernel::{Event, Layout, Node};
 use wsan_model::Cell;
@@ -277,8 +277,9 @@ fn an_inbox_wakes_its_node_only_for_alarms_new_to_it() {
     ] {
         let mut scn = scenario(&flood(n, src, 1.0, 1.0));
         scn.actors.clear();
-        let mut sum = wsan_kernel::SummaryObserver::new(&scn, 1);
-        let stats = wsan_kernel::run(&scn, 1, &mut sum).expect("runtime starts");
+        let scn = wsan_model::Scenario { seed: 1, ..scn };
+        let mut sum = wsan_kernel::SummaryObserver::new(&scn);
+        let stats = wsan_kernel::run(&scn, &mut sum).expect("runtime starts");
         let s = sum.finish();
         let nodes = u64::from(n * n) + 4;
         assert!(s.messages.duplicates > 0 || n == 1, "{n}x{n}: duplicates");

@@ -3,12 +3,14 @@
 
 use std::io::Cursor;
 
+use wsan_tests::schema::violation;
 use wsan_tests::{load, root, shipped_configs};
 use wsan_trace::{read, record_run, verify, RunMeta, Topic, Trace};
 
 fn record(text: &str, seed: u64) -> Vec<u8> {
     let scn = wsan_model::Scenario::from_toml_str(text, "t.toml").expect("valid");
-    let meta = RunMeta::new(text, "t.toml", &scn, seed);
+    let scn = wsan_model::Scenario { seed, ..scn };
+    let meta = RunMeta::new(text, "t.toml", &scn);
     record_run(&scn, &meta, Cursor::new(Vec::new()))
         .expect("records")
         .1
@@ -18,7 +20,7 @@ fn record(text: &str, seed: u64) -> Vec<u8> {
 fn record_config(path: &std::path::Path) -> (wsan_kernel::Summary, Vec<u8>) {
     let text = std::fs::read_to_string(path).expect("config");
     let scn = load(path);
-    let meta = RunMeta::new(&text, &path.display().to_string(), &scn, scn.seed);
+    let meta = RunMeta::new(&text, &path.display().to_string(), &scn);
     let (s, out, _) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
     (s, out.into_inner())
 }
@@ -180,38 +182,36 @@ fn foreign_and_future_files_are_refused() {
 
 #[test]
 fn every_message_fits_its_schema_and_foxglove_topics_fit_the_shipped_ones() {
-    let shared = wsan_tests::shared().join("schemas/foxglove");
+    // Foxglove's own schemas, as shipped in the repository (see their README there).
+    let shipped = root().join("crates/wsan_trace/schemas");
     let foxglove = |name: &str| -> serde_json::Value {
-        serde_json::from_str(&std::fs::read_to_string(shared.join(name)).expect("shipped schema"))
+        serde_json::from_str(&std::fs::read_to_string(shipped.join(name)).expect("shipped schema"))
             .expect("json")
     };
-    let grid = jsonschema::validator_for(&foxglove("Grid.json")).expect("schema compiles");
-    let scene = jsonschema::validator_for(&foxglove("SceneUpdate.json")).expect("schema compiles");
-    let ours: Vec<jsonschema::Validator> = Topic::ALL
+    let (grid, scene) = (foxglove("Grid.json"), foxglove("SceneUpdate.json"));
+    let ours: Vec<serde_json::Value> = Topic::ALL
         .iter()
-        .map(|t| {
-            jsonschema::validator_for(&serde_json::from_slice(&t.schema()).expect("json"))
-                .expect("compiles")
-        })
+        .map(|t| serde_json::from_slice(&t.schema()).expect("json"))
         .collect();
     let mut seen = std::collections::BTreeSet::new();
     for p in shipped_configs() {
         let trace = read(&record_config(&p).1).expect("reads");
         for m in &trace.messages {
             let v: serde_json::Value = serde_json::from_slice(&m.data).expect("json");
-            let errors: Vec<String> = ours[m.topic.index()]
-                .iter_errors(&v)
-                .map(|e| e.to_string())
-                .collect();
+            let broken = violation(&ours[m.topic.index()], &v);
             assert!(
-                errors.is_empty(),
-                "{} on {}: {errors:?}",
+                broken.is_none(),
+                "{} on {}: {broken:?}",
                 p.display(),
                 m.topic.name()
             );
             match m.topic {
-                Topic::ViewGrid => assert!(grid.is_valid(&v), "{}: grid frame", p.display()),
-                Topic::ViewScene => assert!(scene.is_valid(&v), "{}: scene update", p.display()),
+                Topic::ViewGrid => {
+                    assert_eq!(violation(&grid, &v), None, "{}: grid frame", p.display())
+                }
+                Topic::ViewScene => {
+                    assert_eq!(violation(&scene, &v), None, "{}: scene update", p.display())
+                }
                 _ => {}
             }
             seen.insert(m.topic);

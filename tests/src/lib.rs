@@ -1,4 +1,7 @@
-//! Helpers shared by the integration tests: paths, scenario loading, event recording.
+//! Helpers shared by the integration tests: paths, scenario loading, event recording, and
+//! a small JSON Schema check.
+
+pub mod schema;
 
 use std::path::{Path, PathBuf};
 
@@ -13,9 +16,9 @@ pub fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// The shared folder beside the repository (`../shared`), if present.
-pub fn shared() -> PathBuf {
-    root().join("..").join("shared")
+/// The Moving AI benchmark maps and scenarios shipped with the repository.
+pub fn movingai() -> PathBuf {
+    root().join("configs").join("maps")
 }
 
 /// Loads a scenario file, resolving the files it names relative to it.
@@ -55,17 +58,25 @@ impl Observer for Lines {
 
 /// Runs a scenario and returns its summary and event lines.
 pub fn run_lines(scn: &Scenario, seed: u64, opts: RunOptions) -> (Summary, Vec<(SimTime, String)>) {
-    let mut sum = SummaryObserver::new(scn, seed);
+    let scn = &Scenario {
+        seed,
+        ..scn.clone()
+    };
+    let mut sum = SummaryObserver::new(scn);
     let mut lines = Lines::default();
-    wsan_kernel::run_with(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut lines), opts)
+    wsan_kernel::run_with(scn, &mut wsan_kernel::Tee(&mut sum, &mut lines), opts)
         .expect("runtime starts");
     (sum.finish(), lines.0)
 }
 
 /// Runs a scenario and returns its summary.
 pub fn run_summary(scn: &Scenario, seed: u64) -> Summary {
-    let mut sum = SummaryObserver::new(scn, seed);
-    wsan_kernel::run(scn, seed, &mut sum).expect("runtime starts");
+    let scn = &Scenario {
+        seed,
+        ..scn.clone()
+    };
+    let mut sum = SummaryObserver::new(scn);
+    wsan_kernel::run(scn, &mut sum).expect("runtime starts");
     sum.finish()
 }
 
@@ -169,8 +180,12 @@ impl Observer for Events {
 
 /// Runs a scenario and returns its summary and owned events.
 pub fn run_events(scn: &Scenario, seed: u64) -> (Summary, Vec<(SimTime, Owned)>) {
-    let mut sum = SummaryObserver::new(scn, seed);
+    let scn = &Scenario {
+        seed,
+        ..scn.clone()
+    };
+    let mut sum = SummaryObserver::new(scn);
     let mut evs = Events::default();
-    wsan_kernel::run(scn, seed, &mut wsan_kernel::Tee(&mut sum, &mut evs)).expect("runtime starts");
+    wsan_kernel::run(scn, &mut wsan_kernel::Tee(&mut sum, &mut evs)).expect("runtime starts");
     (sum.finish(), evs.0)
 }

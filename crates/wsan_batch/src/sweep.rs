@@ -8,20 +8,23 @@
 //! "actors.0.planner" = ["paper", "astar"]
 //! "radio.loss" = { from = 0.0, to = 0.2, step = 0.05 }
 //! "obstacles.count" = [9]                 # generated: 9 random single-cell obstacles per seed
-//! "fire.random_ignition" = [true]         # generated: one ignition on a random free cell
+//! "fire.random_ignition" = [true]         # generated: one ignition on a random cell that can burn
 //! ```
 //!
 //! Order: axes in the alphabetical order of their keys, the first varying slowest; seeds
-//! innermost. Run `i` of that list has index `i` everywhere (files, CSV, shards).
+//! innermost. Run `i` of that list has index `i` everywhere (files, CSV, shards). The run
+//! list is never built: run `i` is axis point `i / seeds` with seed `seeds[i % seeds]`.
 
 use std::collections::BTreeMap;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use toml::Value;
-use wsan_kernel::rng::{Purpose, Streams};
-use wsan_model::error::{line_col, locate, Seg};
-use wsan_model::scenario::{toml_error, LoadFile};
+use wsan_model::error::{dotted, line_col, locate, toml_error, undotted, Seg};
+use wsan_model::path;
+use wsan_model::scenario::LoadFile;
+use wsan_model::text::{excerpt, oneline};
 use wsan_model::{Cell, ConfigError, Ignition, Scenario};
+use wsan_world::rng::{Purpose, Streams};
 
 /// Keys that are not scenario keys but generated per run from its seed.
 pub const GENERATED: [&str; 3] = [
@@ -29,6 +32,18 @@ pub const GENERATED: [&str; 3] = [
     "obstacles.density",
     "fire.random_ignition",
 ];
+
+/// The most axis points (the product of the axes' lengths) a sweep may have.
+pub const MAX_POINTS: usize = 100_000;
+/// The most runs (points × seeds) a sweep may have.
+pub const MAX_RUNS: usize = 1_000_000;
+/// The most values one range axis may expand to.
+pub const MAX_RANGE_VALUES: usize = 100_000;
+
+/// Draws of generated obstacle fields (see the purpose register in `wsan_world::rng`).
+const SWEEP_OBSTACLES: Purpose = Purpose::numbered(7);
+/// Draws of generated ignition cells.
+const SWEEP_IGNITION: Purpose = Purpose::numbered(8);
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -47,7 +62,10 @@ pub struct Axis {
     pub values: Vec<Value>,
 }
 
-/// A parsed sweep.
+/// Axis values of one point, in axis order.
+pub type Point = Vec<(String, Value)>;
+
+/// A parsed sweep, with everything needed to run it again without the files it came from.
 #[derive(Clone, Debug)]
 pub struct Sweep {
     /// The sweep file as given.
@@ -58,22 +76,41 @@ pub struct Sweep {
     pub scenario_path: String,
     /// The base scenario's text.
     pub scenario_text: String,
+    /// The files the base scenario names (maps), by the name it gives them, with their text.
+    pub files: BTreeMap<String, String>,
     /// The axes, in run-list order.
     pub axes: Vec<Axis>,
     /// The seeds, innermost.
     pub seeds: Vec<u64>,
+    points: Vec<Point>,
     base: toml::Table,
 }
 
 /// One run of the list.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RunSpec {
     /// Its index in the run list.
     pub index: usize,
-    /// The axis values, in axis order.
-    pub point: Vec<(String, Value)>,
+    /// Its axis point's index.
+    pub point: usize,
     /// Its seed.
     pub seed: u64,
+}
+
+/// What an output folder keeps of its sweep (`OUT/sweep.json`): enough to parse it again
+/// anywhere, so `wsan merge` needs nothing but the folders.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stamp {
+    /// The sweep file's name as given.
+    pub sweep_file: String,
+    /// The sweep's text.
+    pub sweep: String,
+    /// The base scenario's path as the sweep writes it.
+    pub scenario_path: String,
+    /// The base scenario's text.
+    pub scenario: String,
+    /// Files the base scenario names, with their text.
+    pub files: BTreeMap<String, String>,
 }
 
 fn err(
@@ -81,73 +118,42 @@ fn err(
     text: &str,
     path: &[Seg],
     what: String,
-    expected: impl Into<Option<String>>,
+    expected: Option<String>,
 ) -> ConfigError {
     let pos = locate(text, path).map(|s| line_col(text, s.start));
     ConfigError {
-        file: file.to_string(),
         pos,
-        what,
-        expected: expected.into(),
-        hint: None,
+        key: (!path.is_empty()).then(|| dotted(path)),
+        expected,
+        ..ConfigError::new(file, what)
     }
 }
 
-fn leak(s: &str) -> &'static str {
-    // Key paths in errors need 'static segments; sweeps have a handful of keys.
-    Box::leak(s.to_string().into_boxed_str())
+/// The value of an axis as the user wrote it, short.
+fn shown(v: &Value) -> String {
+    excerpt(&v.to_string(), 40)
 }
 
 impl Sweep {
     /// Parses a sweep; `load` reads the base scenario (and the files it names), relative
-    /// to the sweep file.
+    /// to the sweep file. Every axis point must make a valid scenario.
     pub fn parse(text: &str, file: &str, load: &mut LoadFile<'_>) -> Result<Sweep, ConfigError> {
         let raw: RawSweep = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
         let scenario_text = load(&raw.scenario).map_err(|e| {
             err(
                 file,
                 text,
-                &[Seg::Key("scenario")],
-                format!("cannot read scenario '{}': {e}", raw.scenario),
+                &path!["scenario"],
+                format!("cannot read scenario '{}': {e}", oneline(&raw.scenario)),
                 None,
             )
         })?;
         let base: toml::Table = toml::from_str(&scenario_text)
             .map_err(|e| toml_error(&scenario_text, &raw.scenario, &e))?;
-        let seeds = match raw.seeds {
-            None => vec![1],
-            Some(Value::Integer(n)) if (1..=10_000_000).contains(&n) => (1..=n as u64).collect(),
-            Some(Value::Array(a)) if !a.is_empty() => {
-                let mut v = Vec::new();
-                for (i, s) in a.iter().enumerate() {
-                    match s.as_integer() {
-                        Some(n) if n >= 0 => v.push(n as u64),
-                        _ => {
-                            return Err(err(
-                                file,
-                                text,
-                                &[Seg::Key("seeds"), Seg::Index(i)],
-                                format!("invalid seed {s}"),
-                                "a whole number of at least 0".to_string(),
-                            ))
-                        }
-                    }
-                }
-                v
-            }
-            Some(other) => {
-                return Err(err(
-                    file,
-                    text,
-                    &[Seg::Key("seeds")],
-                    format!("invalid value {other} for 'seeds'"),
-                    "a count from 1 to 10000000 or a non-empty list of seeds".to_string(),
-                ))
-            }
-        };
+        let seeds = seeds(file, text, raw.seeds)?;
         let mut axes = Vec::new();
         for (key, v) in raw.axes.unwrap_or_default() {
-            let at = [Seg::Key("axes"), Seg::Key(leak(&key))];
+            let at = path!["axes", key.as_str()];
             let values = match v {
                 Value::Array(a) if !a.is_empty() => a,
                 Value::Table(t) => range(&t).map_err(|m| {
@@ -155,8 +161,8 @@ impl Sweep {
                         file,
                         text,
                         &at,
-                        format!("invalid range for axis '{key}': {m}"),
-                        "{ from = A, to = B, step = S } with S > 0".to_string(),
+                        format!("invalid range for axis '{}': {m}", oneline(&key)),
+                        Some("{ from = A, to = B, step = S } with S > 0".to_string()),
                     )
                 })?,
                 _ => {
@@ -164,78 +170,130 @@ impl Sweep {
                         file,
                         text,
                         &at,
-                        format!("invalid axis '{key}'"),
-                        "a non-empty list of values or { from, to, step }".to_string(),
+                        format!("invalid axis '{}'", oneline(&key)),
+                        Some("a non-empty list of values or { from, to, step }".to_string()),
                     ))
                 }
             };
             axes.push(Axis { key, values });
         }
-        let sweep = Sweep {
+        let product = axes
+            .iter()
+            .fold(1u128, |n, a| n.saturating_mul(a.values.len() as u128));
+        if product > MAX_POINTS as u128 {
+            let lens: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+            return Err(err(
+                file,
+                text,
+                &path!["axes"],
+                format!(
+                    "the axes make {} = {product} points, too many to run",
+                    lens.join(" x ")
+                ),
+                Some(format!(
+                    "at most {MAX_POINTS} points; split the sweep into several"
+                )),
+            ));
+        }
+        let n_points = product as usize;
+        if n_points.saturating_mul(seeds.len()) > MAX_RUNS {
+            return Err(err(
+                file,
+                text,
+                &path!["seeds"],
+                format!(
+                    "{n_points} points x {} seeds = {} runs is too many for one sweep",
+                    seeds.len(),
+                    n_points.saturating_mul(seeds.len())
+                ),
+                Some(format!(
+                    "at most {MAX_RUNS} runs; split the sweep, or use fewer seeds"
+                )),
+            ));
+        }
+        // Every file the base scenario names, kept with the sweep.
+        let mut files = BTreeMap::new();
+        let mut recording = |p: &str| {
+            let t = load(p)?;
+            files.insert(p.to_string(), t.clone());
+            Ok(t)
+        };
+        let mut sweep = Sweep {
             file: file.to_string(),
             text: text.to_string(),
             scenario_path: raw.scenario,
             scenario_text,
+            files: BTreeMap::new(),
+            points: cartesian(&axes),
             axes,
             seeds,
             base,
         };
-        // Every point must make a valid scenario before any run starts.
-        for run in sweep.points() {
-            sweep.scenario_for(&run, load)?;
+        for i in 0..sweep.points.len() {
+            let run = RunSpec {
+                index: i * sweep.seeds.len(),
+                point: i,
+                seed: sweep.seeds[0],
+            };
+            sweep.scenario_for(&run, &mut recording)?;
         }
+        sweep.files = files;
         Ok(sweep)
     }
 
-    /// The run list.
-    pub fn runs(&self) -> Vec<RunSpec> {
-        let mut out = Vec::new();
-        for point in self.points() {
-            for &seed in &self.seeds {
-                out.push(RunSpec {
-                    index: out.len(),
-                    point: point.point.clone(),
-                    seed,
-                });
-            }
+    /// What an output folder keeps of the sweep.
+    pub fn stamp(&self) -> Stamp {
+        Stamp {
+            sweep_file: self.file.clone(),
+            sweep: self.text.clone(),
+            scenario_path: self.scenario_path.clone(),
+            scenario: self.scenario_text.clone(),
+            files: self.files.clone(),
         }
-        out
     }
 
-    /// One run per axis point (seed = the first seed).
-    fn points(&self) -> Vec<RunSpec> {
-        let mut points: Vec<Vec<(String, Value)>> = vec![Vec::new()];
-        for a in &self.axes {
-            points = points
-                .into_iter()
-                .flat_map(|p| {
-                    a.values.iter().map(move |v| {
-                        let mut q = p.clone();
-                        q.push((a.key.clone(), v.clone()));
-                        q
-                    })
+    /// The sweep an output folder's stamp describes, parsed again from it alone.
+    pub fn from_stamp(s: &Stamp) -> Result<Sweep, ConfigError> {
+        let mut load = |p: &str| {
+            if p == s.scenario_path {
+                Ok(s.scenario.clone())
+            } else {
+                s.files.get(p).cloned().ok_or_else(|| {
+                    format!("the folder's sweep.json does not hold '{}'", oneline(p))
                 })
-                .collect();
-        }
-        points
-            .into_iter()
-            .enumerate()
-            .map(|(index, point)| RunSpec {
-                index,
-                point,
-                seed: self.seeds[0],
-            })
-            .collect()
+            }
+        };
+        Sweep::parse(&s.sweep, &s.sweep_file, &mut load)
     }
 
     /// Number of runs.
     pub fn len(&self) -> usize {
-        self.points().len() * self.seeds.len()
+        self.points.len() * self.seeds.len()
     }
 
     /// Whether the run list is empty (never: a sweep has at least one point and one seed).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Run `index` of the list.
+    pub fn run(&self, index: usize) -> RunSpec {
+        let n = self.seeds.len();
+        RunSpec {
+            index,
+            point: index / n,
+            seed: self.seeds[index % n],
+        }
+    }
+
+    /// Every run, in order.
+    pub fn runs(&self) -> impl Iterator<Item = RunSpec> + '_ {
+        (0..self.len()).map(|i| self.run(i))
+    }
+
+    /// The axis values of point `i`.
+    pub fn point(&self, i: usize) -> &[(String, Value)] {
+        &self.points[i]
     }
 
     /// The scenario of one run: the base with the run's axis values, then its generated fields.
@@ -244,106 +302,176 @@ impl Sweep {
         run: &RunSpec,
         load: &mut LoadFile<'_>,
     ) -> Result<Scenario, ConfigError> {
-        let scn = self.point_scenario(run, load)?;
+        let scn = self.point_scenario(run.point, load)?;
         self.generate(scn, run)
     }
 
-    /// The scenario of a run's axis point, before anything is drawn from its seed: the same
+    /// A loader that reads the files the base scenario names from the sweep itself.
+    pub fn loader(&self) -> impl FnMut(&str) -> Result<String, String> + '_ {
+        |p: &str| {
+            self.files
+                .get(p)
+                .cloned()
+                .ok_or_else(|| format!("'{}' is not among the sweep's files", oneline(p)))
+        }
+    }
+
+    /// The scenario of axis point `point`, before anything is drawn from a seed: the same
     /// for every seed of the point, so a batch builds it once.
     pub fn point_scenario(
         &self,
-        run: &RunSpec,
+        point: usize,
         load: &mut LoadFile<'_>,
     ) -> Result<Scenario, ConfigError> {
+        let values = &self.points[point];
         let mut doc = Value::Table(self.base.clone());
-        for (key, v) in &run.point {
+        for (key, v) in values {
             if GENERATED.contains(&key.as_str()) {
                 continue;
             }
-            set(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, m))?;
+            set(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, Some(v), m))?;
         }
-        let text =
-            toml::to_string(&doc).map_err(|e| self.axis_err(&run.point[0].0, e.to_string()))?;
-        let scn = Scenario::from_toml_str_with(&text, &self.scenario_path, load).map_err(|e| {
-            let keys: Vec<&str> = run.point.iter().map(|(k, _)| k.as_str()).collect();
-            ConfigError {
-                file: self.file.clone(),
-                pos: None,
-                what: format!(
-                    "axes {} make an invalid scenario: {}",
-                    keys.join(", "),
-                    e.what
-                ),
-                expected: e.expected,
-                hint: e.hint,
-            }
-        })?;
-        Ok(scn)
+        let text = toml::to_string(&doc).map_err(|e| self.axis_err("", None, e.to_string()))?;
+        Scenario::from_toml_str_with(&text, &self.scenario_path, load)
+            .map_err(|e| self.point_error(values, e, load))
+    }
+
+    /// A point's scenario failed: blame the axis whose key the error names, located in the
+    /// sweep file, or the base scenario if it is invalid on its own.
+    fn point_error(
+        &self,
+        values: &[(String, Value)],
+        e: ConfigError,
+        load: &mut LoadFile<'_>,
+    ) -> ConfigError {
+        let key = e.key.clone().unwrap_or_default();
+        let matches = |axis: &str| {
+            !key.is_empty()
+                && (axis == key
+                    || key.starts_with(&format!("{axis}."))
+                    || axis.starts_with(&format!("{key}.")))
+        };
+        if let Some((axis, v)) = values.iter().find(|(a, _)| matches(a)) {
+            let at = self
+                .axes
+                .iter()
+                .find(|a| a.key == *axis)
+                .and_then(|a| a.values.iter().position(|x| x == v))
+                .map_or(path!["axes", axis.as_str()].to_vec(), |i| {
+                    path!["axes", axis.as_str(), i].to_vec()
+                });
+            let mut out = err(
+                &self.file,
+                &self.text,
+                &at,
+                format!("{} (from axis '{}' = {})", e.what, oneline(axis), shown(v)),
+                e.expected,
+            );
+            out.hint = e.hint;
+            out.key = Some(axis.clone());
+            return out;
+        }
+        if let Err(base) =
+            Scenario::from_toml_str_with(&self.scenario_text, &self.scenario_path, load)
+        {
+            return base;
+        }
+        let keys: Vec<&str> = values.iter().map(|(k, _)| k.as_str()).collect();
+        ConfigError {
+            what: format!(
+                "axes {} make an invalid scenario: {}",
+                keys.join(", "),
+                e.what
+            ),
+            expected: e.expected,
+            hint: e.hint,
+            key: e.key,
+            ..ConfigError::new(&self.file, "")
+        }
     }
 
     /// Draws a run's generated fields (obstacles, fire) from its seed into its point's scenario.
     pub fn generate(&self, mut scn: Scenario, run: &RunSpec) -> Result<Scenario, ConfigError> {
-        let generated: BTreeMap<&str, Value> = run
-            .point
+        let generated: BTreeMap<&str, &Value> = self.points[run.point]
             .iter()
             .filter(|(k, _)| GENERATED.contains(&k.as_str()))
-            .map(|(k, v)| (k.as_str(), v.clone()))
+            .map(|(k, v)| (k.as_str(), v))
             .collect();
         scn.seed = run.seed;
         let streams = Streams::new(run.seed);
-        if generated
-            .get("fire.random_ignition")
-            .and_then(Value::as_bool)
-            == Some(true)
-        {
-            let mut d = streams.stream(Purpose::SweepIgnition, 0, 0);
-            let free: Vec<Cell> = (0..scn.grid.len())
-                .map(|i| scn.grid.cell(i))
-                .filter(|c| scn.grid.is_free(*c) && !scn.actors.iter().any(|a| a.start == *c))
-                .collect();
-            if let Some(&cell) = free.get(d.up_to(free.len().saturating_sub(1) as u64) as usize) {
-                scn.fire.ignitions = vec![Ignition { cell, at_ns: 0 }];
-            }
-        } else if let Some(v) = generated.get("fire.random_ignition") {
-            if v.as_bool().is_none() {
-                return Err(
-                    self.axis_err("fire.random_ignition", format!("{v} is not true or false"))
-                );
+        if let Some(v) = generated.get("fire.random_ignition") {
+            match v.as_bool() {
+                Some(true) => {
+                    // Only a cell that can burn: free, holding fuel (drawn from this seed as
+                    // the run will draw it), and no actor's start.
+                    let fuel = wsan_world::fuel(&scn, run.seed);
+                    let can_burn: Vec<Cell> = (0..scn.grid.len())
+                        .filter(|i| fuel[*i])
+                        .map(|i| scn.grid.cell(i))
+                        .filter(|c| !scn.actors.iter().any(|a| a.start == *c))
+                        .collect();
+                    if can_burn.is_empty() {
+                        return Err(self.axis_err(
+                            "fire.random_ignition",
+                            Some(v),
+                            format!(
+                                "no cell can burn with seed {} (every free cell lacks fuel or holds an actor)",
+                                run.seed
+                            ),
+                        ));
+                    }
+                    let mut d = streams.stream(SWEEP_IGNITION, 0, 0);
+                    let cell = can_burn[d.up_to(can_burn.len() as u64 - 1) as usize];
+                    scn.fire.ignitions = vec![Ignition { cell, at_ns: 0 }];
+                }
+                Some(false) => {}
+                None => {
+                    return Err(self.axis_err(
+                        "fire.random_ignition",
+                        Some(v),
+                        format!("{} is not true or false", shown(v)),
+                    ))
+                }
             }
         }
         let count = match (
             generated.get("obstacles.count"),
             generated.get("obstacles.density"),
         ) {
-            (Some(_), Some(_)) => {
+            (Some(_), Some(d)) => {
                 return Err(self.axis_err(
                     "obstacles.density",
+                    Some(d),
                     "cannot be combined with obstacles.count".into(),
                 ))
             }
             (Some(c), None) => match c.as_integer() {
-                Some(n) if n >= 0 => Some(n as usize),
+                Some(n) if n >= 0 => Some(("obstacles.count", *c, n as usize)),
                 _ => {
                     return Err(self.axis_err(
                         "obstacles.count",
-                        format!("{c} is not a whole number of at least 0"),
+                        Some(c),
+                        format!("{} is not a whole number of at least 0", shown(c)),
                     ))
                 }
             },
             (None, Some(d)) => match d.as_float().or_else(|| d.as_integer().map(|i| i as f64)) {
-                Some(x) if (0.0..=1.0).contains(&x) => {
-                    Some((x * scn.grid.len() as f64).round() as usize)
-                }
+                Some(x) if (0.0..=1.0).contains(&x) => Some((
+                    "obstacles.density",
+                    *d,
+                    (x * scn.grid.len() as f64).round() as usize,
+                )),
                 _ => {
                     return Err(self.axis_err(
                         "obstacles.density",
-                        format!("{d} is not a density from 0 to 1"),
+                        Some(d),
+                        format!("{} is not a density from 0 to 1", shown(d)),
                     ))
                 }
             },
             (None, None) => None,
         };
-        if let Some(n) = count {
+        if let Some((key, value, n)) = count {
             let keep: Vec<Cell> = scn
                 .actors
                 .iter()
@@ -356,12 +484,13 @@ impl Sweep {
                 .collect();
             if n > free.len() {
                 return Err(self.axis_err(
-                    "obstacles.count",
+                    key,
+                    Some(value),
                     format!("{n} obstacles do not fit ({} free cells)", free.len()),
                 ));
             }
             // A seeded partial Fisher–Yates shuffle: the first n cells become obstacles.
-            let mut d = streams.stream(Purpose::SweepObstacles, 0, 0);
+            let mut d = streams.stream(SWEEP_OBSTACLES, 0, 0);
             for i in 0..n {
                 let j = i + d.up_to((free.len() - 1 - i) as u64) as usize;
                 free.swap(i, j);
@@ -371,15 +500,79 @@ impl Sweep {
         Ok(scn)
     }
 
-    fn axis_err(&self, key: &str, what: String) -> ConfigError {
-        err(
+    /// An error about axis `key` (at its value `v` when given), located in the sweep file.
+    fn axis_err(&self, key: &str, v: Option<&Value>, what: String) -> ConfigError {
+        let at = self
+            .axes
+            .iter()
+            .find(|a| a.key == key)
+            .and_then(|a| v.and_then(|v| a.values.iter().position(|x| x == v)))
+            .map_or(path!["axes", key].to_vec(), |i| {
+                path!["axes", key, i].to_vec()
+            });
+        let mut e = err(
             &self.file,
             &self.text,
-            &[Seg::Key("axes"), Seg::Key(leak(key))],
-            format!("invalid axis '{key}': {what}"),
+            &at,
+            format!("invalid axis '{}': {what}", oneline(key)),
             None,
-        )
+        );
+        e.key = Some(key.to_string());
+        e
     }
+}
+
+fn seeds(file: &str, text: &str, raw: Option<Value>) -> Result<Vec<u64>, ConfigError> {
+    const MAX_SEEDS: i64 = MAX_RUNS as i64;
+    match raw {
+        None => Ok(vec![1]),
+        Some(Value::Integer(n)) if (1..=MAX_SEEDS).contains(&n) => Ok((1..=n as u64).collect()),
+        Some(Value::Array(a)) if !a.is_empty() && a.len() <= MAX_RUNS => {
+            let mut v = Vec::with_capacity(a.len());
+            for (i, s) in a.iter().enumerate() {
+                match s.as_integer() {
+                    Some(n) if n >= 0 => v.push(n as u64),
+                    _ => {
+                        return Err(err(
+                            file,
+                            text,
+                            &path!["seeds", i],
+                            format!("invalid seed {}", shown(s)),
+                            Some("a whole number of at least 0".to_string()),
+                        ))
+                    }
+                }
+            }
+            Ok(v)
+        }
+        Some(other) => Err(err(
+            file,
+            text,
+            &path!["seeds"],
+            format!("invalid value {} for 'seeds'", shown(&other)),
+            Some(format!(
+                "a count from 1 to {MAX_SEEDS} or a non-empty list of seeds"
+            )),
+        )),
+    }
+}
+
+/// Every combination of the axes' values, the first axis varying slowest.
+fn cartesian(axes: &[Axis]) -> Vec<Point> {
+    let mut points: Vec<Point> = vec![Vec::new()];
+    for a in axes {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                a.values.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push((a.key.clone(), v.clone()));
+                    q
+                })
+            })
+            .collect();
+    }
+    points
 }
 
 fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
@@ -387,7 +580,7 @@ fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
         match t.get(k) {
             Some(Value::Float(f)) => Ok(*f),
             Some(Value::Integer(i)) => Ok(*i as f64),
-            Some(v) => Err(format!("'{k}' = {v} is not a number")),
+            Some(v) => Err(format!("'{k}' = {} is not a number", shown(v))),
             None => Err(format!("missing '{k}'")),
         }
     };
@@ -395,16 +588,19 @@ fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
         .keys()
         .find(|k| !["from", "to", "step"].contains(&k.as_str()))
     {
-        return Err(format!("unknown key '{k}'"));
+        return Err(format!("unknown key '{}'", excerpt(k, 40)));
     }
     let (from, to, step) = (num("from")?, num("to")?, num("step")?);
     if !(step > 0.0 && from.is_finite() && to.is_finite() && to >= from) {
         return Err("needs from <= to and step > 0".into());
     }
-    let n = ((to - from) / step + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(format!("{n} values is too many (at most 100000)"));
+    let n = ((to - from) / step + 1e-9).floor();
+    if n.is_nan() || n >= MAX_RANGE_VALUES as f64 {
+        return Err(format!(
+            "{n:.0} values is too many (at most {MAX_RANGE_VALUES})"
+        ));
     }
+    let n = n as usize + 1;
     let ints = t.values().all(Value::is_integer);
     Ok((0..n)
         .map(|i| {
@@ -420,31 +616,37 @@ fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
 
 /// Sets `key` (dotted; numbers index arrays) in a TOML document, creating tables as needed.
 pub(crate) fn set(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
-    let parts: Vec<&str> = key.split('.').collect();
+    let parts = undotted(key);
     let mut cur = doc;
     for (i, part) in parts.iter().enumerate() {
         let last = i + 1 == parts.len();
-        cur = match cur {
-            Value::Table(t) => {
+        cur = match (cur, part) {
+            (Value::Table(t), Seg::Key(k)) => {
                 if last {
-                    t.insert((*part).to_string(), v);
+                    t.insert(k.clone(), v);
                     return Ok(());
                 }
-                t.entry((*part).to_string()).or_insert_with(|| {
-                    if parts[i + 1].parse::<usize>().is_ok() {
+                t.entry(k.clone()).or_insert_with(|| {
+                    if matches!(parts[i + 1], Seg::Index(_)) {
                         Value::Array(vec![Value::Table(toml::Table::new())])
                     } else {
                         Value::Table(toml::Table::new())
                     }
                 })
             }
-            Value::Array(a) => {
-                let n: usize = part
-                    .parse()
-                    .map_err(|_| format!("'{part}' is not an index into a list"))?;
+            (Value::Table(t), Seg::Index(n)) => {
+                let n = n.to_string();
+                if last {
+                    t.insert(n, v);
+                    return Ok(());
+                }
+                t.entry(n)
+                    .or_insert_with(|| Value::Table(toml::Table::new()))
+            }
+            (Value::Array(a), Seg::Index(n)) => {
                 let len = a.len();
                 let item = a
-                    .get_mut(n)
+                    .get_mut(*n)
                     .ok_or_else(|| format!("index {n} is past the {len} entries of the list"))?;
                 if last {
                     *item = v;
@@ -452,9 +654,13 @@ pub(crate) fn set(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
                 }
                 item
             }
-            other => {
+            (Value::Array(_), Seg::Key(k)) => {
+                return Err(format!("'{}' is not an index into a list", excerpt(k, 40)))
+            }
+            (other, seg) => {
                 return Err(format!(
-                    "'{part}' is inside {}, not a table",
+                    "'{}' is inside {}, not a table",
+                    excerpt(&dotted(std::slice::from_ref(seg)), 40),
                     other.type_str()
                 ))
             }

@@ -1,20 +1,32 @@
 //! Everything the CLI reads from disk, and the errors (with exit codes) it reports.
+//!
+//! Files that scenarios and sweeps name are read only when they are regular files (never a
+//! device, a pipe or a folder, so nothing blocks or reads without end) of at most
+//! [`MAX_INPUT_BYTES`], checked before a byte is read; their content is never echoed beyond
+//! a short, escaped excerpt.
 
 use std::fmt;
+use std::io::Read;
 use std::path::Path;
 
+use wsan_model::budget::Budget;
+use wsan_model::text::{io_reason, oneline};
 use wsan_model::{Cell, Scenario};
+
+/// The largest scenario, sweep or map file read: 64 MiB (a 4096 × 4096 map is 16 MiB).
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// A command failure and its exit code: 2 for bad input, 1 for a failed check.
 #[derive(Debug)]
 pub enum CliError {
-    /// Bad input: config, arguments, trace file.
+    /// Bad input: config, arguments, trace file, a run over its budget.
     Input(String),
     /// The command ran but a check failed.
     Check(String),
 }
 
 impl CliError {
+    /// The exit code.
     pub fn code(&self) -> u8 {
         match self {
             CliError::Input(_) => 2,
@@ -31,91 +43,115 @@ impl fmt::Display for CliError {
     }
 }
 
-/// Reads and validates a trace file, naming it in the error.
-pub fn load_trace(path: &Path) -> Result<wsan_trace::Trace, CliError> {
-    load_trace_topics(path, |_| true)
-}
-
-/// Reads and validates a whole trace file, keeping the messages on topics `keep` accepts.
-pub fn load_trace_topics(
-    path: &Path,
-    keep: impl Fn(wsan_trace::Topic) -> bool,
-) -> Result<wsan_trace::Trace, CliError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        input(format_args!(
-            "cannot read trace '{}': {}",
-            path.display(),
-            io_reason(&e)
-        ))
-    })?;
-    wsan_trace::read_topics(&bytes, keep)
-        .map_err(|e| input(format_args!("{e} in trace '{}'", path.display())))
-}
-
 impl std::error::Error for CliError {}
 
 pub fn input(msg: impl fmt::Display) -> CliError {
     CliError::Input(msg.to_string())
 }
 
-/// Reads a text file, naming it in the error.
-pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|e| {
-        input(format_args!(
-            "cannot read {what} '{}': {}",
-            path.display(),
-            io_reason(&e)
-        ))
-    })
+/// A path for a message: control characters escaped.
+pub fn shown(path: &Path) -> String {
+    oneline(&path.display().to_string())
 }
 
-/// Reads a binary file, naming it in the error.
+/// Why a named input cannot be read, or its text: a regular file of at most
+/// [`MAX_INPUT_BYTES`], UTF-8. `-` is standard input.
+pub fn file_text(path: &Path) -> Result<String, String> {
+    if path == Path::new("-") {
+        let mut text = String::new();
+        std::io::stdin()
+            .take(MAX_INPUT_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| io_reason(&e))?;
+        if text.len() as u64 > MAX_INPUT_BYTES {
+            return Err(format!("more than {} bytes", MAX_INPUT_BYTES));
+        }
+        return Ok(text);
+    }
+    let meta = std::fs::metadata(path).map_err(|e| io_reason(&e))?;
+    if !meta.is_file() {
+        return Err(if meta.is_dir() {
+            "a folder, not a file".into()
+        } else {
+            "not a regular file (a device, pipe or socket)".into()
+        });
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(format!(
+            "{} bytes, more than the {MAX_INPUT_BYTES} an input may have",
+            meta.len()
+        ));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_string(&mut text))
+        .map_err(|e| io_reason(&e))?;
+    Ok(text)
+}
+
+/// Reads an input file, naming it in the error.
+pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
+    file_text(path).map_err(|e| input(format_args!("cannot read {what} '{}': {e}", shown(path))))
+}
+
+/// Reads a binary input (a CSV table), naming it in the error.
 pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, CliError> {
-    std::fs::read(path).map_err(|e| {
-        input(format_args!(
-            "cannot read {what} '{}': {}",
-            path.display(),
-            io_reason(&e)
-        ))
-    })
+    let fail = |e: String| input(format_args!("cannot read {what} '{}': {e}", shown(path)));
+    let meta = std::fs::metadata(path).map_err(|e| fail(io_reason(&e)))?;
+    if !meta.is_file() {
+        return Err(fail("not a regular file".into()));
+    }
+    std::fs::read(path).map_err(|e| fail(io_reason(&e)))
+}
+
+/// A trace error about `path`, in one line.
+pub fn trace_error(path: &Path, e: wsan_trace::TraceError) -> CliError {
+    match e {
+        wsan_trace::TraceError::File { reason } => input(format_args!(
+            "cannot read trace '{}': {reason}",
+            shown(path)
+        )),
+        e => input(format_args!("{e} in trace '{}'", shown(path))),
+    }
+}
+
+/// Opens a trace file: its footer, summary section and run metadata read and checked.
+pub fn open_trace(path: &Path) -> Result<wsan_trace::TraceFile, CliError> {
+    wsan_trace::TraceFile::open(path).map_err(|e| trace_error(path, e))
+}
+
+/// Reads and validates a trace file, keeping only the messages on topics `keep` accepts.
+pub fn load_trace_topics(
+    path: &Path,
+    keep: impl Fn(wsan_trace::Topic) -> bool,
+) -> Result<wsan_trace::Trace, CliError> {
+    wsan_trace::read_file_topics(path, keep).map_err(|e| trace_error(path, e))
 }
 
 /// Writes an output file safely: to `path.partial`, synced, then renamed, so an interrupted
-/// command never leaves a file that looks complete.
+/// command never leaves a file that looks complete; on failure the partial file is removed.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     use std::io::Write as _;
     let mut partial = path.as_os_str().to_owned();
     partial.push(".partial");
     let partial = std::path::PathBuf::from(partial);
-    let fail = |p: &Path, e: std::io::Error| {
+    let fail = |e: std::io::Error| {
         input(format_args!(
             "cannot write '{}': {}",
-            p.display(),
+            shown(path),
             io_reason(&e)
         ))
     };
     let result = (|| {
-        let mut f = std::fs::File::create(&partial).map_err(|e| fail(&partial, e))?;
-        f.write_all(bytes).map_err(|e| fail(&partial, e))?;
-        f.sync_all().map_err(|e| fail(&partial, e))?;
-        std::fs::rename(&partial, path).map_err(|e| fail(path, e))
+        let mut f = std::fs::File::create(&partial).map_err(fail)?;
+        f.write_all(bytes).map_err(fail)?;
+        f.sync_all().map_err(fail)?;
+        std::fs::rename(&partial, path).map_err(fail)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&partial);
     }
     result
-}
-
-fn io_reason(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "no such file".to_string(),
-        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
-        std::io::ErrorKind::InvalidData => "not UTF-8 text".to_string(),
-        _ => {
-            let s = e.to_string();
-            s.split(" (os error").next().unwrap_or(&s).to_lowercase()
-        }
-    }
 }
 
 /// Reads and validates a scenario file; files it names are read relative to it.
@@ -128,12 +164,83 @@ pub fn load_scenario(path: &Path) -> Result<(Scenario, String), CliError> {
 /// Validates scenario text that came from `path`.
 pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let name = path.display().to_string();
-    let mut load = |p: &str| -> Result<String, String> {
-        let full = dir.join(p);
-        std::fs::read_to_string(&full).map_err(|e| io_reason(&e))
+    let name = if path == Path::new("-") {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
     };
+    let mut load = |p: &str| file_text(&dir.join(p));
     Scenario::from_toml_str_with(text, &name, &mut load).map_err(input)
+}
+
+/// Holds a scenario to the budget before anything is allocated for it.
+pub fn within_budget(budget: &Budget, scn: &Scenario, what: &str) -> Result<(), CliError> {
+    match budget.check(scn) {
+        Ok(e) => {
+            tracing::info!(target: "wsan_cli", estimate = %e, "{what} fits its budget");
+            Ok(())
+        }
+        Err(e) => Err(input(format_args!("{what}: {e}"))),
+    }
+}
+
+/// The budget from `--max-memory` and `--max-deliveries`, or their defaults.
+pub fn budget(memory: Option<&str>, deliveries: Option<&str>) -> Result<Budget, CliError> {
+    let memory_bytes = match memory {
+        Some(s) => parse_size(s).ok_or_else(|| {
+            input(format_args!(
+                "invalid --max-memory '{}' (expected a size such as 512M, 8G or 1.5T)",
+                oneline(s)
+            ))
+        })?,
+        None => machine_memory().map_or(Budget::default().memory_bytes, |m| m / 2),
+    };
+    let deliveries = match deliveries {
+        Some(s) => s
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && *x >= 1.0 && *x <= u64::MAX as f64)
+            .map(|x| x as u64)
+            .ok_or_else(|| {
+                input(format_args!(
+                    "invalid --max-deliveries '{}' (expected a count such as 2e10)",
+                    oneline(s)
+                ))
+            })?,
+        None => wsan_model::budget::DEFAULT_DELIVERIES,
+    };
+    Ok(Budget {
+        memory_bytes,
+        deliveries,
+    })
+}
+
+/// A size with an optional K, M, G or T suffix (powers of 1024; `iB` and `B` allowed).
+fn parse_size(s: &str) -> Option<u64> {
+    let t = s.trim();
+    let t = t
+        .strip_suffix("iB")
+        .or_else(|| t.strip_suffix('B'))
+        .unwrap_or(t);
+    let (num, scale) = match t.chars().last()? {
+        'k' | 'K' => (&t[..t.len() - 1], 1u64 << 10),
+        'm' | 'M' => (&t[..t.len() - 1], 1 << 20),
+        'g' | 'G' => (&t[..t.len() - 1], 1 << 30),
+        't' | 'T' => (&t[..t.len() - 1], 1 << 40),
+        _ => (t, 1),
+    };
+    let x: f64 = num.trim().parse().ok()?;
+    let bytes = x * scale as f64;
+    (bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64).then_some(bytes as u64)
+}
+
+/// This machine's memory, from `/proc/meminfo`.
+fn machine_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kib.checked_mul(1024)
 }
 
 /// A `--flag SECONDS` value as virtual ns, or an error naming the flag.
@@ -141,7 +248,8 @@ pub fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
     v.map(|s| {
         wsan_model::time::seconds_to_ns(s).ok_or_else(|| {
             input(format_args!(
-                "invalid {flag} {s} (expected seconds, at least 0)"
+                "invalid {flag} {s} (expected seconds from 0 up to {:e})",
+                wsan_model::time::MAX_SECONDS
             ))
         })
     })
@@ -152,7 +260,8 @@ pub fn seconds(flag: &str, v: Option<f64>) -> Result<Option<u64>, CliError> {
 pub fn parse_cell(flag: &str, s: &str) -> Result<Cell, CliError> {
     let bad = || {
         input(format_args!(
-            "invalid {flag} '{s}' (expected ROW,COL with 1-based whole numbers, such as 10,10)"
+            "invalid {flag} '{}' (expected ROW,COL with 1-based whole numbers, such as 10,10)",
+            oneline(s)
         ))
     };
     let (r, c) = s.split_once(',').ok_or_else(bad)?;
@@ -162,4 +271,20 @@ pub fn parse_cell(flag: &str, s: &str) -> Result<Cell, CliError> {
         return Err(bad());
     }
     Ok(Cell::new(r, c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_take_binary_suffixes() {
+        assert_eq!(parse_size("512M"), Some(512 << 20));
+        assert_eq!(parse_size("8G"), Some(8 << 30));
+        assert_eq!(parse_size("8GiB"), Some(8 << 30));
+        assert_eq!(parse_size("1.5T"), Some(3 << 39));
+        assert_eq!(parse_size("4096"), Some(4096));
+        assert_eq!(parse_size("lots"), None);
+        assert_eq!(parse_size("-1G"), None);
+    }
 }

@@ -4,6 +4,7 @@ use std::fmt::Write;
 
 use serde_json::json;
 use wsan_kernel::Summary;
+use wsan_model::text::{count, oneline};
 use wsan_model::{time::ns_to_seconds, Cell, Grid, Scenario};
 use wsan_plan::{Failure, Plan};
 
@@ -11,7 +12,7 @@ fn round6(x: f64) -> f64 {
     (x * 1e6).round() / 1e6
 }
 
-/// The SPEC §5 `plan --json` object (plus `detail`, a readable failure).
+/// The `plan --json` object (plus `detail`, a readable failure).
 pub fn plan_json(p: &Plan) -> String {
     let cells = |v: &[Cell]| v.iter().map(|c| [c.row, c.col]).collect::<Vec<_>>();
     let mut o = json!({
@@ -33,7 +34,12 @@ pub fn plan_json(p: &Plan) -> String {
     o.to_string()
 }
 
-/// An ASCII picture of the grid around the path, then the figures.
+/// The widest picture `plan` draws, in characters.
+const PICTURE: u32 = 100;
+
+/// An ASCII picture of the grid around the path, then the figures. It always shows the
+/// start, the goal and the whole path: the path's bounding box with a margin, and when that
+/// is wider than [`PICTURE`] characters, one character per square block of cells.
 pub fn plan_text(grid: &Grid, p: &Plan) -> String {
     let mut s = String::new();
     let (mut r0, mut r1, mut c0, mut c1) = (
@@ -48,45 +54,62 @@ pub fn plan_text(grid: &Grid, p: &Plan) -> String {
         c0 = c0.min(c.col);
         c1 = c1.max(c.col);
     }
-    const MAX: u32 = 100;
     let pad = 2;
     let (r0, r1) = (r0.saturating_sub(pad).max(1), (r1 + pad).min(grid.rows()));
     let (c0, c1) = (c0.saturating_sub(pad).max(1), (c1 + pad).min(grid.cols()));
-    let (r1, c1) = (r1.min(r0 + MAX - 1), c1.min(c0 + MAX - 1));
+    let block = (r1 - r0 + 1).max(c1 - c0 + 1).div_ceil(PICTURE).max(1);
     let full = (r0, r1, c0, c1) == (1, grid.rows(), 1, grid.cols());
-    if !full {
-        let _ = writeln!(
+    if !full || block > 1 {
+        let _ = write!(
             s,
             "rows {r0}..{r1}, cols {c0}..{c1} of {} x {}",
             grid.rows(),
             grid.cols()
         );
-    }
-    let on_path: std::collections::BTreeSet<Cell> = p.path.iter().copied().collect();
-    for r in r0..=r1 {
-        for c in c0..=c1 {
-            let cell = Cell::new(r, c);
-            let ch = if cell == p.from {
-                'A'
-            } else if cell == p.to {
-                'F'
-            } else if grid.is_blocked(cell) {
-                '#'
-            } else if on_path.contains(&cell) {
-                '*'
-            } else {
-                '.'
-            };
-            s.push(ch);
+        if block > 1 {
+            let _ = write!(s, "; one character is {block} x {block} cells");
         }
         s.push('\n');
+    }
+    let on_path: std::collections::BTreeSet<Cell> = p.path.iter().copied().collect();
+    let mut r = r0;
+    while r <= r1 {
+        let mut c = c0;
+        while c <= c1 {
+            // What a block shows, most telling first: the start, the goal, the path, then
+            // obstacles (when most of the block is blocked).
+            let cells = (r..(r + block).min(r1 + 1))
+                .flat_map(|rr| (c..(c + block).min(c1 + 1)).map(move |cc| Cell::new(rr, cc)));
+            let (mut start, mut goal, mut path, mut blocked, mut n) = (false, false, false, 0, 0);
+            for cell in cells {
+                start |= cell == p.from;
+                goal |= cell == p.to;
+                path |= on_path.contains(&cell);
+                blocked += u32::from(grid.is_blocked(cell));
+                n += 1;
+            }
+            s.push(if start {
+                'A'
+            } else if goal {
+                'F'
+            } else if path {
+                '*'
+            } else if 2 * blocked > n || (block == 1 && blocked > 0) {
+                '#'
+            } else {
+                '.'
+            });
+            c += block;
+        }
+        s.push('\n');
+        r += block;
     }
     let _ = writeln!(s, "A start {}  F goal {}  # obstacle  * path", p.from, p.to);
     let _ = writeln!(
         s,
-        "planner {}: {} moves, length {:.6}, {}",
+        "planner {}: {}, length {:.6}, {}",
         p.planner,
-        p.moves(),
+        count(p.moves() as u64, "move", "moves"),
         p.length(),
         match &p.failure {
             None => "reached".to_string(),
@@ -110,10 +133,10 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "wsan run: {} x {} grid, {} obstacles, seed {}",
+        "wsan run: {} x {} grid, {}, seed {}",
         s.grid.rows,
         s.grid.cols,
-        scn.grid.obstacle_count(),
+        count(scn.grid.obstacle_count() as u64, "obstacle", "obstacles"),
         s.seed
     );
     let f = &s.fire;
@@ -133,8 +156,11 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     );
     let _ = writeln!(
         o,
-        "           {} cells burned ({} burned out, {} extinguished, {} still burning)",
-        f.burned_cells, f.burned_out_cells, f.extinguished_cells, f.burning_at_end
+        "           {} burned ({} burned out, {} extinguished, {} still burning)",
+        count(f.burned_cells, "cell", "cells"),
+        f.burned_out_cells,
+        f.extinguished_cells,
+        f.burning_at_end
     );
     if let Some(e) = f.extent {
         let _ = writeln!(
@@ -159,8 +185,11 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let a = &s.alarms;
     let _ = writeln!(
         o,
-        "alarms:    {} detections, {} alarms raised, {} reached a corner, {} reached an actor",
-        a.detections, a.raised, a.reached_corner, a.reached_actor
+        "alarms:    {}, {} raised, {} reached a corner, {} reached an actor",
+        count(a.detections, "detection", "detections"),
+        count(a.raised, "alarm", "alarms"),
+        a.reached_corner,
+        a.reached_actor
     );
     if !a.undelivered.is_empty() {
         let cells: Vec<String> = a.undelivered.iter().take(10).map(Cell::to_string).collect();
@@ -194,22 +223,35 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let m = &s.messages;
     let _ = writeln!(
         o,
-        "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} sensors died",
-        m.sent, m.delivered, m.duplicates, m.lost, s.sensors_dead
+        "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} died",
+        m.sent,
+        m.delivered,
+        m.duplicates,
+        m.lost,
+        count(s.sensors_dead, "sensor", "sensors")
     );
     for act in &s.actors {
+        let plans = match (&act.failure, act.plans) {
+            (Some(f), _) => format!(
+                "a plan {} failed: {f}",
+                match act.failure_goal.as_deref() {
+                    Some("home") => "home",
+                    _ => "to a fire",
+                }
+            ),
+            (None, 0) => "no plan made".to_string(),
+            (None, 1) => "its plan reached its goal".to_string(),
+            (None, _) => format!("all {} plans reached their goals", act.plans),
+        };
         let _ = writeln!(
             o,
-            "actor {}:   {} from {}: {} moves, length {:.6} cells, {}",
+            "actor {}:   {} from {}: {}, length {:.6} cells, {}",
             act.id,
             act.planner,
             act.start,
-            act.moves,
+            count(act.moves, "move", "moves"),
             act.length,
-            match &act.failure {
-                None => "every plan reached its goal".to_string(),
-                Some(f) => format!("plan failed: {f}"),
-            }
+            plans
         );
         for e in &act.extinguished {
             let _ = writeln!(
@@ -219,8 +261,15 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
                 secs(e.time_ns)
             );
         }
-        if let Some(t) = act.returned_ns {
-            let _ = writeln!(o, "           back at {} at {}", act.start, secs(t));
+        match act.returned_ns {
+            Some(t) => {
+                let _ = writeln!(o, "           back at {} at {}", act.start, secs(t));
+            }
+            None => {
+                if let Some(at) = act.path.last().filter(|c| **c != act.start) {
+                    let _ = writeln!(o, "           away from home at the end, at {at}");
+                }
+            }
         }
     }
     let _ = writeln!(
@@ -233,5 +282,10 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             ""
         }
     );
-    o
+    oneline_lines(&o)
+}
+
+/// Every line of `text` with its control characters escaped (the newlines kept).
+fn oneline_lines(text: &str) -> String {
+    text.lines().map(|l| oneline(l) + "\n").collect()
 }

@@ -82,7 +82,7 @@ fn plan_json_has_the_spec_shape() {
     assert_eq!(path.first(), Some(&serde_json::json!([10, 10])));
     assert_eq!(path.last(), Some(&serde_json::json!([3, 17])));
     assert_eq!(v["moves"].as_u64(), Some(path.len() as u64 - 1));
-    // The open-grid example of SPEC §5.
+    // The open-grid example of the README.
     let open = root().join("configs/savannah.toml");
     let o = wsan(&[
         "plan",
@@ -139,7 +139,7 @@ fn plan_works_on_every_config_and_every_moving_ai_map() {
             stderr(&o)
         );
     }
-    let maps = root().join("../shared/data/movingai");
+    let maps = root().join("configs/maps");
     for (map, from, to) in [
         ("arena.map", "4,2", "46,47"),
         ("lak507d.map", "43,11", "43,11"),
@@ -218,15 +218,15 @@ fn a_failed_plan_is_a_result() {
 fn bad_scenarios() -> Vec<(&'static str, String, Vec<&'static str>)> {
     let base = "[grid]\nrows = 20\ncols = 20\n";
     vec![
-        ("unknown key", "[grid]\nrows = 20\nobstacle = [[1, 1]]\n".into(), vec!["unknown key 'obstacle' in [grid]", ":3:1", "did you mean 'obstacles'?", "expected one of"]),
+        ("unknown key", "[grid]\nrows = 20\nobstacle = [[1, 1]]\n".into(), vec!["unknown key 'grid.obstacle'", ":3:1", "did you mean 'obstacles'?", "expected one of"]),
         ("unknown table", "[radoi]\nloss = 0.1\n".into(), vec!["unknown key 'radoi'", ":1:", "did you mean 'radio'?"]),
-        ("wrong type", "[grid]\nrows = \"20\"\n".into(), vec!["invalid type: string \"20\"", ":2:8", "expected"]),
+        ("wrong type", "[grid]\nrows = \"20\"\n".into(), vec!["invalid value for 'grid.rows': the string \"20\"", ":2:8", "expected a whole number"]),
         ("zero rows", "[grid]\nrows = 0\n".into(), vec!["invalid value 0 for 'grid.rows'", ":2:8", "at least 1"]),
         ("negative cols", "[grid]\ncols = -3\n".into(), vec!["invalid value -3 for 'grid.cols'", ":2:8"]),
         ("nan size", "[grid]\ncell_size_m = nan\n".into(), vec!["invalid value NaN for 'grid.cell_size_m'", ":2:15", "greater than 0"]),
         ("negative size", "[grid]\ncell_size_m = -1.0\n".into(), vec!["'grid.cell_size_m'", "greater than 0"]),
         ("zero hop latency", format!("{base}[radio]\nhop_latency_ms = 0\n"), vec!["'radio.hop_latency_ms'", ":5:18", "greater than 0"]),
-        ("negative duration", format!("{base}[sensors]\nsample_period_s = -1\n"), vec!["'sensors.sample_period_s'", "at least 0"]),
+        ("negative duration", format!("{base}[sensors]\nsample_period_s = -1\n"), vec!["'sensors.sample_period_s'", "from 0"]),
         ("nan duration", format!("{base}[[actors]]\nextinguish_s_per_cell = nan\n"), vec!["'actors.0.extinguish_s_per_cell'", ":5:25"]),
         ("loss above 1", format!("{base}[radio]\nloss = 1.5\n"), vec!["invalid value 1.5 for 'radio.loss'", "probability from 0 to 1"]),
         ("negative link loss", format!("{base}[corners]\nlink_loss = -0.1\n"), vec!["'corners.link_loss'", "probability"]),
@@ -639,11 +639,12 @@ fn batch_results_do_not_depend_on_jobs_or_shards() {
     let summary: serde_json::Value =
         serde_json::from_slice(&read("j1", "summary.json")).expect("json");
     assert_eq!(
-        summary.as_array().map(Vec::len),
+        summary["points"].as_array().map(Vec::len),
         Some(4),
         "one entry per axis point"
     );
-    assert_eq!(summary[0]["runs"], 15);
+    assert_eq!(summary["points"][0]["runs"], 15);
+    assert_eq!(summary["runs"], 60);
     // A merge that misses a shard is refused.
     let o = wsan(&["merge", "--out", &out("m2"), &out("a"), &out("b")]);
     assert_eq!(o.status.code(), Some(2));
@@ -676,9 +677,10 @@ fn a_killed_batch_resumes_and_loses_nothing() {
     std::thread::sleep(std::time::Duration::from_millis(700));
     child.kill().expect("kill -9");
     let _ = child.wait();
-    // Finished runs are the journal's whole lines.
-    let finished = std::fs::read(out.join("runs.jsonl"))
-        .map_or(0, |b| b.iter().filter(|c| **c == b'\n').count());
+    // Finished runs are the journal's whole lines after its header.
+    let finished = std::fs::read(out.join("runs.jsonl")).map_or(0, |b| {
+        b.iter().filter(|c| **c == b'\n').count().saturating_sub(1)
+    });
     let o = batch(&[
         "batch",
         s,
@@ -715,17 +717,18 @@ fn a_journal_cut_mid_line_is_redone_and_a_garbled_one_refused() {
     let whole = std::fs::read(&journal).expect("journal");
     let lines = whole.iter().filter(|c| **c == b'\n').count();
     let csv = std::fs::read(out.join("runs.csv")).expect("csv");
-    // As if killed while writing its third line: two whole lines and half of the third.
+    // As if killed while writing its third run: the header, two whole runs and half of the
+    // third.
     let cut: usize = whole
         .split_inclusive(|c| *c == b'\n')
-        .take(2)
+        .take(3)
         .map(<[u8]>::len)
         .sum::<usize>()
         + 20;
     std::fs::write(&journal, &whole[..cut]).expect("cut");
     let r = batch(&["batch", s, "--out", o]);
     assert!(
-        stdout(&r).contains(&format!("{} runs in", lines - 2))
+        stdout(&r).contains(&format!("{} runs in", lines - 3))
             && stdout(&r).contains("2 already done"),
         "{}",
         stdout(&r)
@@ -743,7 +746,7 @@ fn a_journal_cut_mid_line_is_redone_and_a_garbled_one_refused() {
     assert_eq!(e.status.code(), Some(2), "{}", stderr(&e));
     assert_eq!(stderr(&e).lines().count(), 1, "{}", stderr(&e));
     assert!(
-        stderr(&e).contains("runs.jsonl: line 2: not a run result"),
+        stderr(&e).contains("runs.jsonl: line 2: not a journal line"),
         "{}",
         stderr(&e)
     );
@@ -753,7 +756,7 @@ fn a_journal_cut_mid_line_is_redone_and_a_garbled_one_refused() {
 fn bad_sweeps_are_exit_2_before_any_run() {
     let dir = tempfile::tempdir().expect("tmp");
     let cases: Vec<(&str, &str)> = vec![
-        ("\"radio.los\" = [0.1]\n", "unknown key 'los' in [radio]"),
+        ("\"radio.los\" = [0.1]\n", "unknown key 'radio.los'"),
         (
             "\"radio.loss\" = [1.5]\n",
             "invalid value 1.5 for 'radio.loss'",

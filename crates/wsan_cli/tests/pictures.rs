@@ -298,7 +298,7 @@ fn render_refuses_bad_traces_and_options_with_one_line() {
         ),
         (
             vec!["render", t, "--out", "x.bmp"],
-            "(expected .png, .svg, .gif)",
+            "(expected .png, .svg or .gif)",
         ),
         (
             vec!["render", t, "--out", out, "--size", "10"],
@@ -496,7 +496,7 @@ fn plot_refuses_bad_tables_and_columns_with_one_line() {
             .iter()
             .map(|s| s.to_string())
             .collect(),
-            "(expected .svg, .png)".into(),
+            "(expected .svg or .png)".into(),
         ),
         (
             [
@@ -550,7 +550,7 @@ fn every_golden_trace_renders_in_every_format() {
             let out = dir.path().join(format!("x.{ext}"));
             ok(&["render", s(t), "--out", s(&out), "--size", "320"]);
             let bytes = std::fs::read(&out).expect("picture");
-            let geo = Geometry::new(start.rows, start.cols, 320);
+            let geo = Geometry::for_run(start.rows, start.cols, 320, start.actors.len());
             match ext {
                 "png" => assert_eq!((png(&out).width(), png(&out).height()), (320, geo.height)),
                 "svg" => assert!(String::from_utf8(bytes)

@@ -1,4 +1,4 @@
-//! The SPEC §3 flood, three ways: the lean reference (a plain single-threaded loop over a
+//! The flood benchmark, three ways: the lean reference (a plain single-threaded loop over a
 //! `BinaryHeap` with a seen-bitset, no async, no tasks), the task-free floor (the same loop
 //! over a bucket queue), and wsan's kernel (a tokio task per node). All three must give the
 //! same counts; then each is timed, median of several runs.
@@ -179,8 +179,8 @@ fn bucket_floor(f: &Flood) -> Counts {
 fn kernel(scn: &Scenario) -> Counts {
     let s = std::thread::scope(|t| {
         t.spawn(|| {
-            let mut obs = SummaryObserver::new(scn, scn.seed);
-            wsan_kernel::run(scn, scn.seed, &mut obs).expect("runtime");
+            let mut obs = SummaryObserver::new(scn);
+            wsan_kernel::run(scn, &mut obs).expect("runtime");
             obs.finish()
         })
         .join()
@@ -215,9 +215,12 @@ fn time<F: FnMut() -> Counts>(reps: usize, mut f: F) -> (Duration, Counts) {
 fn runs_per_second(scn: &Scenario, seconds: f64) -> f64 {
     let start = Instant::now();
     let mut runs = 0u64;
+    let mut scn = scn.clone();
+    let first = scn.seed;
     while start.elapsed().as_secs_f64() < seconds {
-        let mut obs = SummaryObserver::new(scn, scn.seed + runs);
-        wsan_kernel::run(scn, scn.seed + runs, &mut obs).expect("runtime");
+        scn.seed = first + runs;
+        let mut obs = SummaryObserver::new(&scn);
+        wsan_kernel::run(&scn, &mut obs).expect("runtime");
         std::hint::black_box(obs.finish());
         runs += 1;
     }

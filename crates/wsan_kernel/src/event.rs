@@ -23,6 +23,16 @@ pub enum Goal {
     Home,
 }
 
+impl Goal {
+    /// `fire` or `home`, as traces and summaries write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Goal::Fire => "fire",
+            Goal::Home => "home",
+        }
+    }
+}
+
 /// One thing that happened.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event<'a> {
@@ -210,6 +220,13 @@ impl<'a> Deliveries<'a> {
     /// The receiver.
     pub fn to(&self) -> NodeId {
         self.to
+    }
+
+    /// Whether any alarm copy is among them (not just the node's own timers and detections).
+    pub fn any_alarm(&self) -> bool {
+        self.mail
+            .iter()
+            .any(|m| matches!(m.kind, crate::runtime::MailKind::Alarm(_)))
     }
 
     /// How many copies were delivered, and how many of them were duplicates.

@@ -6,13 +6,14 @@ use std::future::poll_fn;
 use std::rc::Rc;
 use std::task::Poll;
 
-use wsan_model::{FireModel, Fuel, Neighbourhood, Scenario, SimTime};
+use wsan_model::time::{after, seconds_to_clock};
+use wsan_model::{FireModel, Neighbourhood, Scenario, SimTime};
+use wsan_world::rng::{Purpose, Streams};
 
 use crate::event::{Corner, Deliveries, Event, Layout, NodeId, Observer};
 use crate::nodes;
 use crate::queue::EventQueue;
 use crate::radio::Topology;
-use crate::rng::{Purpose, Streams};
 use crate::runtime::{fire_bits::*, Mail, MailKind, NodeCtx, Output, SeenMore, Shared, Slot};
 
 /// The order in which the kernel wakes (and first spawns) the nodes that have mail in a
@@ -104,22 +105,19 @@ struct Kernel<'s> {
     deaths: u64,
 }
 
-/// Runs `scn` with `seed`, reporting every event to `obs`.
-pub fn run<O: Observer + ?Sized>(
-    scn: &Scenario,
-    seed: u64,
-    obs: &mut O,
-) -> Result<RunStats, RunError> {
-    run_with(scn, seed, obs, RunOptions::default())
+/// Runs `scn` with its seed, reporting every event to `obs`.
+pub fn run(scn: &Scenario, obs: &mut dyn Observer) -> Result<RunStats, RunError> {
+    run_with(scn, obs, RunOptions::default())
 }
 
-/// [`run`] with options.
-pub fn run_with<O: Observer + ?Sized>(
+/// [`run`] with options. The observer is called through a trait object: the kernel is
+/// compiled once, not once per observer type in every crate that runs it.
+pub fn run_with(
     scn: &Scenario,
-    seed: u64,
-    obs: &mut O,
+    obs: &mut dyn Observer,
     opts: RunOptions,
 ) -> Result<RunStats, RunError> {
+    let seed = scn.seed;
     // One current-thread runtime per thread, reused by every run on it: building one costs
     // more than a whole small run.
     thread_local! {
@@ -189,6 +187,28 @@ pub fn run_with<O: Observer + ?Sized>(
     })
 }
 
+/// Passes every event on and remembers the time of the last one.
+struct Stamped<'o, O: Observer + ?Sized> {
+    inner: &'o mut O,
+    last: SimTime,
+}
+
+impl<O: Observer + ?Sized> Observer for Stamped<'_, O> {
+    fn start(&mut self, layout: &Layout, fuel: &[bool]) {
+        self.inner.start(layout, fuel);
+    }
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        self.last = t;
+        self.inner.event(t, ev);
+    }
+    fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        if d.any_alarm() {
+            self.last = t;
+        }
+        self.inner.deliveries(t, d);
+    }
+}
+
 /// A thread's sensor and corner tasks, parked between runs of one layout: they keep no state
 /// of their own (a node's seen alarms are in its inbox slot, reset each run), so the next
 /// run of that layout wakes them instead of spawning and tearing down a task per node.
@@ -252,38 +272,17 @@ impl<'s> Kernel<'s> {
         debug_assert_eq!((slots.len(), spawned.len()), (total, total));
         let streams = Streams::new(seed);
         let mut fire = vec![0u8; n];
-        for (i, f) in fire.iter_mut().enumerate() {
-            if g.is_blocked(g.cell(i)) {
-                *f = OBSTACLE;
-            }
-        }
-        match &scn.fire.model {
-            FireModel::Automaton(a) => match &a.fuel {
-                Fuel::Density(p) => {
-                    let mut d = streams.stream(Purpose::Fuel, 0, 0);
-                    for f in fire.iter_mut() {
-                        // One draw per cell, obstacles included, so the map stays aligned.
-                        let has = d.chance(*p);
-                        if has && *f & OBSTACLE == 0 {
-                            *f |= FUEL;
-                        }
-                    }
-                }
-                Fuel::Map { fuel, .. } => {
-                    for (f, has) in fire.iter_mut().zip(fuel) {
-                        if *has && *f & OBSTACLE == 0 {
-                            *f |= FUEL;
-                        }
-                    }
-                }
-            },
-            _ => {
-                for f in fire.iter_mut() {
-                    if *f & OBSTACLE == 0 {
-                        *f |= FUEL;
-                    }
-                }
-            }
+        for (f, (i, fuel)) in fire
+            .iter_mut()
+            .zip(wsan_world::fuel(scn, seed).into_iter().enumerate())
+        {
+            *f = if g.is_blocked(g.cell(i)) {
+                OBSTACLE
+            } else if fuel {
+                FUEL
+            } else {
+                0
+            };
         }
         let shared = Rc::new(Shared {
             now: StdCell::new(0),
@@ -299,9 +298,9 @@ impl<'s> Kernel<'s> {
             fire: RefCell::new(fire),
             layout,
             grid: g.clone(),
-            cell_size_m: scn.cell_size_m,
             policy: scn.sensors.alarm,
             actors: scn.actors.clone(),
+            assigned: RefCell::default(),
         });
         Self {
             scn,
@@ -358,15 +357,16 @@ impl<'s> Kernel<'s> {
                     if g.is_blocked(c) {
                         continue;
                     }
+                    // A front too slow to reach a cell within the clock never ignites it.
                     let t = scn
                         .fire
                         .ignitions
                         .iter()
-                        .map(|ig| {
+                        .filter_map(|ig| {
                             let dr = f64::from(c.row) - f64::from(ig.cell.row);
                             let dc = f64::from(c.col) - f64::from(ig.cell.col);
                             let secs = (dr * dr + dc * dc).sqrt() * l / speed_mps;
-                            ig.at_ns.saturating_add((secs * 1e9).round() as SimTime)
+                            after(ig.at_ns, seconds_to_clock(secs)?)
                         })
                         .min();
                     if let Some(t) = t {
@@ -383,7 +383,11 @@ impl<'s> Kernel<'s> {
         }
     }
 
-    async fn main<O: Observer + ?Sized>(&mut self, obs: &mut O) -> RunStats {
+    async fn main(&mut self, obs: &mut dyn Observer) -> RunStats {
+        let obs = &mut Stamped {
+            inner: obs,
+            last: 0,
+        };
         tracing::debug!(
             target: "wsan_kernel",
             rows = self.layout.rows,
@@ -401,18 +405,15 @@ impl<'s> Kernel<'s> {
         obs.start(&self.layout, &fuel);
         self.schedule_fire();
         let until = self.scn.run.until_ns;
-        let mut end = 0;
-        let mut cut_short = false;
+        let mut cut_short = None;
         while let Some(t) = self.queue.next_time() {
-            if until.is_some_and(|u| t > u) {
-                cut_short = true;
-                end = until.unwrap_or(end);
+            if let Some(u) = until.filter(|u| t > *u) {
+                cut_short = Some(u);
                 break;
             }
             let Some((t, mut bucket)) = self.queue.pop() else {
                 break;
             };
-            end = t;
             self.shared.now.set(t);
             for w in bucket.world.drain(..) {
                 self.world(t, w, obs);
@@ -432,11 +433,15 @@ impl<'s> Kernel<'s> {
                     .all(|&i| !self.alive[i as usize])
             })
             .collect();
+        // The run ends at its last event, or where `until_s` cut it short: not at the last
+        // scheduled instant that turned out to change nothing (a death the fire's end
+        // cancelled, a burn-out of a cell already put out).
+        let end = cut_short.unwrap_or(obs.last);
         obs.event(
             end,
             &Event::Finished {
                 isolated_corners: isolated,
-                cut_short,
+                cut_short: cut_short.is_some(),
             },
         );
         RunStats {
@@ -488,7 +493,7 @@ impl<'s> Kernel<'s> {
                 });
                 if self
                     .streams
-                    .stream(Purpose::Spread, u64::from(from), u32::from(dir))
+                    .stream(Purpose::SPREAD, u64::from(from), u32::from(dir))
                     .chance(p)
                 {
                     self.ignite(t, to, obs);
@@ -496,7 +501,9 @@ impl<'s> Kernel<'s> {
             }
             World::Sample(i) => {
                 if self.shared.fire.borrow()[i as usize] & BURNING != 0 && self.alive[i as usize] {
-                    let at = t + self.scn.sensors.detection_delay_ns;
+                    let Some(at) = after(t, self.scn.sensors.detection_delay_ns) else {
+                        return;
+                    };
                     self.queue.push_mail(
                         at,
                         Mail {
@@ -508,7 +515,11 @@ impl<'s> Kernel<'s> {
                 }
             }
             World::SensorDeath(i) => {
-                if self.alive[i as usize] {
+                // Only a sensor whose cell still burns dies: a cell put out (or burned out)
+                // before then cancels the death. A cell burns once, so still burning means
+                // burning since the ignition that scheduled this.
+                let burning = self.shared.fire.borrow()[i as usize] & BURNING != 0;
+                if burning && self.alive[i as usize] {
                     self.alive[i as usize] = false;
                     self.deaths += 1;
                     obs.event(
@@ -538,14 +549,16 @@ impl<'s> Kernel<'s> {
             },
         );
         let s = &self.scn.sensors;
+        // Every time below is checked: one past the end of the clock never comes.
         let sample_at = match s.sample_period_ns {
-            0 => t,
-            p => t.div_ceil(p).saturating_mul(p),
+            0 => Some(t),
+            p => t.div_ceil(p).checked_mul(p),
         };
-        self.queue.push_world(sample_at, World::Sample(i));
-        if let Some(d) = s.survive_burning_ns {
-            self.queue
-                .push_world(t.saturating_add(d), World::SensorDeath(i));
+        if let Some(at) = sample_at {
+            self.queue.push_world(at, World::Sample(i));
+        }
+        if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
+            self.queue.push_world(at, World::SensorDeath(i));
         }
         let burn = match &self.scn.fire.model {
             FireModel::None => None,
@@ -555,18 +568,16 @@ impl<'s> Kernel<'s> {
                     Neighbourhood::VonNeumann => 4,
                     Neighbourhood::Moore => 8,
                 };
-                for dir in 0..n {
-                    self.queue.push_world(
-                        t.saturating_add(a.spread_ns),
-                        World::Spread { from: i, dir },
-                    );
+                if let Some(at) = after(t, a.spread_ns) {
+                    for dir in 0..n {
+                        self.queue.push_world(at, World::Spread { from: i, dir });
+                    }
                 }
                 Some(a.burn_ns)
             }
         };
-        if let Some(b) = burn {
-            self.queue
-                .push_world(t.saturating_add(b), World::BurnOut(i));
+        if let Some(at) = burn.and_then(|b| after(t, b)) {
+            self.queue.push_world(at, World::BurnOut(i));
         }
     }
 
@@ -637,7 +648,7 @@ impl<'s> Kernel<'s> {
             WakeOrder::Descending => (0..count).rev().collect(),
             WakeOrder::Shuffled(s) => {
                 let mut v: Vec<usize> = (0..count).collect();
-                let mut d = Streams::new(s).stream(Purpose::WakeOrder, self.rounds, 0);
+                let mut d = Streams::new(s).stream(Purpose::WAKE_ORDER, self.rounds, 0);
                 for i in (1..v.len()).rev() {
                     v.swap(i, d.up_to(i as u64) as usize);
                 }
@@ -733,6 +744,8 @@ impl<'s> Kernel<'s> {
             Output::Broadcast { alarm } => self.broadcast(t, node, alarm, obs),
             Output::Forward { alarm } => self.forward(t, node, alarm, obs),
             Output::Timer { at } => {
+                // A timer past the end of the clock never fires.
+                let Some(at) = at else { return };
                 self.queue.push_mail(
                     at,
                     Mail {
@@ -790,13 +803,16 @@ impl<'s> Kernel<'s> {
         );
         let mut loss = (radio.loss > 0.0).then(|| {
             self.streams
-                .stream(Purpose::RadioLoss, u64::from(from), alarm)
+                .stream(Purpose::RADIO_LOSS, u64::from(from), alarm)
         });
         let mut jitter = (radio.jitter_ns > 0).then(|| {
             self.streams
-                .stream(Purpose::RadioJitter, u64::from(from), alarm)
+                .stream(Purpose::RADIO_JITTER, u64::from(from), alarm)
         });
-        let at = t + radio.hop_latency_ns;
+        // Copies that would arrive past the end of the clock are never delivered.
+        let Some(at) = after(t, radio.hop_latency_ns) else {
+            return;
+        };
         let n = self.layout.sensors();
         // The common case, every draw and check a no-op: no loss, no jitter, no sensor dead,
         // and the whole range inside the grid.
@@ -842,9 +858,9 @@ impl<'s> Kernel<'s> {
                     from,
                     kind: MailKind::Alarm(alarm),
                 });
-            } else {
+            } else if let Some(late) = after(at, extra) {
                 self.queue.push_mail(
-                    at + extra,
+                    late,
                     Mail {
                         dst,
                         from,
@@ -870,7 +886,7 @@ impl<'s> Kernel<'s> {
         );
         let mut loss = (c.link_loss > 0.0).then(|| {
             self.streams
-                .stream(Purpose::LinkLoss, u64::from(from), alarm)
+                .stream(Purpose::LINK_LOSS, u64::from(from), alarm)
         });
         for a in 0..self.layout.actors {
             let dst = self.layout.actor_id(a);
@@ -891,9 +907,9 @@ impl<'s> Kernel<'s> {
                         alarm: cell,
                     },
                 );
-            } else {
+            } else if let Some(at) = after(t, c.link_latency_ns) {
                 self.queue.push_mail(
-                    t + c.link_latency_ns,
+                    at,
                     Mail {
                         dst,
                         from,

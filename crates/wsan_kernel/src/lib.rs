@@ -42,8 +42,8 @@
 //!     "[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{ cell = [1, 1] }]\n[sensors]\nsample_period_s = 0\n",
 //!     "demo.toml",
 //! )?;
-//! let mut obs = SummaryObserver::new(&scn, scn.seed);
-//! run(&scn, scn.seed, &mut obs)?;
+//! let mut obs = SummaryObserver::new(&scn);
+//! run(&scn, &mut obs)?;
 //! let s = obs.finish();
 //! assert_eq!(s.fire.extinguished_cells, 1);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -55,7 +55,6 @@ pub mod kernel;
 mod nodes;
 pub mod queue;
 pub mod radio;
-pub mod rng;
 pub mod runtime;
 pub mod summary;
 

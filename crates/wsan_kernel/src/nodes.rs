@@ -1,5 +1,6 @@
 //! The node tasks: sensors, corner nodes and actors, each an async loop over its inbox.
 
+use wsan_model::time::after;
 use wsan_model::{AlarmPolicy, Cell, SimTime};
 use wsan_plan::{planner, Direction, Plan};
 
@@ -98,7 +99,7 @@ enum Doing {
     Failed,
 }
 
-/// Step times of an actor, each rounded to ns once by the rounding rule.
+/// Step times of an actor, each rounded to ns once by the rounding rule (in the scenario).
 struct Pace {
     straight_ns: SimTime,
     diagonal_ns: SimTime,
@@ -107,12 +108,11 @@ struct Pace {
 
 /// An actor: takes alarms, plans, moves cell by cell, extinguishes, returns home.
 pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
-    let (cfg, l) = with(|s| (s.actors[index as usize], s.cell_size_m));
+    let cfg = with(|s| s.actors[index as usize]);
     let planner = planner(cfg.planner, cfg.corner_cutting);
-    let secs = |s: f64| (s * 1e9).round() as SimTime;
     let pace = Pace {
-        straight_ns: secs(l / cfg.speed_mps),
-        diagonal_ns: secs(std::f64::consts::SQRT_2 * l / cfg.speed_mps),
+        straight_ns: cfg.straight_ns,
+        diagonal_ns: cfg.diagonal_ns,
         turn_ns: cfg.rotation_ns_per_45deg,
     };
     let home = cfg.start;
@@ -168,7 +168,9 @@ pub(crate) async fn actor(ctx: NodeCtx, index: u32) {
                         } else {
                             let (dt, dir) = step_time(&pace, heading, pos, path[next + 1]);
                             heading = Some(dir);
-                            ctx.out(Output::Timer { at: ctx.now() + dt });
+                            ctx.out(Output::Timer {
+                                at: dt.and_then(|dt| after(ctx.now(), dt)),
+                            });
                             Doing::Moving {
                                 goal,
                                 target,
@@ -211,26 +213,37 @@ fn burning(c: Cell) -> bool {
     with(|s| s.fire.borrow()[s.layout.sensor_id(c) as usize] & fire_bits::BURNING != 0)
 }
 
-/// Alarms go to the actor whose start is nearest (octile), ties to the lowest index.
+/// Alarms go to the actor whose start is nearest (octile), ties to the lowest index. Each
+/// alarm's actor is found once per run, by the first actor that hears it, and kept: every
+/// actor asks about every alarm, and searching the fleet each time would cost the square of
+/// its size.
 fn nearest_actor(cell: Cell) -> u32 {
     with(|s| {
-        (0..s.actors.len() as u32)
-            .min_by_key(|&i| {
-                (
-                    wsan_plan::astar::octile_cost(s.actors[i as usize].start, cell),
-                    i,
-                )
-            })
-            .unwrap_or(0)
+        if s.actors.len() <= 1 {
+            return 0;
+        }
+        let mut known = s.assigned.borrow_mut();
+        *known.entry(cell).or_insert_with(|| {
+            (0..s.actors.len() as u32)
+                .min_by_key(|&i| {
+                    (
+                        wsan_plan::astar::octile_cost(s.actors[i as usize].start, cell),
+                        i,
+                    )
+                })
+                .unwrap_or(0)
+        })
     })
 }
 
+/// The time of one step and its heading; `None` when the step with its turn takes longer
+/// than the clock holds (it never ends).
 fn step_time(
     pace: &Pace,
     heading: Option<Direction>,
     from: Cell,
     to: Cell,
-) -> (SimTime, Direction) {
+) -> (Option<SimTime>, Direction) {
     let dir = Direction::of_step(from, to).unwrap_or(Direction::ALL[0]);
     let base = if dir.is_diagonal() {
         pace.diagonal_ns
@@ -238,7 +251,10 @@ fn step_time(
         pace.straight_ns
     };
     let turns = heading.map_or(0, |h| h.turns_to(dir));
-    (base + SimTime::from(turns) * pace.turn_ns, dir)
+    let dt = SimTime::from(turns)
+        .checked_mul(pace.turn_ns)
+        .and_then(|turn| base.checked_add(turn));
+    (dt, dir)
 }
 
 fn arrive(
@@ -256,7 +272,7 @@ fn arrive(
                 cell: target,
             }));
             ctx.out(Output::Timer {
-                at: ctx.now() + cfg.extinguish_ns_per_cell,
+                at: after(ctx.now(), cfg.extinguish_ns_per_cell),
             });
             Doing::Extinguishing { cell: target }
         }
@@ -342,7 +358,9 @@ fn decide(
     }
     let (dt, dir) = step_time(pace, *heading, pos, path[1]);
     *heading = Some(dir);
-    ctx.out(Output::Timer { at: ctx.now() + dt });
+    ctx.out(Output::Timer {
+        at: dt.and_then(|dt| after(ctx.now(), dt)),
+    });
     Doing::Moving {
         goal,
         target,

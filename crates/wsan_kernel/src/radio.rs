@@ -25,9 +25,12 @@ impl Topology {
     pub fn new(grid: &Grid, l: f64, range_m: f64) -> Self {
         let (rows, cols) = (grid.rows(), grid.cols());
         // Small relative slack so that a neighbour at exactly the range is in range.
-        let r2 = (range_m / l).powi(2) * (1.0 + 1e-12);
-        let k = (range_m / l).floor() as i64;
-        let k = k.min(i64::from(rows.max(cols)));
+        // A range wider than the grid reaches what the grid's own span reaches: clamp in
+        // floating point, before any conversion to an integer can saturate or wrap.
+        let span = f64::from(rows.max(cols));
+        let cells = (range_m / l).min(2.0 * span);
+        let r2 = cells.powi(2) * (1.0 + 1e-12);
+        let k = (cells.floor() as i64).min(i64::from(rows.max(cols)));
         let mut offsets = Vec::new();
         for dr in -k..=k {
             for dc in -k..=k {
@@ -43,7 +46,7 @@ impl Topology {
             (0.0, f64::from(rows)),
             (f64::from(cols), f64::from(rows)),
         ];
-        let reach = ((range_m / l).ceil() as u32 + 1).min(rows.max(cols));
+        let reach = ((cells.ceil() as u32).saturating_add(1)).min(rows.max(cols));
         let mut corner_cells: [Vec<u32>; 4] = Default::default();
         for (k, &(cx, cy)) in corners.iter().enumerate() {
             let near_rows: Vec<u32> = if k < 2 {

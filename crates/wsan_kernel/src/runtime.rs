@@ -59,10 +59,10 @@ pub enum Output {
         /// Row-major index of the reported cell.
         alarm: u32,
     },
-    /// Wake the node at `at`.
+    /// Wake the node at `at` (`None`: past the end of the clock, never).
     Timer {
         /// When.
-        at: SimTime,
+        at: Option<SimTime>,
     },
     /// An actor puts out the cell (row-major index) it stands on.
     Extinguish {
@@ -210,9 +210,10 @@ pub(crate) struct Shared {
     pub fire: RefCell<Vec<u8>>,
     pub layout: Layout,
     pub grid: Grid,
-    pub cell_size_m: f64,
     pub policy: AlarmPolicy,
     pub actors: Vec<ActorConfig>,
+    /// Which actor each alarmed cell goes to, found once.
+    pub assigned: RefCell<std::collections::BTreeMap<wsan_model::Cell, u32>>,
 }
 
 impl Shared {

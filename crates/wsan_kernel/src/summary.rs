@@ -1,4 +1,4 @@
-//! The run summary (SPEC §5 `run --json`), folded from the event stream by an observer.
+//! The run summary (`run --json`, see `docs/summary.md`), folded from the event stream by an observer.
 
 use serde::{Deserialize, Serialize};
 use wsan_model::{Cell, Scenario, SimTime};
@@ -106,9 +106,11 @@ pub struct ActorSummary {
     pub reached: bool,
     /// The first plan failure, if any.
     pub failure: Option<String>,
+    /// What the failed plan was for: `fire` or `home`.
+    pub failure_goal: Option<String>,
     /// When it put out its last cell.
     pub extinguished_ns: Option<SimTime>,
-    /// When it got back to its start.
+    /// When it arrived home after its last task; `null` if it was not home at the end.
     pub returned_ns: Option<SimTime>,
     /// Every cell it put out, with the time.
     pub extinguished: Vec<CellTime>,
@@ -163,8 +165,9 @@ const CORNERED: u8 = 8;
 const ACTORED: u8 = 16;
 
 impl SummaryObserver {
-    /// A builder for a run of `scenario` with `seed`.
-    pub fn new(scenario: &Scenario, seed: u64) -> Self {
+    /// A builder for a run of `scenario` (with its seed).
+    pub fn new(scenario: &Scenario) -> Self {
+        let seed = scenario.seed;
         let g = &scenario.grid;
         let actors = scenario
             .actors
@@ -179,6 +182,7 @@ impl SummaryObserver {
                 length: 0.0,
                 reached: true,
                 failure: None,
+                failure_goal: None,
                 extinguished_ns: None,
                 returned_ns: None,
                 extinguished: Vec::new(),
@@ -369,12 +373,13 @@ impl Observer for SummaryObserver {
                     self.s.actors[*actor as usize].alarms_accepted += 1;
                 }
             }
-            Event::Plan { actor, plan, .. } => {
+            Event::Plan { actor, plan, goal } => {
                 let a = &mut self.s.actors[*actor as usize];
                 a.plans += 1;
                 if let Some(f) = &plan.failure {
                     if a.failure.is_none() {
                         a.failure = Some(f.name().to_string());
+                        a.failure_goal = Some(goal.name().to_string());
                         a.reached = false;
                     }
                 }
@@ -383,6 +388,8 @@ impl Observer for SummaryObserver {
                 let a = &mut self.s.actors[*actor as usize];
                 a.path.push(*to);
                 a.moves += 1;
+                // Away again: only a return after its last task counts.
+                a.returned_ns = None;
             }
             Event::ExtinguishStart { .. } => {}
             Event::Extinguished { actor, cell } => {

@@ -1,7 +1,10 @@
-//! Config errors people can act on: what failed, where (file:line:col), what was expected.
+//! Config errors people can act on: what failed, where (file:line:col), which key, and what
+//! was expected — in the user's words, one line each.
 
 use std::fmt;
 use std::ops::Range;
+
+use crate::text::{excerpt, oneline};
 
 /// A scenario (or sweep) file that cannot be used, located as precisely as possible.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -10,6 +13,8 @@ pub struct ConfigError {
     pub file: String,
     /// 1-based line and column, where the fault has a place in the text.
     pub pos: Option<(usize, usize)>,
+    /// The dotted key at fault (`fire.wind.strength`, `actors.0.speed_mps`), when one is.
+    pub key: Option<String>,
     /// What is wrong, naming the key.
     pub what: String,
     /// What was expected instead.
@@ -18,18 +23,38 @@ pub struct ConfigError {
     pub hint: Option<String>,
 }
 
+impl ConfigError {
+    /// An error in `file` with nothing located yet.
+    pub fn new(file: &str, what: impl Into<String>) -> Self {
+        ConfigError {
+            file: file.to_string(),
+            pos: None,
+            key: None,
+            what: what.into(),
+            expected: None,
+            hint: None,
+        }
+    }
+
+    /// The same error with an expectation.
+    pub fn expected(mut self, e: impl Into<String>) -> Self {
+        self.expected = Some(e.into());
+        self
+    }
+}
+
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.what)?;
+        f.write_str(&oneline(&self.what))?;
         match self.pos {
-            Some((l, c)) => write!(f, " at {}:{l}:{c}", self.file)?,
-            None => write!(f, " in {}", self.file)?,
+            Some((l, c)) => write!(f, " at {}:{l}:{c}", oneline(&self.file))?,
+            None => write!(f, " in {}", oneline(&self.file))?,
         }
         if let Some(e) = &self.expected {
-            write!(f, " (expected {e})")?;
+            write!(f, " (expected {})", oneline(e))?;
         }
         if let Some(h) = &self.hint {
-            write!(f, "; {h}")?;
+            write!(f, "; {}", oneline(h))?;
         }
         Ok(())
     }
@@ -37,7 +62,10 @@ impl fmt::Display for ConfigError {
 
 /// 1-based line and column of a byte offset in `text`.
 pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
     let before = &text[..offset];
     let line = before.bytes().filter(|b| *b == b'\n').count() + 1;
     let col = before
@@ -51,9 +79,29 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Seg {
     /// A key of a table.
-    Key(&'static str),
+    Key(String),
     /// An index into an array.
     Index(usize),
+}
+
+impl From<&str> for Seg {
+    fn from(k: &str) -> Self {
+        Seg::Key(k.to_string())
+    }
+}
+
+impl From<usize> for Seg {
+    fn from(i: usize) -> Self {
+        Seg::Index(i)
+    }
+}
+
+/// Builds a key path from its pieces: `path!["actors", 0, "start"]` (an array of [`Seg`]).
+#[macro_export]
+macro_rules! path {
+    ($($seg:expr),* $(,)?) => {
+        [$($crate::error::Seg::from($seg)),*]
+    };
 }
 
 /// Renders a key path the way sweeps address keys: `actors.0.speed_mps`.
@@ -69,6 +117,16 @@ pub fn dotted(path: &[Seg]) -> String {
         }
     }
     s
+}
+
+/// Splits a dotted key into its path (numbers index arrays).
+pub fn undotted(key: &str) -> Vec<Seg> {
+    key.split('.')
+        .map(|p| match p.parse::<usize>() {
+            Ok(i) => Seg::Index(i),
+            Err(_) => Seg::Key(p.to_string()),
+        })
+        .collect()
 }
 
 /// Finds the byte span of the value at `path` in a TOML text (or of the nearest enclosing
@@ -120,6 +178,229 @@ fn descend_item(item: &toml_edit::Item, rest: &[Seg]) -> Option<Range<usize>> {
     }
 }
 
+fn within(span: Option<Range<usize>>, offset: usize) -> bool {
+    span.is_some_and(|s| s.start <= offset && offset < s.end.max(s.start + 1))
+}
+
+/// The key path of the innermost key or value of a TOML text whose span holds byte
+/// `offset` (a table header counts as its table): where a parse error points.
+pub fn path_at(text: &str, offset: usize) -> Vec<Seg> {
+    let Ok(doc) = toml_edit::ImDocument::parse(text) else {
+        return Vec::new();
+    };
+    let mut path = Vec::new();
+    table_at(doc.as_table(), offset, &mut path);
+    path
+}
+
+fn table_at(t: &toml_edit::Table, offset: usize, path: &mut Vec<Seg>) -> bool {
+    use toml_edit::Item;
+    for (k, item) in t.iter() {
+        path.push(Seg::Key(k.to_string()));
+        if within(t.key(k).and_then(|k| k.span()), offset) {
+            return true;
+        }
+        let found = match item {
+            Item::Value(v) => value_at(v, offset, path),
+            Item::Table(sub) => table_at(sub, offset, path) || within(sub.span(), offset),
+            Item::ArrayOfTables(a) => a.iter().enumerate().any(|(i, sub)| {
+                path.push(Seg::Index(i));
+                if table_at(sub, offset, path) || within(sub.span(), offset) {
+                    return true;
+                }
+                path.pop();
+                false
+            }),
+            Item::None => false,
+        };
+        if found {
+            return true;
+        }
+        path.pop();
+    }
+    false
+}
+
+fn value_at(v: &toml_edit::Value, offset: usize, path: &mut Vec<Seg>) -> bool {
+    use toml_edit::Value;
+    if !within(v.span(), offset) {
+        return false;
+    }
+    match v {
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(Seg::Index(i));
+                if value_at(x, offset, path) {
+                    return true;
+                }
+                path.pop();
+            }
+        }
+        Value::InlineTable(t) => {
+            for (k, x) in t.iter() {
+                path.push(Seg::Key(k.to_string()));
+                if within(t.key(k).and_then(|k| k.span()), offset) || value_at(x, offset, path) {
+                    return true;
+                }
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+    true
+}
+
+/// The closest option by edit distance, if it is close enough to be a likely typo.
+pub fn did_you_mean(word: &str, options: &[String]) -> Option<String> {
+    options
+        .iter()
+        .map(|o| (strsim::damerau_levenshtein(word, o), o))
+        .filter(|(d, o)| *d <= (o.len().max(word.len()) / 3).max(2))
+        .min_by(|a, b| a.0.cmp(&b.0).then_with(|| a.1.cmp(b.1)))
+        .map(|(_, o)| o.clone())
+}
+
+/// The words a serde message lists in backticks: "expected one of `a`, `b`" → [a, b].
+fn backticked(tail: &str) -> Vec<String> {
+    tail.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// What a serde type name means to someone writing the file.
+fn expected_words(expected: &str, key: &str) -> String {
+    let e = expected.trim();
+    if let Some(name) = e.strip_prefix("struct ") {
+        return match name {
+            "RawWind" => "a table like { to_deg = 90.0, strength = 0.5 }".into(),
+            "RawIgnition" => "a table like { cell = [3, 17], at_s = 0.0 }".into(),
+            "RawChange" => {
+                "a table like { cell = [5, 5], at_s = 60.0, becomes = \"blocked\" }".into()
+            }
+            _ => format!("a table [{key}]"),
+        };
+    }
+    match e {
+        "i64" | "u64" | "i32" | "u32" | "usize" | "an integer" => "a whole number".into(),
+        "f64" | "f32" | "a float" => "a number".into(),
+        "a boolean" | "bool" => "true or false".into(),
+        "a string" | "a borrowed string" => "a string in quotes".into(),
+        "an array of length 2" => "a cell [row, col]".into(),
+        "a sequence" => "a list [ … ]".into(),
+        "a map" => "a table".into(),
+        other => other.trim_matches('`').to_string(),
+    }
+}
+
+/// A value serde names as unexpected ("string \"20\"", "integer `5`") in TOML words.
+fn found_words(unexpected: &str) -> String {
+    let u = unexpected.trim();
+    let strip = |s: &str| s.trim_matches('`').to_string();
+    if let Some(v) = u.strip_prefix("string ") {
+        format!("the string {v}")
+    } else if let Some(v) = u.strip_prefix("integer ") {
+        format!("the whole number {}", strip(v))
+    } else if let Some(v) = u.strip_prefix("floating point ") {
+        format!("the number {}", strip(v))
+    } else if let Some(v) = u.strip_prefix("boolean ") {
+        strip(v)
+    } else {
+        match u {
+            "sequence" => "a list".into(),
+            "map" => "a table".into(),
+            other => other.to_string(),
+        }
+    }
+}
+
+/// Turns a toml/serde error into a located one-line [`ConfigError`] naming the full dotted
+/// key, in the user's words, with a did-you-mean.
+pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
+    let offset = e.span().map(|s| s.start);
+    let pos = offset.map(|o| line_col(text, o));
+    let mut path = offset.map(|o| path_at(text, o)).unwrap_or_default();
+    let msg = oneline(e.message().trim());
+    let mut err = ConfigError {
+        pos,
+        ..ConfigError::new(file, msg.clone())
+    };
+    // serde: "unknown field `obstacle`, expected one of `rows`, `cols`" / "expected `rows`"
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some((key, tail)) = rest.split_once('`') {
+            if path.last() != Some(&Seg::Key(key.to_string())) {
+                path.push(Seg::Key(key.to_string()));
+            }
+            let options = backticked(tail);
+            let full = dotted(&path);
+            err.what = format!("unknown key '{}'", excerpt(&full, 80));
+            if !options.is_empty() {
+                err.expected = Some(format!("one of: {}", options.join(", ")));
+            }
+            if let Some(best) = did_you_mean(key, &options) {
+                err.hint = Some(format!("did you mean '{best}'?"));
+            }
+            err.key = Some(full);
+        }
+    } else if let Some(rest) = msg.strip_prefix("unknown variant `") {
+        if let Some((val, tail)) = rest.split_once('`') {
+            let options = backticked(tail);
+            let full = dotted(&path);
+            err.what = if full.is_empty() {
+                format!("unknown value \"{}\"", excerpt(val, 40))
+            } else {
+                format!("unknown value \"{}\" for '{full}'", excerpt(val, 40))
+            };
+            err.expected = Some(format!("one of: {}", options.join(", ")));
+            if let Some(best) = did_you_mean(val, &options) {
+                err.hint = Some(format!("did you mean \"{best}\"?"));
+            }
+            err.key = (!full.is_empty()).then_some(full);
+        }
+    } else if let Some(rest) = msg.strip_prefix("invalid type: ") {
+        let (found, expected) = rest.split_once(", expected ").unwrap_or((rest, ""));
+        let full = dotted(&path);
+        err.what = if full.is_empty() {
+            format!("invalid value: {}", found_words(found))
+        } else {
+            format!("invalid value for '{full}': {}", found_words(found))
+        };
+        if !expected.is_empty() {
+            err.expected = Some(expected_words(expected, &full));
+        }
+        err.key = (!full.is_empty()).then_some(full);
+    } else if let Some(rest) = msg.strip_prefix("invalid length ") {
+        let full = dotted(&path);
+        let (n, expected) = rest.split_once(", expected ").unwrap_or((rest, ""));
+        err.what = format!("invalid value for '{full}': a list of {n} entries");
+        if !expected.is_empty() {
+            err.expected = Some(expected_words(expected, &full));
+        }
+        err.key = (!full.is_empty()).then_some(full);
+    } else if let Some(field) = msg
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split_once('`'))
+        .map(|(f, _)| f.to_string())
+    {
+        let full = dotted(&path);
+        err.what = if full.is_empty() {
+            format!("missing key '{field}'")
+        } else {
+            format!("missing key '{field}' in '{full}'")
+        };
+        err.key = Some(if full.is_empty() {
+            field
+        } else {
+            format!("{full}.{field}")
+        });
+    } else if let Some((what, exp)) = msg.split_once(", expected ") {
+        err.what = what.to_string();
+        err.expected = Some(exp.to_string());
+    }
+    err
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,14 +417,25 @@ mod tests {
     fn locates_nested_values() {
         let t = "[grid]\nrows = 5\nobstacles = [[1, 2], [3, 4]]\n\n[[actors]]\nspeed_mps = 1\n\n[[actors]]\nspeed_mps = -1\n";
         let at = |p: &[Seg]| line_col(t, locate(t, p).expect("found").start);
-        assert_eq!(at(&[Seg::Key("grid"), Seg::Key("rows")]), (2, 8));
-        assert_eq!(
-            at(&[Seg::Key("grid"), Seg::Key("obstacles"), Seg::Index(1)]),
-            (3, 22)
-        );
-        assert_eq!(
-            at(&[Seg::Key("actors"), Seg::Index(1), Seg::Key("speed_mps")]),
-            (9, 13)
-        );
+        assert_eq!(at(&path!["grid", "rows"]), (2, 8));
+        assert_eq!(at(&path!["grid", "obstacles", 1]), (3, 22));
+        assert_eq!(at(&path!["actors", 1, "speed_mps"]), (9, 13));
+    }
+
+    #[test]
+    fn the_path_at_an_offset_names_the_innermost_key() {
+        let t = "[grid]\nrows = 5\n[fire]\nwind = { to_deg = 1, strenght = 2 }\n[[actors]]\n[[actors]]\nspeed = 3\n";
+        let at = |needle: &str| dotted(&path_at(t, t.find(needle).expect("in text")));
+        assert_eq!(at("rows"), "grid.rows");
+        assert_eq!(at("strenght"), "fire.wind.strenght");
+        assert_eq!(at("2 }"), "fire.wind.strenght");
+        assert_eq!(at("speed"), "actors.1.speed");
+    }
+
+    #[test]
+    fn dotted_and_undotted_round_trip() {
+        let p = undotted("actors.0.speed_mps");
+        assert_eq!(p, path!["actors", 0, "speed_mps"]);
+        assert_eq!(dotted(&p), "actors.0.speed_mps");
     }
 }

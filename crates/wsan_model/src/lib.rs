@@ -1,11 +1,15 @@
 //! The world wsan simulates, as plain data: the grid and its obstacles, the scenario file
-//! and its validation, Moving AI maps, and virtual time. Pure: no I/O, no async.
+//! and its validation, Moving AI maps, virtual time, and the work and memory a run will
+//! need. Pure: no I/O, no async.
 //!
+//! - [`budget`]: the memory and work a run will need, and the budget it must fit.
 //! - [`cell`]: [`Cell`] in the paper's 1-based `[row, col]`, and the [`Grid`].
-//! - [`scenario`]: the SPEC §7 TOML file, parsed into a validated [`Scenario`].
+//! - [`scenario`]: the scenario file, parsed into a validated [`Scenario`].
 //! - [`movingai`]: `.map` and `.map.scen` files of the Moving AI benchmarks.
-//! - [`time`]: [`SimTime`] nanoseconds and the one rounding rule from seconds.
-//! - [`error`]: [`ConfigError`], located by file, line and column.
+//! - [`time`]: [`SimTime`] nanoseconds, the one rounding rule from seconds, the clock's range.
+//! - [`error`]: [`ConfigError`], located by file, line, column and dotted key.
+//! - [`stats`]: mean, standard deviation and the Student-t interval of some numbers.
+//! - [`text`]: escaping what reaches a terminal (control characters, long excerpts).
 //!
 //! ```
 //! use wsan_model::{Cell, Scenario};
@@ -16,10 +20,13 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod cell;
 pub mod error;
 pub mod movingai;
 pub mod scenario;
+pub mod stats;
+pub mod text;
 pub mod time;
 
 pub use cell::{Cell, Grid, MAX_CELLS};

@@ -7,6 +7,7 @@
 use std::fmt;
 
 use crate::cell::{Cell, Grid, MAX_CELLS};
+use crate::text::excerpt;
 
 /// A `.map` or `.scen` text that could not be read, with the 1-based line (and column) at fault.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -71,7 +72,11 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
             _ => Err(err(
                 n,
                 Some(1),
-                format!("bad header: expected '{want} …', found '{line}'"),
+                // The line itself is not quoted: a file named by mistake may hold anything.
+                format!(
+                    "bad header: expected a line '{want} …', found {} characters of something else",
+                    line.chars().count()
+                ),
             )),
         }
     };
@@ -80,7 +85,10 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
         return Err(err(
             n,
             Some(6),
-            format!("bad header: expected 'type octile', found 'type {kind}'"),
+            format!(
+                "bad header: expected 'type octile', found 'type {}'",
+                excerpt(&kind, 12)
+            ),
         ));
     }
     let dim = |(n, v): (usize, String), what: &str| -> Result<u32, MapError> {
@@ -88,7 +96,10 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
             err(
                 n,
                 None,
-                format!("bad header: {what} must be a whole number of at least 1, found '{v}'"),
+                format!(
+                    "bad header: {what} must be a whole number of at least 1, found '{}'",
+                    excerpt(&v, 12)
+                ),
             )
         })
     };
@@ -144,8 +155,8 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
                     n,
                     Some(x + 1),
                     format!(
-                        "unknown terrain {:?} (expected one of . G S @ O T W)",
-                        ch as char
+                        "unknown terrain '{}' (expected one of . G S @ O T W)",
+                        excerpt(&char::from(ch).to_string(), 4)
                     ),
                 )
             })?;
@@ -155,11 +166,11 @@ pub fn parse_map(text: &str) -> Result<MovingAiMap, MapError> {
             terrain.push(ch);
         }
     }
-    if let Some((n, line)) = lines.find(|(_, l)| !l.trim().is_empty()) {
+    if let Some((n, _)) = lines.find(|(_, l)| !l.trim().is_empty()) {
         return Err(err(
             n,
             Some(1),
-            format!("map has more rows than its height {height}: '{line}'"),
+            format!("map has more rows than its height {height}"),
         ));
     }
     Ok(MovingAiMap { grid, terrain })
@@ -204,13 +215,21 @@ pub fn parse_scen(text: &str) -> Result<Vec<ScenEntry>, MapError> {
                 err(
                     n,
                     None,
-                    format!("field {} is not a whole number: '{}'", k + 1, f[k]),
+                    format!(
+                        "field {} is not a whole number: '{}'",
+                        k + 1,
+                        excerpt(f[k], 24)
+                    ),
                 )
             })
         };
-        let optimal: f64 = f[8]
-            .parse()
-            .map_err(|_| err(n, None, format!("field 9 is not a number: '{}'", f[8])))?;
+        let optimal: f64 = f[8].parse().map_err(|_| {
+            err(
+                n,
+                None,
+                format!("field 9 is not a number: '{}'", excerpt(f[8], 24)),
+            )
+        })?;
         out.push(ScenEntry {
             bucket: num(0)?,
             map: f[1].to_string(),
@@ -260,7 +279,7 @@ mod tests {
             (
                 "type octile\nheight 1\nwidth 1\nmop\n.\n",
                 4,
-                "expected 'map",
+                "expected a line 'map",
             ),
             (
                 "type octile\nheight 3\nwidth 2\nmap\n..\n..\n",

@@ -60,7 +60,10 @@ pub fn stat(xs: &[f64]) -> Option<Stat> {
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
         let sd = var.sqrt();
         let half = t95(n - 1) * sd / (n as f64).sqrt();
-        (Some(round(sd)), Some([round(mean - half), round(mean + half)]))
+        (
+            Some(round(sd)),
+            Some([round(mean - half), round(mean + half)]),
+        )
     } else {
         (None, None)
     };

@@ -1,4 +1,4 @@
-//! The paper's eight directions, numbered anticlockwise from up-right (SPEC §2).
+//! The paper's eight directions, numbered anticlockwise from up-right.
 
 use wsan_model::Cell;
 

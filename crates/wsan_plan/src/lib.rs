@@ -1,6 +1,6 @@
 //! Planners for the actor, behind one [`Planner`] trait.
 //!
-//! - [`paper`]: the paper's incremental rule (SPEC §2): move in the [`Direction`] of the
+//! - [`paper`]: the paper's incremental rule: move in the [`Direction`] of the
 //!   goal, else search anticlockwise for the first free neighbour; fails with a livelock
 //!   naming the cycle, or with no free neighbour.
 //! - [`astar`]: optimal 8-connected octile paths, with or without corner cutting.
@@ -46,7 +46,7 @@ pub enum Failure {
 }
 
 impl Failure {
-    /// The SPEC §5 name: `livelock`, `no-free-neighbour`, `unreachable`.
+    /// The name in plans and summaries: `livelock`, `no-free-neighbour`, `unreachable`.
     pub fn name(&self) -> &'static str {
         match self {
             Failure::Livelock { .. } => "livelock",

@@ -1,4 +1,4 @@
-//! The paper's incremental planner, exactly as SPEC §2 fixes it (errata corrected).
+//! The paper's incremental planner, with the errata of its printed text corrected (see the README).
 
 use std::collections::HashMap;
 

@@ -13,10 +13,10 @@
 //! use wsan_trace::{read, record_run, RunMeta};
 //! let text = "[grid]\nrows = 4\ncols = 4\n[fire]\nignitions = [{ cell = [1, 1] }]\n";
 //! let scn = Scenario::from_toml_str(text, "demo.toml")?;
-//! let meta = RunMeta::new(text, "demo.toml", &scn, 7);
+//! let meta = RunMeta::new(text, "demo.toml", &scn);
 //! let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
 //! let trace = read(&out.into_inner())?;
-//! assert_eq!(trace.meta.seed, 7);
+//! assert_eq!(trace.meta.seed, 0);
 //! assert!(wsan_trace::verify(&trace)?.is_none());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -30,13 +30,13 @@ pub mod topics;
 pub mod verify;
 pub mod view;
 
-pub use reader::{read, read_topics, Trace, TraceMessage};
+pub use reader::{read, read_file, read_file_topics, read_topics, Trace, TraceFile, TraceMessage};
 pub use recorder::{
-    record_run, record_to_file, write_messages, Recorder, RunMeta, FORMAT_VERSION,
-    LOG_TIME_OFFSET_NS,
+    record_run, record_to_file, run_into, write_messages, McapSink, Recorder, RunMeta, Sink,
+    FORMAT_VERSION, LOG_TIME_OFFSET_NS,
 };
 pub use topics::Topic;
-pub use verify::{verify, Mismatch};
+pub use verify::{verify, verify_file, Mismatch};
 
 /// Why a trace could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -96,6 +96,13 @@ pub enum TraceError {
     /// The file system failed.
     #[error("cannot write the trace: {0}")]
     Io(String),
+    /// The file cannot be read as a trace: missing, not a regular file, a `.partial` left
+    /// by an interrupted run, or unreadable.
+    #[error("{reason}")]
+    File {
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
 impl From<mcap::McapError> for TraceError {

@@ -30,7 +30,8 @@ pub const RUN_METADATA: &str = "wsan.run";
 pub struct RunMeta {
     /// The scenario text, byte for byte.
     pub scenario: String,
-    /// The scenario's path as the user gave it.
+    /// The scenario file's name (without its folders, so the trace's bytes do not depend on
+    /// where it lay or how its path was typed).
     pub scenario_path: String,
     /// The seed of the run.
     pub seed: u64,
@@ -43,8 +44,8 @@ pub struct RunMeta {
 }
 
 impl RunMeta {
-    /// The metadata of a run of `scn` (parsed from `text` at `path`) with `seed`.
-    pub fn new(text: &str, path: &str, scn: &Scenario, seed: u64) -> Self {
+    /// The metadata of a run of `scn` (parsed from `text` at `path`, with its seed).
+    pub fn new(text: &str, path: &str, scn: &Scenario) -> Self {
         let mut files = BTreeMap::new();
         if let Some(m) = &scn.map {
             files.insert(m.path.clone(), m.text.clone());
@@ -56,8 +57,8 @@ impl RunMeta {
         }
         Self {
             scenario: text.to_string(),
-            scenario_path: path.to_string(),
-            seed,
+            scenario_path: file_name(path),
+            seed: scn.seed,
             files,
             wsan_version: env!("CARGO_PKG_VERSION").to_string(),
             format_version: FORMAT_VERSION,
@@ -79,16 +80,27 @@ impl RunMeta {
         m
     }
 
-    /// Parses the scenario again, its files served from the trace.
+    /// Parses the scenario again, its files served from the trace, with the trace's seed.
     pub fn scenario(&self) -> Result<Scenario, wsan_model::ConfigError> {
         let mut load = |p: &str| {
-            self.files
-                .get(p)
-                .cloned()
-                .ok_or_else(|| format!("'{p}' is not stored in the trace"))
+            self.files.get(p).cloned().ok_or_else(|| {
+                format!(
+                    "'{}' is not stored in the trace",
+                    wsan_model::text::oneline(p)
+                )
+            })
         };
-        Scenario::from_toml_str_with(&self.scenario, &self.scenario_path, &mut load)
+        let mut scn = Scenario::from_toml_str_with(&self.scenario, &self.scenario_path, &mut load)?;
+        scn.seed = self.seed;
+        Ok(scn)
     }
+}
+
+/// The last component of a path as typed (`configs/paper.toml` → `paper.toml`).
+pub fn file_name(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_name()
+        .map_or_else(|| path.to_string(), |n| n.to_string_lossy().into_owned())
 }
 
 /// Opens an MCAP writer with the pinned options (library string, chunk size, zstd level 1
@@ -211,11 +223,54 @@ impl<W: Write + Seek + Send + 'static> Pipe<W> {
     }
 }
 
-/// Writes a run as MCAP. Use it as an observer, then call [`Recorder::finish`].
-pub struct Recorder<W: Write + Seek + Send + 'static> {
+/// Where a recorder's messages go: an MCAP file ([`McapSink`]), or a comparison with a
+/// recorded trace (`verify`).
+pub trait Sink {
+    /// Takes one message; false if the sink can take no more (its reason comes with
+    /// [`Sink`]'s own finishing).
+    fn push(&mut self, topic: Topic, time_ns: SimTime, data: &[u8]) -> bool;
+}
+
+/// Writes messages into an MCAP file, with the pinned options, on a thread of its own.
+pub struct McapSink<W: Write + Seek + Send + 'static> {
     pipe: Pipe<W>,
     channels: Vec<u16>,
     seqs: Vec<u32>,
+}
+
+impl<W: Write + Seek + Send + 'static> McapSink<W> {
+    /// Starts a trace in `out`: header, the `wsan.run` metadata, schemas and channels.
+    pub fn new(out: W, meta: &RunMeta) -> Result<Self, TraceError> {
+        let (writer, channels) = open(out, meta)?;
+        Ok(McapSink {
+            pipe: Pipe::new(writer)?,
+            channels,
+            seqs: vec![0; Topic::ALL.len()],
+        })
+    }
+
+    /// Writes out what is left and the file's summary; returns the output.
+    pub fn finish(self) -> Result<W, TraceError> {
+        let mut writer = self.pipe.finish()?;
+        writer.finish()?;
+        Ok(writer.into_inner())
+    }
+}
+
+impl<W: Write + Seek + Send + 'static> Sink for McapSink<W> {
+    fn push(&mut self, topic: Topic, time_ns: SimTime, data: &[u8]) -> bool {
+        let i = topic.index();
+        let seq = self.seqs[i];
+        self.seqs[i] = seq.wrapping_add(1);
+        self.pipe
+            .push(self.channels[i], seq, time_ns + LOG_TIME_OFFSET_NS, data)
+    }
+}
+
+/// Turns a run's events into its trace's messages, for a [`Sink`]. Use it as an observer,
+/// then call [`Recorder::finish`].
+pub struct Recorder<S: Sink> {
+    sink: S,
     detail: TraceDetail,
     frame_ns: SimTime,
     buf: Vec<u8>,
@@ -226,19 +281,16 @@ pub struct Recorder<W: Write + Seek + Send + 'static> {
     cell_size_m: f64,
     dirty_since: Option<SimTime>,
     last_t: SimTime,
-    error: Option<TraceError>,
+    stopped: bool,
     messages: u64,
 }
 
-impl<W: Write + Seek + Send + 'static> Recorder<W> {
-    /// Starts a trace: header, the `wsan.run` metadata, schemas and channels.
-    pub fn new(out: W, meta: &RunMeta, scn: &Scenario) -> Result<Self, TraceError> {
-        let (writer, channels) = open(out, meta)?;
+impl<S: Sink> Recorder<S> {
+    /// A recorder of a run of `scn` into `sink`.
+    pub fn new(sink: S, scn: &Scenario) -> Self {
         let g = &scn.grid;
-        Ok(Self {
-            pipe: Pipe::new(writer)?,
-            channels,
-            seqs: vec![0; Topic::ALL.len()],
+        Self {
+            sink,
             detail: scn.trace.detail,
             frame_ns: scn.trace.frame_interval_ns,
             buf: Vec::with_capacity(256),
@@ -253,24 +305,18 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
             cell_size_m: scn.cell_size_m,
             dirty_since: None,
             last_t: 0,
-            error: None,
+            stopped: false,
             messages: 0,
-        })
+        }
     }
 
     fn write(&mut self, topic: Topic, t: SimTime, data: &[u8]) {
-        if self.error.is_some() {
+        if self.stopped {
             return;
         }
-        let i = topic.index();
-        let seq = self.seqs[i];
-        self.seqs[i] = seq.wrapping_add(1);
         self.messages += 1;
-        if !self
-            .pipe
-            .push(self.channels[i], seq, t + LOG_TIME_OFFSET_NS, data)
-        {
-            self.error = Some(TraceError::Write("the trace writer stopped".into()));
+        if !self.sink.push(topic, t, data) {
+            self.stopped = true;
         }
     }
 
@@ -283,24 +329,24 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
     }
 
     /// Ends the trace with the run summary and returns the writer and the message count.
-    pub fn finish(mut self, summary: &Summary) -> Result<(W, u64), TraceError> {
+    /// Ends the trace with the run summary; returns the sink (to finish it: a sink that
+    /// stopped says why there) and the number of messages.
+    pub fn finish(mut self, summary: &Summary) -> (S, u64) {
         let t = self.last_t.max(summary.end_ns);
         if self.dirty_since.is_some() {
             self.frame(t);
         }
-        let json = serde_json::to_vec(summary).map_err(|e| TraceError::Write(e.to_string()))?;
-        self.write(Topic::Summary, t, &json);
-        // The writer's own error, if it stopped, says more than "it stopped".
-        let mut writer = self.pipe.finish()?;
-        if let Some(e) = self.error.take() {
-            return Err(e);
+        match serde_json::to_vec(summary) {
+            Ok(json) => self.write(Topic::Summary, t, &json),
+            // A summary is plain data; should it ever fail, the trace lacks its last message
+            // and every reader refuses it.
+            Err(_) => self.stopped = true,
         }
-        writer.finish()?;
-        Ok((writer.into_inner(), self.messages))
+        (self.sink, self.messages)
     }
 }
 
-impl<W: Write + Seek + Send + 'static> Observer for Recorder<W> {
+impl<S: Sink> Observer for Recorder<S> {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         let mut bits = vec![0u8; fuel.len().div_ceil(8)];
         for (i, f) in fuel.iter().enumerate() {
@@ -340,7 +386,7 @@ impl<W: Write + Seek + Send + 'static> Observer for Recorder<W> {
         };
         match serde_json::to_vec(&start) {
             Ok(json) => self.write(Topic::Start, 0, &json),
-            Err(e) => self.error = Some(TraceError::Write(e.to_string())),
+            Err(_) => self.stopped = true,
         }
         self.view = Some(ViewState::new(
             layout,
@@ -395,13 +441,20 @@ pub fn record_run<W: Write + Seek + Send + 'static>(
     meta: &RunMeta,
     out: W,
 ) -> Result<(Summary, W, u64), TraceError> {
-    let mut rec = Recorder::new(out, meta, scn)?;
-    let mut sum = SummaryObserver::new(scn, meta.seed);
-    wsan_kernel::run(scn, meta.seed, &mut Tee(&mut sum, &mut rec))
+    let (summary, sink, n) = run_into(scn, McapSink::new(out, meta)?)?;
+    Ok((summary, sink.finish()?, n))
+}
+
+/// Runs `scn`, its trace's messages going to `sink`; returns the summary, the sink and the
+/// number of messages.
+pub fn run_into<S: Sink>(scn: &Scenario, sink: S) -> Result<(Summary, S, u64), TraceError> {
+    let mut rec = Recorder::new(sink, scn);
+    let mut sum = SummaryObserver::new(scn);
+    wsan_kernel::run(scn, &mut Tee(&mut sum, &mut rec))
         .map_err(|e| TraceError::Write(e.to_string()))?;
     let summary = sum.finish();
-    let (w, n) = rec.finish(&summary)?;
-    Ok((summary, w, n))
+    let (sink, n) = rec.finish(&summary);
+    Ok((summary, sink, n))
 }
 
 /// Records a run into `path` safely: written to `path.partial`, flushed and synced, then
@@ -491,7 +544,7 @@ mod tests {
     #[test]
     fn a_writer_failure_midway_is_reported_not_lost() {
         let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
-        let meta = RunMeta::new(FLOOD, "flood.toml", &scn, 1);
+        let meta = RunMeta::new(FLOOD, "flood.toml", &scn);
         let out = Full {
             inner: Cursor::new(Vec::new()),
             limit: 40_000,
@@ -505,7 +558,7 @@ mod tests {
     #[test]
     fn the_writer_thread_writes_what_inline_writing_would() {
         let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
-        let meta = RunMeta::new(FLOOD, "flood.toml", &scn, 1);
+        let meta = RunMeta::new(FLOOD, "flood.toml", &scn);
         let (_, out, n) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
         let trace = crate::read(&out.into_inner()).expect("reads");
         assert_eq!(trace.messages.len() as u64, n);

@@ -242,24 +242,46 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
 
 /// The timeline lines the filter shows, after checking that every message parses.
 pub fn timeline(trace: &Trace, filter: &Filter) -> Result<Vec<String>, TraceError> {
-    let s = start(trace)?;
-    let layout = Layout {
-        rows: s.rows,
-        cols: s.cols,
-        actors: s.actors.len() as u32,
-    };
     let mut out = Vec::new();
-    for m in &trace.messages {
-        let line = describe(&layout, m)?;
-        if filter.shows(m) {
-            out.push(format!(
+    each_line(trace.messages.iter().cloned().map(Ok), filter, |l| {
+        out.push(l)
+    })?;
+    Ok(out)
+}
+
+/// Calls `f` with each timeline line the filter shows, as the messages stream by; every
+/// message is parsed, shown or not.
+pub fn each_line(
+    messages: impl Iterator<Item = Result<TraceMessage, TraceError>>,
+    filter: &Filter,
+    mut f: impl FnMut(String),
+) -> Result<(), TraceError> {
+    let mut layout: Option<Layout> = None;
+    for m in messages {
+        let m = m?;
+        let l = match layout {
+            Some(l) => l,
+            None => {
+                let s: RunStart = parse(&m)?;
+                let l = Layout {
+                    rows: s.rows,
+                    cols: s.cols,
+                    actors: s.actors.len() as u32,
+                };
+                layout = Some(l);
+                l
+            }
+        };
+        let line = describe(&l, &m)?;
+        if filter.shows(&m) {
+            f(format!(
                 "{:>14.6} s  {:<24}  {line}",
                 m.time_ns as f64 / 1e9,
                 m.topic.name()
             ));
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The stored summary, parsed.

@@ -1,9 +1,14 @@
-//! Verifying a trace: re-run its stored scenario and seed, compare message by message.
+//! Verifying a trace: re-run its stored scenario and seed, and compare the messages the run
+//! makes with the recorded ones as both stream by — neither is ever held whole, so memory
+//! is the run's own plus one chunk of the file.
 
 use std::fmt;
 
-use crate::reader::{read, Trace};
-use crate::recorder::{record_run, RunMeta};
+use wsan_model::SimTime;
+
+use crate::reader::{Messages, Trace, TraceFile, TraceMessage};
+use crate::recorder::{run_into, Sink};
+use crate::topics::Topic;
 use crate::TraceError;
 
 /// The first place a re-run differs from the recording.
@@ -24,13 +29,17 @@ pub struct Mismatch {
 fn clip(s: &str) -> String {
     const MAX: usize = 200;
     if s.len() <= MAX {
-        s.to_string()
+        wsan_model::text::oneline(s)
     } else {
         let mut end = MAX;
         while !s.is_char_boundary(end) {
             end -= 1;
         }
-        format!("{}… ({} bytes)", &s[..end], s.len())
+        format!(
+            "{}… ({} bytes)",
+            wsan_model::text::oneline(&s[..end]),
+            s.len()
+        )
     }
 }
 
@@ -52,39 +61,133 @@ impl fmt::Display for Mismatch {
     }
 }
 
+fn text(d: &[u8]) -> String {
+    String::from_utf8_lossy(d).into_owned()
+}
+
+fn mismatch(
+    index: usize,
+    recorded: Option<&TraceMessage>,
+    rerun: Option<(Topic, SimTime, &[u8])>,
+) -> Mismatch {
+    let (topic, time_ns) = match (recorded, rerun) {
+        (Some(m), _) => (m.topic, m.time_ns),
+        (None, Some((t, ns, _))) => (t, ns),
+        (None, None) => (Topic::Summary, 0),
+    };
+    Mismatch {
+        index,
+        topic: topic.name(),
+        time_ns,
+        recorded: recorded.map(|m| format!("{} ns {}", m.time_ns, text(&m.data))),
+        rerun: rerun.map(|(t, ns, d)| format!("{ns} ns {} {}", t.name(), text(d))),
+    }
+}
+
+/// A sink that compares each message of a re-run with the next recorded one.
+struct Compare<I: Iterator<Item = Result<TraceMessage, TraceError>>> {
+    recorded: I,
+    index: usize,
+    found: Option<Mismatch>,
+    error: Option<TraceError>,
+}
+
+impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Sink for Compare<I> {
+    fn push(&mut self, topic: Topic, time_ns: SimTime, data: &[u8]) -> bool {
+        if self.found.is_some() || self.error.is_some() {
+            return false;
+        }
+        let i = self.index;
+        self.index += 1;
+        match self.recorded.next() {
+            Some(Ok(m)) if m.topic == topic && m.time_ns == time_ns && m.data == data => true,
+            Some(Ok(m)) => {
+                self.found = Some(mismatch(i, Some(&m), Some((topic, time_ns, data))));
+                false
+            }
+            Some(Err(e)) => {
+                self.error = Some(e);
+                false
+            }
+            None => {
+                self.found = Some(mismatch(i, None, Some((topic, time_ns, data))));
+                false
+            }
+        }
+    }
+}
+
+impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Compare<I> {
+    /// The outcome once the re-run has ended: the recording must end too.
+    fn finish(mut self) -> Result<Option<Mismatch>, TraceError> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        if let Some(m) = self.found {
+            // A corrupt file beyond the first difference still says so.
+            for rest in self.recorded.by_ref() {
+                rest?;
+            }
+            return Ok(Some(m));
+        }
+        match self.recorded.next() {
+            None => Ok(None),
+            Some(Ok(m)) => Ok(Some(mismatch(self.index, Some(&m), None))),
+            Some(Err(e)) => Err(e),
+        }
+    }
+}
+
+fn compare_with<I: Iterator<Item = Result<TraceMessage, TraceError>>>(
+    meta: &crate::RunMeta,
+    recorded: I,
+) -> Result<Option<Mismatch>, TraceError> {
+    let scn = meta.scenario()?;
+    let sink = Compare {
+        recorded,
+        index: 0,
+        found: None,
+        error: None,
+    };
+    let (_, sink, _) = run_into(&scn, sink)?;
+    sink.finish()
+}
+
+/// Re-runs a trace file's scenario and seed and compares as both stream: `None` when every
+/// message matches. A corrupt file is an error, wherever the corruption lies.
+pub fn verify_file(file: &mut TraceFile) -> Result<Option<Mismatch>, TraceError> {
+    let meta = file.meta().clone();
+    let messages: Messages<'_> = file.messages();
+    compare_with(&meta, messages)
+}
+
+/// Compares a trace held in memory with a fresh run: `None` when every message matches.
+pub fn verify(trace: &Trace) -> Result<Option<Mismatch>, TraceError> {
+    compare_with(&trace.meta, trace.messages.iter().cloned().map(Ok))
+}
+
 /// Re-runs the trace's scenario and seed and returns the trace it writes now.
 pub fn rerun(trace: &Trace) -> Result<Trace, TraceError> {
     let scn = trace.meta.scenario()?;
-    let meta = RunMeta {
+    let meta = crate::RunMeta {
         wsan_version: env!("CARGO_PKG_VERSION").to_string(),
         ..trace.meta.clone()
     };
-    let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
-    read(&out.into_inner())
-}
-
-/// Compares a trace with a fresh run: `None` when every message matches.
-pub fn verify(trace: &Trace) -> Result<Option<Mismatch>, TraceError> {
-    let now = rerun(trace)?;
-    Ok(first_difference(trace, &now))
+    let (_, out, _) = crate::record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
+    crate::read(&out.into_inner())
 }
 
 /// The first message where two traces differ (time, topic or content).
 pub fn first_difference(a: &Trace, b: &Trace) -> Option<Mismatch> {
-    let text = |d: &[u8]| String::from_utf8_lossy(d).into_owned();
     for i in 0..a.messages.len().max(b.messages.len()) {
         match (a.messages.get(i), b.messages.get(i)) {
             (Some(x), Some(y)) if x == y => {}
             (x, y) => {
-                let first = x.or(y)?;
-                return Some(Mismatch {
-                    index: i,
-                    topic: first.topic.name(),
-                    time_ns: first.time_ns,
-                    recorded: x.map(|m| format!("{} ns {}", m.time_ns, text(&m.data))),
-                    rerun: y
-                        .map(|m| format!("{} ns {} {}", m.time_ns, m.topic.name(), text(&m.data))),
-                });
+                return Some(mismatch(
+                    i,
+                    x,
+                    y.map(|m| (m.topic, m.time_ns, m.data.as_slice())),
+                ));
             }
         }
     }

@@ -27,8 +27,27 @@ pub mod colour {
     pub const OBSTACLE: [u8; 4] = [255, 215, 0, 255];
     /// An actor (the paper's green oval).
     pub const ACTOR: [u8; 4] = [0, 200, 0, 255];
-    /// A planned path (the paper's cyan line).
+    /// A planned path (the paper's cyan line), actor 0's.
     pub const PATH: [u8; 4] = [0, 255, 255, 255];
+    /// The paths of actors 1, 2, … in turn: the Okabe–Ito colours that a colour-blind eye
+    /// still tells apart, without the yellow of obstacles and the vermillion of fire.
+    pub const OTHER_PATHS: [[u8; 4]; 6] = [
+        [204, 121, 167, 255],
+        [0, 114, 178, 255],
+        [230, 159, 0, 255],
+        [0, 0, 0, 255],
+        [86, 180, 233, 255],
+        [0, 158, 115, 255],
+    ];
+
+    /// The colour of actor `a`'s path: cyan for the first (the paper has one actor), then
+    /// [`OTHER_PATHS`] in turn.
+    pub fn path(a: usize) -> [u8; 4] {
+        match a {
+            0 => PATH,
+            _ => OTHER_PATHS[(a - 1) % OTHER_PATHS.len()],
+        }
+    }
     /// Darkening factor (out of 256) of a cell whose sensor died.
     pub const DEAD_SHADE: u16 = 140;
 }
@@ -300,8 +319,11 @@ impl ViewState {
             return colour::ACTOR;
         }
         let i = self.idx(c);
-        if self.cells[i] != CellState::Burning && self.paths.iter().any(|p| p.contains(&c)) {
-            self.shaded(i, colour::PATH)
+        if let Some(a) = (self.cells[i] != CellState::Burning)
+            .then(|| self.paths.iter().rposition(|p| p.contains(&c)))
+            .flatten()
+        {
+            self.shaded(i, colour::path(a))
         } else {
             self.shaded(i, self.base(i))
         }
@@ -340,11 +362,13 @@ pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
             data[k..k + 4].copy_from_slice(&v.shaded(i, v.base(i)));
         }
     }
-    for c in v.paths.iter().flatten() {
-        let i = v.idx(*c);
-        if v.cells[i] != CellState::Burning {
-            let k = at(*c);
-            data[k..k + 4].copy_from_slice(&v.shaded(i, colour::PATH));
+    for (a, path) in v.paths.iter().enumerate() {
+        for c in path {
+            let i = v.idx(*c);
+            if v.cells[i] != CellState::Burning {
+                let k = at(*c);
+                data[k..k + 4].copy_from_slice(&v.shaded(i, colour::path(a)));
+            }
         }
     }
     for c in &v.actors {
@@ -427,7 +451,7 @@ pub fn scene_message(v: &ViewState, t: SimTime) -> Vec<u8> {
         p.insert(
             "lines".into(),
             json!([{"type": 0, "pose": pose(0.0, 0.0, 0.0), "thickness": 0.15 * l, "scale_invariant": false,
-                     "points": points, "color": rgba(colour::PATH), "colors": [], "indices": []}]),
+                     "points": points, "color": rgba(colour::path(i)), "colors": [], "indices": []}]),
         );
         entities.push(Value::Object(p));
     }

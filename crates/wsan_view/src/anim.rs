@@ -109,7 +109,7 @@ pub fn gif(
     let end = story.end_ns();
     let plan = anim.plan(end)?;
     let (rows, cols) = (story.layout().rows, story.layout().cols);
-    let geo = Geometry::new(rows, cols, anim.size);
+    let geo = Geometry::for_run(rows, cols, anim.size, story.layout().actors.len());
     let (w, h) = (geo.width as u16, geo.height as u16);
     let mut out = Vec::new();
     {

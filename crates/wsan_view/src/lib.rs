@@ -13,7 +13,7 @@
 //! use wsan_view::{render, Format, RenderOptions};
 //! let text = "[grid]\nrows = 6\ncols = 6\nobstacles = [[2, 3]]\n[fire]\nignitions = [{ cell = [1, 5] }]\n";
 //! let scn = Scenario::from_toml_str(text, "demo.toml")?;
-//! let meta = RunMeta::new(text, "demo.toml", &scn, 1);
+//! let meta = RunMeta::new(text, "demo.toml", &scn);
 //! let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
 //! let trace = read(&out.into_inner())?;
 //! let png = render(&trace, Format::Png, &RenderOptions { size: Some(200), ..RenderOptions::default() })?;
@@ -151,6 +151,7 @@ fn size(opts: &RenderOptions, default: u32, max: u32) -> Result<u32, ViewError> 
 pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Rendered, ViewError> {
     let mut story = story::Story::new(trace)?;
     let (rows, cols) = (story.layout().rows, story.layout().cols);
+    let actors = story.layout().actors.len();
     let caption = caption(trace, rows, cols);
     let end = story.end_ns();
     if format == Format::Gif {
@@ -160,7 +161,7 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             max_frames: opts.max_frames.unwrap_or(anim::DEFAULT_MAX_FRAMES),
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
         };
-        let geo = picture::Geometry::new(rows, cols, anim.size);
+        let geo = picture::Geometry::for_run(rows, cols, anim.size, actors);
         let (bytes, plan) = anim::gif(story, &caption, &anim)?;
         return Ok(Rendered {
             bytes,
@@ -178,10 +179,11 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             end as f64 / 1e9
         )));
     }
-    let geo = picture::Geometry::new(
+    let geo = picture::Geometry::for_run(
         rows,
         cols,
         size(opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?,
+        actors,
     );
     let snap = story.advance_to(at)?;
     let bytes = match format {

@@ -44,7 +44,14 @@ enum Key {
     Planned,
     Dead,
     Corner,
+    /// Actor `i`'s path colour, when there are several.
+    ActorPath(usize),
+    /// Text only: how many actors the legend leaves out.
+    More,
 }
+
+/// With several actors the legend names this many paths' colours, then how many more.
+const LEGEND_ACTORS: usize = 8;
 
 const LEGEND: [(Key, &str); 11] = [
     (Key::Fill(colour::FUEL), "fuel"),
@@ -81,7 +88,7 @@ pub struct Geometry {
     font: f64,
     legend_y: f64,
     /// Legend entries with their top-left positions.
-    legend: Vec<(Key, &'static str, f64, f64)>,
+    legend: Vec<(Key, String, f64, f64)>,
 }
 
 /// A rough width of `text` at `font` pixels (DejaVu Sans averages about 0.6 em a letter).
@@ -91,8 +98,14 @@ fn text_width(text: &str, font: f64) -> f64 {
 
 impl Geometry {
     /// The grid fits a square `width` pixels wide (less margins), centred; the legend goes
-    /// under it. `width` must lie in [`MIN_SIZE`]`..=`[`MAX_SIZE`].
+    /// under it. `width` must lie in [`MIN_SIZE`]`..=`[`MAX_SIZE`]. One actor.
     pub fn new(rows: u32, cols: u32, width: u32) -> Self {
+        Self::for_run(rows, cols, width, 1)
+    }
+
+    /// As [`Geometry::new`], for a run of `actors` actors: with several, the legend also
+    /// gives each actor's path colour.
+    pub fn for_run(rows: u32, cols: u32, width: u32, actors: usize) -> Self {
         let w = f64::from(width);
         let margin = (w * 0.03).round().max(8.0);
         let span = w - 2.0 * margin;
@@ -106,8 +119,22 @@ impl Geometry {
         // The first legend line holds the time; entries flow below it.
         let mut legend = Vec::new();
         let (mut x, mut y) = (margin, legend_y + line);
-        for (key, label) in LEGEND {
-            let item = 1.4 * font + text_width(label, font) + 1.2 * font;
+        let mut entries: Vec<(Key, String)> =
+            LEGEND.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
+        if actors > 1 {
+            entries.extend(
+                (0..actors.min(LEGEND_ACTORS)).map(|a| (Key::ActorPath(a), format!("actor {a}"))),
+            );
+            if actors > LEGEND_ACTORS {
+                entries.push((
+                    Key::More,
+                    format!("+{} more actors", actors - LEGEND_ACTORS),
+                ));
+            }
+        }
+        for (key, label) in entries {
+            let label: String = label;
+            let item = 1.4 * font + text_width(&label, font) + 1.2 * font;
             if x + item > w - margin && x > margin {
                 x = margin;
                 y += line;
@@ -170,10 +197,7 @@ fn hex(c: [u8; 4]) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    wsan_model::text::xml(s)
 }
 
 /// The colour a cell is filled with (dead sensors darken it when too small for a cross).
@@ -246,7 +270,7 @@ fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
     d
 }
 
-fn path_line(out: &mut String, d: &str, width: f64, dashed: bool) {
+fn path_line(out: &mut String, d: &str, width: f64, dashed: bool, colour: [u8; 4]) {
     if d.is_empty() {
         return;
     }
@@ -264,7 +288,7 @@ fn path_line(out: &mut String, d: &str, width: f64, dashed: bool) {
         "<path d=\"{d}\" fill=\"none\" stroke=\"{PATH_EDGE}\" stroke-width=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"{dash}/>\
          <path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"{dash}/>",
         num(width * 1.6),
-        hex(colour::PATH),
+        hex(colour),
         num(width)
     );
 }
@@ -386,12 +410,14 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
     }
     let lw = geo.line_width();
     for (a, trail) in snap.trails.iter().enumerate() {
-        path_line(&mut out, &polyline(snap, geo, trail), lw, false);
+        let c = colour::path(a);
+        path_line(&mut out, &polyline(snap, geo, trail), lw, false, c);
         path_line(
             &mut out,
             &polyline(snap, geo, snap.ahead(a)),
             lw * 0.75,
             true,
+            c,
         );
     }
     let side = (0.6 * cell).clamp(10.0, (geo.margin * 1.2).max(10.0));
@@ -454,9 +480,19 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 );
                 let w = (s * 0.22).max(2.0);
                 match key {
-                    Key::Path => path_line(out, &d, w, false),
-                    _ => path_line(out, &d, w * 0.75, true),
+                    Key::Path => path_line(out, &d, w, false, colour::PATH),
+                    _ => path_line(out, &d, w * 0.75, true, colour::PATH),
                 }
+            }
+            Key::ActorPath(a) => {
+                let d = format!(
+                    "M{} {}L{} {}",
+                    num(sx),
+                    num(sy + s / 2.0),
+                    num(sx + s),
+                    num(sy + s / 2.0)
+                );
+                path_line(out, &d, (s * 0.22).max(2.0), false, colour::path(*a));
             }
             Key::Dead => {
                 let mut d = String::new();
@@ -468,6 +504,7 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 );
             }
             Key::Corner => corner_square(out, sx + s / 2.0, sy + s / 2.0, s * 0.8),
+            Key::More => {}
         }
         let _ = write!(
             out,
@@ -640,5 +677,10 @@ mod tests {
         assert_eq!(num(-0.001), "0");
         assert_eq!(num(12.346), "12.35");
         assert_eq!(escape("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
+        assert_eq!(
+            escape("x\u{1b}[2J\ny"),
+            "x\\e[2J\\ny",
+            "no control character reaches XML"
+        );
     }
 }

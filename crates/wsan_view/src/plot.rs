@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use wsan_batch::stats::{stat, Stat};
+use wsan_model::stats::{stat, Stat};
 
 use crate::{font, ViewError};
 
@@ -67,6 +67,12 @@ impl Table {
                 "no header row (expected the columns of a wsan runs.csv)".into(),
             ));
         }
+        if header.first().map(String::as_str) != Some("run") || !header.iter().any(|h| h == "seed")
+        {
+            return Err(ViewError::Table(format!(
+                "{name} is not a runs.csv: its first line is not a header starting 'run,' with a 'seed' column (plot reads the runs.csv of a wsan batch)"
+            )));
+        }
         let mut rows = Vec::new();
         for rec in r.records() {
             let rec = rec.map_err(|e| {
@@ -112,6 +118,11 @@ impl Table {
             ))
         })
     }
+}
+
+/// A point's error bar: its 95% interval, or just its mean when one run has no interval.
+fn interval(st: &Stat) -> [f64; 2] {
+    st.ci95.unwrap_or([st.mean, st.mean])
 }
 
 /// One series: a value of `--by` (or everything) and its points.
@@ -316,7 +327,8 @@ pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
     let (mut y0, mut y1) = all
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.1.ci95[0]), b.max(p.1.ci95[1]))
+            let [lo, hi] = interval(&p.1);
+            (a.min(lo), b.max(hi))
         });
     if d.categories.is_some() {
         (x0, x1) = (x0 - 0.5, x1 + 0.5);
@@ -401,14 +413,8 @@ pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
             }
             chart
                 .draw_series(pts.iter().map(|(x, st)| {
-                    ErrorBar::new_vertical(
-                        *x,
-                        st.ci95[0],
-                        st.mean,
-                        st.ci95[1],
-                        colour.stroke_width(1),
-                        8,
-                    )
+                    let [lo, hi] = interval(st);
+                    ErrorBar::new_vertical(*x, lo, st.mean, hi, colour.stroke_width(1), 8)
                 }))
                 .map_err(draw_err)?;
             chart
@@ -501,7 +507,10 @@ fn legend_corner(points: &[&(f64, Stat)], x: (f64, f64), y: (f64, f64)) -> Serie
     let crowd = |right: bool, upper: bool| {
         points
             .iter()
-            .flat_map(|(px, st)| [(*px, st.mean), (*px, st.ci95[0]), (*px, st.ci95[1])])
+            .flat_map(|(px, st)| {
+                let [lo, hi] = interval(st);
+                [(*px, st.mean), (*px, lo), (*px, hi)]
+            })
             .filter(|(px, py)| {
                 let (a, b) = (fx(*px), fy(*py));
                 (if right { a > 0.55 } else { a < 0.45 }) && (if upper { b > 0.6 } else { b < 0.4 })
@@ -575,13 +584,15 @@ mod tests {
 
     #[test]
     fn bad_tables_and_columns_name_the_place() {
-        let e = Table::parse("r.csv", b"a,b\n1,2\n3\n").expect_err("ragged");
+        let e = Table::parse("r.csv", b"run,seed\n1,2\n3\n").expect_err("ragged");
         assert!(e.to_string().contains("r.csv:3"), "{e}");
-        assert!(Table::parse("r.csv", b"a,b\n").is_err());
+        assert!(Table::parse("r.csv", b"run,seed\n").is_err());
+        let e = Table::parse("s.json", b"{\"points\": []}\n").expect_err("not a table");
+        assert!(e.to_string().contains("s.json is not a runs.csv"), "{e}");
         let t = Table::parse("r.csv", CSV.as_bytes()).expect("parses");
         let e = data(&t, &spec("obstacles.density", "strech", None)).expect_err("typo");
         assert!(e.to_string().contains("did you mean 'stretch'"), "{e}");
-        let t = Table::parse("r.csv", b"x,y\n1,2\n2,abc\n").expect("parses");
+        let t = Table::parse("r.csv", b"run,seed,x,y\n0,1,1,2\n1,1,2,abc\n").expect("parses");
         let e = data(&t, &spec("x", "y", None)).expect_err("text");
         assert!(
             e.to_string().contains("'abc'") && e.to_string().contains("r.csv:3"),

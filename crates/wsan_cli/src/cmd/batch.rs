@@ -2,12 +2,12 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::sync::Mutex;
 
-use wsan_batch::{BatchOptions, Progress, Sweep};
+use wsan_batch::{BatchOptions, Progress, Sweep, MAX_JOBS};
 
-use crate::input::{input, read_text, CliError};
+use crate::input::{file_text, input, read_text, shown, CliError};
+use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -16,7 +16,7 @@ pub struct Args {
     /// Output folder (created; rerunning the same command resumes).
     #[arg(long)]
     out: PathBuf,
-    /// Worker threads (default: the cores).
+    /// Worker threads (default: the cores; at most 256).
     #[arg(long)]
     jobs: Option<usize>,
     /// Run only share I of N of the run list, e.g. 2/8.
@@ -37,30 +37,9 @@ pub struct MergeArgs {
     shards: Vec<PathBuf>,
 }
 
-/// Where a sweep's files are: its scenario relative to the sweep, the scenario's own files
-/// relative to the scenario.
-struct SweepFiles {
-    dir: PathBuf,
-    scenario: String,
-    scenario_dir: PathBuf,
-}
-
-impl SweepFiles {
-    fn read(&self, p: &str) -> Result<String, String> {
-        let full = if p == self.scenario {
-            self.dir.join(p)
-        } else {
-            self.scenario_dir.join(p)
-        };
-        std::fs::read_to_string(&full).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => "no such file".to_string(),
-            _ => e.to_string(),
-        })
-    }
-}
-
-/// Loads and validates a sweep (every run's scenario included).
-fn load_sweep(path: &Path) -> Result<(Sweep, SweepFiles), CliError> {
+/// Loads and validates a sweep (every point's scenario included): its scenario is read
+/// relative to the sweep, the scenario's own files relative to the scenario.
+fn load_sweep(path: &Path) -> Result<Sweep, CliError> {
     let text = read_text(path, "sweep")?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let scenario = toml::from_str::<toml::Table>(&text)
@@ -76,14 +55,14 @@ fn load_sweep(path: &Path) -> Result<(Sweep, SweepFiles), CliError> {
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_default();
-    let files = SweepFiles {
-        dir,
-        scenario,
-        scenario_dir,
+    let mut load = |p: &str| {
+        if p == scenario {
+            file_text(&dir.join(p))
+        } else {
+            file_text(&scenario_dir.join(p))
+        }
     };
-    let mut l = |p: &str| files.read(p);
-    let sweep = Sweep::parse(&text, &path.display().to_string(), &mut l).map_err(input)?;
-    Ok((sweep, files))
+    Sweep::parse(&text, &path.display().to_string(), &mut load).map_err(input)
 }
 
 struct Bar {
@@ -131,7 +110,8 @@ impl Progress for Bar {
 fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
     let bad = || {
         input(format_args!(
-            "invalid --shard '{s}' (expected I/N with 1 <= I <= N, such as 2/8)"
+            "invalid --shard '{}' (expected I/N with 1 <= I <= N, such as 2/8)",
+            wsan_model::text::excerpt(s, 40)
         ))
     };
     let (i, n) = s.split_once('/').ok_or_else(bad)?;
@@ -145,29 +125,72 @@ fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
     Ok((i, n))
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+fn bar() -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = indicatif::ProgressBar::new(0);
+    let style = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} runs, {rate} runs/s, ETA {eta} {msg}",
+    )
+    .map(|s| {
+        s.with_key(
+            "rate",
+            |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0}", st.per_sec());
+            },
+        )
+    })
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    b.set_style(style);
+    Some(b)
+}
+
+pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let jobs = match a.jobs {
-        Some(0) => return Err(input("invalid --jobs 0 (expected at least 1)")),
+        Some(j) if !(1..=MAX_JOBS).contains(&j) => {
+            return Err(input(format_args!(
+                "invalid --jobs {j} (expected 1 to {MAX_JOBS} worker threads)"
+            )))
+        }
         Some(j) => j,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let (sweep, files) = load_sweep(&a.sweep)?;
-    let load = |p: &str| files.read(p);
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(0);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta} {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
+    let sweep = load_sweep(&a.sweep)?;
+    // Every point held to the budget before any run starts: `jobs` runs share the memory.
+    let per_run = wsan_model::budget::Budget {
+        memory_bytes: ctx.budget.memory_bytes / jobs.min(sweep.len()).max(1) as u64,
+        ..ctx.budget
     };
+    for p in 0..sweep.len() / sweep.seeds.len() {
+        let scn = sweep
+            .point_scenario(p, &mut sweep.loader())
+            .map_err(input)?;
+        if let Err(e) = per_run.check(&scn) {
+            let point: Vec<String> = sweep
+                .point(p)
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect();
+            return Err(input(format_args!(
+                "sweep '{}', point {}: {e}{}",
+                shown(&a.sweep),
+                if point.is_empty() {
+                    "(no axes)".into()
+                } else {
+                    point.join(", ")
+                },
+                if jobs > 1 {
+                    " (the budget is shared by --jobs runs at once)"
+                } else {
+                    ""
+                }
+            )));
+        }
+    }
     let progress = Bar {
-        bar,
+        bar: bar(),
         last: Mutex::new((0, std::time::Instant::now(), false)),
     };
     let opts = BatchOptions {
@@ -176,62 +199,28 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         traces: a.traces,
     };
     let started = std::time::Instant::now();
-    let (done, skipped) =
-        wsan_batch::run_batch(&sweep, &a.out, &opts, &load, &progress).map_err(input)?;
+    let (done, skipped) = wsan_batch::run_batch(&sweep, &a.out, &opts, &progress).map_err(input)?;
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
-    let dir = a.out.canonicalize().unwrap_or(a.out.clone());
-    std::fs::write(
-        dir.join("sweep-path.txt"),
-        a.sweep
-            .canonicalize()
-            .unwrap_or(a.sweep.clone())
-            .display()
-            .to_string(),
-    )
-    .map_err(|e| input(format_args!("cannot write {}: {e}", dir.display())))?;
     let secs = started.elapsed().as_secs_f64();
-    println!(
+    let _ = writeln!(
+        ctx.out,
         "{done} runs in {secs:.2} s ({:.0} runs/s), {skipped} already done: {} and {}",
         done as f64 / secs.max(1e-9),
-        a.out.join("runs.csv").display(),
-        a.out.join("summary.json").display()
+        shown(&a.out.join("runs.csv")),
+        shown(&a.out.join("summary.json"))
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(0)
 }
 
-pub fn merge(a: MergeArgs) -> Result<ExitCode, CliError> {
-    let first = &a.shards[0];
-    let origin = std::fs::read_to_string(first.join("sweep-path.txt")).map_err(|_| {
-        input(format_args!(
-            "{} is not a batch output folder (no sweep-path.txt)",
-            first.display()
-        ))
-    })?;
-    let (sweep, _) = load_sweep(Path::new(origin.trim()))?;
-    for d in &a.shards {
-        let stamp = std::fs::read_to_string(d.join("sweep.toml")).map_err(|_| {
-            input(format_args!(
-                "{} is not a batch output folder (no sweep.toml)",
-                d.display()
-            ))
-        })?;
-        if stamp != sweep.text {
-            return Err(input(format_args!(
-                "{} holds another sweep than {}",
-                d.display(),
-                origin.trim()
-            )));
-        }
-    }
-    let n = wsan_batch::merge(&sweep, &a.shards, &a.out).map_err(input)?;
-    std::fs::write(a.out.join("sweep-path.txt"), origin.trim())
-        .map_err(|e| input(format_args!("cannot write {}: {e}", a.out.display())))?;
-    println!(
+pub fn merge(a: MergeArgs, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
+    let (_, n) = wsan_batch::merge(&a.shards, &a.out).map_err(input)?;
+    let _ = writeln!(
+        ctx.out,
         "merged {n} runs into {} and {}",
-        a.out.join("runs.csv").display(),
-        a.out.join("summary.json").display()
+        shown(&a.out.join("runs.csv")),
+        shown(&a.out.join("summary.json"))
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(0)
 }

@@ -1,12 +1,11 @@
 //! `wsan plan`: one path on a scenario's grid or a Moving AI map.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use wsan_model::{movingai, Grid, PlannerKind};
 
-use crate::input::{input, load_scenario, parse_cell, read_text, CliError};
-use crate::report;
+use crate::input::{input, load_scenario, parse_cell, read_text, shown, CliError};
+use crate::{report, Ctx};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -25,16 +24,18 @@ pub struct Args {
     /// Let diagonal steps cut obstacle corners (planners that honour it).
     #[arg(long)]
     corner_cutting: bool,
-    /// Print the SPEC JSON object instead of a picture.
+    /// Print the plan as one JSON object (planner, from, to, path, moves, length, reached,
+    /// failure) instead of a picture.
     #[arg(long)]
     json: bool,
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     let kind = PlannerKind::from_name(&a.planner).ok_or_else(|| {
         input(format_args!(
-            "unknown planner '{}' for --planner (expected one of: paper, astar)",
-            a.planner
+            "unknown planner '{}' for --planner (expected one of: {})",
+            wsan_model::text::excerpt(&a.planner, 40),
+            wsan_model::Scenario::planner_names().join(", ")
         ))
     })?;
     let grid: Grid = if a.map.extension().is_some_and(|e| e == "toml") {
@@ -48,7 +49,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
                     .map_or(format!("{}", e.line), |c| format!("{}:{c}", e.line));
                 input(format_args!(
                     "malformed map at {}:{at}: {}",
-                    a.map.display(),
+                    shown(&a.map),
                     e.message
                 ))
             })?
@@ -59,11 +60,14 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let planner = wsan_plan::planner(kind, a.corner_cutting);
     let plan = planner
         .plan(&grid, from, to)
-        .map_err(|e| input(format_args!("{e} in '{}'", a.map.display())))?;
-    if a.json {
-        println!("{}", report::plan_json(&plan));
+        .map_err(|e| input(format_args!("{e} in '{}'", shown(&a.map))))?;
+    let text = if a.json {
+        report::plan_json(&plan) + "\n"
     } else {
-        print!("{}", report::plan_text(&grid, &plan));
-    }
-    Ok(ExitCode::SUCCESS)
+        report::plan_text(&grid, &plan)
+    };
+    ctx.out
+        .write_all(text.as_bytes())
+        .map_err(|e| input(format_args!("cannot print the plan: {e}")))?;
+    Ok(0)
 }

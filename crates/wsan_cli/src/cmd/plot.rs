@@ -1,12 +1,12 @@
 //! `wsan plot`: a metric of a batch's `runs.csv` against an axis, with 95% error bars.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use wsan_view::plot::{data, png, svg, PlotSpec, Table};
 use wsan_view::Format;
 
-use crate::input::{input, read_bytes, write_file, CliError};
+use crate::input::{input, read_bytes, shown, write_file, CliError};
+use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -34,7 +34,7 @@ pub struct Args {
 
 fn parse_size(s: &str) -> Result<(u32, u32), CliError> {
     let bad = || {
-        input(format_args!("invalid --size '{s}' (expected WIDTHxHEIGHT in pixels, each 200 to 8192, such as 900x560)"))
+        input(format_args!("invalid --size '{}' (expected WIDTHxHEIGHT in pixels, each 200 to 8192, such as 900x560)", wsan_model::text::excerpt(s, 40)))
     };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (
@@ -47,8 +47,13 @@ fn parse_size(s: &str) -> Result<(u32, u32), CliError> {
     Ok((w, h))
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
-    let format = Format::from_path(&a.out, &[Format::Svg, Format::Png]).map_err(input)?;
+pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
+    let format = Format::from_path(&a.out, &[Format::Svg, Format::Png]).map_err(|_| {
+        input(format_args!(
+            "--out '{}' has no extension plot writes (expected .svg or .png)",
+            shown(&a.out)
+        ))
+    })?;
     let spec = PlotSpec {
         x: a.x,
         y: a.y,
@@ -57,7 +62,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         size: parse_size(&a.size)?,
     };
     let bytes = read_bytes(&a.csv, "table")?;
-    let table = Table::parse(&a.csv.display().to_string(), &bytes).map_err(input)?;
+    let table = Table::parse(&shown(&a.csv), &bytes).map_err(input)?;
     let d = data(&table, &spec).map_err(input)?;
     let doc = svg(&d, &spec).map_err(input)?;
     let out = match format {
@@ -66,5 +71,5 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     };
     write_file(&a.out, &out)?;
     tracing::info!(target: "wsan_cli", series = d.series.len(), skipped = d.skipped, out = %a.out.display(), "plot written");
-    Ok(ExitCode::SUCCESS)
+    Ok(0)
 }

@@ -1,11 +1,11 @@
 //! `wsan render`: a trace as the paper's figure (PNG, SVG) or an animated GIF.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use wsan_view::{render, Format, RenderOptions};
 
-use crate::input::{input, load_trace_topics, seconds, write_file, CliError};
+use crate::input::{input, load_trace_topics, seconds, shown, write_file, CliError};
+use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -32,9 +32,14 @@ pub struct Args {
     max_frames: u64,
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     let format =
-        Format::from_path(&a.out, &[Format::Png, Format::Svg, Format::Gif]).map_err(input)?;
+        Format::from_path(&a.out, &[Format::Png, Format::Svg, Format::Gif]).map_err(|_| {
+            input(format_args!(
+                "--out '{}' has no picture extension render writes (expected .png, .svg or .gif)",
+                shown(&a.out)
+            ))
+        })?;
     if format == Format::Gif && a.at.is_some() {
         return Err(input(
             "--at draws one instant (expected a .png or .svg --out; a .gif animates the whole run)",
@@ -54,13 +59,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
     let trace = load_trace_topics(&a.trace, wsan_view::story::needs)?;
-    let pic = render(&trace, format, &opts).map_err(|e| {
-        input(format_args!(
-            "{e} (rendering trace '{}')",
-            a.trace.display()
-        ))
-    })?;
+    let pic = render(&trace, format, &opts)
+        .map_err(|e| input(format_args!("{e} (rendering trace '{}')", shown(&a.trace))))?;
     write_file(&a.out, &pic.bytes)?;
     tracing::info!(target: "wsan_cli", width = pic.width, height = pic.height, frames = pic.frames, out = %a.out.display(), "picture written");
-    Ok(ExitCode::SUCCESS)
+    Ok(0)
 }

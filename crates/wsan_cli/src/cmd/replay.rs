@@ -1,13 +1,12 @@
 //! `wsan replay`: a recorded run from its trace alone.
 
-use std::io::Write as _;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
-use wsan_trace::replay::{known_topic_filter, summary, timeline, Filter};
+use wsan_model::text::oneline;
+use wsan_trace::replay::{each_line, known_topic_filter, Filter};
 
-use crate::input::{input, load_trace, seconds, CliError};
-use crate::report;
+use crate::input::{input, open_trace, seconds, shown, trace_error, CliError};
+use crate::{report, Ctx};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -31,12 +30,13 @@ pub struct Args {
     summary_only: bool,
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     for t in &a.topic {
         if !known_topic_filter(t) {
             let names: Vec<&str> = wsan_trace::Topic::ALL.iter().map(|t| t.name()).collect();
             return Err(input(format_args!(
-                "unknown topic '{t}' for --topic (expected one of: {})",
+                "unknown topic '{}' for --topic (expected one of: {})",
+                wsan_model::text::excerpt(t, 40),
                 names.join(", ")
             )));
         }
@@ -46,35 +46,60 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         from_ns: seconds("--from", a.from)?,
         to_ns: seconds("--to", a.to)?,
     };
-    let trace = load_trace(&a.trace)?;
-    let where_ =
-        |e: wsan_trace::TraceError| input(format_args!("{e} in trace '{}'", a.trace.display()));
-    let lines = timeline(&trace, &filter).map_err(where_)?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    if a.json {
-        let _ = out.write_all(trace.summary_json());
-        let _ = out.write_all(b"\n");
-        return Ok(ExitCode::SUCCESS);
-    }
-    let s = summary(&trace).map_err(where_)?;
-    let scn = trace.meta.scenario().map_err(|e| {
-        input(format_args!(
-            "{e} (stored in trace '{}')",
-            a.trace.display()
-        ))
-    })?;
-    if !a.summary_only {
-        let _ = writeln!(
-            out,
-            "timeline of {} (seed {}, wsan {}):",
-            trace.meta.scenario_path, trace.meta.seed, trace.meta.wsan_version
-        );
-        for l in &lines {
-            let _ = writeln!(out, "{l}");
+    if let (Some(f), Some(t)) = (filter.from_ns, filter.to_ns) {
+        if f > t {
+            return Err(input(format_args!(
+                "--from {} is after --to {} (expected a window with from <= to)",
+                a.from.unwrap_or_default(),
+                a.to.unwrap_or_default()
+            )));
         }
-        let _ = writeln!(out);
     }
-    let _ = write!(out, "{}", report::summary_text(&scn, &s));
-    Ok(ExitCode::SUCCESS)
+    let mut file = open_trace(&a.trace)?;
+    let where_ = |e: wsan_trace::TraceError| trace_error(&a.trace, e);
+    let meta = file.meta().clone();
+    let mut text = String::new();
+    // The summary is the last message: read from the last chunk alone.
+    let last = file.last_message().map_err(where_)?;
+    if a.json {
+        text.push_str(&String::from_utf8_lossy(&last.data));
+        text.push('\n');
+    } else {
+        let s: wsan_kernel::Summary = wsan_trace::replay::parse_message(&last).map_err(where_)?;
+        let scn = meta
+            .scenario()
+            .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;
+        if !a.summary_only {
+            // Every message is checked before a line is printed, then read again to print.
+            file.check().map_err(where_)?;
+            text.push_str(&format!(
+                "timeline of {} (seed {}, wsan {}):\n",
+                oneline(&meta.scenario_path),
+                meta.seed,
+                oneline(&meta.wsan_version)
+            ));
+            let out = &mut *ctx.out;
+            out.write_all(text.as_bytes())
+                .map_err(|e| input(format_args!("cannot print the replay: {e}")))?;
+            text.clear();
+            let mut failed = None;
+            each_line(file.messages(), &filter, |l| {
+                if failed.is_none() {
+                    if let Err(e) = writeln!(out, "{}", oneline(&l)) {
+                        failed = Some(e);
+                    }
+                }
+            })
+            .map_err(where_)?;
+            if let Some(e) = failed {
+                return Err(input(format_args!("cannot print the replay: {e}")));
+            }
+            text.push('\n');
+        }
+        text.push_str(&report::summary_text(&scn, &s));
+    }
+    ctx.out
+        .write_all(text.as_bytes())
+        .map_err(|e| input(format_args!("cannot print the replay: {e}")))?;
+    Ok(0)
 }

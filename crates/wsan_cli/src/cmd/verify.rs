@@ -1,9 +1,9 @@
-//! `wsan verify`: re-run each trace and compare event by event.
+//! `wsan verify`: re-run each trace and compare event by event, as both stream by.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
-use crate::input::{input, load_trace, CliError};
+use crate::input::{input, open_trace, shown, trace_error, within_budget, CliError};
+use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -12,19 +12,32 @@ pub struct Args {
     traces: Vec<PathBuf>,
 }
 
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     for path in &a.traces {
-        let trace = load_trace(path)?;
-        match wsan_trace::verify(&trace)
-            .map_err(|e| input(format_args!("{e} in trace '{}'", path.display())))?
-        {
-            None => println!(
-                "{}: ok, {} messages match a fresh run",
-                path.display(),
-                trace.messages.len()
-            ),
-            Some(m) => return Err(CliError::Check(format!("{}: {m}", path.display()))),
+        let mut file = open_trace(path)?;
+        // The stored scenario is input like any other: validated and held to the budget
+        // before it is re-run.
+        let scn = file
+            .meta()
+            .scenario()
+            .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(path))))?;
+        within_budget(
+            &ctx.budget,
+            &scn,
+            &format!("the scenario stored in trace '{}'", shown(path)),
+        )?;
+        match wsan_trace::verify_file(&mut file).map_err(|e| trace_error(path, e))? {
+            None => {
+                let _ = writeln!(
+                    ctx.out,
+                    "{}: ok, {} messages match a fresh run",
+                    shown(path),
+                    file.message_count()
+                        .map_or("all".to_string(), |n| n.to_string())
+                );
+            }
+            Some(m) => return Err(CliError::Check(format!("{}: {m}", shown(path)))),
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(0)
 }

@@ -310,8 +310,7 @@ impl Scenario {
         file: &str,
         load: &mut LoadFile<'_>,
     ) -> Result<Scenario, ConfigError> {
-        let raw: raw::RawScenario =
-            toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+        let raw: raw::RawScenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
         validate::Validator { text, file }.scenario(raw, load)
     }
 
@@ -398,7 +397,11 @@ mod tests {
             ),
             (
                 "[[actors]]\n[[actors]]\nsped_mps = 2.0\n",
-                &["unknown key 'actors.1.sped_mps'", "t.toml:3:1", "did you mean 'speed_mps'?"],
+                &[
+                    "unknown key 'actors.1.sped_mps'",
+                    "t.toml:3:1",
+                    "did you mean 'speed_mps'?",
+                ],
             ),
             (
                 "[grid]\nobstacles = [[1, 2, 3]]\n",
@@ -406,7 +409,10 @@ mod tests {
             ),
             (
                 "[[actors]]\nplanner = \"astra\"\n",
-                &["unknown value \"astra\" for 'actors.0.planner'", "did you mean \"astar\"?"],
+                &[
+                    "unknown value \"astra\" for 'actors.0.planner'",
+                    "did you mean \"astar\"?",
+                ],
             ),
         ];
         for (text, want) in cases {

@@ -1,0 +1,826 @@
+//! Regressions, each above the test that guards it: results that were quietly wrong, limits
+//! that were not decided before a run, files and traces that made wsan misbehave. Every
+//! case ends in the correct result or exit 2 with one line.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{root, stderr, stdout, wsan};
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p
+}
+
+/// `wsan run FILE --json` as a JSON value; the run must succeed.
+fn summary(args: &[&str]) -> serde_json::Value {
+    let o = wsan(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("one JSON object")
+}
+
+/// Exit 2 with one line holding every piece of `want`.
+fn refused(args: &[&str], want: &[&str]) -> String {
+    let o = wsan(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: one line, got {err:?}");
+    assert!(err.starts_with("wsan: error: "), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains('\u{1b}'),
+        "{err}"
+    );
+    for w in want {
+        assert!(err.contains(w), "{args:?}: expected {w:?} in {err:?}");
+    }
+    err
+}
+
+// ---------------------------------------------------------------------------------------
+// Results that were wrong.
+
+/// A sensor died "in the fire" 300 s after its cell was put out at 7.86 s.
+#[test]
+fn putting_a_cell_out_cancels_its_sensors_death() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = write(
+        dir.path(),
+        "s.toml",
+        "[grid]\nrows = 10\ncols = 10\n[fire]\nignitions = [{ cell = [4, 4] }]\n[sensors]\nsample_period_s = 0\nsurvive_burning_s = 300\n[[actors]]\nspeed_mps = 5.0\nextinguish_s_per_cell = 2.0\n",
+    );
+    let v = summary(&["run", s(&p), "--json"]);
+    assert_eq!(v["fire"]["extinguished_cells"], 1);
+    assert_eq!(v["sensors_dead"], 0, "{v}");
+    assert!(v["end_ns"].as_u64().expect("end") < 300_000_000_000, "{v}");
+    let out = dir.path().join("t.mcap");
+    let o = wsan(&["run", s(&p), "--trace", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = wsan(&["replay", s(&out), "--topic", "died"]);
+    assert!(!stdout(&r).contains("dies in the fire"), "{}", stdout(&r));
+    // A cell that keeps burning still kills its sensor.
+    let burning = write(
+        dir.path(),
+        "b.toml",
+        "actors = []\n[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{ cell = [2, 2] }]\n[sensors]\nsurvive_burning_s = 30\n",
+    );
+    let v = summary(&["run", s(&burning), "--json"]);
+    assert_eq!(v["sensors_dead"], 1);
+}
+
+/// `returned_ns` was the first return home, though the actor went out again.
+#[test]
+fn returned_is_the_last_arrival_home_and_null_when_away_at_the_end() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let text = "[grid]\nrows = 30\ncols = 30\n[fire]\nignitions = [{ cell = [13, 13], at_s = 0.0 }, { cell = [2, 28], at_s = 200.0 }]\n[sensors]\nsample_period_s = 0\n[[actors]]\nstart = [15, 15]\nspeed_mps = 1.0\nextinguish_s_per_cell = 5.0\n";
+    let p = write(dir.path(), "two.toml", text);
+    let v = summary(&["run", s(&p), "--json"]);
+    let a = &v["actors"][0];
+    let last_out = a["extinguished"][1]["time_ns"]
+        .as_u64()
+        .expect("second fire out");
+    let back = a["returned_ns"].as_u64().expect("home at the end");
+    assert!(
+        back > last_out,
+        "back at {back}, after the last fire at {last_out}"
+    );
+    // Cut short while it is away for the second fire.
+    let cut = write(
+        dir.path(),
+        "cut.toml",
+        &format!("{text}[run]\nuntil_s = 300.0\n"),
+    );
+    let v = summary(&["run", s(&cut), "--json"]);
+    assert_eq!(
+        v["actors"][0]["returned_ns"],
+        serde_json::Value::Null,
+        "{v}"
+    );
+    let o = wsan(&["run", s(&cut)]);
+    assert!(
+        stdout(&o).contains("away from home at the end, at ["),
+        "{}",
+        stdout(&o)
+    );
+    assert!(!stdout(&o).contains("back at"), "{}", stdout(&o));
+}
+
+/// A random ignition fell on cells without fuel: no fire, and a success.
+#[test]
+fn a_random_ignition_only_falls_on_cells_that_can_burn() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let base = write(
+        dir.path(),
+        "base.toml",
+        "[grid]\nrows = 12\ncols = 12\n[fire]\nmodel = \"automaton\"\nfuel_density = 0.2\n[sensors]\nsample_period_s = 0\n[run]\nuntil_s = 600\n",
+    );
+    let sweep = write(
+        dir.path(),
+        "sweep.toml",
+        &format!(
+            "scenario = \"{}\"\nseeds = 40\n[axes]\n\"fire.random_ignition\" = [true]\n",
+            s(&base)
+        ),
+    );
+    let out = dir.path().join("out");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).expect("runs.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let burned = header
+        .iter()
+        .position(|h| *h == "burned_cells")
+        .expect("column");
+    for row in csv.lines().skip(1) {
+        let n: u64 = row
+            .split(',')
+            .nth(burned)
+            .expect("cell")
+            .parse()
+            .expect("number");
+        assert!(n >= 1, "a run without fire: {row}");
+    }
+    // No cell can burn at all: refused, naming the key.
+    let none = write(
+        dir.path(),
+        "none.toml",
+        &std::fs::read_to_string(&base)
+            .expect("base")
+            .replace("0.2", "0.0"),
+    );
+    let sweep = write(
+        dir.path(),
+        "sweep0.toml",
+        &format!(
+            "scenario = \"{}\"\nseeds = 3\n[axes]\n\"fire.random_ignition\" = [true]\n",
+            s(&none)
+        ),
+    );
+    refused(
+        &["batch", s(&sweep), "--out", s(&dir.path().join("out0"))],
+        &["fire.random_ignition", "no cell can burn", "sweep0.toml:4:"],
+    );
+}
+
+/// `wsan plan` printed a window that held neither the start nor the goal.
+#[test]
+fn the_plan_picture_always_shows_start_goal_and_path() {
+    let map = root().join("configs/maps/maze512-32-9.map");
+    let o = wsan(&[
+        "plan",
+        "--map",
+        s(&map),
+        "--from",
+        "49,374",
+        "--to",
+        "237,236",
+        "--planner",
+        "astar",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let picture: Vec<&str> = out
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.starts_with("A start"))
+        .collect();
+    assert!(
+        out.lines()
+            .next()
+            .is_some_and(|l| l.contains("one character is")),
+        "{out}"
+    );
+    assert!(
+        picture.iter().any(|l| l.contains('A')) && picture.iter().any(|l| l.contains('F')),
+        "{out}"
+    );
+    assert!(
+        picture.iter().all(|l| l.chars().count() <= 100),
+        "at most 100 characters wide"
+    );
+    // A short path stays one character per cell.
+    let o = wsan(&[
+        "plan",
+        "--map",
+        s(&map),
+        "--from",
+        "2,2",
+        "--to",
+        "2,9",
+        "--planner",
+        "astar",
+    ]);
+    let out = stdout(&o);
+    assert!(!out.contains("one character is"), "{out}");
+    assert!(out.contains('A') && out.contains('F'));
+}
+
+/// Sweep-file errors had no line and column, and a wrong type leaked "expected f64".
+#[test]
+fn sweep_errors_are_located_in_the_sweep_file_in_the_users_words() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let scenario = root()
+        .join("configs/paper-20x20.toml")
+        .canonicalize()
+        .expect("config");
+    for (axis, want) in [
+        (
+            "\"radio.loss\" = [0.1, 1.5]",
+            vec![
+                "invalid value 1.5 for 'radio.loss'",
+                "sweep.toml:4:22",
+                "probability",
+            ],
+        ),
+        (
+            "\"radio.loss\" = [\"x\"]",
+            vec![
+                "'radio.loss': the string \"x\"",
+                "sweep.toml:4:",
+                "expected a number",
+            ],
+        ),
+        (
+            "\"actors.0.speed_mps\" = [true]",
+            vec!["'actors.0.speed_mps': true", "expected a number"],
+        ),
+    ] {
+        let sweep = write(
+            dir.path(),
+            "sweep.toml",
+            &format!(
+                "scenario = \"{}\"\nseeds = 2\n[axes]\n{axis}\n",
+                scenario.display()
+            ),
+        );
+        let err = refused(
+            &["batch", s(&sweep), "--out", s(&dir.path().join("o"))],
+            &want,
+        );
+        assert!(!err.contains("f64") && !err.contains("i64"), "{err}");
+    }
+}
+
+/// `run --trace paper.png` overwrote a picture with MCAP bytes.
+#[test]
+fn a_trace_must_be_written_to_an_mcap_file() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let png = write(dir.path(), "paper.png", "a picture");
+    let paper = root().join("configs/paper-20x20.toml");
+    refused(
+        &["run", s(&paper), "--trace", s(&png)],
+        &["does not end in .mcap"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(&png).expect("still there"),
+        "a picture"
+    );
+}
+
+/// Polish users noticed: plurals, a plan claim with no plan, what `--help` opens with,
+/// `plot` fed the wrong file.
+#[test]
+fn words_fit_the_numbers() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = write(dir.path(), "one.toml", "[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{ cell = [1, 1] }]\n[sensors]\nsample_period_s = 0\n");
+    let out = stdout(&wsan(&["run", s(&p)]));
+    assert!(
+        out.contains("1 cell burned")
+            && out.contains("1 detection,")
+            && out.contains("0 sensors died"),
+        "{out}"
+    );
+    let idle = write(dir.path(), "idle.toml", "[grid]\nrows = 5\ncols = 5\n");
+    let out = stdout(&wsan(&["run", s(&idle)]));
+    assert!(
+        out.contains("no plan made") && !out.contains("reached its goal"),
+        "{out}"
+    );
+    assert!(out.contains("0 moves"), "{out}");
+    let help = stdout(&wsan(&["--help"]));
+    let first = help.lines().next().unwrap_or_default();
+    assert!(
+        first.contains("simulator of wireless sensor and actor networks"),
+        "{first}"
+    );
+    assert!(!help.contains("wiring"), "{help}");
+    let json = write(dir.path(), "summary.json", "{\"points\": []}\n");
+    refused(
+        &[
+            "plot",
+            s(&json),
+            "--x",
+            "a",
+            "--y",
+            "b",
+            "--out",
+            s(&dir.path().join("p.svg")),
+        ],
+        &["is not a runs.csv"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// Numbers that overflowed.
+
+/// Each of these wrapped a derived time in a release build and gave a wrong result, exit 0.
+#[test]
+fn derived_times_never_wrap() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let paper = std::fs::read_to_string(root().join("configs/paper-20x20.toml")).expect("paper");
+    for (name, from, to) in [
+        ("slow", "speed_mps = 1.0", "speed_mps = 1e-12"),
+        ("slower", "speed_mps = 1.0", "speed_mps = 1e-300"),
+    ] {
+        let p = write(
+            dir.path(),
+            &format!("{name}.toml"),
+            &paper.replace(from, to),
+        );
+        refused(&["run", s(&p)], &["actors.0.speed_mps", "the clock", "1.8"]);
+    }
+    let p = write(
+        dir.path(),
+        "huge.toml",
+        &paper.replace("cell_size_m = 10.0", "cell_size_m = 1e300"),
+    );
+    refused(&["run", s(&p)], &["grid.cell_size_m"]);
+    // A radial front too slow to reach a second cell within the clock never does.
+    let p = write(dir.path(), "radial.toml", "[grid]\nrows = 20\ncols = 20\n[fire]\nmodel = \"radial\"\nspeed_mps = 1e-300\nignitions = [{ cell = [3, 3] }]\n");
+    let v = summary(&["run", s(&p), "--json"]);
+    assert_eq!(v["fire"]["burned_cells"], 1, "{}", v["fire"]);
+    // A fire late in the clock with a slow actor: put out after it ignites, or never.
+    let p = write(dir.path(), "late.toml", "[grid]\nrows = 20\ncols = 20\n[fire]\nignitions = [{ cell = [3, 17], at_s = 9e9 }]\n[[actors]]\nspeed_mps = 1e-8\n");
+    let v = summary(&["run", s(&p), "--json"]);
+    for e in v["actors"][0]["extinguished"].as_array().expect("list") {
+        assert!(
+            e["time_ns"].as_u64().expect("t") >= 9_000_000_000_000_000_000,
+            "{v}"
+        );
+    }
+    assert!(v["end_ns"].as_u64().expect("end") >= 9_000_000_000_000_000_000);
+    // Steps of 4.3e9 s each: the trace stays readable.
+    let p = write(
+        dir.path(),
+        "wide.toml",
+        &paper.replace("cell_size_m = 10.0", "cell_size_m = 4294967296"),
+    );
+    let t = dir.path().join("wide.mcap");
+    let o = wsan(&["run", s(&p), "--trace", s(&t)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for cmd in ["replay", "verify"] {
+        let o = wsan(&[cmd, s(&t)]);
+        assert_eq!(o.status.code(), Some(0), "{cmd}: {}", stderr(&o));
+    }
+    // A range past any grid reaches every sensor, not none.
+    let p = write(
+        dir.path(),
+        "range.toml",
+        &paper.replace(
+            "loss = 0.0\n\n[corners]",
+            "loss = 0.0\nrange_m = 1e11\n\n[corners]",
+        ),
+    );
+    let v = summary(&["run", s(&p), "--json", "--max-memory", "16G"]);
+    assert_eq!(
+        v["alarms"]["isolated_corners"],
+        serde_json::json!([]),
+        "{}",
+        v["alarms"]
+    );
+    assert!(v["actors"][0]["moves"].as_u64().expect("moves") > 0);
+    // The real limit, in the message.
+    let p = write(dir.path(), "until.toml", "[run]\nuntil_s = 9.3e9\n");
+    refused(&["run", s(&p)], &["'run.until_s'", "9.2e9"]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Limits decided before the run starts.
+
+#[test]
+fn work_and_memory_beyond_the_budget_are_refused_before_the_run() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = write(dir.path(), "hear.toml", "[grid]\nrows = 100\ncols = 100\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n");
+    refused(
+        &["run", s(&p), "--max-memory", "2G"],
+        &[
+            "would need about",
+            "memory",
+            "budget of 2.0 GiB",
+            "lower radio.range_m",
+            "--max-memory",
+        ],
+    );
+    let p = write(dir.path(), "big.toml", "[grid]\nrows = 1000\ncols = 1000\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n");
+    refused(&["run", s(&p)], &["memory", "lower radio.range_m"]);
+    let p = write(dir.path(), "every.toml", "[grid]\nrows = 1000\ncols = 1000\n[sensors]\nalarm = \"every-cell\"\n[fire]\nmodel = \"automaton\"\nignitions = [{ cell = [5, 5] }]\n");
+    refused(&["run", s(&p)], &["would"]);
+    refused(
+        &["run", s(&p), "--max-memory", "lots"],
+        &["invalid --max-memory 'lots'"],
+    );
+    // A sweep of a million points and a thousand seeds.
+    let sweep = write(
+        dir.path(),
+        "huge.toml",
+        &format!(
+            "scenario = \"{}\"\nseeds = 1000\n[axes]\n\"radio.loss\" = {{ from = 0.0, to = 0.99999, step = 0.00001 }}\n\"corners.link_loss\" = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]\n",
+            s(&root().join("configs/paper-20x20.toml").canonicalize().expect("paper"))
+        ),
+    );
+    refused(
+        &["batch", s(&sweep), "--out", s(&dir.path().join("o"))],
+        &["points", "too many", "huge.toml"],
+    );
+    let small = write(
+        dir.path(),
+        "small.toml",
+        &format!(
+            "scenario = \"{}\"\nseeds = 2\n",
+            s(&root()
+                .join("configs/paper-20x20.toml")
+                .canonicalize()
+                .expect("paper"))
+        ),
+    );
+    for jobs in ["0", "3000", "4294967296"] {
+        refused(
+            &[
+                "batch",
+                s(&small),
+                "--out",
+                s(&dir.path().join("j")),
+                "--jobs",
+                jobs,
+            ],
+            &["--jobs", "1 to 256"],
+        );
+    }
+    // Many actors: every alarm's actor is found once, not once per actor.
+    let mut many = String::from("[grid]\nrows = 100\ncols = 100\n[fire]\nignitions = [{ cell = [3, 3] }]\n[sensors]\nsample_period_s = 0\n");
+    for i in 0..2000 {
+        many += &format!(
+            "[[actors]]\nstart = [{}, {}]\nreturn_home = false\n",
+            10 + i / 50,
+            10 + i % 50
+        );
+    }
+    let p = write(dir.path(), "fleet.toml", &many);
+    let v = summary(&["run", s(&p), "--json"]);
+    assert_eq!(v["actors"].as_array().map(Vec::len), Some(2000));
+    assert_eq!(v["fire"]["extinguished_cells"], 1);
+}
+
+// ---------------------------------------------------------------------------------------
+// Files that scenarios name.
+
+#[cfg(unix)]
+#[test]
+fn only_regular_files_of_a_sane_size_are_read_and_none_is_echoed() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let name = |p: &str| format!("[grid]\nmap = \"{p}\"\n");
+    let depth = "../".repeat(dir.path().components().count() + 2);
+    let cases: Vec<(String, &str)> = vec![
+        (format!("{depth}etc/passwd"), "bad header"),
+        ("/proc/self/environ".into(), "bad header"),
+        ("/dev/zero".into(), "not a regular file"),
+        ("/dev/urandom".into(), "not a regular file"),
+        ("/proc".into(), "a folder"),
+    ];
+    for (path, want) in cases {
+        let p = write(dir.path(), "s.toml", &name(&path));
+        let err = refused(&["run", s(&p)], &[want]);
+        assert!(!err.contains("root:x") && !err.contains(":0:0:"), "{err}");
+    }
+    // A pipe is refused, never waited on.
+    let fifo = dir.path().join("fifo.map");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo")
+        .success());
+    let p = write(dir.path(), "s.toml", &name("fifo.map"));
+    refused(&["run", s(&p)], &["not a regular file"]);
+    // A 2 GB sparse file, and a 50 MB one-line file: refused by size, or by a short excerpt.
+    let sparse = std::fs::File::create(dir.path().join("sparse.map")).expect("create");
+    sparse.set_len(2 << 30).expect("sparse");
+    let p = write(dir.path(), "s.toml", &name("sparse.map"));
+    refused(&["run", s(&p)], &["more than the 67108864"]);
+    let long = format!("type {}\n", "x".repeat(50 << 20));
+    write(dir.path(), "long.map", &long);
+    let p = write(dir.path(), "s.toml", &name("long.map"));
+    let err = refused(&["run", s(&p)], &["bad header"]);
+    assert!(err.len() < 400, "a short excerpt, not {} bytes", err.len());
+    // Control characters in a path or value never break the line or reach the terminal.
+    let p = write(dir.path(), "s.toml", &name("a\\nb\\u001b[31m.map"));
+    refused(&["run", s(&p)], &["cannot read map 'a\\nb\\e[31m.map'"]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Traces.
+
+/// A 1000 × 1000 run without radio detail: its one view frame compresses far better than
+/// 64 to 1, which the reader once refused.
+#[test]
+fn wsan_reads_every_trace_it_writes() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = write(dir.path(), "big.toml", "actors = []\n[grid]\nrows = 1000\ncols = 1000\n[fire]\nignitions = [{ cell = [5, 5] }]\n[sensors]\nalarm = \"first-only\"\n[trace]\ndetail = \"off\"\nframe_interval_s = 1000\n");
+    let t = dir.path().join("big.mcap");
+    let o = wsan(&["run", s(&p), "--trace", s(&t)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for args in [
+        vec!["replay", s(&t), "--summary-only"],
+        vec!["verify", s(&t)],
+    ] {
+        let o = wsan(&args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_partial_trace_is_refused_by_its_name() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    let partial = dir.path().join("t.mcap.partial");
+    std::fs::copy(&t, &partial).expect("copy");
+    for cmd in ["replay", "verify", "render"] {
+        let mut args = vec![cmd, s(&partial)];
+        if cmd == "render" {
+            args.extend(["--out", "/tmp/never.png"]);
+        }
+        refused(&args, &["t.mcap.partial", "interrupted"]);
+    }
+}
+
+/// Text from a trace is escaped when printed and in SVG; the trace keeps the file name only.
+#[test]
+fn strings_from_a_trace_are_escaped_and_paths_are_not_stored() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    let trace = wsan_trace::read(&std::fs::read(&t).expect("read")).expect("valid");
+    assert_eq!(trace.meta.scenario_path, "paper-20x20.toml");
+    let meta = wsan_trace::RunMeta {
+        scenario_path: "evil\u{1b}[2J\nname.toml".into(),
+        ..trace.meta.clone()
+    };
+    let evil = dir.path().join("evil.mcap");
+    let bytes =
+        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
+            .expect("writes")
+            .into_inner();
+    std::fs::write(&evil, bytes).expect("write");
+    let o = wsan(&["replay", s(&evil)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(!out.contains('\u{1b}'), "no raw escape");
+    assert!(
+        out.contains("timeline of evil\\e[2J\\nname.toml"),
+        "{}",
+        out.lines().next().unwrap_or_default()
+    );
+    let svg = dir.path().join("evil.svg");
+    let o = wsan(&["render", s(&evil), "--out", s(&svg)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    assert!(
+        !text.chars().any(|c| c.is_control() && c != '\n'),
+        "valid XML text"
+    );
+    resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default()).expect("the SVG parses");
+}
+
+// ---------------------------------------------------------------------------------------
+// Crashes, full disks, two batches at once.
+
+fn paper_sweep(dir: &Path, seeds: u32) -> PathBuf {
+    let scenario = root()
+        .join("configs/paper-20x20.toml")
+        .canonicalize()
+        .expect("config");
+    write(
+        dir,
+        "sweep.toml",
+        &format!("scenario = \"{}\"\nseeds = {seeds}\n[axes]\n\"actors.0.planner\" = [\"paper\", \"astar\"]\n\"grid.obstacles\" = [[]]\n\"obstacles.count\" = [9]\n\"fire.random_ignition\" = [true]\n", scenario.display()),
+    )
+}
+
+#[test]
+fn a_second_batch_into_the_same_folder_is_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = paper_sweep(dir.path(), 3000);
+    let out = dir.path().join("out");
+    let mut first = Command::new(env!("CARGO_BIN_EXE_wsan"))
+        .args([
+            "batch",
+            s(&sweep),
+            "--out",
+            s(&out),
+            "--traces",
+            "--jobs",
+            "1",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("starts");
+    // Wait until the first holds the folder.
+    for _ in 0..200 {
+        if out.join("runs.jsonl").exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = wsan(&["batch", s(&sweep), "--out", s(&out), "--traces"]);
+    let _ = first.kill();
+    let _ = first.wait();
+    let err = stderr(&second);
+    assert_eq!(second.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("is in use by another wsan batch (process"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_resume_redoes_runs_whose_trace_is_damaged() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = paper_sweep(dir.path(), 3);
+    let out = dir.path().join("out");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out), "--traces"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let t = out.join("traces/00000001.mcap");
+    let good = std::fs::read(&t).expect("trace");
+    std::fs::write(&t, &good[..good.len() / 2]).expect("damage");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out), "--traces"]);
+    assert!(
+        stdout(&o).contains("1 runs in") && stdout(&o).contains("5 already done"),
+        "{}",
+        stdout(&o)
+    );
+    assert_eq!(
+        std::fs::read(&t).expect("trace"),
+        good,
+        "redone byte for byte"
+    );
+}
+
+/// An edited journal line was trusted and changed runs.csv.
+#[test]
+fn an_edited_journal_line_is_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = paper_sweep(dir.path(), 2);
+    let out = dir.path().join("out");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let journal = out.join("runs.jsonl");
+    let text = std::fs::read_to_string(&journal).expect("journal");
+    let edited = text.replacen("\"burned_cells\":1", "\"burned_cells\":7", 1);
+    assert_ne!(edited, text);
+    std::fs::write(&journal, edited).expect("edit");
+    refused(
+        &["batch", s(&sweep), "--out", s(&out)],
+        &["runs.jsonl: line 2:", "checksum does not match"],
+    );
+}
+
+/// `ulimit -f` killed wsan with SIGXFSZ and left a `.partial`.
+#[cfg(unix)]
+#[test]
+fn a_file_size_limit_is_an_ordinary_write_error() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let flood = root().join("configs/bench/flood-300.toml");
+    let t = dir.path().join("t.mcap");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f 200; exec '{}' run '{}' --trace '{}'",
+            env!("CARGO_BIN_EXE_wsan"),
+            s(&flood),
+            s(&t)
+        ))
+        .output()
+        .expect("sh");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("t.mcap"), "names the file: {err}");
+    assert!(!t.exists() && !dir.path().join("t.mcap.partial").exists());
+}
+
+#[test]
+fn small_ones() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    refused(
+        &["replay", s(&t), "--from", "10", "--to", "5"],
+        &["--from 10 is after --to 5"],
+    );
+    let scenario = root()
+        .join("configs/paper-20x20.toml")
+        .canonicalize()
+        .expect("config");
+    let sweep = write(
+        dir.path(),
+        "d.toml",
+        &format!(
+            "scenario = \"{}\"\n[axes]\n\"obstacles.density\" = [0.1, 1.5]\n",
+            scenario.display()
+        ),
+    );
+    let err = refused(
+        &["batch", s(&sweep), "--out", s(&dir.path().join("o"))],
+        &["obstacles.density"],
+    );
+    assert!(!err.contains("obstacles.count"), "{err}");
+}
+
+/// A 300 KB trace of 48 chunks that each inflate to 64 MiB (with valid CRCs) aborted
+/// replay, verify and render at 4 GiB. Under a 2.4 GB address-space cap each now reads it
+/// chunk by chunk, or refuses it in one line.
+#[cfg(unix)]
+#[test]
+fn a_decompression_bomb_is_read_in_bounded_memory_or_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let good = common::traced_paper(dir.path(), "t.mcap");
+    let trace = wsan_trace::read(&std::fs::read(&good).expect("read")).expect("valid");
+    let bomb = dir.path().join("bomb.mcap");
+    let file = std::fs::File::create(&bomb).expect("create");
+    let mut sink =
+        wsan_trace::McapSink::new(std::io::BufWriter::new(file), &trace.meta).expect("sink");
+    use wsan_trace::Sink as _;
+    let first = &trace.messages[0];
+    assert!(sink.push(first.topic, 0, &first.data));
+    let mut big = br#"{"cell":[3,17]}"#.to_vec();
+    big.resize(64 << 20, b' ');
+    for _ in 0..48 {
+        assert!(sink.push(wsan_trace::Topic::Ignition, 1, &big));
+    }
+    let last = trace.messages.last().expect("summary");
+    assert!(sink.push(last.topic, last.time_ns, &last.data));
+    drop(big);
+    sink.finish().expect("written");
+    assert!(
+        std::fs::metadata(&bomb).expect("bomb").len() < 2 << 20,
+        "a small file"
+    );
+    for args in [
+        vec!["replay", s(&bomb), "--summary-only"],
+        vec!["replay", s(&bomb), "--json"],
+        vec!["replay", s(&bomb), "--topic", "ignition"],
+        vec!["verify", s(&bomb)],
+        vec!["render", s(&bomb), "--out", "/tmp/never-written.png"],
+    ] {
+        let line = format!(
+            "ulimit -v 2400000; exec '{}' {}",
+            env!("CARGO_BIN_EXE_wsan"),
+            args.iter()
+                .map(|a| format!("'{a}'"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(&line)
+            .output()
+            .expect("sh");
+        let err = stderr(&o);
+        assert!(
+            matches!(o.status.code(), Some(0..=2)),
+            "{args:?}: killed ({:?}): {err}",
+            o.status
+        );
+        assert!(err.lines().count() <= 1, "{args:?}: {err}");
+    }
+}
+
+/// verify re-ran whatever scenario a trace stored, however large.
+#[test]
+fn verify_holds_a_stored_scenario_to_the_budget() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let good = common::traced_paper(dir.path(), "t.mcap");
+    let trace = wsan_trace::read(&std::fs::read(&good).expect("read")).expect("valid");
+    let meta = wsan_trace::RunMeta {
+        scenario: "[grid]\nrows = 1000\ncols = 1000\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n".into(),
+        ..trace.meta.clone()
+    };
+    let t = dir.path().join("huge.mcap");
+    let bytes =
+        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
+            .expect("writes")
+            .into_inner();
+    std::fs::write(&t, bytes).expect("write");
+    refused(
+        &["verify", s(&t)],
+        &[
+            "the scenario stored in trace",
+            "huge.mcap",
+            "would need about",
+        ],
+    );
+}

@@ -1,0 +1,401 @@
+//! The work and memory a run will need, estimated from its scenario before anything is
+//! allocated, and a [`Budget`] to hold them to: a run that would not fit is refused in one
+//! line that gives the estimate, the budget and what to change.
+//!
+//! The estimate counts what dominates a run: one task and inbox per node; the radio
+//! neighbourhood (how many sensors each broadcast reaches, exactly, from the range); the
+//! deliveries of one alarm flood over the grid; how many floods the alarm policy allows
+//! for the cells the fire can reach; the alarms every node must remember (first-message
+//! deduplication); and the mail one instant can hold. It is an upper bound where one is
+//! cheap to have, and otherwise errs high.
+
+use std::fmt;
+
+use crate::scenario::{AlarmPolicy, FireModel, Fuel, Scenario};
+
+/// What a run may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Bytes of memory one run may take.
+    pub memory_bytes: u64,
+    /// Alarm deliveries one run may make (about 30 million a second on one core).
+    pub deliveries: u64,
+}
+
+/// The default work budget: 10¹⁰ deliveries, some minutes on one core.
+pub const DEFAULT_DELIVERIES: u64 = 10_000_000_000;
+
+impl Default for Budget {
+    /// 8 GiB and [`DEFAULT_DELIVERIES`]; the command line sets the memory to half the machine's.
+    fn default() -> Self {
+        Budget {
+            memory_bytes: 8 << 30,
+            deliveries: DEFAULT_DELIVERIES,
+        }
+    }
+}
+
+/// The estimate of one run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Estimate {
+    /// Sensors, corners and actors.
+    pub nodes: u64,
+    /// Sensors one broadcast reaches (inside a large grid).
+    pub neighbours: u64,
+    /// Sensor-to-sensor deliveries of one alarm flood over the whole grid.
+    pub flood_deliveries: u64,
+    /// Alarm floods the alarm policy allows for the cells the fire can reach.
+    pub floods: u64,
+    /// Deliveries of the whole run.
+    pub deliveries: u64,
+    /// Peak memory, bytes.
+    pub memory_bytes: u64,
+}
+
+/// A run that does not fit its budget.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum BudgetError {
+    /// More memory than the budget.
+    #[error("the run would need about {} of memory ({}), more than the budget of {}; {advice}, or raise the budget with --max-memory", bytes(*need), why, bytes(*budget))]
+    Memory {
+        /// The estimate, bytes.
+        need: u64,
+        /// The budget, bytes.
+        budget: u64,
+        /// Where it goes.
+        why: String,
+        /// What to change in the scenario.
+        advice: String,
+    },
+    /// More deliveries than the budget.
+    #[error("the run would make about {} alarm deliveries ({} floods of {} each), more than the budget of {}; {advice}, or raise the budget with --max-deliveries", sci(*need), sci(*floods), sci(*per_flood), sci(*budget))]
+    Work {
+        /// The estimate.
+        need: u64,
+        /// Floods.
+        floods: u64,
+        /// Deliveries per flood.
+        per_flood: u64,
+        /// The budget.
+        budget: u64,
+        /// What to change in the scenario.
+        advice: String,
+    },
+}
+
+/// A byte count for people: `1.5 GiB`.
+pub fn bytes(n: u64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut x = n as f64;
+    let mut u = 0;
+    while x >= 1024.0 && u + 1 < UNITS.len() {
+        x /= 1024.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{n} B")
+    } else {
+        format!("{x:.1} {}", UNITS[u])
+    }
+}
+
+/// A large count for people: `4.0e10`, or the number itself below a million.
+pub fn sci(n: u64) -> String {
+    if n < 1_000_000 {
+        n.to_string()
+    } else {
+        format!("{:.1e}", n as f64)
+    }
+}
+
+/// Bytes per sensor that every run pays: its task (tokio's 128-byte cell), its inbox slot,
+/// and its share of the fire, liveness and bookkeeping tables.
+const PER_SENSOR: u64 = 180;
+/// Bytes per actor: its task, plans and summary.
+const PER_ACTOR: u64 = 2048;
+/// Bytes per piece of mail in flight: the instant's bucket, the round's copy and the sort's
+/// scratch (12 bytes each), the first-copy flags and inbox indices, and vectors growing by
+/// doubling.
+const PER_MAIL: u64 = 64;
+/// Bytes per alarm a node remembers beyond its first (a sorted list of 4-byte ids that
+/// grows by doubling), and the list's own header.
+const PER_SEEN: u64 = 8;
+const SEEN_LIST: u64 = 24;
+/// Bytes of scheduled fire events per cell that can burn.
+const PER_BURNING: u64 = 120;
+
+/// `Σ_{|d| ≤ m} (n − |d|)⁺`: how many ordered pairs of positions on a line of `n` lie `d`
+/// apart, over every offset up to `m`.
+fn pairs_within(n: u64, m: u64) -> u64 {
+    let m = m.min(n.saturating_sub(1));
+    // d = 0 contributes n; each d in 1..=m contributes 2(n − d).
+    n + 2 * (m * n - m * (m + 1) / 2)
+}
+
+impl Estimate {
+    /// The estimate of a run of `scn`.
+    pub fn of(scn: &Scenario) -> Estimate {
+        let (rows, cols) = (u64::from(scn.grid.rows()), u64::from(scn.grid.cols()));
+        let sensors = rows * cols;
+        let actors = scn.actors.len() as u64;
+        let nodes = sensors + 4 + actors;
+        // The radio neighbourhood, as the kernel builds it (range in cells, clamped to the
+        // grid before anything becomes an integer).
+        let span = rows.max(cols) as f64;
+        let r = (scn.radio.range_m / scn.cell_size_m).min(2.0 * span);
+        let r2 = r * r * (1.0 + 1e-12);
+        let k = (r.floor() as u64).min(rows.max(cols));
+        let mut neighbours = 0u64;
+        let mut flood = 0u64;
+        for dr in 0..=k.min(rows.saturating_sub(1)) {
+            let left = r2 - (dr * dr) as f64;
+            if left < 0.0 {
+                break;
+            }
+            let m = (left.sqrt().floor() as u64).min(k);
+            let width = 2 * m + 1;
+            let row_pairs = if dr == 0 { rows } else { 2 * (rows - dr) };
+            let offsets = if dr == 0 { width - 1 } else { 2 * width };
+            neighbours += offsets;
+            // Pairs at this row offset with a column offset up to m, less the sensor itself.
+            let col_pairs = pairs_within(cols, m) - if dr == 0 { cols } else { 0 };
+            flood = flood.saturating_add(row_pairs.saturating_mul(col_pairs));
+        }
+        // Inside a small grid a sensor reaches at most every other sensor.
+        let neighbours = neighbours.min(sensors.saturating_sub(1));
+        if !scn.radio.enabled {
+            flood = 0;
+        }
+        let reach = burnable(scn);
+        let ignitions = scn.fire.ignitions.len() as u64;
+        let floods = if !scn.radio.enabled {
+            0
+        } else {
+            match scn.sensors.alarm {
+                AlarmPolicy::EveryCell => reach,
+                AlarmPolicy::NewArea { radius_cells } => {
+                    let block = (u64::from(radius_cells) + 1).saturating_pow(2);
+                    reach.div_ceil(block).saturating_add(ignitions).min(reach)
+                }
+                AlarmPolicy::FirstOnly => ignitions.min(reach),
+            }
+        };
+        let deliveries = floods.saturating_mul(flood);
+        // The mail of one instant: the widest ring of a flood (sensors broadcasting at
+        // once) times what each reaches, for the floods that can start together.
+        let ring = sensors.min(4 * (rows + cols) * (k + 1));
+        let together = floods.min(ignitions + 1);
+        let mail = ring
+            .saturating_mul(neighbours.max(1))
+            .saturating_mul(together)
+            .saturating_mul(PER_MAIL);
+        let seen = if floods > 1 {
+            sensors.saturating_mul(SEEN_LIST + PER_SEEN.saturating_mul(floods))
+        } else {
+            0
+        };
+        let memory_bytes = (sensors * PER_SENSOR)
+            .saturating_add(actors * PER_ACTOR)
+            .saturating_add(mail)
+            .saturating_add(seen)
+            .saturating_add(reach.saturating_mul(PER_BURNING))
+            .saturating_add(neighbours * 16);
+        Estimate {
+            nodes,
+            neighbours,
+            flood_deliveries: flood,
+            floods,
+            deliveries,
+            memory_bytes,
+        }
+    }
+}
+
+/// How many cells the fire can reach: the ignitions alone without spread; for a spreading
+/// fire the cells that can burn within reach of an ignition by `run.until_s` (all of them
+/// without it).
+fn burnable(scn: &Scenario) -> u64 {
+    let g = &scn.grid;
+    let free = (g.len() - g.obstacle_count()) as u64;
+    let ignitions = scn.fire.ignitions.len() as u64;
+    let until_s = scn.run.until_ns.map(|u| u as f64 / 1e9);
+    // Cells within `steps` (Chebyshev) of some ignition, at most.
+    let within = |steps: f64| -> u64 {
+        if !steps.is_finite() {
+            return free;
+        }
+        let side = (2.0 * steps + 1.0).min(f64::from(g.rows().max(g.cols())));
+        let box_ = (side * side).min(free as f64) as u64;
+        box_.saturating_mul(ignitions.max(1)).min(free)
+    };
+    match &scn.fire.model {
+        FireModel::None => ignitions,
+        FireModel::Radial { speed_mps, .. } => until_s.map_or(free, |u| {
+            within((speed_mps * u / scn.cell_size_m).ceil()).max(ignitions)
+        }),
+        FireModel::Automaton(a) => {
+            let fuelled = match &a.fuel {
+                Fuel::Density(p) => (free as f64 * p).ceil() as u64,
+                Fuel::Map { fuel, .. } => fuel.iter().filter(|f| **f).count() as u64,
+            };
+            let steps = until_s.map_or(f64::INFINITY, |u| (u / (a.spread_ns as f64 / 1e9)).ceil());
+            within(steps)
+                .min(fuelled.max(ignitions))
+                .max(ignitions.min(fuelled))
+        }
+    }
+}
+
+impl Budget {
+    /// The estimate of `scn`, if it fits; otherwise the reason it does not.
+    pub fn check(&self, scn: &Scenario) -> Result<Estimate, BudgetError> {
+        let e = Estimate::of(scn);
+        if e.memory_bytes > self.memory_bytes {
+            let why = if e.neighbours > 64 {
+                format!(
+                    "every sensor hears {} others, so one instant of a flood holds {} pieces of mail",
+                    sci(e.neighbours),
+                    sci(e.memory_bytes / PER_MAIL)
+                )
+            } else if e.floods > 1 {
+                format!(
+                    "{} sensors each remember up to {} alarms",
+                    sci(e.nodes),
+                    sci(e.floods)
+                )
+            } else {
+                format!("{} nodes", sci(e.nodes))
+            };
+            let advice = if e.neighbours > 64 {
+                "lower radio.range_m".to_string()
+            } else if e.floods > 1 {
+                "choose sensors.alarm = \"new-area\" or \"first-only\", or a smaller grid"
+                    .to_string()
+            } else {
+                "use a smaller grid".to_string()
+            };
+            return Err(BudgetError::Memory {
+                need: e.memory_bytes,
+                budget: self.memory_bytes,
+                why,
+                advice,
+            });
+        }
+        if e.deliveries > self.deliveries {
+            let advice = if matches!(scn.sensors.alarm, AlarmPolicy::EveryCell) {
+                "choose sensors.alarm = \"new-area\" or \"first-only\", set run.until_s, or use a smaller grid"
+            } else {
+                "set run.until_s, lower radio.range_m, or use a smaller grid"
+            };
+            return Err(BudgetError::Work {
+                need: e.deliveries,
+                floods: e.floods,
+                per_flood: e.flood_deliveries,
+                budget: self.deliveries,
+                advice: advice.to_string(),
+            });
+        }
+        Ok(e)
+    }
+}
+
+impl fmt::Display for Estimate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} nodes, {} neighbours per sensor, {} floods of {} deliveries, about {}",
+            sci(self.nodes),
+            self.neighbours,
+            sci(self.floods),
+            sci(self.flood_deliveries),
+            bytes(self.memory_bytes)
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scn(text: &str) -> Scenario {
+        Scenario::from_toml_str(text, "t.toml").expect("valid")
+    }
+
+    #[test]
+    fn one_flood_is_counted_exactly() {
+        // The flood check: 2·(2N(N−1) + 2(N−1)²) sensor-to-sensor deliveries on N × N.
+        for n in [1u64, 2, 5, 20, 301] {
+            let s = scn(&format!(
+                "[grid]\nrows = {n}\ncols = {n}\n[fire]\nignitions = [{{ cell = [1, 1] }}]\n"
+            ));
+            let e = Estimate::of(&s);
+            assert_eq!(
+                e.flood_deliveries,
+                2 * (2 * n * (n - 1) + 2 * (n - 1).pow(2)),
+                "N = {n}"
+            );
+            assert_eq!(e.neighbours, 8.min(n * n - 1));
+            assert_eq!(e.floods, 1);
+        }
+        // Range one cell: the four orthogonal neighbours.
+        let s = scn("[grid]\nrows = 7\ncols = 9\n[radio]\nrange_m = 10.0\n[fire]\nignitions = [{ cell = [1, 1] }]\n");
+        let e = Estimate::of(&s);
+        assert_eq!(e.neighbours, 4);
+        assert_eq!(e.flood_deliveries, 2 * (7 * 8 + 9 * 6));
+    }
+
+    #[test]
+    fn the_reproducers_are_refused_and_the_shipped_kind_of_run_is_not() {
+        let b = Budget {
+            memory_bytes: 12 << 30,
+            deliveries: DEFAULT_DELIVERIES,
+        };
+        // Every sensor hears every other: 10⁸ pieces of mail in the flood's second instant.
+        let everyone_hears_everyone = scn("[grid]\nrows = 100\ncols = 100\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n");
+        let e = Estimate::of(&everyone_hears_everyone);
+        assert_eq!(e.neighbours, 9999);
+        assert!(e.memory_bytes > 6_000_000_000, "{}", bytes(e.memory_bytes));
+        let small = Budget {
+            memory_bytes: 4 << 30,
+            ..b
+        };
+        let err = small
+            .check(&everyone_hears_everyone)
+            .expect_err("too much mail");
+        assert!(err.to_string().contains("lower radio.range_m"), "{err}");
+        let wide = scn("[grid]\nrows = 1000\ncols = 1000\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n");
+        assert!(matches!(b.check(&wide), Err(BudgetError::Memory { .. })));
+        let many_fires: String = (1..=5000)
+            .map(|i| format!("{{ cell = [{}, {}] }}", 1 + i / 100, 1 + (i % 100) * 7))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let every_cell = scn(&format!(
+            "[grid]\nrows = 1000\ncols = 1000\n[sensors]\nalarm = \"every-cell\"\n[fire]\nignitions = [{many_fires}]\n"
+        ));
+        // 5000 floods of 8·10⁶ deliveries, and every sensor remembering 5000 alarms.
+        let e = b.check(&every_cell).expect_err("too much");
+        assert!(e.to_string().contains("alarm"), "{e}");
+        let lean = Budget {
+            memory_bytes: u64::MAX,
+            ..b
+        };
+        assert!(matches!(
+            lean.check(&every_cell),
+            Err(BudgetError::Work { .. })
+        ));
+        let automaton = scn("[grid]\nrows = 1000\ncols = 1000\n[sensors]\nalarm = \"every-cell\"\n[fire]\nmodel = \"automaton\"\nignitions = [{ cell = [5, 5] }]\n");
+        assert!(b.check(&automaton).is_err());
+        let flood =
+            scn("[grid]\nrows = 1000\ncols = 1000\n[fire]\nignitions = [{ cell = [251, 251] }]\n");
+        let e = b.check(&flood).expect("the million-node flood fits");
+        assert!(e.memory_bytes < 400 << 20, "{}", bytes(e.memory_bytes));
+    }
+
+    #[test]
+    fn people_read_the_numbers() {
+        assert_eq!(bytes(512), "512 B");
+        assert_eq!(bytes(3 << 30), "3.0 GiB");
+        assert_eq!(sci(999_999), "999999");
+        assert_eq!(sci(40_000_000_000), "4.0e10");
+    }
+}

@@ -1,0 +1,177 @@
+//! `[fire]`: the model, its parameters and the ignitions.
+
+use crate::cell::Grid;
+use crate::path;
+
+use super::raw::{RawFire, RawModel};
+use super::validate::{Validator, R};
+use super::{
+    AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, Neighbourhood, Wind,
+};
+
+impl Validator<'_> {
+    pub(super) fn fire(&self, f: RawFire, grid: &Grid, load: &mut LoadFile<'_>) -> R<FireConfig> {
+        let model_name = f.model.unwrap_or(RawModel::None);
+        let allowed: &[&str] = match model_name {
+            RawModel::None => &[],
+            RawModel::Radial => &["speed_mps", "burn_s"],
+            RawModel::Automaton => &[
+                "fuel_density",
+                "fuel_map",
+                "neighbourhood",
+                "spread_s",
+                "spread_probability",
+                "burn_s",
+                "wind",
+            ],
+        };
+        let present = [
+            ("speed_mps", f.speed_mps.is_some()),
+            ("burn_s", f.burn_s.is_some()),
+            ("fuel_density", f.fuel_density.is_some()),
+            ("fuel_map", f.fuel_map.is_some()),
+            ("neighbourhood", f.neighbourhood.is_some()),
+            ("spread_s", f.spread_s.is_some()),
+            ("spread_probability", f.spread_probability.is_some()),
+            ("wind", f.wind.is_some()),
+        ];
+        let model_str = match model_name {
+            RawModel::None => "none",
+            RawModel::Radial => "radial",
+            RawModel::Automaton => "automaton",
+        };
+        for (key, is) in present {
+            if is && !allowed.contains(&key) {
+                let wants = match key {
+                    "speed_mps" => "radial",
+                    "burn_s" => "radial or automaton",
+                    _ => "automaton",
+                };
+                return Err(self.err(
+                    &path!["fire", key],
+                    format!("key 'fire.{key}' does not apply to model = \"{model_str}\""),
+                    format!("it only with model = \"{wants}\""),
+                ));
+            }
+        }
+        let model = match model_name {
+            RawModel::None => FireModel::None,
+            RawModel::Radial => {
+                let speed = f.speed_mps.ok_or_else(|| {
+                    self.err(
+                        &path!["fire"],
+                        "missing key 'fire.speed_mps' for model = \"radial\"".into(),
+                        "a front speed in m/s".to_string(),
+                    )
+                })?;
+                FireModel::Radial {
+                    speed_mps: self.positive(&path!["fire", "speed_mps"], speed)?,
+                    burn_ns: f
+                        .burn_s
+                        .map(|v| self.seconds(&path!["fire", "burn_s"], v, false))
+                        .transpose()?,
+                }
+            }
+            RawModel::Automaton => FireModel::Automaton(self.automaton(&f, grid, load)?),
+        };
+        let mut ignitions: Vec<Ignition> = Vec::new();
+        for (i, ig) in f.ignitions.unwrap_or_default().into_iter().enumerate() {
+            let at = path!["fire", "ignitions", i, "cell"];
+            let cell = self.cell(&at, grid, ig.cell)?;
+            if grid.is_blocked(cell) {
+                return Err(self.err(
+                    &at,
+                    format!("fire ignition {cell} is on an obstacle"),
+                    "a cell that is not an obstacle".to_string(),
+                ));
+            }
+            if ignitions.iter().any(|o| o.cell == cell) {
+                return Err(self.err(
+                    &at,
+                    format!("duplicate ignition of {cell} in 'fire.ignitions'"),
+                    "each ignition cell listed once".to_string(),
+                ));
+            }
+            let at_ns = self.seconds(
+                &path!["fire", "ignitions", i, "at_s"],
+                ig.at_s.unwrap_or(0.0),
+                true,
+            )?;
+            ignitions.push(Ignition { cell, at_ns });
+        }
+        Ok(FireConfig { model, ignitions })
+    }
+
+    fn automaton(&self, f: &RawFire, grid: &Grid, load: &mut LoadFile<'_>) -> R<AutomatonConfig> {
+        let fuel = match (f.fuel_density, &f.fuel_map) {
+            (Some(_), Some(_)) => {
+                return Err(self.err(
+                    &path!["fire", "fuel_map"],
+                    "'fire.fuel_density' cannot be combined with 'fire.fuel_map'".into(),
+                    "one of them".to_string(),
+                ))
+            }
+            (_, Some(p)) => {
+                let at = path!["fire", "fuel_map"];
+                let (parsed, source) = self.map_file(&at, "fuel map", p, load)?;
+                if (parsed.grid.rows(), parsed.grid.cols()) != (grid.rows(), grid.cols()) {
+                    return Err(self.err(
+                        &at,
+                        format!(
+                            "fuel map '{}' is {} x {} cells",
+                            crate::text::oneline(p),
+                            parsed.grid.rows(),
+                            parsed.grid.cols()
+                        ),
+                        format!(
+                            "a map of the grid's {} x {} cells",
+                            grid.rows(),
+                            grid.cols()
+                        ),
+                    ));
+                }
+                let fuel = parsed
+                    .terrain
+                    .iter()
+                    .map(|t| matches!(t, b'.' | b'G' | b'T'))
+                    .collect();
+                Fuel::Map { source, fuel }
+            }
+            (d, None) => {
+                Fuel::Density(self.probability(&path!["fire", "fuel_density"], d.unwrap_or(1.0))?)
+            }
+        };
+        let wind = match &f.wind {
+            None => None,
+            Some(w) => {
+                if !w.to_deg.is_finite() {
+                    return Err(self.bad(
+                        &path!["fire", "wind", "to_deg"],
+                        w.to_deg,
+                        "a finite angle in degrees",
+                    ));
+                }
+                let strength = self.probability(&path!["fire", "wind", "strength"], w.strength)?;
+                Some(Wind {
+                    to_deg: w.to_deg.rem_euclid(360.0),
+                    strength,
+                })
+            }
+        };
+        Ok(AutomatonConfig {
+            fuel,
+            neighbourhood: f.neighbourhood.unwrap_or(Neighbourhood::VonNeumann),
+            spread_ns: self.seconds(
+                &path!["fire", "spread_s"],
+                f.spread_s.unwrap_or(60.0),
+                false,
+            )?,
+            spread_probability: self.probability(
+                &path!["fire", "spread_probability"],
+                f.spread_probability.unwrap_or(1.0),
+            )?,
+            burn_ns: self.seconds(&path!["fire", "burn_s"], f.burn_s.unwrap_or(600.0), false)?,
+            wind,
+        })
+    }
+}

@@ -1,0 +1,246 @@
+//! The scenario file as written: every key optional, so defaults and messages are ours.
+//! serde reads these (unknown keys refused); the doc comments are the keys' descriptions in
+//! the generated JSON Schema (`wsan schema scenario`).
+
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use super::{Neighbourhood, PlannerKind, TraceDetail};
+
+/// A cell as written, `[row, col]`: exactly two whole numbers (serde's fixed-size arrays
+/// would quietly drop a third).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct RawCell(pub [i64; 2]);
+
+impl<'de> Deserialize<'de> for RawCell {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = RawCell;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a cell [row, col]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<RawCell, A::Error> {
+                use serde::de::Error;
+                let mut v = [0i64; 2];
+                for (i, slot) in v.iter_mut().enumerate() {
+                    *slot = a
+                        .next_element()?
+                        .ok_or_else(|| A::Error::invalid_length(i, &self))?;
+                }
+                if a.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(A::Error::invalid_length(3, &self));
+                }
+                Ok(RawCell(v))
+            }
+        }
+        d.deserialize_seq(V)
+    }
+}
+
+impl JsonSchema for RawCell {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Cell".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "a cell [row, col], 1-based",
+            "type": "array",
+            "items": {"type": "integer", "minimum": 1},
+            "minItems": 2,
+            "maxItems": 2
+        })
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
+}
+
+/// A wsan scenario: the forest, the fire, the sensor network and the actors.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(title = "wsan scenario")]
+pub(crate) struct RawScenario {
+    /// Seed of every random stream (`--seed` overrides it). Default 0.
+    pub seed: Option<i64>,
+    /// The forest: its size, cell size and obstacles.
+    pub grid: Option<RawGrid>,
+    /// The fire model and its ignitions.
+    pub fire: Option<RawFire>,
+    /// Sensing and the alarm policy.
+    pub sensors: Option<RawSensors>,
+    /// The sensors' radio.
+    pub radio: Option<RawRadio>,
+    /// The corner nodes' long links to the actors.
+    pub corners: Option<RawCorners>,
+    /// The actors; `actors = []` for none. Default: one actor at the centre.
+    pub actors: Option<Vec<RawActor>>,
+    /// What a trace records.
+    pub trace: Option<RawTrace>,
+    /// When the run stops.
+    pub run: Option<RawRun>,
+}
+
+/// The forest.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGrid {
+    /// Rows (default 20; taken from `map` when one is given).
+    pub rows: Option<i64>,
+    /// Columns (default 20; taken from `map` when one is given).
+    pub cols: Option<i64>,
+    /// Cell side L in metres (default 10).
+    pub cell_size_m: Option<f64>,
+    /// Obstacle cells as `[row, col]`, 1-based.
+    pub obstacles: Option<Vec<RawCell>>,
+    /// A Moving AI `.map` file, relative to the scenario file; its blocked terrain are the
+    /// obstacles.
+    pub map: Option<String>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawModel {
+    None,
+    Radial,
+    Automaton,
+}
+
+/// The fire.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFire {
+    /// `none` (cells burn until put out), `radial` (a front at `speed_mps`) or `automaton`.
+    pub model: Option<RawModel>,
+    /// The ignitions: `{ cell = [row, col], at_s = seconds }`.
+    pub ignitions: Option<Vec<RawIgnition>>,
+    /// Radial: front speed, metres per second.
+    pub speed_mps: Option<f64>,
+    /// Radial, automaton: seconds a cell burns before it burns out.
+    pub burn_s: Option<f64>,
+    /// Automaton: probability that a cell holds fuel (default 1).
+    pub fuel_density: Option<f64>,
+    /// Automaton: a Moving AI `.map` whose `.` `G` `T` cells hold fuel.
+    pub fuel_map: Option<String>,
+    /// Automaton: `von-neumann` (4 neighbours, default) or `moore` (8).
+    pub neighbourhood: Option<Neighbourhood>,
+    /// Automaton: seconds from a cell's ignition to its attempt on each neighbour (default 60).
+    pub spread_s: Option<f64>,
+    /// Automaton: probability that one attempt ignites a fuelled neighbour (default 1).
+    pub spread_probability: Option<f64>,
+    /// Automaton: wind `{ to_deg, strength }`.
+    pub wind: Option<RawWind>,
+}
+
+/// One ignition.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawIgnition {
+    /// The cell set alight, `[row, col]`.
+    pub cell: RawCell,
+    /// When, seconds (default 0).
+    pub at_s: Option<f64>,
+}
+
+/// Wind over the automaton fire.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawWind {
+    /// Direction the wind blows toward, degrees clockwise from up (90 = toward the last column).
+    pub to_deg: f64,
+    /// Strength from 0 to 1.
+    pub strength: f64,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawAlarm {
+    EveryCell,
+    NewArea,
+    FirstOnly,
+}
+
+/// Sensing and alarms.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSensors {
+    /// Seconds between temperature samples; 0 = a sensor notices at once (default 1).
+    pub sample_period_s: Option<f64>,
+    /// Seconds from the sample that sees fire to the detection (default 0).
+    pub detection_delay_s: Option<f64>,
+    /// Seconds a sensor survives in its burning cell; absent: sensors survive fire.
+    pub survive_burning_s: Option<f64>,
+    /// Which detections raise a new alarm: `every-cell`, `new-area` (default), `first-only`.
+    pub alarm: Option<RawAlarm>,
+    /// `new-area`: suppression radius in cells, Chebyshev (default 10).
+    pub alarm_radius_cells: Option<i64>,
+}
+
+/// The sensor radio.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRadio {
+    /// Whether sensors transmit at all (default true).
+    pub enabled: Option<bool>,
+    /// Radio range in metres (default 1.5 × cell_size_m: the 8 neighbours).
+    pub range_m: Option<f64>,
+    /// Fixed part of the per-hop latency, milliseconds (default 5).
+    pub hop_latency_ms: Option<f64>,
+    /// Upper bound of the uniform per-delivery jitter, milliseconds (default 0).
+    pub jitter_ms: Option<f64>,
+    /// Probability that one delivery is lost (default 0).
+    pub loss: Option<f64>,
+}
+
+/// The corner nodes' long links.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCorners {
+    /// Latency of a corner → actor link, milliseconds (default 10).
+    pub link_latency_ms: Option<f64>,
+    /// Probability that one corner → actor delivery is lost (default 0).
+    pub link_loss: Option<f64>,
+}
+
+/// One actor.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawActor {
+    /// Start (and home) cell `[row, col]` (default: the centre cell).
+    pub start: Option<RawCell>,
+    /// Speed, metres per second (default 1).
+    pub speed_mps: Option<f64>,
+    /// `paper` (default) or `astar`.
+    pub planner: Option<PlannerKind>,
+    /// Whether a diagonal step may cut an obstacle's corner (default false).
+    pub corner_cutting: Option<bool>,
+    /// Seconds to turn by 45° (default 0).
+    pub rotation_s_per_45deg: Option<f64>,
+    /// Seconds to put out one burning cell (default 30).
+    pub extinguish_s_per_cell: Option<f64>,
+    /// Whether it goes back to its start when no alarm is left (default true).
+    pub return_home: Option<bool>,
+}
+
+/// What a trace records.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTrace {
+    /// Radio detail: `full` (default), `first-copies` or `off`.
+    pub detail: Option<TraceDetail>,
+    /// Seconds between Foxglove view frames (default 1).
+    pub frame_interval_s: Option<f64>,
+}
+
+/// When a run stops.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRun {
+    /// Stop at this virtual time, seconds, even if events remain.
+    pub until_s: Option<f64>,
+}

@@ -1,0 +1,170 @@
+//! The validator's shared pieces: located errors and the checks every section uses (a
+//! positive number, a probability, a duration that fits the clock, a cell of the grid).
+//! Each section has a module of its own: [`super::grid`], [`super::fire`],
+//! [`super::network`] (sensors, radio, corners), [`super::actors`].
+
+use crate::cell::{Cell, Grid};
+use crate::error::{dotted, line_col, locate, ConfigError, Seg};
+use crate::path;
+use crate::time::{millis_to_ns, seconds_to_ns, SimTime, MAX_SECONDS};
+
+use super::raw::{RawCell, RawScenario};
+use super::{LoadFile, RunConfig, Scenario, TraceConfig, TraceDetail};
+
+pub(crate) struct Validator<'t> {
+    pub text: &'t str,
+    pub file: &'t str,
+}
+
+pub(crate) type R<T> = Result<T, ConfigError>;
+
+impl Validator<'_> {
+    /// An error about the key at `path`, located in the text.
+    pub fn err(
+        &self,
+        path: &[Seg],
+        what: String,
+        expected: impl Into<Option<String>>,
+    ) -> ConfigError {
+        let pos = locate(self.text, path).map(|s| line_col(self.text, s.start));
+        ConfigError {
+            pos,
+            key: (!path.is_empty()).then(|| dotted(path)),
+            expected: expected.into(),
+            ..ConfigError::new(self.file, what)
+        }
+    }
+
+    /// "invalid value V for 'key'".
+    pub fn bad(&self, path: &[Seg], value: impl std::fmt::Display, expected: &str) -> ConfigError {
+        self.err(
+            path,
+            format!("invalid value {value} for '{}'", dotted(path)),
+            expected.to_string(),
+        )
+    }
+
+    pub fn positive(&self, path: &[Seg], v: f64) -> R<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.bad(path, v, "a finite number greater than 0"))
+        }
+    }
+
+    pub fn probability(&self, path: &[Seg], v: f64) -> R<f64> {
+        if (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.bad(path, v, "a probability from 0 to 1"))
+        }
+    }
+
+    pub fn seconds(&self, path: &[Seg], v: f64, allow_zero: bool) -> R<SimTime> {
+        self.duration(path, v, seconds_to_ns(v), "seconds", 1.0, allow_zero)
+    }
+
+    pub fn millis(&self, path: &[Seg], v: f64, allow_zero: bool) -> R<SimTime> {
+        self.duration(path, v, millis_to_ns(v), "milliseconds", 1e3, allow_zero)
+    }
+
+    fn duration(
+        &self,
+        path: &[Seg],
+        v: f64,
+        ns: Option<SimTime>,
+        unit: &str,
+        per_second: f64,
+        allow_zero: bool,
+    ) -> R<SimTime> {
+        match ns {
+            Some(ns) if allow_zero || ns > 0 => Ok(ns),
+            _ => {
+                let from = if allow_zero {
+                    "from 0"
+                } else {
+                    "greater than 0"
+                };
+                Err(self.bad(
+                    path,
+                    v,
+                    &format!(
+                        "a duration in {unit} {from} up to {:e}",
+                        MAX_SECONDS * per_second
+                    ),
+                ))
+            }
+        }
+    }
+
+    pub fn cell(&self, path: &[Seg], grid: &Grid, RawCell([r, c]): RawCell) -> R<Cell> {
+        let ok = |x: i64, max: u32| x >= 1 && x <= i64::from(max);
+        if ok(r, grid.rows()) && ok(c, grid.cols()) {
+            Ok(Cell::new(r as u32, c as u32))
+        } else {
+            Err(self.err(
+                path,
+                format!("cell [{r}, {c}] of '{}' is outside the grid", dotted(path)),
+                format!(
+                    "a cell [row, col] with row in 1..={} and col in 1..={}",
+                    grid.rows(),
+                    grid.cols()
+                ),
+            ))
+        }
+    }
+
+    /// A whole number in `lo..=hi`.
+    pub fn whole(&self, path: &[Seg], v: i64, lo: i64, hi: i64) -> R<i64> {
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else if hi == i64::MAX || hi >= i64::from(u32::MAX) {
+            Err(self.bad(path, v, &format!("a whole number of at least {lo}")))
+        } else {
+            Err(self.bad(path, v, &format!("a whole number from {lo} to {hi}")))
+        }
+    }
+
+    pub fn scenario(&self, raw: RawScenario, load: &mut LoadFile<'_>) -> R<Scenario> {
+        let seed = match raw.seed {
+            None => 0,
+            Some(s) => self.whole(&path!["seed"], s, 0, i64::MAX)? as u64,
+        };
+        let (grid, cell_size_m, map) = self.grid(raw.grid.unwrap_or_default(), load)?;
+        let fire = self.fire(raw.fire.unwrap_or_default(), &grid, load)?;
+        let sensors = self.sensors(raw.sensors.unwrap_or_default())?;
+        let radio = self.radio(raw.radio.unwrap_or_default(), cell_size_m)?;
+        let corners = self.corners(raw.corners.unwrap_or_default())?;
+        let actors = self.actors(raw.actors, &grid, cell_size_m)?;
+        let t = raw.trace.unwrap_or_default();
+        let trace = TraceConfig {
+            detail: t.detail.unwrap_or(TraceDetail::Full),
+            frame_interval_ns: self.seconds(
+                &path!["trace", "frame_interval_s"],
+                t.frame_interval_s.unwrap_or(1.0),
+                false,
+            )?,
+        };
+        let run = RunConfig {
+            until_ns: raw
+                .run
+                .unwrap_or_default()
+                .until_s
+                .map(|v| self.seconds(&path!["run", "until_s"], v, false))
+                .transpose()?,
+        };
+        Ok(Scenario {
+            seed,
+            grid,
+            cell_size_m,
+            map,
+            fire,
+            sensors,
+            radio,
+            corners,
+            actors,
+            trace,
+            run,
+        })
+    }
+}

@@ -1,0 +1,62 @@
+//! The world a run changes, as pure functions of the scenario and seeded draws, below the
+//! kernel and unit-tested without a runtime.
+//!
+//! - [`rng`]: one ChaCha key per purpose from the seed, and counter-addressed streams, so
+//!   every draw is a function of what it decides.
+//! - [`fuel`]: which cells can burn.
+//!
+//! ```
+//! use wsan_model::Scenario;
+//! let scn = Scenario::from_toml_str(
+//!     "[grid]\nrows = 3\ncols = 3\nobstacles = [[1, 2]]\n[fire]\nmodel = \"automaton\"\nfuel_density = 1.0\n",
+//!     "demo.toml",
+//! )?;
+//! let fuel = wsan_world::fuel(&scn, scn.seed);
+//! assert_eq!(fuel.iter().filter(|f| **f).count(), 8, "every cell but the obstacle");
+//! # Ok::<(), wsan_model::ConfigError>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod rng;
+
+use wsan_model::{FireModel, Fuel, Scenario};
+
+use rng::{Purpose, Streams};
+
+/// Which cells hold fuel, row-major: for the automaton, drawn per cell with the fuel
+/// density from the seed (one draw per cell, obstacles included, so the map stays aligned)
+/// or read from the fuel map; for the other models every cell. Obstacles never do.
+pub fn fuel(scn: &Scenario, seed: u64) -> Vec<bool> {
+    let g = &scn.grid;
+    let free = |i: usize| !g.is_blocked(g.cell(i));
+    match &scn.fire.model {
+        FireModel::Automaton(a) => match &a.fuel {
+            Fuel::Density(p) => {
+                let mut d = Streams::new(seed).stream(Purpose::FUEL, 0, 0);
+                (0..g.len()).map(|i| d.chance(*p) && free(i)).collect()
+            }
+            Fuel::Map { fuel, .. } => (0..g.len()).map(|i| fuel[i] && free(i)).collect(),
+        },
+        _ => (0..g.len()).map(free).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fuel_follows_the_density_and_the_seed() {
+        let text =
+            "[grid]\nrows = 40\ncols = 40\n[fire]\nmodel = \"automaton\"\nfuel_density = 0.3\n";
+        let scn = Scenario::from_toml_str(text, "t.toml").expect("valid");
+        let a = fuel(&scn, 1);
+        assert_eq!(a, fuel(&scn, 1));
+        assert_ne!(a, fuel(&scn, 2));
+        let n = a.iter().filter(|f| **f).count();
+        assert!((380..580).contains(&n), "{n} of 1600 at 0.3");
+        let none =
+            Scenario::from_toml_str("[grid]\nrows = 4\ncols = 4\n", "t.toml").expect("valid");
+        assert!(fuel(&none, 9).iter().all(|f| *f));
+    }
+}

@@ -2,6 +2,7 @@
 
 mod config_files;
 mod determinism;
+mod extremes;
 mod fire;
 mod golden;
 mod layering;

@@ -241,6 +241,50 @@ impl Sweep {
         Ok(sweep)
     }
 
+    /// The JSON Schema (2020-12) of sweep files.
+    pub fn json_schema() -> serde_json::Value {
+        serde_json::json!({
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            "title": "wsan sweep",
+            "description": "A base scenario, axes over its keys by dotted path, and seeds: their cartesian product is the run list (axes in key order, the first slowest, seeds innermost).",
+            "type": "object",
+            "additionalProperties": false,
+            "required": ["scenario"],
+            "properties": {
+                "scenario": {
+                    "description": "The base scenario file, relative to the sweep file.",
+                    "type": "string"
+                },
+                "seeds": {
+                    "description": "A count N (seeds 1 to N) or a list of seeds. Default: seed 1.",
+                    "oneOf": [
+                        {"type": "integer", "minimum": 1, "maximum": MAX_RUNS},
+                        {"type": "array", "minItems": 1, "items": {"type": "integer", "minimum": 0}}
+                    ]
+                },
+                "axes": {
+                    "description": "Each key a dotted scenario key (radio.loss, actors.0.planner) or a generated one (obstacles.count, obstacles.density, fire.random_ignition), each value a non-empty list of values or a range.",
+                    "type": "object",
+                    "additionalProperties": {
+                        "oneOf": [
+                            {"type": "array", "minItems": 1},
+                            {
+                                "type": "object",
+                                "additionalProperties": false,
+                                "required": ["from", "to", "step"],
+                                "properties": {
+                                    "from": {"type": "number"},
+                                    "to": {"type": "number"},
+                                    "step": {"type": "number", "exclusiveMinimum": 0}
+                                }
+                            }
+                        ]
+                    }
+                }
+            }
+        })
+    }
+
     /// What an output folder keeps of the sweep.
     pub fn stamp(&self) -> Stamp {
         Stamp {

@@ -57,6 +57,8 @@ enum Command {
     Render(cmd::render::Args),
     /// Plot a metric of a batch's runs.csv against an axis, with 95% error bars.
     Plot(cmd::plot::Args),
+    /// Print the JSON Schema of scenario or sweep files.
+    Schema(cmd::schema::Args),
 }
 
 /// What every command shares: where to print, and the budget a run must fit.
@@ -112,6 +114,7 @@ where
                 Command::Merge(a) => cmd::batch::merge(a, &mut ctx),
                 Command::Render(a) => cmd::render::run(a, &mut ctx),
                 Command::Plot(a) => cmd::plot::run(a, &mut ctx),
+                Command::Schema(a) => cmd::schema::run(a, &mut ctx),
             }
         },
     );

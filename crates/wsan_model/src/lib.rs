@@ -25,6 +25,7 @@ pub mod cell;
 pub mod error;
 pub mod movingai;
 pub mod scenario;
+pub mod schema;
 pub mod stats;
 pub mod text;
 pub mod time;

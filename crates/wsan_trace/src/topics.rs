@@ -129,22 +129,32 @@ impl Topic {
 
     /// The JSON Schema of the topic's messages.
     pub fn schema(self) -> Vec<u8> {
-        fn gen<T: JsonSchema>() -> Vec<u8> {
-            serde_json::to_vec(&schemars::schema_for!(T)).unwrap_or_default()
-        }
+        // Titled by the schema's name, with plain JSON Schema ranges for numbers.
+        let gen = |schema: schemars::Schema| -> Vec<u8> {
+            let mut v =
+                wsan_model::schema::strict(serde_json::to_value(schema).unwrap_or_default());
+            if let Some(o) = v.as_object_mut() {
+                o.insert("title".into(), self.schema_name().into());
+            }
+            serde_json::to_vec(&v).unwrap_or_default()
+        };
         match self {
-            Topic::Start => gen::<RunStart>(),
-            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => gen::<CellEvent>(),
-            Topic::Detection => gen::<Detection>(),
-            Topic::Transmit => gen::<Transmit>(),
-            Topic::Delivery | Topic::Duplicate | Topic::Loss => gen::<Copy>(),
-            Topic::CornerForward => gen::<CornerForward>(),
-            Topic::ActorAlarm => gen::<ActorAlarm>(),
-            Topic::Plan => gen::<PlanMsg>(),
-            Topic::Move => gen::<Move>(),
-            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => gen::<ActorCell>(),
-            Topic::Finished => gen::<Finished>(),
-            Topic::Summary => gen::<wsan_kernel::Summary>(),
+            Topic::Start => gen(schemars::schema_for!(RunStart)),
+            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => {
+                gen(schemars::schema_for!(CellEvent))
+            }
+            Topic::Detection => gen(schemars::schema_for!(Detection)),
+            Topic::Transmit => gen(schemars::schema_for!(Transmit)),
+            Topic::Delivery | Topic::Duplicate | Topic::Loss => gen(schemars::schema_for!(Copy)),
+            Topic::CornerForward => gen(schemars::schema_for!(CornerForward)),
+            Topic::ActorAlarm => gen(schemars::schema_for!(ActorAlarm)),
+            Topic::Plan => gen(schemars::schema_for!(PlanMsg)),
+            Topic::Move => gen(schemars::schema_for!(Move)),
+            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => {
+                gen(schemars::schema_for!(ActorCell))
+            }
+            Topic::Finished => gen(schemars::schema_for!(Finished)),
+            Topic::Summary => gen(schemars::schema_for!(wsan_kernel::Summary)),
             Topic::ViewGrid => include_bytes!("../schemas/Grid.json").to_vec(),
             Topic::ViewScene => include_bytes!("../schemas/SceneUpdate.json").to_vec(),
         }

@@ -6,4 +6,5 @@ pub mod plot;
 pub mod render;
 pub mod replay;
 pub mod run;
+pub mod schema;
 pub mod verify;

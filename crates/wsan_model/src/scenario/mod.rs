@@ -324,7 +324,7 @@ impl Scenario {
         let schema = schemars::generate::SchemaSettings::draft2020_12()
             .into_generator()
             .into_root_schema_for::<raw::RawScenario>();
-        serde_json::to_value(schema).unwrap_or_default()
+        crate::schema::strict(serde_json::to_value(schema).unwrap_or_default())
     }
 }
 

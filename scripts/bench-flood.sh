@@ -8,10 +8,15 @@
 #  3. The 1000 x 1000 flood with `--trace` (detail = full): messages per second.
 #  4. `wsan batch` on the paper-claim sweep with 5 000 seeds (10 000 runs), traces off,
 #     with --jobs 1 and 2: runs per second, median of 5.
+# The binary is built with the `dist` profile (fat LTO, one codegen unit), the one for
+# benchmarks and long batches; `PROFILE=release scripts/bench-flood.sh` measures the
+# README's quick-to-build default instead. `cargo bench` uses the `bench` profile, also fat.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes=${SIZES:-"100 300 1000 2000"}
-cargo build --release -q -p wsan_cli
+profile=${PROFILE:-dist}
+cargo build --profile "$profile" -q -p wsan_cli
+wsan="target/$profile/wsan"
 cargo bench -q -p wsan_kernel --bench flood -- $sizes
 
 median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
@@ -20,7 +25,7 @@ printf "%6s %14s %14s\n" N "wsan run (s)" "peak RSS (MiB)"
 for n in $sizes; do
   times=(); rss=0
   for _ in 1 2 3 4 5; do
-    out=$( { /usr/bin/time -f "%e %M" target/release/wsan run "configs/bench/flood-$n.toml" > /dev/null; } 2>&1 | tail -1)
+    out=$( { /usr/bin/time -f "%e %M" "$wsan" run "configs/bench/flood-$n.toml" > /dev/null; } 2>&1 | tail -1)
     times+=("${out% *}")
     r=${out#* }; [ "$r" -gt "$rss" ] && rss=$r
   done
@@ -28,13 +33,13 @@ for n in $sizes; do
 done
 
 echo
-# Traced: median of 3 runs; the last file is checked by the reference reader when the
-# Python mcap package is at hand (pip install mcap zstandard lz4).
+# Traced: median of 3 runs; the last file is checked by the reference Python reader when the
+# mcap package is at hand (pip install mcap zstandard lz4).
 trace=$(mktemp --suffix=.mcap)
 rates=()
 for _ in 1 2 3; do
   start=$(date +%s.%N)
-  target/release/wsan -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
+  "$wsan" -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
   end=$(date +%s.%N)
   msgs=$(grep -o 'messages=[0-9]*' "$trace.log" | grep -o '[0-9]*' | tail -1)
   rate=$(awk -v m="$msgs" -v s="$start" -v e="$end" 'BEGIN { printf "%.2f", m / (e - s) / 1e6 }')
@@ -45,8 +50,7 @@ done
 echo "median: $(printf '%s\n' "${rates[@]}" | median) million messages per second"
 ls -l "$trace" | awk '{ printf "trace size: %.1f MiB\n", $5 / 1048576 }'
 if python3 -c "import mcap, zstandard" 2> /dev/null; then
-  python3 ../shared/tools/mcap_check.py --require-index --require-crc "$trace" |
-    python3 -c 'import json, sys; d = json.load(sys.stdin); print("mcap_check: ok" if d["ok"] else "mcap_check: errors %s" % d["errors"])' 
+  python3 scripts/check-traces.py "$trace"
 fi
 rm -f "$trace" "$trace.log"
 
@@ -58,7 +62,7 @@ sed "s/^seeds = .*/seeds = 5000/; s#^scenario = .*#scenario = \"$PWD/configs/pap
 for jobs in 1 2; do
   rates=()
   for i in 1 2 3 4 5; do
-    out=$(target/release/wsan batch "$work/sweep.toml" --out "$work/out-$jobs-$i" --jobs "$jobs" 2> /dev/null)
+    out=$("$wsan" batch "$work/sweep.toml" --out "$work/out-$jobs-$i" --jobs "$jobs" 2> /dev/null)
     rates+=("$(echo "$out" | grep -o '([0-9]* runs/s)' | grep -o '[0-9]*')")
   done
   echo "wsan batch paper-claim, 10 000 runs, --jobs $jobs: median $(printf '%s\n' "${rates[@]}" | median) runs per second"

@@ -146,10 +146,12 @@ fn runs_on_one_thread_reuse_its_parked_tasks_without_changing_a_result() {
         assert_eq!(lines.0, e, "seed {seed}");
         spawned.push(stats.tasks);
     }
-    // 400 sensors, 4 corners and the actor; then only the actor, until the layout changes.
+    // 400 sensors, 4 corners and the actor; then none (every task is parked and woken
+    // again: a node's state lives in its kind's table, fresh each run), until the layout
+    // changes.
     assert_eq!(spawned[0], 405);
-    assert_eq!(spawned[1], 1);
+    assert_eq!(spawned[1], 0);
     assert!(spawned[2] > 1);
     assert_eq!(spawned[3], 405);
-    assert_eq!(spawned[4], 1);
+    assert_eq!(spawned[4], 0);
 }

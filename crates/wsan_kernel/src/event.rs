@@ -8,8 +8,8 @@
 use wsan_model::{Cell, SimTime};
 use wsan_plan::Plan;
 
-/// A node: sensors `0..cells` (row-major), then the four corners, then the actors.
-pub type NodeId = u32;
+pub use crate::mail::NodeId;
+use crate::mail::{Mail, MailKind};
 
 /// Which of the four corner nodes: 0 top-left `(0,0)`, 1 top-right, 2 bottom-left, 3 bottom-right.
 pub type Corner = u8;
@@ -196,18 +196,13 @@ pub trait Observer {
 pub struct Deliveries<'a> {
     layout: &'a Layout,
     to: NodeId,
-    mail: &'a [crate::runtime::Mail],
+    mail: &'a [Mail],
     first: &'a [bool],
 }
 
 impl<'a> Deliveries<'a> {
     /// The copies among `mail` (all to `to`), with `first` telling first copies.
-    pub(crate) fn new(
-        layout: &'a Layout,
-        to: NodeId,
-        mail: &'a [crate::runtime::Mail],
-        first: &'a [bool],
-    ) -> Self {
+    pub(crate) fn new(layout: &'a Layout, to: NodeId, mail: &'a [Mail], first: &'a [bool]) -> Self {
         debug_assert_eq!(mail.len(), first.len());
         Deliveries {
             layout,
@@ -226,7 +221,7 @@ impl<'a> Deliveries<'a> {
     pub fn any_alarm(&self) -> bool {
         self.mail
             .iter()
-            .any(|m| matches!(m.kind, crate::runtime::MailKind::Alarm(_)))
+            .any(|m| matches!(m.kind, MailKind::Alarm(_)))
     }
 
     /// How many copies were delivered, and how many of them were duplicates.
@@ -234,7 +229,7 @@ impl<'a> Deliveries<'a> {
         let mut n = 0;
         let mut dup = 0;
         for (m, f) in self.mail.iter().zip(self.first) {
-            if matches!(m.kind, crate::runtime::MailKind::Alarm(_)) {
+            if matches!(m.kind, MailKind::Alarm(_)) {
                 n += 1;
                 dup += u64::from(!*f);
             }
@@ -250,7 +245,7 @@ impl<'a> Deliveries<'a> {
             .iter()
             .zip(self.first)
             .filter_map(move |(m, first)| match m.kind {
-                crate::runtime::MailKind::Alarm(alarm) => {
+                MailKind::Alarm(alarm) => {
                     let cell = match named {
                         Some((id, c)) if id == alarm => c,
                         _ => {

@@ -6,13 +6,18 @@
 //! event to an [`Observer`].
 //!
 //! ```text
-//!   queue (time, seq) ──► world events (fire, sensing) ──► mail of the instant
+//!   queue (time, seq) ──► world events (wsan_world: fire, sensing) ──► mail of the instant
 //!        ▲                                                   │ sorted by (receiver, sender)
-//!        │                                                   ▼
-//!   radio: broadcast ◄── outputs, node by node ◄── tasks run until all idle
-//!   (range, loss, jitter)      in id order          (one wake-up per node per round,
-//!                                                    none for mail already seen)
+//!        │                                                   ▼ inboxes drop what a node knows
+//!   radio: broadcast ◄── outputs, node by node ◄── node tasks call their kind's handler
+//!   (range, loss, jitter)      in id order          (sensor, corner, actor; one wake-up
+//!                                                    per node per round)
 //! ```
+//!
+//! The rooms: `run` (the time loop, the radio, the corners' links), `executor` (the tasks,
+//! the runtime, the task pool reused between runs), `inbox` (slots and first-message
+//! deduplication), `nodes` (`sensor`, `corner`, `actor`: a state type and a handler each),
+//! `sort` (a round's mail), `queue`, `radio` (who hears whom), [`summary`].
 //!
 //! **Simultaneous events.** At one instant the kernel first applies world events (ignition,
 //! burn-out, spread, sampling, sensor death) in the order they were scheduled, then delivers
@@ -21,19 +26,13 @@
 //! seen before the round is a duplicate there and then, and a round that brings a node only
 //! such copies does not wake it. When every woken node is idle the kernel takes what they
 //! did, node by node in id order (deliveries to the node, then its outputs), and schedules
-//! the results. Mail
-//! scheduled for the same instant is delivered in a further round at that instant. Nothing
-//! depends on the order tokio polls tasks in: see [`WakeOrder`].
+//! the results. Mail scheduled for the same instant is delivered in a further round at that
+//! instant. Nothing depends on the order tokio polls tasks in: see [`WakeOrder`].
 //!
-//! **Runs in a row.** A sensor or corner task keeps no state of its own (its seen alarms are
-//! in its inbox, reset each run), so when a run ends its thread keeps those tasks parked,
-//! and the next run of the same layout (rows, columns, actors) on that thread wakes them
-//! instead of spawning a task per node again; actors get a fresh task every run. A run of
-//! another layout tears the parked tasks down first, and so does the thread's end. Results
-//! are those of a fresh thread, event for event (a test holds them equal).
-//!
-//! - [`kernel`]: [`run`], the main loop; [`event`]: [`Event`], [`Observer`];
-//!   [`summary`]: [`Summary`] folded from events; [`queue`], [`radio`], [`rng`]: the pieces.
+//! **Runs in a row.** When a run ends its thread keeps its node tasks parked, and the next
+//! run of the same layout (rows, columns, actors) on that thread wakes them instead of
+//! spawning a task per node again: a task holds nothing of its node but its id (a node's
+//! state lives in its kind's table, its seen alarms in its inbox, both fresh each run).
 //!
 //! ```
 //! use wsan_kernel::{run, SummaryObserver};
@@ -50,15 +49,21 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod event;
-pub mod kernel;
+mod event;
+mod executor;
+mod inbox;
+mod mail;
 mod nodes;
-pub mod queue;
-pub mod radio;
-pub mod runtime;
+mod queue;
+mod radio;
+mod run;
+mod sort;
+mod state;
 pub mod summary;
 
-pub use event::{Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee};
-pub use kernel::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
+pub use event::{
+    Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee,
+};
+pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
 pub use summary::{Summary, SummaryObserver};
 pub use wsan_model::SimTime;

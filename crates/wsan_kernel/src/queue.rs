@@ -116,11 +116,13 @@ impl<W, M> EventQueue<W, M> {
     }
 
     /// Number of scheduled events.
+    #[cfg(test)]
     pub fn len(&self) -> usize {
         self.len
     }
 
     /// Whether nothing is scheduled.
+    #[cfg(test)]
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }

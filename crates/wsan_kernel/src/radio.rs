@@ -1,6 +1,6 @@
 //! Who hears whom: lattice offsets within radio range, and which sensors each corner hears.
 
-use wsan_model::{Cell, Grid};
+use wsan_model::Grid;
 
 /// The radio neighbourhood of the grid.
 #[derive(Clone, Debug)]
@@ -85,17 +85,9 @@ impl Topology {
     }
 
     /// Offsets of the sensors a sensor reaches.
+    #[cfg(test)]
     pub fn offsets(&self) -> &[(i32, i32)] {
         &self.offsets
-    }
-
-    /// The sensor at `offset` from sensor `i`, if inside the grid.
-    #[inline]
-    pub fn neighbour(&self, i: u32, (dr, dc): (i32, i32)) -> Option<u32> {
-        let r = (i / self.cols) as i64 + i64::from(dr);
-        let c = (i % self.cols) as i64 + i64::from(dc);
-        (r >= 0 && c >= 0 && r < i64::from(self.rows) && c < i64::from(self.cols))
-            .then(|| (r as u32) * self.cols + c as u32)
     }
 
     /// Every sensor offset from sensor `i`, in offset order: `Some(id)` inside the grid.
@@ -130,11 +122,6 @@ impl Topology {
     /// The sensors corner `k` hears.
     pub fn corner_cells(&self, k: u8) -> &[u32] {
         &self.corner_cells[k as usize]
-    }
-
-    /// The cell of sensor `i`.
-    pub fn cell(&self, i: u32) -> Cell {
-        Cell::new(i / self.cols + 1, i % self.cols + 1)
     }
 }
 

@@ -3,6 +3,10 @@
 //!
 //! - [`rng`]: one ChaCha key per purpose from the seed, and counter-addressed streams, so
 //!   every draw is a function of what it decides.
+//! - [`cell`]: [`CellFire`], a cell's fire state in one byte, read by the kernel, the run
+//!   summary and the trace view alike.
+//! - [`fire`]: the [`World`]: what each world event (ignition, spread, burn-out, sampling,
+//!   a sensor's death) changes and schedules next.
 //! - [`fuel`]: which cells can burn.
 //!
 //! ```
@@ -17,7 +21,12 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cell;
+pub mod fire;
 pub mod rng;
+
+pub use cell::{CellFire, Phase};
+pub use fire::{Effects, Happened, World, WorldEvent};
 
 use wsan_model::{FireModel, Fuel, Scenario};
 

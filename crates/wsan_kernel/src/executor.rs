@@ -1,0 +1,243 @@
+//! The executor: a tokio task per node on one current-thread runtime (`LocalSet`), and
+//! everything that outlives a run on its thread — the runtime, the node tasks parked between
+//! runs of one layout, the buffers a run grows.
+//!
+//! A node's task is a thin loop ([`NodeTask`]): when the kernel puts mail in its inbox and
+//! wakes it, it hands the mail to its kind's handler, goes idle and tells the kernel; it
+//! holds a handle on its thread's [`Shared`] and nothing else, so its future is 16 bytes and
+//! tokio keeps each task in one 128-byte cell. Tasks are spawned lazily at their node's first
+//! mail. When a run ends the tasks stay parked, and the next run of the same layout (rows,
+//! columns, actors) on the thread wakes them instead of spawning a task per node again; a run
+//! of another layout, or the thread's end, tears them down. Nothing here decides an outcome:
+//! results never depend on the order tokio polls tasks in.
+
+use std::cell::{Cell as StdCell, OnceCell, RefCell};
+use std::future::Future;
+use std::pin::Pin;
+use std::rc::Rc;
+use std::task::{Context, Poll, Waker};
+
+use crate::event::Layout;
+use crate::inbox::{Inboxes, Slot, IDLE, NO_ALARM};
+use crate::mail::NodeId;
+use crate::state::State;
+
+/// What a thread's node tasks and its kernel share.
+pub(crate) struct Shared {
+    /// The run in progress (`None` between runs).
+    pub state: RefCell<Option<State>>,
+    /// Every node's inbox; kept from run to run with the parked tasks whose wakers it holds.
+    pub inboxes: RefCell<Inboxes>,
+    /// Woken nodes that have not yet handled their mail.
+    pending: StdCell<u32>,
+    /// The kernel, waiting for them.
+    kernel: StdCell<Option<Waker>>,
+}
+
+impl Shared {
+    fn new(nodes: usize) -> Self {
+        Shared {
+            state: RefCell::new(None),
+            inboxes: RefCell::new(Inboxes {
+                slots: (0..nodes).map(|_| Slot::new()).collect(),
+                more: Default::default(),
+            }),
+            pending: StdCell::new(0),
+            kernel: StdCell::new(None),
+        }
+    }
+
+    /// A woken node has handled its mail.
+    fn went_idle(&self) {
+        let p = self.pending.get() - 1;
+        self.pending.set(p);
+        if p == 0 {
+            if let Some(w) = self.kernel.take() {
+                w.wake();
+            }
+        }
+    }
+}
+
+/// A node's task: waits for its inbox, hands the mail to its handler.
+struct NodeTask {
+    shared: Rc<Shared>,
+    id: NodeId,
+}
+
+impl Future for NodeTask {
+    type Output = ();
+
+    fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<()> {
+        let id = self.id;
+        let shared = &*self.shared;
+        let mut inboxes = shared.inboxes.borrow_mut();
+        let slot = &mut inboxes.slots[id as usize];
+        slot.store_waker(cx);
+        let g = std::mem::replace(&mut slot.state, IDLE);
+        if g != IDLE {
+            if let Some(state) = shared.state.borrow_mut().as_mut() {
+                state.handle(&mut inboxes, id, g);
+            }
+            drop(inboxes);
+            shared.went_idle();
+        }
+        Poll::Pending
+    }
+}
+
+/// A thread's tasks and inboxes, parked between runs of one layout.
+struct Pool {
+    layout: Layout,
+    local: tokio::task::LocalSet,
+    shared: Rc<Shared>,
+    spawned: Vec<bool>,
+}
+
+thread_local! {
+    /// One current-thread runtime per thread, reused by every run on it: building one costs
+    /// more than a whole small run.
+    static RUNTIME: OnceCell<tokio::runtime::Runtime> = const { OnceCell::new() };
+    static POOL: RefCell<Option<Pool>> = const { RefCell::new(None) };
+}
+
+/// The node tasks of one run, as the kernel drives them.
+pub(crate) struct Tasks {
+    pub shared: Rc<Shared>,
+    spawned: Vec<bool>,
+    /// Tasks spawned by this run (parked ones woken again are not counted).
+    pub spawned_now: u64,
+}
+
+impl Tasks {
+    /// Hands node `node` group `g` of the round's mail and wakes its task (spawning it at
+    /// its first mail). The kernel then waits for [`Tasks::all_idle`].
+    pub fn wake(&mut self, node: NodeId, g: u32) {
+        let woken = {
+            let mut inboxes = self.shared.inboxes.borrow_mut();
+            let slot = &mut inboxes.slots[node as usize];
+            slot.state = g;
+            // Wake by reference: the slot keeps its waker, so an idle node does not clone a
+            // fresh one every round (a reference-count round trip per wake-up).
+            slot.waker.as_ref().map(Waker::wake_by_ref).is_some()
+        };
+        if !woken && !self.spawned[node as usize] {
+            self.spawned[node as usize] = true;
+            self.spawned_now += 1;
+            tokio::task::spawn_local(NodeTask {
+                shared: Rc::clone(&self.shared),
+                id: node,
+            });
+        }
+    }
+
+    /// Sets how many woken nodes the kernel waits for.
+    pub fn expect(&self, n: u32) {
+        self.shared.pending.set(n);
+    }
+
+    /// Resolves when every woken node has handled its mail.
+    pub async fn all_idle(&self) {
+        std::future::poll_fn(|cx| {
+            if self.shared.pending.get() == 0 {
+                Poll::Ready(())
+            } else {
+                self.shared.kernel.set(Some(cx.waker().clone()));
+                Poll::Pending
+            }
+        })
+        .await
+    }
+}
+
+/// Runs `body` with the node tasks of `layout` on this thread's runtime: the tasks parked by
+/// the last run of the same layout, or fresh ones. With `skip_teardown` the tasks are left
+/// to the process's exit instead of being parked or torn down (for a process's last run:
+/// tearing down a million tasks takes tokio about a tenth of a second).
+pub(crate) fn run<R, F, Fut>(
+    layout: Layout,
+    skip_teardown: bool,
+    body: F,
+) -> Result<(R, u64), std::io::Error>
+where
+    F: FnOnce(Tasks) -> Fut,
+    Fut: Future<Output = (R, Tasks)>,
+{
+    RUNTIME.with(|cell| {
+        let rt = match cell.get() {
+            Some(rt) => rt,
+            None => {
+                let built = tokio::runtime::Builder::new_current_thread().build()?;
+                cell.get_or_init(|| built)
+            }
+        };
+        let pool = match POOL.with(|p| p.borrow_mut().take()) {
+            Some(pool) if pool.layout == layout => pool,
+            // Another layout: the old pool's tasks are torn down here.
+            _ => {
+                let nodes = layout.sensors() as usize + 4 + layout.actors as usize;
+                Pool {
+                    layout,
+                    local: tokio::task::LocalSet::new(),
+                    shared: Rc::new(Shared::new(nodes)),
+                    spawned: vec![false; nodes],
+                }
+            }
+        };
+        {
+            let mut inboxes = pool.shared.inboxes.borrow_mut();
+            for slot in inboxes.slots.iter_mut() {
+                slot.state = IDLE;
+                slot.seen = NO_ALARM;
+            }
+            inboxes.more.clear();
+        }
+        let Pool {
+            layout,
+            local,
+            shared,
+            spawned,
+        } = pool;
+        let tasks = Tasks {
+            shared: Rc::clone(&shared),
+            spawned,
+            spawned_now: 0,
+        };
+        let (r, tasks) = local.block_on(rt, body(tasks));
+        let spawned_now = tasks.spawned_now;
+        let Tasks { spawned, .. } = tasks;
+        if skip_teardown {
+            // The tasks stay parked, never to be woken: no task, waker or slot is dropped.
+            std::mem::forget(local);
+            std::mem::forget(shared);
+        } else {
+            POOL.with(|p| {
+                *p.borrow_mut() = Some(Pool {
+                    layout,
+                    local,
+                    shared,
+                    spawned,
+                })
+            });
+        }
+        Ok((r, spawned_now))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_node_task_fits_one_128_byte_tokio_cell() {
+        // tokio aligns each task to 128 bytes; its header, core and trailer take 96, leaving
+        // 32 for the future's stage.
+        let shared = Rc::new(Shared::new(1));
+        let task = NodeTask { shared, id: 0 };
+        assert!(
+            std::mem::size_of_val(&task) <= 24,
+            "a node task is {} bytes",
+            std::mem::size_of_val(&task)
+        );
+    }
+}

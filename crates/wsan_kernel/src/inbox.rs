@@ -1,0 +1,287 @@
+//! The simulated channels' receiving end: one inbox slot per node (its waker, whether it has
+//! mail this round, and the alarms it has seen), and a round's mail grouped by receiver.
+//!
+//! First-message deduplication lives here: a node's inbox keeps the alarms it has seen, and
+//! a copy of an alarm the node had seen before the round is counted and traced as a duplicate
+//! but never wakes the node — handing it over would change nothing, since a node ignores
+//! such copies. Copies of an alarm new to the node are all handed over, in sender order, and
+//! the node's handler keeps the first.
+
+use std::ops::Range;
+use std::task::{Context, Waker};
+
+use crate::mail::{Mail, MailKind, NodeId};
+
+/// A slot with no mail this round.
+pub(crate) const IDLE: u32 = u32::MAX;
+
+/// A node's slot: its waker, its group this round (or [`IDLE`]), and the alarms it has seen.
+#[derive(Debug)]
+pub(crate) struct Slot {
+    pub waker: Option<Waker>,
+    /// `IDLE`, or the index of the node's group in [`Round::groups`].
+    pub state: u32,
+    /// The alarms the node has seen, a word of [`SeenMore`] (it fills the slot's padding).
+    pub seen: u32,
+}
+
+impl Slot {
+    pub(crate) fn new() -> Self {
+        Slot {
+            waker: None,
+            state: IDLE,
+            seen: NO_ALARM,
+        }
+    }
+
+    /// Keeps the task's waker, cloning it only when it changed.
+    pub(crate) fn store_waker(&mut self, cx: &Context<'_>) {
+        match &self.waker {
+            Some(w) if w.will_wake(cx.waker()) => {}
+            _ => self.waker = Some(cx.waker().clone()),
+        }
+    }
+}
+
+/// A seen word that holds no alarm.
+pub(crate) const NO_ALARM: u32 = u32::MAX;
+/// The tag of a seen word that indexes a list of [`SeenMore`]. Alarms are cell indices,
+/// below `MAX_CELLS` = 2²⁴, so they never carry it.
+const MANY: u32 = 1 << 31;
+
+/// The alarms each node has seen, kept with its inbox. A node's word in its slot is
+/// `NO_ALARM`, the one alarm it has seen, or `MANY | k` for the sorted list `k` here: one word
+/// per node however large the grid, a list only for nodes that have seen several alarms.
+#[derive(Debug, Default)]
+pub(crate) struct SeenMore(Vec<Vec<u32>>);
+
+impl SeenMore {
+    /// Whether the node with seen word `word` has seen alarm `a`.
+    #[inline]
+    pub fn contains(&self, word: u32, a: u32) -> bool {
+        if word == NO_ALARM {
+            false
+        } else if word & MANY == 0 {
+            word == a
+        } else {
+            self.0[(word & !MANY) as usize].binary_search(&a).is_ok()
+        }
+    }
+
+    /// Records alarm `a` in `word`; true when it was new (a first copy).
+    #[inline]
+    pub fn insert(&mut self, word: &mut u32, a: u32) -> bool {
+        debug_assert!(a & MANY == 0);
+        if *word == NO_ALARM {
+            *word = a;
+            true
+        } else if *word & MANY == 0 {
+            if *word == a {
+                return false;
+            }
+            let one = *word;
+            let pair = if a < one { vec![a, one] } else { vec![one, a] };
+            *word = MANY | self.0.len() as u32;
+            self.0.push(pair);
+            true
+        } else {
+            let v = &mut self.0[(*word & !MANY) as usize];
+            match v.binary_search(&a) {
+                Ok(_) => false,
+                Err(i) => {
+                    v.insert(i, a);
+                    true
+                }
+            }
+        }
+    }
+
+    /// Whether the node has seen no alarm.
+    pub fn is_empty(word: u32) -> bool {
+        word == NO_ALARM
+    }
+
+    /// Whether `f` holds for any alarm the node has seen.
+    pub fn any(&self, word: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        if word == NO_ALARM {
+            false
+        } else if word & MANY == 0 {
+            f(word)
+        } else {
+            self.0[(word & !MANY) as usize].iter().any(|a| f(*a))
+        }
+    }
+
+    /// Forgets every list, for the next run.
+    pub fn clear(&mut self) {
+        self.0.clear();
+    }
+}
+
+/// Every node's inbox.
+#[derive(Debug, Default)]
+pub(crate) struct Inboxes {
+    pub slots: Vec<Slot>,
+    pub more: SeenMore,
+}
+
+impl Inboxes {
+    /// One node's seen alarms, to read and add to.
+    #[inline]
+    pub fn seen(&mut self, node: NodeId) -> Seen<'_> {
+        Seen {
+            word: &mut self.slots[node as usize].seen,
+            more: &mut self.more,
+        }
+    }
+}
+
+/// A node's seen alarms.
+pub(crate) struct Seen<'a> {
+    word: &'a mut u32,
+    more: &'a mut SeenMore,
+}
+
+impl Seen<'_> {
+    /// Records alarm `a`; true when the node had not seen it.
+    #[inline]
+    pub fn insert(&mut self, a: u32) -> bool {
+        self.more.insert(self.word, a)
+    }
+
+    /// Whether the node has seen no alarm.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        SeenMore::is_empty(*self.word)
+    }
+
+    /// Whether `f` holds for any alarm the node has seen.
+    #[inline]
+    pub fn any(&self, f: impl FnMut(u32) -> bool) -> bool {
+        self.more.any(*self.word, f)
+    }
+}
+
+/// One round's mail: sorted by receiver, then sender; which of it were first copies; what
+/// each inbox passes on to its node.
+#[derive(Debug, Default)]
+pub(crate) struct Round {
+    pub mail: Vec<Mail>,
+    /// Which of `mail` was a first copy (set by the receivers' handlers).
+    pub first: Vec<bool>,
+    /// Indices into `mail` of what the inboxes pass on: everything but copies of alarms a
+    /// node had already seen before the round, grouped by receiver.
+    pub passed: Vec<u32>,
+    /// The woken receivers: `(node, range in passed)`, in id order.
+    pub groups: Vec<(NodeId, u32, u32)>,
+}
+
+impl Round {
+    /// Groups the round's (sorted) mail by receiver; a copy of an alarm its receiver had seen
+    /// before this round stays behind, and only a receiver with something left is woken.
+    pub fn group(&mut self, inboxes: &Inboxes) {
+        self.groups.clear();
+        self.passed.clear();
+        let mail = &self.mail;
+        let mut i = 0;
+        while i < mail.len() {
+            let dst = mail[i].dst;
+            let seen = inboxes.slots[dst as usize].seen;
+            let start = self.passed.len();
+            while i < mail.len() && mail[i].dst == dst {
+                if !matches!(mail[i].kind, MailKind::Alarm(a) if inboxes.more.contains(seen, a)) {
+                    self.passed.push(i as u32);
+                }
+                i += 1;
+            }
+            if self.passed.len() > start {
+                self.groups
+                    .push((dst, start as u32, self.passed.len() as u32));
+            }
+        }
+        self.first.clear();
+        self.first.resize(mail.len(), false);
+    }
+
+    /// Group `g`'s indices into `passed`.
+    #[inline]
+    pub fn range(&self, g: u32) -> Range<usize> {
+        let (_, start, end) = self.groups[g as usize];
+        start as usize..end as usize
+    }
+}
+
+/// The mail one node has this round, as its handler sees it.
+pub(crate) struct Batch<'a> {
+    pub mail: &'a [Mail],
+    pub passed: &'a [u32],
+    pub first: &'a mut [bool],
+}
+
+impl Batch<'_> {
+    /// Marks mail `i` (an index into the round's mail, as `passed` holds them) a first copy.
+    #[inline]
+    pub fn first_copy(&mut self, i: usize) {
+        self.first[i] = true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seen_deduplicates() {
+        let mut more = SeenMore::default();
+        let (mut s, mut t) = (NO_ALARM, NO_ALARM);
+        assert!(SeenMore::is_empty(s));
+        assert!(more.insert(&mut s, 5));
+        assert!(!more.insert(&mut s, 5));
+        assert!(more.contains(s, 5) && !more.contains(s, 3));
+        assert!(more.insert(&mut s, 3));
+        assert!(more.insert(&mut t, 7));
+        assert!(more.insert(&mut t, 2));
+        assert!(more.insert(&mut s, 9));
+        assert!(!more.insert(&mut s, 3));
+        assert!(!more.insert(&mut s, 9));
+        assert!(!more.insert(&mut t, 7));
+        assert!(more.any(s, |a| a == 9));
+        assert!(!more.any(s, |a| a == 4));
+        assert!(!more.any(s, |a| a == 7) && more.any(t, |a| a == 7));
+        for a in [3, 5, 9] {
+            assert!(more.contains(s, a) && !more.contains(t, a));
+        }
+        assert!(!SeenMore::is_empty(t));
+    }
+
+    #[test]
+    fn an_inbox_holds_back_what_its_node_has_seen_and_wakes_only_who_has_news() {
+        let mut inboxes = Inboxes {
+            slots: (0..3).map(|_| Slot::new()).collect(),
+            more: SeenMore::default(),
+        };
+        assert!(inboxes.seen(1).insert(7));
+        let alarm = |dst, from, a| Mail {
+            dst,
+            from,
+            kind: MailKind::Alarm(a),
+        };
+        let mut round = Round {
+            mail: vec![
+                alarm(0, 1, 7),
+                alarm(1, 0, 7),
+                alarm(1, 2, 7),
+                alarm(2, 1, 9),
+            ],
+            ..Round::default()
+        };
+        round.group(&inboxes);
+        assert_eq!(
+            round.groups,
+            vec![(0, 0, 1), (2, 1, 2)],
+            "node 1 knew alarm 7"
+        );
+        assert_eq!(round.passed, vec![0, 3]);
+        assert_eq!(round.first, vec![false; 4]);
+    }
+}

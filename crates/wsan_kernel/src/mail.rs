@@ -1,0 +1,27 @@
+//! Mail: what the kernel delivers to a node in a round. The bottom of the kernel: it names
+//! nothing else.
+
+/// A node: sensors `0..cells` (row-major), then the four corners, then the actors.
+pub type NodeId = u32;
+
+/// What a piece of mail carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum MailKind {
+    /// An alarm copy; the payload is the row-major index of the cell it reports.
+    Alarm(u32),
+    /// The node's own sensor detected fire in its cell.
+    Detected,
+    /// A timer the node set has expired.
+    Timer,
+}
+
+/// One piece of mail for one node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Mail {
+    /// Receiver.
+    pub dst: NodeId,
+    /// Sender (the node itself for `Detected` and `Timer`).
+    pub from: NodeId,
+    /// Content.
+    pub kind: MailKind,
+}

@@ -1,0 +1,106 @@
+//! The three kinds of node, each a state type and a handler from this instant's mail to
+//! outputs: [`sensor`], [`corner`], [`actor`]. A node's task (see the executor) is the thin
+//! loop that waits for its inbox and calls its kind's handler; handlers never see tokio.
+//!
+//! Adding a field to a node kind is a local change: its state type lives in its module, in a
+//! table of that kind the run keeps ([`Nodes`]).
+
+pub(crate) mod actor;
+pub(crate) mod corner;
+pub(crate) mod sensor;
+
+use std::collections::BTreeMap;
+
+use wsan_model::{ActorConfig, AlarmPolicy, Cell, Grid, SimTime};
+use wsan_plan::Plan;
+
+use crate::event::{Event, Goal, Layout};
+use crate::mail::NodeId;
+
+/// Something a node did, for the kernel to carry out after the round.
+#[derive(Debug)]
+pub(crate) enum Output {
+    /// A sensor broadcasts an alarm to every live node in range.
+    Broadcast {
+        /// Row-major index of the reported cell.
+        alarm: u32,
+    },
+    /// A corner forwards an alarm over its long links to the actors.
+    Forward {
+        /// Row-major index of the reported cell.
+        alarm: u32,
+    },
+    /// Wake the node at `at` (`None`: past the end of the clock, never).
+    Timer {
+        /// When.
+        at: Option<SimTime>,
+    },
+    /// An actor puts out the cell (row-major index) it stands on.
+    Extinguish {
+        /// Actor index.
+        actor: u32,
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// A plain event for the observer.
+    Event(Event<'static>),
+    /// A plan for the observer.
+    Plan {
+        /// Actor index.
+        actor: u32,
+        /// What for.
+        goal: Goal,
+        /// The plan.
+        plan: Box<Plan>,
+    },
+}
+
+/// Where a handler's outputs go: the round's list, each tagged with its node.
+pub(crate) struct Out<'a> {
+    pub me: NodeId,
+    pub list: &'a mut Vec<(NodeId, Output)>,
+}
+
+impl Out<'_> {
+    #[inline]
+    pub fn push(&mut self, o: Output) {
+        self.list.push((self.me, o));
+    }
+}
+
+/// What every handler may read of the run: the layout and the scenario's settings.
+#[derive(Debug)]
+pub(crate) struct RunCtx {
+    pub layout: Layout,
+    pub policy: AlarmPolicy,
+    pub grid: Grid,
+    pub actors: Vec<ActorConfig>,
+}
+
+/// The state of every node of a run, a table per kind.
+pub(crate) struct Nodes {
+    pub sensors: Vec<sensor::SensorState>,
+    pub corners: [corner::CornerState; 4],
+    pub actors: Vec<actor::ActorState>,
+    /// Which actor each alarmed cell goes to, found once per run.
+    pub assigned: BTreeMap<Cell, u32>,
+}
+
+impl Nodes {
+    /// The nodes of a run of `ctx`'s layout, before anything happens.
+    pub fn new(ctx: &RunCtx) -> Nodes {
+        Nodes {
+            sensors: (0..ctx.layout.sensors())
+                .map(|_| sensor::SensorState::new())
+                .collect(),
+            corners: [corner::CornerState::new(); 4],
+            actors: ctx
+                .actors
+                .iter()
+                .enumerate()
+                .map(|(i, cfg)| actor::ActorState::new(i as u32, *cfg))
+                .collect(),
+            assigned: BTreeMap::new(),
+        }
+    }
+}

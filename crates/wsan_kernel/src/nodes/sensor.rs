@@ -1,0 +1,152 @@
+//! A sensor: detects fire in its cell, raises alarms per the alarm policy, and relays the
+//! first copy of every alarm it hears (first-message deduplication).
+
+use wsan_model::AlarmPolicy;
+
+use super::{Out, Output, RunCtx};
+use crate::event::Event;
+use crate::inbox::{Batch, Seen};
+use crate::mail::{MailKind, NodeId};
+
+/// What a sensor keeps of its own (nothing yet; the alarms it has seen are its inbox's).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SensorState;
+
+impl SensorState {
+    /// A sensor at the start of a run.
+    pub fn new() -> Self {
+        SensorState
+    }
+}
+
+/// One round's mail to sensor `me`, in sender order.
+#[inline]
+pub(crate) fn handle(
+    _state: &mut SensorState,
+    me: NodeId,
+    batch: &mut Batch<'_>,
+    seen: &mut Seen<'_>,
+    out: &mut Out<'_>,
+    ctx: &RunCtx,
+) {
+    for k in 0..batch.passed.len() {
+        let i = batch.passed[k] as usize;
+        match batch.mail[i].kind {
+            MailKind::Alarm(a) => {
+                if seen.insert(a) {
+                    batch.first_copy(i);
+                    out.push(Output::Broadcast { alarm: a });
+                }
+            }
+            MailKind::Detected => {
+                let cols = ctx.layout.cols;
+                let raise = match ctx.policy {
+                    AlarmPolicy::EveryCell => true,
+                    AlarmPolicy::FirstOnly => seen.is_empty(),
+                    AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
+                        let (ar, ac) = (a / cols, a % cols);
+                        let (mr, mc) = (me / cols, me % cols);
+                        ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
+                    }),
+                } && seen.insert(me);
+                out.push(Output::Event(Event::Detection {
+                    cell: ctx.layout.cell(me),
+                    raised: raise,
+                }));
+                if raise {
+                    out.push(Output::Broadcast { alarm: me });
+                }
+            }
+            MailKind::Timer => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::event::Layout;
+    use crate::inbox::{Inboxes, Slot};
+    use crate::mail::Mail;
+
+    fn ctx(policy: AlarmPolicy) -> RunCtx {
+        RunCtx {
+            layout: Layout {
+                rows: 5,
+                cols: 5,
+                actors: 0,
+            },
+            policy,
+            grid: wsan_model::Grid::new(5, 5),
+            actors: Vec::new(),
+        }
+    }
+
+    /// Runs sensor `me`'s handler on `mail`; returns its outputs and the first-copy flags.
+    fn round(
+        me: NodeId,
+        inboxes: &mut Inboxes,
+        mail: &[Mail],
+        c: &RunCtx,
+    ) -> (Vec<Output>, Vec<bool>) {
+        let passed: Vec<u32> = (0..mail.len() as u32).collect();
+        let mut first = vec![false; mail.len()];
+        let mut list = Vec::new();
+        let mut batch = Batch {
+            mail,
+            passed: &passed,
+            first: &mut first,
+        };
+        let mut out = Out {
+            me,
+            list: &mut list,
+        };
+        handle(
+            &mut SensorState,
+            me,
+            &mut batch,
+            &mut inboxes.seen(me),
+            &mut out,
+            c,
+        );
+        (list.into_iter().map(|(_, o)| o).collect(), first)
+    }
+
+    #[test]
+    fn relays_the_first_copy_only_and_raises_per_the_policy() {
+        let mut inboxes = Inboxes {
+            slots: (0..25).map(|_| Slot::new()).collect(),
+            more: Default::default(),
+        };
+        let alarm = |from, a| Mail {
+            dst: 12,
+            from,
+            kind: MailKind::Alarm(a),
+        };
+        let c = ctx(AlarmPolicy::NewArea { radius_cells: 1 });
+        let (out, first) = round(12, &mut inboxes, &[alarm(6, 6), alarm(7, 6)], &c);
+        assert_eq!(first, vec![true, false], "the first of two copies");
+        assert!(matches!(out.as_slice(), [Output::Broadcast { alarm: 6 }]));
+        // Detecting next to an alarm it heard: no new alarm under new-area with radius 1.
+        let detected = Mail {
+            dst: 12,
+            from: 12,
+            kind: MailKind::Detected,
+        };
+        let (out, _) = round(12, &mut inboxes, &[detected], &c);
+        assert!(matches!(
+            out.as_slice(),
+            [Output::Event(Event::Detection { raised: false, .. })]
+        ));
+        // Every cell raises its own.
+        let c = ctx(AlarmPolicy::EveryCell);
+        let (out, _) = round(12, &mut inboxes, &[detected], &c);
+        assert!(matches!(
+            out.as_slice(),
+            [
+                Output::Event(Event::Detection { raised: true, .. }),
+                Output::Broadcast { alarm: 12 }
+            ]
+        ));
+    }
+}

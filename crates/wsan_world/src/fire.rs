@@ -1,0 +1,369 @@
+//! The fire and the sensors' lives as pure state: what each world event changes, and what it
+//! schedules next. The kernel owns the clock and hands events in; what they cause comes back
+//! through [`Effects`], so this is tested without a runtime.
+//!
+//! Models: `none` (the ignitions burn until put out), `radial` (a cell ignites when a front
+//! from an ignition, at `speed_mps`, reaches its centre) and `automaton` (each burning cell
+//! tries each neighbour after `spread_s`, with a seeded chance biased by the wind). A burning
+//! cell's sensor samples at the next multiple of `sample_period_s` and detects after
+//! `detection_delay_s`; it dies if its cell still burns `survive_burning_s` after it caught
+//! fire.
+
+use wsan_model::time::{after, seconds_to_clock};
+use wsan_model::{FireModel, Neighbourhood, Scenario, SensorConfig, SimTime};
+
+use crate::cell::CellFire;
+use crate::rng::{Purpose, Streams};
+
+/// Something scheduled in the world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WorldEvent {
+    /// A cell catches fire (if it can).
+    Ignite(u32),
+    /// A cell burns out (if it still burns).
+    BurnOut(u32),
+    /// A burning cell tries its neighbour in direction `dir` of the neighbourhood.
+    Spread {
+        /// The burning cell.
+        from: u32,
+        /// The neighbour's place in the neighbourhood's list.
+        dir: u8,
+    },
+    /// A cell's sensor samples its temperature.
+    Sample(u32),
+    /// A burning cell's sensor reaches the end of its survival.
+    SensorDeath(u32),
+}
+
+/// What a world event did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Happened {
+    /// A cell caught fire.
+    Ignition(u32),
+    /// A cell burned out by itself.
+    BurnOut(u32),
+    /// A cell's sensor died.
+    SensorDied(u32),
+}
+
+/// Where a world event's consequences go.
+pub trait Effects {
+    /// Schedule `ev` at `at`.
+    fn schedule(&mut self, at: SimTime, ev: WorldEvent);
+    /// Something happened now.
+    fn happened(&mut self, what: Happened);
+    /// A sensor's detection reaches the sensor at `at`.
+    fn detected(&mut self, at: SimTime, sensor: u32);
+}
+
+/// The four orthogonal neighbours, in the order their draws are addressed by.
+pub const VON_NEUMANN: [(i32, i32); 4] = [(-1, 0), (0, -1), (0, 1), (1, 0)];
+/// All eight neighbours, in the order their draws are addressed by.
+pub const MOORE: [(i32, i32); 8] = [
+    (-1, -1),
+    (-1, 0),
+    (-1, 1),
+    (0, -1),
+    (0, 1),
+    (1, -1),
+    (1, 0),
+    (1, 1),
+];
+
+/// The world of one run: every cell's fire and every sensor's life.
+#[derive(Debug)]
+pub struct World {
+    rows: u32,
+    cols: u32,
+    cells: Vec<CellFire>,
+    alive: Vec<bool>,
+    deaths: u64,
+    model: FireModel,
+    sensors: SensorConfig,
+    streams: Streams,
+}
+
+impl World {
+    /// The world of `scn` before anything happens: fuel drawn from its seed.
+    pub fn new(scn: &Scenario) -> World {
+        let g = &scn.grid;
+        let cells = crate::fuel(scn, scn.seed)
+            .into_iter()
+            .enumerate()
+            .map(|(i, fuel)| CellFire::new(fuel, g.is_blocked(g.cell(i))))
+            .collect();
+        World {
+            rows: g.rows(),
+            cols: g.cols(),
+            cells,
+            alive: vec![true; g.len()],
+            deaths: 0,
+            model: scn.fire.model.clone(),
+            sensors: scn.sensors,
+            streams: Streams::new(scn.seed),
+        }
+    }
+
+    /// Every cell's fire, row-major.
+    pub fn cells(&self) -> &[CellFire] {
+        &self.cells
+    }
+
+    /// Whether sensor `i` lives.
+    #[inline]
+    pub fn alive(&self, i: u32) -> bool {
+        self.alive[i as usize]
+    }
+
+    /// Whether any sensor has died.
+    #[inline]
+    pub fn any_dead(&self) -> bool {
+        self.deaths > 0
+    }
+
+    /// Which sensors live, row-major.
+    pub fn alive_table(&self) -> &[bool] {
+        &self.alive
+    }
+
+    /// Schedules the scenario's ignitions: each at its time, or for a radial fire each cell
+    /// when the nearest front reaches it (a front too slow to reach a cell within the clock
+    /// never ignites it).
+    pub fn start(&self, scn: &Scenario, fx: &mut impl Effects) {
+        match &scn.fire.model {
+            FireModel::Radial { speed_mps, .. } => {
+                let l = scn.cell_size_m;
+                let g = &scn.grid;
+                for i in 0..g.len() {
+                    let c = g.cell(i);
+                    if g.is_blocked(c) {
+                        continue;
+                    }
+                    let t = scn
+                        .fire
+                        .ignitions
+                        .iter()
+                        .filter_map(|ig| {
+                            let dr = f64::from(c.row) - f64::from(ig.cell.row);
+                            let dc = f64::from(c.col) - f64::from(ig.cell.col);
+                            let secs = (dr * dr + dc * dc).sqrt() * l / speed_mps;
+                            after(ig.at_ns, seconds_to_clock(secs)?)
+                        })
+                        .min();
+                    if let Some(t) = t {
+                        fx.schedule(t, WorldEvent::Ignite(i as u32));
+                    }
+                }
+            }
+            _ => {
+                for ig in &scn.fire.ignitions {
+                    let i = (ig.cell.row - 1) * self.cols + (ig.cell.col - 1);
+                    fx.schedule(ig.at_ns, WorldEvent::Ignite(i));
+                }
+            }
+        }
+    }
+
+    /// The neighbour of cell `i` by `(dr, dc)`, if inside the grid.
+    fn neighbour(&self, i: u32, (dr, dc): (i32, i32)) -> Option<u32> {
+        let r = i64::from(i / self.cols) + i64::from(dr);
+        let c = i64::from(i % self.cols) + i64::from(dc);
+        (r >= 0 && c >= 0 && r < i64::from(self.rows) && c < i64::from(self.cols))
+            .then(|| r as u32 * self.cols + c as u32)
+    }
+
+    /// Carries out world event `ev` at `t`.
+    pub fn apply(&mut self, t: SimTime, ev: WorldEvent, fx: &mut impl Effects) {
+        match ev {
+            WorldEvent::Ignite(i) => self.ignite(t, i, fx),
+            WorldEvent::BurnOut(i) => {
+                if self.cells[i as usize].burn_out() {
+                    fx.happened(Happened::BurnOut(i));
+                }
+            }
+            WorldEvent::Spread { from, dir } => {
+                let FireModel::Automaton(a) = &self.model else {
+                    return;
+                };
+                let offs: &[(i32, i32)] = match a.neighbourhood {
+                    Neighbourhood::VonNeumann => &VON_NEUMANN,
+                    Neighbourhood::Moore => &MOORE,
+                };
+                let (dr, dc) = offs[dir as usize];
+                let Some(to) = self.neighbour(from, (dr, dc)) else {
+                    return;
+                };
+                if !self.cells[from as usize].is_burning() || !self.cells[to as usize].can_ignite()
+                {
+                    return;
+                }
+                let p = a.wind.map_or(a.spread_probability, |w| {
+                    w.bias(a.spread_probability, dr, dc)
+                });
+                if self
+                    .streams
+                    .stream(Purpose::SPREAD, u64::from(from), u32::from(dir))
+                    .chance(p)
+                {
+                    self.ignite(t, to, fx);
+                }
+            }
+            WorldEvent::Sample(i) => {
+                if self.cells[i as usize].is_burning() && self.alive[i as usize] {
+                    if let Some(at) = after(t, self.sensors.detection_delay_ns) {
+                        fx.detected(at, i);
+                    }
+                }
+            }
+            WorldEvent::SensorDeath(i) => {
+                // Only a sensor whose cell still burns dies: a cell put out (or burned out)
+                // before then cancels the death. A cell burns once, so still burning means
+                // burning since the ignition that scheduled this.
+                if self.cells[i as usize].is_burning() && self.alive[i as usize] {
+                    self.alive[i as usize] = false;
+                    self.deaths += 1;
+                    fx.happened(Happened::SensorDied(i));
+                }
+            }
+        }
+    }
+
+    /// An actor puts cell `i` out; false if it was not burning.
+    pub fn put_out(&mut self, i: u32) -> bool {
+        self.cells[i as usize].put_out()
+    }
+
+    fn ignite(&mut self, t: SimTime, i: u32, fx: &mut impl Effects) {
+        if !self.cells[i as usize].ignite() {
+            return;
+        }
+        fx.happened(Happened::Ignition(i));
+        // Every time below is checked: one past the end of the clock never comes.
+        let s = &self.sensors;
+        let sample_at = match s.sample_period_ns {
+            0 => Some(t),
+            p => t.div_ceil(p).checked_mul(p),
+        };
+        if let Some(at) = sample_at {
+            fx.schedule(at, WorldEvent::Sample(i));
+        }
+        if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
+            fx.schedule(at, WorldEvent::SensorDeath(i));
+        }
+        let burn = match &self.model {
+            FireModel::None => None,
+            FireModel::Radial { burn_ns, .. } => *burn_ns,
+            FireModel::Automaton(a) => {
+                let n = match a.neighbourhood {
+                    Neighbourhood::VonNeumann => 4,
+                    Neighbourhood::Moore => 8,
+                };
+                if let Some(at) = after(t, a.spread_ns) {
+                    for dir in 0..n {
+                        fx.schedule(at, WorldEvent::Spread { from: i, dir });
+                    }
+                }
+                Some(a.burn_ns)
+            }
+        };
+        if let Some(at) = burn.and_then(|b| after(t, b)) {
+            fx.schedule(at, WorldEvent::BurnOut(i));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The world's effects, recorded, with the events run in time order.
+    #[derive(Default)]
+    struct Log {
+        queue: std::collections::BTreeMap<SimTime, Vec<WorldEvent>>,
+        happened: Vec<(SimTime, Happened)>,
+        detected: Vec<(SimTime, u32)>,
+        now: SimTime,
+    }
+
+    impl Effects for Log {
+        fn schedule(&mut self, at: SimTime, ev: WorldEvent) {
+            self.queue.entry(at).or_default().push(ev);
+        }
+        fn happened(&mut self, what: Happened) {
+            self.happened.push((self.now, what));
+        }
+        fn detected(&mut self, at: SimTime, sensor: u32) {
+            self.detected.push((at, sensor));
+        }
+    }
+
+    fn run(text: &str, until: SimTime) -> (World, Log) {
+        let scn = Scenario::from_toml_str(text, "t.toml").expect("valid");
+        let mut w = World::new(&scn);
+        let mut log = Log::default();
+        w.start(&scn, &mut log);
+        while let Some((t, evs)) = log.queue.pop_first() {
+            if t > until {
+                break;
+            }
+            log.now = t;
+            for ev in evs {
+                w.apply(t, ev, &mut log);
+            }
+        }
+        (w, log)
+    }
+
+    #[test]
+    fn a_sure_automaton_burns_a_diamond_one_ring_per_spread() {
+        let (w, log) = run(
+            "actors = []\n[grid]\nrows = 9\ncols = 9\n[fire]\nmodel = \"automaton\"\nspread_s = 10\nburn_s = 1000\nignitions = [{ cell = [5, 5] }]\n",
+            30_000_000_000,
+        );
+        let lit: Vec<u32> = log
+            .happened
+            .iter()
+            .filter_map(|(_, h)| match h {
+                Happened::Ignition(i) => Some(*i),
+                _ => None,
+            })
+            .collect();
+        // 1 + 4 + 8 + 12 cells after 0, 10 and 20 and 30 s.
+        assert_eq!(lit.len(), 25, "{lit:?}");
+        assert!(w.cells()[40].is_burning());
+        let at_10s = log
+            .happened
+            .iter()
+            .filter(|(t, h)| *t == 10_000_000_000 && matches!(h, Happened::Ignition(_)))
+            .count();
+        assert_eq!(at_10s, 4);
+    }
+
+    #[test]
+    fn a_sensor_dies_only_if_its_cell_still_burns() {
+        let text = "actors = []\n[grid]\nrows = 3\ncols = 3\n[fire]\nmodel = \"radial\"\nspeed_mps = 1e-3\nburn_s = 20\nignitions = [{ cell = [2, 2] }]\n[sensors]\nsample_period_s = 0\nsurvive_burning_s = 30\n";
+        let (w, log) = run(text, 1_000_000_000_000);
+        assert!(
+            w.alive(4),
+            "it burned out at 20 s, before its sensor's 30 s"
+        );
+        assert!(log
+            .happened
+            .contains(&(20_000_000_000, Happened::BurnOut(4))));
+        assert_eq!(log.detected[0], (0, 4));
+        let (w, _) = run(
+            &text.replace("survive_burning_s = 30", "survive_burning_s = 10"),
+            1_000_000_000_000,
+        );
+        assert!(!w.alive(4));
+    }
+
+    #[test]
+    fn a_front_too_slow_for_the_clock_never_arrives() {
+        let (_, log) = run(
+            "actors = []\n[grid]\nrows = 5\ncols = 5\n[fire]\nmodel = \"radial\"\nspeed_mps = 1e-300\nignitions = [{ cell = [1, 1] }]\n",
+            u64::MAX,
+        );
+        assert_eq!(log.happened, vec![(0, Happened::Ignition(0))]);
+    }
+}

@@ -28,7 +28,10 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
         ("wsan_plan", vec!["wsan_model"]),
         ("wsan_world", vec!["wsan_model"]),
         ("wsan_kernel", vec!["wsan_model", "wsan_plan", "wsan_world"]),
-        ("wsan_trace", vec!["wsan_model", "wsan_kernel"]),
+        (
+            "wsan_trace",
+            vec!["wsan_model", "wsan_plan", "wsan_world", "wsan_kernel"],
+        ),
         (
             "wsan_batch",
             vec![
@@ -175,4 +178,114 @@ fn the_kernel_knows_nothing_of_files_or_mcap() {
             );
         }
     }
+}
+
+/// The top-level module of `crate::` paths named in `src` (comments and tests left out):
+/// `crate::a::b` and `crate::{a, b::c}` name `a` (and `b`).
+fn crate_modules(src: &str) -> BTreeSet<String> {
+    let src = src.split("#[cfg(test)]").next().unwrap_or(src);
+    let src: String = src
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let mut out = BTreeSet::new();
+    let ident = |s: &str| -> String {
+        s.chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect()
+    };
+    for (i, _) in src.match_indices("crate::") {
+        let rest = &src[i + "crate::".len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            let inner = &group[..group.find('}').unwrap_or(group.len())];
+            for part in inner.split(',') {
+                out.insert(ident(part.trim()));
+            }
+        } else {
+            out.insert(ident(rest));
+        }
+    }
+    out.retain(|m| m.chars().next().is_some_and(|c| c.is_lowercase()));
+    out
+}
+
+/// Each crate's modules, and the modules each names: no two rooms lean on each other, in
+/// any crate.
+#[test]
+fn no_crate_has_an_import_circle() {
+    for entry in std::fs::read_dir(wsan_tests::root().join("crates")).expect("crates") {
+        let src_dir = entry.expect("entry").path().join("src");
+        let mut uses: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+        let mut files = vec![src_dir.clone()];
+        while let Some(p) = files.pop() {
+            if p.is_dir() {
+                for e in std::fs::read_dir(&p).expect("dir") {
+                    files.push(e.expect("entry").path());
+                }
+                continue;
+            }
+            if p.extension().is_none_or(|e| e != "rs") {
+                continue;
+            }
+            let rel = p.strip_prefix(&src_dir).expect("inside");
+            let top = rel
+                .components()
+                .next()
+                .and_then(|c| c.as_os_str().to_str())
+                .unwrap_or_default()
+                .trim_end_matches(".rs")
+                .to_string();
+            if top == "lib" || top == "main" || top == "bin" {
+                continue;
+            }
+            let src = std::fs::read_to_string(&p).expect("source");
+            let named = crate_modules(&src);
+            uses.entry(top.clone())
+                .or_default()
+                .extend(named.into_iter().filter(|m| *m != top));
+        }
+        // Depth-first search for a back edge.
+        fn visit<'a>(
+            m: &'a str,
+            uses: &'a BTreeMap<String, BTreeSet<String>>,
+            stack: &mut Vec<&'a str>,
+            done: &mut BTreeSet<&'a str>,
+        ) -> Option<Vec<String>> {
+            if let Some(at) = stack.iter().position(|s| *s == m) {
+                let mut circle: Vec<String> = stack[at..].iter().map(|s| s.to_string()).collect();
+                circle.push(m.to_string());
+                return Some(circle);
+            }
+            if !done.insert(m) {
+                return None;
+            }
+            stack.push(m);
+            for n in uses.get(m).into_iter().flatten() {
+                if let Some(c) = visit(n, uses, stack, done) {
+                    return Some(c);
+                }
+            }
+            stack.pop();
+            None
+        }
+        let mut done = BTreeSet::new();
+        for m in uses.keys() {
+            if let Some(circle) = visit(m, &uses, &mut Vec::new(), &mut done) {
+                panic!(
+                    "{}: an import circle {}",
+                    src_dir.display(),
+                    circle.join(" -> ")
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_circle_check_finds_a_circle() {
+    assert_eq!(
+        crate_modules("use crate::{reader::Trace, view};\nuse crate::TraceError;\n/// [`crate::doc`]\nfn f() { crate::x::y(); }\n#[cfg(test)]\nuse crate::later;"),
+        BTreeSet::from(["reader".to_string(), "view".to_string(), "x".to_string()])
+    );
 }

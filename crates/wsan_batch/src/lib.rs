@@ -58,7 +58,7 @@ pub enum BatchError {
         reason: String,
     },
     /// The output folder holds another sweep's results.
-    #[error("{} holds the results of another sweep (its sweep.json differs); use another --out", dir.display())]
+    #[error("{} holds the results of another sweep (its sweep.json differs); write this one to another folder", dir.display())]
     OtherSweep {
         /// The folder.
         dir: PathBuf,

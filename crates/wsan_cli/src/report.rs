@@ -289,3 +289,59 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
 fn oneline_lines(text: &str) -> String {
     text.lines().map(|l| oneline(l) + "\n").collect()
 }
+
+/// A picture error in the words of the command line: settings as its flags.
+pub fn view_error(e: &wsan_view::ViewError) -> String {
+    use wsan_view::{Format, Setting, ViewError as E};
+    let flag = |s: Setting| match s {
+        Setting::MaxFrames => "--max-frames".to_string(),
+        s => format!("--{}", s.name()),
+    };
+    let secs = |ns: u64| ns as f64 / 1e9;
+    match e {
+        E::Extension { path, allowed } => format!(
+            "--out '{}' has no picture extension this command writes (expected {})",
+            oneline(&path.display().to_string()),
+            Format::names(allowed)
+        ),
+        E::Size { size, min, max } => format!("--size {size} (expected {min} to {max} pixels)"),
+        E::AfterEnd { at_ns, end_ns } => format!(
+            "--at {} s is after the end of the run ({:.3} s)",
+            secs(*at_ns),
+            secs(*end_ns)
+        ),
+        E::NoInterval => "--every 0 (expected a frame interval above 0 seconds)".into(),
+        E::TooManyFrames {
+            every_ns,
+            frames,
+            end_ns,
+            max_frames,
+        } => format!(
+            "--every {} s needs {frames} frames for this {:.3} s run (expected at most --max-frames {max_frames}); raise --every or --max-frames",
+            secs(*every_ns),
+            secs(*end_ns)
+        ),
+        E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),
+        E::FrameTooShort { delay_ms, speedup } => format!(
+            "each frame would show for {delay_ms:.1} ms at --speedup {speedup} (expected at least 20 ms, the shortest delay GIF viewers honour); lower --speedup or raise --every"
+        ),
+        E::FrameTooLong { delay_s, speedup } => format!(
+            "each frame would show for {delay_s:.0} s at --speedup {speedup} (expected at most 655 s); raise --speedup"
+        ),
+        E::NoColumn {
+            setting,
+            name,
+            table,
+            near,
+            columns,
+        } => format!(
+            "{} '{}' is not a column of {table}{} (expected one of: {})",
+            flag(*setting),
+            oneline(name),
+            near.as_ref()
+                .map_or(String::new(), |n| format!("; did you mean '{n}'?")),
+            columns.join(", ")
+        ),
+        E::Trace(_) | E::Table(_) | E::Render(_) => e.to_string(),
+    }
+}

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use wsan_model::{Cell, Scenario, SimTime};
 use wsan_plan::path_length;
+use wsan_world::CellFire;
 
 use crate::event::{Deliveries, Event, Layout, Node, NodeId, Observer};
 
@@ -153,16 +154,17 @@ pub struct SummaryObserver {
     s: Summary,
     layout: Option<Layout>,
     configured: Vec<(Cell, SimTime)>,
-    // Per-cell flags: 1 burned, 2 burning, 4 alarm raised, 8 alarm reached a corner.
-    cells: Vec<u8>,
+    // Every cell's fire state, as the world keeps it, with the summary's own marks.
+    cells: Vec<CellFire>,
     cols: u32,
 }
 
-const BURNED: u8 = 1;
-const BURNING: u8 = 2;
-const RAISED: u8 = 4;
-const CORNERED: u8 = 8;
-const ACTORED: u8 = 16;
+/// A cell's alarm was raised.
+const RAISED: u8 = CellFire::SPARE[0];
+/// Its first copy reached a corner node.
+const CORNERED: u8 = CellFire::SPARE[1];
+/// Its first copy reached an actor.
+const ACTORED: u8 = CellFire::SPARE[2];
 
 impl SummaryObserver {
     /// A builder for a run of `scenario` (with its seed).
@@ -221,7 +223,10 @@ impl SummaryObserver {
                 .iter()
                 .map(|i| (i.cell, i.at_ns))
                 .collect(),
-            cells: vec![0; g.len()],
+            // Fuel until the run's start says which cells hold it.
+            cells: (0..g.len())
+                .map(|i| CellFire::new(true, g.is_blocked(g.cell(i))))
+                .collect(),
             cols: g.cols(),
         }
     }
@@ -239,16 +244,16 @@ impl SummaryObserver {
         };
         let i = self.idx(alarm);
         match node {
-            Some(Node::Corner(_)) if self.cells[i] & CORNERED == 0 => {
-                self.cells[i] |= CORNERED;
+            Some(Node::Corner(_)) if !self.cells[i].marked(CORNERED) => {
+                self.cells[i].mark(CORNERED);
                 self.s.alarms.reached_corner += 1;
             }
             Some(Node::Actor(_)) => {
                 if self.s.alarm_at_actor_ns.is_none() {
                     self.s.alarm_at_actor_ns = Some(t);
                 }
-                if self.cells[i] & ACTORED == 0 {
-                    self.cells[i] |= ACTORED;
+                if !self.cells[i].marked(ACTORED) {
+                    self.cells[i].mark(ACTORED);
                     self.s.alarms.reached_actor += 1;
                 }
             }
@@ -259,13 +264,13 @@ impl SummaryObserver {
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;
-        s.fire.burning_at_end = self.cells.iter().filter(|f| **f & BURNING != 0).count() as u64;
+        s.fire.burning_at_end = self.cells.iter().filter(|f| f.is_burning()).count() as u64;
         let cols = self.cols as usize;
         s.alarms.undelivered = self
             .cells
             .iter()
             .enumerate()
-            .filter(|(_, f)| **f & RAISED != 0 && **f & CORNERED == 0)
+            .filter(|(_, f)| f.marked(RAISED) && !f.marked(CORNERED))
             .map(|(i, _)| Cell::new((i / cols) as u32 + 1, (i % cols) as u32 + 1))
             .collect();
         for a in &mut s.actors {
@@ -276,8 +281,11 @@ impl SummaryObserver {
 }
 
 impl Observer for SummaryObserver {
-    fn start(&mut self, layout: &Layout, _fuel: &[bool]) {
+    fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.layout = Some(*layout);
+        for (c, &f) in self.cells.iter_mut().zip(fuel) {
+            *c = CellFire::new(f, c.is_obstacle());
+        }
     }
 
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
@@ -309,7 +317,7 @@ impl Observer for SummaryObserver {
         match ev {
             Event::Ignition { cell } => {
                 let i = self.idx(*cell);
-                self.cells[i] |= BURNED | BURNING;
+                self.cells[i].ignite();
                 self.s.fire.burned_cells += 1;
                 if self.configured.contains(&(*cell, t))
                     && !self.s.fire.ignitions.iter().any(|x| x.cell == *cell)
@@ -332,7 +340,7 @@ impl Observer for SummaryObserver {
             }
             Event::BurnOut { cell } => {
                 let i = self.idx(*cell);
-                self.cells[i] &= !BURNING;
+                self.cells[i].burn_out();
                 self.s.fire.burned_out_cells += 1;
             }
             Event::SensorDied { .. } => self.s.sensors_dead += 1,
@@ -347,7 +355,7 @@ impl Observer for SummaryObserver {
                 if *raised {
                     self.s.alarms.raised += 1;
                     let i = self.idx(*cell);
-                    self.cells[i] |= RAISED;
+                    self.cells[i].mark(RAISED);
                 }
             }
             Event::Transmit { .. } => self.s.messages.sent += 1,
@@ -394,7 +402,7 @@ impl Observer for SummaryObserver {
             Event::ExtinguishStart { .. } => {}
             Event::Extinguished { actor, cell } => {
                 let i = self.idx(*cell);
-                self.cells[i] &= !BURNING;
+                self.cells[i].put_out();
                 self.s.fire.extinguished_cells += 1;
                 let a = &mut self.s.actors[*actor as usize];
                 a.extinguished.push(CellTime {

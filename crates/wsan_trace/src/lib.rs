@@ -1,8 +1,11 @@
 //! MCAP traces of wsan runs: record every event, read a trace back with every check, replay
 //! its timeline and verify it against a fresh run.
 //!
+//! - [`format`]: the bottom of the crate — the format version, the topics, the `wsan.run`
+//!   metadata ([`RunMeta`]) and [`TraceMessage`].
+//! - [`topics`]: one JSON message type per topic, schemas generated from the types, and
+//!   [`Msg`], the one place where an event becomes a message and a message is read back.
 //! - [`recorder`]: [`Recorder`] (an observer) and [`record_to_file`] (temp file, then rename).
-//! - [`topics`]: one topic per event kind, JSON messages with schemas generated from the types.
 //! - [`view`]: the Foxglove `foxglove.Grid` and `foxglove.SceneUpdate` view topics.
 //! - [`reader`]: [`read`] validates CRCs, footer and the `wsan.run` record.
 //! - [`replay`]: a readable timeline; [`mod@verify`]: re-run and compare message by message;
@@ -23,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod digest;
+pub mod format;
 pub mod reader;
 pub mod recorder;
 pub mod replay;
@@ -30,12 +34,12 @@ pub mod topics;
 pub mod verify;
 pub mod view;
 
-pub use reader::{read, read_file, read_file_topics, read_topics, Trace, TraceFile, TraceMessage};
+pub use format::{RunMeta, Topic, TraceMessage, FORMAT_VERSION, LOG_TIME_OFFSET_NS};
+pub use reader::{read, read_file, read_file_topics, read_topics, Trace, TraceFile};
 pub use recorder::{
-    record_run, record_to_file, run_into, write_messages, McapSink, Recorder, RunMeta, Sink,
-    FORMAT_VERSION, LOG_TIME_OFFSET_NS,
+    record_run, record_to_file, run_into, write_messages, McapSink, Recorder, Sink,
 };
-pub use topics::Topic;
+pub use topics::Msg;
 pub use verify::{verify, verify_file, Mismatch};
 
 /// Why a trace could not be written or read.

@@ -17,8 +17,9 @@ use std::path::Path;
 use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
-use crate::recorder::{RunMeta, FORMAT_VERSION, LOG_TIME_OFFSET_NS, RUN_METADATA};
-use crate::topics::Topic;
+use crate::format::{
+    RunMeta, Topic, TraceMessage, FORMAT_VERSION, LOG_TIME_OFFSET_NS, PROFILE, RUN_METADATA,
+};
 use crate::TraceError;
 
 /// Largest record (or decompressed chunk) the reader accepts: 256 MiB, room for the view
@@ -30,17 +31,6 @@ pub const MAX_KEPT: usize = 1 << 30;
 
 /// The largest summary section read (chunk indexes, schemas, statistics).
 const MAX_SUMMARY: u64 = 64 << 20;
-
-/// One message of a trace.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TraceMessage {
-    /// Its topic.
-    pub topic: Topic,
-    /// Virtual time in ns (`log_time` less the offset).
-    pub time_ns: u64,
-    /// The JSON message.
-    pub data: Vec<u8>,
-}
 
 /// A whole trace (or the messages of it a tool keeps), validated.
 #[derive(Clone, Debug)]
@@ -217,7 +207,7 @@ impl TraceFile {
                 let mut body = vec![0u8; n as usize];
                 if src.read_exact(&mut body).is_ok() {
                     if let Ok(Record::Header(h)) = parse(0x01, &body, 8) {
-                        if h.profile != "wsan" {
+                        if h.profile != PROFILE {
                             return Err(TraceError::NotWsan);
                         }
                     }
@@ -497,7 +487,7 @@ fn find_meta(src: &mut dyn Source, len: u64) -> Result<RunMeta, TraceError> {
                 pos += got as u64;
             }
             LinearReadEvent::Record { opcode, data } => match parse(opcode, data, pos)? {
-                Record::Header(h) if h.profile != "wsan" => return Err(TraceError::NotWsan),
+                Record::Header(h) if h.profile != PROFILE => return Err(TraceError::NotWsan),
                 Record::Metadata(m) if m.name == RUN_METADATA => return parse_meta(m.metadata),
                 Record::Message { .. } => return Err(TraceError::NotWsan),
                 _ => {}
@@ -613,7 +603,7 @@ impl Messages<'_> {
                         continue;
                     }
                     match parse(opcode, data, start)? {
-                        Record::Header(h) if h.profile != "wsan" => {
+                        Record::Header(h) if h.profile != PROFILE => {
                             return Err(TraceError::NotWsan)
                         }
                         Record::Metadata(m) if m.name == RUN_METADATA => {

@@ -9,99 +9,10 @@ use base64::Engine as _;
 use wsan_kernel::{Event, Layout, Observer, Summary, SummaryObserver, Tee};
 use wsan_model::{Cell, Scenario, SimTime, TraceDetail};
 
-use crate::topics::{encode, ActorStart, RunStart, Topic};
+use crate::format::{RunMeta, Topic, CHUNK_SIZE, LOG_TIME_OFFSET_NS, PROFILE, RUN_METADATA};
+use crate::topics::{ActorStart, Msg, RunStart};
 use crate::view::{grid_message, scene_message, ViewState};
 use crate::TraceError;
-
-/// The trace format version this build writes (and the newest it reads).
-pub const FORMAT_VERSION: u32 = 1;
-
-/// Every message's `log_time` is virtual time plus this, so none is 0 (read as "no time").
-pub const LOG_TIME_OFFSET_NS: u64 = 1;
-
-/// Target uncompressed chunk size: a crash loses at most about this much.
-pub const CHUNK_SIZE: u64 = 256 * 1024;
-
-/// Name of the metadata record that makes a file a wsan trace.
-pub const RUN_METADATA: &str = "wsan.run";
-
-/// What a trace needs to re-run itself: the exact scenario text and the files it names.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct RunMeta {
-    /// The scenario text, byte for byte.
-    pub scenario: String,
-    /// The scenario file's name (without its folders, so the trace's bytes do not depend on
-    /// where it lay or how its path was typed).
-    pub scenario_path: String,
-    /// The seed of the run.
-    pub seed: u64,
-    /// Files the scenario names (`grid.map`, `fire.fuel_map`), by the name written in it.
-    pub files: BTreeMap<String, String>,
-    /// The wsan version that wrote the trace.
-    pub wsan_version: String,
-    /// The trace format version.
-    pub format_version: u32,
-}
-
-impl RunMeta {
-    /// The metadata of a run of `scn` (parsed from `text` at `path`, with its seed).
-    pub fn new(text: &str, path: &str, scn: &Scenario) -> Self {
-        let mut files = BTreeMap::new();
-        if let Some(m) = &scn.map {
-            files.insert(m.path.clone(), m.text.clone());
-        }
-        if let wsan_model::FireModel::Automaton(a) = &scn.fire.model {
-            if let wsan_model::Fuel::Map { source, .. } = &a.fuel {
-                files.insert(source.path.clone(), source.text.clone());
-            }
-        }
-        Self {
-            scenario: text.to_string(),
-            scenario_path: file_name(path),
-            seed: scn.seed,
-            files,
-            wsan_version: env!("CARGO_PKG_VERSION").to_string(),
-            format_version: FORMAT_VERSION,
-        }
-    }
-
-    /// As the `wsan.run` metadata map.
-    pub fn to_map(&self) -> BTreeMap<String, String> {
-        let mut m = BTreeMap::new();
-        m.insert("format_version".into(), self.format_version.to_string());
-        m.insert("wsan_version".into(), self.wsan_version.clone());
-        m.insert("seed".into(), self.seed.to_string());
-        m.insert("scenario".into(), self.scenario.clone());
-        m.insert("scenario_path".into(), self.scenario_path.clone());
-        m.insert("log_time_offset_ns".into(), LOG_TIME_OFFSET_NS.to_string());
-        for (name, text) in &self.files {
-            m.insert(format!("file:{name}"), text.clone());
-        }
-        m
-    }
-
-    /// Parses the scenario again, its files served from the trace, with the trace's seed.
-    pub fn scenario(&self) -> Result<Scenario, wsan_model::ConfigError> {
-        let mut load = |p: &str| {
-            self.files.get(p).cloned().ok_or_else(|| {
-                format!(
-                    "'{}' is not stored in the trace",
-                    wsan_model::text::oneline(p)
-                )
-            })
-        };
-        let mut scn = Scenario::from_toml_str_with(&self.scenario, &self.scenario_path, &mut load)?;
-        scn.seed = self.seed;
-        Ok(scn)
-    }
-}
-
-/// The last component of a path as typed (`configs/paper.toml` → `paper.toml`).
-pub fn file_name(path: &str) -> String {
-    std::path::Path::new(path)
-        .file_name()
-        .map_or_else(|| path.to_string(), |n| n.to_string_lossy().into_owned())
-}
 
 /// Opens an MCAP writer with the pinned options (library string, chunk size, zstd level 1
 /// without zstd's own worker threads: byte-identical output), writes the `wsan.run`
@@ -116,7 +27,7 @@ fn open<W: Write + Seek>(
         .compression_threads(0)
         .chunk_size(Some(CHUNK_SIZE))
         .library(format!("wsan {}", meta.wsan_version))
-        .profile("wsan");
+        .profile(PROFILE);
     let mut w = opts.create(out)?;
     w.write_metadata(&mcap::records::Metadata {
         name: RUN_METADATA.into(),
@@ -282,6 +193,7 @@ pub struct Recorder<S: Sink> {
     dirty_since: Option<SimTime>,
     last_t: SimTime,
     stopped: bool,
+    fault: Option<TraceError>,
     messages: u64,
 }
 
@@ -306,6 +218,7 @@ impl<S: Sink> Recorder<S> {
             dirty_since: None,
             last_t: 0,
             stopped: false,
+            fault: None,
             messages: 0,
         }
     }
@@ -328,21 +241,27 @@ impl<S: Sink> Recorder<S> {
         self.dirty_since = None;
     }
 
-    /// Ends the trace with the run summary and returns the writer and the message count.
+    fn message(&mut self, t: SimTime, msg: &Msg) {
+        let mut buf = std::mem::take(&mut self.buf);
+        msg.write(&mut buf);
+        self.write(msg.topic(), t, &buf);
+        self.buf = buf;
+    }
+
     /// Ends the trace with the run summary; returns the sink (to finish it: a sink that
-    /// stopped says why there) and the number of messages.
-    pub fn finish(mut self, summary: &Summary) -> (S, u64) {
+    /// stopped says why there) and the number of messages. An event the view could not
+    /// take (which a run never reports) fails the recording rather than leave a trace
+    /// that lies.
+    pub fn finish(mut self, summary: &Summary) -> Result<(S, u64), TraceError> {
+        if let Some(e) = self.fault.take() {
+            return Err(e);
+        }
         let t = self.last_t.max(summary.end_ns);
         if self.dirty_since.is_some() {
             self.frame(t);
         }
-        match serde_json::to_vec(summary) {
-            Ok(json) => self.write(Topic::Summary, t, &json),
-            // A summary is plain data; should it ever fail, the trace lacks its last message
-            // and every reader refuses it.
-            Err(_) => self.stopped = true,
-        }
-        (self.sink, self.messages)
+        self.message(t, &Msg::Summary(Box::new(summary.clone())));
+        Ok((self.sink, self.messages))
     }
 }
 
@@ -384,10 +303,7 @@ impl<S: Sink> Observer for Recorder<S> {
             .into(),
             frame_interval_ns: self.frame_ns,
         };
-        match serde_json::to_vec(&start) {
-            Ok(json) => self.write(Topic::Start, 0, &json),
-            Err(_) => self.stopped = true,
-        }
+        self.message(0, &Msg::Start(start));
         self.view = Some(ViewState::new(
             layout,
             self.cell_size_m,
@@ -414,14 +330,24 @@ impl<S: Sink> Observer for Recorder<S> {
             }
         }
         self.last_t = t;
-        let mut buf = std::mem::take(&mut self.buf);
-        if let Some(topic) = encode(ev, &mut buf) {
-            if topic.recorded(self.detail) {
-                self.write(topic, t, &buf);
-            }
+        let msg = Msg::of(ev);
+        if msg.topic().recorded(self.detail) {
+            self.message(t, &msg);
         }
-        self.buf = buf;
-        let (grid, scene) = self.view.as_mut().map_or((false, false), |v| v.apply(ev));
+        let changed = match self.view.as_mut().map(|v| v.apply(&msg)) {
+            Some(Ok(c)) => c,
+            Some(Err(e)) => {
+                self.fault.get_or_insert(TraceError::BadMessage {
+                    topic: msg.topic().name(),
+                    time_ns: t,
+                    reason: e.to_string(),
+                });
+                self.stopped = true;
+                Default::default()
+            }
+            None => Default::default(),
+        };
+        let (grid, scene) = (changed.grid, changed.scene);
         if scene {
             if let Some(v) = &self.view {
                 let msg = scene_message(v, t);
@@ -453,7 +379,7 @@ pub fn run_into<S: Sink>(scn: &Scenario, sink: S) -> Result<(Summary, S, u64), T
     wsan_kernel::run(scn, &mut Tee(&mut sum, &mut rec))
         .map_err(|e| TraceError::Write(e.to_string()))?;
     let summary = sum.finish();
-    let (sink, n) = rec.finish(&summary);
+    let (sink, n) = rec.finish(&summary)?;
     Ok((summary, sink, n))
 }
 

@@ -1,10 +1,10 @@
 //! Replaying a trace: a readable timeline from the messages alone.
 
-use serde::de::DeserializeOwned;
 use wsan_kernel::{Layout, Node};
 
-use crate::reader::{Trace, TraceMessage};
-use crate::topics::*;
+use crate::format::{Topic, TraceMessage};
+use crate::reader::Trace;
+use crate::topics::{parse, Msg, RunStart};
 use crate::TraceError;
 
 /// Which messages a timeline shows.
@@ -50,18 +50,7 @@ pub fn known_topic_filter(s: &str) -> bool {
     Topic::ALL.iter().any(|t| selects(s, t.name()))
 }
 
-pub(crate) fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
-    serde_json::from_slice(&m.data).map_err(|e| TraceError::BadMessage {
-        topic: m.topic.name(),
-        time_ns: m.time_ns,
-        reason: e.to_string(),
-    })
-}
-
-/// A message's JSON as its topic's type, or an error naming the topic and time.
-pub fn parse_message<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
-    parse(m)
-}
+pub use crate::topics::parse as parse_message;
 
 /// The layout recorded in the trace's `/run/start` message.
 pub fn start(trace: &Trace) -> Result<RunStart, TraceError> {
@@ -83,12 +72,34 @@ fn node(layout: &Layout, id: u32) -> String {
     }
 }
 
-/// One readable line for a message.
+/// One readable line for a message: its run message in words, or a view frame's size.
 pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError> {
+    if let Some(msg) = Msg::parse(m)? {
+        return Ok(msg.describe(layout));
+    }
+    // The view topics: pictures, only their size is worth a line.
+    #[derive(serde::Deserialize)]
+    struct Grid {
+        column_count: u64,
+    }
+    #[derive(serde::Deserialize)]
+    struct Scene {
+        entities: Vec<serde::de::IgnoredAny>,
+    }
     Ok(match m.topic {
-        Topic::Start => {
-            let s: RunStart = parse(m)?;
-            format!(
+        Topic::ViewGrid => format!("view frame ({} columns)", parse::<Grid>(m)?.column_count),
+        _ => format!(
+            "scene update ({} entities)",
+            parse::<Scene>(m)?.entities.len()
+        ),
+    })
+}
+
+impl Msg {
+    /// The message in words, nodes named by `layout`.
+    pub fn describe(&self, layout: &Layout) -> String {
+        match self {
+            Msg::Start(s) => format!(
                 "run starts: {} x {} grid, {} obstacles, {} actors (detail {}, frames every {:.3} s)",
                 s.rows,
                 s.cols,
@@ -96,14 +107,11 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
                 s.actors.len(),
                 s.detail,
                 s.frame_interval_ns as f64 / 1e9
-            )
-        }
-        Topic::Ignition => format!("{} ignites", parse::<CellEvent>(m)?.cell),
-        Topic::BurnOut => format!("{} burns out", parse::<CellEvent>(m)?.cell),
-        Topic::SensorDied => format!("sensor {} dies in the fire", parse::<CellEvent>(m)?.cell),
-        Topic::Detection => {
-            let d: Detection = parse(m)?;
-            format!(
+            ),
+            Msg::Ignition(e) => format!("{} ignites", e.cell),
+            Msg::BurnOut(e) => format!("{} burns out", e.cell),
+            Msg::SensorDied(e) => format!("sensor {} dies in the fire", e.cell),
+            Msg::Detection(d) => format!(
                 "sensor {} detects fire{}",
                 d.cell,
                 if d.raised {
@@ -111,11 +119,8 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
                 } else {
                     " (no new alarm: policy)"
                 }
-            )
-        }
-        Topic::Transmit => {
-            let t: Transmit = parse(m)?;
-            match t.to {
+            ),
+            Msg::Transmit(t) => match t.to {
                 None => format!("{} broadcasts alarm {}", node(layout, t.from), t.alarm),
                 Some(to) => format!(
                     "{} sends alarm {} to {}",
@@ -123,46 +128,31 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
                     t.alarm,
                     node(layout, to)
                 ),
-            }
-        }
-        Topic::Delivery => {
-            let c: Copy = parse(m)?;
-            format!(
+            },
+            Msg::Delivery(c) => format!(
                 "{} gets alarm {} from {}",
                 node(layout, c.to),
                 c.alarm,
                 node(layout, c.from)
-            )
-        }
-        Topic::Duplicate => {
-            let c: Copy = parse(m)?;
-            format!(
+            ),
+            Msg::Duplicate(c) => format!(
                 "{} gets a duplicate of alarm {} from {}",
                 node(layout, c.to),
                 c.alarm,
                 node(layout, c.from)
-            )
-        }
-        Topic::Loss => {
-            let c: Copy = parse(m)?;
-            format!(
+            ),
+            Msg::Loss(c) => format!(
                 "copy of alarm {} from {} to {} is lost",
                 c.alarm,
                 node(layout, c.from),
                 node(layout, c.to)
-            )
-        }
-        Topic::CornerForward => {
-            let c: CornerForward = parse(m)?;
-            format!(
+            ),
+            Msg::CornerForward(c) => format!(
                 "corner {} forwards alarm {}",
                 CORNERS.get(c.corner as usize).unwrap_or(&"?"),
                 c.alarm
-            )
-        }
-        Topic::ActorAlarm => {
-            let a: ActorAlarm = parse(m)?;
-            format!(
+            ),
+            Msg::ActorAlarm(a) => format!(
                 "actor {} receives alarm {}{}",
                 a.actor,
                 a.alarm,
@@ -171,73 +161,45 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
                 } else {
                     " (another actor starts nearer)"
                 }
-            )
-        }
-        Topic::Plan => {
-            let p: PlanMsg = parse(m)?;
-            let goal = if p.goal == "home" { "home" } else { "the fire" };
-            format!(
-                "actor {} plans from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
-                p.actor,
-                p.from,
-                p.to,
-                p.planner,
-                p.moves,
-                p.length,
-                match &p.detail {
-                    None => String::new(),
-                    Some(d) => format!(" — fails: {d}"),
+            ),
+            Msg::Plan(p) => {
+                let goal = if p.goal == "home" { "home" } else { "the fire" };
+                format!(
+                    "actor {} plans from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
+                    p.actor,
+                    p.from,
+                    p.to,
+                    p.planner,
+                    p.moves,
+                    p.length,
+                    match &p.detail {
+                        None => String::new(),
+                        Some(d) => format!(" — fails: {d}"),
+                    }
+                )
+            }
+            Msg::Move(v) => format!("actor {} moves {} -> {}", v.actor, v.from, v.to),
+            Msg::ExtinguishStart(a) => format!("actor {} starts putting out {}", a.actor, a.cell),
+            Msg::Extinguished(a) => format!("actor {} has put out {}", a.actor, a.cell),
+            Msg::Returned(a) => format!("actor {} is back at {}", a.actor, a.cell),
+            Msg::Finished(f) => {
+                let mut s = "run ends".to_string();
+                if f.cut_short {
+                    s.push_str(", stopped by run.until_s");
                 }
-            )
-        }
-        Topic::Move => {
-            let v: Move = parse(m)?;
-            format!("actor {} moves {} -> {}", v.actor, v.from, v.to)
-        }
-        Topic::ExtinguishStart => {
-            let a: ActorCell = parse(m)?;
-            format!("actor {} starts putting out {}", a.actor, a.cell)
-        }
-        Topic::Extinguished => {
-            let a: ActorCell = parse(m)?;
-            format!("actor {} has put out {}", a.actor, a.cell)
-        }
-        Topic::Returned => {
-            let a: ActorCell = parse(m)?;
-            format!("actor {} is back at {}", a.actor, a.cell)
-        }
-        Topic::Finished => {
-            let f: Finished = parse(m)?;
-            let mut s = "run ends".to_string();
-            if f.cut_short {
-                s.push_str(", stopped by run.until_s");
+                if !f.isolated_corners.is_empty() {
+                    let names: Vec<&str> = f
+                        .isolated_corners
+                        .iter()
+                        .filter_map(|k| CORNERS.get(*k as usize).copied())
+                        .collect();
+                    s.push_str(&format!("; isolated corners: {}", names.join(", ")));
+                }
+                s
             }
-            if !f.isolated_corners.is_empty() {
-                let names: Vec<&str> = f
-                    .isolated_corners
-                    .iter()
-                    .filter_map(|k| CORNERS.get(*k as usize).copied())
-                    .collect();
-                s.push_str(&format!("; isolated corners: {}", names.join(", ")));
-            }
-            s
+            Msg::Summary(_) => "summary".to_string(),
         }
-        Topic::Summary => {
-            let _: wsan_kernel::Summary = parse(m)?;
-            "summary".to_string()
-        }
-        Topic::ViewGrid => {
-            let v: serde_json::Value = parse(m)?;
-            format!("view frame ({} columns)", v["column_count"])
-        }
-        Topic::ViewScene => {
-            let v: serde_json::Value = parse(m)?;
-            format!(
-                "scene update ({} entities)",
-                v["entities"].as_array().map_or(0, Vec::len)
-            )
-        }
-    })
+    }
 }
 
 /// The timeline lines the filter shows, after checking that every message parses.

@@ -1,132 +1,18 @@
-//! The trace's topics: one per event kind, each a JSON message type whose JSON Schema is
-//! generated from the Rust type (the one source of truth for writers and readers).
+//! The trace's messages: one JSON type per topic, whose JSON Schema is generated from the
+//! Rust type, and [`Msg`], the one place where an event becomes a message and a message is
+//! read back.
 
 use schemars::JsonSchema;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use wsan_kernel::{Event, Goal};
-use wsan_model::{Cell, TraceDetail};
+use wsan_kernel::{Event, Summary};
+use wsan_model::Cell;
 
-/// Every topic, in channel order. The names are part of the trace format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Topic {
-    /// The run's layout: grid, obstacles, fuel, actors.
-    Start,
-    /// A cell caught fire.
-    Ignition,
-    /// A cell burned out.
-    BurnOut,
-    /// A sensor died in its burning cell.
-    SensorDied,
-    /// A sensor detected fire.
-    Detection,
-    /// A transmission (broadcast or corner link).
-    Transmit,
-    /// A first-copy arrival.
-    Delivery,
-    /// A duplicate arrival.
-    Duplicate,
-    /// A copy lost on its link.
-    Loss,
-    /// A corner node forwarded an alarm.
-    CornerForward,
-    /// An actor got the first copy of an alarm.
-    ActorAlarm,
-    /// An actor planned.
-    Plan,
-    /// An actor moved one cell.
-    Move,
-    /// An actor began extinguishing.
-    ExtinguishStart,
-    /// An actor put a cell out.
-    Extinguished,
-    /// An actor returned home.
-    Returned,
-    /// The run ended.
-    Finished,
-    /// The run summary (the `run --json` object).
-    Summary,
-    /// Foxglove view: the forest as a colour grid.
-    ViewGrid,
-    /// Foxglove view: actors and their planned paths.
-    ViewScene,
-}
+pub use crate::format::Topic;
+use crate::format::TraceMessage;
+use crate::TraceError;
 
 impl Topic {
-    /// All topics in channel order.
-    pub const ALL: [Topic; 20] = [
-        Topic::Start,
-        Topic::Ignition,
-        Topic::BurnOut,
-        Topic::SensorDied,
-        Topic::Detection,
-        Topic::Transmit,
-        Topic::Delivery,
-        Topic::Duplicate,
-        Topic::Loss,
-        Topic::CornerForward,
-        Topic::ActorAlarm,
-        Topic::Plan,
-        Topic::Move,
-        Topic::ExtinguishStart,
-        Topic::Extinguished,
-        Topic::Returned,
-        Topic::Finished,
-        Topic::Summary,
-        Topic::ViewGrid,
-        Topic::ViewScene,
-    ];
-
-    /// The topic name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Topic::Start => "/run/start",
-            Topic::Ignition => "/fire/ignition",
-            Topic::BurnOut => "/fire/burn_out",
-            Topic::SensorDied => "/sensors/died",
-            Topic::Detection => "/sensors/detection",
-            Topic::Transmit => "/radio/transmit",
-            Topic::Delivery => "/radio/delivery",
-            Topic::Duplicate => "/radio/duplicate",
-            Topic::Loss => "/radio/loss",
-            Topic::CornerForward => "/corners/forward",
-            Topic::ActorAlarm => "/actors/alarm",
-            Topic::Plan => "/actors/plan",
-            Topic::Move => "/actors/move",
-            Topic::ExtinguishStart => "/actors/extinguish_start",
-            Topic::Extinguished => "/actors/extinguished",
-            Topic::Returned => "/actors/returned",
-            Topic::Finished => "/run/finished",
-            Topic::Summary => "/run/summary",
-            Topic::ViewGrid => "/view/grid",
-            Topic::ViewScene => "/view/scene",
-        }
-    }
-
-    /// The topic with this name.
-    pub fn from_name(name: &str) -> Option<Topic> {
-        Topic::ALL.into_iter().find(|t| t.name() == name)
-    }
-
-    /// The schema name of the topic's channel.
-    pub fn schema_name(self) -> &'static str {
-        match self {
-            Topic::Start => "wsan.RunStart",
-            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => "wsan.CellEvent",
-            Topic::Detection => "wsan.Detection",
-            Topic::Transmit => "wsan.Transmit",
-            Topic::Delivery | Topic::Duplicate | Topic::Loss => "wsan.Copy",
-            Topic::CornerForward => "wsan.CornerForward",
-            Topic::ActorAlarm => "wsan.ActorAlarm",
-            Topic::Plan => "wsan.Plan",
-            Topic::Move => "wsan.Move",
-            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => "wsan.ActorCell",
-            Topic::Finished => "wsan.Finished",
-            Topic::Summary => "wsan.Summary",
-            Topic::ViewGrid => "foxglove.Grid",
-            Topic::ViewScene => "foxglove.SceneUpdate",
-        }
-    }
-
     /// The JSON Schema of the topic's messages.
     pub fn schema(self) -> Vec<u8> {
         // Titled by the schema's name, with plain JSON Schema ranges for numbers.
@@ -154,23 +40,9 @@ impl Topic {
                 gen(schemars::schema_for!(ActorCell))
             }
             Topic::Finished => gen(schemars::schema_for!(Finished)),
-            Topic::Summary => gen(schemars::schema_for!(wsan_kernel::Summary)),
+            Topic::Summary => gen(schemars::schema_for!(Summary)),
             Topic::ViewGrid => include_bytes!("../schemas/Grid.json").to_vec(),
             Topic::ViewScene => include_bytes!("../schemas/SceneUpdate.json").to_vec(),
-        }
-    }
-
-    /// Its position in [`Topic::ALL`] (and its channel's).
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// Whether `detail` records this topic.
-    pub fn recorded(self, detail: TraceDetail) -> bool {
-        match self {
-            Topic::Transmit | Topic::Duplicate | Topic::Loss => detail == TraceDetail::Full,
-            Topic::Delivery => detail != TraceDetail::Off,
-            _ => true,
         }
     }
 }
@@ -332,6 +204,204 @@ pub struct Finished {
     pub cut_short: bool,
 }
 
+/// A message of the run itself (every topic but the two view topics, which are pictures
+/// derived from these): what an event becomes, and what a reader gets back.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Msg {
+    /// `/run/start`.
+    Start(RunStart),
+    /// `/fire/ignition`.
+    Ignition(CellEvent),
+    /// `/fire/burn_out`.
+    BurnOut(CellEvent),
+    /// `/sensors/died`.
+    SensorDied(CellEvent),
+    /// `/sensors/detection`.
+    Detection(Detection),
+    /// `/radio/transmit`.
+    Transmit(Transmit),
+    /// `/radio/delivery`.
+    Delivery(Copy),
+    /// `/radio/duplicate`.
+    Duplicate(Copy),
+    /// `/radio/loss`.
+    Loss(Copy),
+    /// `/corners/forward`.
+    CornerForward(CornerForward),
+    /// `/actors/alarm`.
+    ActorAlarm(ActorAlarm),
+    /// `/actors/plan`.
+    Plan(PlanMsg),
+    /// `/actors/move`.
+    Move(Move),
+    /// `/actors/extinguish_start`.
+    ExtinguishStart(ActorCell),
+    /// `/actors/extinguished`.
+    Extinguished(ActorCell),
+    /// `/actors/returned`.
+    Returned(ActorCell),
+    /// `/run/finished`.
+    Finished(Finished),
+    /// `/run/summary`.
+    Summary(Box<Summary>),
+}
+
+impl Msg {
+    /// The message an event is recorded as.
+    pub fn of(ev: &Event<'_>) -> Msg {
+        match *ev {
+            Event::Ignition { cell } => Msg::Ignition(CellEvent { cell }),
+            Event::BurnOut { cell } => Msg::BurnOut(CellEvent { cell }),
+            Event::SensorDied { cell } => Msg::SensorDied(CellEvent { cell }),
+            Event::Detection { cell, raised } => Msg::Detection(Detection { cell, raised }),
+            Event::Transmit { from, to, alarm } => Msg::Transmit(Transmit { from, to, alarm }),
+            Event::Delivery {
+                from,
+                to,
+                alarm,
+                duplicate,
+            } => {
+                let c = Copy { from, to, alarm };
+                if duplicate {
+                    Msg::Duplicate(c)
+                } else {
+                    Msg::Delivery(c)
+                }
+            }
+            Event::Loss { from, to, alarm } => Msg::Loss(Copy { from, to, alarm }),
+            Event::CornerForward { corner, alarm } => {
+                Msg::CornerForward(CornerForward { corner, alarm })
+            }
+            Event::ActorAlarm {
+                actor,
+                alarm,
+                accepted,
+            } => Msg::ActorAlarm(ActorAlarm {
+                actor,
+                alarm,
+                accepted,
+            }),
+            Event::Plan { actor, goal, plan } => Msg::Plan(PlanMsg {
+                actor,
+                goal: goal.name().into(),
+                planner: plan.planner.to_string(),
+                from: plan.from,
+                to: plan.to,
+                path: plan.path.clone(),
+                moves: plan.moves() as u64,
+                length: (plan.length() * 1e6).round() / 1e6,
+                reached: plan.reached,
+                failure: plan.failure.as_ref().map(|f| f.name().to_string()),
+                detail: plan.failure.as_ref().map(|f| f.to_string()),
+            }),
+            Event::Move { actor, from, to } => Msg::Move(Move { actor, from, to }),
+            Event::ExtinguishStart { actor, cell } => {
+                Msg::ExtinguishStart(ActorCell { actor, cell })
+            }
+            Event::Extinguished { actor, cell } => Msg::Extinguished(ActorCell { actor, cell }),
+            Event::Returned { actor, cell } => Msg::Returned(ActorCell { actor, cell }),
+            Event::Finished {
+                ref isolated_corners,
+                cut_short,
+            } => Msg::Finished(Finished {
+                isolated_corners: isolated_corners.clone(),
+                cut_short,
+            }),
+        }
+    }
+
+    /// Its topic.
+    pub fn topic(&self) -> Topic {
+        match self {
+            Msg::Start(_) => Topic::Start,
+            Msg::Ignition(_) => Topic::Ignition,
+            Msg::BurnOut(_) => Topic::BurnOut,
+            Msg::SensorDied(_) => Topic::SensorDied,
+            Msg::Detection(_) => Topic::Detection,
+            Msg::Transmit(_) => Topic::Transmit,
+            Msg::Delivery(_) => Topic::Delivery,
+            Msg::Duplicate(_) => Topic::Duplicate,
+            Msg::Loss(_) => Topic::Loss,
+            Msg::CornerForward(_) => Topic::CornerForward,
+            Msg::ActorAlarm(_) => Topic::ActorAlarm,
+            Msg::Plan(_) => Topic::Plan,
+            Msg::Move(_) => Topic::Move,
+            Msg::ExtinguishStart(_) => Topic::ExtinguishStart,
+            Msg::Extinguished(_) => Topic::Extinguished,
+            Msg::Returned(_) => Topic::Returned,
+            Msg::Finished(_) => Topic::Finished,
+            Msg::Summary(_) => Topic::Summary,
+        }
+    }
+
+    /// Writes its JSON into `buf` (cleared first).
+    ///
+    /// The hot radio messages are written by hand, byte for byte what `serde_json` writes
+    /// for their types (the round-trip test holds them equal); the rest go through
+    /// `serde_json`.
+    pub fn write(&self, buf: &mut Vec<u8>) {
+        buf.clear();
+        // Serialising these plain structs into memory cannot fail.
+        fn json(buf: &mut Vec<u8>, v: &impl Serialize) {
+            let _ = serde_json::to_writer(&mut *buf, v);
+        }
+        match self {
+            Msg::Delivery(c) | Msg::Duplicate(c) | Msg::Loss(c) => {
+                copy_json(buf, c.from, Some(c.to), c.alarm)
+            }
+            Msg::Transmit(t) => copy_json(buf, t.from, t.to, t.alarm),
+            Msg::Start(m) => json(buf, m),
+            Msg::Ignition(m) | Msg::BurnOut(m) | Msg::SensorDied(m) => json(buf, m),
+            Msg::Detection(m) => json(buf, m),
+            Msg::CornerForward(m) => json(buf, m),
+            Msg::ActorAlarm(m) => json(buf, m),
+            Msg::Plan(m) => json(buf, m),
+            Msg::Move(m) => json(buf, m),
+            Msg::ExtinguishStart(m) | Msg::Extinguished(m) | Msg::Returned(m) => json(buf, m),
+            Msg::Finished(m) => json(buf, m),
+            Msg::Summary(m) => json(buf, m.as_ref()),
+        }
+    }
+
+    /// Reads a message back as its topic's type; `None` for the view topics (pictures, see
+    /// [`crate::view`]). A message that does not fit its topic is an error naming both.
+    pub fn parse(m: &TraceMessage) -> Result<Option<Msg>, TraceError> {
+        fn p<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
+            parse(m)
+        }
+        Ok(Some(match m.topic {
+            Topic::Start => Msg::Start(p(m)?),
+            Topic::Ignition => Msg::Ignition(p(m)?),
+            Topic::BurnOut => Msg::BurnOut(p(m)?),
+            Topic::SensorDied => Msg::SensorDied(p(m)?),
+            Topic::Detection => Msg::Detection(p(m)?),
+            Topic::Transmit => Msg::Transmit(p(m)?),
+            Topic::Delivery => Msg::Delivery(p(m)?),
+            Topic::Duplicate => Msg::Duplicate(p(m)?),
+            Topic::Loss => Msg::Loss(p(m)?),
+            Topic::CornerForward => Msg::CornerForward(p(m)?),
+            Topic::ActorAlarm => Msg::ActorAlarm(p(m)?),
+            Topic::Plan => Msg::Plan(p(m)?),
+            Topic::Move => Msg::Move(p(m)?),
+            Topic::ExtinguishStart => Msg::ExtinguishStart(p(m)?),
+            Topic::Extinguished => Msg::Extinguished(p(m)?),
+            Topic::Returned => Msg::Returned(p(m)?),
+            Topic::Finished => Msg::Finished(p(m)?),
+            Topic::Summary => Msg::Summary(Box::new(p(m)?)),
+            Topic::ViewGrid | Topic::ViewScene => return Ok(None),
+        }))
+    }
+}
+
+/// A message's JSON as type `T`, or an error naming its topic and time.
+pub fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
+    serde_json::from_slice(&m.data).map_err(|e| TraceError::BadMessage {
+        topic: m.topic.name(),
+        time_ns: m.time_ns,
+        reason: e.to_string(),
+    })
+}
+
 fn int(buf: &mut Vec<u8>, n: u32) {
     buf.extend_from_slice(itoa::Buffer::new().format(n).as_bytes());
 }
@@ -358,253 +428,167 @@ fn copy_json(buf: &mut Vec<u8>, from: u32, to: Option<u32>, alarm: Cell) {
     buf.push(b'}');
 }
 
-/// Encodes an event as its topic and JSON message into `buf` (cleared first).
-///
-/// The hot radio events are written by hand, byte for byte what `serde_json` writes for
-/// their types (a test holds them equal); the rest go through `serde_json`.
-pub fn encode(ev: &Event<'_>, buf: &mut Vec<u8>) -> Option<Topic> {
-    buf.clear();
-    let json = |buf: &mut Vec<u8>, v: &dyn erased::Ser| v.write(buf);
-    let topic = match ev {
-        Event::Delivery {
-            from,
-            to,
-            alarm,
-            duplicate,
-        } => {
-            copy_json(buf, *from, Some(*to), *alarm);
-            return Some(if *duplicate {
-                Topic::Duplicate
-            } else {
-                Topic::Delivery
-            });
-        }
-        Event::Loss { from, to, alarm } => {
-            copy_json(buf, *from, Some(*to), *alarm);
-            return Some(Topic::Loss);
-        }
-        Event::Transmit { from, to, alarm } => {
-            copy_json(buf, *from, *to, *alarm);
-            return Some(Topic::Transmit);
-        }
-        Event::Ignition { cell } => {
-            json(buf, &CellEvent { cell: *cell });
-            Topic::Ignition
-        }
-        Event::BurnOut { cell } => {
-            json(buf, &CellEvent { cell: *cell });
-            Topic::BurnOut
-        }
-        Event::SensorDied { cell } => {
-            json(buf, &CellEvent { cell: *cell });
-            Topic::SensorDied
-        }
-        Event::Detection { cell, raised } => {
-            json(
-                buf,
-                &Detection {
-                    cell: *cell,
-                    raised: *raised,
-                },
-            );
-            Topic::Detection
-        }
-        Event::CornerForward { corner, alarm } => {
-            json(
-                buf,
-                &CornerForward {
-                    corner: *corner,
-                    alarm: *alarm,
-                },
-            );
-            Topic::CornerForward
-        }
-        Event::ActorAlarm {
-            actor,
-            alarm,
-            accepted,
-        } => {
-            json(
-                buf,
-                &ActorAlarm {
-                    actor: *actor,
-                    alarm: *alarm,
-                    accepted: *accepted,
-                },
-            );
-            Topic::ActorAlarm
-        }
-        Event::Plan { actor, goal, plan } => {
-            json(
-                buf,
-                &PlanMsg {
-                    actor: *actor,
-                    goal: match goal {
-                        Goal::Fire => "fire".into(),
-                        Goal::Home => "home".into(),
-                    },
-                    planner: plan.planner.to_string(),
-                    from: plan.from,
-                    to: plan.to,
-                    path: plan.path.clone(),
-                    moves: plan.moves() as u64,
-                    length: (plan.length() * 1e6).round() / 1e6,
-                    reached: plan.reached,
-                    failure: plan.failure.as_ref().map(|f| f.name().to_string()),
-                    detail: plan.failure.as_ref().map(|f| f.to_string()),
-                },
-            );
-            Topic::Plan
-        }
-        Event::Move { actor, from, to } => {
-            json(
-                buf,
-                &Move {
-                    actor: *actor,
-                    from: *from,
-                    to: *to,
-                },
-            );
-            Topic::Move
-        }
-        Event::ExtinguishStart { actor, cell } => {
-            json(
-                buf,
-                &ActorCell {
-                    actor: *actor,
-                    cell: *cell,
-                },
-            );
-            Topic::ExtinguishStart
-        }
-        Event::Extinguished { actor, cell } => {
-            json(
-                buf,
-                &ActorCell {
-                    actor: *actor,
-                    cell: *cell,
-                },
-            );
-            Topic::Extinguished
-        }
-        Event::Returned { actor, cell } => {
-            json(
-                buf,
-                &ActorCell {
-                    actor: *actor,
-                    cell: *cell,
-                },
-            );
-            Topic::Returned
-        }
-        Event::Finished {
-            isolated_corners,
-            cut_short,
-        } => {
-            json(
-                buf,
-                &Finished {
-                    isolated_corners: isolated_corners.clone(),
-                    cut_short: *cut_short,
-                },
-            );
-            Topic::Finished
-        }
-    };
-    Some(topic)
-}
-
-mod erased {
-    /// Object-safe serialisation into a buffer.
-    pub trait Ser {
-        fn write(&self, buf: &mut Vec<u8>);
-    }
-
-    impl<T: serde::Serialize> Ser for T {
-        fn write(&self, buf: &mut Vec<u8>) {
-            // Serialising these plain structs into memory cannot fail.
-            let _ = serde_json::to_writer(&mut *buf, self);
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+    use wsan_kernel::Goal;
+    use wsan_plan::{Failure, Plan};
+
+    fn cell() -> impl Strategy<Value = Cell> {
+        (1u32..=u32::MAX, 1u32..=u32::MAX).prop_map(|(r, c)| Cell::new(r, c))
+    }
+
+    /// Every event kind, with arbitrary values (plans built from arbitrary paths).
+    fn event() -> impl Strategy<Value = (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8)> {
+        (
+            0u8..17,
+            any::<u32>(),
+            any::<u32>(),
+            cell(),
+            cell(),
+            any::<bool>(),
+            proptest::collection::vec(cell(), 0..6),
+            0u8..4,
+        )
+    }
+
+    fn with_event<R>(
+        (kind, a, b, c, d, flag, path, k): (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8),
+        f: impl FnOnce(&Event<'_>) -> R,
+    ) -> R {
+        let failure = match k {
+            0 => None,
+            1 => Some(Failure::Livelock { cycle: vec![c, d] }),
+            2 => Some(Failure::NoFreeNeighbour { at: d }),
+            _ => Some(Failure::Unreachable),
+        };
+        let plan = Plan {
+            planner: if flag { "paper" } else { "astar" },
+            from: c,
+            to: d,
+            path,
+            reached: failure.is_none(),
+            failure,
+        };
+        let corners: Vec<u8> = (0..k).collect();
+        let ev = match kind {
+            0 => Event::Ignition { cell: c },
+            1 => Event::BurnOut { cell: c },
+            2 => Event::SensorDied { cell: c },
+            3 => Event::Detection {
+                cell: c,
+                raised: flag,
+            },
+            4 => Event::Transmit {
+                from: a,
+                to: flag.then_some(b),
+                alarm: c,
+            },
+            5 => Event::Delivery {
+                from: a,
+                to: b,
+                alarm: c,
+                duplicate: flag,
+            },
+            6 => Event::Loss {
+                from: a,
+                to: b,
+                alarm: c,
+            },
+            7 => Event::CornerForward {
+                corner: k,
+                alarm: c,
+            },
+            8 => Event::ActorAlarm {
+                actor: a,
+                alarm: c,
+                accepted: flag,
+            },
+            9 => Event::Plan {
+                actor: a,
+                goal: if flag { Goal::Fire } else { Goal::Home },
+                plan: &plan,
+            },
+            10 => Event::Move {
+                actor: a,
+                from: c,
+                to: d,
+            },
+            11 => Event::ExtinguishStart { actor: a, cell: c },
+            12 => Event::Extinguished { actor: a, cell: c },
+            13 => Event::Returned { actor: a, cell: c },
+            _ => Event::Finished {
+                isolated_corners: corners,
+                cut_short: flag,
+            },
+        };
+        f(&ev)
+    }
+
+    proptest! {
+        /// Every event kind becomes a message of its topic that reads back as itself, in
+        /// the bytes `serde_json` writes for its type (the hand-written ones included).
+        #[test]
+        fn every_event_round_trips_through_its_message(e in event()) {
+            with_event(e, |ev| {
+                let msg = Msg::of(ev);
+                let mut buf = Vec::new();
+                msg.write(&mut buf);
+                let m = TraceMessage { topic: msg.topic(), time_ns: 5, data: buf.clone() };
+                let back = Msg::parse(&m).expect("parses").expect("a run message");
+                prop_assert_eq!(&back, &msg);
+                let mut again = Vec::new();
+                back.write(&mut again);
+                prop_assert_eq!(&again, &buf);
+                let by_serde = match &msg {
+                    Msg::Delivery(c) | Msg::Duplicate(c) | Msg::Loss(c) => serde_json::to_vec(c),
+                    Msg::Transmit(t) => serde_json::to_vec(t),
+                    _ => Ok(buf.clone()),
+                }.expect("json");
+                prop_assert_eq!(by_serde, buf);
+                Ok(())
+            })?;
+        }
+    }
 
     #[test]
-    fn hand_written_json_equals_serde() {
-        let a = Cell::new(3, 17);
-        let mut buf = Vec::new();
-        encode(
-            &Event::Delivery {
-                from: 1,
-                to: 22,
-                alarm: a,
-                duplicate: false,
-            },
-            &mut buf,
-        );
-        assert_eq!(
-            buf,
-            serde_json::to_vec(&Copy {
-                from: 1,
-                to: 22,
-                alarm: a
-            })
-            .expect("json")
-        );
-        encode(
-            &Event::Loss {
-                from: 4_000_000,
-                to: 7,
-                alarm: a,
-            },
-            &mut buf,
-        );
-        assert_eq!(
-            buf,
-            serde_json::to_vec(&Copy {
-                from: 4_000_000,
-                to: 7,
-                alarm: a
-            })
-            .expect("json")
-        );
-        encode(
-            &Event::Transmit {
-                from: 0,
-                to: None,
-                alarm: a,
-            },
-            &mut buf,
-        );
-        assert_eq!(
-            buf,
-            serde_json::to_vec(&Transmit {
-                from: 0,
-                to: None,
-                alarm: a
-            })
-            .expect("json")
-        );
-        encode(
-            &Event::Transmit {
-                from: 400,
-                to: Some(404),
-                alarm: a,
-            },
-            &mut buf,
-        );
-        assert_eq!(
-            buf,
-            serde_json::to_vec(&Transmit {
-                from: 400,
-                to: Some(404),
-                alarm: a
-            })
-            .expect("json")
-        );
+    fn every_event_kind_has_its_own_topic() {
+        let mut seen = std::collections::BTreeSet::new();
+        for kind in 0..15u8 {
+            for flag in [false, true] {
+                let e = (
+                    kind,
+                    1,
+                    2,
+                    Cell::new(1, 1),
+                    Cell::new(2, 2),
+                    flag,
+                    vec![],
+                    1,
+                );
+                seen.insert(with_event(e, |ev| Msg::of(ev).topic()));
+            }
+        }
+        let run_topics = Topic::ALL.len() - 4; // not start, summary and the two views
+        assert_eq!(seen.len(), run_topics, "{seen:?}");
+    }
+
+    #[test]
+    fn a_message_that_does_not_fit_its_topic_names_it() {
+        let m = TraceMessage {
+            topic: Topic::Move,
+            time_ns: 7,
+            data: br#"{"actor":0,"from":[1,1]}"#.to_vec(),
+        };
+        let e = Msg::parse(&m).expect_err("missing field");
+        assert!(e.to_string().contains("/actors/move at 7 ns"), "{e}");
+        let view = TraceMessage {
+            topic: Topic::ViewGrid,
+            time_ns: 0,
+            data: b"{}".to_vec(),
+        };
+        assert_eq!(Msg::parse(&view).expect("view"), None);
     }
 
     #[test]

@@ -6,9 +6,10 @@ use std::fmt;
 
 use wsan_model::SimTime;
 
-use crate::reader::{Messages, Trace, TraceFile, TraceMessage};
+use crate::format::Topic;
+use crate::format::TraceMessage;
+use crate::reader::{Messages, Trace, TraceFile};
 use crate::recorder::{run_into, Sink};
-use crate::topics::Topic;
 use crate::TraceError;
 
 /// The first place a re-run differs from the recording.

@@ -1,14 +1,14 @@
 //! The Foxglove view: the forest as a `foxglove.Grid` colour image and the actors with their
-//! planned paths as a `foxglove.SceneUpdate`, rebuilt from the event stream.
+//! planned paths as a `foxglove.SceneUpdate`, rebuilt from the run's messages.
 
 use base64::Engine as _;
 use serde_json::{json, Value};
-use wsan_kernel::{Event, Layout};
+use wsan_kernel::Layout;
 use wsan_model::{Cell, SimTime};
+pub use wsan_world::{CellFire, Phase};
 
-use crate::reader::TraceMessage;
-use crate::replay::parse;
-use crate::topics::{ActorCell, CellEvent, Move, PlanMsg, RunStart, Topic};
+use crate::format::{Topic, TraceMessage};
+use crate::topics::{Msg, RunStart};
 use crate::TraceError;
 
 /// Colours (RGBA) of the view, as in the paper's figures where it has one.
@@ -52,24 +52,43 @@ pub mod colour {
     pub const DEAD_SHADE: u16 = 140;
 }
 
-/// The state of a cell, as far as the view is concerned.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CellState {
-    /// Holds fuel.
-    Fuel,
-    /// No fuel.
-    Bare,
-    /// Obstacle.
-    Obstacle,
-    /// Burning.
-    Burning,
-    /// Burned out.
-    Burned,
-    /// Extinguished.
-    Extinguished,
+/// A cell's sensor died: the view's own mark on the world's [`CellFire`].
+const DEAD: u8 = CellFire::SPARE[0];
+
+/// What one message changed in the view.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Changed {
+    /// The forest grid (cells, actors or paths).
+    pub grid: bool,
+    /// The scene (actors or paths).
+    pub scene: bool,
 }
 
-/// The forest as the events so far describe it.
+/// Why a message cannot apply to the view: it does not fit the run's start.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ViewError {
+    /// A cell outside the grid.
+    #[error("cell {0} lies outside the grid")]
+    Outside(Cell),
+    /// An actor the run does not have.
+    #[error("actor {actor} (the trace has {actors} actors)")]
+    NoActor {
+        /// The actor named.
+        actor: u32,
+        /// How many there are.
+        actors: usize,
+    },
+    /// A fire event the cell's state does not allow.
+    #[error("cell {cell} cannot {what}")]
+    Impossible {
+        /// The cell.
+        cell: Cell,
+        /// What it cannot do now ("catch fire: it has no fuel, burned already or is an obstacle").
+        what: &'static str,
+    },
+}
+
+/// The forest as the messages so far describe it.
 #[derive(Clone, Debug)]
 pub struct ViewState {
     /// Grid rows.
@@ -78,10 +97,8 @@ pub struct ViewState {
     pub cols: u32,
     /// Cell side in metres.
     pub cell_size_m: f64,
-    /// Per-cell state, row-major.
-    pub cells: Vec<CellState>,
-    /// Per-cell: sensor dead.
-    pub dead: Vec<bool>,
+    /// Per-cell fire state, row-major, as the world keeps it (and a mark for a dead sensor).
+    pub cells: Vec<CellFire>,
     /// Each actor's cell.
     pub actors: Vec<Cell>,
     /// Each actor's current plan.
@@ -97,21 +114,15 @@ impl ViewState {
         obstacles: &[bool],
         starts: &[Cell],
     ) -> Self {
-        let cells = fuel
-            .iter()
-            .zip(obstacles)
-            .map(|(f, o)| match (*o, *f) {
-                (true, _) => CellState::Obstacle,
-                (false, true) => CellState::Fuel,
-                (false, false) => CellState::Bare,
-            })
-            .collect();
         Self {
             rows: layout.rows,
             cols: layout.cols,
             cell_size_m,
-            cells,
-            dead: vec![false; fuel.len()],
+            cells: fuel
+                .iter()
+                .zip(obstacles)
+                .map(|(&f, &o)| CellFire::new(f, o))
+                .collect(),
             actors: starts.to_vec(),
             paths: vec![Vec::new(); starts.len()],
         }
@@ -178,134 +189,143 @@ impl ViewState {
         ))
     }
 
-    /// Applies one trace message as [`ViewState::apply`] applies the event it records;
-    /// returns whether the state changed. A cell outside the grid or an unknown actor is an
-    /// error, not a panic.
-    pub fn apply_message(&mut self, m: &TraceMessage) -> Result<bool, TraceError> {
-        let bad = |reason: String| TraceError::BadMessage {
-            topic: m.topic.name(),
-            time_ns: m.time_ns,
-            reason,
-        };
-        let cell = |v: &Self, c: Cell| -> Result<usize, TraceError> {
-            if (1..=v.rows).contains(&c.row) && (1..=v.cols).contains(&c.col) {
-                Ok(v.idx(c))
-            } else {
-                Err(bad(format!("cell {c} lies outside the grid")))
-            }
-        };
-        let actor = |v: &Self, a: u32| -> Result<usize, TraceError> {
-            if (a as usize) < v.actors.len() {
-                Ok(a as usize)
-            } else {
-                Err(bad(format!(
-                    "actor {a} (the trace has {} actors)",
-                    v.actors.len()
-                )))
-            }
-        };
-        match m.topic {
-            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => {
-                let e: CellEvent = parse(m)?;
-                let i = cell(self, e.cell)?;
-                match m.topic {
-                    Topic::Ignition => self.cells[i] = CellState::Burning,
-                    Topic::BurnOut => self.cells[i] = CellState::Burned,
-                    _ => self.dead[i] = true,
-                }
-            }
-            Topic::Extinguished => {
-                let e: ActorCell = parse(m)?;
-                let i = cell(self, e.cell)?;
-                actor(self, e.actor)?;
-                self.cells[i] = CellState::Extinguished;
-            }
-            Topic::Move => {
-                let e: Move = parse(m)?;
-                cell(self, e.to)?;
-                let a = actor(self, e.actor)?;
-                self.actors[a] = e.to;
-            }
-            Topic::Plan => {
-                let p: PlanMsg = parse(m)?;
-                let a = actor(self, p.actor)?;
-                for &c in &p.path {
-                    cell(self, c)?;
-                }
-                self.paths[a] = if p.reached { p.path } else { Vec::new() };
-            }
-            Topic::Returned => {
-                let e: ActorCell = parse(m)?;
-                let a = actor(self, e.actor)?;
-                self.paths[a].clear();
-            }
-            _ => return Ok(false),
+    /// Applies one trace message (read back as it is written, see [`Msg::parse`]) and
+    /// says what changed. The one way the view changes, for the recorder and for readers.
+    pub fn apply_message(&mut self, m: &TraceMessage) -> Result<Changed, TraceError> {
+        match Msg::parse(m)? {
+            None => Ok(Changed::default()),
+            Some(msg) => self.apply(&msg).map_err(|e| TraceError::BadMessage {
+                topic: m.topic.name(),
+                time_ns: m.time_ns,
+                reason: e.to_string(),
+            }),
         }
-        Ok(true)
+    }
+
+    /// Applies one message and says what changed. A cell outside the grid, an unknown actor
+    /// or a fire event the cell's state does not allow is an error, not a panic.
+    pub fn apply(&mut self, msg: &Msg) -> Result<Changed, ViewError> {
+        const GRID: Changed = Changed {
+            grid: true,
+            scene: false,
+        };
+        const BOTH: Changed = Changed {
+            grid: true,
+            scene: true,
+        };
+        Ok(match msg {
+            Msg::Ignition(e) => {
+                let i = self.index(e.cell)?;
+                if !self.cells[i].ignite() {
+                    return Err(ViewError::Impossible {
+                        cell: e.cell,
+                        what: "catch fire: it has no fuel, burned already or is an obstacle",
+                    });
+                }
+                GRID
+            }
+            Msg::BurnOut(e) => {
+                let i = self.index(e.cell)?;
+                if !self.cells[i].burn_out() {
+                    return Err(ViewError::Impossible {
+                        cell: e.cell,
+                        what: "burn out: it is not burning",
+                    });
+                }
+                GRID
+            }
+            Msg::SensorDied(e) => {
+                let i = self.index(e.cell)?;
+                self.cells[i].mark(DEAD);
+                GRID
+            }
+            Msg::Extinguished(e) => {
+                let i = self.index(e.cell)?;
+                self.actor(e.actor)?;
+                if !self.cells[i].put_out() {
+                    return Err(ViewError::Impossible {
+                        cell: e.cell,
+                        what: "be put out: it is not burning",
+                    });
+                }
+                GRID
+            }
+            Msg::Move(e) => {
+                self.index(e.to)?;
+                let a = self.actor(e.actor)?;
+                self.actors[a] = e.to;
+                BOTH
+            }
+            Msg::Plan(p) => {
+                let a = self.actor(p.actor)?;
+                for &c in &p.path {
+                    self.index(c)?;
+                }
+                self.paths[a] = if p.reached {
+                    p.path.clone()
+                } else {
+                    Vec::new()
+                };
+                BOTH
+            }
+            Msg::Returned(e) => {
+                let a = self.actor(e.actor)?;
+                self.paths[a].clear();
+                BOTH
+            }
+            _ => Changed::default(),
+        })
+    }
+
+    /// The row-major index of a cell inside the grid.
+    fn index(&self, c: Cell) -> Result<usize, ViewError> {
+        if (1..=self.rows).contains(&c.row) && (1..=self.cols).contains(&c.col) {
+            Ok(self.idx(c))
+        } else {
+            Err(ViewError::Outside(c))
+        }
+    }
+
+    fn actor(&self, a: u32) -> Result<usize, ViewError> {
+        if (a as usize) < self.actors.len() {
+            Ok(a as usize)
+        } else {
+            Err(ViewError::NoActor {
+                actor: a,
+                actors: self.actors.len(),
+            })
+        }
     }
 
     fn idx(&self, c: Cell) -> usize {
         (c.row - 1) as usize * self.cols as usize + (c.col - 1) as usize
     }
 
-    /// Applies one event; returns (grid changed, scene changed).
-    pub fn apply(&mut self, ev: &Event<'_>) -> (bool, bool) {
-        match ev {
-            Event::Ignition { cell } => {
-                let i = self.idx(*cell);
-                self.cells[i] = CellState::Burning;
-                (true, false)
-            }
-            Event::BurnOut { cell } => {
-                let i = self.idx(*cell);
-                self.cells[i] = CellState::Burned;
-                (true, false)
-            }
-            Event::Extinguished { cell, .. } => {
-                let i = self.idx(*cell);
-                self.cells[i] = CellState::Extinguished;
-                (true, false)
-            }
-            Event::SensorDied { cell } => {
-                let i = self.idx(*cell);
-                self.dead[i] = true;
-                (true, false)
-            }
-            Event::Move { actor, to, .. } => {
-                self.actors[*actor as usize] = *to;
-                (true, true)
-            }
-            Event::Plan { actor, plan, .. } => {
-                self.paths[*actor as usize] = if plan.reached {
-                    plan.path.clone()
-                } else {
-                    Vec::new()
-                };
-                (true, true)
-            }
-            Event::Returned { actor, .. } => {
-                self.paths[*actor as usize].clear();
-                (true, true)
-            }
-            _ => (false, false),
-        }
+    /// Cell `i`'s state as a picture shows it (row-major index).
+    pub fn phase(&self, i: usize) -> Phase {
+        self.cells[i].phase()
+    }
+
+    /// Whether cell `i`'s sensor died.
+    pub fn dead(&self, i: usize) -> bool {
+        self.cells[i].marked(DEAD)
     }
 
     /// The colour of cell `i`'s state (row-major index), nothing drawn over it.
     pub fn base(&self, i: usize) -> [u8; 4] {
-        match self.cells[i] {
-            CellState::Fuel => colour::FUEL,
-            CellState::Bare => colour::BARE,
-            CellState::Obstacle => colour::OBSTACLE,
-            CellState::Burning => colour::BURNING,
-            CellState::Burned => colour::BURNED,
-            CellState::Extinguished => colour::EXTINGUISHED,
+        match self.phase(i) {
+            Phase::Fuel => colour::FUEL,
+            Phase::Bare => colour::BARE,
+            Phase::Obstacle => colour::OBSTACLE,
+            Phase::Burning => colour::BURNING,
+            Phase::Burned => colour::BURNED,
+            Phase::Extinguished => colour::EXTINGUISHED,
         }
     }
 
     /// `c` darkened if cell `i`'s sensor is dead.
     pub fn shaded(&self, i: usize, c: [u8; 4]) -> [u8; 4] {
-        if self.dead[i] {
+        if self.dead(i) {
             let d = |x: u8| ((u16::from(x) * colour::DEAD_SHADE) >> 8) as u8;
             [d(c[0]), d(c[1]), d(c[2]), 255]
         } else {
@@ -319,7 +339,7 @@ impl ViewState {
             return colour::ACTOR;
         }
         let i = self.idx(c);
-        if let Some(a) = (self.cells[i] != CellState::Burning)
+        if let Some(a) = (self.phase(i) != Phase::Burning)
             .then(|| self.paths.iter().rposition(|p| p.contains(&c)))
             .flatten()
         {
@@ -365,7 +385,7 @@ pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
     for (a, path) in v.paths.iter().enumerate() {
         for c in path {
             let i = v.idx(*c);
-            if v.cells[i] != CellState::Burning {
+            if v.phase(i) != Phase::Burning {
                 let k = at(*c);
                 data[k..k + 4].copy_from_slice(&v.shaded(i, colour::path(a)));
             }
@@ -456,4 +476,76 @@ pub fn scene_message(v: &ViewState, t: SimTime) -> Vec<u8> {
         entities.push(Value::Object(p));
     }
     serde_json::to_vec(&json!({"deletions": [], "entities": entities})).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::topics::{ActorCell, CellEvent, Move};
+
+    fn forest() -> ViewState {
+        // 2 x 2: fuel at (1,1) and (1,2), an obstacle at (2,2), one actor at (2,1).
+        let layout = Layout {
+            rows: 2,
+            cols: 2,
+            actors: 1,
+        };
+        ViewState::new(
+            &layout,
+            10.0,
+            &[true, true, false, false],
+            &[false, false, false, true],
+            &[Cell::new(2, 1)],
+        )
+    }
+
+    #[test]
+    fn the_view_follows_the_world_and_refuses_what_it_cannot_do() {
+        let mut v = forest();
+        let at = |r, c| CellEvent {
+            cell: Cell::new(r, c),
+        };
+        let grid = Changed {
+            grid: true,
+            scene: false,
+        };
+        assert_eq!(v.apply(&Msg::Ignition(at(1, 1))), Ok(grid));
+        assert_eq!(v.phase(0), Phase::Burning);
+        assert!(matches!(
+            v.apply(&Msg::Ignition(at(1, 1))),
+            Err(ViewError::Impossible { .. })
+        ));
+        assert!(matches!(
+            v.apply(&Msg::Ignition(at(2, 2))),
+            Err(ViewError::Impossible { .. })
+        ));
+        assert!(matches!(
+            v.apply(&Msg::BurnOut(at(1, 2))),
+            Err(ViewError::Impossible { .. })
+        ));
+        assert_eq!(v.apply(&Msg::SensorDied(at(1, 1))), Ok(grid));
+        let out = ActorCell {
+            actor: 0,
+            cell: Cell::new(1, 1),
+        };
+        assert_eq!(v.apply(&Msg::Extinguished(out)), Ok(grid));
+        assert_eq!(v.phase(0), Phase::Extinguished);
+        assert!(v.dead(0) && !v.dead(1));
+        assert_eq!(
+            v.apply(&Msg::Ignition(at(3, 1))),
+            Err(ViewError::Outside(Cell::new(3, 1)))
+        );
+        let step = Move {
+            actor: 1,
+            from: Cell::new(2, 1),
+            to: Cell::new(1, 1),
+        };
+        assert_eq!(
+            v.apply(&Msg::Move(step)),
+            Err(ViewError::NoActor {
+                actor: 1,
+                actors: 1
+            })
+        );
+    }
 }

@@ -50,18 +50,16 @@ impl Animation {
             .every_ns
             .unwrap_or_else(|| end_ns.div_ceil(DEFAULT_FRAMES).max(1_000_000));
         if every_ns == 0 {
-            return Err(ViewError::Option(
-                "--every 0 (expected a frame interval above 0 seconds)".into(),
-            ));
+            return Err(ViewError::NoInterval);
         }
         let frames = end_ns.div_ceil(every_ns) + 1;
         if frames > self.max_frames {
-            return Err(ViewError::Option(format!(
-                "--every {} s needs {frames} frames for this {:.3} s run (expected at most --max-frames {}); raise --every or --max-frames",
-                every_ns as f64 / 1e9,
-                end_ns as f64 / 1e9,
-                self.max_frames
-            )));
+            return Err(ViewError::TooManyFrames {
+                every_ns,
+                frames,
+                end_ns,
+                max_frames: self.max_frames,
+            });
         }
         let delay = match self.speedup {
             // By default the run plays in about DEFAULT_SECONDS, each frame for at least
@@ -71,22 +69,20 @@ impl Animation {
                 .clamp(2.0, f64::from(u16::MAX)),
             Some(speedup) => {
                 if !(speedup.is_finite() && speedup > 0.0) {
-                    return Err(ViewError::Option(format!(
-                        "--speedup {speedup} (expected a number above 0)"
-                    )));
+                    return Err(ViewError::Speedup(speedup));
                 }
                 let delay = (every_ns as f64 / 1e9 / speedup * 100.0).round();
                 if delay < 2.0 && frames > 1 {
-                    return Err(ViewError::Option(format!(
-                        "each frame would show for {:.1} ms at --speedup {speedup} (expected at least 20 ms, the shortest delay GIF viewers honour); lower --speedup or raise --every",
-                        every_ns as f64 / 1e6 / speedup
-                    )));
+                    return Err(ViewError::FrameTooShort {
+                        delay_ms: every_ns as f64 / 1e6 / speedup,
+                        speedup,
+                    });
                 }
                 if delay > f64::from(u16::MAX) {
-                    return Err(ViewError::Option(format!(
-                        "each frame would show for {:.0} s at --speedup {speedup} (expected at most 655 s); raise --speedup",
-                        delay / 100.0
-                    )));
+                    return Err(ViewError::FrameTooLong {
+                        delay_s: delay / 100.0,
+                        speedup,
+                    });
                 }
                 delay.max(2.0)
             }

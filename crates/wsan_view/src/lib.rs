@@ -33,15 +33,127 @@ use std::path::Path;
 
 use wsan_trace::{Trace, TraceError};
 
-/// Why a picture could not be made.
+/// Which setting of [`RenderOptions`] or [`plot::PlotSpec`] an error is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    /// The output file (its extension chooses the format).
+    Out,
+    /// [`RenderOptions::size`].
+    Size,
+    /// [`RenderOptions::at_ns`].
+    At,
+    /// [`RenderOptions::every_ns`].
+    Every,
+    /// [`RenderOptions::speedup`].
+    Speedup,
+    /// [`RenderOptions::max_frames`].
+    MaxFrames,
+    /// [`plot::PlotSpec::x`].
+    X,
+    /// [`plot::PlotSpec::y`].
+    Y,
+    /// [`plot::PlotSpec::by`].
+    By,
+}
+
+impl Setting {
+    /// Its name as the option structs spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::Out => "out",
+            Setting::Size => "size",
+            Setting::At => "at",
+            Setting::Every => "every",
+            Setting::Speedup => "speedup",
+            Setting::MaxFrames => "max_frames",
+            Setting::X => "x",
+            Setting::Y => "y",
+            Setting::By => "by",
+        }
+    }
+}
+
+/// Why a picture could not be made: the values and the cause, for the caller to word (the
+/// messages here name the settings as [`Setting::name`] spells them).
 #[derive(Debug, thiserror::Error)]
 pub enum ViewError {
     /// The trace is malformed.
     #[error(transparent)]
     Trace(#[from] TraceError),
-    /// An option is out of range or contradicts the input.
-    #[error("{0}")]
-    Option(String),
+    /// The output's extension is none this picture is written as.
+    #[error("'{}' has no picture extension (expected {})", path.display(), Format::names(allowed))]
+    Extension {
+        /// The output path.
+        path: std::path::PathBuf,
+        /// The formats that would do.
+        allowed: Vec<Format>,
+    },
+    /// A picture size out of range.
+    #[error("size {size} (expected {min} to {max} pixels)")]
+    Size {
+        /// The size asked for.
+        size: u32,
+        /// The smallest drawn.
+        min: u32,
+        /// The largest drawn in this format.
+        max: u32,
+    },
+    /// An instant after the run's end.
+    #[error("at {} s is after the end of the run ({:.3} s)", *at_ns as f64 / 1e9, *end_ns as f64 / 1e9)]
+    AfterEnd {
+        /// The instant asked for, ns.
+        at_ns: u64,
+        /// The run's end, ns.
+        end_ns: u64,
+    },
+    /// A frame interval of zero.
+    #[error("every 0 (expected a frame interval above 0 seconds)")]
+    NoInterval,
+    /// More frames than allowed.
+    #[error("every {} s needs {frames} frames for this {:.3} s run (expected at most max_frames {max_frames})", *every_ns as f64 / 1e9, *end_ns as f64 / 1e9)]
+    TooManyFrames {
+        /// The frame interval, ns.
+        every_ns: u64,
+        /// Frames it needs.
+        frames: u64,
+        /// The run's end, ns.
+        end_ns: u64,
+        /// The limit.
+        max_frames: u64,
+    },
+    /// A speed-up that is not a positive number.
+    #[error("speedup {0} (expected a number above 0)")]
+    Speedup(f64),
+    /// Frames shown too briefly for GIF viewers (under 20 ms).
+    #[error("each frame would show for {:.1} ms at speedup {speedup} (expected at least 20 ms, the shortest delay GIF viewers honour)", *delay_ms)]
+    FrameTooShort {
+        /// The delay it would need, ms.
+        delay_ms: f64,
+        /// The speed-up asked for.
+        speedup: f64,
+    },
+    /// Frames shown longer than a GIF can say (655 s).
+    #[error("each frame would show for {:.0} s at speedup {speedup} (expected at most 655 s)", *delay_s)]
+    FrameTooLong {
+        /// The delay it would need, s.
+        delay_s: f64,
+        /// The speed-up asked for.
+        speedup: f64,
+    },
+    /// A plot names a column the table lacks.
+    #[error("{} '{name}' is not a column of {table}{} (expected one of: {})", setting.name(), near.as_ref().map_or(String::new(), |n| format!("; did you mean '{n}'?")), columns.join(", "))]
+    NoColumn {
+        /// Which of x, y, by.
+        setting: Setting,
+        /// The name given.
+        name: String,
+        /// The table.
+        table: String,
+        /// The nearest column name, if one is near.
+        near: Option<String>,
+        /// Every column.
+        columns: Vec<String>,
+    },
     /// A `runs.csv` is malformed or lacks what was asked for.
     #[error("{0}")]
     Table(String),
@@ -74,14 +186,22 @@ impl Format {
             Some("gif") => Some(Format::Gif),
             _ => None,
         };
-        let names: Vec<String> = allowed.iter().map(|f| format!(".{}", f.ext())).collect();
         match found {
             Some(f) if allowed.contains(&f) => Ok(f),
-            _ => Err(ViewError::Option(format!(
-                "--out '{}' has no picture extension this command writes (expected {})",
-                path.display(),
-                names.join(", ")
-            ))),
+            _ => Err(ViewError::Extension {
+                path: path.to_path_buf(),
+                allowed: allowed.to_vec(),
+            }),
+        }
+    }
+
+    /// `.png, .svg or .gif`.
+    pub fn names(formats: &[Format]) -> String {
+        let names: Vec<String> = formats.iter().map(|f| format!(".{}", f.ext())).collect();
+        match names.split_last() {
+            None => String::new(),
+            Some((last, [])) => last.clone(),
+            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
         }
     }
 
@@ -139,10 +259,11 @@ fn caption(trace: &Trace, rows: u32, cols: u32) -> String {
 fn size(opts: &RenderOptions, default: u32, max: u32) -> Result<u32, ViewError> {
     let s = opts.size.unwrap_or(default);
     if !(picture::MIN_SIZE..=max).contains(&s) {
-        return Err(ViewError::Option(format!(
-            "--size {s} (expected {} to {max} pixels)",
-            picture::MIN_SIZE
-        )));
+        return Err(ViewError::Size {
+            size: s,
+            min: picture::MIN_SIZE,
+            max,
+        });
     }
     Ok(s)
 }
@@ -173,11 +294,10 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     }
     let at = opts.at_ns.unwrap_or(end);
     if at > end {
-        return Err(ViewError::Option(format!(
-            "--at {} s is after the end of the run ({:.3} s)",
-            at as f64 / 1e9,
-            end as f64 / 1e9
-        )));
+        return Err(ViewError::AfterEnd {
+            at_ns: at,
+            end_ns: end,
+        });
     }
     let geo = picture::Geometry::for_run(
         rows,

@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 
 use resvg::tiny_skia;
 use wsan_model::Cell;
-use wsan_trace::view::{colour, CellState};
+use wsan_trace::view::{colour, Phase};
 
 use crate::font;
 use crate::story::Snapshot;
@@ -247,7 +247,9 @@ fn run_rect(geo: &Geometry, run: &(u32, u32, u32, [u8; 4])) -> (f64, f64, f64, f
 fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
     let cols = geo.cols as usize;
     let burning = |c: Cell| {
-        snap.view.cells[(c.row - 1) as usize * cols + (c.col - 1) as usize] == CellState::Burning
+        snap.view
+            .phase((c.row - 1) as usize * cols + (c.col - 1) as usize)
+            == Phase::Burning
     };
     let mut d = String::new();
     let mut pen: Option<(f64, f64)> = None;
@@ -376,10 +378,10 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         // A cross in the cell's upper-left quarter, clear of its centre: white on burned
         // (dark) cells, black elsewhere.
         let (mut dark, mut light) = (String::new(), String::new());
-        for (i, dead) in snap.view.dead.iter().enumerate() {
-            if *dead {
+        for i in 0..snap.view.cells.len() {
+            if snap.view.dead(i) {
                 let (x, y) = geo.centre_of(i);
-                let d = if snap.view.cells[i] == CellState::Burned {
+                let d = if snap.view.phase(i) == Phase::Burned {
                     &mut light
                 } else {
                     &mut dark
@@ -402,7 +404,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         // again, MIN_FIRE_PX wide, over their neighbours.
         let fire = hex(colour::BURNING);
         for (i, state) in snap.view.cells.iter().enumerate() {
-            if *state == CellState::Burning {
+            if state.is_burning() {
                 let (x, y) = geo.centre_of(i);
                 square(&mut out, x, y, MIN_FIRE_PX, &fire, "");
             }
@@ -605,7 +607,8 @@ mod tests {
         }
     }
 
-    /// A snapshot of an empty `n x n` forest (no fuel, no actors) with one burning cell.
+    /// A snapshot of an empty `n x n` forest (no fuel but in one cell, no actors) with that
+    /// cell burning.
     fn one_fire(n: u32, fire: Cell) -> Snapshot {
         let bytes = (n as usize * n as usize).div_ceil(8);
         let mut fuel = "AAAA".repeat(bytes / 3);
@@ -625,7 +628,9 @@ mod tests {
             frame_interval_ns: 1,
         };
         let mut view = wsan_trace::view::ViewState::from_start(&start).expect("layout");
-        view.cells[((fire.row - 1) * n + fire.col - 1) as usize] = CellState::Burning;
+        let i = ((fire.row - 1) * n + fire.col - 1) as usize;
+        view.cells[i] = wsan_trace::view::CellFire::new(true, false);
+        assert!(view.cells[i].ignite());
         Snapshot {
             time_ns: 0,
             view,

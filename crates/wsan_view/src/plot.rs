@@ -5,7 +5,7 @@ use plotters::prelude::*;
 
 use wsan_model::stats::{stat, Stat};
 
-use crate::{font, ViewError};
+use crate::{font, Setting, ViewError};
 
 /// Default plot size, pixels.
 pub const DEFAULT_SIZE: (u32, u32) = (900, 560);
@@ -103,19 +103,20 @@ impl Table {
         })
     }
 
-    fn column(&self, flag: &str, name: &str) -> Result<usize, ViewError> {
+    fn column(&self, setting: Setting, name: &str) -> Result<usize, ViewError> {
         self.header.iter().position(|h| h == name).ok_or_else(|| {
             let near = self
                 .header
                 .iter()
                 .min_by_key(|h| strsim::levenshtein(h, name))
                 .filter(|h| strsim::levenshtein(h, name) <= name.len().max(3) / 3 + 1);
-            ViewError::Option(format!(
-                "{flag} '{name}' is not a column of {}{} (expected one of: {})",
-                self.name,
-                near.map_or(String::new(), |n| format!("; did you mean '{n}'?")),
-                self.header.join(", ")
-            ))
+            ViewError::NoColumn {
+                setting,
+                name: name.to_string(),
+                table: self.name.clone(),
+                near: near.cloned(),
+                columns: self.header.clone(),
+            }
         })
     }
 }
@@ -125,10 +126,10 @@ fn interval(st: &Stat) -> [f64; 2] {
     st.ci95.unwrap_or([st.mean, st.mean])
 }
 
-/// One series: a value of `--by` (or everything) and its points.
+/// One series: a value of the `by` column (or everything) and its points.
 #[derive(Clone, Debug)]
 pub struct Series {
-    /// The `--by` value, if any.
+    /// The `by` value, if any.
     pub name: Option<String>,
     /// (x position, statistics of y there), by x.
     pub points: Vec<(f64, Stat)>,
@@ -164,12 +165,12 @@ fn number(table: &Table, line: u64, column: &str, s: &str) -> Result<f64, ViewEr
 
 /// Groups the rows by series and x and takes the statistics of y at each point.
 pub fn data(table: &Table, spec: &PlotSpec) -> Result<PlotData, ViewError> {
-    let xi = table.column("--x", &spec.x)?;
-    let yi = table.column("--y", &spec.y)?;
+    let xi = table.column(Setting::X, &spec.x)?;
+    let yi = table.column(Setting::Y, &spec.y)?;
     let bi = spec
         .by
         .as_deref()
-        .map(|b| table.column("--by", b))
+        .map(|b| table.column(Setting::By, b))
         .transpose()?;
     let numeric_x = table
         .rows

@@ -2,8 +2,8 @@
 //! they are going, at any instant.
 
 use wsan_model::{Cell, SimTime};
-use wsan_trace::replay::{parse_message, start};
-use wsan_trace::topics::{Move, PlanMsg, RunStart};
+use wsan_trace::replay::start;
+use wsan_trace::topics::{Msg, RunStart};
 use wsan_trace::view::ViewState;
 use wsan_trace::{Topic, Trace, TraceError};
 
@@ -86,15 +86,23 @@ impl<'a> Story<'a> {
             if m.time_ns > t {
                 break;
             }
-            // Checks every cell and actor index the message names, so indexing below is safe.
-            self.snap.view.apply_message(m)?;
-            match m.topic {
-                Topic::Plan => {
-                    let p: PlanMsg = parse_message(m)?;
-                    self.snap.progress[p.actor as usize] = 0;
-                }
-                Topic::Move => {
-                    let v: Move = parse_message(m)?;
+            // Read once; the view checks every cell and actor index the message names, so
+            // indexing below is safe.
+            let Some(msg) = Msg::parse(m)? else {
+                self.next += 1;
+                continue;
+            };
+            self.snap
+                .view
+                .apply(&msg)
+                .map_err(|e| TraceError::BadMessage {
+                    topic: m.topic.name(),
+                    time_ns: m.time_ns,
+                    reason: e.to_string(),
+                })?;
+            match msg {
+                Msg::Plan(p) => self.snap.progress[p.actor as usize] = 0,
+                Msg::Move(v) => {
                     let a = v.actor as usize;
                     self.snap.trails[a].push(v.to);
                     let p = self.snap.progress[a];

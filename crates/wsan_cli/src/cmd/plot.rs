@@ -6,6 +6,7 @@ use wsan_view::plot::{data, png, svg, PlotSpec, Table};
 use wsan_view::Format;
 
 use crate::input::{input, read_bytes, shown, write_file, CliError};
+use crate::report::view_error;
 use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
@@ -62,11 +63,12 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         size: parse_size(&a.size)?,
     };
     let bytes = read_bytes(&a.csv, "table")?;
-    let table = Table::parse(&shown(&a.csv), &bytes).map_err(input)?;
-    let d = data(&table, &spec).map_err(input)?;
-    let doc = svg(&d, &spec).map_err(input)?;
+    let words = |e: wsan_view::ViewError| input(view_error(&e));
+    let table = Table::parse(&shown(&a.csv), &bytes).map_err(words)?;
+    let d = data(&table, &spec).map_err(words)?;
+    let doc = svg(&d, &spec).map_err(words)?;
     let out = match format {
-        Format::Png => png(&doc).map_err(input)?,
+        Format::Png => png(&doc).map_err(words)?,
         _ => doc.into_bytes(),
     };
     write_file(&a.out, &out)?;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use wsan_view::{render, Format, RenderOptions};
 
 use crate::input::{input, load_trace_topics, seconds, shown, write_file, CliError};
+use crate::report::view_error;
 use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
@@ -59,8 +60,13 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
     let trace = load_trace_topics(&a.trace, wsan_view::story::needs)?;
-    let pic = render(&trace, format, &opts)
-        .map_err(|e| input(format_args!("{e} (rendering trace '{}')", shown(&a.trace))))?;
+    let pic = render(&trace, format, &opts).map_err(|e| {
+        input(format_args!(
+            "{} (rendering trace '{}')",
+            view_error(&e),
+            shown(&a.trace)
+        ))
+    })?;
     write_file(&a.out, &pic.bytes)?;
     tracing::info!(target: "wsan_cli", width = pic.width, height = pic.height, frames = pic.frames, out = %a.out.display(), "picture written");
     Ok(0)

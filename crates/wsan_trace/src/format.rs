@@ -1,0 +1,246 @@
+//! The trace format itself, below everything else in the crate: its version and constants,
+//! the topics, the `wsan.run` metadata and the message as a reader hands it on.
+
+use std::collections::BTreeMap;
+
+use wsan_model::{Scenario, TraceDetail};
+
+/// The trace format version this build writes (and the newest it reads).
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Every message's `log_time` is virtual time plus this, so none is 0 (read as "no time").
+pub const LOG_TIME_OFFSET_NS: u64 = 1;
+
+/// Target uncompressed chunk size: a crash loses at most about this much.
+pub const CHUNK_SIZE: u64 = 256 * 1024;
+
+/// Name of the metadata record that makes a file a wsan trace.
+pub const RUN_METADATA: &str = "wsan.run";
+
+/// The MCAP header's profile of a wsan trace.
+pub const PROFILE: &str = "wsan";
+
+/// What a trace needs to re-run itself: the exact scenario text and the files it names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunMeta {
+    /// The scenario text, byte for byte.
+    pub scenario: String,
+    /// The scenario file's name (without its folders, so the trace's bytes do not depend on
+    /// where it lay or how its path was typed).
+    pub scenario_path: String,
+    /// The seed of the run.
+    pub seed: u64,
+    /// Files the scenario names (`grid.map`, `fire.fuel_map`), by the name written in it.
+    pub files: BTreeMap<String, String>,
+    /// The wsan version that wrote the trace.
+    pub wsan_version: String,
+    /// The trace format version.
+    pub format_version: u32,
+}
+
+impl RunMeta {
+    /// The metadata of a run of `scn` (parsed from `text` at `path`, with its seed).
+    pub fn new(text: &str, path: &str, scn: &Scenario) -> Self {
+        let mut files = BTreeMap::new();
+        if let Some(m) = &scn.map {
+            files.insert(m.path.clone(), m.text.clone());
+        }
+        if let wsan_model::FireModel::Automaton(a) = &scn.fire.model {
+            if let wsan_model::Fuel::Map { source, .. } = &a.fuel {
+                files.insert(source.path.clone(), source.text.clone());
+            }
+        }
+        Self {
+            scenario: text.to_string(),
+            scenario_path: file_name(path),
+            seed: scn.seed,
+            files,
+            wsan_version: env!("CARGO_PKG_VERSION").to_string(),
+            format_version: FORMAT_VERSION,
+        }
+    }
+
+    /// As the `wsan.run` metadata map.
+    pub fn to_map(&self) -> BTreeMap<String, String> {
+        let mut m = BTreeMap::new();
+        m.insert("format_version".into(), self.format_version.to_string());
+        m.insert("wsan_version".into(), self.wsan_version.clone());
+        m.insert("seed".into(), self.seed.to_string());
+        m.insert("scenario".into(), self.scenario.clone());
+        m.insert("scenario_path".into(), self.scenario_path.clone());
+        m.insert("log_time_offset_ns".into(), LOG_TIME_OFFSET_NS.to_string());
+        for (name, text) in &self.files {
+            m.insert(format!("file:{name}"), text.clone());
+        }
+        m
+    }
+
+    /// Parses the scenario again, its files served from the trace, with the trace's seed.
+    pub fn scenario(&self) -> Result<Scenario, wsan_model::ConfigError> {
+        let mut load = |p: &str| {
+            self.files.get(p).cloned().ok_or_else(|| {
+                format!(
+                    "'{}' is not stored in the trace",
+                    wsan_model::text::oneline(p)
+                )
+            })
+        };
+        let mut scn = Scenario::from_toml_str_with(&self.scenario, &self.scenario_path, &mut load)?;
+        scn.seed = self.seed;
+        Ok(scn)
+    }
+}
+
+/// The last component of a path as typed (`configs/paper.toml` → `paper.toml`).
+pub fn file_name(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_name()
+        .map_or_else(|| path.to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+/// Every topic, in channel order. The names are part of the trace format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Topic {
+    /// The run's layout: grid, obstacles, fuel, actors.
+    Start,
+    /// A cell caught fire.
+    Ignition,
+    /// A cell burned out.
+    BurnOut,
+    /// A sensor died in its burning cell.
+    SensorDied,
+    /// A sensor detected fire.
+    Detection,
+    /// A transmission (broadcast or corner link).
+    Transmit,
+    /// A first-copy arrival.
+    Delivery,
+    /// A duplicate arrival.
+    Duplicate,
+    /// A copy lost on its link.
+    Loss,
+    /// A corner node forwarded an alarm.
+    CornerForward,
+    /// An actor got the first copy of an alarm.
+    ActorAlarm,
+    /// An actor planned.
+    Plan,
+    /// An actor moved one cell.
+    Move,
+    /// An actor began extinguishing.
+    ExtinguishStart,
+    /// An actor put a cell out.
+    Extinguished,
+    /// An actor returned home.
+    Returned,
+    /// The run ended.
+    Finished,
+    /// The run summary (the `run --json` object).
+    Summary,
+    /// Foxglove view: the forest as a colour grid.
+    ViewGrid,
+    /// Foxglove view: actors and their planned paths.
+    ViewScene,
+}
+
+impl Topic {
+    /// All topics in channel order.
+    pub const ALL: [Topic; 20] = [
+        Topic::Start,
+        Topic::Ignition,
+        Topic::BurnOut,
+        Topic::SensorDied,
+        Topic::Detection,
+        Topic::Transmit,
+        Topic::Delivery,
+        Topic::Duplicate,
+        Topic::Loss,
+        Topic::CornerForward,
+        Topic::ActorAlarm,
+        Topic::Plan,
+        Topic::Move,
+        Topic::ExtinguishStart,
+        Topic::Extinguished,
+        Topic::Returned,
+        Topic::Finished,
+        Topic::Summary,
+        Topic::ViewGrid,
+        Topic::ViewScene,
+    ];
+
+    /// The topic name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Topic::Start => "/run/start",
+            Topic::Ignition => "/fire/ignition",
+            Topic::BurnOut => "/fire/burn_out",
+            Topic::SensorDied => "/sensors/died",
+            Topic::Detection => "/sensors/detection",
+            Topic::Transmit => "/radio/transmit",
+            Topic::Delivery => "/radio/delivery",
+            Topic::Duplicate => "/radio/duplicate",
+            Topic::Loss => "/radio/loss",
+            Topic::CornerForward => "/corners/forward",
+            Topic::ActorAlarm => "/actors/alarm",
+            Topic::Plan => "/actors/plan",
+            Topic::Move => "/actors/move",
+            Topic::ExtinguishStart => "/actors/extinguish_start",
+            Topic::Extinguished => "/actors/extinguished",
+            Topic::Returned => "/actors/returned",
+            Topic::Finished => "/run/finished",
+            Topic::Summary => "/run/summary",
+            Topic::ViewGrid => "/view/grid",
+            Topic::ViewScene => "/view/scene",
+        }
+    }
+
+    /// The topic with this name.
+    pub fn from_name(name: &str) -> Option<Topic> {
+        Topic::ALL.into_iter().find(|t| t.name() == name)
+    }
+
+    /// The schema name of the topic's channel.
+    pub fn schema_name(self) -> &'static str {
+        match self {
+            Topic::Start => "wsan.RunStart",
+            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => "wsan.CellEvent",
+            Topic::Detection => "wsan.Detection",
+            Topic::Transmit => "wsan.Transmit",
+            Topic::Delivery | Topic::Duplicate | Topic::Loss => "wsan.Copy",
+            Topic::CornerForward => "wsan.CornerForward",
+            Topic::ActorAlarm => "wsan.ActorAlarm",
+            Topic::Plan => "wsan.Plan",
+            Topic::Move => "wsan.Move",
+            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => "wsan.ActorCell",
+            Topic::Finished => "wsan.Finished",
+            Topic::Summary => "wsan.Summary",
+            Topic::ViewGrid => "foxglove.Grid",
+            Topic::ViewScene => "foxglove.SceneUpdate",
+        }
+    }
+
+    /// Its position in [`Topic::ALL`] (and its channel's).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Whether `detail` records this topic.
+    pub fn recorded(self, detail: TraceDetail) -> bool {
+        match self {
+            Topic::Transmit | Topic::Duplicate | Topic::Loss => detail == TraceDetail::Full,
+            Topic::Delivery => detail != TraceDetail::Off,
+            _ => true,
+        }
+    }
+}
+
+/// One message of a trace, as read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TraceMessage {
+    /// Its topic.
+    pub topic: Topic,
+    /// Virtual time in ns (`log_time` less the offset).
+    pub time_ns: u64,
+    /// The JSON message.
+    pub data: Vec<u8>,
+}

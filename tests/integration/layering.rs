@@ -180,6 +180,40 @@ fn the_kernel_knows_nothing_of_files_or_mcap() {
     }
 }
 
+/// Every `.rs` file under `dir`.
+fn sources(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(p) = todo.pop() {
+        if p.is_dir() {
+            for e in std::fs::read_dir(&p).expect("dir") {
+                todo.push(e.expect("entry").path());
+            }
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Everything that outlives a run on a thread lives in the kernel's executor module.
+#[test]
+fn only_the_executor_keeps_thread_locals() {
+    let dir = wsan_tests::root().join("crates/wsan_kernel/src");
+    for p in sources(&dir) {
+        let src = std::fs::read_to_string(&p).expect("source");
+        let src = src.split("#[cfg(test)]").next().unwrap_or(&src);
+        if p.file_name().is_some_and(|n| n != "executor.rs") {
+            assert!(
+                !src.contains("thread_local!"),
+                "{} keeps a thread-local; the executor owns those",
+                p.display()
+            );
+        }
+    }
+}
+
 /// The top-level module of `crate::` paths named in `src` (comments and tests left out):
 /// `crate::a::b` and `crate::{a, b::c}` name `a` (and `b`).
 fn crate_modules(src: &str) -> BTreeSet<String> {
@@ -217,17 +251,7 @@ fn no_crate_has_an_import_circle() {
     for entry in std::fs::read_dir(wsan_tests::root().join("crates")).expect("crates") {
         let src_dir = entry.expect("entry").path().join("src");
         let mut uses: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-        let mut files = vec![src_dir.clone()];
-        while let Some(p) = files.pop() {
-            if p.is_dir() {
-                for e in std::fs::read_dir(&p).expect("dir") {
-                    files.push(e.expect("entry").path());
-                }
-                continue;
-            }
-            if p.extension().is_none_or(|e| e != "rs") {
-                continue;
-            }
+        for p in sources(&src_dir) {
             let rel = p.strip_prefix(&src_dir).expect("inside");
             let top = rel
                 .components()

@@ -11,6 +11,7 @@
 //! of another layout, or the thread's end, tears them down. Nothing here decides an outcome:
 //! results never depend on the order tokio polls tasks in.
 
+use std::any::Any;
 use std::cell::{Cell as StdCell, OnceCell, RefCell};
 use std::future::Future;
 use std::pin::Pin;
@@ -99,6 +100,20 @@ thread_local! {
     /// more than a whole small run.
     static RUNTIME: OnceCell<tokio::runtime::Runtime> = const { OnceCell::new() };
     static POOL: RefCell<Option<Pool>> = const { RefCell::new(None) };
+    /// What the kernel keeps from one run on this thread to the next (its grown buffers).
+    static KEPT: RefCell<Option<Box<dyn Any>>> = const { RefCell::new(None) };
+}
+
+/// What the last run on this thread kept with [`keep`], if it was a `T`; else a fresh one.
+pub(crate) fn take_kept<T: Default + 'static>() -> T {
+    KEPT.with_borrow_mut(Option::take)
+        .and_then(|b| b.downcast::<T>().ok())
+        .map_or_else(T::default, |b| *b)
+}
+
+/// Keeps `v` for the next run on this thread.
+pub(crate) fn keep<T: 'static>(v: T) {
+    KEPT.with_borrow_mut(|k| *k = Some(Box::new(v)));
 }
 
 /// The node tasks of one run, as the kernel drives them.

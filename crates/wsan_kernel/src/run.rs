@@ -15,7 +15,7 @@ use crate::mail::{Mail, MailKind, NodeId};
 use crate::nodes::{Nodes, Output, RunCtx};
 use crate::queue::EventQueue;
 use crate::radio::Topology;
-use crate::sort::sort_mail;
+use crate::sort::{sort_mail, SortRoom};
 use crate::state::State;
 
 /// The order in which the kernel wakes (and first spawns) the nodes that have mail in a
@@ -83,7 +83,7 @@ pub fn run_with(
         cols: scn.grid.cols(),
         actors: scn.actors.len() as u32,
     };
-    let bufs = BUFFERS.with(|b| b.borrow_mut().take()).unwrap_or_default();
+    let bufs: Buffers = executor::take_kept();
     let ((mut stats, bufs), tasks) =
         executor::run(layout, opts.skip_teardown, |tasks| async move {
             let mut k = Kernel::new(scn, layout, opts, tasks, bufs);
@@ -93,7 +93,7 @@ pub fn run_with(
         })?;
     stats.tasks = tasks;
     if !opts.skip_teardown {
-        BUFFERS.with(|b| *b.borrow_mut() = Some(bufs));
+        executor::keep(bufs);
     }
     Ok(stats)
 }
@@ -106,12 +106,8 @@ struct Buffers {
     round: Round,
     out: Vec<(NodeId, Output)>,
     round_mail: Vec<Mail>,
-    sort_tmp: Vec<Mail>,
+    sort_room: SortRoom,
     scratch: Vec<Mail>,
-}
-
-thread_local! {
-    static BUFFERS: std::cell::RefCell<Option<Buffers>> = const { std::cell::RefCell::new(None) };
 }
 
 /// Empties a buffer for the next run, keeping its allocation.
@@ -195,7 +191,7 @@ struct Kernel<'s> {
     rounds: u64,
     wakes: u64,
     round_mail: Vec<Mail>,
-    sort_tmp: Vec<Mail>,
+    sort_room: SortRoom,
     scratch: Vec<Mail>,
 }
 
@@ -232,7 +228,7 @@ impl<'s> Kernel<'s> {
             rounds: 0,
             wakes: 0,
             round_mail: bufs.round_mail,
-            sort_tmp: bufs.sort_tmp,
+            sort_room: bufs.sort_room,
             scratch: bufs.scratch,
         }
     }
@@ -256,7 +252,7 @@ impl<'s> Kernel<'s> {
             round,
             out,
             round_mail: emptied(&mut self.round_mail),
-            sort_tmp: emptied(&mut self.sort_tmp),
+            sort_room: self.sort_room.emptied(),
             scratch: emptied(&mut self.scratch),
         }
     }
@@ -379,7 +375,7 @@ impl<'s> Kernel<'s> {
             }
             // Each receiver's mail in sender order. The sort is stable, so copies from one
             // sender keep the order it sent them in.
-            sort_mail(mail, &mut self.sort_tmp);
+            sort_mail(mail, &mut self.sort_room);
             st.round.group(&self.tasks.shared.inboxes.borrow());
             st.round.groups.len()
         };

@@ -1,16 +1,32 @@
 //! Sorting a round's mail by receiver, then sender, stably: counting, radix or comparison
 //! sort, whichever the round's size and spread of receivers make cheapest.
 
-use std::cell::RefCell;
-
 use crate::mail::{Mail, MailKind};
+
+/// The room a sort needs besides the mail itself, kept between rounds (and runs).
+#[derive(Debug, Default)]
+pub(crate) struct SortRoom {
+    tmp: Vec<Mail>,
+    counts: Vec<u32>,
+}
+
+impl SortRoom {
+    /// The same room, emptied for the next run.
+    pub fn emptied(&mut self) -> SortRoom {
+        let mut r = std::mem::take(self);
+        r.tmp.clear();
+        r.counts.clear();
+        r
+    }
+}
 
 /// Sorts one round's mail by receiver, then sender, stably. The mail usually comes in
 /// sender order already (outputs are carried out in node order); then one stable pass on
 /// the receiver suffices: a counting sort when the receivers lie close together (a small
 /// grid), an LSD radix sort over the receivers' span when there are many, a merge sort
 /// when there are few.
-pub(crate) fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
+pub(crate) fn sort_mail(mail: &mut Vec<Mail>, room: &mut SortRoom) {
+    let tmp = &mut room.tmp;
     if mail.len() < 2 {
         return;
     }
@@ -30,7 +46,7 @@ pub(crate) fn sort_mail(mail: &mut Vec<Mail>, tmp: &mut Vec<Mail>) {
     let (lo, hi) = bounds(mail, |m| m.dst);
     let span = (hi - lo) as usize + 1;
     if span <= 4 * mail.len() + 64 {
-        counting(mail, tmp, lo, span);
+        counting(mail, tmp, &mut room.counts, lo, span);
     } else if mail.len() < 256 {
         mail.sort_by_key(|m| m.dst);
     } else {
@@ -59,26 +75,21 @@ fn scratch(tmp: &mut Vec<Mail>, len: usize) {
 }
 
 /// A stable counting sort on the receiver, for receivers within `lo .. lo + span`.
-fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, lo: u32, span: usize) {
-    thread_local! {
-        static COUNTS: RefCell<Vec<u32>> = const { RefCell::new(Vec::new()) };
+fn counting(v: &mut Vec<Mail>, tmp: &mut Vec<Mail>, counts: &mut Vec<u32>, lo: u32, span: usize) {
+    counts.clear();
+    counts.resize(span + 1, 0);
+    for m in v.iter() {
+        counts[(m.dst - lo) as usize + 1] += 1;
     }
-    COUNTS.with_borrow_mut(|counts| {
-        counts.clear();
-        counts.resize(span + 1, 0);
-        for m in v.iter() {
-            counts[(m.dst - lo) as usize + 1] += 1;
-        }
-        for i in 1..counts.len() {
-            counts[i] += counts[i - 1];
-        }
-        scratch(tmp, v.len());
-        for m in v.iter() {
-            let d = (m.dst - lo) as usize;
-            tmp[counts[d] as usize] = *m;
-            counts[d] += 1;
-        }
-    });
+    for i in 1..counts.len() {
+        counts[i] += counts[i - 1];
+    }
+    scratch(tmp, v.len());
+    for m in v.iter() {
+        let d = (m.dst - lo) as usize;
+        tmp[counts[d] as usize] = *m;
+        counts[d] += 1;
+    }
     std::mem::swap(v, tmp);
 }
 
@@ -147,8 +158,8 @@ mod tests {
             }
             let mut want = mail.clone();
             want.sort_by_key(|m| (m.dst, m.from));
-            let mut tmp = Vec::new();
-            sort_mail(&mut mail, &mut tmp);
+            let mut room = SortRoom::default();
+            sort_mail(&mut mail, &mut room);
             prop_assert_eq!(mail, want);
         }
     }

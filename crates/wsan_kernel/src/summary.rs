@@ -156,6 +156,7 @@ pub struct SummaryObserver {
     configured: Vec<(Cell, SimTime)>,
     // Every cell's fire state, as the world keeps it, with the summary's own marks.
     cells: Vec<CellFire>,
+    obstacles: Vec<u32>,
     cols: u32,
 }
 
@@ -223,10 +224,9 @@ impl SummaryObserver {
                 .iter()
                 .map(|i| (i.cell, i.at_ns))
                 .collect(),
-            // Fuel until the run's start says which cells hold it.
-            cells: (0..g.len())
-                .map(|i| CellFire::new(true, g.is_blocked(g.cell(i))))
-                .collect(),
+            // Filled in when the run starts and says which cells hold fuel.
+            cells: vec![CellFire::default(); g.len()],
+            obstacles: g.obstacles().map(|c| g.index(c) as u32).collect(),
             cols: g.cols(),
         }
     }
@@ -284,7 +284,10 @@ impl Observer for SummaryObserver {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.layout = Some(*layout);
         for (c, &f) in self.cells.iter_mut().zip(fuel) {
-            *c = CellFire::new(f, c.is_obstacle());
+            *c = CellFire::new(f, false);
+        }
+        for &i in &self.obstacles {
+            self.cells[i as usize] = CellFire::new(false, true);
         }
     }
 

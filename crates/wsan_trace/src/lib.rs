@@ -98,8 +98,13 @@ pub enum TraceError {
     #[error("cannot write the trace: {0}")]
     Write(String),
     /// The file system failed.
-    #[error("cannot write the trace: {0}")]
-    Io(String),
+    #[error("cannot write the trace {}: {}", wsan_model::text::oneline(&path.display().to_string()), wsan_model::text::io_reason(source))]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
     /// The file cannot be read as a trace: missing, not a regular file, a `.partial` left
     /// by an interrupted run, or unreadable.
     #[error("{reason}")]

@@ -394,7 +394,10 @@ pub fn record_to_file(
     let mut partial = path.as_os_str().to_owned();
     partial.push(".partial");
     let partial = std::path::PathBuf::from(partial);
-    let io = |e: std::io::Error| TraceError::Io(format!("{}: {e}", partial.display()));
+    let io = |source: std::io::Error| TraceError::Io {
+        path: partial.clone(),
+        source,
+    };
     let result = (|| {
         let file = std::fs::File::create(&partial).map_err(io)?;
         let (summary, w, n) =
@@ -402,8 +405,10 @@ pub fn record_to_file(
         let file = w.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         drop(file);
-        std::fs::rename(&partial, path)
-            .map_err(|e| TraceError::Io(format!("{}: {e}", path.display())))?;
+        std::fs::rename(&partial, path).map_err(|source| TraceError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Ok((summary, n))
     })();
     if result.is_err() {

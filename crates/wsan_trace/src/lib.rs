@@ -1,7 +1,7 @@
 //! MCAP traces of wsan runs: record every event, read a trace back with every check, replay
 //! its timeline and verify it against a fresh run.
 //!
-//! - [`format`]: the bottom of the crate — the format version, the topics, the `wsan.run`
+//! - [`mod@format`]: the bottom of the crate — the format version, the topics, the `wsan.run`
 //!   metadata ([`RunMeta`]) and [`TraceMessage`].
 //! - [`topics`]: one JSON message type per topic, schemas generated from the types, and
 //!   [`Msg`], the one place where an event becomes a message and a message is read back.

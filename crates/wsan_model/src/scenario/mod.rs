@@ -1,7 +1,7 @@
-//! The scenario file: TOML parsed with serde into raw types ([`raw`]), then validated section
-//! by section into [`Scenario`], whose every value — and every quantity derived from one —
-//! is known to be usable ("parse, don't validate"). `docs/scenario.md` is the reference of
-//! every key.
+//! The scenario file: TOML parsed with serde into raw types (the private `raw` module), then
+//! validated section by section into [`Scenario`], whose every value — and every quantity
+//! derived from one — is known to be usable ("parse, don't validate"). `docs/scenario.md` is
+//! the reference of every key.
 
 mod actors;
 mod fire;

@@ -17,15 +17,15 @@ use clap::{Parser, Subcommand};
 
 pub use input::CliError;
 
-/// wsan — a deterministic simulator of wireless sensor and actor networks that detect and put
-/// out forest fires.
+/// A deterministic simulator of wireless sensor and actor networks that detect and put out
+/// forest fires.
 ///
 /// A grid of cells with a temperature sensor each, four corner nodes that forward alarms to
 /// mobile actors, and actors that plan a path, put the fire out and go home, all in virtual
 /// time: the same scenario and seed give the same result, event for event, on every machine.
 #[derive(Parser, Debug)]
 #[command(name = "wsan", version, propagate_version = true)]
-struct Cli {
+pub(crate) struct Cli {
     /// More log output on stderr (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
@@ -59,6 +59,10 @@ enum Command {
     Plot(cmd::plot::Args),
     /// Print the JSON Schema of scenario or sweep files.
     Schema(cmd::schema::Args),
+    /// Print shell completions (bash, zsh, fish).
+    Completions(cmd::shell::CompletionsArgs),
+    /// Print the manual page (roff): `wsan man > wsan.1; man ./wsan.1`.
+    Man(cmd::shell::ManArgs),
 }
 
 /// What every command shares: where to print, and the budget a run must fit.
@@ -115,6 +119,8 @@ where
                 Command::Render(a) => cmd::render::run(a, &mut ctx),
                 Command::Plot(a) => cmd::plot::run(a, &mut ctx),
                 Command::Schema(a) => cmd::schema::run(a, &mut ctx),
+                Command::Completions(a) => cmd::shell::completions(a, &mut ctx),
+                Command::Man(a) => cmd::shell::man(a, &mut ctx),
             }
         },
     );

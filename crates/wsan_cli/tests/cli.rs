@@ -892,3 +892,103 @@ fn every_shipped_sweep_runs() {
         assert!(csv.lines().count() > 1, "{}: rows", s.display());
     }
 }
+
+/// The schemas shipped in `docs/schema/` are what `wsan schema` prints, and every shipped
+/// config names its schema on its first line (`#:schema`), so TOML editors (taplo, Even
+/// Better TOML) complete and check it.
+#[test]
+fn shipped_configs_name_the_schemas_wsan_prints() {
+    for kind in ["scenario", "sweep"] {
+        let o = wsan(&["schema", kind]);
+        assert_eq!(o.status.code(), Some(0));
+        let path = root().join(format!("docs/schema/{kind}.schema.json"));
+        let shipped = std::fs::read_to_string(&path).expect("docs/schema/");
+        assert!(
+            shipped == stdout(&o),
+            "{} is stale: regenerate it with `wsan schema {kind} > docs/schema/{kind}.schema.json`",
+            path.display()
+        );
+    }
+    let mut all = configs();
+    all.extend(files("configs/bench", "toml"));
+    let sweeps = files("configs/sweeps", "toml");
+    all.extend(sweeps.iter().cloned());
+    for config in all {
+        let kind = if sweeps.contains(&config) {
+            "sweep"
+        } else {
+            "scenario"
+        };
+        let text = std::fs::read_to_string(&config).expect("config");
+        let first = text.lines().next().unwrap_or_default();
+        let target = first.strip_prefix("#:schema ").unwrap_or_else(|| {
+            panic!(
+                "{}: the first line is not '#:schema PATH'",
+                config.display()
+            )
+        });
+        let named = config.parent().expect("folder").join(target);
+        assert_eq!(
+            std::fs::canonicalize(&named).ok(),
+            std::fs::canonicalize(root().join(format!("docs/schema/{kind}.schema.json"))).ok(),
+            "{}: '#:schema {target}' is not the {kind} schema",
+            config.display()
+        );
+    }
+}
+
+/// Completions for each shell and the manual page name every command; the bash completion
+/// loads in bash and completes the command names.
+#[test]
+fn completions_and_the_manual_page_cover_every_command() {
+    let commands = [
+        "run",
+        "plan",
+        "replay",
+        "verify",
+        "batch",
+        "merge",
+        "render",
+        "plot",
+        "schema",
+        "completions",
+        "man",
+    ];
+    for shell in ["bash", "zsh", "fish"] {
+        let o = wsan(&["completions", shell]);
+        assert_eq!(o.status.code(), Some(0), "{shell}: {}", stderr(&o));
+        let text = stdout(&o);
+        for c in commands {
+            assert!(text.contains(c), "{shell} completions lack '{c}'");
+        }
+    }
+    let o = wsan(&["man"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let page = stdout(&o);
+    assert!(
+        page.starts_with(".ie") || page.starts_with(".TH"),
+        "roff: {}",
+        &page[..40]
+    );
+    for c in commands {
+        let heading = format!(".SH \"WSAN {}\"", c.to_uppercase());
+        assert!(page.contains(&heading), "the manual page lacks {heading}");
+    }
+    let dir = tempfile::tempdir().expect("tmp");
+    let script = dir.path().join("wsan.bash");
+    std::fs::write(&script, wsan(&["completions", "bash"]).stdout).expect("write");
+    let o = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "source '{}'; COMP_WORDS=(wsan re); COMP_CWORD=1; _wsan wsan re wsan; printf '%s\\n' \"${{COMPREPLY[@]}}\"",
+            script.display()
+        ))
+        .output()
+        .expect("bash runs");
+    let words = stdout(&o);
+    assert!(
+        words.lines().any(|w| w == "replay") && words.lines().any(|w| w == "render"),
+        "bash completes 're' to {words:?} ({})",
+        stderr(&o)
+    );
+}

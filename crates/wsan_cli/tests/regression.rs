@@ -824,3 +824,92 @@ fn verify_holds_a_stored_scenario_to_the_budget() {
         ],
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// Traces from other writers.
+
+/// The forms `scripts/rewrite-trace.py` writes a golden trace in with the official Python
+/// MCAP writer (`tests/data/foreign/`): each is a valid MCAP file the specification allows.
+const FOREIGN_FORMS: [&str; 6] = [
+    "zstd",
+    "lz4",
+    "uncompressed",
+    "unchunked",
+    "no-summary",
+    "no-crcs",
+];
+
+fn foreign(form: &str) -> PathBuf {
+    root().join(format!(
+        "tests/data/foreign/paper-20x20__seed42.{form}.mcap"
+    ))
+}
+
+/// A trace re-written message for message by the Python writer (zero data CRC, lz4 chunks,
+/// no chunks, no summary section...) was refused with "data section has no CRC"; every such
+/// form now replays exactly as the original does and verifies against a fresh run.
+#[test]
+fn traces_from_any_writer_replay_and_verify_like_the_original() {
+    let original = root().join("traces/paper-20x20__seed42.mcap");
+    let timeline = wsan(&["replay", s(&original)]);
+    assert_eq!(timeline.status.code(), Some(0), "{}", stderr(&timeline));
+    let summary = wsan(&["replay", "--summary-only", "--json", s(&original)]);
+    for form in FOREIGN_FORMS {
+        let f = foreign(form);
+        let o = wsan(&["replay", s(&f)]);
+        assert_eq!(o.status.code(), Some(0), "{form}: {}", stderr(&o));
+        assert_eq!(
+            stdout(&o),
+            stdout(&timeline),
+            "{form}: the timeline differs"
+        );
+        let o = wsan(&["replay", "--summary-only", "--json", s(&f)]);
+        assert_eq!(stdout(&o), stdout(&summary), "{form}: the summary differs");
+        let o = wsan(&["verify", s(&f)]);
+        assert_eq!(o.status.code(), Some(0), "{form}: {}", stderr(&o));
+    }
+}
+
+/// A valid file whose stored scenario was edited (its actor twice as fast) replays, but
+/// does not verify: exit 1, naming the first message that differs.
+#[test]
+fn a_foreign_trace_with_an_edited_scenario_fails_verify() {
+    let f = foreign("edited");
+    let o = wsan(&["replay", "--summary-only", s(&f)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = wsan(&["verify", s(&f)]);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+}
+
+/// Accepting what other writers write does not mean accepting corruption: a flipped byte
+/// in a chunk whose CRC is present is refused, so is a file cut short; in a file with no
+/// CRC at all, a changed message no longer verifies.
+#[test]
+fn foreign_traces_are_still_checked() {
+    let dir = tempfile::tempdir().expect("tmp");
+    for form in ["lz4", "uncompressed", "no-summary"] {
+        let bytes = std::fs::read(foreign(form)).expect("read");
+        let p = dir.path().join(format!("{form}-cut.mcap"));
+        std::fs::write(&p, &bytes[..bytes.len() * 2 / 3]).expect("write");
+        refused(&["replay", s(&p)], &[s(&p)]);
+        refused(&["verify", s(&p)], &[s(&p)]);
+        let mut flipped = bytes.clone();
+        let p = dir.path().join(format!("{form}-flipped.mcap"));
+        if form == "no-summary" {
+            // A digit of a message in the middle of the file becomes another digit.
+            let at = bytes.len() / 2
+                + bytes[bytes.len() / 2..]
+                    .windows(8)
+                    .position(|w| w == b"\"cell\":[")
+                    .expect("a cell in the second half");
+            flipped[at + 8] = if bytes[at + 8] == b'1' { b'2' } else { b'1' };
+            std::fs::write(&p, &flipped).expect("write");
+            let o = wsan(&["verify", s(&p)]);
+            assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+        } else {
+            flipped[bytes.len() / 2] ^= 0x55;
+            std::fs::write(&p, &flipped).expect("write");
+            refused(&["verify", s(&p)], &[s(&p)]);
+        }
+    }
+}

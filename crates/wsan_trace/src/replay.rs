@@ -6,6 +6,7 @@ use crate::format::{Topic, TraceMessage};
 use crate::reader::Trace;
 use crate::topics::{parse, Msg, RunStart};
 use crate::TraceError;
+use wsan_model::text::count;
 
 /// Which messages a timeline shows.
 #[derive(Clone, Debug, Default)]
@@ -89,8 +90,12 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
     Ok(match m.topic {
         Topic::ViewGrid => format!("view frame ({} columns)", parse::<Grid>(m)?.column_count),
         _ => format!(
-            "scene update ({} entities)",
-            parse::<Scene>(m)?.entities.len()
+            "scene update ({})",
+            count(
+                parse::<Scene>(m)?.entities.len() as u64,
+                "entity",
+                "entities"
+            )
         ),
     })
 }
@@ -100,11 +105,11 @@ impl Msg {
     pub fn describe(&self, layout: &Layout) -> String {
         match self {
             Msg::Start(s) => format!(
-                "run starts: {} x {} grid, {} obstacles, {} actors (detail {}, frames every {:.3} s)",
+                "run starts: {} x {} grid, {}, {} (detail {}, frames every {:.3} s)",
                 s.rows,
                 s.cols,
-                s.obstacles.len(),
-                s.actors.len(),
+                count(s.obstacles.len() as u64, "obstacle", "obstacles"),
+                count(s.actors.len() as u64, "actor", "actors"),
                 s.detail,
                 s.frame_interval_ns as f64 / 1e9
             ),

@@ -55,6 +55,8 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
                 "wsan_view",
             ],
         ),
+        // The Python package: its own workspace, over the command line's library.
+        ("wsan_py", vec!["wsan_cli", "wsan_trace"]),
     ])
 }
 
@@ -115,8 +117,10 @@ fn every_dependency_comes_from_the_workspace() {
         .keys()
         .cloned()
         .collect();
+    // wsan_py is a workspace of its own (an extension module), with its own lock file.
     let mut manifests: Vec<(String, toml::Value)> = allowed()
         .keys()
+        .filter(|k| **k != "wsan_py")
         .map(|k| (k.to_string(), manifest(k)))
         .collect();
     manifests.push((
@@ -312,4 +316,34 @@ fn the_circle_check_finds_a_circle() {
         crate_modules("use crate::{reader::Trace, view};\nuse crate::TraceError;\n/// [`crate::doc`]\nfn f() { crate::x::y(); }\n#[cfg(test)]\nuse crate::later;"),
         BTreeSet::from(["reader".to_string(), "view".to_string(), "x".to_string()])
     );
+}
+
+/// The Python package builds with the same versions of every crate the command line uses:
+/// each version its lock file holds of a package the workspace's also holds is one of the
+/// workspace's.
+#[test]
+fn the_python_package_locks_the_same_versions_as_the_workspace() {
+    let versions = |path: &str| -> BTreeMap<String, BTreeSet<String>> {
+        let lock: toml::Value = toml::from_str(
+            &std::fs::read_to_string(wsan_tests::root().join(path)).expect("lock file"),
+        )
+        .expect("parses");
+        let mut map: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+        for p in lock["package"].as_array().expect("[[package]]") {
+            map.entry(p["name"].as_str().expect("name").to_string())
+                .or_default()
+                .insert(p["version"].as_str().expect("version").to_string());
+        }
+        map
+    };
+    let root = versions("Cargo.lock");
+    let py = versions("crates/wsan_py/Cargo.lock");
+    for (name, v) in &py {
+        if let Some(w) = root.get(name) {
+            assert!(
+                v.is_subset(w),
+                "{name}: crates/wsan_py/Cargo.lock has {v:?}, Cargo.lock {w:?} (copy Cargo.lock there and run `cargo update -w` in crates/wsan_py)"
+            );
+        }
+    }
 }

@@ -100,6 +100,15 @@ pub enum BatchError {
     /// The shard folders do not make up the sweep.
     #[error("{0}")]
     Shards(String),
+    /// The caller asked the batch to stop ([`Progress::stop`]): the runs that were under
+    /// way finished and are in the journal; running the batch again resumes it.
+    #[error("interrupted after {done} of {total} runs; run the same batch again to resume")]
+    Interrupted {
+        /// Runs this invocation finished.
+        done: usize,
+        /// Runs it had to do.
+        total: usize,
+    },
     /// Results could not be serialised (a bug: they are plain data).
     #[error("cannot serialise results: {0}")]
     Json(String),
@@ -162,6 +171,12 @@ pub struct BatchOptions {
 pub trait Progress: Sync {
     /// `done` of `total` runs of this invocation are finished (`skipped` were already done).
     fn update(&self, done: usize, total: usize, skipped: usize);
+
+    /// Whether the batch should stop (an interrupt): asked between updates; the runs under
+    /// way finish, no new one starts, and the batch ends with [`BatchError::Interrupted`].
+    fn stop(&self) -> bool {
+        false
+    }
 }
 
 /// Writes `bytes` to a temporary name, syncs it and renames it into place, so a reader
@@ -307,6 +322,7 @@ pub fn run_batch(
     let next = AtomicUsize::new(0);
     let finished_count = AtomicUsize::new(0);
     let first_error = std::sync::Mutex::new(None);
+    let mut stopped = false;
     let journal = &journal;
     let finished: Vec<Vec<RunResult>> = std::thread::scope(|s| {
         let mut workers = Vec::with_capacity(jobs);
@@ -365,6 +381,10 @@ pub fn run_batch(
         while !workers.iter().all(|w| w.is_finished()) {
             std::thread::sleep(std::time::Duration::from_millis(20));
             progress.update(finished_count.load(Ordering::Relaxed), todo.len(), skipped);
+            if !stopped && progress.stop() {
+                stopped = true;
+                next.store(todo.len(), Ordering::Relaxed);
+            }
         }
         workers
             .into_iter()
@@ -374,6 +394,14 @@ pub fn run_batch(
     progress.update(finished_count.load(Ordering::Relaxed), todo.len(), skipped);
     if let Some(e) = first_error.into_inner().ok().flatten() {
         return Err(e);
+    }
+    let finished_now = finished_count.load(Ordering::Relaxed);
+    if stopped && finished_now < todo.len() {
+        journal.sync_all().map_err(|e| BatchError::io(&path, e))?;
+        return Err(BatchError::Interrupted {
+            done: finished_now,
+            total: todo.len(),
+        });
     }
     for r in finished.into_iter().flatten() {
         done.insert(r.index, r);
@@ -563,4 +591,61 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<(Sweep, usize), BatchErro
     outputs::write(&sweep, out, &results)?;
     let n = results.len();
     Ok((sweep, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Asks the batch to stop at once.
+    struct Stop;
+
+    impl Progress for Stop {
+        fn update(&self, _: usize, _: usize, _: usize) {}
+        fn stop(&self) -> bool {
+            true
+        }
+    }
+
+    fn sweep(seeds: u32) -> Sweep {
+        let scenario =
+            "[grid]\nrows = 12\ncols = 12\n[fire]\nignitions = [{ cell = [2, 2] }]\n[[actors]]\n";
+        let text = format!(
+            "scenario = \"s.toml\"\nseeds = {seeds}\n[axes]\n\"fire.random_ignition\" = [true]\n"
+        );
+        Sweep::parse(&text, "sweep.toml", &mut |_: &str| Ok(scenario.to_string())).expect("sweep")
+    }
+
+    /// An interrupted batch ends with `Interrupted`, keeps what it finished in the journal,
+    /// and a second invocation resumes it to the same results as one that never stopped.
+    #[test]
+    fn a_stopped_batch_resumes_to_the_same_results() {
+        let sweep = sweep(400);
+        let opts = BatchOptions {
+            jobs: 2,
+            shard: None,
+            traces: false,
+        };
+        let dir = tempfile::tempdir().expect("tmp");
+        let stopped = run_batch(&sweep, dir.path(), &opts, &Stop);
+        let Err(BatchError::Interrupted { done, total }) = stopped else {
+            panic!("expected an interruption, got {stopped:?}");
+        };
+        assert_eq!(total, 400);
+        assert!(done < total, "{done} of {total}");
+        assert!(
+            !dir.path().join("runs.csv").exists(),
+            "no results of a stopped batch"
+        );
+        struct Never;
+        impl Progress for Never {
+            fn update(&self, _: usize, _: usize, _: usize) {}
+        }
+        let (now, before) = run_batch(&sweep, dir.path(), &opts, &Never).expect("resume");
+        assert_eq!((now, before), (400 - done, done));
+        let whole = tempfile::tempdir().expect("tmp");
+        run_batch(&sweep, whole.path(), &opts, &Never).expect("whole");
+        let read = |d: &Path| std::fs::read(d.join("runs.csv")).expect("runs.csv");
+        assert_eq!(read(dir.path()), read(whole.path()));
+    }
 }

@@ -169,8 +169,14 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
     } else {
         path.display().to_string()
     };
+    parse_scenario_named(text, &name, &dir)
+}
+
+/// Validates scenario text called `name` in messages; the files it names are read relative
+/// to `dir`.
+pub fn parse_scenario_named(text: &str, name: &str, dir: &Path) -> Result<Scenario, CliError> {
     let mut load = |p: &str| file_text(&dir.join(p));
-    Scenario::from_toml_str_with(text, &name, &mut load).map_err(input)
+    Scenario::from_toml_str_with(text, name, &mut load).map_err(input)
 }
 
 /// Holds a scenario to the budget before anything is allocated for it.

@@ -65,13 +65,18 @@ fn load_sweep(path: &Path) -> Result<Sweep, CliError> {
     Sweep::parse(&text, &path.display().to_string(), &mut load).map_err(input)
 }
 
-struct Bar {
+struct Bar<'a> {
     bar: Option<indicatif::ProgressBar>,
+    stop: &'a std::sync::atomic::AtomicBool,
     /// The last count printed, when, and whether anything was.
     last: Mutex<(usize, std::time::Instant, bool)>,
 }
 
-impl Progress for Bar {
+impl Progress for Bar<'_> {
+    fn stop(&self) -> bool {
+        self.stop.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
     fn update(&self, done: usize, total: usize, skipped: usize) {
         match &self.bar {
             Some(b) => {
@@ -191,6 +196,7 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     }
     let progress = Bar {
         bar: bar(),
+        stop: ctx.stop,
         last: Mutex::new((0, std::time::Instant::now(), false)),
     };
     let opts = BatchOptions {
@@ -199,10 +205,11 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         traces: a.traces,
     };
     let started = std::time::Instant::now();
-    let (done, skipped) = wsan_batch::run_batch(&sweep, &a.out, &opts, &progress).map_err(input)?;
+    let result = wsan_batch::run_batch(&sweep, &a.out, &opts, &progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
+    let (done, skipped) = result.map_err(input)?;
     let secs = started.elapsed().as_secs_f64();
     let _ = writeln!(
         ctx.out,

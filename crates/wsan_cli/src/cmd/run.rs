@@ -1,10 +1,11 @@
 //! `wsan run`: one scenario, one seed, a summary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use wsan_kernel::SummaryObserver;
+use wsan_kernel::{Summary, SummaryObserver};
+use wsan_model::Scenario;
 
-use crate::input::{input, load_scenario, shown, within_budget, CliError};
+use crate::input::{input, load_scenario, parse_scenario_named, shown, within_budget, CliError};
 use crate::{report, Ctx};
 
 #[derive(clap::Args, Debug)]
@@ -23,7 +24,48 @@ pub struct Args {
 }
 
 pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
-    if let Some(out) = &a.trace {
+    let (scn, text) = load_scenario(&a.scenario)?;
+    let name = format!("scenario '{}'", shown(&a.scenario));
+    let origin = a.scenario.display().to_string();
+    let summary = execute(scn, &text, &origin, &name, a.seed, a.trace.as_deref(), ctx)?;
+    let text = if a.json {
+        report::summary_json(&summary.1) + "\n"
+    } else {
+        report::summary_text(&summary.0, &summary.1)
+    };
+    ctx.out
+        .write_all(text.as_bytes())
+        .map_err(|e| input(format_args!("cannot print the summary: {e}")))?;
+    Ok(0)
+}
+
+/// A scenario given as text (`name` says where it came from in messages; the files it
+/// names are read relative to `dir`) run as `wsan run --json` runs a file: the summary JSON.
+pub fn json_from_text(
+    text: &str,
+    name: &str,
+    dir: &Path,
+    seed: Option<u64>,
+    trace: Option<&Path>,
+    ctx: &mut Ctx<'_>,
+) -> Result<String, CliError> {
+    let scn = parse_scenario_named(text, name, dir)?;
+    let what = format!("scenario {name}");
+    let (_, summary) = execute(scn, text, name, &what, seed, trace, ctx)?;
+    Ok(report::summary_json(&summary))
+}
+
+/// Runs a validated scenario (seed overridden, held to the budget), traced or not.
+fn execute(
+    mut scn: Scenario,
+    text: &str,
+    origin: &str,
+    what: &str,
+    seed: Option<u64>,
+    trace: Option<&Path>,
+    ctx: &mut Ctx<'_>,
+) -> Result<(Scenario, Summary), CliError> {
+    if let Some(out) = trace {
         if out.extension().is_none_or(|e| e != "mcap") {
             return Err(input(format_args!(
                 "--trace '{}' does not end in .mcap (expected the trace file to write, such as run.mcap)",
@@ -31,18 +73,13 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             )));
         }
     }
-    let (mut scn, text) = load_scenario(&a.scenario)?;
-    if let Some(seed) = a.seed {
+    if let Some(seed) = seed {
         scn.seed = seed;
     }
-    within_budget(
-        &ctx.budget,
-        &scn,
-        &format!("scenario '{}'", shown(&a.scenario)),
-    )?;
-    let summary = match &a.trace {
+    within_budget(&ctx.budget, &scn, what)?;
+    let summary = match trace {
         Some(out) => {
-            let meta = wsan_trace::RunMeta::new(&text, &a.scenario.display().to_string(), &scn);
+            let meta = wsan_trace::RunMeta::new(text, origin, &scn);
             let (summary, messages) = wsan_trace::record_to_file(&scn, &meta, out)
                 .map_err(|e| input(format_args!("{e} ('{}')", shown(out))))?;
             tracing::info!(target: "wsan_cli", messages, trace = %out.display(), "trace written");
@@ -60,13 +97,5 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             obs.finish()
         }
     };
-    let text = if a.json {
-        report::summary_json(&summary) + "\n"
-    } else {
-        report::summary_text(&scn, &summary)
-    };
-    ctx.out
-        .write_all(text.as_bytes())
-        .map_err(|e| input(format_args!("cannot print the summary: {e}")))?;
-    Ok(0)
+    Ok((scn, summary))
 }

@@ -1,0 +1,220 @@
+"""wsan for Python: run scenarios and sweeps, read traces and plan paths.
+
+Every call does what the ``wsan`` command line does, in-process: ``run`` returns exactly the
+object ``wsan run --json`` prints, ``batch`` writes the folder ``wsan batch`` writes, and a
+bad scenario, sweep, map or trace raises ``ScenarioError`` or ``TraceError`` with the
+command line's one-line message. Long calls release the interpreter and answer Ctrl-C
+(a batch keeps the runs it finished; the same call resumes it).
+
+    >>> import wsan
+    >>> summary = wsan.run("configs/paper-20x20.toml")
+    >>> summary["fire"]["extinguished_cells"]
+    1
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Dict, Iterable, Iterator, Mapping, Optional, Sequence, Tuple, Union
+
+from ._native import ScenarioError, TraceError, TraceReader, __version__
+from . import _native
+
+__all__ = [
+    "ScenarioError",
+    "TraceError",
+    "run",
+    "batch",
+    "load_runs",
+    "read_trace",
+    "trace_frame",
+    "plan",
+    "__version__",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+_PREFIX = "wsan: error: "
+
+
+def _cli(args: Sequence[str], error: type = ScenarioError) -> str:
+    """Runs ``wsan ARGS`` in-process and returns what it printed; exit 2 raises ``error``."""
+    code, out, err = _native.cli([str(a) for a in args])
+    if code != 0:
+        line = err.strip().splitlines()[-1] if err.strip() else f"exit code {code}"
+        raise error(line[len(_PREFIX):] if line.startswith(_PREFIX) else line)
+    return out
+
+
+def _looks_like_toml(text: str) -> bool:
+    return "\n" in text or "=" in text or text.lstrip().startswith("[")
+
+
+def run(
+    scenario: Union[PathLike, str, Mapping[str, Any]],
+    seed: Optional[int] = None,
+    trace: Optional[PathLike] = None,
+) -> Dict[str, Any]:
+    """Runs one scenario and returns its summary, exactly the object ``wsan run --json``
+    prints.
+
+    ``scenario`` is a path to a scenario file, the TOML text of one, or a dict of its keys
+    (``{"grid": {"rows": 20, "cols": 20}, ...}``). Files a text or dict scenario names (a
+    Moving AI map) are read relative to the current folder. ``seed`` overrides the
+    scenario's seed; ``trace`` records the run to that ``.mcap`` file.
+
+    Raises ``ScenarioError`` for a scenario wsan refuses.
+    """
+    if isinstance(scenario, Mapping):
+        text = _native.toml_from_json(json.dumps(scenario))
+        return json.loads(_native.run_text(text, "<dict>", os.getcwd(), seed, _opt(trace)))
+    if isinstance(scenario, str) and _looks_like_toml(scenario) and not Path(scenario).is_file():
+        return json.loads(_native.run_text(scenario, "<string>", os.getcwd(), seed, _opt(trace)))
+    args = ["run", os.fspath(scenario), "--json"]
+    if seed is not None:
+        args += ["--seed", str(seed)]
+    if trace is not None:
+        args += ["--trace", os.fspath(trace)]
+    return json.loads(_cli(args))
+
+
+def _opt(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
+def batch(
+    sweep: PathLike,
+    out: PathLike,
+    jobs: Optional[int] = None,
+    shard: Optional[Union[str, Tuple[int, int]]] = None,
+    traces: bool = False,
+) -> Path:
+    """Runs a sweep as ``wsan batch SWEEP --out OUT`` does and returns the path of its
+    ``runs.csv``.
+
+    ``jobs`` is the number of worker threads (default: the cores); ``shard`` is ``"I/N"``
+    or ``(I, N)``, running share I of N of the run list; ``traces`` also writes one trace per
+    run. Calling it again on the same folder resumes the batch. Ctrl-C stops it after the
+    runs under way, which are kept, and raises ``KeyboardInterrupt``.
+    """
+    args = ["batch", os.fspath(sweep), "--out", os.fspath(out)]
+    if jobs is not None:
+        args += ["--jobs", str(jobs)]
+    if shard is not None:
+        if isinstance(shard, tuple):
+            shard = f"{shard[0]}/{shard[1]}"
+        args += ["--shard", str(shard)]
+    if traces:
+        args.append("--traces")
+    _cli(args)
+    return Path(out) / "runs.csv"
+
+
+# columns.json's types, as pandas dtypes (nullable, so a missing value stays typed).
+_PANDAS_TYPES = {"int": "Int64", "float": "float64", "bool": "boolean", "string": "string"}
+
+
+def _columns(out: PathLike) -> list:
+    path = Path(out) / "columns.json"
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: no such file (is '{out}' a batch output folder?)") from None
+
+
+def load_runs(out: PathLike, engine: str = "pandas"):
+    """The ``runs.csv`` of a batch folder as a DataFrame with the types ``columns.json``
+    gives: integers as ``Int64``, floats as ``float64``, booleans as ``boolean`` and text as
+    ``string`` (all nullable: a missing value is ``<NA>``, never a changed type).
+
+    ``engine`` is ``"pandas"`` (default) or ``"polars"``.
+    """
+    columns = _columns(out)
+    path = Path(out) / "runs.csv"
+    if engine == "pandas":
+        import pandas as pd
+
+        dtypes = {c["name"]: _PANDAS_TYPES[c["type"]] for c in columns}
+        # Booleans are read as text and mapped, so that an empty cell is <NA>.
+        bools = [n for n, t in dtypes.items() if t == "boolean"]
+        frame = pd.read_csv(
+            path,
+            dtype={n: ("string" if t == "boolean" else t) for n, t in dtypes.items()},
+            keep_default_na=False,
+            na_values={n: [""] for n in dtypes},
+        )
+        for n in bools:
+            frame[n] = frame[n].map({"true": True, "false": False}).astype("boolean")
+        return frame
+    if engine == "polars":
+        import polars as pl
+
+        types = {"int": pl.Int64, "float": pl.Float64, "bool": pl.Boolean, "string": pl.Utf8}
+        return pl.read_csv(path, schema={c["name"]: types[c["type"]] for c in columns})
+    raise ValueError(f"unknown engine '{engine}' (expected 'pandas' or 'polars')")
+
+
+def read_trace(
+    path: PathLike, topics: Optional[Iterable[str]] = None
+) -> Iterator[Tuple[str, int, Dict[str, Any]]]:
+    """The messages of a trace as ``(topic, time_ns, message)``, in file order, read as a
+    stream (memory stays bounded however long the trace is). ``time_ns`` is the virtual
+    time; ``topics`` keeps only those (``["/actors/move", "/fire/ignition"]``).
+
+    Every check ``wsan replay`` makes is made on the way: a corrupt, truncated or foreign
+    file raises ``TraceError`` (at once if its footer or metadata is wrong, else when the
+    reading reaches the damage).
+    """
+    reader = TraceReader(os.fspath(path), None if topics is None else list(topics))
+    try:
+        for topic, time_ns, data in reader:
+            yield topic, time_ns, json.loads(data)
+    finally:
+        reader.close()
+
+
+def trace_frame(path: PathLike, topic: str, engine: str = "pandas"):
+    """One topic of a trace as a DataFrame: a ``time_ns`` column and one column per field
+    of the message (nested fields joined with dots, as ``pandas.json_normalize`` does)."""
+    rows = [dict(message, time_ns=t) for _, t, message in read_trace(path, [topic])]
+    if engine == "pandas":
+        import pandas as pd
+
+        frame = pd.json_normalize(rows) if rows else pd.DataFrame({"time_ns": []})
+        ordered = ["time_ns"] + [c for c in frame.columns if c != "time_ns"]
+        return frame[ordered].astype({"time_ns": "int64"})
+    if engine == "polars":
+        import polars as pl
+
+        return pl.DataFrame(rows) if rows else pl.DataFrame({"time_ns": []})
+    raise ValueError(f"unknown engine '{engine}' (expected 'pandas' or 'polars')")
+
+
+def plan(
+    map_or_scenario: PathLike,
+    start: Tuple[int, int],
+    goal: Tuple[int, int],
+    planner: str = "astar",
+    corner_cutting: bool = False,
+) -> Dict[str, Any]:
+    """Plans one path as ``wsan plan --json`` does, on a scenario's grid (``.toml``) or a
+    Moving AI ``.map``: cells are ``(row, col)``, 1-based. Returns the plan (planner, from,
+    to, path, moves, length, reached, failure); a failed plan is a result, not an error.
+    """
+    args = [
+        "plan",
+        "--map",
+        os.fspath(map_or_scenario),
+        "--from",
+        f"{start[0]},{start[1]}",
+        "--to",
+        f"{goal[0]},{goal[1]}",
+        "--planner",
+        planner,
+        "--json",
+    ]
+    if corner_cutting:
+        args.append("--corner-cutting")
+    return json.loads(_cli(args))

@@ -1,0 +1,31 @@
+"""Type stubs of wsan's Rust extension (the public calls are in ``wsan``)."""
+
+from typing import Iterator, List, Optional, Tuple
+
+__version__: str
+
+class ScenarioError(ValueError):
+    """A scenario, sweep, map or argument wsan refuses; the message is the command line's line."""
+
+class TraceError(ValueError):
+    """A trace wsan cannot read (not MCAP, truncated, corrupt, another program's)."""
+
+def cli(args: List[str]) -> Tuple[int, str, str]:
+    """Runs ``wsan ARGS...`` in-process: (exit code, stdout, stderr)."""
+
+def run_text(
+    text: str, name: str, dir: str, seed: Optional[int] = None, trace: Optional[str] = None
+) -> str:
+    """Runs scenario text as ``wsan run --json`` runs a file; returns that JSON text."""
+
+def toml_from_json(json: str) -> str:
+    """A JSON object (a scenario given as a dict) as TOML text."""
+
+class TraceReader(Iterator[Tuple[str, int, str]]):
+    """The messages of a trace as (topic, time_ns, JSON text), read as a stream."""
+
+    def __init__(self, path: str, topics: Optional[List[str]] = None) -> None: ...
+    def __iter__(self) -> "TraceReader": ...
+    def __next__(self) -> Tuple[str, int, str]: ...
+    def close(self) -> None:
+        """Stops reading."""

@@ -36,7 +36,7 @@ echo
 # Traced: median of 3 runs; the last file is checked by the reference Python reader when the
 # mcap package is at hand (pip install mcap zstandard lz4).
 trace=$(mktemp --suffix=.mcap)
-rates=()
+rates=(); traced=()
 for _ in 1 2 3; do
   start=$(date +%s.%N)
   "$wsan" -v run configs/bench/flood-1000.toml --trace "$trace" 2> "$trace.log" > /dev/null
@@ -45,14 +45,39 @@ for _ in 1 2 3; do
   rate=$(awk -v m="$msgs" -v s="$start" -v e="$end" 'BEGIN { printf "%.2f", m / (e - s) / 1e6 }')
   secs=$(awk -v s="$start" -v e="$end" 'BEGIN { printf "%.2f", e - s }')
   echo "traced 1000 x 1000 flood: $msgs messages in $secs s = $rate million messages per second"
-  rates+=("$rate")
+  rates+=("$rate"); traced+=("$secs")
 done
 echo "median: $(printf '%s\n' "${rates[@]}" | median) million messages per second"
 ls -l "$trace" | awk '{ printf "trace size: %.1f MiB\n", $5 / 1048576 }'
 if python3 -c "import mcap, zstandard" 2> /dev/null; then
   python3 scripts/check-traces.py "$trace"
 fi
-rm -f "$trace" "$trace.log"
+
+echo
+# Reading that trace back: median wall time and peak RSS of 3, beside the traced run's wall
+# time and the plain run's memory (the targets: verify within 1.5x the traced run and the
+# plain run's memory + 64 MiB; replay --summary-only and --json within 0.1 s and 32 MiB;
+# render --at within 1 s and the plain run's memory).
+plain_rss=$( { /usr/bin/time -f "%M" "$wsan" run configs/bench/flood-1000.toml > /dev/null; } 2>&1 | tail -1)
+echo "the plain run's peak RSS: $((plain_rss / 1024)) MiB; the traced run: median $(printf '%s\n' "${traced[@]}" | median) s"
+half=$("$wsan" replay --json "$trace" | python3 -c 'import json, sys; print(json.load(sys.stdin)["end_ns"] / 2e9)')
+printf "%-40s %9s %15s\n" "on the traced 1000 x 1000 flood" "time (s)" "peak RSS (MiB)"
+measure() {
+  local label=$1 times=() rss=0 out r
+  shift
+  for _ in 1 2 3; do
+    out=$( { /usr/bin/time -f "%e %M" "$@" > /dev/null; } 2>&1 | tail -1)
+    times+=("${out% *}")
+    r=${out#* }; [ "$r" -gt "$rss" ] && rss=$r
+  done
+  printf "%-40s %9s %15s\n" "$label" "$(printf '%s\n' "${times[@]}" | median)" "$((rss / 1024))"
+}
+measure "wsan verify" "$wsan" verify "$trace"
+measure "wsan replay --summary-only" "$wsan" replay --summary-only "$trace"
+measure "wsan replay --json" "$wsan" replay --json "$trace"
+measure "wsan replay --from $half --to $half" "$wsan" replay --from "$half" --to "$half" "$trace"
+measure "wsan render --at $half (PNG)" "$wsan" render "$trace" --at "$half" --out "$trace.png"
+rm -f "$trace" "$trace.log" "$trace.png"
 
 echo
 # Batch: paper-claim with 5 000 seeds per planner, each run's result journalled as usual.

@@ -358,3 +358,42 @@ fn reading_some_topics_keeps_those_and_still_checks_everything() {
     }
     assert!(wsan_trace::read_topics(&bytes[..bytes.len() - 100], keep).is_err());
 }
+
+/// A time window of a long trace reads only the chunks that overlap it, and gives every
+/// message of the window that the whole stream gives, in the same order.
+#[test]
+fn a_time_window_reads_only_the_chunks_that_overlap_it() {
+    let path = wsan_tests::root().join("configs/bench/flood-100.toml");
+    let (_, bytes) = record_config(&path);
+    let all = read(&bytes).expect("reads").messages;
+    // Windows by message count: the flood's radio messages crowd the first seconds.
+    let at = |k: usize| all[k * (all.len() - 1) / 10].time_ns;
+    let mut file = wsan_trace::TraceFile::from_bytes(bytes).expect("opens");
+    let chunks = file.chunk_count();
+    assert!(
+        chunks >= 8,
+        "a trace of {chunks} chunks is too short to test a window"
+    );
+    for (from, to) in [(at(3), at(5)), (0, at(1)), (at(9), at(10)), (at(5), at(5))] {
+        let mut w = file.window(Some(from), Some(to));
+        let got: Vec<_> = w
+            .by_ref()
+            .map(|m| m.expect("valid"))
+            .filter(|m| (from..=to).contains(&m.time_ns))
+            .collect();
+        let want: Vec<_> = all
+            .iter()
+            .filter(|m| (from..=to).contains(&m.time_ns))
+            .cloned()
+            .collect();
+        assert_eq!(got.len(), want.len(), "window {from}..={to}");
+        assert!(got == want, "window {from}..={to}: other messages");
+        assert!(
+            w.chunks_read() < chunks,
+            "window {from}..={to} read {} of {chunks} chunks",
+            w.chunks_read()
+        );
+    }
+    // The first message comes from the first chunk alone.
+    assert_eq!(file.first_message().expect("first").topic, Topic::Start);
+}

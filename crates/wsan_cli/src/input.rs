@@ -120,12 +120,15 @@ pub fn open_trace(path: &Path) -> Result<wsan_trace::TraceFile, CliError> {
     wsan_trace::TraceFile::open(path).map_err(|e| trace_error(path, e))
 }
 
-/// Reads and validates a trace file, keeping only the messages on topics `keep` accepts.
-pub fn load_trace_topics(
+/// Reads and validates a trace file, keeping only the messages on topics `keep` accepts (and
+/// the first and the last): the chunks of a trace wsan wrote are decompressed and checked on
+/// every core at once (the messages and the checks are the same at any thread count).
+pub fn load_trace_topics_parallel(
     path: &Path,
-    keep: impl Fn(wsan_trace::Topic) -> bool,
+    keep: impl Fn(wsan_trace::Topic) -> bool + Sync,
 ) -> Result<wsan_trace::Trace, CliError> {
-    wsan_trace::read_file_topics(path, keep).map_err(|e| trace_error(path, e))
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
+    wsan_trace::read_file_topics_parallel(path, keep, threads).map_err(|e| trace_error(path, e))
 }
 
 /// Writes an output file safely: to `path.partial`, synced, then renamed, so an interrupted

@@ -992,3 +992,43 @@ fn completions_and_the_manual_page_cover_every_command() {
         stderr(&o)
     );
 }
+
+/// A time window of `replay` prints exactly the lines of the whole timeline inside it (it
+/// reads only the chunks that overlap the window), then the summary.
+#[test]
+fn a_replay_window_is_the_timeline_cut_to_it() {
+    let trace = root().join("traces/savannah__seed7.mcap");
+    let whole = stdout(&wsan(&["replay", trace.to_str().expect("utf-8")]));
+    let time = |l: &str| -> Option<f64> {
+        l.trim_start()
+            .split(" s ")
+            .next()
+            .and_then(|t| t.trim().parse().ok())
+    };
+    for (from, to) in [("0", "5"), ("100.5", "300"), ("1199", "1200"), ("60", "60")] {
+        let o = wsan(&[
+            "replay",
+            trace.to_str().expect("utf-8"),
+            "--from",
+            from,
+            "--to",
+            to,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let (lo, hi): (f64, f64) = (from.parse().expect("f"), to.parse().expect("t"));
+        let want: Vec<&str> = whole
+            .lines()
+            .filter(|l| l.starts_with("  ") && time(l).is_some_and(|t| t >= lo && t <= hi))
+            .collect();
+        let text = stdout(&o);
+        let got: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("  ") && time(l).is_some())
+            .collect();
+        assert_eq!(got, want, "window {from}..{to}");
+        assert!(
+            text.contains("timeline of ")
+                && text.ends_with(whole.split("\n\n").last().expect("summary"))
+        );
+    }
+}

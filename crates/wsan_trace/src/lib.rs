@@ -35,7 +35,10 @@ pub mod verify;
 pub mod view;
 
 pub use format::{RunMeta, Topic, TraceMessage, FORMAT_VERSION, LOG_TIME_OFFSET_NS};
-pub use reader::{read, read_file, read_file_topics, read_topics, Trace, TraceFile};
+pub use reader::{
+    read, read_file, read_file_topics, read_file_topics_parallel, read_topics, Trace, TraceFile,
+    Window,
+};
 pub use recorder::{
     record_run, record_to_file, run_into, write_messages, McapSink, Recorder, Sink,
 };

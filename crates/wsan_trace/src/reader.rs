@@ -156,12 +156,24 @@ struct Index {
     data_end: u64,
     /// Channel id → topic.
     channels: BTreeMap<u16, Topic>,
-    /// `(start, length)` of every chunk, in file order.
-    chunks: Vec<(u64, u64)>,
+    /// Every chunk, in file order.
+    chunks: Vec<ChunkRef>,
     /// Messages, per the statistics.
     message_count: Option<u64>,
     /// `(offset, length)` of the `wsan.run` metadata record.
     run_record: Option<(u64, u64)>,
+}
+
+/// A chunk, as the summary section's chunk index gives it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct ChunkRef {
+    /// Where the chunk record starts.
+    start: u64,
+    /// Its length, opcode and length field included.
+    length: u64,
+    /// `log_time` of its first and last message.
+    first_log: u64,
+    last_log: u64,
 }
 
 /// A trace opened for reading.
@@ -170,6 +182,9 @@ pub struct TraceFile {
     len: u64,
     index: Index,
     meta: RunMeta,
+    /// Written by wsan itself (the header's library): every message is in a chunk, so the
+    /// chunk index covers them all.
+    own_writer: bool,
 }
 
 impl std::fmt::Debug for TraceFile {
@@ -201,6 +216,7 @@ impl TraceFile {
         }
         // A foreign MCAP file says so in its header, the record right after the magic.
         let mut head = [0u8; 9];
+        let mut own_writer = false;
         if src.read_exact(&mut head).is_ok() && head[0] == 0x01 {
             let n = u64::from_le_bytes(head[1..9].try_into().unwrap_or_default());
             if n <= 1 << 20 {
@@ -210,6 +226,7 @@ impl TraceFile {
                         if h.profile != PROFILE {
                             return Err(TraceError::NotWsan);
                         }
+                        own_writer = h.library.starts_with("wsan ");
                     }
                 }
             }
@@ -240,6 +257,7 @@ impl TraceFile {
             len,
             index,
             meta,
+            own_writer,
         })
     }
 
@@ -295,7 +313,7 @@ impl TraceFile {
     /// The last message of the trace (its run summary), from its last chunk alone, which is
     /// read and checked; without chunk indexes, the whole file is read.
     pub fn last_message(&mut self) -> Result<TraceMessage, TraceError> {
-        let Some(&(start, length)) = self.index.chunks.last() else {
+        let Some(&ChunkRef { start, length, .. }) = self.index.chunks.last() else {
             let mut last = None;
             for m in self.messages() {
                 last = Some(m?);
@@ -313,6 +331,139 @@ impl TraceFile {
             return Err(corrupt(start, "the last message is not /run/summary"));
         }
         Ok(last)
+    }
+
+    /// The first message of the trace (`/run/start`), from its first chunk alone; without
+    /// chunk indexes, from the start of the stream.
+    pub fn first_message(&mut self) -> Result<TraceMessage, TraceError> {
+        let first = match self.index.chunks.first() {
+            Some(&ChunkRef { start, length, .. }) if self.own_writer => {
+                let chunk = read_at(&mut *self.src, start, length)?;
+                let mut first = None;
+                for_each_in_chunk(&chunk, start, &self.index.channels, |m| {
+                    first.get_or_insert(m);
+                    Ok(())
+                })?;
+                first.ok_or_else(|| corrupt(start, "the first chunk holds no message"))?
+            }
+            _ => self
+                .messages()
+                .next()
+                .unwrap_or_else(|| Err(corrupt(self.len, "the trace holds no message")))?,
+        };
+        if first.topic != Topic::Start {
+            return Err(corrupt(0, "the first message is not /run/start"));
+        }
+        Ok(first)
+    }
+
+    /// The messages at `from_ns ..= to_ns` (virtual time; `None` is open), and perhaps some
+    /// around them, in file order: in a trace wsan wrote, only the chunks whose time range
+    /// overlaps the window are read (each checked against its CRC, and the order of time
+    /// across them); in another writer's file, every message is read as
+    /// [`messages`](Self::messages) does.
+    pub fn window(&mut self, from_ns: Option<u64>, to_ns: Option<u64>) -> Window<'_> {
+        let lo = from_ns.map_or(0, |t| t.saturating_add(LOG_TIME_OFFSET_NS));
+        let hi = to_ns.map_or(u64::MAX, |t| t.saturating_add(LOG_TIME_OFFSET_NS));
+        if !self.own_writer || self.index.chunks.is_empty() {
+            return Window {
+                inner: WindowInner::Stream(Box::new(self.messages())),
+                chunks_read: 0,
+            };
+        }
+        let chunks: Vec<ChunkRef> = self
+            .index
+            .chunks
+            .iter()
+            .filter(|c| c.last_log >= lo && c.first_log <= hi)
+            .copied()
+            .collect();
+        Window {
+            inner: WindowInner::Chunks {
+                src: &mut *self.src,
+                channels: &self.index.channels,
+                chunks: chunks.into_iter(),
+                pending: std::collections::VecDeque::new(),
+                last_time: None,
+                failed: false,
+            },
+            chunks_read: 0,
+        }
+    }
+
+    /// Chunks in the trace, per its chunk index.
+    pub fn chunk_count(&self) -> usize {
+        self.index.chunks.len()
+    }
+}
+
+/// The messages of a time window of a trace (see [`TraceFile::window`]).
+pub struct Window<'f> {
+    inner: WindowInner<'f>,
+    chunks_read: usize,
+}
+
+enum WindowInner<'f> {
+    Stream(Box<Messages<'f>>),
+    Chunks {
+        src: &'f mut (dyn Source + Send),
+        channels: &'f BTreeMap<u16, Topic>,
+        chunks: std::vec::IntoIter<ChunkRef>,
+        pending: std::collections::VecDeque<TraceMessage>,
+        last_time: Option<u64>,
+        failed: bool,
+    },
+}
+
+impl Window<'_> {
+    /// Chunks read so far (0 when the whole stream is read).
+    pub fn chunks_read(&self) -> usize {
+        self.chunks_read
+    }
+}
+
+impl Iterator for Window<'_> {
+    type Item = Result<TraceMessage, TraceError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        match &mut self.inner {
+            WindowInner::Stream(m) => m.next(),
+            WindowInner::Chunks {
+                src,
+                channels,
+                chunks,
+                pending,
+                last_time,
+                failed,
+            } => loop {
+                if *failed {
+                    return None;
+                }
+                if let Some(m) = pending.pop_front() {
+                    if last_time.is_some_and(|t| t > m.time_ns) {
+                        *failed = true;
+                        return Some(Err(corrupt(
+                            0,
+                            format!("message on {} goes back in time", m.topic.name()),
+                        )));
+                    }
+                    *last_time = Some(m.time_ns);
+                    return Some(Ok(m));
+                }
+                let c = chunks.next()?;
+                self.chunks_read += 1;
+                let read = read_at(&mut **src, c.start, c.length).and_then(|chunk| {
+                    for_each_in_chunk(&chunk, c.start, channels, |m| {
+                        pending.push_back(m);
+                        Ok(())
+                    })
+                });
+                if let Err(e) = read {
+                    *failed = true;
+                    return Some(Err(e));
+                }
+            },
+        }
     }
 }
 
@@ -413,7 +564,12 @@ fn read_index(src: &mut dyn Source, len: u64) -> Result<Index, TraceError> {
                     channel_topic(&c.topic, schemas.get(&c.schema_id), &c.message_encoding, at)?;
                 index.channels.insert(c.id, topic);
             }
-            Record::ChunkIndex(c) => index.chunks.push((c.chunk_start_offset, c.chunk_length)),
+            Record::ChunkIndex(c) => index.chunks.push(ChunkRef {
+                start: c.chunk_start_offset,
+                length: c.chunk_length,
+                first_log: c.message_start_time,
+                last_log: c.message_end_time,
+            }),
             Record::Statistics(s) => index.message_count = Some(s.message_count),
             Record::MetadataIndex(m) if m.name == RUN_METADATA => {
                 index.run_record = Some((m.offset, m.length))
@@ -505,6 +661,134 @@ fn for_each_in_chunk(
     channels: &BTreeMap<u16, Topic>,
     mut f: impl FnMut(TraceMessage) -> Result<(), TraceError>,
 ) -> Result<(), TraceError> {
+    each_in_chunk(record, at, channels, |topic, time_ns, data| {
+        f(TraceMessage {
+            topic,
+            time_ns,
+            data: data.to_vec(),
+        })
+    })
+}
+
+/// [`for_each_in_chunk`] with each message's data borrowed from the decompressed chunk, so
+/// a caller that keeps few messages copies only those. The chunk record is parsed here, in
+/// one pass and without the general reader's copies: its header, its records decompressed
+/// in one call (zstd, lz4 or none) and checked against the chunk's CRC when it has one,
+/// then each record by its opcode and length.
+fn each_in_chunk(
+    record: &[u8],
+    at: u64,
+    channels: &BTreeMap<u16, Topic>,
+    f: impl FnMut(Topic, u64, &[u8]) -> Result<(), TraceError>,
+) -> Result<(), TraceError> {
+    each_in_chunk_with(record, at, channels, &mut Vec::new(), f)
+}
+
+/// [`each_in_chunk`], decompressing into `scratch`, a buffer a reader reuses from chunk to
+/// chunk (so a thread holds one decompressed chunk, however many it reads).
+fn each_in_chunk_with(
+    record: &[u8],
+    at: u64,
+    channels: &BTreeMap<u16, Topic>,
+    scratch: &mut Vec<u8>,
+    mut f: impl FnMut(Topic, u64, &[u8]) -> Result<(), TraceError>,
+) -> Result<(), TraceError> {
+    let bad = |what: &str| corrupt(at, format!("chunk {what}"));
+    if record.first() != Some(&0x06) {
+        return Err(bad("record expected where the index points"));
+    }
+    let body_len = u64_at(record, 1).ok_or_else(|| bad("cut short"))? as usize;
+    let body = record
+        .get(9..)
+        .filter(|b| b.len() == body_len)
+        .ok_or_else(|| bad("length disagrees with the index"))?;
+    // message_start_time, message_end_time, uncompressed_size, uncompressed_crc.
+    let size = u64_at(body, 16).ok_or_else(|| bad("header cut short"))?;
+    let crc = u32_at(body, 24).ok_or_else(|| bad("header cut short"))?;
+    let name_len = u32_at(body, 28).ok_or_else(|| bad("header cut short"))? as usize;
+    let name = body
+        .get(32..32 + name_len)
+        .ok_or_else(|| bad("compression name cut short"))?;
+    let records_len = u64_at(body, 32 + name_len).ok_or_else(|| bad("header cut short"))?;
+    let data = body
+        .get(40 + name_len..)
+        .filter(|d| d.len() as u64 == records_len)
+        .ok_or_else(|| bad("records length disagrees with the record"))?;
+    if size > MAX_RECORD as u64 {
+        return Err(bad(&format!("of {size} bytes decompressed")));
+    }
+    scratch.clear();
+    let records: &[u8] = match name {
+        b"" => data,
+        b"zstd" => {
+            scratch.reserve(size as usize);
+            zstd::bulk::Decompressor::new()
+                .and_then(|mut d| d.decompress_to_buffer(data, scratch))
+                .map_err(|e| bad(&format!("does not decompress (zstd: {e})")))?;
+            scratch
+        }
+        b"lz4" => {
+            scratch.reserve(size as usize);
+            lz4::Decoder::new(data)
+                .and_then(|d| d.take(size + 1).read_to_end(scratch))
+                .map_err(|e| bad(&format!("does not decompress (lz4: {e})")))?;
+            scratch
+        }
+        other => {
+            return Err(bad(&format!(
+                "compressed with '{}', which wsan does not read",
+                wsan_model::text::excerpt(&String::from_utf8_lossy(other), 20)
+            )))
+        }
+    };
+    if records.len() as u64 != size {
+        return Err(bad("decompresses to another size than it says"));
+    }
+    if crc != 0 && crc32fast::hash(records) != crc {
+        return Err(bad("CRC mismatch"));
+    }
+    let mut p = 0usize;
+    while p < records.len() {
+        let (Some(&op), Some(n)) = (records.get(p), u64_at(records, p + 1)) else {
+            return Err(bad("holds a record cut short"));
+        };
+        let end = (p + 9)
+            .checked_add(n as usize)
+            .filter(|e| *e <= records.len())
+            .ok_or_else(|| bad("holds a record longer than itself"))?;
+        if op == 0x05 {
+            let r = &records[p + 9..end];
+            // channel_id u16, sequence u32, log_time u64, publish_time u64, data.
+            let (Some(id), Some(log_time)) = (
+                r.get(0..2).map(|b| u16::from_le_bytes([b[0], b[1]])),
+                u64_at(r, 6),
+            ) else {
+                return Err(bad("holds a message cut short"));
+            };
+            let data = r
+                .get(22..)
+                .ok_or_else(|| bad("holds a message cut short"))?;
+            let topic = *channels
+                .get(&id)
+                .ok_or_else(|| corrupt(at, format!("message on unknown channel {id}")))?;
+            let time_ns = log_time
+                .checked_sub(LOG_TIME_OFFSET_NS)
+                .ok_or_else(|| corrupt(at, "message log_time before the run's start"))?;
+            f(topic, time_ns, data)?;
+        }
+        p = end;
+    }
+    Ok(())
+}
+
+/// The general reader's way through one chunk: what [`each_in_chunk`] parses by hand.
+#[cfg(test)]
+fn each_in_chunk_linear(
+    record: &[u8],
+    at: u64,
+    channels: &BTreeMap<u16, Topic>,
+    mut f: impl FnMut(Topic, u64, &[u8]) -> Result<(), TraceError>,
+) -> Result<(), TraceError> {
     let opts = LinearReaderOptions::default()
         .with_skip_start_magic(true)
         .with_skip_end_magic(true)
@@ -537,11 +821,7 @@ fn for_each_in_chunk(
                         .log_time
                         .checked_sub(LOG_TIME_OFFSET_NS)
                         .ok_or_else(|| corrupt(at, "message log_time before the run's start"))?;
-                    f(TraceMessage {
-                        topic,
-                        time_ns,
-                        data: data.into_owned(),
-                    })?;
+                    f(topic, time_ns, &data)?;
                 }
             }
         }
@@ -735,6 +1015,229 @@ pub fn read_file_topics(path: &Path, keep: impl Fn(Topic) -> bool) -> Result<Tra
     keep_topics(TraceFile::open(path)?, keep, MAX_KEPT)
 }
 
+/// Reads a trace file as [`read_file_topics`] does, keeping the messages on topics `keep`
+/// accepts (and the first and the last), but decompresses and checks its chunks on
+/// `threads` threads at once when wsan wrote the file (every message is then in a chunk the
+/// index names). Each chunk's CRC, the data section's CRC, the order of time within and
+/// across chunks, the count the statistics give and the first and last messages are
+/// checked, as are the footer and the summary section when the file is opened; the records
+/// between chunks (message indexes) are covered by the data section's CRC but not parsed.
+/// Another writer's file is read as a stream.
+pub fn read_file_topics_parallel(
+    path: &Path,
+    keep: impl Fn(Topic) -> bool + Sync,
+    threads: usize,
+) -> Result<Trace, TraceError> {
+    let file = TraceFile::open(path)?;
+    if !file.own_writer || file.index.chunks.is_empty() || threads < 2 {
+        return keep_topics(file, keep, MAX_KEPT);
+    }
+    let chunks = &file.index.chunks;
+    for w in chunks.windows(2) {
+        if w[0].start + w[0].length > w[1].start {
+            return Err(corrupt(w[1].start, "chunks overlap in the chunk index"));
+        }
+    }
+    if chunks
+        .last()
+        .is_some_and(|c| c.start + c.length > file.index.data_end)
+    {
+        return Err(corrupt(
+            file.index.data_end,
+            "a chunk runs past the data section",
+        ));
+    }
+    /// What one chunk gave: its kept messages, its message count, its first and last
+    /// message's time and topic.
+    struct Part {
+        kept: Vec<TraceMessage>,
+        count: u64,
+        first: (u64, Topic),
+        last: (u64, Topic),
+        first_data: Vec<u8>,
+        last_data: Vec<u8>,
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let kept_bytes = std::sync::atomic::AtomicUsize::new(0);
+    let parts: Vec<std::sync::Mutex<Option<Result<Part, TraceError>>>> =
+        chunks.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let channels = &file.index.channels;
+    let keep = &keep;
+    let data_end = file.index.data_end;
+    let mut data_crc: Result<(), TraceError> = Ok(());
+    std::thread::scope(|s| {
+        // The data section's CRC, over every byte before the data end record (message
+        // indexes and all), read in order beside the chunk workers.
+        s.spawn(|| data_crc = check_data_crc(path, data_end));
+        for _ in 0..threads.min(chunks.len()) {
+            s.spawn(|| {
+                let mut src = match open_file(path) {
+                    Ok(f) => f,
+                    Err(e) => {
+                        if let Ok(mut p) = parts[0].lock() {
+                            *p = Some(Err(e));
+                        }
+                        return;
+                    }
+                };
+                let mut scratch = Vec::new();
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(c) = chunks.get(i) else { return };
+                    let part = read_at(&mut src, c.start, c.length).and_then(|chunk| {
+                        let mut part: Option<Part> = None;
+                        let scratch = &mut scratch;
+                        each_in_chunk_with(&chunk, c.start, channels, scratch, |topic, time_ns, data| {
+                            // The trace's first and last messages are kept whatever their
+                            // topic: only the first and the last chunk copy them.
+                            let p = part.get_or_insert_with(|| Part {
+                                kept: Vec::new(),
+                                count: 0,
+                                first: (time_ns, topic),
+                                last: (time_ns, topic),
+                                first_data: if i == 0 { data.to_vec() } else { Vec::new() },
+                                last_data: Vec::new(),
+                            });
+                            if p.last.0 > time_ns {
+                                return Err(corrupt(
+                                    c.start,
+                                    format!("message on {} goes back in time", topic.name()),
+                                ));
+                            }
+                            p.count += 1;
+                            p.last = (time_ns, topic);
+                            if i + 1 == chunks.len() {
+                                p.last_data.clear();
+                                p.last_data.extend_from_slice(data);
+                            }
+                            if keep(topic) {
+                                let n = kept_bytes
+                                    .fetch_add(data.len(), std::sync::atomic::Ordering::Relaxed);
+                                if n + data.len() > MAX_KEPT {
+                                    return Err(corrupt(
+                                        0,
+                                        format!(
+                                            "its messages on the topics asked for take more than {} MiB, more than is held in memory",
+                                            MAX_KEPT >> 20
+                                        ),
+                                    ));
+                                }
+                                p.kept.push(TraceMessage {
+                                    topic,
+                                    time_ns,
+                                    data: data.to_vec(),
+                                });
+                            }
+                            Ok(())
+                        })?;
+                        part.ok_or_else(|| corrupt(c.start, "a chunk holds no message"))
+                    });
+                    let failed = part.is_err();
+                    if let Ok(mut p) = parts[i].lock() {
+                        *p = Some(part);
+                    }
+                    if failed {
+                        next.store(chunks.len(), std::sync::atomic::Ordering::Relaxed);
+                        return;
+                    }
+                }
+            });
+        }
+    });
+    data_crc?;
+    let mut messages: Vec<TraceMessage> = Vec::new();
+    let mut count = 0u64;
+    let mut prev: Option<u64> = None;
+    let n = parts.len();
+    for (i, slot) in parts.into_iter().enumerate() {
+        let part = slot
+            .into_inner()
+            .ok()
+            .flatten()
+            .unwrap_or_else(|| Err(corrupt(chunks[i].start, "a chunk was not read")))?;
+        if prev.is_some_and(|t| t > part.first.0) {
+            return Err(corrupt(
+                chunks[i].start,
+                format!("message on {} goes back in time", part.first.1.name()),
+            ));
+        }
+        if i == 0 {
+            if part.first.1 != Topic::Start {
+                return Err(corrupt(
+                    chunks[0].start,
+                    "the first message is not /run/start",
+                ));
+            }
+            if !keep(Topic::Start) {
+                messages.push(TraceMessage {
+                    topic: Topic::Start,
+                    time_ns: part.first.0,
+                    data: part.first_data.clone(),
+                });
+            }
+        }
+        prev = Some(part.last.0);
+        count += part.count;
+        messages.extend(part.kept);
+        if i + 1 == n {
+            if part.last.1 != Topic::Summary {
+                return Err(corrupt(
+                    file.index.data_end,
+                    "the last message is not /run/summary",
+                ));
+            }
+            if !keep(Topic::Summary) {
+                messages.push(TraceMessage {
+                    topic: Topic::Summary,
+                    time_ns: part.last.0,
+                    data: part.last_data,
+                });
+            }
+        }
+    }
+    if file.index.message_count.is_some_and(|c| c != count) {
+        return Err(corrupt(
+            file.index.data_end,
+            "statistics disagree with the messages in the file",
+        ));
+    }
+    Ok(Trace {
+        meta: file.meta,
+        messages,
+    })
+}
+
+/// Checks the CRC the data end record at `data_end` holds (zero: not computed) against the
+/// file's bytes before it.
+fn check_data_crc(path: &Path, data_end: u64) -> Result<(), TraceError> {
+    let mut f = open_file(path)?;
+    let end = read_exact_at(&mut f, data_end, 13)?;
+    let stored = u32_at(&end, 9).unwrap_or(0);
+    if stored == 0 {
+        return Ok(());
+    }
+    f.seek(SeekFrom::Start(0))
+        .map_err(|_| corrupt(0, "the file ends early"))?;
+    let mut h = crc32fast::Hasher::new();
+    let mut buf = vec![0u8; 1 << 20];
+    let mut left = data_end;
+    while left > 0 {
+        let n = buf.len().min(left as usize);
+        f.read_exact(&mut buf[..n])
+            .map_err(|_| corrupt(data_end - left, "the file ends early"))?;
+        h.update(&buf[..n]);
+        left -= n as u64;
+    }
+    let computed = h.finalize();
+    if computed != stored {
+        return Err(corrupt(
+            data_end,
+            format!("data section CRC mismatch (stored {stored:#010x}, computed {computed:#010x})"),
+        ));
+    }
+    Ok(())
+}
+
 /// Reads and validates a trace file, keeping every message.
 pub fn read_file(path: &Path) -> Result<Trace, TraceError> {
     read_file_topics(path, |_| true)
@@ -828,4 +1331,70 @@ fn parse_meta(mut m: BTreeMap<String, String>) -> Result<RunMeta, TraceError> {
         wsan_version,
         format_version,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Seen = Vec<(Topic, u64, Vec<u8>)>;
+
+    fn both(
+        record: &[u8],
+        channels: &BTreeMap<u16, Topic>,
+    ) -> (Result<Seen, ()>, Result<Seen, ()>) {
+        let run = |linear: bool| {
+            let mut seen = Vec::new();
+            let push = |t: Topic, ns: u64, d: &[u8]| {
+                seen.push((t, ns, d.to_vec()));
+                Ok(())
+            };
+            let r = if linear {
+                each_in_chunk_linear(record, 0, channels, push)
+            } else {
+                each_in_chunk(record, 0, channels, push)
+            };
+            r.map(|()| seen).map_err(|_| ())
+        };
+        (run(false), run(true))
+    }
+
+    /// The hand-parsed chunk gives exactly what the general MCAP reader gives, for every
+    /// chunk of traces in zstd, lz4 and uncompressed chunks; and every byte flipped in a
+    /// chunk with a CRC is refused by both (or, in the compressed size field alone, gives
+    /// the same messages).
+    #[test]
+    fn chunks_parse_as_the_general_reader_parses_them() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        for f in [
+            "traces/paper-20x20__seed42.mcap",
+            "tests/data/foreign/paper-20x20__seed42.lz4.mcap",
+            "tests/data/foreign/paper-20x20__seed42.uncompressed.mcap",
+        ] {
+            let mut file = TraceFile::open(&root.join(f)).expect("opens");
+            assert!(!file.index.chunks.is_empty(), "{f}: chunks");
+            for (k, c) in file.index.chunks.clone().iter().enumerate() {
+                let record = read_at(&mut *file.src, c.start, c.length).expect("chunk");
+                let (ours, theirs) = both(&record, &file.index.channels);
+                let ours = ours.expect("valid");
+                assert!(!ours.is_empty());
+                assert!(Ok(&ours) == theirs.as_ref(), "{f}: chunk {k} differs");
+                if k > 0 {
+                    continue;
+                }
+                for at in (9..record.len()).step_by(97) {
+                    let mut flipped = record.clone();
+                    flipped[at] ^= 0x10;
+                    let (ours, theirs) = both(&flipped, &file.index.channels);
+                    if let Ok(o) = &ours {
+                        assert!(o == &theirs.clone().unwrap_or_default() || theirs.is_err());
+                        assert!(
+                            o == &both(&record, &file.index.channels).0.expect("valid"),
+                            "{f}: byte {at} flipped gave other messages"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -221,20 +221,25 @@ pub fn timeline(trace: &Trace, filter: &Filter) -> Result<Vec<String>, TraceErro
 pub fn each_line(
     messages: impl Iterator<Item = Result<TraceMessage, TraceError>>,
     filter: &Filter,
+    f: impl FnMut(String),
+) -> Result<(), TraceError> {
+    each_line_from(None, messages, filter, f)
+}
+
+/// [`each_line`] over messages that need not start at `/run/start` (a time window), the
+/// nodes named by `layout` (from the trace's first message).
+pub fn each_line_from(
+    mut layout: Option<Layout>,
+    messages: impl Iterator<Item = Result<TraceMessage, TraceError>>,
+    filter: &Filter,
     mut f: impl FnMut(String),
 ) -> Result<(), TraceError> {
-    let mut layout: Option<Layout> = None;
     for m in messages {
         let m = m?;
         let l = match layout {
             Some(l) => l,
             None => {
-                let s: RunStart = parse(&m)?;
-                let l = Layout {
-                    rows: s.rows,
-                    cols: s.cols,
-                    actors: s.actors.len() as u32,
-                };
+                let l = layout_of(&m)?;
                 layout = Some(l);
                 l
             }
@@ -249,6 +254,16 @@ pub fn each_line(
         }
     }
     Ok(())
+}
+
+/// The node layout a `/run/start` message gives.
+pub fn layout_of(start: &TraceMessage) -> Result<Layout, TraceError> {
+    let s: RunStart = parse(start)?;
+    Ok(Layout {
+        rows: s.rows,
+        cols: s.cols,
+        actors: s.actors.len() as u32,
+    })
 }
 
 /// The stored summary, parsed.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use wsan_view::{render, Format, RenderOptions};
 
-use crate::input::{input, load_trace_topics, seconds, shown, write_file, CliError};
+use crate::input::{input, load_trace_topics_parallel, seconds, shown, write_file, CliError};
 use crate::report::view_error;
 use crate::Ctx;
 
@@ -59,7 +59,7 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         max_frames: Some(a.max_frames),
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
-    let trace = load_trace_topics(&a.trace, wsan_view::story::needs)?;
+    let trace = load_trace_topics_parallel(&a.trace, wsan_view::story::needs)?;
     let pic = render(&trace, format, &opts).map_err(|e| {
         input(format_args!(
             "{} (rendering trace '{}')",

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use wsan_model::text::oneline;
-use wsan_trace::replay::{each_line, known_topic_filter, Filter};
+use wsan_trace::replay::{each_line_from, known_topic_filter, Filter};
 
 use crate::input::{input, open_trace, seconds, shown, trace_error, CliError};
 use crate::{report, Ctx};
@@ -70,8 +70,14 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             .scenario()
             .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;
         if !a.summary_only {
-            // Every message is checked before a line is printed, then read again to print.
-            file.check().map_err(where_)?;
+            // Every message is checked before a line is printed, then read again to print;
+            // a time window reads (and checks) only the chunks that overlap it.
+            let windowed = filter.from_ns.is_some() || filter.to_ns.is_some();
+            if !windowed {
+                file.check().map_err(where_)?;
+            }
+            let first = file.first_message().map_err(where_)?;
+            let layout = wsan_trace::replay::layout_of(&first).map_err(where_)?;
             text.push_str(&format!(
                 "timeline of {} (seed {}, wsan {}):\n",
                 oneline(&meta.scenario_path),
@@ -83,7 +89,12 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
                 .map_err(|e| input(format_args!("cannot print the replay: {e}")))?;
             text.clear();
             let mut failed = None;
-            each_line(file.messages(), &filter, |l| {
+            let messages: Box<dyn Iterator<Item = _>> = if windowed {
+                Box::new(file.window(filter.from_ns, filter.to_ns))
+            } else {
+                Box::new(file.messages())
+            };
+            each_line_from(Some(layout), messages, &filter, |l| {
                 if failed.is_none() {
                     if let Err(e) = writeln!(out, "{}", oneline(&l)) {
                         failed = Some(e);

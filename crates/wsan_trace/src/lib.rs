@@ -65,6 +65,13 @@ pub enum TraceError {
         /// What is wrong.
         reason: String,
     },
+    /// A valid trace whose messages on the topics a tool keeps would not fit the memory it
+    /// may hold them in.
+    #[error("the messages this command keeps take more than {limit_mib} MiB, more than it holds in memory")]
+    TooMuchToKeep {
+        /// The limit, MiB.
+        limit_mib: usize,
+    },
     /// A valid MCAP file that is not a wsan trace.
     #[error("not a wsan trace: an MCAP file without the 'wsan.run' metadata record")]
     NotWsan,

@@ -1087,49 +1087,53 @@ pub fn read_file_topics_parallel(
                     let part = read_at(&mut src, c.start, c.length).and_then(|chunk| {
                         let mut part: Option<Part> = None;
                         let scratch = &mut scratch;
-                        each_in_chunk_with(&chunk, c.start, channels, scratch, |topic, time_ns, data| {
-                            // The trace's first and last messages are kept whatever their
-                            // topic: only the first and the last chunk copy them.
-                            let p = part.get_or_insert_with(|| Part {
-                                kept: Vec::new(),
-                                count: 0,
-                                first: (time_ns, topic),
-                                last: (time_ns, topic),
-                                first_data: if i == 0 { data.to_vec() } else { Vec::new() },
-                                last_data: Vec::new(),
-                            });
-                            if p.last.0 > time_ns {
-                                return Err(corrupt(
-                                    c.start,
-                                    format!("message on {} goes back in time", topic.name()),
-                                ));
-                            }
-                            p.count += 1;
-                            p.last = (time_ns, topic);
-                            if i + 1 == chunks.len() {
-                                p.last_data.clear();
-                                p.last_data.extend_from_slice(data);
-                            }
-                            if keep(topic) {
-                                let n = kept_bytes
-                                    .fetch_add(data.len(), std::sync::atomic::Ordering::Relaxed);
-                                if n + data.len() > MAX_KEPT {
+                        each_in_chunk_with(
+                            &chunk,
+                            c.start,
+                            channels,
+                            scratch,
+                            |topic, time_ns, data| {
+                                // The trace's first and last messages are kept whatever their
+                                // topic: only the first and the last chunk copy them.
+                                let p = part.get_or_insert_with(|| Part {
+                                    kept: Vec::new(),
+                                    count: 0,
+                                    first: (time_ns, topic),
+                                    last: (time_ns, topic),
+                                    first_data: if i == 0 { data.to_vec() } else { Vec::new() },
+                                    last_data: Vec::new(),
+                                });
+                                if p.last.0 > time_ns {
                                     return Err(corrupt(
-                                        0,
-                                        format!(
-                                            "its messages on the topics asked for take more than {} MiB, more than is held in memory",
-                                            MAX_KEPT >> 20
-                                        ),
+                                        c.start,
+                                        format!("message on {} goes back in time", topic.name()),
                                     ));
                                 }
-                                p.kept.push(TraceMessage {
-                                    topic,
-                                    time_ns,
-                                    data: data.to_vec(),
-                                });
-                            }
-                            Ok(())
-                        })?;
+                                p.count += 1;
+                                p.last = (time_ns, topic);
+                                if i + 1 == chunks.len() {
+                                    p.last_data.clear();
+                                    p.last_data.extend_from_slice(data);
+                                }
+                                if keep(topic) {
+                                    let n = kept_bytes.fetch_add(
+                                        data.len(),
+                                        std::sync::atomic::Ordering::Relaxed,
+                                    );
+                                    if n + data.len() > MAX_KEPT {
+                                        return Err(TraceError::TooMuchToKeep {
+                                            limit_mib: MAX_KEPT >> 20,
+                                        });
+                                    }
+                                    p.kept.push(TraceMessage {
+                                        topic,
+                                        time_ns,
+                                        data: data.to_vec(),
+                                    });
+                                }
+                                Ok(())
+                            },
+                        )?;
                         part.ok_or_else(|| corrupt(c.start, "a chunk holds no message"))
                     });
                     let failed = part.is_err();
@@ -1256,13 +1260,9 @@ fn keep_topics(
         if keep(m.topic) || messages.is_empty() {
             kept = kept.saturating_add(m.data.len());
             if kept > max_bytes {
-                return Err(corrupt(
-                    0,
-                    format!(
-                        "its messages on the topics asked for take more than {} MiB, more than is held in memory",
-                        max_bytes >> 20
-                    ),
-                ));
+                return Err(TraceError::TooMuchToKeep {
+                    limit_mib: max_bytes >> 20,
+                });
             }
             messages.push(m);
             tail = None;

@@ -620,7 +620,8 @@ mod tests {
     /// and a second invocation resumes it to the same results as one that never stopped.
     #[test]
     fn a_stopped_batch_resumes_to_the_same_results() {
-        let sweep = sweep(400);
+        // Enough runs that the first request to stop (after 20 ms) finds most still to do.
+        let sweep = sweep(5000);
         let opts = BatchOptions {
             jobs: 2,
             shard: None,
@@ -631,7 +632,7 @@ mod tests {
         let Err(BatchError::Interrupted { done, total }) = stopped else {
             panic!("expected an interruption, got {stopped:?}");
         };
-        assert_eq!(total, 400);
+        assert_eq!(total, 5000);
         assert!(done < total, "{done} of {total}");
         assert!(
             !dir.path().join("runs.csv").exists(),
@@ -642,7 +643,7 @@ mod tests {
             fn update(&self, _: usize, _: usize, _: usize) {}
         }
         let (now, before) = run_batch(&sweep, dir.path(), &opts, &Never).expect("resume");
-        assert_eq!((now, before), (400 - done, done));
+        assert_eq!((now, before), (5000 - done, done));
         let whole = tempfile::tempdir().expect("tmp");
         run_batch(&sweep, whole.path(), &opts, &Never).expect("whole");
         let read = |d: &Path| std::fs::read(d.join("runs.csv")).expect("runs.csv");

@@ -164,8 +164,8 @@ def read_trace(
     time; ``topics`` keeps only those (``["/actors/move", "/fire/ignition"]``).
 
     Every check ``wsan replay`` makes is made on the way: a corrupt, truncated or foreign
-    file raises ``TraceError`` (at once if its footer or metadata is wrong, else when the
-    reading reaches the damage).
+    file raises ``TraceError`` (at the first message asked for if its footer or metadata is
+    wrong, else when the reading reaches the damage).
     """
     reader = TraceReader(os.fspath(path), None if topics is None else list(topics))
     try:

@@ -1,0 +1,73 @@
+//! Calls for other front ends (the Python package) that have no command line to go with.
+//! Errors are the command line's one line, without its `wsan: error: ` prefix.
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use wsan_model::text::oneline;
+
+use crate::{input, Ctx};
+
+/// Runs scenario text as `wsan run --json` runs a file and returns that JSON object:
+/// `name` is what messages call the text, the files it names are read relative to
+/// `dir`; the budget is the command line's default.
+pub fn run_json(
+    text: &str,
+    name: &str,
+    dir: &Path,
+    seed: Option<u64>,
+    trace: Option<&Path>,
+) -> Result<String, String> {
+    let mut sink = std::io::sink();
+    let stop = AtomicBool::new(false);
+    let budget = input::budget(None, None).map_err(|e| oneline(&e.to_string()))?;
+    let mut ctx = Ctx {
+        out: &mut sink,
+        budget,
+        stop: &stop,
+    };
+    crate::cmd::run::json_from_text(text, name, dir, seed, trace, &mut ctx)
+        .map_err(|e| oneline(&e.to_string()))
+}
+
+/// A trace error about `path` in the command line's words.
+pub fn trace_error(path: &Path, e: wsan_trace::TraceError) -> String {
+    oneline(&input::trace_error(path, e).to_string())
+}
+
+/// A JSON object as TOML text (a scenario given as data rather than as a file): a JSON
+/// `null`, which TOML cannot hold, is refused with the key it is at.
+pub fn toml_from_json(json: &str) -> Result<String, String> {
+    let value: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| format!("not a JSON object: {e}"))?;
+    fn find_null(v: &serde_json::Value, at: &str) -> Option<String> {
+        match v {
+            serde_json::Value::Null => Some(at.to_string()),
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| find_null(x, &format!("{at}[{i}]"))),
+            serde_json::Value::Object(o) => o.iter().find_map(|(k, x)| {
+                find_null(
+                    x,
+                    &if at.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{at}.{k}")
+                    },
+                )
+            }),
+            _ => None,
+        }
+    }
+    if !value.is_object() {
+        return Err("a scenario must be a table of keys (a dict)".into());
+    }
+    if let Some(at) = find_null(&value, "") {
+        return Err(format!(
+            "key '{}' is None, which a scenario cannot hold (leave the key out for its default)",
+            oneline(&at)
+        ));
+    }
+    toml::to_string(&value).map_err(|e| oneline(&format!("cannot write it as TOML: {e}")))
+}

@@ -177,15 +177,7 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                         // A new alarm came in on the way home: go there from here.
                         Doing::Idle
                     } else {
-                        let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next + 1]);
-                        a.heading = Some(dir);
-                        io.timer(dt);
-                        Doing::Moving {
-                            goal,
-                            target,
-                            path,
-                            next: next + 1,
-                        }
+                        step_towards(a, io, goal, target, path, next + 1)
                     }
                 } else {
                     arrive(a, io, goal, target)
@@ -288,13 +280,26 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
     if path.len() == 1 {
         return arrive(a, io, goal, target);
     }
-    let (dt, dir) = step_time(&a.cfg, a.heading, pos, path[1]);
+    step_towards(a, io, goal, target, path, 1)
+}
+
+/// Starts the step from where the actor stands to `path[next]`: turns it, sets the timer
+/// for the step's time, and says it is moving.
+fn step_towards(
+    a: &mut ActorState,
+    io: &mut ActorIo<'_, '_>,
+    goal: Goal,
+    target: Cell,
+    path: Vec<Cell>,
+    next: usize,
+) -> Doing {
+    let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next]);
     a.heading = Some(dir);
     io.timer(dt);
     Doing::Moving {
         goal,
         target,
         path,
-        next: 1,
+        next,
     }
 }

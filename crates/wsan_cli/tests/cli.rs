@@ -6,7 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{files, root, stderr, stdout, traced_paper, wsan};
+use common::{files, root, stderr, stdout, traced_paper, write_trace, wsan};
 
 fn configs() -> Vec<PathBuf> {
     files("configs", "toml")
@@ -464,11 +464,7 @@ fn verify_exits_1_naming_the_first_difference() {
         ..trace.meta.clone()
     };
     let tampered = dir.path().join("tampered.mcap");
-    let bytes =
-        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
-            .expect("writes")
-            .into_inner();
-    std::fs::write(&tampered, bytes).expect("write");
+    write_trace(&tampered, &meta, &trace.messages);
     let o = wsan(&[
         "verify",
         out.to_str().expect("utf-8"),

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{root, stderr, stdout, wsan};
+use common::{root, stderr, stdout, write_trace, wsan};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -570,11 +570,7 @@ fn strings_from_a_trace_are_escaped_and_paths_are_not_stored() {
         ..trace.meta.clone()
     };
     let evil = dir.path().join("evil.mcap");
-    let bytes =
-        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
-            .expect("writes")
-            .into_inner();
-    std::fs::write(&evil, bytes).expect("write");
+    write_trace(&evil, &meta, &trace.messages);
     let o = wsan(&["replay", s(&evil)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
@@ -810,11 +806,7 @@ fn verify_holds_a_stored_scenario_to_the_budget() {
         ..trace.meta.clone()
     };
     let t = dir.path().join("huge.mcap");
-    let bytes =
-        wsan_trace::write_messages(&meta, &trace.messages, std::io::Cursor::new(Vec::new()))
-            .expect("writes")
-            .into_inner();
-    std::fs::write(&t, bytes).expect("write");
+    write_trace(&t, &meta, &trace.messages);
     refused(
         &["verify", s(&t)],
         &[

@@ -272,6 +272,18 @@ fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
     d
 }
 
+/// The SVG path of a legend swatch's line: across the swatch at `(sx, sy)` of side `s`,
+/// through its middle.
+fn legend_stroke(sx: f64, sy: f64, s: f64) -> String {
+    format!(
+        "M{} {}L{} {}",
+        num(sx),
+        num(sy + s / 2.0),
+        num(sx + s),
+        num(sy + s / 2.0)
+    )
+}
+
 fn path_line(out: &mut String, d: &str, width: f64, dashed: bool, colour: [u8; 4]) {
     if d.is_empty() {
         return;
@@ -473,13 +485,7 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
             ),
             Key::Actor => actor_oval(out, sx + s / 2.0, sy + s / 2.0, s * 0.5, s * 0.36),
             Key::Path | Key::Planned => {
-                let d = format!(
-                    "M{} {}L{} {}",
-                    num(sx),
-                    num(sy + s / 2.0),
-                    num(sx + s),
-                    num(sy + s / 2.0)
-                );
+                let d = legend_stroke(sx, sy, s);
                 let w = (s * 0.22).max(2.0);
                 match key {
                     Key::Path => path_line(out, &d, w, false, colour::PATH),
@@ -487,13 +493,7 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 }
             }
             Key::ActorPath(a) => {
-                let d = format!(
-                    "M{} {}L{} {}",
-                    num(sx),
-                    num(sy + s / 2.0),
-                    num(sx + s),
-                    num(sy + s / 2.0)
-                );
+                let d = legend_stroke(sx, sy, s);
                 path_line(out, &d, (s * 0.22).max(2.0), false, colour::path(*a));
             }
             Key::Dead => {

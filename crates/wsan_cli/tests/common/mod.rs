@@ -51,3 +51,11 @@ pub fn traced_paper(dir: &Path, name: &str) -> PathBuf {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     out
 }
+
+/// Writes `messages` as a trace with `meta` (a recording with its metadata edited).
+pub fn write_trace(path: &Path, meta: &wsan_trace::RunMeta, messages: &[wsan_trace::TraceMessage]) {
+    let bytes = wsan_trace::write_messages(meta, messages, std::io::Cursor::new(Vec::new()))
+        .expect("writes")
+        .into_inner();
+    std::fs::write(path, bytes).expect("write");
+}

@@ -84,7 +84,11 @@ fn the_summary_is_the_same_from_batched_and_single_deliveries() {
         let mut single = OneByOne(wsan_kernel::SummaryObserver::new(&scn));
         wsan_kernel::run(&scn, &mut single).expect("runtime starts");
         let single = single.0.finish();
-        assert!(single.messages.delivered > 0, "{}", p.display());
+        assert!(
+            single.messages.delivered > 0 || scn.fire.ignitions.is_empty(),
+            "{}",
+            p.display()
+        );
         assert_eq!(
             wsan_tests::run_summary(&scn, scn.seed),
             single,

@@ -2,6 +2,7 @@
 
 mod config_files;
 mod determinism;
+mod energy;
 mod extremes;
 mod fire;
 mod golden;

@@ -98,6 +98,8 @@ pub enum Owned {
         /// Reached.
         reached: bool,
     },
+    /// An energy frame's levels.
+    EnergyFrame(Vec<u8>),
 }
 
 impl Observer for Events {
@@ -110,7 +112,12 @@ impl Observer for Events {
             },
             Event::Ignition { cell } => Owned::Plain(Event::Ignition { cell: *cell }),
             Event::BurnOut { cell } => Owned::Plain(Event::BurnOut { cell: *cell }),
-            Event::SensorDied { cell } => Owned::Plain(Event::SensorDied { cell: *cell }),
+            Event::SensorDied { cell, cause } => Owned::Plain(Event::SensorDied {
+                cell: *cell,
+                cause: *cause,
+            }),
+            Event::CornerDied { corner } => Owned::Plain(Event::CornerDied { corner: *corner }),
+            Event::EnergyFrame { levels } => Owned::EnergyFrame(levels.to_vec()),
             Event::Detection { cell, raised } => Owned::Plain(Event::Detection {
                 cell: *cell,
                 raised: *raised,
@@ -169,9 +176,13 @@ impl Observer for Events {
             Event::Finished {
                 isolated_corners,
                 cut_short,
+                stopped_by,
+                energy,
             } => Owned::Plain(Event::Finished {
                 isolated_corners: isolated_corners.clone(),
                 cut_short: *cut_short,
+                stopped_by: *stopped_by,
+                energy: energy.clone(),
             }),
         };
         self.0.push((t, o));

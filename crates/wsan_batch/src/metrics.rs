@@ -39,6 +39,26 @@ pub struct Metrics {
     pub burned_cells: u64,
     /// Area of the burned bounding box, cells.
     pub burned_extent_cells: u64,
+    /// When the first sensor died, seconds from the start (energy account only).
+    pub first_death_s: Option<f64>,
+    /// When half the sensors were dead, seconds (energy account only).
+    pub half_dead_s: Option<f64>,
+    /// When the network was first partitioned, seconds (energy account only).
+    pub partitioned_s: Option<f64>,
+    /// Joules spent by every battery-powered node.
+    pub energy_spent_j: Option<f64>,
+    /// Least remaining battery of a sensor at the end, joules.
+    pub remaining_min_j: Option<f64>,
+    /// Mean remaining battery of the sensors at the end, joules.
+    pub remaining_mean_j: Option<f64>,
+    /// Sensors dead of their battery.
+    pub dead_battery: Option<u64>,
+    /// Status reports made.
+    pub reports_sent: Option<u64>,
+    /// Status reports that reached a corner node.
+    pub reports_delivered: Option<u64>,
+    /// Status reports lost on a hop or unreachable.
+    pub reports_lost: Option<u64>,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -78,7 +98,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 14] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 24] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -158,10 +178,70 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 14] = [
         Some("cells"),
         "area of the bounding box of the burned cells",
     ),
+    (
+        "first_death_s",
+        Kind::Float,
+        Some("s"),
+        "when the first sensor died, of any cause (runs with an energy account)",
+    ),
+    (
+        "half_dead_s",
+        Kind::Float,
+        Some("s"),
+        "when half the sensors were dead (runs with an energy account)",
+    ),
+    (
+        "partitioned_s",
+        Kind::Float,
+        Some("s"),
+        "when some live sensor could first reach no live corner node (runs with an energy account)",
+    ),
+    (
+        "energy_spent_j",
+        Kind::Float,
+        Some("J"),
+        "joules spent by every battery-powered node",
+    ),
+    (
+        "remaining_min_j",
+        Kind::Float,
+        Some("J"),
+        "least remaining battery of a sensor at the end",
+    ),
+    (
+        "remaining_mean_j",
+        Kind::Float,
+        Some("J"),
+        "mean remaining battery of the sensors at the end",
+    ),
+    (
+        "dead_battery",
+        Kind::Int,
+        Some("sensors"),
+        "sensors dead of their battery",
+    ),
+    (
+        "reports_sent",
+        Kind::Int,
+        Some("reports"),
+        "status reports made",
+    ),
+    (
+        "reports_delivered",
+        Kind::Int,
+        Some("reports"),
+        "status reports that reached a corner node",
+    ),
+    (
+        "reports_lost",
+        Kind::Int,
+        Some("reports"),
+        "status reports lost on a hop or that could get no nearer their corner",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 14] {
+pub fn values(m: &Metrics) -> [Option<f64>; 24] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -178,6 +258,16 @@ pub fn values(m: &Metrics) -> [Option<f64>; 14] {
         m.return_s,
         u(m.burned_cells),
         u(m.burned_extent_cells),
+        m.first_death_s,
+        m.half_dead_s,
+        m.partitioned_s,
+        m.energy_spent_j,
+        m.remaining_min_j,
+        m.remaining_mean_j,
+        m.dead_battery.map(|x| x as f64),
+        m.reports_sent.map(|x| x as f64),
+        m.reports_delivered.map(|x| x as f64),
+        m.reports_lost.map(|x| x as f64),
     ]
 }
 
@@ -257,6 +347,23 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         burned_extent_cells: s.fire.extent.map_or(0, |e| {
             u64::from(e.max_row - e.min_row + 1) * u64::from(e.max_col - e.min_col + 1)
         }),
+        first_death_s: s.energy.as_ref().and_then(|e| e.first_death_ns).map(secs),
+        half_dead_s: s.energy.as_ref().and_then(|e| e.half_dead_ns).map(secs),
+        partitioned_s: s.energy.as_ref().and_then(|e| e.partitioned_ns).map(secs),
+        energy_spent_j: s.energy.as_ref().map(|e| e.spent_j.total),
+        remaining_min_j: s.energy.as_ref().and_then(|e| e.remaining_j).map(|r| r.min),
+        remaining_mean_j: s
+            .energy
+            .as_ref()
+            .and_then(|e| e.remaining_j)
+            .map(|r| r.mean),
+        dead_battery: s.energy.as_ref().map(|e| e.dead.battery),
+        reports_sent: s.energy.as_ref().map(|e| e.reports.sent),
+        reports_delivered: s.energy.as_ref().map(|e| e.reports.delivered),
+        reports_lost: s
+            .energy
+            .as_ref()
+            .map(|e| e.reports.lost + e.reports.unreachable),
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::Serialize;
 use wsan_model::stats::{stat, Stat};
 
-use crate::metrics::{values, Column, Kind, NUMERIC};
+use crate::metrics::{self, values, Column, Kind, NUMERIC};
 use crate::{write_atomic, BatchError, RunResult, Sweep};
 
 /// A number as a `runs.csv` cell of a float column: always with a decimal point or an
@@ -184,7 +184,8 @@ pub fn write(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<(), Bat
             j += 1;
         }
         let runs = &results[i..j];
-        let per: Vec<[Option<f64>; 14]> = runs.iter().map(|r| values(&r.metrics)).collect();
+        let per: Vec<[Option<f64>; metrics::NUMERIC.len()]> =
+            runs.iter().map(|r| values(&r.metrics)).collect();
         let mut metrics = BTreeMap::new();
         let mut rows: Vec<(&str, Option<Stat>)> = Vec::new();
         for (k, (name, ..)) in NUMERIC.iter().enumerate() {

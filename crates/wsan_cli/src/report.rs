@@ -321,6 +321,7 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             secs(*every_ns),
             secs(*end_ns)
         ),
+        E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
         E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),
         E::FrameTooShort { delay_ms, speedup } => format!(
             "each frame would show for {delay_ms:.1} ms at --speedup {speedup} (expected at least 20 ms, the shortest delay GIF viewers honour); lower --speedup or raise --every"

@@ -899,7 +899,19 @@ fn foreign_traces_are_still_checked() {
             let o = wsan(&["verify", s(&p)]);
             assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
         } else {
-            flipped[bytes.len() / 2] ^= 0x55;
+            // A byte inside a chunk's records (for the uncompressed form, inside a message;
+            // message index records carry no CRC and name only offsets).
+            let at = if form == "uncompressed" {
+                bytes.len() / 2
+                    - bytes[..bytes.len() / 2]
+                        .windows(8)
+                        .rev()
+                        .position(|w| w == b"\"cell\":[")
+                        .expect("a cell in the first half")
+            } else {
+                bytes.len() / 2
+            };
+            flipped[at] ^= 0x55;
             std::fs::write(&p, &flipped).expect("write");
             refused(&["verify", s(&p)], &[s(&p)]);
         }

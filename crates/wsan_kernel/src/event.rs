@@ -5,8 +5,11 @@
 //! scheduled, then, node by node in id order, the deliveries to that node (sorted by sender)
 //! followed by what the node did.
 
-use wsan_model::{Cell, SimTime};
+use wsan_model::{Cell, SimTime, StopWhen};
 use wsan_plan::Plan;
+pub use wsan_world::Cause;
+
+use crate::account::EnergySummary;
 
 pub use crate::mail::NodeId;
 use crate::mail::{Mail, MailKind};
@@ -46,10 +49,25 @@ pub enum Event<'a> {
         /// The cell.
         cell: Cell,
     },
-    /// The sensor of a burning cell died.
+    /// A sensor died: its burning cell, or its battery.
     SensorDied {
         /// Its cell.
         cell: Cell,
+        /// Why.
+        cause: Cause,
+    },
+    /// A battery-powered corner node's battery ran out.
+    CornerDied {
+        /// Which corner.
+        corner: Corner,
+    },
+    /// Every sensor's remaining battery, as a fraction of its own at the start in 255ths
+    /// (row-major), at a view frame's instant. Sent only to observers that ask for frames
+    /// ([`Observer::energy_frames`]); it does not count as an event of the run (the run's end
+    /// is its last other event).
+    EnergyFrame {
+        /// One level per sensor, 0 (empty) to 255 (full).
+        levels: &'a [u8],
     },
     /// A sensor detected fire in its cell.
     Detection {
@@ -148,6 +166,10 @@ pub enum Event<'a> {
         isolated_corners: Vec<Corner>,
         /// Whether `until_s` cut the run short with events still scheduled.
         cut_short: bool,
+        /// The `run.stop_when` state that ended the run, if one did.
+        stopped_by: Option<StopWhen>,
+        /// The energy account, when an energy model or status reports are on.
+        energy: Option<Box<EnergySummary>>,
     },
 }
 
@@ -158,6 +180,8 @@ impl Event<'_> {
             Event::Ignition { .. } => "ignition",
             Event::BurnOut { .. } => "burn-out",
             Event::SensorDied { .. } => "sensor-died",
+            Event::CornerDied { .. } => "corner-died",
+            Event::EnergyFrame { .. } => "energy-frame",
             Event::Detection { .. } => "detection",
             Event::Transmit { .. } => "transmit",
             Event::Delivery { .. } => "delivery",
@@ -179,6 +203,11 @@ pub trait Observer {
     /// Called once before the first event, with the run's layout and which cells hold fuel
     /// (row-major; obstacles never do).
     fn start(&mut self, _layout: &Layout, _fuel: &[bool]) {}
+    /// The interval at which this observer wants [`Event::EnergyFrame`]s when an energy
+    /// model is on (`None`, the default: none; building one costs a pass over the sensors).
+    fn energy_frames(&self) -> Option<SimTime> {
+        None
+    }
     /// One event at virtual time `t`.
     fn event(&mut self, t: SimTime, ev: &Event<'_>);
     /// The alarm copies delivered to one node at `t`, in order: one [`Event::Delivery`] each,
@@ -344,6 +373,12 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.0.start(layout, fuel);
         self.1.start(layout, fuel);
+    }
+    fn energy_frames(&self) -> Option<SimTime> {
+        match (self.0.energy_frames(), self.1.energy_frames()) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     }
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         self.0.event(t, ev);

@@ -49,6 +49,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod account;
 mod event;
 mod executor;
 mod inbox;
@@ -62,8 +63,8 @@ mod state;
 pub mod summary;
 
 pub use event::{
-    Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee,
+    Cause, Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee,
 };
 pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
-pub use summary::{Summary, SummaryObserver};
+pub use summary::{EnergySummary, Summary, SummaryObserver};
 pub use wsan_model::SimTime;

@@ -11,8 +11,16 @@ pub(crate) enum MailKind {
     Alarm(u32),
     /// The node's own sensor detected fire in its cell.
     Detected,
-    /// A timer the node set has expired.
+    /// A timer the node set has expired (for a sensor: its next status report is due).
     Timer,
+    /// A status report on its way to a corner node.
+    Report {
+        /// The sensor that made it (row-major index).
+        origin: u32,
+        /// Which of its reports (wrapping): with the holder and the origin it names the
+        /// report's random draws on each hop.
+        seq: u16,
+    },
 }
 
 /// One piece of mail for one node.

@@ -119,6 +119,12 @@ impl Topology {
         (0..4u8).filter(move |k| near && self.corner_cells[*k as usize].binary_search(&i).is_ok())
     }
 
+    /// Whether every sensor reaches its four orthogonal neighbours (the range is at least
+    /// one cell), so that the lattice of live sensors is connected while none has died.
+    pub fn reaches_orthogonal(&self) -> bool {
+        self.offsets.contains(&(0, 1))
+    }
+
     /// The sensors corner `k` hears.
     pub fn corner_cells(&self, k: u8) -> &[u32] {
         &self.corner_cells[k as usize]

@@ -4,10 +4,11 @@
 //! extinguishing — reporting every event to the observer.
 
 use wsan_model::time::after;
-use wsan_model::{Scenario, SimTime};
+use wsan_model::{to_j, Attojoules, Scenario, SimTime, StopWhen};
 use wsan_world::rng::{Purpose, Streams};
-use wsan_world::{Effects, Happened, World, WorldEvent};
+use wsan_world::{Effects, Happened, Spend, World, WorldEvent};
 
+use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 use crate::event::{Corner, Deliveries, Event, Layout, Observer};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
@@ -127,8 +128,13 @@ impl Observer for Stamped<'_> {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.inner.start(layout, fuel);
     }
+    fn energy_frames(&self) -> Option<SimTime> {
+        self.inner.energy_frames()
+    }
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
-        self.last = t;
+        if !matches!(ev, Event::EnergyFrame { .. }) {
+            self.last = t;
+        }
         self.inner.event(t, ev);
     }
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
@@ -161,9 +167,11 @@ impl Effects for Fx<'_, '_> {
             Happened::BurnOut(i) => Event::BurnOut {
                 cell: self.layout.cell(i),
             },
-            Happened::SensorDied(i) => Event::SensorDied {
+            Happened::SensorDied(i, cause) => Event::SensorDied {
                 cell: self.layout.cell(i),
+                cause,
             },
+            Happened::CornerDied(corner) => Event::CornerDied { corner },
         };
         self.obs.event(self.now, &ev);
     }
@@ -193,6 +201,52 @@ struct Kernel<'s> {
     round_mail: Vec<Mail>,
     sort_room: SortRoom,
     scratch: Vec<Mail>,
+    /// Packet costs, when an energy model is on.
+    costs: Option<Costs>,
+    reports: Reports,
+    life: Life,
+}
+
+/// What a packet costs, found once per run.
+struct Costs {
+    /// A sensor's broadcast (over the radio range).
+    broadcast: Attojoules,
+    /// Receiving any packet.
+    receive: Attojoules,
+    /// Corner `k`'s long link to actor `a`, at `k · actors + a` (over the distance to the
+    /// actor's start).
+    link: Vec<Attojoules>,
+}
+
+/// When the network passed the milestones of its life.
+#[derive(Default)]
+struct Life {
+    /// Deaths (sensors and corners) already looked at.
+    deaths: u64,
+    first_death: Option<SimTime>,
+    half_dead: Option<SimTime>,
+    partitioned: Option<SimTime>,
+    /// Whether to look for a partition (a search over the live network per instant with a
+    /// death, until the first partition).
+    track_partition: bool,
+}
+
+/// The corner points in cell units, `(x, y)` = (column, row) from the top-left corner.
+fn corner_points(layout: &Layout) -> [(f64, f64); 4] {
+    let (r, c) = (f64::from(layout.rows), f64::from(layout.cols));
+    [(0.0, 0.0), (c, 0.0), (0.0, r), (c, r)]
+}
+
+/// The centre of sensor `i`'s cell in cell units.
+fn centre(layout: &Layout, i: u32) -> (f64, f64) {
+    (
+        f64::from(i % layout.cols) + 0.5,
+        f64::from(i / layout.cols) + 0.5,
+    )
+}
+
+fn dist2((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
+    (ax - bx).powi(2) + (ay - by).powi(2)
 }
 
 impl<'s> Kernel<'s> {
@@ -230,6 +284,179 @@ impl<'s> Kernel<'s> {
             round_mail: bufs.round_mail,
             sort_room: bufs.sort_room,
             scratch: bufs.scratch,
+            costs: scn.energy.on().then(|| {
+                let e = &scn.energy;
+                let l = scn.cell_size_m;
+                let mut link = Vec::new();
+                for &(cx, cy) in &corner_points(&layout) {
+                    for a in &scn.actors {
+                        let home = (f64::from(a.start.col) - 0.5, f64::from(a.start.row) - 0.5);
+                        link.push(e.tx_aj(dist2((cx, cy), home).sqrt() * l));
+                    }
+                }
+                Costs {
+                    broadcast: e.tx_aj(scn.radio.range_m),
+                    receive: e.rx_aj(),
+                    link,
+                }
+            }),
+            reports: Reports::default(),
+            life: Life {
+                track_partition: scn.energy.on()
+                    || scn.sensors.report_period_ns.is_some()
+                    || scn.run.stop_when == Some(StopWhen::Partitioned),
+                ..Life::default()
+            },
+        }
+    }
+
+    /// Whether the energy account goes in the summary.
+    fn accounts(&self) -> bool {
+        self.scn.energy.on() || self.scn.sensors.report_period_ns.is_some()
+    }
+
+    /// Whether some live sensor can reach no live corner over live sensors.
+    fn partitioned(&self, world: &World) -> bool {
+        let n = self.layout.sensors();
+        // Before any death a lattice whose range reaches the four orthogonal neighbours is
+        // connected: it is split only if no corner hears a sensor.
+        if world.deaths() == 0
+            && (0..4u8).all(|k| world.corner_alive(k))
+            && self.topo.reaches_orthogonal()
+        {
+            return (0..4u8).all(|k| self.topo.corner_cells(k).is_empty());
+        }
+        let live = u64::from(n) - world.deaths();
+        let mut seen = vec![false; n as usize];
+        let mut stack = Vec::new();
+        let mut reached = 0u64;
+        for k in 0..4u8 {
+            if !world.corner_alive(k) {
+                continue;
+            }
+            for &i in self.topo.corner_cells(k) {
+                if world.alive(i) && !seen[i as usize] {
+                    seen[i as usize] = true;
+                    reached += 1;
+                    stack.push(i);
+                }
+            }
+        }
+        while let Some(i) = stack.pop() {
+            for j in self.topo.neighbours(i).flatten() {
+                if world.alive(j) && !seen[j as usize] {
+                    seen[j as usize] = true;
+                    reached += 1;
+                    stack.push(j);
+                }
+            }
+        }
+        reached < live
+    }
+
+    /// After an instant: the milestones it passed; true if `run.stop_when` ends the run.
+    fn milestones(&mut self, t: SimTime) -> bool {
+        let st = self.tasks.shared.state.borrow();
+        let Some(world) = st.as_ref().map(|s| &s.world) else {
+            return false;
+        };
+        let corners_dead = (0..4u8).filter(|&k| !world.corner_alive(k)).count() as u64;
+        let deaths = world.deaths() + corners_dead;
+        if deaths > self.life.deaths || (t == 0 && self.life.deaths == 0) {
+            let sensors_dead = world.deaths();
+            if sensors_dead > 0 {
+                self.life.first_death.get_or_insert(t);
+            }
+            if sensors_dead > 0 && sensors_dead >= u64::from(self.layout.sensors()).div_ceil(2) {
+                self.life.half_dead.get_or_insert(t);
+            }
+            if self.life.track_partition
+                && self.life.partitioned.is_none()
+                && (deaths > self.life.deaths || t == 0)
+                && self.partitioned(world)
+            {
+                self.life.partitioned = Some(t);
+            }
+            self.life.deaths = deaths;
+        }
+        match self.scn.run.stop_when {
+            None => false,
+            Some(StopWhen::FirstDeath) => self.life.first_death.is_some(),
+            Some(StopWhen::HalfDead) => self.life.half_dead.is_some(),
+            Some(StopWhen::Partitioned) => self.life.partitioned.is_some(),
+        }
+    }
+
+    /// Every sensor's remaining battery at `t` in 255ths of its own, for a view frame.
+    fn energy_frame(&self, t: SimTime, obs: &mut Stamped<'_>) {
+        let st = self.tasks.shared.state.borrow();
+        let Some(b) = st.as_ref().and_then(|s| s.world.batteries()) else {
+            return;
+        };
+        let levels: Vec<u8> = (0..b.sensors())
+            .map(|i| {
+                let cap = b.capacity(i);
+                (b.remaining(i, t) * 255 / cap.max(1)).min(255) as u8
+            })
+            .collect();
+        obs.event(t, &Event::EnergyFrame { levels: &levels });
+    }
+
+    /// The energy account at the run's end.
+    fn energy_summary(&self, end: SimTime) -> EnergySummary {
+        let st = self.tasks.shared.state.borrow();
+        let world = st.as_ref().map(|s| &s.world);
+        let (spent_j, remaining_j) = match world.and_then(|w| w.batteries()) {
+            Some(b) => {
+                let tot = b.totals(end);
+                let spent = SpentJ {
+                    transmit: to_j(tot.transmit),
+                    receive: to_j(tot.receive),
+                    sample: to_j(tot.sample),
+                    idle: to_j(tot.idle),
+                    total: to_j(tot.transmit + tot.receive + tot.sample + tot.idle),
+                };
+                let n = b.sensors();
+                let (mut lo, mut hi, mut sum) = (Attojoules::MAX, 0, 0);
+                for i in 0..n {
+                    let r = b.remaining(i, end);
+                    lo = lo.min(r);
+                    hi = hi.max(r);
+                    sum += r;
+                }
+                let remaining = MinMeanMax {
+                    min: to_j(lo),
+                    mean: to_j(sum / Attojoules::from(n.max(1))),
+                    max: to_j(hi),
+                };
+                (spent, Some(remaining))
+            }
+            None => (SpentJ::default(), None),
+        };
+        let (deaths, battery, corners_dead) = world.map_or((0, 0, 0), |w| {
+            (
+                w.deaths(),
+                w.battery_deaths(),
+                (0..4u8).filter(|&k| !w.corner_alive(k)).count() as u64,
+            )
+        });
+        let r = self.reports;
+        EnergySummary {
+            model: self.scn.energy.model.name().to_string(),
+            spent_j,
+            remaining_j,
+            first_death_ns: self.life.first_death,
+            half_dead_ns: self.life.half_dead,
+            partitioned_ns: self.life.partitioned,
+            dead: DeadBy {
+                fire: deaths - battery,
+                battery,
+            },
+            corners_dead,
+            reports: Reports {
+                in_flight: r.sent - r.delivered - r.lost - r.unreachable,
+                ..r
+            },
         }
     }
 
@@ -270,8 +497,8 @@ impl<'s> Kernel<'s> {
             "run starts"
         );
         {
-            let st = self.tasks.shared.state.borrow();
-            let Some(st) = st.as_ref() else {
+            let mut st = self.tasks.shared.state.borrow_mut();
+            let Some(st) = st.as_mut() else {
                 unreachable!("the state is installed by Kernel::new")
             };
             let fuel: Vec<bool> = st.world.cells().iter().map(|c| c.has_fuel()).collect();
@@ -284,12 +511,46 @@ impl<'s> Kernel<'s> {
             };
             st.world.start(self.scn, &mut fx);
         }
+        if let Some(p) = self.scn.sensors.report_period_ns {
+            for i in 0..self.layout.sensors() {
+                self.queue.push_mail(
+                    p,
+                    Mail {
+                        dst: i,
+                        from: i,
+                        kind: MailKind::Timer,
+                    },
+                );
+            }
+        }
+        let frames = self
+            .costs
+            .as_ref()
+            .and(obs.energy_frames())
+            .filter(|f| *f > 0);
+        let mut last_frame: Option<SimTime> = None;
+        let mut stopped = None;
+        if self.milestones(0) {
+            stopped = self.scn.run.stop_when;
+        }
         let until = self.scn.run.until_ns;
         let mut cut_short = None;
         while let Some(t) = self.queue.next_time() {
+            if stopped.is_some() {
+                break;
+            }
             if let Some(u) = until.filter(|u| t > *u) {
                 cut_short = Some(u);
                 break;
+            }
+            if let Some(f) = frames {
+                // The frame instant this one falls in, if not drawn yet: nothing happened
+                // between the last instant and it but the drain, which is closed form.
+                let at = t / f * f;
+                if last_frame.is_none_or(|l| at > l) {
+                    self.energy_frame(at, obs);
+                    last_frame = Some(at);
+                }
             }
             let Some((t, mut bucket)) = self.queue.pop() else {
                 break;
@@ -316,6 +577,10 @@ impl<'s> Kernel<'s> {
                 std::mem::swap(&mut self.round_mail, &mut bucket.mail);
             }
             self.queue.recycle(bucket);
+            if self.milestones(t) {
+                stopped = self.scn.run.stop_when;
+                obs.last = t;
+            }
         }
         let isolated: Vec<Corner> = {
             let st = self.tasks.shared.state.borrow();
@@ -332,11 +597,17 @@ impl<'s> Kernel<'s> {
         // scheduled instant that turned out to change nothing (a death the fire's end
         // cancelled, a burn-out of a cell already put out).
         let end = cut_short.unwrap_or(obs.last);
+        if frames.is_some() && last_frame.is_none_or(|l| end > l) {
+            self.energy_frame(end, obs);
+        }
+        let energy = self.accounts().then(|| Box::new(self.energy_summary(end)));
         obs.event(
             end,
             &Event::Finished {
                 isolated_corners: isolated,
                 cut_short: cut_short.is_some(),
+                stopped_by: stopped,
+                energy,
             },
         );
         RunStats {
@@ -360,15 +631,22 @@ impl<'s> Kernel<'s> {
             };
             let mail = &mut st.round.mail;
             mail.clear();
-            if !st.world.any_dead() {
+            if !st.world.any_dead() && !st.world.any_corner_dead() {
                 std::mem::swap(mail, &mut self.round_mail);
             } else {
-                let alive = st.world.alive_table();
-                mail.extend(
-                    self.round_mail
-                        .drain(..)
-                        .filter(|m| m.dst >= n || alive[m.dst as usize]),
-                );
+                let world = &st.world;
+                let lost = &mut self.reports.lost;
+                mail.extend(self.round_mail.drain(..).filter(|m| {
+                    let live = if m.dst < n {
+                        world.alive(m.dst)
+                    } else {
+                        m.dst >= n + 4 || world.corner_alive((m.dst - n) as u8)
+                    };
+                    if !live && matches!(m.kind, MailKind::Report { .. }) {
+                        *lost += 1;
+                    }
+                    live
+                }));
             }
             if mail.is_empty() {
                 return;
@@ -376,6 +654,73 @@ impl<'s> Kernel<'s> {
             // Each receiver's mail in sender order. The sort is stable, so copies from one
             // sender keep the order it sent them in.
             sort_mail(mail, &mut self.sort_room);
+            if let Some(c) = &self.costs {
+                // Every packet heard is paid for, in delivery order; a node that cannot pay
+                // dies and hears nothing more.
+                let State { round, world, .. } = st;
+                let mut fx = Fx {
+                    queue: &mut self.queue,
+                    obs,
+                    layout: self.layout,
+                    now: t,
+                };
+                let lost = &mut self.reports.lost;
+                let mail = &mut round.mail;
+                let packet =
+                    |m: &Mail| matches!(m.kind, MailKind::Alarm(_) | MailKind::Report { .. });
+                let (mut kept, mut i) = (0, 0);
+                while i < mail.len() {
+                    let dst = mail[i].dst;
+                    let mut end = i;
+                    let mut packets: u32 = 0;
+                    while end < mail.len() && mail[end].dst == dst {
+                        packets += u32::from(packet(&mail[end]));
+                        end += 1;
+                    }
+                    let live = if dst < n {
+                        world.alive(dst)
+                    } else {
+                        dst >= n + 4 || world.corner_alive((dst - n) as u8)
+                    };
+                    // A node's packets this round are paid in one go when it can pay them
+                    // all (the same as one by one: its drain is the same at this instant),
+                    // otherwise one by one up to the one it cannot pay.
+                    let upto = if !live {
+                        i
+                    } else if packets == 0
+                        || dst >= n + 4
+                        || world.charge(
+                            t,
+                            dst,
+                            c.receive * Attojoules::from(packets),
+                            Spend::Receive,
+                            &mut fx,
+                        )
+                    {
+                        end
+                    } else {
+                        let mut k = i;
+                        while k < end
+                            && (!packet(&mail[k])
+                                || world.charge(t, dst, c.receive, Spend::Receive, &mut fx))
+                        {
+                            k += 1;
+                        }
+                        k
+                    };
+                    *lost += mail[upto..end]
+                        .iter()
+                        .filter(|m| matches!(m.kind, MailKind::Report { .. }))
+                        .count() as u64;
+                    mail.copy_within(i..upto, kept);
+                    kept += upto - i;
+                    i = end;
+                }
+                mail.truncate(kept);
+                if round.mail.is_empty() {
+                    return;
+                }
+            }
             st.round.group(&self.tasks.shared.inboxes.borrow());
             st.round.groups.len()
         };
@@ -466,6 +811,8 @@ impl<'s> Kernel<'s> {
     fn output(&mut self, t: SimTime, node: NodeId, o: Output, obs: &mut Stamped<'_>) {
         match o {
             Output::Broadcast { alarm } => self.broadcast(t, node, alarm, obs),
+            Output::Report { origin, seq } => self.report(t, node, origin, seq, obs),
+            Output::ReportArrived => self.reports.delivered += 1,
             Output::Forward { alarm } => self.forward(t, node, alarm, obs),
             Output::Timer { at } => {
                 // A timer past the end of the clock never fires.
@@ -506,10 +853,133 @@ impl<'s> Kernel<'s> {
         }
     }
 
+    /// Node `node` pays `cost` to send at `t`: false if its battery could not (it died).
+    fn pay_to_send(
+        &mut self,
+        t: SimTime,
+        node: NodeId,
+        cost: Attojoules,
+        obs: &mut Stamped<'_>,
+    ) -> bool {
+        let mut st = self.tasks.shared.state.borrow_mut();
+        let Some(st) = st.as_mut() else {
+            return true;
+        };
+        let mut fx = Fx {
+            queue: &mut self.queue,
+            obs,
+            layout: self.layout,
+            now: t,
+        };
+        st.world.charge(t, node, cost, Spend::Transmit, &mut fx)
+    }
+
+    /// Sends status report `(origin, seq)` one hop on from `holder` toward the live corner
+    /// nearest the origin: to that corner if in range, else to the live neighbour nearest
+    /// it (ties by id), which must be nearer than the holder.
+    fn report(&mut self, t: SimTime, holder: NodeId, origin: u32, seq: u16, obs: &mut Stamped<'_>) {
+        let radio = self.scn.radio;
+        if holder == origin {
+            self.reports.sent += 1;
+            if let Some(at) = self.scn.sensors.report_period_ns.and_then(|p| after(t, p)) {
+                self.queue.push_mail(
+                    at,
+                    Mail {
+                        dst: holder,
+                        from: holder,
+                        kind: MailKind::Timer,
+                    },
+                );
+            }
+        }
+        let points = corner_points(&self.layout);
+        let next = {
+            let st = self.tasks.shared.state.borrow();
+            let Some(world) = st.as_ref().map(|s| &s.world) else {
+                return;
+            };
+            let from = centre(&self.layout, origin);
+            let target = (0..4u8)
+                .filter(|&k| world.corner_alive(k))
+                .min_by(|&a, &b| {
+                    dist2(from, points[a as usize])
+                        .total_cmp(&dist2(from, points[b as usize]))
+                        .then(a.cmp(&b))
+                });
+            target.and_then(|k| {
+                let goal = points[k as usize];
+                let here = centre(&self.layout, holder);
+                let d_here = dist2(here, goal);
+                if self.topo.corners_of(holder).any(|c| c == k) {
+                    return Some((self.layout.corner_id(k), d_here));
+                }
+                let mut best: Option<(f64, u32)> = None;
+                for j in self.topo.neighbours(holder).flatten() {
+                    if !world.alive(j) {
+                        continue;
+                    }
+                    let d = dist2(centre(&self.layout, j), goal);
+                    if d < d_here && best.is_none_or(|(bd, bj)| d < bd || (d == bd && j < bj)) {
+                        best = Some((d, j));
+                    }
+                }
+                best.map(|(_, j)| (j, dist2(here, centre(&self.layout, j))))
+            })
+        };
+        let Some((dst, hop2)) = next else {
+            self.reports.unreachable += 1;
+            return;
+        };
+        if let Some(c) = self
+            .scn
+            .energy
+            .on()
+            .then(|| self.scn.energy.tx_aj(hop2.sqrt() * self.scn.cell_size_m))
+        {
+            if !self.pay_to_send(t, holder, c, obs) {
+                self.reports.lost += 1;
+                return;
+            }
+        }
+        let key = (u64::from(holder) << 32) | u64::from(origin);
+        if radio.loss > 0.0
+            && self
+                .streams
+                .stream(Purpose::REPORT_LOSS, key, u32::from(seq))
+                .chance(radio.loss)
+        {
+            self.reports.lost += 1;
+            return;
+        }
+        let extra = if radio.jitter_ns > 0 {
+            self.streams
+                .stream(Purpose::REPORT_JITTER, key, u32::from(seq))
+                .up_to(radio.jitter_ns)
+        } else {
+            0
+        };
+        // A hop that would arrive past the end of the clock never does (still in flight).
+        if let Some(at) = after(t, radio.hop_latency_ns).and_then(|a| after(a, extra)) {
+            self.queue.push_mail(
+                at,
+                Mail {
+                    dst,
+                    from: holder,
+                    kind: MailKind::Report { origin, seq },
+                },
+            );
+        }
+    }
+
     fn broadcast(&mut self, t: SimTime, from: NodeId, alarm: u32, obs: &mut Stamped<'_>) {
         let radio = self.scn.radio;
         if !radio.enabled {
             return;
+        }
+        if let Some(c) = self.costs.as_ref().map(|c| c.broadcast) {
+            if !self.pay_to_send(t, from, c, obs) {
+                return;
+            }
         }
         let cell = self.layout.cell(alarm);
         obs.event(
@@ -613,6 +1083,15 @@ impl<'s> Kernel<'s> {
         });
         for a in 0..self.layout.actors {
             let dst = self.layout.actor_id(a);
+            if let Some(c) = self
+                .costs
+                .as_ref()
+                .map(|c| c.link[usize::from(corner) * self.layout.actors as usize + a as usize])
+            {
+                if !self.pay_to_send(t, from, c, obs) {
+                    return;
+                }
+            }
             obs.event(
                 t,
                 &Event::Transmit {

@@ -5,7 +5,8 @@ use wsan_model::{Cell, Scenario, SimTime};
 use wsan_plan::path_length;
 use wsan_world::CellFire;
 
-use crate::event::{Deliveries, Event, Layout, Node, NodeId, Observer};
+pub use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
+use crate::event::{Cause, Deliveries, Event, Layout, Node, NodeId, Observer};
 
 /// Rows and columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -146,6 +147,12 @@ pub struct Summary {
     pub end_ns: SimTime,
     /// Whether `until_s` stopped the run with events still scheduled.
     pub cut_short: bool,
+    /// The `run.stop_when` state that ended the run; absent when none did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<String>,
+    /// The energy account; absent without an energy model and status reports.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergySummary>,
 }
 
 /// Builds a [`Summary`] from the event stream.
@@ -216,6 +223,8 @@ impl SummaryObserver {
                 actors,
                 end_ns: 0,
                 cut_short: false,
+                stopped_by: None,
+                energy: None,
             },
             layout: None,
             configured: scenario
@@ -346,7 +355,12 @@ impl Observer for SummaryObserver {
                 self.cells[i].burn_out();
                 self.s.fire.burned_out_cells += 1;
             }
-            Event::SensorDied { .. } => self.s.sensors_dead += 1,
+            Event::SensorDied { cause, .. } => {
+                if *cause == Cause::Fire {
+                    self.s.sensors_dead += 1;
+                }
+            }
+            Event::CornerDied { .. } | Event::EnergyFrame { .. } => {}
             Event::Detection { cell, raised } => {
                 self.s.alarms.detections += 1;
                 if self.s.first_detection.is_none() {
@@ -418,9 +432,13 @@ impl Observer for SummaryObserver {
             Event::Finished {
                 isolated_corners,
                 cut_short,
+                stopped_by,
+                energy,
             } => {
                 self.s.alarms.isolated_corners = isolated_corners.clone();
                 self.s.cut_short = *cut_short;
+                self.s.stopped_by = stopped_by.map(|s| s.name().to_string());
+                self.s.energy = energy.as_deref().cloned();
             }
         }
     }

@@ -46,7 +46,9 @@ pub struct Estimate {
     pub flood_deliveries: u64,
     /// Alarm floods the alarm policy allows for the cells the fire can reach.
     pub floods: u64,
-    /// Deliveries of the whole run.
+    /// Deliveries of the status reports (every hop of every report), at most.
+    pub report_deliveries: u64,
+    /// Deliveries of the whole run, alarms and reports.
     pub deliveries: u64,
     /// Peak memory, bytes.
     pub memory_bytes: u64,
@@ -66,6 +68,20 @@ pub enum BudgetError {
         why: String,
         /// What to change in the scenario.
         advice: String,
+    },
+    /// More report hops than the budget.
+    #[error("the run would make about {} status report deliveries ({} sensors reporting up to {} times, each report up to {} hops), more than the budget of {}; set run.until_s, raise sensors.report_period_s, or raise the budget with --max-deliveries", sci(*need), sci(*sensors), sci(*periods), *hops, sci(*budget))]
+    Reports {
+        /// The estimate.
+        need: u64,
+        /// Sensors.
+        sensors: u64,
+        /// Reports per sensor.
+        periods: u64,
+        /// Hops per report.
+        hops: u64,
+        /// The budget.
+        budget: u64,
     },
     /// More deliveries than the budget.
     #[error("the run would make about {} alarm deliveries ({} floods of {} each), more than the budget of {}; {advice}, or raise the budget with --max-deliveries", sci(*need), sci(*floods), sci(*per_flood), sci(*budget))]
@@ -123,6 +139,46 @@ const PER_SEEN: u64 = 8;
 const SEEN_LIST: u64 = 24;
 /// Bytes of scheduled fire events per cell that can burn.
 const PER_BURNING: u64 = 120;
+/// Bytes per sensor of the energy state when a model is on: its battery, what it spent, its
+/// drain's death time, its report counters.
+const PER_SENSOR_ENERGY: u64 = 64;
+
+/// The status reports of a run, at most: (reports per sensor, hops per report). A report
+/// goes greedily toward the nearest corner, every hop strictly nearer, so it takes at most
+/// the Manhattan distance to that corner in hops (`⌈rows/2⌉ + ⌈cols/2⌉`). Without
+/// `run.until_s` the batteries bound the count: each period costs a live sensor at least
+/// one packet, its idle drain and its samples.
+pub fn report_bound(scn: &Scenario) -> (u64, u64) {
+    let Some(p) = scn.sensors.report_period_ns else {
+        return (0, 0);
+    };
+    let (rows, cols) = (u64::from(scn.grid.rows()), u64::from(scn.grid.cols()));
+    let hops = rows.div_ceil(2) + cols.div_ceil(2) + 1;
+    let by_clock = scn.run.until_ns.map(|u| u / p);
+    let e = &scn.energy;
+    let by_battery = e.on().then(|| {
+        let samples = p
+            .checked_div(scn.sensors.sample_period_ns)
+            .map_or(0, u128::from);
+        // Only the drain is sure: a report that finds no way costs its sensor nothing.
+        let per_period = u128::from(e.idle_nw) * u128::from(p) + samples * e.sample_aj;
+        let most = e
+            .overrides
+            .iter()
+            .map(|(_, b)| *b)
+            .fold(e.battery_aj, u128::max);
+        match per_period {
+            0 => u64::MAX,
+            c => u64::try_from(most / c + 1).unwrap_or(u64::MAX),
+        }
+    });
+    let periods = match (by_clock, by_battery) {
+        (Some(a), Some(b)) => a.min(b),
+        (Some(a), None) | (None, Some(a)) => a,
+        (None, None) => u64::MAX,
+    };
+    (periods, hops)
+}
 
 /// `Σ_{|d| ≤ m} (n − |d|)⁺`: how many ordered pairs of positions on a line of `n` lie `d`
 /// apart, over every offset up to `m`.
@@ -180,7 +236,11 @@ impl Estimate {
                 AlarmPolicy::FirstOnly => ignitions.min(reach),
             }
         };
-        let deliveries = floods.saturating_mul(flood);
+        let (periods, hops) = report_bound(scn);
+        let report_deliveries = sensors.saturating_mul(periods).saturating_mul(hops);
+        let deliveries = floods
+            .saturating_mul(flood)
+            .saturating_add(report_deliveries);
         // The mail of one instant: the widest ring of a flood (sensors broadcasting at
         // once) times what each reaches, for the floods that can start together.
         let ring = sensors.min(4 * (rows + cols) * (k + 1));
@@ -199,12 +259,20 @@ impl Estimate {
             .saturating_add(mail)
             .saturating_add(seen)
             .saturating_add(reach.saturating_mul(PER_BURNING))
-            .saturating_add(neighbours * 16);
+            .saturating_add(neighbours * 16)
+            .saturating_add(
+                if scn.energy.on() || scn.sensors.report_period_ns.is_some() {
+                    sensors * PER_SENSOR_ENERGY
+                } else {
+                    0
+                },
+            );
         Estimate {
             nodes,
             neighbours,
             flood_deliveries: flood,
             floods,
+            report_deliveries,
             deliveries,
             memory_bytes,
         }
@@ -279,6 +347,16 @@ impl Budget {
                 budget: self.memory_bytes,
                 why,
                 advice,
+            });
+        }
+        if e.report_deliveries > self.deliveries {
+            let (periods, hops) = report_bound(scn);
+            return Err(BudgetError::Reports {
+                need: e.report_deliveries,
+                sensors: u64::from(scn.grid.rows()) * u64::from(scn.grid.cols()),
+                periods,
+                hops,
+                budget: self.deliveries,
             });
         }
         if e.deliveries > self.deliveries {

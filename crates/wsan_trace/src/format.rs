@@ -107,7 +107,7 @@ pub enum Topic {
     Ignition,
     /// A cell burned out.
     BurnOut,
-    /// A sensor died in its burning cell.
+    /// A sensor died: of its burning cell, or of its battery.
     SensorDied,
     /// A sensor detected fire.
     Detection,
@@ -141,11 +141,17 @@ pub enum Topic {
     ViewGrid,
     /// Foxglove view: actors and their planned paths.
     ViewScene,
+    /// A battery-powered corner node died.
+    CornerDied,
+    /// Every sensor's remaining battery at a view frame's instant.
+    EnergyFrame,
+    /// Foxglove view: the remaining-energy layer as a colour grid.
+    ViewEnergy,
 }
 
 impl Topic {
     /// All topics in channel order.
-    pub const ALL: [Topic; 20] = [
+    pub const ALL: [Topic; 23] = [
         Topic::Start,
         Topic::Ignition,
         Topic::BurnOut,
@@ -166,6 +172,9 @@ impl Topic {
         Topic::Summary,
         Topic::ViewGrid,
         Topic::ViewScene,
+        Topic::CornerDied,
+        Topic::EnergyFrame,
+        Topic::ViewEnergy,
     ];
 
     /// The topic name.
@@ -191,6 +200,9 @@ impl Topic {
             Topic::Summary => "/run/summary",
             Topic::ViewGrid => "/view/grid",
             Topic::ViewScene => "/view/scene",
+            Topic::CornerDied => "/corners/died",
+            Topic::EnergyFrame => "/sensors/energy",
+            Topic::ViewEnergy => "/view/energy",
         }
     }
 
@@ -203,7 +215,10 @@ impl Topic {
     pub fn schema_name(self) -> &'static str {
         match self {
             Topic::Start => "wsan.RunStart",
-            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => "wsan.CellEvent",
+            Topic::Ignition | Topic::BurnOut => "wsan.CellEvent",
+            Topic::SensorDied => "wsan.SensorDied",
+            Topic::CornerDied => "wsan.CornerDied",
+            Topic::EnergyFrame => "wsan.EnergyFrame",
             Topic::Detection => "wsan.Detection",
             Topic::Transmit => "wsan.Transmit",
             Topic::Delivery | Topic::Duplicate | Topic::Loss => "wsan.Copy",
@@ -216,6 +231,7 @@ impl Topic {
             Topic::Summary => "wsan.Summary",
             Topic::ViewGrid => "foxglove.Grid",
             Topic::ViewScene => "foxglove.SceneUpdate",
+            Topic::ViewEnergy => "foxglove.Grid",
         }
     }
 

@@ -266,6 +266,10 @@ impl<S: Sink> Recorder<S> {
 }
 
 impl<S: Sink> Observer for Recorder<S> {
+    fn energy_frames(&self) -> Option<SimTime> {
+        Some(self.frame_ns)
+    }
+
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         let mut bits = vec![0u8; fuel.len().div_ceil(8)];
         for (i, f) in fuel.iter().enumerate() {
@@ -348,6 +352,12 @@ impl<S: Sink> Observer for Recorder<S> {
             None => Default::default(),
         };
         let (grid, scene) = (changed.grid, changed.scene);
+        if changed.energy {
+            if let Some(v) = &self.view {
+                let msg = crate::view::energy_message(v, t);
+                self.write(Topic::ViewEnergy, t, &msg);
+            }
+        }
         if scene {
             if let Some(v) = &self.view {
                 let msg = scene_message(v, t);

@@ -36,7 +36,10 @@ impl Filter {
     fn shows(&self, m: &TraceMessage) -> bool {
         let name = m.topic.name();
         let topic_ok = if self.topics.is_empty() {
-            !matches!(m.topic, Topic::ViewGrid | Topic::ViewScene)
+            !matches!(
+                m.topic,
+                Topic::ViewGrid | Topic::ViewScene | Topic::ViewEnergy
+            )
         } else {
             self.topics.iter().any(|t| selects(t, name))
         };
@@ -89,6 +92,10 @@ pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError>
     }
     Ok(match m.topic {
         Topic::ViewGrid => format!("view frame ({} columns)", parse::<Grid>(m)?.column_count),
+        Topic::ViewEnergy => format!(
+            "energy layer frame ({} columns)",
+            parse::<Grid>(m)?.column_count
+        ),
         _ => format!(
             "scene update ({})",
             count(
@@ -115,7 +122,25 @@ impl Msg {
             ),
             Msg::Ignition(e) => format!("{} ignites", e.cell),
             Msg::BurnOut(e) => format!("{} burns out", e.cell),
-            Msg::SensorDied(e) => format!("sensor {} dies in the fire", e.cell),
+            Msg::SensorDied(e) => match e.cause.as_str() {
+                "battery" => format!("sensor {} dies: its battery is empty", e.cell),
+                _ => format!("sensor {} dies in the fire", e.cell),
+            },
+            Msg::CornerDied(c) => format!(
+                "corner {} dies: its battery is empty",
+                CORNERS.get(c.corner as usize).unwrap_or(&"?")
+            ),
+            Msg::EnergyFrame(f) => {
+                let levels = f.decode().unwrap_or_default();
+                let n = levels.len().max(1) as f64;
+                let mean = levels.iter().map(|&l| f64::from(l)).sum::<f64>() / n / 255.0;
+                let empty = levels.iter().filter(|&&l| l == 0).count() as u64;
+                format!(
+                    "batteries: {:.1}% left on average, {} empty",
+                    mean * 100.0,
+                    count(empty, "sensor", "sensors")
+                )
+            }
             Msg::Detection(d) => format!(
                 "sensor {} detects fire{}",
                 d.cell,
@@ -191,6 +216,9 @@ impl Msg {
                 let mut s = "run ends".to_string();
                 if f.cut_short {
                     s.push_str(", stopped by run.until_s");
+                }
+                if let Some(w) = &f.stopped_by {
+                    s.push_str(&format!(", stopped by run.stop_when = \"{w}\""));
                 }
                 if !f.isolated_corners.is_empty() {
                     let names: Vec<&str> = f

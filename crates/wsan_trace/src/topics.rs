@@ -5,7 +5,7 @@
 use schemars::JsonSchema;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use wsan_kernel::{Event, Summary};
+use wsan_kernel::{Cause, EnergySummary, Event, Summary};
 use wsan_model::Cell;
 
 pub use crate::format::Topic;
@@ -26,9 +26,10 @@ impl Topic {
         };
         match self {
             Topic::Start => gen(schemars::schema_for!(RunStart)),
-            Topic::Ignition | Topic::BurnOut | Topic::SensorDied => {
-                gen(schemars::schema_for!(CellEvent))
-            }
+            Topic::Ignition | Topic::BurnOut => gen(schemars::schema_for!(CellEvent)),
+            Topic::SensorDied => gen(schemars::schema_for!(SensorDied)),
+            Topic::CornerDied => gen(schemars::schema_for!(CornerDied)),
+            Topic::EnergyFrame => gen(schemars::schema_for!(EnergyFrame)),
             Topic::Detection => gen(schemars::schema_for!(Detection)),
             Topic::Transmit => gen(schemars::schema_for!(Transmit)),
             Topic::Delivery | Topic::Duplicate | Topic::Loss => gen(schemars::schema_for!(Copy)),
@@ -41,7 +42,7 @@ impl Topic {
             }
             Topic::Finished => gen(schemars::schema_for!(Finished)),
             Topic::Summary => gen(schemars::schema_for!(Summary)),
-            Topic::ViewGrid => include_bytes!("../schemas/Grid.json").to_vec(),
+            Topic::ViewGrid | Topic::ViewEnergy => include_bytes!("../schemas/Grid.json").to_vec(),
             Topic::ViewScene => include_bytes!("../schemas/SceneUpdate.json").to_vec(),
         }
     }
@@ -86,6 +87,44 @@ pub struct ActorStart {
 pub struct CellEvent {
     /// The cell.
     pub cell: Cell,
+}
+
+/// A sensor's death.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SensorDied {
+    /// The sensor's cell.
+    pub cell: Cell,
+    /// `fire` (its cell burned too long) or `battery` (it could not pay for what it had to
+    /// do next).
+    pub cause: String,
+}
+
+/// A corner node's death (its battery ran out).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CornerDied {
+    /// 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right.
+    pub corner: u8,
+}
+
+/// Every sensor's remaining battery at a view frame's instant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EnergyFrame {
+    /// One byte per sensor, row-major, base64-encoded: its remaining battery in 255ths of
+    /// its own at the start (255 full, 0 empty).
+    pub levels: String,
+}
+
+impl EnergyFrame {
+    /// The levels, one per sensor; `None` if the text is not base64.
+    pub fn decode(&self) -> Option<Vec<u8>> {
+        use base64::Engine as _;
+        base64::engine::general_purpose::STANDARD
+            .decode(&self.levels)
+            .ok()
+    }
 }
 
 /// A detection.
@@ -202,6 +241,12 @@ pub struct Finished {
     pub isolated_corners: Vec<u8>,
     /// Whether `until_s` stopped the run.
     pub cut_short: bool,
+    /// The `run.stop_when` state that ended the run; absent when none did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<String>,
+    /// The energy account; absent without an energy model and status reports.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<Box<EnergySummary>>,
 }
 
 /// A message of the run itself (every topic but the two view topics, which are pictures
@@ -215,7 +260,11 @@ pub enum Msg {
     /// `/fire/burn_out`.
     BurnOut(CellEvent),
     /// `/sensors/died`.
-    SensorDied(CellEvent),
+    SensorDied(SensorDied),
+    /// `/corners/died`.
+    CornerDied(CornerDied),
+    /// `/sensors/energy`.
+    EnergyFrame(EnergyFrame),
     /// `/sensors/detection`.
     Detection(Detection),
     /// `/radio/transmit`.
@@ -252,7 +301,17 @@ impl Msg {
         match *ev {
             Event::Ignition { cell } => Msg::Ignition(CellEvent { cell }),
             Event::BurnOut { cell } => Msg::BurnOut(CellEvent { cell }),
-            Event::SensorDied { cell } => Msg::SensorDied(CellEvent { cell }),
+            Event::SensorDied { cell, cause } => Msg::SensorDied(SensorDied {
+                cell,
+                cause: cause.name().into(),
+            }),
+            Event::CornerDied { corner } => Msg::CornerDied(CornerDied { corner }),
+            Event::EnergyFrame { levels } => {
+                use base64::Engine as _;
+                Msg::EnergyFrame(EnergyFrame {
+                    levels: base64::engine::general_purpose::STANDARD.encode(levels),
+                })
+            }
             Event::Detection { cell, raised } => Msg::Detection(Detection { cell, raised }),
             Event::Transmit { from, to, alarm } => Msg::Transmit(Transmit { from, to, alarm }),
             Event::Delivery {
@@ -303,9 +362,13 @@ impl Msg {
             Event::Finished {
                 ref isolated_corners,
                 cut_short,
+                stopped_by,
+                ref energy,
             } => Msg::Finished(Finished {
                 isolated_corners: isolated_corners.clone(),
                 cut_short,
+                stopped_by: stopped_by.map(|s| s.name().to_string()),
+                energy: energy.clone(),
             }),
         }
     }
@@ -317,6 +380,8 @@ impl Msg {
             Msg::Ignition(_) => Topic::Ignition,
             Msg::BurnOut(_) => Topic::BurnOut,
             Msg::SensorDied(_) => Topic::SensorDied,
+            Msg::CornerDied(_) => Topic::CornerDied,
+            Msg::EnergyFrame(_) => Topic::EnergyFrame,
             Msg::Detection(_) => Topic::Detection,
             Msg::Transmit(_) => Topic::Transmit,
             Msg::Delivery(_) => Topic::Delivery,
@@ -351,7 +416,10 @@ impl Msg {
             }
             Msg::Transmit(t) => copy_json(buf, t.from, t.to, t.alarm),
             Msg::Start(m) => json(buf, m),
-            Msg::Ignition(m) | Msg::BurnOut(m) | Msg::SensorDied(m) => json(buf, m),
+            Msg::Ignition(m) | Msg::BurnOut(m) => json(buf, m),
+            Msg::SensorDied(m) => json(buf, m),
+            Msg::CornerDied(m) => json(buf, m),
+            Msg::EnergyFrame(m) => json(buf, m),
             Msg::Detection(m) => json(buf, m),
             Msg::CornerForward(m) => json(buf, m),
             Msg::ActorAlarm(m) => json(buf, m),
@@ -373,7 +441,19 @@ impl Msg {
             Topic::Start => Msg::Start(p(m)?),
             Topic::Ignition => Msg::Ignition(p(m)?),
             Topic::BurnOut => Msg::BurnOut(p(m)?),
-            Topic::SensorDied => Msg::SensorDied(p(m)?),
+            Topic::SensorDied => {
+                let d: SensorDied = p(m)?;
+                if Cause::from_name(&d.cause).is_none() {
+                    return Err(TraceError::BadMessage {
+                        topic: m.topic.name(),
+                        time_ns: m.time_ns,
+                        reason: format!("cause {:?} is neither \"fire\" nor \"battery\"", d.cause),
+                    });
+                }
+                Msg::SensorDied(d)
+            }
+            Topic::CornerDied => Msg::CornerDied(p(m)?),
+            Topic::EnergyFrame => Msg::EnergyFrame(p(m)?),
             Topic::Detection => Msg::Detection(p(m)?),
             Topic::Transmit => Msg::Transmit(p(m)?),
             Topic::Delivery => Msg::Delivery(p(m)?),
@@ -388,7 +468,7 @@ impl Msg {
             Topic::Returned => Msg::Returned(p(m)?),
             Topic::Finished => Msg::Finished(p(m)?),
             Topic::Summary => Msg::Summary(Box::new(p(m)?)),
-            Topic::ViewGrid | Topic::ViewScene => return Ok(None),
+            Topic::ViewGrid | Topic::ViewScene | Topic::ViewEnergy => return Ok(None),
         }))
     }
 }
@@ -442,7 +522,7 @@ mod tests {
     /// Every event kind, with arbitrary values (plans built from arbitrary paths).
     fn event() -> impl Strategy<Value = (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8)> {
         (
-            0u8..17,
+            0u8..19,
             any::<u32>(),
             any::<u32>(),
             cell(),
@@ -457,6 +537,7 @@ mod tests {
         (kind, a, b, c, d, flag, path, k): (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8),
         f: impl FnOnce(&Event<'_>) -> R,
     ) -> R {
+        let levels: Vec<u8> = path.iter().map(|c| c.row as u8).collect();
         let failure = match k {
             0 => None,
             1 => Some(Failure::Livelock { cycle: vec![c, d] }),
@@ -472,10 +553,49 @@ mod tests {
             failure,
         };
         let corners: Vec<u8> = (0..k).collect();
+        let energy = (k % 2 == 1).then(|| {
+            Box::new(EnergySummary {
+                model: "first-order".into(),
+                spent_j: wsan_kernel::summary::SpentJ {
+                    transmit: f64::from(a) * 1e-9,
+                    receive: 0.1,
+                    sample: 0.0,
+                    idle: 1.0 / 3.0,
+                    total: 1.5,
+                },
+                remaining_j: flag.then_some(wsan_kernel::summary::MinMeanMax {
+                    min: 0.0,
+                    mean: 1.25,
+                    max: 2.0,
+                }),
+                first_death_ns: Some(u64::from(b)),
+                half_dead_ns: None,
+                partitioned_ns: Some(7),
+                dead: wsan_kernel::summary::DeadBy {
+                    fire: 1,
+                    battery: u64::from(a),
+                },
+                corners_dead: u64::from(k),
+                reports: wsan_kernel::summary::Reports {
+                    sent: 9,
+                    delivered: 5,
+                    lost: 1,
+                    unreachable: 2,
+                    in_flight: 1,
+                },
+            })
+        });
         let ev = match kind {
             0 => Event::Ignition { cell: c },
             1 => Event::BurnOut { cell: c },
-            2 => Event::SensorDied { cell: c },
+            2 => Event::SensorDied {
+                cell: c,
+                cause: if flag {
+                    wsan_kernel::Cause::Battery
+                } else {
+                    wsan_kernel::Cause::Fire
+                },
+            },
             3 => Event::Detection {
                 cell: c,
                 raised: flag,
@@ -518,9 +638,18 @@ mod tests {
             11 => Event::ExtinguishStart { actor: a, cell: c },
             12 => Event::Extinguished { actor: a, cell: c },
             13 => Event::Returned { actor: a, cell: c },
+            14 => Event::CornerDied { corner: k },
+            15 => Event::EnergyFrame { levels: &levels },
             _ => Event::Finished {
                 isolated_corners: corners,
                 cut_short: flag,
+                stopped_by: [
+                    None,
+                    Some(wsan_model::StopWhen::FirstDeath),
+                    Some(wsan_model::StopWhen::HalfDead),
+                    Some(wsan_model::StopWhen::Partitioned),
+                ][usize::from(k)],
+                energy,
             },
         };
         f(&ev)
@@ -555,7 +684,7 @@ mod tests {
     #[test]
     fn every_event_kind_has_its_own_topic() {
         let mut seen = std::collections::BTreeSet::new();
-        for kind in 0..15u8 {
+        for kind in 0..17u8 {
             for flag in [false, true] {
                 let e = (
                     kind,
@@ -570,7 +699,7 @@ mod tests {
                 seen.insert(with_event(e, |ev| Msg::of(ev).topic()));
             }
         }
-        let run_topics = Topic::ALL.len() - 4; // not start, summary and the two views
+        let run_topics = Topic::ALL.len() - 5; // not start, summary and the three views
         assert_eq!(seen.len(), run_topics, "{seen:?}");
     }
 

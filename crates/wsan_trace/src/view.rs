@@ -50,6 +50,27 @@ pub mod colour {
     }
     /// Darkening factor (out of 256) of a cell whose sensor died.
     pub const DEAD_SHADE: u16 = 140;
+
+    /// A dead sensor on the energy layer.
+    pub const ENERGY_DEAD: [u8; 4] = [40, 40, 40, 255];
+
+    /// The energy layer's colour of a remaining battery of `level`/255: a ramp through
+    /// the viridis colours, dark violet for empty to yellow for full, which reads in grey
+    /// and to a colour-blind eye alike.
+    pub fn energy(level: u8) -> [u8; 4] {
+        const STOPS: [[u8; 3]; 5] = [
+            [68, 1, 84],
+            [59, 82, 139],
+            [33, 145, 140],
+            [94, 201, 98],
+            [253, 231, 37],
+        ];
+        let x = u32::from(level) * 4;
+        let (i, f) = ((x / 255).min(3) as usize, x - (x / 255).min(3) * 255);
+        let mix = |a: u8, b: u8| ((u32::from(a) * (255 - f) + u32::from(b) * f + 127) / 255) as u8;
+        let (a, b) = (STOPS[i], STOPS[i + 1]);
+        [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2]), 255]
+    }
 }
 
 /// A cell's sensor died: the view's own mark on the world's [`CellFire`].
@@ -62,6 +83,8 @@ pub struct Changed {
     pub grid: bool,
     /// The scene (actors or paths).
     pub scene: bool,
+    /// The energy layer.
+    pub energy: bool,
 }
 
 /// Why a message cannot apply to the view: it does not fit the run's start.
@@ -77,6 +100,14 @@ pub enum ViewError {
         actor: u32,
         /// How many there are.
         actors: usize,
+    },
+    /// An energy frame for another number of sensors.
+    #[error("an energy frame of {got} levels (the grid has {want} sensors)")]
+    Levels {
+        /// Levels in the frame (`None`: not base64).
+        got: String,
+        /// Sensors.
+        want: usize,
     },
     /// A fire event the cell's state does not allow.
     #[error("cell {cell} cannot {what}")]
@@ -103,6 +134,9 @@ pub struct ViewState {
     pub actors: Vec<Cell>,
     /// Each actor's current plan.
     pub paths: Vec<Vec<Cell>>,
+    /// Every sensor's remaining battery in 255ths at the last energy frame; `None` before
+    /// the first (a run without an energy model has none).
+    pub energy: Option<Vec<u8>>,
 }
 
 impl ViewState {
@@ -125,6 +159,7 @@ impl ViewState {
                 .collect(),
             actors: starts.to_vec(),
             paths: vec![Vec::new(); starts.len()],
+            energy: None,
         }
     }
 
@@ -208,10 +243,12 @@ impl ViewState {
         const GRID: Changed = Changed {
             grid: true,
             scene: false,
+            energy: false,
         };
         const BOTH: Changed = Changed {
             grid: true,
             scene: true,
+            energy: false,
         };
         Ok(match msg {
             Msg::Ignition(e) => {
@@ -238,6 +275,22 @@ impl ViewState {
                 let i = self.index(e.cell)?;
                 self.cells[i].mark(DEAD);
                 GRID
+            }
+            Msg::EnergyFrame(f) => {
+                let want = self.cells.len();
+                match f.decode() {
+                    Some(l) if l.len() == want => self.energy = Some(l),
+                    other => {
+                        return Err(ViewError::Levels {
+                            got: other.map_or("non-base64".into(), |l| l.len().to_string()),
+                            want,
+                        })
+                    }
+                }
+                Changed {
+                    energy: true,
+                    ..Changed::default()
+                }
             }
             Msg::Extinguished(e) => {
                 let i = self.index(e.cell)?;
@@ -349,6 +402,16 @@ impl ViewState {
         }
     }
 
+    /// The energy layer's colour of cell `i` (row-major index), if a frame has come.
+    pub fn energy_colour(&self, i: usize) -> Option<[u8; 4]> {
+        let level = *self.energy.as_ref()?.get(i)?;
+        Some(if self.dead(i) {
+            colour::ENERGY_DEAD
+        } else {
+            colour::energy(level)
+        })
+    }
+
     /// Scene position of a cell centre: x to the right, y up, row 1 at the top.
     pub fn position(&self, c: Cell) -> (f64, f64) {
         let l = self.cell_size_m;
@@ -395,6 +458,28 @@ pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
         let k = at(*c);
         data[k..k + 4].copy_from_slice(&colour::ACTOR);
     }
+    grid_json(v, t, &data)
+}
+
+/// A `foxglove.Grid` message of the energy layer at `t`: each cell coloured by its
+/// sensor's remaining battery ([`colour::energy`]), dead sensors dark grey.
+pub fn energy_message(v: &ViewState, t: SimTime) -> Vec<u8> {
+    let (rows, cols) = (v.rows, v.cols);
+    let mut data = vec![0u8; rows as usize * cols as usize * 4];
+    for r in 1..=rows {
+        for c in 1..=cols {
+            let i = v.idx(Cell::new(r, c));
+            let k = ((rows - r) as usize * cols as usize + (c - 1) as usize) * 4;
+            let rgba = v.energy_colour(i).unwrap_or(colour::ENERGY_DEAD);
+            data[k..k + 4].copy_from_slice(&rgba);
+        }
+    }
+    grid_json(v, t, &data)
+}
+
+/// A `foxglove.Grid` of RGBA `data` (bottom row first) over the forest.
+fn grid_json(v: &ViewState, t: SimTime, data: &[u8]) -> Vec<u8> {
+    let cols = v.cols;
     let l = v.cell_size_m;
     let msg = json!({
         "timestamp": timestamp(t),
@@ -410,7 +495,7 @@ pub fn grid_message(v: &ViewState, t: SimTime) -> Vec<u8> {
             {"name": "blue", "offset": 2, "type": 1},
             {"name": "alpha", "offset": 3, "type": 1},
         ],
-        "data": base64::engine::general_purpose::STANDARD.encode(&data),
+        "data": base64::engine::general_purpose::STANDARD.encode(data),
     });
     serde_json::to_vec(&msg).unwrap_or_default()
 }
@@ -507,7 +592,7 @@ mod tests {
         };
         let grid = Changed {
             grid: true,
-            scene: false,
+            ..Changed::default()
         };
         assert_eq!(v.apply(&Msg::Ignition(at(1, 1))), Ok(grid));
         assert_eq!(v.phase(0), Phase::Burning);
@@ -523,7 +608,13 @@ mod tests {
             v.apply(&Msg::BurnOut(at(1, 2))),
             Err(ViewError::Impossible { .. })
         ));
-        assert_eq!(v.apply(&Msg::SensorDied(at(1, 1))), Ok(grid));
+        assert_eq!(
+            v.apply(&Msg::SensorDied(crate::topics::SensorDied {
+                cell: Cell::new(1, 1),
+                cause: "fire".into()
+            })),
+            Ok(grid)
+        );
         let out = ActorCell {
             actor: 0,
             cell: Cell::new(1, 1),

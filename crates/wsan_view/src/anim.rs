@@ -30,6 +30,8 @@ pub struct Animation {
     pub max_frames: u64,
     /// Width in pixels.
     pub size: u32,
+    /// What the cells show.
+    pub layer: crate::picture::Layer,
 }
 
 /// The frame plan of a run `end_ns` long: frame times and the delay of each frame.
@@ -105,7 +107,13 @@ pub fn gif(
     let end = story.end_ns();
     let plan = anim.plan(end)?;
     let (rows, cols) = (story.layout().rows, story.layout().cols);
-    let geo = Geometry::for_run(rows, cols, anim.size, story.layout().actors.len());
+    let geo = Geometry::for_layer(
+        rows,
+        cols,
+        anim.size,
+        story.layout().actors.len(),
+        anim.layer,
+    );
     let (w, h) = (geo.width as u16, geo.height as u16);
     let mut out = Vec::new();
     {
@@ -233,6 +241,7 @@ mod tests {
 
     fn anim(every_s: Option<f64>, speedup: Option<f64>) -> Animation {
         Animation {
+            layer: Default::default(),
             every_ns: every_s.map(|s| (s * 1e9) as u64),
             speedup,
             max_frames: DEFAULT_MAX_FRAMES,

@@ -54,6 +54,8 @@ pub enum Setting {
     Y,
     /// [`plot::PlotSpec::by`].
     By,
+    /// [`plot::Table::keep`]: the rows plotted.
+    Where,
 }
 
 impl Setting {
@@ -69,6 +71,7 @@ impl Setting {
             Setting::X => "x",
             Setting::Y => "y",
             Setting::By => "by",
+            Setting::Where => "where",
         }
     }
 }
@@ -105,6 +108,12 @@ pub enum ViewError {
         at_ns: u64,
         /// The run's end, ns.
         end_ns: u64,
+    },
+    /// The energy layer asked of a trace without energy frames.
+    #[error("the trace has no energy frames (expected a trace of a run with an [energy] model)")]
+    NoEnergy {
+        /// The run's end, ns.
+        at_ns: u64,
     },
     /// A frame interval of zero.
     #[error("every 0 (expected a frame interval above 0 seconds)")]
@@ -228,6 +237,8 @@ pub struct RenderOptions {
     pub speedup: Option<f64>,
     /// GIF: refuse to write more frames than this (`None`: 600).
     pub max_frames: Option<u64>,
+    /// What the cells show.
+    pub layer: picture::Layer,
 }
 
 /// A finished picture.
@@ -275,14 +286,23 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     let actors = story.layout().actors.len();
     let caption = caption(trace, rows, cols);
     let end = story.end_ns();
+    if opts.layer == picture::Layer::Energy
+        && !trace
+            .messages
+            .iter()
+            .any(|m| m.topic == wsan_trace::Topic::EnergyFrame)
+    {
+        return Err(ViewError::NoEnergy { at_ns: end });
+    }
     if format == Format::Gif {
         let anim = anim::Animation {
             every_ns: opts.every_ns,
             speedup: opts.speedup,
             max_frames: opts.max_frames.unwrap_or(anim::DEFAULT_MAX_FRAMES),
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
+            layer: opts.layer,
         };
-        let geo = picture::Geometry::for_run(rows, cols, anim.size, actors);
+        let geo = picture::Geometry::for_layer(rows, cols, anim.size, actors, opts.layer);
         let (bytes, plan) = anim::gif(story, &caption, &anim)?;
         return Ok(Rendered {
             bytes,
@@ -299,11 +319,12 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             end_ns: end,
         });
     }
-    let geo = picture::Geometry::for_run(
+    let geo = picture::Geometry::for_layer(
         rows,
         cols,
         size(opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?,
         actors,
+        opts.layer,
     );
     let snap = story.advance_to(at)?;
     let bytes = match format {

@@ -48,6 +48,8 @@ enum Key {
     ActorPath(usize),
     /// Text only: how many actors the legend leaves out.
     More,
+    /// A battery level's colour on the energy layer.
+    Level(u8),
 }
 
 /// With several actors the legend names this many paths' colours, then how many more.
@@ -66,6 +68,28 @@ const LEGEND: [(Key, &str); 11] = [
     (Key::Dead, "dead sensor"),
     (Key::Corner, "corner node"),
 ];
+
+const ENERGY_LEGEND: [(Key, &str); 9] = [
+    (Key::Fill(colour::OBSTACLE), "battery:"),
+    (Key::Level(0), "empty"),
+    (Key::Level(128), "half"),
+    (Key::Level(255), "full"),
+    (Key::Fill(colour::ENERGY_DEAD), "dead sensor"),
+    (Key::Actor, "actor"),
+    (Key::Path, "path so far"),
+    (Key::Planned, "planned"),
+    (Key::Corner, "corner node"),
+];
+
+/// What the cells show.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Layer {
+    /// The forest: fuel, fire, obstacles, dead sensors (the paper's figure).
+    #[default]
+    Fire,
+    /// Each sensor's remaining battery, from the trace's energy frames.
+    Energy,
+}
 
 /// Where everything goes in a picture `width` pixels wide.
 #[derive(Clone, Debug)]
@@ -89,6 +113,8 @@ pub struct Geometry {
     legend_y: f64,
     /// Legend entries with their top-left positions.
     legend: Vec<(Key, String, f64, f64)>,
+    /// What the cells show.
+    pub layer: Layer,
 }
 
 /// A rough width of `text` at `font` pixels (DejaVu Sans averages about 0.6 em a letter).
@@ -106,6 +132,11 @@ impl Geometry {
     /// As [`Geometry::new`], for a run of `actors` actors: with several, the legend also
     /// gives each actor's path colour.
     pub fn for_run(rows: u32, cols: u32, width: u32, actors: usize) -> Self {
+        Self::for_layer(rows, cols, width, actors, Layer::Fire)
+    }
+
+    /// As [`Geometry::for_run`], with the cells showing `layer` (and its legend).
+    pub fn for_layer(rows: u32, cols: u32, width: u32, actors: usize, layer: Layer) -> Self {
         let w = f64::from(width);
         let margin = (w * 0.03).round().max(8.0);
         let span = w - 2.0 * margin;
@@ -119,8 +150,16 @@ impl Geometry {
         // The first legend line holds the time; entries flow below it.
         let mut legend = Vec::new();
         let (mut x, mut y) = (margin, legend_y + line);
+        let keys: &[(Key, &str)] = match layer {
+            Layer::Fire => &LEGEND,
+            // The first entry is a heading, drawn as text only.
+            Layer::Energy => &ENERGY_LEGEND,
+        };
         let mut entries: Vec<(Key, String)> =
-            LEGEND.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
+            keys.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
+        if layer == Layer::Energy {
+            entries[0].0 = Key::More;
+        }
         if actors > 1 {
             entries.extend(
                 (0..actors.min(LEGEND_ACTORS)).map(|a| (Key::ActorPath(a), format!("actor {a}"))),
@@ -155,6 +194,7 @@ impl Geometry {
             font,
             legend_y,
             legend,
+            layer,
         }
     }
 
@@ -202,6 +242,11 @@ fn escape(s: &str) -> String {
 
 /// The colour a cell is filled with (dead sensors darken it when too small for a cross).
 fn cell_colour(snap: &Snapshot, geo: &Geometry, i: usize) -> [u8; 4] {
+    if geo.layer == Layer::Energy {
+        // Obstacles have sensors too: every cell shows its sensor's battery, full before
+        // the first frame.
+        return snap.view.energy_colour(i).unwrap_or(colour::energy(255));
+    }
     let base = snap.view.base(i);
     if geo.cell < DEAD_CROSS_FROM {
         snap.view.shaded(i, base)
@@ -386,7 +431,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         num(gw),
         num(gh)
     );
-    if cell >= DEAD_CROSS_FROM {
+    if cell >= DEAD_CROSS_FROM && geo.layer == Layer::Fire {
         // A cross in the cell's upper-left quarter, clear of its centre: white on burned
         // (dark) cells, black elsewhere.
         let (mut dark, mut light) = (String::new(), String::new());
@@ -506,6 +551,14 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 );
             }
             Key::Corner => corner_square(out, sx + s / 2.0, sy + s / 2.0, s * 0.8),
+            Key::Level(l) => square(
+                out,
+                sx + s / 2.0,
+                sy + s / 2.0,
+                s,
+                &hex(colour::energy(*l)),
+                " stroke=\"#444444\" stroke-width=\"0.8\"",
+            ),
             Key::More => {}
         }
         let _ = write!(

@@ -103,6 +103,26 @@ impl Table {
         })
     }
 
+    /// Keeps only the rows whose column `name` holds `value` (compared as numbers when
+    /// both are numbers, so `10` matches `10.0`); none left is an error naming both.
+    pub fn keep(&mut self, name: &str, value: &str) -> Result<(), ViewError> {
+        let k = self.column(Setting::Where, name)?;
+        let want = value.trim().parse::<f64>().ok();
+        self.rows
+            .retain(|(_, row)| match (want, row[k].trim().parse::<f64>()) {
+                (Some(w), Ok(v)) => v == w,
+                _ => row[k] == value,
+            });
+        if self.rows.is_empty() {
+            return Err(ViewError::Table(format!(
+                "no runs in {} with {name} = {} (expected a value the column holds)",
+                self.name,
+                wsan_model::text::excerpt(value, 40)
+            )));
+        }
+        Ok(())
+    }
+
     fn column(&self, setting: Setting, name: &str) -> Result<usize, ViewError> {
         self.header.iter().position(|h| h == name).ok_or_else(|| {
             let near = self

@@ -18,6 +18,7 @@ pub fn needs(topic: Topic) -> bool {
             | Topic::Loss
             | Topic::ViewGrid
             | Topic::ViewScene
+            | Topic::ViewEnergy
     )
 }
 

@@ -13,6 +13,7 @@ use wsan_model::time::{after, seconds_to_clock};
 use wsan_model::{FireModel, Neighbourhood, Scenario, SensorConfig, SimTime};
 
 use crate::cell::CellFire;
+use crate::energy::{Batteries, Spend};
 use crate::rng::{Purpose, Streams};
 
 /// Something scheduled in the world.
@@ -33,6 +34,36 @@ pub enum WorldEvent {
     Sample(u32),
     /// A burning cell's sensor reaches the end of its survival.
     SensorDeath(u32),
+    /// A battery-powered node's drain may have emptied it (node index: sensors, then corners).
+    Drained(u32),
+}
+
+/// Why a node died.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Cause {
+    /// Its cell burned too long.
+    Fire,
+    /// Its battery could not pay for what it had to do next.
+    Battery,
+}
+
+impl Cause {
+    /// `fire` or `battery`, as traces and summaries write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cause::Fire => "fire",
+            Cause::Battery => "battery",
+        }
+    }
+
+    /// The cause a name stands for.
+    pub fn from_name(s: &str) -> Option<Cause> {
+        match s {
+            "fire" => Some(Cause::Fire),
+            "battery" => Some(Cause::Battery),
+            _ => None,
+        }
+    }
 }
 
 /// What a world event did.
@@ -43,7 +74,9 @@ pub enum Happened {
     /// A cell burned out by itself.
     BurnOut(u32),
     /// A cell's sensor died.
-    SensorDied(u32),
+    SensorDied(u32, Cause),
+    /// A corner node's battery ran out.
+    CornerDied(u8),
 }
 
 /// Where a world event's consequences go.
@@ -78,6 +111,9 @@ pub struct World {
     cells: Vec<CellFire>,
     alive: Vec<bool>,
     deaths: u64,
+    battery_deaths: u64,
+    corner_deaths: u8,
+    energy: Option<Batteries>,
     model: FireModel,
     sensors: SensorConfig,
     streams: Streams,
@@ -98,6 +134,12 @@ impl World {
             cells,
             alive: vec![true; g.len()],
             deaths: 0,
+            battery_deaths: 0,
+            corner_deaths: 0,
+            energy: scn
+                .energy
+                .on()
+                .then(|| Batteries::new(&scn.energy, g.len() as u32, scn.sensors.sample_period_ns)),
             model: scn.fire.model.clone(),
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
@@ -126,10 +168,91 @@ impl World {
         &self.alive
     }
 
+    /// How many sensors have died, of any cause.
+    pub fn deaths(&self) -> u64 {
+        self.deaths
+    }
+
+    /// How many sensors have died of their battery.
+    pub fn battery_deaths(&self) -> u64 {
+        self.battery_deaths
+    }
+
+    /// The batteries, if an energy model is on.
+    pub fn batteries(&self) -> Option<&Batteries> {
+        self.energy.as_ref()
+    }
+
+    /// Whether any battery-powered corner node has died.
+    #[inline]
+    pub fn any_corner_dead(&self) -> bool {
+        self.corner_deaths > 0
+    }
+
+    /// Whether corner `k` still lives (a mains-powered one always does).
+    #[inline]
+    pub fn corner_alive(&self, k: u8) -> bool {
+        self.energy
+            .as_ref()
+            .is_none_or(|b| b.lives(self.rows * self.cols + u32::from(k)))
+    }
+
+    /// Node `node` (a sensor index, or `rows·cols + k` for corner `k`) pays `cost` at `t`
+    /// for sending or receiving a packet: true if it could, false if its battery could not
+    /// and it died (reported through `fx`). Without an energy model every packet is free.
+    pub fn charge(
+        &mut self,
+        t: SimTime,
+        node: u32,
+        cost: wsan_model::Attojoules,
+        what: Spend,
+        fx: &mut impl Effects,
+    ) -> bool {
+        let Some(b) = self.energy.as_mut() else {
+            return true;
+        };
+        if b.charge(node, t, cost, what, |at| {
+            fx.schedule(at, WorldEvent::Drained(node))
+        }) {
+            return true;
+        }
+        self.died(node, fx);
+        false
+    }
+
+    /// A battery-powered node died of its battery: mark and report it.
+    fn died(&mut self, node: u32, fx: &mut impl Effects) {
+        let n = self.rows * self.cols;
+        if node < n {
+            if self.alive[node as usize] {
+                self.alive[node as usize] = false;
+                self.deaths += 1;
+                self.battery_deaths += 1;
+                fx.happened(Happened::SensorDied(node, Cause::Battery));
+            }
+        } else {
+            self.corner_deaths += 1;
+            fx.happened(Happened::CornerDied((node - n) as u8));
+        }
+    }
+
     /// Schedules the scenario's ignitions: each at its time, or for a radial fire each cell
     /// when the nearest front reaches it (a front too slow to reach a cell within the clock
     /// never ignites it).
-    pub fn start(&self, scn: &Scenario, fx: &mut impl Effects) {
+    pub fn start(&mut self, scn: &Scenario, fx: &mut impl Effects) {
+        if let Some(b) = self.energy.as_mut() {
+            let n = b.sensors()
+                + if scn.energy.corners_battery_aj.is_some() {
+                    4
+                } else {
+                    0
+                };
+            for i in 0..n {
+                if let Some(at) = b.first_due(i) {
+                    fx.schedule(at, WorldEvent::Drained(i));
+                }
+            }
+        }
         match &scn.fire.model {
             FireModel::Radial { speed_mps, .. } => {
                 let l = scn.cell_size_m;
@@ -222,7 +345,15 @@ impl World {
                 if self.cells[i as usize].is_burning() && self.alive[i as usize] {
                     self.alive[i as usize] = false;
                     self.deaths += 1;
-                    fx.happened(Happened::SensorDied(i));
+                    if let Some(b) = self.energy.as_mut() {
+                        b.kill(i, t);
+                    }
+                    fx.happened(Happened::SensorDied(i, Cause::Fire));
+                }
+            }
+            WorldEvent::Drained(i) => {
+                if self.energy.as_mut().is_some_and(|b| b.drained(i, t)) {
+                    self.died(i, fx);
                 }
             }
         }

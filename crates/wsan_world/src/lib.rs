@@ -22,11 +22,13 @@
 #![warn(missing_docs)]
 
 pub mod cell;
+pub mod energy;
 pub mod fire;
 pub mod rng;
 
 pub use cell::{CellFire, Phase};
-pub use fire::{Effects, Happened, World, WorldEvent};
+pub use energy::{Batteries, Spend, Totals};
+pub use fire::{Cause, Effects, Happened, World, WorldEvent};
 
 use wsan_model::{FireModel, Fuel, Scenario};
 

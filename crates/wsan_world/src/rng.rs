@@ -22,6 +22,8 @@ use rand_chacha::{ChaCha20Rng, ChaCha8Rng};
 /// | 6 | wake order of node tasks (tests only) | the kernel's executor |
 /// | 7 | generated obstacle fields | sweeps (`wsan_batch`) |
 /// | 8 | generated ignition cells | sweeps (`wsan_batch`) |
+/// | 9 | status report losses, per hop | the kernel's radio |
+/// | 10 | status report jitter, per hop | the kernel's radio |
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Purpose(u8);
 
@@ -38,6 +40,10 @@ impl Purpose {
     pub const LINK_LOSS: Purpose = Purpose(5);
     /// Test-only: permutation of wake order.
     pub const WAKE_ORDER: Purpose = Purpose(6);
+    /// Status report losses, per hop.
+    pub const REPORT_LOSS: Purpose = Purpose(9);
+    /// Status report jitter, per hop.
+    pub const REPORT_JITTER: Purpose = Purpose(10);
     /// Purposes are numbered below this.
     pub const LIMIT: u8 = 16;
 

@@ -22,6 +22,9 @@ pub struct Args {
     /// One series per value of this column (actors.0.planner).
     #[arg(long)]
     by: Option<String>,
+    /// Plot only the runs whose column COL holds VALUE (repeat for several).
+    #[arg(long = "where", value_name = "COL=VALUE")]
+    filters: Vec<String>,
     /// The plot: .svg or .png.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
@@ -64,7 +67,16 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     };
     let bytes = read_bytes(&a.csv, "table")?;
     let words = |e: wsan_view::ViewError| input(view_error(&e));
-    let table = Table::parse(&shown(&a.csv), &bytes).map_err(words)?;
+    let mut table = Table::parse(&shown(&a.csv), &bytes).map_err(words)?;
+    for f in &a.filters {
+        let (col, value) = f.split_once('=').ok_or_else(|| {
+            input(format_args!(
+                "invalid --where '{}' (expected COL=VALUE, such as grid.cell_size_m=10)",
+                wsan_model::text::excerpt(f, 40)
+            ))
+        })?;
+        table.keep(col.trim(), value.trim()).map_err(words)?;
+    }
     let d = data(&table, &spec).map_err(words)?;
     let doc = svg(&d, &spec).map_err(words)?;
     let out = match format {

@@ -28,9 +28,19 @@ pub struct Args {
     /// GIF: virtual seconds per real second (default: the run plays in about 12 s).
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     speedup: Option<f64>,
+    /// What the cells show: `fire` (the forest, the paper's figure) or `energy` (each
+    /// sensor's remaining battery, for traces of runs with an energy model).
+    #[arg(long, value_enum, default_value_t = LayerArg::Fire)]
+    layer: LayerArg,
     /// GIF: refuse to write more frames than this.
     #[arg(long, value_name = "N", default_value_t = wsan_view::anim::DEFAULT_MAX_FRAMES)]
     max_frames: u64,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum LayerArg {
+    Fire,
+    Energy,
 }
 
 pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
@@ -57,6 +67,10 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         every_ns: seconds("--every", a.every)?,
         speedup: a.speedup,
         max_frames: Some(a.max_frames),
+        layer: match a.layer {
+            LayerArg::Fire => wsan_view::picture::Layer::Fire,
+            LayerArg::Energy => wsan_view::picture::Layer::Energy,
+        },
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
     let trace = load_trace_topics_parallel(&a.trace, wsan_view::story::needs)?;

@@ -154,7 +154,7 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                 }
             }
             MailKind::Timer => timer = true,
-            MailKind::Detected => {}
+            MailKind::Detected | MailKind::Report { .. } => {}
         }
     }
     if timer {

@@ -25,11 +25,15 @@ pub(crate) fn handle(
 ) {
     for k in 0..batch.passed.len() {
         let i = batch.passed[k] as usize;
-        if let MailKind::Alarm(a) = batch.mail[i].kind {
-            if seen.insert(a) {
-                batch.first_copy(i);
-                out.push(Output::Forward { alarm: a });
+        match batch.mail[i].kind {
+            MailKind::Alarm(a) => {
+                if seen.insert(a) {
+                    batch.first_copy(i);
+                    out.push(Output::Forward { alarm: a });
+                }
             }
+            MailKind::Report { .. } => out.push(Output::ReportArrived),
+            MailKind::Detected | MailKind::Timer => {}
         }
     }
 }

@@ -30,6 +30,16 @@ pub(crate) enum Output {
         /// Row-major index of the reported cell.
         alarm: u32,
     },
+    /// A sensor sends a status report one hop on toward its corner: its own (a new one,
+    /// `origin` is the sender) or one it relays.
+    Report {
+        /// The sensor that made it.
+        origin: u32,
+        /// Which of its reports.
+        seq: u16,
+    },
+    /// A corner node received a status report.
+    ReportArrived,
     /// Wake the node at `at` (`None`: past the end of the clock, never).
     Timer {
         /// When.

@@ -8,21 +8,24 @@ use crate::event::Event;
 use crate::inbox::{Batch, Seen};
 use crate::mail::{MailKind, NodeId};
 
-/// What a sensor keeps of its own (nothing yet; the alarms it has seen are its inbox's).
+/// What a sensor keeps of its own: how many status reports it has made (the alarms it has
+/// seen are its inbox's).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct SensorState;
+pub(crate) struct SensorState {
+    reports: u16,
+}
 
 impl SensorState {
     /// A sensor at the start of a run.
     pub fn new() -> Self {
-        SensorState
+        SensorState { reports: 0 }
     }
 }
 
 /// One round's mail to sensor `me`, in sender order.
 #[inline]
 pub(crate) fn handle(
-    _state: &mut SensorState,
+    state: &mut SensorState,
     me: NodeId,
     batch: &mut Batch<'_>,
     seen: &mut Seen<'_>,
@@ -57,7 +60,15 @@ pub(crate) fn handle(
                     out.push(Output::Broadcast { alarm: me });
                 }
             }
-            MailKind::Timer => {}
+            // The sensor's report timer: its next status report is due.
+            MailKind::Timer => {
+                out.push(Output::Report {
+                    origin: me,
+                    seq: state.reports,
+                });
+                state.reports = state.reports.wrapping_add(1);
+            }
+            MailKind::Report { origin, seq } => out.push(Output::Report { origin, seq }),
         }
     }
 }
@@ -102,7 +113,7 @@ mod tests {
             list: &mut list,
         };
         handle(
-            &mut SensorState,
+            &mut SensorState::new(),
             me,
             &mut batch,
             &mut inboxes.seen(me),
@@ -146,6 +157,35 @@ mod tests {
             [
                 Output::Event(Event::Detection { raised: true, .. }),
                 Output::Broadcast { alarm: 12 }
+            ]
+        ));
+    }
+
+    #[test]
+    fn a_report_timer_makes_a_new_report_and_a_report_heard_goes_on() {
+        let mut inboxes = Inboxes {
+            slots: (0..25).map(|_| Slot::new()).collect(),
+            more: Default::default(),
+        };
+        let c = ctx(AlarmPolicy::EveryCell);
+        let mail = [
+            Mail {
+                dst: 12,
+                from: 13,
+                kind: MailKind::Report { origin: 14, seq: 3 },
+            },
+            Mail {
+                dst: 12,
+                from: 12,
+                kind: MailKind::Timer,
+            },
+        ];
+        let (out, _) = round(12, &mut inboxes, &mail, &c);
+        assert!(matches!(
+            out.as_slice(),
+            [
+                Output::Report { origin: 14, seq: 3 },
+                Output::Report { origin: 12, seq: 0 }
             ]
         ));
     }

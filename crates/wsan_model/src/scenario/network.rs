@@ -50,6 +50,10 @@ impl Validator<'_> {
                 .map(|v| self.seconds(&key("survive_burning_s"), v, true))
                 .transpose()?,
             alarm,
+            report_period_ns: s
+                .report_period_s
+                .map(|v| self.seconds(&key("report_period_s"), v, false))
+                .transpose()?,
         })
     }
 

@@ -84,6 +84,8 @@ pub(crate) struct RawScenario {
     pub trace: Option<RawTrace>,
     /// When the run stops.
     pub run: Option<RawRun>,
+    /// The sensors' batteries and what the radio costs them.
+    pub energy: Option<RawEnergy>,
 }
 
 /// The forest.
@@ -179,6 +181,9 @@ pub(crate) struct RawSensors {
     pub alarm: Option<RawAlarm>,
     /// `new-area`: suppression radius in cells, Chebyshev (default 10).
     pub alarm_radius_cells: Option<i64>,
+    /// Seconds between a live sensor's status reports to its nearest corner node, routed hop
+    /// by hop; absent (the default): no reports.
+    pub report_period_s: Option<f64>,
 }
 
 /// The sensor radio.
@@ -243,4 +248,71 @@ pub(crate) struct RawTrace {
 pub(crate) struct RawRun {
     /// Stop at this virtual time, seconds, even if events remain.
     pub until_s: Option<f64>,
+    /// End the run the moment the network reaches this state: `first-death`, `half-dead`
+    /// or `partitioned`; absent (the default): run to the end.
+    pub stop_when: Option<RawStopWhen>,
+}
+
+/// A state of the network that ends a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawStopWhen {
+    /// The first sensor dies (of any cause).
+    FirstDeath,
+    /// Half the sensors (rounded up) are dead.
+    HalfDead,
+    /// Some live sensor can no longer reach any corner node.
+    Partitioned,
+}
+
+/// An energy model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawEnergyModel {
+    /// No energy is counted (today's behaviour).
+    None,
+    /// The first-order radio model of Heinzelman, Chandrakasan & Balakrishnan (2000).
+    FirstOrder,
+    /// Power-state costs after the CC2420 radio.
+    Cc2420,
+}
+
+/// The sensors' batteries and what the radio costs them.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawEnergy {
+    /// `none` (default), `first-order` or `cc2420`.
+    pub model: Option<RawEnergyModel>,
+    /// Bits in every packet, alarm or report (default 1024).
+    pub packet_bits: Option<i64>,
+    /// Each sensor's battery at the start, joules (default 2).
+    pub battery_j: Option<f64>,
+    /// Joules per temperature sample, one every `sensors.sample_period_s` from 0 (default 0).
+    pub sample_j: Option<f64>,
+    /// A constant drain of every battery-powered node, milliwatts (default 0).
+    pub idle_mw: Option<f64>,
+    /// `first-order`: electronics energy per bit sent or received, nJ/bit (default 50).
+    pub e_elec_nj_per_bit: Option<f64>,
+    /// `first-order`: amplifier energy per bit per square metre, pJ/bit/m² (default 100).
+    pub eps_amp_pj_per_bit_m2: Option<f64>,
+    /// `cc2420`: transmit power, milliwatts (default 57.42, 0 dBm).
+    pub tx_mw: Option<f64>,
+    /// `cc2420`: receive power, milliwatts (default 62).
+    pub rx_mw: Option<f64>,
+    /// `cc2420`: bit rate, kbit/s (default 250).
+    pub bit_rate_kbps: Option<f64>,
+    /// The corner nodes' battery, joules; absent (the default): they are mains-powered.
+    pub corners_battery_j: Option<f64>,
+    /// Sensors with a battery other than `battery_j`, for mixed deployments.
+    pub overrides: Option<Vec<RawEnergyOverride>>,
+}
+
+/// Sensors whose battery differs from `energy.battery_j`.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawEnergyOverride {
+    /// The sensors' cells `[[row, col], ...]`.
+    pub cells: Vec<RawCell>,
+    /// Their battery at the start, joules.
+    pub battery_j: f64,
 }

@@ -145,14 +145,43 @@ impl Validator<'_> {
                 false,
             )?,
         };
+        let raw_run = raw.run.unwrap_or_default();
         let run = RunConfig {
-            until_ns: raw
-                .run
-                .unwrap_or_default()
+            until_ns: raw_run
                 .until_s
                 .map(|v| self.seconds(&path!["run", "until_s"], v, false))
                 .transpose()?,
+            stop_when: self.stop_when(raw_run.stop_when),
         };
+        let energy = self.energy(raw.energy.unwrap_or_default(), &grid)?;
+        if energy.sample_aj > 0 && sensors.sample_period_ns == 0 {
+            return Err(self.err(
+                &path!["energy", "sample_j"],
+                "key 'energy.sample_j' needs sensors.sample_period_s greater than 0 (with 0 a sensor samples without pause)".into(),
+                None,
+            ));
+        }
+        if sensors.report_period_ns.is_some() {
+            let at = path!["sensors", "report_period_s"];
+            if !radio.enabled {
+                return Err(self.err(
+                    &at,
+                    "key 'sensors.report_period_s' needs the radio (radio.enabled = true)".into(),
+                    None,
+                ));
+            }
+            // Reports repeat while a sensor lives, and a sensor whose reports find no way
+            // spends nothing on them: only the clock or a drain is sure to end them.
+            let drains =
+                energy.idle_nw > 0 || (energy.sample_aj > 0 && sensors.sample_period_ns > 0);
+            if run.until_ns.is_none() && !(energy.on() && drains) {
+                return Err(self.err(
+                    &at,
+                    "status reports repeat for as long as a sensor lives: give run.until_s, or an [energy] model with idle_mw or sample_j, whose drain empties every battery in the end".into(),
+                    None,
+                ));
+            }
+        }
         Ok(Scenario {
             seed,
             grid,
@@ -165,6 +194,7 @@ impl Validator<'_> {
             actors,
             trace,
             run,
+            energy,
         })
     }
 }

@@ -6,7 +6,8 @@
 #  2. `wsan run configs/bench/flood-N.toml` as a whole process, traces off: median wall time
 #     and peak RSS of 5 runs (GNU time).
 #  3. The 1000 x 1000 flood with `--trace` (detail = full): messages per second.
-#  4. `wsan batch` on the paper-claim sweep with 5 000 seeds (10 000 runs), traces off,
+#  4. The 1000 x 1000 flood with the first-order energy model against without, median of 7.
+#  5. `wsan batch` on the paper-claim sweep with 5 000 seeds (10 000 runs), traces off,
 #     with --jobs 1 and 2: runs per second, median of 5.
 # The binary is built with the `dist` profile (fat LTO, one codegen unit), the one for
 # benchmarks and long batches; `PROFILE=release scripts/bench-flood.sh` measures the
@@ -31,6 +32,17 @@ for n in $sizes; do
   done
   printf "%6s %14s %14s\n" "$n" "$(printf '%s\n' "${times[@]}" | median)" "$((rss / 1024))"
 done
+
+echo
+# Energy: the 1000 x 1000 flood with the first-order model on (every broadcast and
+# reception paid for) against the same flood without, interleaved, median of 7 (targets:
+# model "none" within 3% of the kernel before energy existed, "first-order" within 25%).
+off=(); on=()
+for _ in 1 2 3 4 5 6 7; do
+  off+=("$( { /usr/bin/time -f "%e" "$wsan" run configs/bench/flood-1000.toml > /dev/null; } 2>&1 | tail -1)")
+  on+=("$( { /usr/bin/time -f "%e" "$wsan" run configs/bench/flood-1000-energy.toml > /dev/null; } 2>&1 | tail -1)")
+done
+echo "1000 x 1000 flood: energy off $(printf '%s\n' "${off[@]}" | median) s, first-order on $(printf '%s\n' "${on[@]}" | median) s"
 
 echo
 # Traced: median of 3 runs; the last file is checked by the reference Python reader when the

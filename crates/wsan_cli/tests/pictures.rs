@@ -446,6 +446,45 @@ fn plot_turns_a_batch_into_a_figure() {
         std::fs::read(&p).expect("a"),
         std::fs::read(&again).expect("b")
     );
+    // --where keeps the rows whose column holds the value: one planner, one series.
+    let only = dir.path().join("only.svg");
+    ok(&[
+        "plot",
+        s(&csv),
+        "--x",
+        "obstacles.density",
+        "--y",
+        "stretch",
+        "--by",
+        "actors.0.planner",
+        "--where",
+        "actors.0.planner=astar",
+        "--out",
+        s(&only),
+    ]);
+    let text = std::fs::read_to_string(&only).expect("svg");
+    assert!(text.contains("planner = astar") && !text.contains("planner = paper"));
+    for (w, want) in [
+        ("actors.0.planner=dijkstra", "no runs in"),
+        ("actors.0.planer=astar", "did you mean 'actors.0.planner'?"),
+        ("astar", "invalid --where 'astar' (expected COL=VALUE"),
+    ] {
+        one_line_exit_2(
+            &[
+                "plot",
+                s(&csv),
+                "--x",
+                "obstacles.density",
+                "--y",
+                "stretch",
+                "--where",
+                w,
+                "--out",
+                s(&only),
+            ],
+            want,
+        );
+    }
 }
 
 #[test]
@@ -536,6 +575,48 @@ fn the_readme_picture_is_what_render_draws() {
     assert!(
         std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
         "docs/paper-20x20.png is stale: rerun with WSAN_BLESS=1"
+    );
+}
+
+/// The README's energy-hole picture is `render --layer energy` of the golden trace; the
+/// layer needs a trace with energy frames, and says so in one line otherwise.
+#[test]
+fn the_energy_layer_is_what_the_readme_shows_and_needs_energy_frames() {
+    let golden = root().join("traces/energy-hole__seed42.mcap");
+    let committed = root().join("docs/energy-hole.png");
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("hole.png");
+    ok(&["render", s(&golden), "--layer", "energy", "--out", s(&out)]);
+    let drawn = std::fs::read(&out).expect("drawn");
+    if std::env::var_os("WSAN_BLESS").is_some() {
+        std::fs::write(&committed, &drawn).expect("bless");
+    }
+    assert!(std::fs::read_to_string(root().join("README.md"))
+        .expect("README")
+        .contains("docs/energy-hole.png"));
+    assert!(
+        std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
+        "docs/energy-hole.png is stale: rerun with WSAN_BLESS=1"
+    );
+    // The fire layer of the same trace differs: the layer is what is drawn.
+    let fire = dir.path().join("fire.png");
+    ok(&["render", s(&golden), "--out", s(&fire)]);
+    assert_ne!(std::fs::read(&fire).expect("drawn"), drawn);
+    let gif = dir.path().join("hole.gif");
+    ok(&[
+        "render",
+        s(&golden),
+        "--layer",
+        "energy",
+        "--out",
+        s(&gif),
+        "--every",
+        "1800",
+    ]);
+    let paper = root().join("traces/paper-20x20__seed42.mcap");
+    one_line_exit_2(
+        &["render", s(&paper), "--layer", "energy", "--out", s(&out)],
+        "--layer energy: the trace has no energy frames",
     );
 }
 

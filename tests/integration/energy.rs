@@ -253,3 +253,39 @@ fn reports_the_batteries_cannot_bound_are_refused_before_the_run() {
         .expect_err("too many reports");
     assert!(e.to_string().contains("status report deliveries"), "{e}");
 }
+
+#[test]
+fn corner_nodes_on_batteries_pay_for_their_long_links_and_die_silent() {
+    let text = |battery: &str| {
+        format!(
+            "[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{{ cell = [1, 2] }}]\n[sensors]\nsample_period_s = 0\n[energy]\nmodel = \"first-order\"\ncorners_battery_j = {battery}\n"
+        )
+    };
+    struct CornerDeaths(Vec<u8>);
+    impl Observer for CornerDeaths {
+        fn event(&mut self, _: SimTime, ev: &Event<'_>) {
+            if let Event::CornerDied { corner } = ev {
+                self.0.push(*corner);
+            }
+        }
+    }
+    // A joule each: every corner hears its alarm and forwards it; the actor puts it out.
+    let (s, _) = run(&scenario(&text("1.0")));
+    let e = s.energy.expect("account");
+    assert_eq!(e.corners_dead, 0);
+    assert_eq!(s.alarms.reached_actor, 1);
+    assert_eq!(s.fire.extinguished_cells, 1);
+    // 0.1 mJ pays for hearing the alarm (51.2 µJ) but not for the long link to the actor
+    // (51.2 µJ + 100 pJ/bit/m² · 1024 bits · (35.4 m)² = 179 µJ): each corner dies on its
+    // first forward and the actor never hears of the fire.
+    let scn = scenario(&text("1e-4"));
+    let mut sum = SummaryObserver::new(&scn);
+    let mut deaths = CornerDeaths(Vec::new());
+    wsan_kernel::run(&scn, &mut wsan_kernel::Tee(&mut sum, &mut deaths)).expect("runs");
+    let s = sum.finish();
+    assert_eq!(s.alarms.reached_actor, 0);
+    assert_eq!(s.fire.burning_at_end, 1);
+    let e = s.energy.expect("account");
+    assert_eq!(e.corners_dead, u64::try_from(deaths.0.len()).expect("few"));
+    assert!(e.corners_dead >= 1, "{deaths:?}", deaths = deaths.0);
+}

@@ -247,8 +247,26 @@ impl Drop for TraceReader {
     }
 }
 
+/// The JSON Schema of a topic's messages, as the trace's channel carries it.
+#[pyfunction]
+fn topic_schema(topic: &str) -> PyResult<String> {
+    let t = wsan_trace::Topic::from_name(topic).ok_or_else(|| {
+        TraceError::new_err(format!(
+            "unknown topic '{}' (expected one of: {})",
+            topic.escape_debug(),
+            wsan_trace::Topic::ALL
+                .iter()
+                .map(|t| t.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })?;
+    Ok(String::from_utf8_lossy(&t.schema()).into_owned())
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(topic_schema, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     m.add_function(wrap_pyfunction!(run_text, m)?)?;
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;

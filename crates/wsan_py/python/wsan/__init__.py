@@ -179,16 +179,18 @@ def trace_frame(path: PathLike, topic: str, engine: str = "pandas"):
     """One topic of a trace as a DataFrame: a ``time_ns`` column and one column per field
     of the message (nested fields joined with dots, as ``pandas.json_normalize`` does)."""
     rows = [dict(message, time_ns=t) for _, t, message in read_trace(path, [topic])]
+    # A topic with no messages still has its columns: the fields its schema names.
+    fields = list(json.loads(_native.topic_schema(topic)).get("properties", {}))
     if engine == "pandas":
         import pandas as pd
 
-        frame = pd.json_normalize(rows) if rows else pd.DataFrame({"time_ns": []})
+        frame = pd.json_normalize(rows) if rows else pd.DataFrame({c: [] for c in ["time_ns"] + fields})
         ordered = ["time_ns"] + [c for c in frame.columns if c != "time_ns"]
         return frame[ordered].astype({"time_ns": "int64"})
     if engine == "polars":
         import polars as pl
 
-        return pl.DataFrame(rows) if rows else pl.DataFrame({"time_ns": []})
+        return pl.DataFrame(rows) if rows else pl.DataFrame({c: [] for c in ["time_ns"] + fields})
     raise ValueError(f"unknown engine '{engine}' (expected 'pandas' or 'polars')")
 
 

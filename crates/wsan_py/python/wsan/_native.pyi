@@ -18,6 +18,10 @@ def run_text(
 ) -> str:
     """Runs scenario text as ``wsan run --json`` runs a file; returns that JSON text."""
 
+def topic_schema(topic: str) -> str:
+    """The JSON Schema of a topic's messages."""
+    ...
+
 def toml_from_json(json: str) -> str:
     """A JSON object (a scenario given as a dict) as TOML text."""
 

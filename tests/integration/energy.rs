@@ -289,3 +289,42 @@ fn corner_nodes_on_batteries_pay_for_their_long_links_and_die_silent() {
     assert_eq!(e.corners_dead, u64::try_from(deaths.0.len()).expect("few"));
     assert!(e.corners_dead >= 1, "{deaths:?}", deaths = deaths.0);
 }
+
+#[test]
+fn every_energy_figure_is_a_runs_csv_column() {
+    let scn = load(&root().join("configs/energy-hole.toml"));
+    let (s, _) = run(&scn);
+    let e = s.energy.clone().expect("account");
+    let m = wsan_batch::metrics::metrics(&scn, &s);
+    let secs = |ns: Option<u64>| ns.map(|t| t as f64 / 1e9);
+    assert_eq!(m.first_death_s, secs(e.first_death_ns));
+    assert_eq!(m.half_dead_s, secs(e.half_dead_ns));
+    assert_eq!(m.partitioned_s, secs(e.partitioned_ns));
+    assert_eq!(m.energy_spent_j, Some(e.spent_j.total));
+    assert_eq!(m.energy_transmit_j, Some(e.spent_j.transmit));
+    assert_eq!(m.energy_receive_j, Some(e.spent_j.receive));
+    assert_eq!(m.energy_sample_j, Some(e.spent_j.sample));
+    assert_eq!(m.energy_idle_j, Some(e.spent_j.idle));
+    let r = e.remaining_j.expect("model");
+    assert_eq!(
+        (m.remaining_min_j, m.remaining_mean_j, m.remaining_max_j),
+        (Some(r.min), Some(r.mean), Some(r.max))
+    );
+    assert_eq!(
+        (m.dead_battery, m.dead_fire),
+        (Some(e.dead.battery), Some(e.dead.fire))
+    );
+    assert_eq!(m.corners_dead, Some(e.corners_dead));
+    assert_eq!(m.reports_sent, Some(e.reports.sent));
+    assert_eq!(m.reports_delivered, Some(e.reports.delivered));
+    assert_eq!(m.reports_lost, Some(e.reports.lost + e.reports.unreachable));
+    assert_eq!(m.reports_unreachable, Some(e.reports.unreachable));
+    // Without an energy account the columns are empty, not 0.
+    let paper = load(&root().join("configs/paper-20x20.toml"));
+    let (s, _) = run(&paper);
+    let m = wsan_batch::metrics::metrics(&paper, &s);
+    assert_eq!(
+        (m.first_death_s, m.energy_spent_j, m.reports_sent),
+        (None, None, None)
+    );
+}

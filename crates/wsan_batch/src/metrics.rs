@@ -59,6 +59,22 @@ pub struct Metrics {
     pub reports_delivered: Option<u64>,
     /// Status reports lost on a hop or unreachable.
     pub reports_lost: Option<u64>,
+    /// Joules spent sending.
+    pub energy_transmit_j: Option<f64>,
+    /// Joules spent receiving.
+    pub energy_receive_j: Option<f64>,
+    /// Joules spent on samples.
+    pub energy_sample_j: Option<f64>,
+    /// Joules of idle drain.
+    pub energy_idle_j: Option<f64>,
+    /// Greatest remaining battery of a sensor at the end, joules.
+    pub remaining_max_j: Option<f64>,
+    /// Sensors dead of the fire (with an energy account).
+    pub dead_fire: Option<u64>,
+    /// Corner nodes whose battery ran out.
+    pub corners_dead: Option<u64>,
+    /// Status reports that could get no nearer their corner.
+    pub reports_unreachable: Option<u64>,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -98,7 +114,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 24] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 32] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -238,10 +254,58 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 24] = [
         Some("reports"),
         "status reports lost on a hop or that could get no nearer their corner",
     ),
+    (
+        "energy_transmit_j",
+        Kind::Float,
+        Some("J"),
+        "joules spent sending packets",
+    ),
+    (
+        "energy_receive_j",
+        Kind::Float,
+        Some("J"),
+        "joules spent receiving packets",
+    ),
+    (
+        "energy_sample_j",
+        Kind::Float,
+        Some("J"),
+        "joules spent on temperature samples",
+    ),
+    (
+        "energy_idle_j",
+        Kind::Float,
+        Some("J"),
+        "joules of idle drain",
+    ),
+    (
+        "remaining_max_j",
+        Kind::Float,
+        Some("J"),
+        "greatest remaining battery of a sensor at the end",
+    ),
+    (
+        "dead_fire",
+        Kind::Int,
+        Some("sensors"),
+        "sensors dead of the fire",
+    ),
+    (
+        "corners_dead",
+        Kind::Int,
+        Some("corners"),
+        "corner nodes whose battery ran out",
+    ),
+    (
+        "reports_unreachable",
+        Kind::Int,
+        Some("reports"),
+        "status reports that could get no nearer their corner",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 24] {
+pub fn values(m: &Metrics) -> [Option<f64>; 32] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -268,6 +332,14 @@ pub fn values(m: &Metrics) -> [Option<f64>; 24] {
         m.reports_sent.map(|x| x as f64),
         m.reports_delivered.map(|x| x as f64),
         m.reports_lost.map(|x| x as f64),
+        m.energy_transmit_j,
+        m.energy_receive_j,
+        m.energy_sample_j,
+        m.energy_idle_j,
+        m.remaining_max_j,
+        m.dead_fire.map(|x| x as f64),
+        m.corners_dead.map(|x| x as f64),
+        m.reports_unreachable.map(|x| x as f64),
     ]
 }
 
@@ -364,6 +436,14 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
             .energy
             .as_ref()
             .map(|e| e.reports.lost + e.reports.unreachable),
+        energy_transmit_j: s.energy.as_ref().map(|e| e.spent_j.transmit),
+        energy_receive_j: s.energy.as_ref().map(|e| e.spent_j.receive),
+        energy_sample_j: s.energy.as_ref().map(|e| e.spent_j.sample),
+        energy_idle_j: s.energy.as_ref().map(|e| e.spent_j.idle),
+        remaining_max_j: s.energy.as_ref().and_then(|e| e.remaining_j).map(|r| r.max),
+        dead_fire: s.energy.as_ref().map(|e| e.dead.fire),
+        corners_dead: s.energy.as_ref().map(|e| e.corners_dead),
+        reports_unreachable: s.energy.as_ref().map(|e| e.reports.unreachable),
         success: failure.is_none(),
         failure,
         failure_goal,

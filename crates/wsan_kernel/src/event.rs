@@ -163,7 +163,8 @@ pub enum Event<'a> {
     /// The run ended.
     Finished {
         /// Corners whose every sensor in range died: nothing can reach them any more.
-        isolated_corners: Vec<Corner>,
+        /// (A boxed slice, not a vector: the event stays as small as the hot ones.)
+        isolated_corners: Box<[Corner]>,
         /// Whether `until_s` cut the run short with events still scheduled.
         cut_short: bool,
         /// The `run.stop_when` state that ended the run, if one did.
@@ -387,5 +388,21 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
         self.0.deliveries(t, d);
         self.1.deliveries(t, d);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every output of a round carries an event-sized payload through the hot loops: a
+    /// rare event (the run's end) must not make every one of them bigger.
+    #[test]
+    fn an_event_stays_four_words() {
+        assert!(
+            std::mem::size_of::<Event<'static>>() <= 32,
+            "{}",
+            std::mem::size_of::<Event<'static>>()
+        );
     }
 }

@@ -174,21 +174,36 @@ pub(crate) struct Round {
     pub passed: Vec<u32>,
     /// The woken receivers: `(node, range in passed)`, in id order.
     pub groups: Vec<(NodeId, u32, u32)>,
+    /// Every receiver's mail, woken or not: `(node, range in mail, packets)` where a packet
+    /// is mail from another node; filled by [`Round::group_with`] when receptions are paid.
+    pub runs: Vec<(NodeId, u32, u32, u32)>,
 }
 
 impl Round {
     /// Groups the round's (sorted) mail by receiver; a copy of an alarm its receiver had seen
     /// before this round stays behind, and only a receiver with something left is woken.
     pub fn group(&mut self, inboxes: &Inboxes) {
+        self.group_with::<false>(inboxes);
+    }
+
+    /// [`Round::group`], and with `RUNS` also every receiver's run of mail and its packet
+    /// count in [`Round::runs`], in the same pass (a run whose receptions are paid for).
+    pub fn group_with<const RUNS: bool>(&mut self, inboxes: &Inboxes) {
         self.groups.clear();
         self.passed.clear();
+        self.runs.clear();
         let mail = &self.mail;
         let mut i = 0;
         while i < mail.len() {
             let dst = mail[i].dst;
             let seen = inboxes.slots[dst as usize].seen;
             let start = self.passed.len();
+            let first = i;
+            let mut packets = 0u32;
             while i < mail.len() && mail[i].dst == dst {
+                if RUNS {
+                    packets += u32::from(mail[i].from != dst);
+                }
                 if !matches!(mail[i].kind, MailKind::Alarm(a) if inboxes.more.contains(seen, a)) {
                     self.passed.push(i as u32);
                 }
@@ -197,6 +212,9 @@ impl Round {
             if self.passed.len() > start {
                 self.groups
                     .push((dst, start as u32, self.passed.len() as u32));
+            }
+            if RUNS {
+                self.runs.push((dst, first as u32, i as u32, packets));
             }
         }
         self.first.clear();

@@ -79,6 +79,7 @@ impl<W, M> EventQueue<W, M> {
     }
 
     /// Schedules the mail `m` yields for one instant, straight into its bucket.
+    #[inline]
     pub fn extend_mail_from(&mut self, at: SimTime, m: impl IntoIterator<Item = M>) {
         let mail = &mut self.bucket(at).mail;
         let before = mail.len();

@@ -474,6 +474,7 @@ impl<'s> Kernel<'s> {
         round.first.clear();
         round.passed.clear();
         round.groups.clear();
+        round.runs.clear();
         Buffers {
             queue,
             round,
@@ -604,7 +605,7 @@ impl<'s> Kernel<'s> {
         obs.event(
             end,
             &Event::Finished {
-                isolated_corners: isolated,
+                isolated_corners: isolated.into_boxed_slice(),
                 cut_short: cut_short.is_some(),
                 stopped_by: stopped,
                 energy,
@@ -654,74 +655,64 @@ impl<'s> Kernel<'s> {
             // Each receiver's mail in sender order. The sort is stable, so copies from one
             // sender keep the order it sent them in.
             sort_mail(mail, &mut self.sort_room);
-            if let Some(c) = &self.costs {
-                // Every packet heard is paid for, in delivery order; a node that cannot pay
-                // dies and hears nothing more.
-                let State { round, world, .. } = st;
-                let mut fx = Fx {
-                    queue: &mut self.queue,
-                    obs,
-                    layout: self.layout,
-                    now: t,
-                };
-                let lost = &mut self.reports.lost;
-                let mail = &mut round.mail;
-                let packet =
-                    |m: &Mail| matches!(m.kind, MailKind::Alarm(_) | MailKind::Report { .. });
-                let (mut kept, mut i) = (0, 0);
-                while i < mail.len() {
-                    let dst = mail[i].dst;
-                    let mut end = i;
-                    let mut packets: u32 = 0;
-                    while end < mail.len() && mail[end].dst == dst {
-                        packets += u32::from(packet(&mail[end]));
-                        end += 1;
-                    }
-                    let live = if dst < n {
-                        world.alive(dst)
-                    } else {
-                        dst >= n + 4 || world.corner_alive((dst - n) as u8)
+            match &self.costs {
+                None => st.round.group(&self.tasks.shared.inboxes.borrow()),
+                Some(c) => {
+                    st.round
+                        .group_with::<true>(&self.tasks.shared.inboxes.borrow());
+                    // Every packet heard is paid for, in delivery order: a node's packets this
+                    // round in one go when it can pay them all (the same as one by one, its
+                    // drain being the same at this instant), else one by one up to the one it
+                    // cannot pay; it then dies and hears nothing more. Every receiver lives
+                    // here: mail to the dead was left out above.
+                    let State { round, world, .. } = st;
+                    let mut fx = Fx {
+                        queue: &mut self.queue,
+                        obs,
+                        layout: self.layout,
+                        now: t,
                     };
-                    // A node's packets this round are paid in one go when it can pay them
-                    // all (the same as one by one: its drain is the same at this instant),
-                    // otherwise one by one up to the one it cannot pay.
-                    let upto = if !live {
-                        i
-                    } else if packets == 0
-                        || dst >= n + 4
-                        || world.charge(
-                            t,
-                            dst,
-                            c.receive * Attojoules::from(packets),
-                            Spend::Receive,
-                            &mut fx,
-                        )
-                    {
-                        end
-                    } else {
-                        let mut k = i;
-                        while k < end
-                            && (!packet(&mail[k])
+                    let mut unheard: Vec<(usize, usize)> = Vec::new();
+                    for &(dst, s, e, packets) in &round.runs {
+                        if packets == 0 || dst >= n + 4 {
+                            continue;
+                        }
+                        let all = c.receive * Attojoules::from(packets);
+                        if world.charge(t, dst, all, Spend::Receive, &mut fx) {
+                            continue;
+                        }
+                        let (mut k, e) = (s as usize, e as usize);
+                        while k < e
+                            && (round.mail[k].from == dst
                                 || world.charge(t, dst, c.receive, Spend::Receive, &mut fx))
                         {
                             k += 1;
                         }
-                        k
-                    };
-                    *lost += mail[upto..end]
-                        .iter()
-                        .filter(|m| matches!(m.kind, MailKind::Report { .. }))
-                        .count() as u64;
-                    mail.copy_within(i..upto, kept);
-                    kept += upto - i;
-                    i = end;
-                }
-                mail.truncate(kept);
-                if round.mail.is_empty() {
-                    return;
+                        unheard.push((k, e));
+                    }
+                    if !unheard.is_empty() {
+                        // Rare: drop what the dead did not hear, and group again.
+                        let mut keep = vec![true; round.mail.len()];
+                        for (k, e) in unheard {
+                            for (j, m) in round.mail[k..e].iter().enumerate() {
+                                keep[k + j] = false;
+                                if matches!(m.kind, MailKind::Report { .. }) {
+                                    self.reports.lost += 1;
+                                }
+                            }
+                        }
+                        let mut j = 0;
+                        round.mail.retain(|_| {
+                            j += 1;
+                            keep[j - 1]
+                        });
+                        if round.mail.is_empty() {
+                            return;
+                        }
+                        round.group(&self.tasks.shared.inboxes.borrow());
+                    }
                 }
             }
-            st.round.group(&self.tasks.shared.inboxes.borrow());
             st.round.groups.len()
         };
         self.wakes += count as u64;

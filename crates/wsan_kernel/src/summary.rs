@@ -435,7 +435,7 @@ impl Observer for SummaryObserver {
                 stopped_by,
                 energy,
             } => {
-                self.s.alarms.isolated_corners = isolated_corners.clone();
+                self.s.alarms.isolated_corners = isolated_corners.to_vec();
                 self.s.cut_short = *cut_short;
                 self.s.stopped_by = stopped_by.map(|s| s.name().to_string());
                 self.s.energy = energy.as_deref().cloned();

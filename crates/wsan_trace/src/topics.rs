@@ -365,7 +365,7 @@ impl Msg {
                 stopped_by,
                 ref energy,
             } => Msg::Finished(Finished {
-                isolated_corners: isolated_corners.clone(),
+                isolated_corners: isolated_corners.to_vec(),
                 cut_short,
                 stopped_by: stopped_by.map(|s| s.name().to_string()),
                 energy: energy.clone(),
@@ -641,7 +641,7 @@ mod tests {
             14 => Event::CornerDied { corner: k },
             15 => Event::EnergyFrame { levels: &levels },
             _ => Event::Finished {
-                isolated_corners: corners,
+                isolated_corners: corners.into_boxed_slice(),
                 cut_short: flag,
                 stopped_by: [
                     None,

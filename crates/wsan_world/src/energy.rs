@@ -201,6 +201,9 @@ impl Batteries {
 
     /// The instant node `i`'s drain empties it, to schedule at the start of the run.
     pub fn first_due(&mut self, i: u32) -> Option<SimTime> {
+        if !self.drains {
+            return None;
+        }
         let at = self.empty_at(i)?;
         self.due[i as usize] = at;
         Some(at)
@@ -263,12 +266,20 @@ impl Batteries {
             receive: self.receive,
             ..Totals::default()
         };
+        if !self.drains {
+            return tot;
+        }
         for i in 0..self.nodes {
             let (s, idle) = self.drained_by(i, t);
             tot.sample += s;
             tot.idle += idle;
         }
         tot
+    }
+
+    /// Whether any node drains between packets (idle power, or samples that cost).
+    pub fn drains(&self) -> bool {
+        self.drains
     }
 
     /// Number of sensors (the first nodes).

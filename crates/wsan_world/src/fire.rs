@@ -240,7 +240,7 @@ impl World {
     /// when the nearest front reaches it (a front too slow to reach a cell within the clock
     /// never ignites it).
     pub fn start(&mut self, scn: &Scenario, fx: &mut impl Effects) {
-        if let Some(b) = self.energy.as_mut() {
+        if let Some(b) = self.energy.as_mut().filter(|b| b.drains()) {
             let n = b.sensors()
                 + if scn.energy.corners_battery_aj.is_some() {
                     4

@@ -2,6 +2,13 @@
 
 use wsan_model::Grid;
 
+/// The four corner nodes' points in cell units, `(x, y)` = (column, row) from the grid's
+/// top-left corner: (0, 0), (cols, 0), (0, rows), (cols, rows).
+pub fn corner_points(rows: u32, cols: u32) -> [(f64, f64); 4] {
+    let (r, c) = (f64::from(rows), f64::from(cols));
+    [(0.0, 0.0), (c, 0.0), (0.0, r), (c, r)]
+}
+
 /// The radio neighbourhood of the grid.
 #[derive(Clone, Debug)]
 pub struct Topology {
@@ -39,13 +46,7 @@ impl Topology {
                 }
             }
         }
-        // Corner points in cell units: (x, y) = (0,0), (cols,0), (0,rows), (cols,rows).
-        let corners = [
-            (0.0, 0.0),
-            (f64::from(cols), 0.0),
-            (0.0, f64::from(rows)),
-            (f64::from(cols), f64::from(rows)),
-        ];
+        let corners = corner_points(rows, cols);
         let reach = ((cells.ceil() as u32).saturating_add(1)).min(rows.max(cols));
         let mut corner_cells: [Vec<u32>; 4] = Default::default();
         for (k, &(cx, cy)) in corners.iter().enumerate() {

@@ -231,10 +231,9 @@ struct Life {
     track_partition: bool,
 }
 
-/// The corner points in cell units, `(x, y)` = (column, row) from the top-left corner.
+/// The corner points of `layout`'s grid in cell units.
 fn corner_points(layout: &Layout) -> [(f64, f64); 4] {
-    let (r, c) = (f64::from(layout.rows), f64::from(layout.cols));
-    [(0.0, 0.0), (c, 0.0), (0.0, r), (c, r)]
+    crate::radio::corner_points(layout.rows, layout.cols)
 }
 
 /// The centre of sensor `i`'s cell in cell units.

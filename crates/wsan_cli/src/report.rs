@@ -223,13 +223,21 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let m = &s.messages;
     let _ = writeln!(
         o,
-        "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} died",
+        "radio:     {} sent, {} delivered ({} duplicates), {} lost; {} died{}",
         m.sent,
         m.delivered,
         m.duplicates,
         m.lost,
-        count(s.sensors_dead, "sensor", "sensors")
+        count(s.sensors_dead, "sensor", "sensors"),
+        if s.energy.is_some() {
+            " in the fire"
+        } else {
+            ""
+        }
     );
+    if let Some(e) = &s.energy {
+        energy_text(&mut o, e);
+    }
     for act in &s.actors {
         let plans = match (&act.failure, act.plans) {
             (Some(f), _) => format!(
@@ -276,13 +284,62 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
         o,
         "end:       {}{}",
         secs(s.end_ns),
-        if s.cut_short {
-            " (stopped by run.until_s)"
-        } else {
-            ""
+        match (&s.stopped_by, s.cut_short) {
+            (Some(w), _) => format!(" (stopped by run.stop_when = \"{w}\")"),
+            (None, true) => " (stopped by run.until_s)".to_string(),
+            (None, false) => String::new(),
         }
     );
     oneline_lines(&o)
+}
+
+/// The energy account in words: what was spent, what is left, the milestones, the reports.
+fn energy_text(o: &mut String, e: &wsan_kernel::EnergySummary) {
+    let j = |x: f64| format!("{x:.6} J");
+    let sp = &e.spent_j;
+    let _ = writeln!(
+        o,
+        "energy:    {}: {} spent (transmit {}, receive {}, samples {}, idle {})",
+        e.model,
+        j(sp.total),
+        j(sp.transmit),
+        j(sp.receive),
+        j(sp.sample),
+        j(sp.idle)
+    );
+    if let Some(r) = e.remaining_j {
+        let _ = writeln!(
+            o,
+            "           battery left {} to {}, mean {}; {} died of their battery{}",
+            j(r.min),
+            j(r.max),
+            j(r.mean),
+            count(e.dead.battery, "sensor", "sensors"),
+            match e.corners_dead {
+                0 => String::new(),
+                n => format!(
+                    ", and {} of theirs",
+                    count(n, "corner node", "corner nodes")
+                ),
+            }
+        );
+    }
+    let when = |t: Option<u64>| t.map_or("never".to_string(), |t| format!("at {}", secs(t)));
+    let _ = writeln!(
+        o,
+        "           first death {}, half dead {}, partitioned {}",
+        when(e.first_death_ns),
+        when(e.half_dead_ns),
+        when(e.partitioned_ns)
+    );
+    let r = &e.reports;
+    if r.sent > 0 {
+        let _ = writeln!(
+            o,
+            "           reports: {} sent, {} delivered, {} lost, {} unreachable, {} in flight",
+            r.sent, r.delivered, r.lost, r.unreachable, r.in_flight
+        );
+    }
 }
 
 /// Every line of `text` with its control characters escaped (the newlines kept).

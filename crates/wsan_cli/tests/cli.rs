@@ -1028,3 +1028,30 @@ fn a_replay_window_is_the_timeline_cut_to_it() {
         );
     }
 }
+
+/// The readable summary of a run on batteries says what the JSON says: the energy spent and
+/// left, who died of what, the milestones, the reports, and what stopped the run.
+#[test]
+fn the_readable_summary_words_the_energy_account() {
+    let hole = root().join("configs/energy-hole.toml");
+    let o = wsan(&["run", hole.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    for want in [
+        "0 sensors died in the fire",
+        "energy:    first-order: ",
+        "16 sensors died of their battery",
+        "first death at 7080.020 s, half dead never, partitioned at 9720.020 s",
+        "reports: 64476 sent, 64084 delivered, 304 lost, 0 unreachable, 88 in flight",
+        "end:       9720.020 s (stopped by run.stop_when = \"partitioned\")",
+    ] {
+        assert!(text.contains(want), "{want:?} missing from:\n{text}");
+    }
+    // Without an energy model the summary reads as it always did.
+    let paper = root().join("configs/paper-20x20.toml");
+    let text = stdout(&wsan(&["run", paper.to_str().expect("utf-8")]));
+    assert!(
+        text.contains("0 sensors died\n") && !text.contains("energy:"),
+        "{text}"
+    );
+}

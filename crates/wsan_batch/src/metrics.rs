@@ -390,6 +390,9 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         ),
     };
     let round = |x: f64| (x * 1e6).round() / 1e6;
+    // The energy account, when the run had one (every energy column is empty otherwise).
+    let e = s.energy.as_ref();
+    let left = e.and_then(|e| e.remaining_j);
     Metrics {
         detection_latency_s: detect.zip(t0).map(|(d, t)| secs(d.saturating_sub(t))),
         alarm_latency_s: s
@@ -419,31 +422,24 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         burned_extent_cells: s.fire.extent.map_or(0, |e| {
             u64::from(e.max_row - e.min_row + 1) * u64::from(e.max_col - e.min_col + 1)
         }),
-        first_death_s: s.energy.as_ref().and_then(|e| e.first_death_ns).map(secs),
-        half_dead_s: s.energy.as_ref().and_then(|e| e.half_dead_ns).map(secs),
-        partitioned_s: s.energy.as_ref().and_then(|e| e.partitioned_ns).map(secs),
-        energy_spent_j: s.energy.as_ref().map(|e| e.spent_j.total),
-        remaining_min_j: s.energy.as_ref().and_then(|e| e.remaining_j).map(|r| r.min),
-        remaining_mean_j: s
-            .energy
-            .as_ref()
-            .and_then(|e| e.remaining_j)
-            .map(|r| r.mean),
-        dead_battery: s.energy.as_ref().map(|e| e.dead.battery),
-        reports_sent: s.energy.as_ref().map(|e| e.reports.sent),
-        reports_delivered: s.energy.as_ref().map(|e| e.reports.delivered),
-        reports_lost: s
-            .energy
-            .as_ref()
-            .map(|e| e.reports.lost + e.reports.unreachable),
-        energy_transmit_j: s.energy.as_ref().map(|e| e.spent_j.transmit),
-        energy_receive_j: s.energy.as_ref().map(|e| e.spent_j.receive),
-        energy_sample_j: s.energy.as_ref().map(|e| e.spent_j.sample),
-        energy_idle_j: s.energy.as_ref().map(|e| e.spent_j.idle),
-        remaining_max_j: s.energy.as_ref().and_then(|e| e.remaining_j).map(|r| r.max),
-        dead_fire: s.energy.as_ref().map(|e| e.dead.fire),
-        corners_dead: s.energy.as_ref().map(|e| e.corners_dead),
-        reports_unreachable: s.energy.as_ref().map(|e| e.reports.unreachable),
+        first_death_s: e.and_then(|e| e.first_death_ns).map(secs),
+        half_dead_s: e.and_then(|e| e.half_dead_ns).map(secs),
+        partitioned_s: e.and_then(|e| e.partitioned_ns).map(secs),
+        energy_spent_j: e.map(|e| e.spent_j.total),
+        remaining_min_j: left.map(|r| r.min),
+        remaining_mean_j: left.map(|r| r.mean),
+        dead_battery: e.map(|e| e.dead.battery),
+        reports_sent: e.map(|e| e.reports.sent),
+        reports_delivered: e.map(|e| e.reports.delivered),
+        reports_lost: e.map(|e| e.reports.lost + e.reports.unreachable),
+        energy_transmit_j: e.map(|e| e.spent_j.transmit),
+        energy_receive_j: e.map(|e| e.spent_j.receive),
+        energy_sample_j: e.map(|e| e.spent_j.sample),
+        energy_idle_j: e.map(|e| e.spent_j.idle),
+        remaining_max_j: left.map(|r| r.max),
+        dead_fire: e.map(|e| e.dead.fire),
+        corners_dead: e.map(|e| e.corners_dead),
+        reports_unreachable: e.map(|e| e.reports.unreachable),
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -145,19 +145,7 @@ impl TraceReader {
             Some(names) => Some(
                 names
                     .iter()
-                    .map(|n| {
-                        wsan_trace::Topic::from_name(n).ok_or_else(|| {
-                            TraceError::new_err(format!(
-                                "unknown topic '{}' (expected one of: {})",
-                                n.escape_debug(),
-                                wsan_trace::Topic::ALL
-                                    .iter()
-                                    .map(|t| t.name())
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ))
-                        })
-                    })
+                    .map(|n| topic(n))
                     .collect::<PyResult<Vec<_>>>()?,
             ),
         };
@@ -247,21 +235,25 @@ impl Drop for TraceReader {
     }
 }
 
-/// The JSON Schema of a topic's messages, as the trace's channel carries it.
-#[pyfunction]
-fn topic_schema(topic: &str) -> PyResult<String> {
-    let t = wsan_trace::Topic::from_name(topic).ok_or_else(|| {
+/// The topic named `name`, or a `TraceError` listing the topics there are.
+fn topic(name: &str) -> PyResult<wsan_trace::Topic> {
+    wsan_trace::Topic::from_name(name).ok_or_else(|| {
         TraceError::new_err(format!(
             "unknown topic '{}' (expected one of: {})",
-            topic.escape_debug(),
+            name.escape_debug(),
             wsan_trace::Topic::ALL
                 .iter()
                 .map(|t| t.name())
                 .collect::<Vec<_>>()
                 .join(", ")
         ))
-    })?;
-    Ok(String::from_utf8_lossy(&t.schema()).into_owned())
+    })
+}
+
+/// The JSON Schema of a topic's messages, as the trace's channel carries it.
+#[pyfunction]
+fn topic_schema(name: &str) -> PyResult<String> {
+    Ok(String::from_utf8_lossy(&topic(name)?.schema()).into_owned())
 }
 
 #[pymodule]

@@ -48,6 +48,52 @@ impl AStar {
     }
 }
 
+impl AStar {
+    /// Whether the octile-shaped path from `from` to `to` with its diagonal steps first
+    /// (`diagonal_first`) or last is open: every step one [`AStar::successors`] allows.
+    fn open_line(&self, grid: &Grid, from: Cell, to: Cell, diagonal_first: bool) -> bool {
+        let dr = i64::from(to.row) - i64::from(from.row);
+        let dc = i64::from(to.col) - i64::from(from.col);
+        let diagonal = dr.abs().min(dc.abs());
+        let straight = dr.abs().max(dc.abs()) - diagonal;
+        let (sr, sc) = (dr.signum() as i32, dc.signum() as i32);
+        let diag = (sr, sc);
+        let flat = if dr.abs() > dc.abs() {
+            (sr, 0)
+        } else {
+            (0, sc)
+        };
+        let (first, n1, second, n2) = if diagonal_first {
+            (diag, diagonal, flat, straight)
+        } else {
+            (flat, straight, diag, diagonal)
+        };
+        let mut at = from;
+        for (step, n) in [(first, n1), (second, n2)] {
+            for _ in 0..n {
+                let Some(next) = self.step(grid, at, step) else {
+                    return false;
+                };
+                at = next;
+            }
+        }
+        at == to
+    }
+
+    /// The cell one step `(dr, dc)` from `c`, if the step is allowed.
+    fn step(&self, grid: &Grid, c: Cell, (dr, dc): (i32, i32)) -> Option<Cell> {
+        let n = c.offset(dr, dc).filter(|n| grid.is_free(*n))?;
+        if dr != 0 && dc != 0 && !self.corner_cutting {
+            let a = c.offset(dr, 0).is_some_and(|x| grid.is_free(x));
+            let b = c.offset(0, dc).is_some_and(|x| grid.is_free(x));
+            if !(a && b) {
+                return None;
+            }
+        }
+        Some(n)
+    }
+}
+
 /// The octile distance in fixed-point cost units (admissible and consistent).
 pub fn octile_cost(a: Cell, b: Cell) -> u64 {
     let dr = u64::from(a.row.abs_diff(b.row));
@@ -59,6 +105,23 @@ pub fn octile_cost(a: Cell, b: Cell) -> u64 {
 impl Planner for AStar {
     fn name(&self) -> &'static str {
         "astar"
+    }
+
+    /// The optimal cost. The octile distance is a lower bound, so when one of the two
+    /// octile-shaped paths (every diagonal step first, or every straight step first) is open,
+    /// it is the cost, found in a walk along the line instead of a search.
+    fn cost(&self, grid: &Grid, from: Cell, to: Cell) -> Option<u64> {
+        check_endpoints(grid, from, to).ok()?;
+        if self.open_line(grid, from, to, true) || self.open_line(grid, from, to, false) {
+            return Some(octile_cost(from, to));
+        }
+        pathfinding::directed::astar::astar(
+            &from,
+            |c| self.successors(grid, *c),
+            |c| octile_cost(*c, to),
+            |c| *c == to,
+        )
+        .map(|(_, cost)| cost)
     }
 
     fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError> {
@@ -101,6 +164,27 @@ mod tests {
             .expect("valid");
         assert!(p.reached);
         assert!((p.length() - 7.0 * std::f64::consts::SQRT_2).abs() < 1e-9);
+    }
+
+    proptest::proptest! {
+        /// The cost found by walking the line, where it is open, equals the searched one.
+        #[test]
+        fn cost_equals_the_plans(
+            blocked in proptest::collection::vec((1u32..=12, 1u32..=12), 0..40),
+            ends in (1u32..=12, 1u32..=12, 1u32..=12, 1u32..=12),
+            cut: bool,
+        ) {
+            let mut g = Grid::new(12, 12);
+            for (r, c) in blocked {
+                g.set_blocked(Cell::new(r, c), true);
+            }
+            let (a, b) = (Cell::new(ends.0, ends.1), Cell::new(ends.2, ends.3));
+            proptest::prop_assume!(g.is_free(a) && g.is_free(b));
+            let p = AStar { corner_cutting: cut };
+            let plan = p.plan(&g, a, b).expect("free ends");
+            let searched = plan.reached.then(|| crate::path_cost(&plan.path));
+            proptest::prop_assert_eq!(p.cost(&g, a, b), searched);
+        }
     }
 
     #[test]

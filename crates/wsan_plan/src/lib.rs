@@ -17,6 +17,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod assign;
 pub mod astar;
 pub mod direction;
 pub mod paper;
@@ -107,6 +108,20 @@ impl Plan {
     }
 }
 
+/// The fixed-point cost of a path of 8-connected steps ([`astar::STRAIGHT`] per straight
+/// step, [`astar::DIAGONAL`] per diagonal), the measure dispatch compares.
+pub fn path_cost(path: &[Cell]) -> u64 {
+    path.windows(2)
+        .map(|w| {
+            if w[0].row != w[1].row && w[0].col != w[1].col {
+                astar::DIAGONAL
+            } else {
+                astar::STRAIGHT
+            }
+        })
+        .sum()
+}
+
 /// Length in cells of a path of 8-connected steps.
 pub fn path_length(path: &[Cell]) -> f64 {
     let diagonal = path
@@ -167,6 +182,14 @@ pub trait Planner {
 
     /// Plans from `from` to `to` on `grid`. Both must be free cells of the grid.
     fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError>;
+
+    /// The fixed-point cost ([`path_cost`]) of the plan [`Planner::plan`] would make, `None`
+    /// when it would not reach `to` (or either cell is not a free cell of the grid). A planner
+    /// may find it without building the path, as long as the number is the same.
+    fn cost(&self, grid: &Grid, from: Cell, to: Cell) -> Option<u64> {
+        let p = self.plan(grid, from, to).ok()?;
+        p.reached.then(|| path_cost(&p.path))
+    }
 }
 
 /// The planner a config names.

@@ -143,6 +143,15 @@ const PER_BURNING: u64 = 120;
 /// drain's death time, its report counters.
 const PER_SENSOR_ENERGY: u64 = 64;
 
+/// The most entries the fleet's memo of planned path costs holds before it starts afresh
+/// (`wsan_kernel`'s `fleet.rs`; a pure cache, so starting afresh changes no result).
+pub const COST_MEMO_ENTRIES: u64 = 1 << 20;
+/// Bytes per entry of that memo (key, value and the B-tree's share).
+const PER_COST_ENTRY: u64 = 64;
+/// Bytes per auction bid a run keeps (its 24-byte record, and each bidder's auction entry
+/// for the cell).
+const PER_BID: u64 = 96;
+
 /// The status reports of a run, at most: (reports per sensor, hops per report). A report
 /// goes greedily toward the nearest corner, every hop strictly nearer, so it takes at most
 /// the Manhattan distance to that corner in hops (`⌈rows/2⌉ + ⌈cols/2⌉`). Without
@@ -266,7 +275,8 @@ impl Estimate {
                 } else {
                     0
                 },
-            );
+            )
+            .saturating_add(fleet_bytes(scn, floods));
         Estimate {
             nodes,
             neighbours,
@@ -277,6 +287,29 @@ impl Estimate {
             memory_bytes,
         }
     }
+}
+
+/// What dispatch keeps: the memo of planned path costs for a fleet dispatched by cost (at
+/// most [`COST_MEMO_ENTRIES`]), and under `auction` a bid from every actor for every alarm
+/// (and as many again for fires handed on by actors that break down).
+fn fleet_bytes(scn: &Scenario, alarms: u64) -> u64 {
+    use crate::scenario::DispatchPolicy;
+    let actors = scn.actors.len() as u64;
+    let policy = scn.dispatch.policy;
+    if actors == 0 || policy == DispatchPolicy::NearestStart {
+        return 0;
+    }
+    let memo = COST_MEMO_ENTRIES * PER_COST_ENTRY;
+    if policy != DispatchPolicy::Auction {
+        return memo;
+    }
+    let breakdowns = scn
+        .actors
+        .iter()
+        .filter(|a| a.breaks_down_at_ns.is_some())
+        .count() as u64;
+    let auctions = alarms.saturating_mul(1 + breakdowns);
+    memo.saturating_add(auctions.saturating_mul(actors).saturating_mul(PER_BID))
 }
 
 /// How many cells the fire can reach: the ignitions alone without spread; for a spreading
@@ -420,6 +453,24 @@ mod tests {
         let e = Estimate::of(&s);
         assert_eq!(e.neighbours, 4);
         assert_eq!(e.flood_deliveries, 2 * (7 * 8 + 9 * 6));
+    }
+
+    #[test]
+    fn dispatch_by_cost_counts_its_memo_and_an_auction_its_bids() {
+        let base = "[grid]\nrows = 50\ncols = 50\n[fire]\nmodel = \"automaton\"\nignitions = [{ cell = [5, 5] }]\n[sensors]\nalarm = \"every-cell\"\n[[actors]]\n[[actors]]\nstart = [1, 1]\n[[actors]]\nstart = [50, 50]\n";
+        let of = |policy: &str| {
+            Estimate::of(&scn(&format!("{base}[dispatch]\npolicy = \"{policy}\"\n")))
+        };
+        let fixed = of("nearest-start");
+        let memo = COST_MEMO_ENTRIES * PER_COST_ENTRY;
+        assert_eq!(of("nearest").memory_bytes, fixed.memory_bytes + memo);
+        assert_eq!(of("hungarian").memory_bytes, fixed.memory_bytes + memo);
+        // One bid per actor per alarm: every cell can burn and raise one.
+        assert_eq!(
+            of("auction").memory_bytes,
+            fixed.memory_bytes + memo + fixed.floods * 3 * PER_BID
+        );
+        assert_eq!(fixed.floods, 2500);
     }
 
     #[test]

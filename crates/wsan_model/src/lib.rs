@@ -33,8 +33,9 @@ pub mod time;
 pub use cell::{Cell, Grid, MAX_CELLS};
 pub use error::ConfigError;
 pub use scenario::{
-    to_aj, to_j, ActorConfig, AlarmPolicy, Attojoules, AutomatonConfig, CornerConfig, EnergyConfig,
-    EnergyModel, FireConfig, FireModel, Fuel, Ignition, MapSource, Neighbourhood, PlannerKind,
-    RadioConfig, RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
+    to_aj, to_j, ActorConfig, AlarmPolicy, Attojoules, AutomatonConfig, CornerConfig,
+    DispatchConfig, DispatchPolicy, EnergyConfig, EnergyModel, FireConfig, FireModel, Fuel,
+    Ignition, MapSource, Neighbourhood, PlannerKind, RadioConfig, RunConfig, Scenario,
+    SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

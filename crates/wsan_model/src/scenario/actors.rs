@@ -64,6 +64,26 @@ impl Validator<'_> {
                     true,
                 )?,
                 return_home: a.return_home.unwrap_or(true),
+                water_cells: a
+                    .water_cells
+                    .map(|w| self.whole(&key("water_cells"), w, 1, i64::from(u32::MAX)))
+                    .transpose()?
+                    .map(|w| w as u32),
+                refill_ns: match (a.refill_s, a.water_cells) {
+                    (None, _) => 0,
+                    (Some(_), None) => {
+                        return Err(self.err(
+                            &key("refill_s"),
+                            format!("key 'actors.{i}.refill_s' needs actors.{i}.water_cells (without it the water never runs out)"),
+                            None,
+                        ))
+                    }
+                    (Some(v), Some(_)) => self.seconds(&key("refill_s"), v, true)?,
+                },
+                breaks_down_at_ns: a
+                    .breaks_down_at_s
+                    .map(|v| self.seconds(&key("breaks_down_at_s"), v, true))
+                    .transpose()?,
             });
         }
         Ok(actors)

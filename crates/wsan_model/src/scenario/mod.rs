@@ -45,6 +45,8 @@ pub struct Scenario {
     pub run: RunConfig,
     /// The batteries and what the radio costs them.
     pub energy: EnergyConfig,
+    /// How alarms are shared out among the actors.
+    pub dispatch: DispatchConfig,
 }
 
 /// A map file named by a scenario: its path as written and its full text.
@@ -206,6 +208,69 @@ pub struct CornerConfig {
     pub link_loss: f64,
 }
 
+/// How the fleet shares out its fires (`[dispatch] policy`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum DispatchPolicy {
+    /// Each alarm goes to the actor whose start is nearest (octile), fixed for the run.
+    NearestStart,
+    /// Each new alarm goes to the actor with the lowest planned path cost from where it is,
+    /// idle actors before busy ones.
+    Nearest,
+    /// The pending fires go to the available actors by a minimum-cost assignment, made again
+    /// whenever an alarm arrives or an actor finishes a task.
+    Hungarian,
+    /// The actors bid their path costs to each other over their own link; the lowest wins.
+    Auction,
+}
+
+impl DispatchPolicy {
+    /// Every policy, in the order configs list them.
+    pub const ALL: [DispatchPolicy; 4] = [
+        DispatchPolicy::NearestStart,
+        DispatchPolicy::Nearest,
+        DispatchPolicy::Hungarian,
+        DispatchPolicy::Auction,
+    ];
+
+    /// The name used in configs and output.
+    pub fn name(self) -> &'static str {
+        match self {
+            DispatchPolicy::NearestStart => "nearest-start",
+            DispatchPolicy::Nearest => "nearest",
+            DispatchPolicy::Hungarian => "hungarian",
+            DispatchPolicy::Auction => "auction",
+        }
+    }
+
+    /// Whether a dispatcher that sees the whole fleet makes the assignments (`nearest`,
+    /// `hungarian`); the others are decided by the actors themselves.
+    pub fn central(self) -> bool {
+        matches!(self, DispatchPolicy::Nearest | DispatchPolicy::Hungarian)
+    }
+}
+
+/// `[dispatch]`: the policy, and the actors' own link for `auction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DispatchConfig {
+    /// The policy.
+    pub policy: DispatchPolicy,
+    /// Latency of one actor → actor message (auction bids, handed-on tasks).
+    pub link_latency_ns: SimTime,
+    /// Probability that one actor → actor message is lost.
+    pub link_loss: f64,
+}
+
+impl Default for DispatchConfig {
+    fn default() -> Self {
+        DispatchConfig {
+            policy: DispatchPolicy::NearestStart,
+            link_latency_ns: 10_000_000,
+            link_loss: 0.0,
+        }
+    }
+}
+
 /// The planners a config can name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -256,6 +321,12 @@ pub struct ActorConfig {
     pub extinguish_ns_per_cell: SimTime,
     /// Whether it goes back to its start when no alarm is left.
     pub return_home: bool,
+    /// Cells it can put out before it must refill at its start; `None`: unlimited.
+    pub water_cells: Option<u32>,
+    /// Time to refill at its start.
+    pub refill_ns: SimTime,
+    /// When it breaks down and stops where it is; `None`: never.
+    pub breaks_down_at_ns: Option<SimTime>,
 }
 
 /// How much a trace records.

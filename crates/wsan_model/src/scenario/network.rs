@@ -2,9 +2,12 @@
 
 use crate::path;
 
-use super::raw::{RawAlarm, RawCorners, RawRadio, RawSensors};
+use super::raw::{RawAlarm, RawCorners, RawDispatch, RawRadio, RawSensors};
 use super::validate::{Validator, R};
-use super::{AlarmPolicy, CornerConfig, RadioConfig, SensorConfig, DEFAULT_ALARM_RADIUS_CELLS};
+use super::{
+    AlarmPolicy, CornerConfig, DispatchConfig, DispatchPolicy, RadioConfig, SensorConfig,
+    DEFAULT_ALARM_RADIUS_CELLS,
+};
 
 impl Validator<'_> {
     pub(super) fn sensors(&self, s: RawSensors) -> R<SensorConfig> {
@@ -81,6 +84,40 @@ impl Validator<'_> {
             )?,
             link_loss: self
                 .probability(&path!["corners", "link_loss"], c.link_loss.unwrap_or(0.0))?,
+        })
+    }
+
+    /// `[dispatch]`: the link keys belong to `auction` alone.
+    pub(super) fn dispatch(&self, d: RawDispatch) -> R<DispatchConfig> {
+        let policy = d.policy.unwrap_or(DispatchPolicy::NearestStart);
+        let default = DispatchConfig::default();
+        for (k, given) in [
+            ("link_latency_ms", d.link_latency_ms.is_some()),
+            ("link_loss", d.link_loss.is_some()),
+        ] {
+            if given && policy != DispatchPolicy::Auction {
+                return Err(self.err(
+                    &path!["dispatch", k],
+                    format!(
+                        "key 'dispatch.{k}' applies only to policy = \"auction\" (the actors' own link), not \"{}\"",
+                        policy.name()
+                    ),
+                    None,
+                ));
+            }
+        }
+        Ok(DispatchConfig {
+            policy,
+            link_latency_ns: d
+                .link_latency_ms
+                .map(|v| self.millis(&path!["dispatch", "link_latency_ms"], v, true))
+                .transpose()?
+                .unwrap_or(default.link_latency_ns),
+            link_loss: d
+                .link_loss
+                .map(|v| self.probability(&path!["dispatch", "link_loss"], v))
+                .transpose()?
+                .unwrap_or(0.0),
         })
     }
 }

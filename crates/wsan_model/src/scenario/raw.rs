@@ -5,7 +5,7 @@
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use super::{Neighbourhood, PlannerKind, TraceDetail};
+use super::{DispatchPolicy, Neighbourhood, PlannerKind, TraceDetail};
 
 /// A cell as written, `[row, col]`: exactly two whole numbers (serde's fixed-size arrays
 /// would quietly drop a third).
@@ -86,6 +86,20 @@ pub(crate) struct RawScenario {
     pub run: Option<RawRun>,
     /// The sensors' batteries and what the radio costs them.
     pub energy: Option<RawEnergy>,
+    /// How alarms are shared out among the actors.
+    pub dispatch: Option<RawDispatch>,
+}
+
+/// How alarms are shared out among the actors.
+#[derive(Deserialize, Default, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDispatch {
+    /// `nearest-start` (default), `nearest`, `hungarian` or `auction`.
+    pub policy: Option<DispatchPolicy>,
+    /// Auction: latency of one actor → actor message, milliseconds (default 10).
+    pub link_latency_ms: Option<f64>,
+    /// Auction: probability that one actor → actor message is lost (default 0).
+    pub link_loss: Option<f64>,
 }
 
 /// The forest.
@@ -230,6 +244,12 @@ pub(crate) struct RawActor {
     pub extinguish_s_per_cell: Option<f64>,
     /// Whether it goes back to its start when no alarm is left (default true).
     pub return_home: Option<bool>,
+    /// Cells it can put out before refilling at its start (default: unlimited).
+    pub water_cells: Option<i64>,
+    /// Seconds to refill at its start (default 0; needs `water_cells`).
+    pub refill_s: Option<f64>,
+    /// When it breaks down, seconds (default: never).
+    pub breaks_down_at_s: Option<f64>,
 }
 
 /// What a trace records.

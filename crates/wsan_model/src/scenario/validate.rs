@@ -136,6 +136,7 @@ impl Validator<'_> {
         let radio = self.radio(raw.radio.unwrap_or_default(), cell_size_m)?;
         let corners = self.corners(raw.corners.unwrap_or_default())?;
         let actors = self.actors(raw.actors, &grid, cell_size_m)?;
+        let dispatch = self.dispatch(raw.dispatch.unwrap_or_default())?;
         let t = raw.trace.unwrap_or_default();
         let trace = TraceConfig {
             detail: t.detail.unwrap_or(TraceDetail::Full),
@@ -195,6 +196,7 @@ impl Validator<'_> {
             trace,
             run,
             energy,
+            dispatch,
         })
     }
 }

@@ -5,6 +5,7 @@ mod determinism;
 mod energy;
 mod extremes;
 mod fire;
+mod fleet;
 mod golden;
 mod layering;
 mod movingai;

@@ -173,16 +173,55 @@ impl Observer for Events {
                 actor: *actor,
                 cell: *cell,
             }),
+            Event::Assign {
+                actor,
+                cell,
+                cost,
+                policy,
+                reassigned,
+            } => Owned::Plain(Event::Assign {
+                actor: *actor,
+                cell: *cell,
+                cost: *cost,
+                policy: *policy,
+                reassigned: *reassigned,
+            }),
+            Event::Bid {
+                from,
+                to,
+                cell,
+                cost,
+                busy,
+                lost,
+            } => Owned::Plain(Event::Bid {
+                from: *from,
+                to: *to,
+                cell: *cell,
+                cost: *cost,
+                busy: *busy,
+                lost: *lost,
+            }),
+            Event::Refill { actor, cell, done } => Owned::Plain(Event::Refill {
+                actor: *actor,
+                cell: *cell,
+                done: *done,
+            }),
+            Event::BrokeDown { actor, cell } => Owned::Plain(Event::BrokeDown {
+                actor: *actor,
+                cell: *cell,
+            }),
             Event::Finished {
                 isolated_corners,
                 cut_short,
                 stopped_by,
                 energy,
+                busy_ns,
             } => Owned::Plain(Event::Finished {
                 isolated_corners: isolated_corners.clone(),
                 cut_short: *cut_short,
                 stopped_by: *stopped_by,
                 energy: energy.clone(),
+                busy_ns: busy_ns.clone(),
             }),
         };
         self.0.push((t, o));

@@ -238,12 +238,44 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     if let Some(e) = &s.energy {
         energy_text(&mut o, e);
     }
+    // A fleet (or one actor with water or a breakdown) gets its dispatch in words too.
+    let fleet = s.actors.len() > 1
+        || s.fleet.policy != "nearest-start"
+        || scn
+            .actors
+            .iter()
+            .any(|a| a.water_cells.is_some() || a.breaks_down_at_ns.is_some());
+    if fleet {
+        let d = &s.fleet.dispatch;
+        let _ = writeln!(
+            o,
+            "fleet:     {} dispatch: {} ({} taken from another actor){}; {}",
+            s.fleet.policy,
+            count(d.assignments, "assignment", "assignments"),
+            d.reassignments,
+            if d.bids_sent > 0 {
+                format!(
+                    ", {} ({} lost)",
+                    count(d.bids_sent, "bid", "bids"),
+                    d.bids_lost
+                )
+            } else {
+                String::new()
+            },
+            match s.fleet.all_out_ns {
+                Some(t) => format!("every fire out at {}", secs(t)),
+                None if s.fire.burned_cells == 0 => "no fire".to_string(),
+                None => "fire still burning at the end".to_string(),
+            }
+        );
+    }
     for act in &s.actors {
         let plans = match (&act.failure, act.plans) {
             (Some(f), _) => format!(
                 "a plan {} failed: {f}",
                 match act.failure_goal.as_deref() {
                     Some("home") => "home",
+                    Some("refill") => "to refill",
                     _ => "to a fire",
                 }
             ),
@@ -261,6 +293,20 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             act.length,
             plans
         );
+        if fleet {
+            let _ = writeln!(
+                o,
+                "           {}, {} put out, {}, {:.1} m walked, busy {}{}",
+                count(act.tasks, "fire given", "fires given"),
+                count(act.cells_put_out, "cell", "cells"),
+                count(act.refills, "refill", "refills"),
+                act.distance_m,
+                secs(act.busy_ns),
+                act.broke_down_ns
+                    .map(|t| format!("; broke down at {}", secs(t)))
+                    .unwrap_or_default()
+            );
+        }
         for e in &act.extinguished {
             let _ = writeln!(
                 o,

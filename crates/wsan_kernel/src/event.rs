@@ -5,7 +5,7 @@
 //! scheduled, then, node by node in id order, the deliveries to that node (sorted by sender)
 //! followed by what the node did.
 
-use wsan_model::{Cell, SimTime, StopWhen};
+use wsan_model::{Cell, DispatchPolicy, SimTime, StopWhen};
 use wsan_plan::Plan;
 pub use wsan_world::Cause;
 
@@ -24,6 +24,8 @@ pub enum Goal {
     Fire,
     /// Back to the actor's start.
     Home,
+    /// To the actor's start, to refill its water.
+    Refill,
 }
 
 impl Goal {
@@ -32,6 +34,7 @@ impl Goal {
         match self {
             Goal::Fire => "fire",
             Goal::Home => "home",
+            Goal::Refill => "refill",
         }
     }
 }
@@ -153,6 +156,52 @@ pub enum Event<'a> {
         /// The cell.
         cell: Cell,
     },
+    /// A fire was given to an actor: by `nearest-start` when the actor took its alarm, by
+    /// the dispatcher, or by an auction the actor won.
+    Assign {
+        /// Actor index.
+        actor: u32,
+        /// The fire's cell.
+        cell: Cell,
+        /// What the policy compared: the octile distance from the actor's start
+        /// (`nearest-start`), else the planned path cost; fixed point, 10⁹ per cell.
+        cost: u64,
+        /// The policy.
+        policy: DispatchPolicy,
+        /// Whether the fire was another actor's before (handed on, or taken from it).
+        reassigned: bool,
+    },
+    /// An auction bid over the actors' link, to one other actor.
+    Bid {
+        /// The bidder.
+        from: u32,
+        /// The receiver.
+        to: u32,
+        /// The fire's cell.
+        cell: Cell,
+        /// The bidder's planned path cost, fixed point.
+        cost: u64,
+        /// Whether the bidder had a fire already.
+        busy: bool,
+        /// Whether the link lost it.
+        lost: bool,
+    },
+    /// An actor began to refill at its start (`done` false), or finished (`done` true).
+    Refill {
+        /// Actor index.
+        actor: u32,
+        /// Its start.
+        cell: Cell,
+        /// Whether it finished.
+        done: bool,
+    },
+    /// An actor broke down where it stood.
+    BrokeDown {
+        /// Actor index.
+        actor: u32,
+        /// The cell it stopped in.
+        cell: Cell,
+    },
     /// An actor is back at its start with nothing left to do.
     Returned {
         /// Actor index.
@@ -163,14 +212,16 @@ pub enum Event<'a> {
     /// The run ended.
     Finished {
         /// Corners whose every sensor in range died: nothing can reach them any more.
-        /// (A boxed slice, not a vector: the event stays as small as the hot ones.)
-        isolated_corners: Box<[Corner]>,
+        /// (Boxed, one word: the event stays as small as the hot ones.)
+        isolated_corners: Box<Vec<Corner>>,
         /// Whether `until_s` cut the run short with events still scheduled.
         cut_short: bool,
         /// The `run.stop_when` state that ended the run, if one did.
         stopped_by: Option<StopWhen>,
         /// The energy account, when an energy model or status reports are on.
         energy: Option<Box<EnergySummary>>,
+        /// Each actor's time busy (seeing to a fire, putting it out, refilling).
+        busy_ns: Box<Vec<SimTime>>,
     },
 }
 
@@ -193,6 +244,10 @@ impl Event<'_> {
             Event::Move { .. } => "move",
             Event::ExtinguishStart { .. } => "extinguish-start",
             Event::Extinguished { .. } => "extinguished",
+            Event::Assign { .. } => "assign",
+            Event::Bid { .. } => "bid",
+            Event::Refill { .. } => "refill",
+            Event::BrokeDown { .. } => "broke-down",
             Event::Returned { .. } => "returned",
             Event::Finished { .. } => "finished",
         }

@@ -50,8 +50,10 @@
 #![warn(missing_docs)]
 
 mod account;
+mod dispatch;
 mod event;
 mod executor;
+mod fleet;
 mod inbox;
 mod mail;
 mod nodes;

@@ -21,7 +21,25 @@ pub(crate) enum MailKind {
         /// report's random draws on each hop.
         seq: u16,
     },
+    /// An actor's own timer, numbered: only its latest counts (an actor that changes course
+    /// leaves its earlier timer to expire unheeded).
+    Tick(u32),
+    /// The dispatcher gives an actor a fire (row-major cell index), or, [`NO_CELL`], nothing.
+    Assign(u32),
+    /// Another actor's auction bid: an index into the run's table of bids.
+    Bid(u32),
+    /// A broken-down actor hands on its task for this cell (auction).
+    Handed(u32),
+    /// The auction for this cell closes at this actor.
+    Deadline(u32),
+    /// The actor breaks down.
+    BreakDown,
+    /// The cell the actor began to put out is being put out by another actor already.
+    Taken(u32),
 }
+
+/// [`MailKind::Assign`] of nothing: the dispatcher has no fire for the actor.
+pub(crate) const NO_CELL: u32 = u32::MAX;
 
 /// One piece of mail for one node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -9,10 +9,12 @@ use wsan_world::rng::{Purpose, Streams};
 use wsan_world::{Effects, Happened, Spend, World, WorldEvent};
 
 use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
+use crate::dispatch::Dispatch;
 use crate::event::{Corner, Deliveries, Event, Layout, Observer};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
 use crate::mail::{Mail, MailKind, NodeId};
+use crate::nodes::actor::Standing;
 use crate::nodes::{Nodes, Output, RunCtx};
 use crate::queue::EventQueue;
 use crate::radio::Topology;
@@ -205,6 +207,8 @@ struct Kernel<'s> {
     costs: Option<Costs>,
     reports: Reports,
     life: Life,
+    /// What the dispatcher learned this round.
+    dispatch: Dispatch,
 }
 
 /// What a packet costs, found once per run.
@@ -261,6 +265,7 @@ impl<'s> Kernel<'s> {
             policy: scn.sensors.alarm,
             grid: scn.grid.clone(),
             actors: scn.actors.clone(),
+            dispatch: scn.dispatch,
         };
         *tasks.shared.state.borrow_mut() = Some(State {
             now: 0,
@@ -306,6 +311,7 @@ impl<'s> Kernel<'s> {
                     || scn.run.stop_when == Some(StopWhen::Partitioned),
                 ..Life::default()
             },
+            dispatch: Dispatch::default(),
         }
     }
 
@@ -511,6 +517,19 @@ impl<'s> Kernel<'s> {
             };
             st.world.start(self.scn, &mut fx);
         }
+        for (a, cfg) in self.scn.actors.iter().enumerate() {
+            if let Some(at) = cfg.breaks_down_at_ns {
+                let id = self.layout.actor_id(a as u32);
+                self.queue.push_mail(
+                    at,
+                    Mail {
+                        dst: id,
+                        from: id,
+                        kind: MailKind::BreakDown,
+                    },
+                );
+            }
+        }
         if let Some(p) = self.scn.sensors.report_period_ns {
             for i in 0..self.layout.sensors() {
                 self.queue.push_mail(
@@ -601,13 +620,20 @@ impl<'s> Kernel<'s> {
             self.energy_frame(end, obs);
         }
         let energy = self.accounts().then(|| Box::new(self.energy_summary(end)));
+        let busy_ns: Vec<SimTime> = {
+            let st = self.tasks.shared.state.borrow();
+            st.as_ref()
+                .map(|s| s.nodes.actors.iter().map(|a| a.busy_ns(end)).collect())
+                .unwrap_or_default()
+        };
         obs.event(
             end,
             &Event::Finished {
-                isolated_corners: isolated.into_boxed_slice(),
+                isolated_corners: Box::new(isolated),
                 cut_short: cut_short.is_some(),
                 stopped_by: stopped,
                 energy,
+                busy_ns: Box::new(busy_ns),
             },
         );
         RunStats {
@@ -790,11 +816,16 @@ impl<'s> Kernel<'s> {
         for (node, o) in outs {
             self.output(t, node, o, obs);
         }
-        let mut st = self.tasks.shared.state.borrow_mut();
-        if let Some(st) = st.as_mut() {
-            st.round.mail = mail;
-            st.round.first = first;
-            st.out = out;
+        {
+            let mut st = self.tasks.shared.state.borrow_mut();
+            if let Some(st) = st.as_mut() {
+                st.round.mail = mail;
+                st.round.first = first;
+                st.out = out;
+            }
+        }
+        if self.dispatch.due() {
+            self.dispatch_round(t, obs);
         }
     }
 
@@ -804,7 +835,7 @@ impl<'s> Kernel<'s> {
             Output::Report { origin, seq } => self.report(t, node, origin, seq, obs),
             Output::ReportArrived => self.reports.delivered += 1,
             Output::Forward { alarm } => self.forward(t, node, alarm, obs),
-            Output::Timer { at } => {
+            Output::Tick { at, n } => {
                 // A timer past the end of the clock never fires.
                 let Some(at) = at else { return };
                 self.queue.push_mail(
@@ -812,14 +843,34 @@ impl<'s> Kernel<'s> {
                     Mail {
                         dst: node,
                         from: node,
-                        kind: MailKind::Timer,
+                        kind: MailKind::Tick(n),
                     },
                 );
+            }
+            Output::Claim { actor, cell } => self.claim(t, node, actor, cell, obs),
+            Output::Heard { cell } => self.dispatch.heard(cell),
+            Output::Free => self.dispatch.freed = true,
+            Output::HandBack { cell } => self.hand_back(node, cell),
+            Output::Bid(bid) => self.bid(t, node, bid, obs),
+            Output::Deadline { cell } => {
+                if let Some(at) = after(t, self.scn.dispatch.link_latency_ns) {
+                    self.queue.push_mail(
+                        at,
+                        Mail {
+                            dst: node,
+                            from: node,
+                            kind: MailKind::Deadline(cell),
+                        },
+                    );
+                }
             }
             Output::Extinguish { actor, cell } => {
                 let put_out = {
                     let mut st = self.tasks.shared.state.borrow_mut();
-                    st.as_mut().is_some_and(|s| s.world.put_out(cell))
+                    st.as_mut().is_some_and(|s| {
+                        s.nodes.fleet.claimed.remove(&cell);
+                        s.world.put_out(cell)
+                    })
                 };
                 if put_out {
                     obs.event(
@@ -831,7 +882,15 @@ impl<'s> Kernel<'s> {
                     );
                 }
             }
-            Output::Event(ev) => obs.event(t, &ev),
+            Output::Event(ev) => {
+                if let Event::BrokeDown { actor, .. } = ev {
+                    let mut st = self.tasks.shared.state.borrow_mut();
+                    if let Some(s) = st.as_mut() {
+                        s.nodes.fleet.broken[actor as usize] = true;
+                    }
+                }
+                obs.event(t, &ev);
+            }
             Output::Plan { actor, goal, plan } => obs.event(
                 t,
                 &Event::Plan {
@@ -840,6 +899,273 @@ impl<'s> Kernel<'s> {
                     plan: &plan,
                 },
             ),
+        }
+    }
+
+    /// Mail from the kernel (the dispatcher) or over the actors' link to actor `a` at `at`.
+    fn mail_actor(&mut self, at: SimTime, from: NodeId, a: u32, kind: MailKind) {
+        self.queue.push_mail(
+            at,
+            Mail {
+                dst: self.layout.actor_id(a),
+                from,
+                kind,
+            },
+        );
+    }
+
+    /// Actor `actor` begins to put out `cell`, unless another actor began first: then it is
+    /// told so at once, and nothing is recorded.
+    fn claim(&mut self, t: SimTime, node: NodeId, actor: u32, cell: u32, obs: &mut Stamped<'_>) {
+        let taken = {
+            let mut st = self.tasks.shared.state.borrow_mut();
+            st.as_mut().is_some_and(|s| {
+                let claimed = &mut s.nodes.fleet.claimed;
+                match claimed.get(&cell) {
+                    Some(&b) => b != actor,
+                    None => {
+                        claimed.insert(cell, actor);
+                        false
+                    }
+                }
+            })
+        };
+        if taken {
+            self.mail_actor(t, node, actor, MailKind::Taken(cell));
+        } else {
+            obs.event(
+                t,
+                &Event::ExtinguishStart {
+                    actor,
+                    cell: self.layout.cell(cell),
+                },
+            );
+        }
+    }
+
+    /// Actor node `node` gives its fire in `cell` back; a cell it was putting out is free.
+    fn hand_back(&mut self, node: NodeId, cell: u32) {
+        let actor = node - self.layout.sensors() - 4;
+        let mut st = self.tasks.shared.state.borrow_mut();
+        if let Some(s) = st.as_mut() {
+            if s.nodes.fleet.claimed.get(&cell) == Some(&actor) {
+                s.nodes.fleet.claimed.remove(&cell);
+            }
+        }
+        self.dispatch.handed(actor, cell);
+    }
+
+    /// An auction bid, sent to every other working actor over the actors' link.
+    fn bid(&mut self, t: SimTime, node: NodeId, bid: crate::fleet::Bid, obs: &mut Stamped<'_>) {
+        let d = self.scn.dispatch;
+        let (k, broken) = {
+            let mut st = self.tasks.shared.state.borrow_mut();
+            let Some(s) = st.as_mut() else { return };
+            let fleet = &mut s.nodes.fleet;
+            fleet.bids.push(bid);
+            ((fleet.bids.len() - 1) as u32, fleet.broken.clone())
+        };
+        let at = after(t, d.link_latency_ns);
+        let cell = self.layout.cell(bid.cell);
+        for j in 0..self.layout.actors {
+            if j == bid.actor || broken[j as usize] {
+                continue;
+            }
+            let lost = d.link_loss > 0.0
+                && self
+                    .streams
+                    .stream(Purpose::ACTOR_LINK_LOSS, u64::from(k), j)
+                    .chance(d.link_loss);
+            obs.event(
+                t,
+                &Event::Bid {
+                    from: bid.actor,
+                    to: j,
+                    cell,
+                    cost: bid.cost,
+                    busy: bid.busy,
+                    lost,
+                },
+            );
+            if let (false, Some(at)) = (lost, at) {
+                self.mail_actor(at, node, j, MailKind::Bid(k));
+            }
+        }
+    }
+
+    /// The dispatcher acts on what the round brought: under `nearest-start` and `nearest`
+    /// each new or handed-back fire goes to one actor; under `hungarian` every pending fire
+    /// is assigned again; under `auction` a handed-back fire goes to the other actors to be
+    /// auctioned anew.
+    fn dispatch_round(&mut self, t: SimTime, obs: &mut Stamped<'_>) {
+        use wsan_model::DispatchPolicy as P;
+        let news = self.dispatch.take();
+        let policy = self.scn.dispatch.policy;
+        let dispatcher = self.layout.sensors() + 4 + self.layout.actors;
+        // (actor, cell, cost, reassigned) to record, and mail to send, after the state is read.
+        let mut given: Vec<(u32, u32, u64, bool)> = Vec::new();
+        let mut mail: Vec<(u32, MailKind)> = Vec::new();
+        {
+            let mut st = self.tasks.shared.state.borrow_mut();
+            let Some(s) = st.as_mut() else { return };
+            let State {
+                nodes, world, ctx, ..
+            } = s;
+            let Nodes {
+                actors,
+                fleet,
+                assigned,
+                ..
+            } = nodes;
+            let burning = |c: u32| world.cells()[c as usize].is_burning();
+            let standings: Vec<_> = actors.iter().map(|a| a.standing()).collect();
+            let layout = self.layout;
+            // An actor's planned path cost to `cell` from where it is; an actor without
+            // water goes by its start, where it refills.
+            let trip = |fleet: &mut crate::fleet::Fleet, j: usize, cell: u32| {
+                let a = &actors[j];
+                let to = layout.cell(cell);
+                let from = standings[j].at;
+                if a.cfg().water_cells.is_some() && !standings[j].available && !standings[j].out {
+                    let home = a.cfg().start;
+                    let x = fleet.cost(a.cfg(), a.planner(), &ctx.grid, from, home)?;
+                    let y = fleet.cost(a.cfg(), a.planner(), &ctx.grid, home, to)?;
+                    return Some(x.saturating_add(y));
+                }
+                fleet.cost(a.cfg(), a.planner(), &ctx.grid, from, to)
+            };
+            match policy {
+                P::NearestStart => {
+                    for (from, cell) in news.handed {
+                        if !burning(cell) {
+                            continue;
+                        }
+                        let c = layout.cell(cell);
+                        let to = crate::nodes::actor::nearest_start(
+                            &ctx.actors,
+                            &fleet.broken,
+                            c,
+                            Some(from),
+                        );
+                        if let Some(b) = to {
+                            assigned.insert(c, b);
+                            let cost =
+                                wsan_plan::astar::octile_cost(ctx.actors[b as usize].start, c);
+                            given.push((b, cell, cost, true));
+                            mail.push((b, MailKind::Assign(cell)));
+                        }
+                    }
+                }
+                P::Nearest => {
+                    let mut busy: Vec<bool> = standings.iter().map(|s| s.busy).collect();
+                    let fires = news
+                        .new
+                        .iter()
+                        .map(|&c| (u32::MAX, c))
+                        .chain(news.handed.iter().copied());
+                    for (from, cell) in fires {
+                        if !burning(cell) || fleet.claimed.contains_key(&cell) {
+                            continue;
+                        }
+                        let working: Vec<_> = standings
+                            .iter()
+                            .enumerate()
+                            .map(|(j, s)| Standing {
+                                out: s.out || fleet.broken[j] || j as u32 == from,
+                                ..*s
+                            })
+                            .collect();
+                        if let Some((b, cost)) =
+                            crate::dispatch::nearest(&working, &busy, |j| trip(fleet, j, cell))
+                        {
+                            busy[b] = true;
+                            given.push((b as u32, cell, cost, from != u32::MAX));
+                            mail.push((b as u32, MailKind::Assign(cell)));
+                        }
+                    }
+                }
+                P::Hungarian => {
+                    let pool: Vec<u32> = self
+                        .dispatch
+                        .known()
+                        .filter(|&c| burning(c) && !fleet.claimed.contains_key(&c))
+                        .collect();
+                    let avail: Vec<usize> = (0..actors.len())
+                        .filter(|&j| standings[j].available && !fleet.broken[j])
+                        .collect();
+                    let costs: Vec<Vec<Option<u64>>> = avail
+                        .iter()
+                        .map(|&j| pool.iter().map(|&c| trip(fleet, j, c)).collect())
+                        .collect();
+                    let served = wsan_plan::assign::assign(&costs);
+                    let owner = |cell: u32| {
+                        standings
+                            .iter()
+                            .position(|s| s.task.map(|c| layout.sensor_id(c)) == Some(cell))
+                    };
+                    for (r, &j) in avail.iter().enumerate() {
+                        let new = served[r].map(|k| pool[k]);
+                        let cur = standings[j].task.map(|c| layout.sensor_id(c));
+                        if new == cur && !standings[j].waiting {
+                            continue;
+                        }
+                        mail.push((
+                            j as u32,
+                            MailKind::Assign(new.unwrap_or(crate::mail::NO_CELL)),
+                        ));
+                        if let (Some(cell), Some(k)) = (new, served[r]) {
+                            if new != cur {
+                                let before = owner(cell).is_some_and(|o| o != j)
+                                    || news.handed.iter().any(|&(_, c)| c == cell);
+                                let cost = costs[r][k].unwrap_or(0);
+                                given.push((j as u32, cell, cost, before));
+                            }
+                        }
+                    }
+                }
+                P::Auction => {
+                    let d = self.scn.dispatch;
+                    let at = after(t, d.link_latency_ns);
+                    for (from, cell) in news.handed {
+                        for j in 0..layout.actors {
+                            if j == from || fleet.broken[j as usize] {
+                                continue;
+                            }
+                            let id = (1u64 << 63) | (u64::from(from) << 32) | u64::from(cell);
+                            let lost = d.link_loss > 0.0
+                                && self
+                                    .streams
+                                    .stream(Purpose::ACTOR_LINK_LOSS, id, j)
+                                    .chance(d.link_loss);
+                            if let (false, Some(at)) = (lost, at) {
+                                self.queue.push_mail(
+                                    at,
+                                    Mail {
+                                        dst: layout.actor_id(j),
+                                        from: layout.actor_id(from),
+                                        kind: MailKind::Handed(cell),
+                                    },
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for (actor, cell, cost, reassigned) in given {
+            obs.event(
+                t,
+                &Event::Assign {
+                    actor,
+                    cell: self.layout.cell(cell),
+                    cost,
+                    policy,
+                    reassigned,
+                },
+            );
+        }
+        for (actor, kind) in mail {
+            self.mail_actor(t, dispatcher, actor, kind);
         }
     }
 

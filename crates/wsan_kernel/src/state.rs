@@ -70,7 +70,10 @@ impl State {
             );
         } else {
             let Nodes {
-                actors, assigned, ..
+                actors,
+                assigned,
+                fleet,
+                ..
             } = nodes;
             actor::handle(
                 &mut actors[(me - n - 4) as usize],
@@ -82,6 +85,7 @@ impl State {
                     world,
                     ctx,
                     assigned,
+                    fleet,
                 },
             );
         }

@@ -120,6 +120,55 @@ pub struct ActorSummary {
     pub alarms_accepted: u64,
     /// Plans it made.
     pub plans: u64,
+    /// Fires it was given (`/dispatch/assign` messages naming it), handed-on ones included.
+    #[serde(default)]
+    pub tasks: u64,
+    /// Cells it put out.
+    #[serde(default)]
+    pub cells_put_out: u64,
+    /// Times it finished refilling its water.
+    #[serde(default)]
+    pub refills: u64,
+    /// Distance walked in metres (`length` · `grid.cell_size_m`).
+    #[serde(default)]
+    pub distance_m: f64,
+    /// Time busy: from taking a fire until it has none left (walking to fires, putting them
+    /// out, going to refill and refilling), in ns.
+    #[serde(default)]
+    pub busy_ns: SimTime,
+    /// When it broke down; `null` if it did not.
+    #[serde(default)]
+    pub broke_down_ns: Option<SimTime>,
+}
+
+/// How the fleet did, and what dispatching it took.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct FleetSummary {
+    /// The dispatch policy.
+    pub policy: String,
+    /// When the last burning cell stopped burning (put out or burned out), `null` if a cell
+    /// still burned at the end or none ever burned.
+    pub all_out_ns: Option<SimTime>,
+    /// Cells that ever burned (as `fire.burned_cells`).
+    pub burned_cells: u64,
+    /// What the dispatch did.
+    pub dispatch: DispatchCounts,
+}
+
+/// Dispatch counts.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+pub struct DispatchCounts {
+    /// Fires given to an actor (every `/dispatch/assign` message).
+    pub assignments: u64,
+    /// Those that took a fire from another actor (handed on after a breakdown or failure,
+    /// or moved by `hungarian`).
+    pub reassignments: u64,
+    /// Auction bids sent, one per receiving actor.
+    pub bids_sent: u64,
+    /// Of those, lost on the actors' link.
+    pub bids_lost: u64,
 }
 
 /// The run summary.
@@ -143,6 +192,9 @@ pub struct Summary {
     pub sensors_dead: u64,
     /// The actors.
     pub actors: Vec<ActorSummary>,
+    /// The fleet as a whole.
+    #[serde(default)]
+    pub fleet: FleetSummary,
     /// Time of the last event.
     pub end_ns: SimTime,
     /// Whether `until_s` stopped the run with events still scheduled.
@@ -165,6 +217,9 @@ pub struct SummaryObserver {
     cells: Vec<CellFire>,
     obstacles: Vec<u32>,
     cols: u32,
+    cell_size_m: f64,
+    /// When a cell last stopped burning.
+    last_out: SimTime,
 }
 
 /// A cell's alarm was raised.
@@ -198,6 +253,12 @@ impl SummaryObserver {
                 extinguished: Vec::new(),
                 alarms_accepted: 0,
                 plans: 0,
+                tasks: 0,
+                cells_put_out: 0,
+                refills: 0,
+                distance_m: 0.0,
+                busy_ns: 0,
+                broke_down_ns: None,
             })
             .collect();
         Self {
@@ -221,6 +282,12 @@ impl SummaryObserver {
                 alarms: Alarms::default(),
                 sensors_dead: 0,
                 actors,
+                fleet: FleetSummary {
+                    policy: scenario.dispatch.policy.name().to_string(),
+                    all_out_ns: None,
+                    burned_cells: 0,
+                    dispatch: DispatchCounts::default(),
+                },
                 end_ns: 0,
                 cut_short: false,
                 stopped_by: None,
@@ -237,6 +304,8 @@ impl SummaryObserver {
             cells: vec![CellFire::default(); g.len()],
             obstacles: g.obstacles().map(|c| g.index(c) as u32).collect(),
             cols: g.cols(),
+            cell_size_m: scenario.cell_size_m,
+            last_out: 0,
         }
     }
 
@@ -283,8 +352,14 @@ impl SummaryObserver {
             .map(|(i, _)| Cell::new((i / cols) as u32 + 1, (i % cols) as u32 + 1))
             .collect();
         for a in &mut s.actors {
-            a.length = (path_length(&a.path) * 1e6).round() / 1e6;
+            let length = path_length(&a.path);
+            a.length = (length * 1e6).round() / 1e6;
+            a.distance_m = (length * self.cell_size_m * 1e6).round() / 1e6;
+            a.cells_put_out = a.extinguished.len() as u64;
         }
+        s.fleet.burned_cells = s.fire.burned_cells;
+        s.fleet.all_out_ns =
+            (s.fire.burned_cells > 0 && s.fire.burning_at_end == 0).then_some(self.last_out);
         self.s
     }
 }
@@ -354,6 +429,7 @@ impl Observer for SummaryObserver {
                 let i = self.idx(*cell);
                 self.cells[i].burn_out();
                 self.s.fire.burned_out_cells += 1;
+                self.last_out = t;
             }
             Event::SensorDied { cause, .. } => {
                 if *cause == Cause::Fire {
@@ -421,6 +497,7 @@ impl Observer for SummaryObserver {
                 let i = self.idx(*cell);
                 self.cells[i].put_out();
                 self.s.fire.extinguished_cells += 1;
+                self.last_out = t;
                 let a = &mut self.s.actors[*actor as usize];
                 a.extinguished.push(CellTime {
                     cell: *cell,
@@ -429,12 +506,33 @@ impl Observer for SummaryObserver {
                 a.extinguished_ns = Some(t);
             }
             Event::Returned { actor, .. } => self.s.actors[*actor as usize].returned_ns = Some(t),
+            Event::Assign {
+                actor, reassigned, ..
+            } => {
+                self.s.actors[*actor as usize].tasks += 1;
+                self.s.fleet.dispatch.assignments += 1;
+                self.s.fleet.dispatch.reassignments += u64::from(*reassigned);
+            }
+            Event::Bid { lost, .. } => {
+                self.s.fleet.dispatch.bids_sent += 1;
+                self.s.fleet.dispatch.bids_lost += u64::from(*lost);
+            }
+            Event::Refill { actor, done, .. } => {
+                self.s.actors[*actor as usize].refills += u64::from(*done);
+            }
+            Event::BrokeDown { actor, .. } => {
+                self.s.actors[*actor as usize].broke_down_ns = Some(t);
+            }
             Event::Finished {
                 isolated_corners,
                 cut_short,
                 stopped_by,
                 energy,
+                busy_ns,
             } => {
+                for (a, b) in self.s.actors.iter_mut().zip(busy_ns.iter()) {
+                    a.busy_ns = *b;
+                }
                 self.s.alarms.isolated_corners = isolated_corners.to_vec();
                 self.s.cut_short = *cut_short;
                 self.s.stopped_by = stopped_by.map(|s| s.name().to_string());

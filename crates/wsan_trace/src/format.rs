@@ -147,11 +147,19 @@ pub enum Topic {
     EnergyFrame,
     /// Foxglove view: the remaining-energy layer as a colour grid.
     ViewEnergy,
+    /// A fire was given to an actor.
+    Assign,
+    /// An auction bid over the actors' link.
+    Bid,
+    /// An actor began or finished refilling.
+    Refill,
+    /// An actor broke down.
+    BrokeDown,
 }
 
 impl Topic {
     /// All topics in channel order.
-    pub const ALL: [Topic; 23] = [
+    pub const ALL: [Topic; 27] = [
         Topic::Start,
         Topic::Ignition,
         Topic::BurnOut,
@@ -175,6 +183,10 @@ impl Topic {
         Topic::CornerDied,
         Topic::EnergyFrame,
         Topic::ViewEnergy,
+        Topic::Assign,
+        Topic::Bid,
+        Topic::Refill,
+        Topic::BrokeDown,
     ];
 
     /// The topic name.
@@ -203,6 +215,10 @@ impl Topic {
             Topic::CornerDied => "/corners/died",
             Topic::EnergyFrame => "/sensors/energy",
             Topic::ViewEnergy => "/view/energy",
+            Topic::Assign => "/dispatch/assign",
+            Topic::Bid => "/dispatch/bid",
+            Topic::Refill => "/actors/refill",
+            Topic::BrokeDown => "/actors/breakdown",
         }
     }
 
@@ -226,7 +242,12 @@ impl Topic {
             Topic::ActorAlarm => "wsan.ActorAlarm",
             Topic::Plan => "wsan.Plan",
             Topic::Move => "wsan.Move",
-            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => "wsan.ActorCell",
+            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned | Topic::BrokeDown => {
+                "wsan.ActorCell"
+            }
+            Topic::Assign => "wsan.Assign",
+            Topic::Bid => "wsan.Bid",
+            Topic::Refill => "wsan.Refill",
             Topic::Finished => "wsan.Finished",
             Topic::Summary => "wsan.Summary",
             Topic::ViewGrid => "foxglove.Grid",

@@ -189,11 +189,15 @@ impl Msg {
                 if a.accepted {
                     ""
                 } else {
-                    " (another actor starts nearer)"
+                    " (not its own: /dispatch/assign says whose)"
                 }
             ),
             Msg::Plan(p) => {
-                let goal = if p.goal == "home" { "home" } else { "the fire" };
+                let goal = match p.goal.as_str() {
+                    "home" => "home",
+                    "refill" => "its start to refill",
+                    _ => "the fire",
+                };
                 format!(
                     "actor {} plans from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
                     p.actor,
@@ -212,6 +216,35 @@ impl Msg {
             Msg::ExtinguishStart(a) => format!("actor {} starts putting out {}", a.actor, a.cell),
             Msg::Extinguished(a) => format!("actor {} has put out {}", a.actor, a.cell),
             Msg::Returned(a) => format!("actor {} is back at {}", a.actor, a.cell),
+            Msg::Assign(a) => format!(
+                "{} gives fire {} to actor {} (cost {:.6} cells){}",
+                a.policy,
+                a.cell,
+                a.actor,
+                a.cost,
+                if a.reassigned {
+                    ", taken from another actor"
+                } else {
+                    ""
+                }
+            ),
+            Msg::Bid(b) => format!(
+                "actor {} bids {:.6} cells{} for fire {} to actor {}{}",
+                b.from,
+                b.cost,
+                if b.busy { " (busy)" } else { "" },
+                b.cell,
+                b.to,
+                if b.lost { ": lost" } else { "" }
+            ),
+            Msg::Refill(r) => {
+                if r.done {
+                    format!("actor {} is full of water again at {}", r.actor, r.cell)
+                } else {
+                    format!("actor {} starts refilling at {}", r.actor, r.cell)
+                }
+            }
+            Msg::BrokeDown(a) => format!("actor {} breaks down at {}", a.actor, a.cell),
             Msg::Finished(f) => {
                 let mut s = "run ends".to_string();
                 if f.cut_short {

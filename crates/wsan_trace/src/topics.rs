@@ -37,9 +37,12 @@ impl Topic {
             Topic::ActorAlarm => gen(schemars::schema_for!(ActorAlarm)),
             Topic::Plan => gen(schemars::schema_for!(PlanMsg)),
             Topic::Move => gen(schemars::schema_for!(Move)),
-            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned => {
+            Topic::ExtinguishStart | Topic::Extinguished | Topic::Returned | Topic::BrokeDown => {
                 gen(schemars::schema_for!(ActorCell))
             }
+            Topic::Assign => gen(schemars::schema_for!(Assign)),
+            Topic::Bid => gen(schemars::schema_for!(Bid)),
+            Topic::Refill => gen(schemars::schema_for!(Refill)),
             Topic::Finished => gen(schemars::schema_for!(Finished)),
             Topic::Summary => gen(schemars::schema_for!(Summary)),
             Topic::ViewGrid | Topic::ViewEnergy => include_bytes!("../schemas/Grid.json").to_vec(),
@@ -233,6 +236,54 @@ pub struct ActorCell {
     pub cell: Cell,
 }
 
+/// A fire given to an actor.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Assign {
+    /// Actor index.
+    pub actor: u32,
+    /// The fire's cell.
+    pub cell: Cell,
+    /// The dispatch policy: `nearest-start`, `nearest`, `hungarian` or `auction`.
+    pub policy: String,
+    /// What the policy compared, in cells: the octile distance from the actor's start
+    /// (`nearest-start`), else the planned path length (via its start when it must refill
+    /// first); exact to 10⁻⁹.
+    pub cost: f64,
+    /// Whether the fire was another actor's before.
+    pub reassigned: bool,
+}
+
+/// An auction bid from one actor to another.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Bid {
+    /// The bidder.
+    pub from: u32,
+    /// The receiving actor.
+    pub to: u32,
+    /// The fire's cell.
+    pub cell: Cell,
+    /// The bidder's planned path length in cells, exact to 10⁻⁹.
+    pub cost: f64,
+    /// Whether the bidder had a fire already (idle bidders win over busy ones).
+    pub busy: bool,
+    /// Whether the link lost it.
+    pub lost: bool,
+}
+
+/// An actor refilling its water at its start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Refill {
+    /// Actor index.
+    pub actor: u32,
+    /// Its start cell.
+    pub cell: Cell,
+    /// `false` when it begins, `true` when it is full again.
+    pub done: bool,
+}
+
 /// The end of the run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -247,6 +298,14 @@ pub struct Finished {
     /// The energy account; absent without an energy model and status reports.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub energy: Option<Box<EnergySummary>>,
+    /// Each actor's time busy, ns (absent in traces of versions before it).
+    #[serde(default)]
+    pub busy_ns: Vec<u64>,
+}
+
+/// A fixed-point cost (10⁹ per cell) in cells.
+fn cells(cost: u64) -> f64 {
+    cost as f64 / 1e9
 }
 
 /// A message of the run itself (every topic but the two view topics, which are pictures
@@ -289,6 +348,14 @@ pub enum Msg {
     Extinguished(ActorCell),
     /// `/actors/returned`.
     Returned(ActorCell),
+    /// `/dispatch/assign`.
+    Assign(Assign),
+    /// `/dispatch/bid`.
+    Bid(Bid),
+    /// `/actors/refill`.
+    Refill(Refill),
+    /// `/actors/breakdown`.
+    BrokeDown(ActorCell),
     /// `/run/finished`.
     Finished(Finished),
     /// `/run/summary`.
@@ -359,16 +426,48 @@ impl Msg {
             }
             Event::Extinguished { actor, cell } => Msg::Extinguished(ActorCell { actor, cell }),
             Event::Returned { actor, cell } => Msg::Returned(ActorCell { actor, cell }),
+            Event::Assign {
+                actor,
+                cell,
+                cost,
+                policy,
+                reassigned,
+            } => Msg::Assign(Assign {
+                actor,
+                cell,
+                policy: policy.name().into(),
+                cost: cells(cost),
+                reassigned,
+            }),
+            Event::Bid {
+                from,
+                to,
+                cell,
+                cost,
+                busy,
+                lost,
+            } => Msg::Bid(Bid {
+                from,
+                to,
+                cell,
+                cost: cells(cost),
+                busy,
+                lost,
+            }),
+            Event::Refill { actor, cell, done } => Msg::Refill(Refill { actor, cell, done }),
+            Event::BrokeDown { actor, cell } => Msg::BrokeDown(ActorCell { actor, cell }),
             Event::Finished {
                 ref isolated_corners,
                 cut_short,
                 stopped_by,
                 ref energy,
+                ref busy_ns,
             } => Msg::Finished(Finished {
                 isolated_corners: isolated_corners.to_vec(),
                 cut_short,
                 stopped_by: stopped_by.map(|s| s.name().to_string()),
                 energy: energy.clone(),
+                busy_ns: busy_ns.to_vec(),
             }),
         }
     }
@@ -394,6 +493,10 @@ impl Msg {
             Msg::ExtinguishStart(_) => Topic::ExtinguishStart,
             Msg::Extinguished(_) => Topic::Extinguished,
             Msg::Returned(_) => Topic::Returned,
+            Msg::Assign(_) => Topic::Assign,
+            Msg::Bid(_) => Topic::Bid,
+            Msg::Refill(_) => Topic::Refill,
+            Msg::BrokeDown(_) => Topic::BrokeDown,
             Msg::Finished(_) => Topic::Finished,
             Msg::Summary(_) => Topic::Summary,
         }
@@ -425,7 +528,13 @@ impl Msg {
             Msg::ActorAlarm(m) => json(buf, m),
             Msg::Plan(m) => json(buf, m),
             Msg::Move(m) => json(buf, m),
-            Msg::ExtinguishStart(m) | Msg::Extinguished(m) | Msg::Returned(m) => json(buf, m),
+            Msg::ExtinguishStart(m)
+            | Msg::Extinguished(m)
+            | Msg::Returned(m)
+            | Msg::BrokeDown(m) => json(buf, m),
+            Msg::Assign(m) => json(buf, m),
+            Msg::Bid(m) => json(buf, m),
+            Msg::Refill(m) => json(buf, m),
             Msg::Finished(m) => json(buf, m),
             Msg::Summary(m) => json(buf, m.as_ref()),
         }
@@ -466,6 +575,23 @@ impl Msg {
             Topic::ExtinguishStart => Msg::ExtinguishStart(p(m)?),
             Topic::Extinguished => Msg::Extinguished(p(m)?),
             Topic::Returned => Msg::Returned(p(m)?),
+            Topic::Assign => {
+                let a: Assign = p(m)?;
+                if wsan_model::DispatchPolicy::ALL
+                    .iter()
+                    .all(|d| d.name() != a.policy)
+                {
+                    return Err(TraceError::BadMessage {
+                        topic: m.topic.name(),
+                        time_ns: m.time_ns,
+                        reason: format!("policy {:?} is not a dispatch policy", a.policy),
+                    });
+                }
+                Msg::Assign(a)
+            }
+            Topic::Bid => Msg::Bid(p(m)?),
+            Topic::Refill => Msg::Refill(p(m)?),
+            Topic::BrokeDown => Msg::BrokeDown(p(m)?),
             Topic::Finished => Msg::Finished(p(m)?),
             Topic::Summary => Msg::Summary(Box::new(p(m)?)),
             Topic::ViewGrid | Topic::ViewScene | Topic::ViewEnergy => return Ok(None),
@@ -522,7 +648,7 @@ mod tests {
     /// Every event kind, with arbitrary values (plans built from arbitrary paths).
     fn event() -> impl Strategy<Value = (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8)> {
         (
-            0u8..19,
+            0u8..23,
             any::<u32>(),
             any::<u32>(),
             cell(),
@@ -640,8 +766,29 @@ mod tests {
             13 => Event::Returned { actor: a, cell: c },
             14 => Event::CornerDied { corner: k },
             15 => Event::EnergyFrame { levels: &levels },
+            16 => Event::Assign {
+                actor: a,
+                cell: c,
+                cost: u64::from(b) * 1_000_000_007,
+                policy: wsan_model::DispatchPolicy::ALL[usize::from(k)],
+                reassigned: flag,
+            },
+            17 => Event::Bid {
+                from: a,
+                to: b,
+                cell: c,
+                cost: u64::from(a) * 1_414_213_562,
+                busy: flag,
+                lost: !flag,
+            },
+            18 => Event::Refill {
+                actor: a,
+                cell: c,
+                done: flag,
+            },
+            19 => Event::BrokeDown { actor: a, cell: d },
             _ => Event::Finished {
-                isolated_corners: corners.into_boxed_slice(),
+                isolated_corners: Box::new(corners),
                 cut_short: flag,
                 stopped_by: [
                     None,
@@ -650,6 +797,7 @@ mod tests {
                     Some(wsan_model::StopWhen::Partitioned),
                 ][usize::from(k)],
                 energy,
+                busy_ns: Box::new(vec![u64::from(a); usize::from(k)]),
             },
         };
         f(&ev)
@@ -684,7 +832,7 @@ mod tests {
     #[test]
     fn every_event_kind_has_its_own_topic() {
         let mut seen = std::collections::BTreeSet::new();
-        for kind in 0..17u8 {
+        for kind in 0..21u8 {
             for flag in [false, true] {
                 let e = (
                     kind,

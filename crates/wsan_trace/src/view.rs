@@ -137,6 +137,10 @@ pub struct ViewState {
     /// Every sensor's remaining battery in 255ths at the last energy frame; `None` before
     /// the first (a run without an energy model has none).
     pub energy: Option<Vec<u8>>,
+    /// Every cell put out so far (row-major index) and the actor that put it out, in order.
+    pub put_out_by: Vec<(usize, u32)>,
+    /// Which actors have broken down.
+    pub broken: Vec<bool>,
 }
 
 impl ViewState {
@@ -160,6 +164,8 @@ impl ViewState {
             actors: starts.to_vec(),
             paths: vec![Vec::new(); starts.len()],
             energy: None,
+            put_out_by: Vec::new(),
+            broken: vec![false; starts.len()],
         }
     }
 
@@ -301,7 +307,34 @@ impl ViewState {
                         what: "be put out: it is not burning",
                     });
                 }
+                self.put_out_by.push((i, e.actor));
                 GRID
+            }
+            Msg::Assign(e) => {
+                self.index(e.cell)?;
+                self.actor(e.actor)?;
+                Changed::default()
+            }
+            Msg::Bid(b) => {
+                self.index(b.cell)?;
+                self.actor(b.from)?;
+                self.actor(b.to)?;
+                Changed::default()
+            }
+            Msg::Refill(e) => {
+                self.index(e.cell)?;
+                self.actor(e.actor)?;
+                Changed::default()
+            }
+            Msg::BrokeDown(e) => {
+                self.index(e.cell)?;
+                let a = self.actor(e.actor)?;
+                self.broken[a] = true;
+                self.paths[a].clear();
+                Changed {
+                    scene: true,
+                    ..Changed::default()
+                }
             }
             Msg::Move(e) => {
                 self.index(e.to)?;

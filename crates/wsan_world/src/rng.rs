@@ -24,6 +24,7 @@ use rand_chacha::{ChaCha20Rng, ChaCha8Rng};
 /// | 8 | generated ignition cells | sweeps (`wsan_batch`) |
 /// | 9 | status report losses, per hop | the kernel's radio |
 /// | 10 | status report jitter, per hop | the kernel's radio |
+/// | 11 | actor → actor link losses (auction bids, hand-ons) | the kernel's dispatch |
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Purpose(u8);
 
@@ -44,6 +45,8 @@ impl Purpose {
     pub const REPORT_LOSS: Purpose = Purpose(9);
     /// Status report jitter, per hop.
     pub const REPORT_JITTER: Purpose = Purpose(10);
+    /// Actor → actor link losses (auction bids and hand-ons).
+    pub const ACTOR_LINK_LOSS: Purpose = Purpose(11);
     /// Purposes are numbered below this.
     pub const LIMIT: u8 = 16;
 

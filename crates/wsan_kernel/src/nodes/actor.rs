@@ -1,18 +1,29 @@
-//! An actor: takes the alarms whose cell is nearest its start, plans a path with its planner,
+//! An actor: takes the fires the dispatch policy gives it, plans a path with its planner,
 //! moves cell by cell on timers, puts out the burning cell it reaches, goes on to the nearest
-//! pending alarm that still burns, and finally returns home.
+//! fire left in its queue, refills at its start when its water runs out, and finally returns
+//! home. One that breaks down stops where it is and hands its fires on.
+//!
+//! How fires reach its queue depends on `[dispatch] policy`:
+//! - `nearest-start`: it takes the alarms whose cell is nearest its start, deciding itself.
+//! - `nearest`, `hungarian`: it tells the kernel's dispatcher of each alarm it hears first
+//!   ([`Output::Heard`]) and takes what it is given ([`MailKind::Assign`]). Under
+//!   `hungarian` it holds one fire at a time, which the dispatcher may change, and an actor
+//!   that runs out of work asks for more ([`Output::Free`]) before it heads home.
+//! - `auction`: it bids for each alarm it hears ([`Output::Bid`]), collects the others' bids
+//!   for one link latency, and takes the fire if its own is the lowest it has.
 
 use std::collections::BTreeMap;
 
 use wsan_model::time::after;
-use wsan_model::{ActorConfig, Cell, SimTime};
+use wsan_model::{ActorConfig, Cell, DispatchPolicy, SimTime};
 use wsan_plan::{planner, Direction, Plan, Planner};
 use wsan_world::World;
 
 use super::{Out, Output, RunCtx};
 use crate::event::{Event, Goal};
+use crate::fleet::{Bid, Fleet};
 use crate::inbox::{Batch, Seen};
-use crate::mail::MailKind;
+use crate::mail::{MailKind, NO_CELL};
 
 #[derive(Debug)]
 enum Doing {
@@ -26,7 +37,25 @@ enum Doing {
     Extinguishing {
         cell: Cell,
     },
+    Refilling,
     Failed,
+    Broken,
+}
+
+/// An auction as one actor sees it: the best bid it has, and whether it has closed.
+#[derive(Clone, Copy, Debug, Default)]
+struct Auction {
+    best: Option<(bool, u64, u32)>,
+    /// Its own deadline is set: it heard the alarm (or a hand-on) and bid.
+    open: bool,
+    closed: bool,
+}
+
+impl Auction {
+    /// Keeps the lower of its best bid and `bid`.
+    fn offer(&mut self, bid: (bool, u64, u32)) {
+        self.best = Some(self.best.map_or(bid, |b| b.min(bid)));
+    }
 }
 
 /// One actor's state.
@@ -39,6 +68,21 @@ pub(crate) struct ActorState {
     pending: Vec<Cell>,
     doing: Doing,
     away: bool,
+    /// Cells of water left; `None`: unlimited.
+    water: Option<u32>,
+    /// The number of its latest timer.
+    timer: u32,
+    /// Its fire changed while it was stepping (central dispatch): decide again on arrival.
+    retarget: bool,
+    /// `hungarian`: it said it was free and waits for the dispatcher's answer.
+    waiting: bool,
+    /// `hungarian`: the dispatcher knows it is free (it said so, and had no fire since).
+    asked: bool,
+    auctions: BTreeMap<u32, Auction>,
+    /// Since when it has been busy, if it is.
+    busy_since: Option<SimTime>,
+    /// Time busy before `busy_since`.
+    busy_ns: SimTime,
 }
 
 impl std::fmt::Debug for ActorState {
@@ -49,6 +93,24 @@ impl std::fmt::Debug for ActorState {
             .field("doing", &self.doing)
             .finish()
     }
+}
+
+/// What the dispatcher may know of an actor between rounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Standing {
+    /// Whether it can take a fire now (`hungarian`): working, with water, not putting one
+    /// out, not refilling.
+    pub available: bool,
+    /// Whether it has a fire to see to.
+    pub busy: bool,
+    /// The cell it is in, or is stepping into: where its plans start.
+    pub at: Cell,
+    /// The fire it is going to (`hungarian` holds one at a time).
+    pub task: Option<Cell>,
+    /// It waits for the dispatcher's answer.
+    pub waiting: bool,
+    /// It has broken down, or failed.
+    pub out: bool,
 }
 
 impl ActorState {
@@ -63,6 +125,94 @@ impl ActorState {
             pending: Vec::new(),
             doing: Doing::Idle,
             away: false,
+            water: cfg.water_cells,
+            timer: 0,
+            retarget: false,
+            waiting: false,
+            asked: false,
+            auctions: BTreeMap::new(),
+            busy_since: None,
+            busy_ns: 0,
+        }
+    }
+
+    /// Its planner.
+    pub fn planner(&self) -> &dyn Planner {
+        self.planner.as_ref()
+    }
+
+    /// Its settings.
+    pub fn cfg(&self) -> &ActorConfig {
+        &self.cfg
+    }
+
+    fn is_busy(&self) -> bool {
+        match &self.doing {
+            Doing::Moving { goal, .. } => *goal != Goal::Home || !self.pending.is_empty(),
+            Doing::Extinguishing { .. } | Doing::Refilling => true,
+            Doing::Idle => !self.pending.is_empty(),
+            Doing::Failed | Doing::Broken => false,
+        }
+    }
+
+    fn out_of_water(&self) -> bool {
+        self.water == Some(0)
+    }
+
+    /// Where it stands for the dispatcher.
+    pub fn standing(&self) -> Standing {
+        let (at, task) = match &self.doing {
+            Doing::Moving {
+                goal,
+                target,
+                path,
+                next,
+            } => (
+                path[*next],
+                if *goal == Goal::Fire && !self.retarget {
+                    Some(*target)
+                } else {
+                    self.pending.first().copied()
+                },
+            ),
+            _ => (self.pos, self.pending.first().copied()),
+        };
+        let out = matches!(self.doing, Doing::Failed | Doing::Broken);
+        let refilling = matches!(self.doing, Doing::Refilling)
+            || matches!(
+                self.doing,
+                Doing::Moving {
+                    goal: Goal::Refill,
+                    ..
+                }
+            );
+        Standing {
+            available: !out
+                && !refilling
+                && !self.out_of_water()
+                && !matches!(self.doing, Doing::Extinguishing { .. }),
+            busy: self.is_busy(),
+            at,
+            task,
+            waiting: self.waiting,
+            out,
+        }
+    }
+
+    /// Time busy up to `t`.
+    pub fn busy_ns(&self, t: SimTime) -> SimTime {
+        self.busy_ns + self.busy_since.map_or(0, |s| t.saturating_sub(s))
+    }
+
+    /// Notes whether it is busy from `t` on.
+    fn account(&mut self, t: SimTime) {
+        match (self.is_busy(), self.busy_since) {
+            (true, None) => self.busy_since = Some(t),
+            (false, Some(s)) => {
+                self.busy_ns += t.saturating_sub(s);
+                self.busy_since = None;
+            }
+            _ => {}
         }
     }
 }
@@ -76,6 +226,7 @@ pub(crate) struct ActorIo<'a, 'b> {
     pub world: &'b World,
     pub ctx: &'b RunCtx,
     pub assigned: &'a mut BTreeMap<Cell, u32>,
+    pub fleet: &'a mut Fleet,
 }
 
 impl ActorIo<'_, '_> {
@@ -83,32 +234,52 @@ impl ActorIo<'_, '_> {
         self.world.cells()[self.ctx.layout.sensor_id(c) as usize].is_burning()
     }
 
-    /// Alarms go to the actor whose start is nearest (octile), ties to the lowest index.
-    /// Each alarm's actor is found once per run, by the first actor that hears it, and
-    /// kept: every actor asks about every alarm, and searching the fleet each time would
-    /// cost the square of its size.
+    /// Whether `c` burns and nobody but actor `a` is putting it out.
+    fn open_fire(&self, c: Cell, a: u32) -> bool {
+        self.burning(c) && self.fleet.free_for(self.ctx.layout.sensor_id(c), a)
+    }
+
+    /// `nearest-start`: alarms go to the working actor whose start is nearest (octile), ties
+    /// to the lowest index. Each alarm's actor is found once per run, by the first actor
+    /// that hears it, and kept: every actor asks about every alarm, and searching the fleet
+    /// each time would cost the square of its size.
     fn nearest_actor(&mut self, cell: Cell) -> u32 {
         let actors = &self.ctx.actors;
         if actors.len() <= 1 {
             return 0;
         }
-        *self.assigned.entry(cell).or_insert_with(|| {
-            (0..actors.len() as u32)
-                .min_by_key(|&i| {
-                    (
-                        wsan_plan::astar::octile_cost(actors[i as usize].start, cell),
-                        i,
-                    )
-                })
-                .unwrap_or(0)
-        })
+        let broken = &self.fleet.broken;
+        *self
+            .assigned
+            .entry(cell)
+            .or_insert_with(|| nearest_start(actors, broken, cell, None).unwrap_or(0))
     }
 
-    fn timer(&mut self, dt: Option<SimTime>) {
-        self.out.push(Output::Timer {
+    fn timer(&mut self, a: &mut ActorState, dt: Option<SimTime>) {
+        a.timer = a.timer.wrapping_add(1);
+        self.out.push(Output::Tick {
             at: dt.and_then(|dt| after(self.now, dt)),
+            n: a.timer,
         });
     }
+}
+
+/// The working actor (not broken, not `except`) whose start is nearest `cell` (octile),
+/// ties to the lowest index.
+pub(crate) fn nearest_start(
+    actors: &[ActorConfig],
+    broken: &[bool],
+    cell: Cell,
+    except: Option<u32>,
+) -> Option<u32> {
+    (0..actors.len() as u32)
+        .filter(|&i| !broken[i as usize] && Some(i) != except)
+        .min_by_key(|&i| {
+            (
+                wsan_plan::astar::octile_cost(actors[i as usize].start, cell),
+                i,
+            )
+        })
 }
 
 /// The time of one step and its heading; `None` when the step with its turn takes longer
@@ -132,32 +303,70 @@ fn step_time(
     (dt, dir)
 }
 
-/// One round's mail to the actor: alarms (first copies), and its timer.
+/// One round's mail to the actor: alarms (first copies), the dispatcher's and the other
+/// actors' messages, and its timers.
 pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
-    let mut timer = false;
+    let policy = io.fleet.policy;
+    let mut tick = false;
+    let mut breakdown = false;
+    let mut deadlines: Vec<u32> = Vec::new();
+    let mut handed: Vec<u32> = Vec::new();
+    let mut assigned: Vec<u32> = Vec::new();
+    let mut taken: Option<u32> = None;
     for k in 0..io.batch.passed.len() {
         let i = io.batch.passed[k] as usize;
         match io.batch.mail[i].kind {
             MailKind::Alarm(alarm) => {
                 if io.seen.insert(alarm) {
                     io.batch.first_copy(i);
-                    let cell = io.ctx.layout.cell(alarm);
-                    let accepted = io.nearest_actor(cell) == a.index;
-                    io.out.push(Output::Event(Event::ActorAlarm {
-                        actor: a.index,
-                        alarm: cell,
-                        accepted,
-                    }));
-                    if accepted && !matches!(a.doing, Doing::Failed) {
-                        a.pending.push(cell);
-                    }
+                    alarm_heard(a, io, policy, alarm);
                 }
             }
-            MailKind::Timer => timer = true,
-            MailKind::Detected | MailKind::Report { .. } => {}
+            MailKind::Tick(n) => tick |= n == a.timer,
+            MailKind::Assign(c) => assigned.push(c),
+            MailKind::Bid(b) => {
+                let bid = io.fleet.bids[b as usize];
+                let auction = a.auctions.entry(bid.cell).or_default();
+                // A bid that comes after the auction closed here is too late.
+                if !auction.closed {
+                    auction.offer(bid.key());
+                }
+            }
+            MailKind::Handed(c) => handed.push(c),
+            MailKind::Deadline(c) => deadlines.push(c),
+            MailKind::BreakDown => breakdown = true,
+            MailKind::Taken(c) => taken = Some(c),
+            MailKind::Detected | MailKind::Timer | MailKind::Report { .. } => {}
         }
     }
-    if timer {
+    if matches!(a.doing, Doing::Broken) {
+        return;
+    }
+    if breakdown {
+        break_down(a, io);
+        return;
+    }
+    for c in handed {
+        // A fire handed on is auctioned again, from scratch.
+        a.auctions.remove(&c);
+        open_auction(a, io, c);
+    }
+    for c in deadlines {
+        close_auction(a, io, c);
+    }
+    for c in assigned {
+        take_assignment(a, io, policy, c);
+    }
+    if let Some(c) = taken {
+        if matches!(a.doing, Doing::Extinguishing { cell } if io.ctx.layout.sensor_id(cell) == c) {
+            // Another actor began first, in the same instant: leave it the cell.
+            a.timer = a.timer.wrapping_add(1);
+            let cell = io.ctx.layout.cell(c);
+            a.pending.retain(|p| *p != cell);
+            a.doing = Doing::Idle;
+        }
+    }
+    if tick {
         a.doing = match std::mem::replace(&mut a.doing, Doing::Idle) {
             Doing::Moving {
                 goal,
@@ -176,6 +385,8 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                     if goal == Goal::Home && a.pending.iter().any(|c| io.burning(*c)) {
                         // A new alarm came in on the way home: go there from here.
                         Doing::Idle
+                    } else if a.retarget {
+                        Doing::Idle
                     } else {
                         step_towards(a, io, goal, target, path, next + 1)
                     }
@@ -189,27 +400,227 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                     cell: io.ctx.layout.sensor_id(cell),
                 });
                 a.pending.retain(|c| *c != cell);
+                if let Some(w) = a.water.as_mut() {
+                    *w = w.saturating_sub(1);
+                }
+                Doing::Idle
+            }
+            Doing::Refilling => {
+                a.water = a.cfg.water_cells;
+                io.out.push(Output::Event(Event::Refill {
+                    actor: a.index,
+                    cell: a.pos,
+                    done: true,
+                }));
                 Doing::Idle
             }
             other => other,
         };
     }
-    if matches!(a.doing, Doing::Idle) {
+    if matches!(a.doing, Doing::Idle) && !a.waiting {
+        a.retarget = false;
         a.doing = decide(a, io);
     }
+    a.account(io.now);
+}
+
+/// The first copy of an alarm.
+fn alarm_heard(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: DispatchPolicy, alarm: u32) {
+    let cell = io.ctx.layout.cell(alarm);
+    let accepted = policy == DispatchPolicy::NearestStart && io.nearest_actor(cell) == a.index;
+    io.out.push(Output::Event(Event::ActorAlarm {
+        actor: a.index,
+        alarm: cell,
+        accepted,
+    }));
+    match policy {
+        DispatchPolicy::NearestStart => {
+            if !accepted {
+                return;
+            }
+            io.out.push(Output::Event(Event::Assign {
+                actor: a.index,
+                cell,
+                cost: wsan_plan::astar::octile_cost(a.cfg.start, cell),
+                policy,
+                reassigned: false,
+            }));
+            if matches!(a.doing, Doing::Broken) {
+                // It broke down before its alarm came: hand it on at once.
+                io.out.push(Output::HandBack { cell: alarm });
+            } else if !matches!(a.doing, Doing::Failed) && !a.pending.contains(&cell) {
+                a.pending.push(cell);
+            }
+        }
+        DispatchPolicy::Nearest | DispatchPolicy::Hungarian => {
+            if !matches!(a.doing, Doing::Broken) {
+                io.out.push(Output::Heard { cell: alarm });
+            }
+        }
+        DispatchPolicy::Auction => open_auction(a, io, alarm),
+    }
+}
+
+/// Bids for `alarm` and sets the deadline of its auction here.
+fn open_auction(a: &mut ActorState, io: &mut ActorIo<'_, '_>, alarm: u32) {
+    if matches!(a.doing, Doing::Broken | Doing::Failed) {
+        return;
+    }
+    let cell = io.ctx.layout.cell(alarm);
+    let from = a.standing().at;
+    let busy = a.is_busy();
+    let cost = if a.out_of_water() {
+        // Its way to the fire passes its start, where it refills.
+        let home = io
+            .fleet
+            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, from, a.cfg.start);
+        let on = io
+            .fleet
+            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, a.cfg.start, cell);
+        home.zip(on).map(|(x, y)| x.saturating_add(y))
+    } else {
+        io.fleet
+            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, from, cell)
+    };
+    let auction = a.auctions.entry(alarm).or_default();
+    if auction.open || auction.closed {
+        return;
+    }
+    auction.open = true;
+    if let Some(cost) = cost {
+        let bid = Bid {
+            actor: a.index,
+            cell: alarm,
+            busy,
+            cost,
+        };
+        auction.offer(bid.key());
+        io.out.push(Output::Bid(bid));
+    }
+    io.out.push(Output::Deadline { cell: alarm });
+}
+
+/// Closes the auction for `alarm` here: the fire is this actor's if its bid is the lowest
+/// it has (bids that did not come by now are not counted).
+fn close_auction(a: &mut ActorState, io: &mut ActorIo<'_, '_>, alarm: u32) {
+    let Some(auction) = a.auctions.get_mut(&alarm) else {
+        return;
+    };
+    if auction.closed {
+        return;
+    }
+    auction.closed = true;
+    let Some((_, cost, winner)) = auction.best else {
+        return;
+    };
+    if winner != a.index {
+        return;
+    }
+    let cell = io.ctx.layout.cell(alarm);
+    io.out.push(Output::Event(Event::Assign {
+        actor: a.index,
+        cell,
+        cost,
+        policy: DispatchPolicy::Auction,
+        reassigned: false,
+    }));
+    if io.burning(cell) && !a.pending.contains(&cell) {
+        a.pending.push(cell);
+    }
+}
+
+/// The dispatcher's word: a fire to add (`nearest`, a hand-on under `nearest-start`), the
+/// one fire to go to (`hungarian`), or none.
+fn take_assignment(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: DispatchPolicy, c: u32) {
+    a.waiting = false;
+    if matches!(a.doing, Doing::Failed) {
+        return;
+    }
+    if c == NO_CELL {
+        // Nothing for it: it goes home (or keeps on to the fire it must now give up).
+        a.asked = true;
+        if policy == DispatchPolicy::Hungarian {
+            a.pending.clear();
+            if matches!(
+                a.doing,
+                Doing::Moving {
+                    goal: Goal::Fire,
+                    ..
+                }
+            ) {
+                a.retarget = true;
+            }
+        }
+        return;
+    }
+    let cell = io.ctx.layout.cell(c);
+    a.asked = false;
+    if policy == DispatchPolicy::Hungarian {
+        a.pending.clear();
+        a.pending.push(cell);
+        match &a.doing {
+            Doing::Moving {
+                goal: Goal::Fire,
+                target,
+                ..
+            } if *target == cell => a.retarget = false,
+            Doing::Moving { .. } => a.retarget = true,
+            _ => {}
+        }
+    } else if !a.pending.contains(&cell) {
+        a.pending.push(cell);
+    }
+}
+
+/// The actor stops where it is: its fires go back to the dispatcher.
+fn break_down(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
+    let mut cells: Vec<Cell> = Vec::new();
+    match &a.doing {
+        Doing::Moving {
+            goal: Goal::Fire,
+            target,
+            ..
+        } => cells.push(*target),
+        Doing::Extinguishing { cell } => cells.push(*cell),
+        _ => {}
+    }
+    for c in &a.pending {
+        if !cells.contains(c) {
+            cells.push(*c);
+        }
+    }
+    a.timer = a.timer.wrapping_add(1);
+    a.doing = Doing::Broken;
+    a.pending.clear();
+    a.waiting = false;
+    io.out.push(Output::Event(Event::BrokeDown {
+        actor: a.index,
+        cell: a.pos,
+    }));
+    for c in cells {
+        io.out.push(Output::HandBack {
+            cell: io.ctx.layout.sensor_id(c),
+        });
+    }
+    a.account(io.now);
 }
 
 fn arrive(a: &mut ActorState, io: &mut ActorIo<'_, '_>, goal: Goal, target: Cell) -> Doing {
     match goal {
-        Goal::Fire if io.burning(target) => {
-            io.out.push(Output::Event(Event::ExtinguishStart {
+        Goal::Fire if io.open_fire(target, a.index) => {
+            io.out.push(Output::Claim {
                 actor: a.index,
-                cell: target,
-            }));
-            io.timer(Some(a.cfg.extinguish_ns_per_cell));
+                cell: io.ctx.layout.sensor_id(target),
+            });
+            let dt = Some(a.cfg.extinguish_ns_per_cell);
+            io.timer(a, dt);
             Doing::Extinguishing { cell: target }
         }
-        Goal::Fire => Doing::Idle,
+        Goal::Fire => {
+            a.pending.retain(|c| *c != target);
+            Doing::Idle
+        }
+        Goal::Refill => refill(a, io),
         Goal::Home => {
             a.away = false;
             io.out.push(Output::Event(Event::Returned {
@@ -221,15 +632,39 @@ fn arrive(a: &mut ActorState, io: &mut ActorIo<'_, '_>, goal: Goal, target: Cell
     }
 }
 
-/// The next task of an idle actor: the nearest pending alarm that still burns, else home.
+/// Begins to refill where it stands (its start).
+fn refill(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
+    io.out.push(Output::Event(Event::Refill {
+        actor: a.index,
+        cell: a.pos,
+        done: false,
+    }));
+    let dt = Some(a.cfg.refill_ns);
+    io.timer(a, dt);
+    Doing::Refilling
+}
+
+/// The next task of an idle actor: refilling if its water is out, else the nearest fire in
+/// its queue that still burns (and nobody else is putting out), else home.
 fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
-    a.pending.retain(|c| io.burning(*c));
+    let me = a.index;
+    a.pending.retain(|c| io.open_fire(*c, me));
     let pos = a.pos;
-    let (goal, target) = if let Some(k) = (0..a.pending.len()).min_by_key(|&k| {
+    let (goal, target) = if a.out_of_water() {
+        if pos == a.cfg.start {
+            return refill(a, io);
+        }
+        (Goal::Refill, a.cfg.start)
+    } else if let Some(k) = (0..a.pending.len()).min_by_key(|&k| {
         let c = a.pending[k];
         (wsan_plan::astar::octile_cost(pos, c), c.row, c.col)
     }) {
         (Goal::Fire, a.pending.swap_remove(k))
+    } else if io.fleet.policy == DispatchPolicy::Hungarian && !a.asked {
+        // Free: the dispatcher answers in this instant, with a fire or with nothing.
+        a.waiting = true;
+        io.out.push(Output::Free);
+        return Doing::Idle;
     } else if a.cfg.return_home && a.away && pos != a.cfg.start {
         (Goal::Home, a.cfg.start)
     } else {
@@ -273,6 +708,20 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         plan: Box::new(plan),
     });
     if !reached {
+        // Its fires go back to the dispatcher, which gives them to others if it can.
+        // (Under `nearest-start` a failed actor keeps its fires, as it always has.)
+        if io.fleet.policy != DispatchPolicy::NearestStart {
+            for c in std::mem::take(&mut a.pending) {
+                io.out.push(Output::HandBack {
+                    cell: io.ctx.layout.sensor_id(c),
+                });
+            }
+            if goal == Goal::Fire {
+                io.out.push(Output::HandBack {
+                    cell: io.ctx.layout.sensor_id(target),
+                });
+            }
+        }
         a.pending.clear();
         return Doing::Failed;
     }
@@ -295,7 +744,7 @@ fn step_towards(
 ) -> Doing {
     let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next]);
     a.heading = Some(dir);
-    io.timer(dt);
+    io.timer(a, dt);
     Doing::Moving {
         goal,
         target,

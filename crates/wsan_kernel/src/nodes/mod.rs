@@ -11,10 +11,11 @@ pub(crate) mod sensor;
 
 use std::collections::BTreeMap;
 
-use wsan_model::{ActorConfig, AlarmPolicy, Cell, Grid, SimTime};
+use wsan_model::{ActorConfig, AlarmPolicy, Cell, DispatchConfig, Grid, SimTime};
 use wsan_plan::Plan;
 
 use crate::event::{Event, Goal, Layout};
+use crate::fleet::{Bid, Fleet};
 use crate::mail::NodeId;
 
 /// Something a node did, for the kernel to carry out after the round.
@@ -40,15 +41,44 @@ pub(crate) enum Output {
     },
     /// A corner node received a status report.
     ReportArrived,
-    /// Wake the node at `at` (`None`: past the end of the clock, never).
-    Timer {
-        /// When.
-        at: Option<SimTime>,
-    },
     /// An actor puts out the cell (row-major index) it stands on.
     Extinguish {
         /// Actor index.
         actor: u32,
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// An actor's own timer, numbered (`None`: past the end of the clock, never).
+    Tick {
+        /// When.
+        at: Option<SimTime>,
+        /// Its number.
+        n: u32,
+    },
+    /// An actor begins to put out the cell (row-major index) it stands on, unless another
+    /// began first.
+    Claim {
+        /// Actor index.
+        actor: u32,
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// An actor heard an alarm first (central dispatch): the dispatcher learns of the fire.
+    Heard {
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// An actor has no fire left (`hungarian`): the dispatcher answers in this instant.
+    Free,
+    /// An actor that broke down (or cannot get there) hands a fire back to the dispatcher.
+    HandBack {
+        /// Row-major cell index.
+        cell: u32,
+    },
+    /// An actor's auction bid, to every other working actor.
+    Bid(Bid),
+    /// An actor's auction for a cell closes one link latency from now.
+    Deadline {
         /// Row-major cell index.
         cell: u32,
     },
@@ -85,6 +115,7 @@ pub(crate) struct RunCtx {
     pub policy: AlarmPolicy,
     pub grid: Grid,
     pub actors: Vec<ActorConfig>,
+    pub dispatch: DispatchConfig,
 }
 
 /// The state of every node of a run, a table per kind.
@@ -92,8 +123,10 @@ pub(crate) struct Nodes {
     pub sensors: Vec<sensor::SensorState>,
     pub corners: [corner::CornerState; 4],
     pub actors: Vec<actor::ActorState>,
-    /// Which actor each alarmed cell goes to, found once per run.
+    /// Which actor each alarmed cell goes to, found once per run (`nearest-start`).
     pub assigned: BTreeMap<Cell, u32>,
+    /// What the actors share.
+    pub fleet: Fleet,
 }
 
 impl Nodes {
@@ -111,6 +144,7 @@ impl Nodes {
                 .map(|(i, cfg)| actor::ActorState::new(i as u32, *cfg))
                 .collect(),
             assigned: BTreeMap::new(),
+            fleet: Fleet::new(ctx.dispatch.policy, ctx.actors.len()),
         }
     }
 }

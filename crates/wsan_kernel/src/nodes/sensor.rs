@@ -69,6 +69,14 @@ pub(crate) fn handle(
                 state.reports = state.reports.wrapping_add(1);
             }
             MailKind::Report { origin, seq } => out.push(Output::Report { origin, seq }),
+            // Actors' mail.
+            MailKind::Tick(_)
+            | MailKind::Assign(_)
+            | MailKind::Bid(_)
+            | MailKind::Handed(_)
+            | MailKind::Deadline(_)
+            | MailKind::BreakDown
+            | MailKind::Taken(_) => {}
         }
     }
 }
@@ -90,6 +98,7 @@ mod tests {
             policy,
             grid: wsan_model::Grid::new(5, 5),
             actors: Vec::new(),
+            dispatch: wsan_model::DispatchConfig::default(),
         }
     }
 

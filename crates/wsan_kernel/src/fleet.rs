@@ -1,0 +1,87 @@
+//! What the actors of a run share: the cells being put out, who has broken down, the bids in
+//! flight, and a memo of planned path costs. The kernel changes the first three between
+//! rounds only; during a round handlers read them, and add to the memo, whose entries are
+//! a pure function of their key, so the order the handlers run in never shows.
+
+use std::collections::BTreeMap;
+
+use wsan_model::{ActorConfig, Cell, DispatchPolicy, Grid, PlannerKind};
+use wsan_plan::Planner;
+
+/// One auction bid: an actor's cost for a cell, and whether it is busy (idle actors win
+/// over busy ones).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Bid {
+    /// The bidder.
+    pub actor: u32,
+    /// Row-major cell index.
+    pub cell: u32,
+    /// Whether the bidder has a fire to put out already.
+    pub busy: bool,
+    /// Its planned path cost (fixed point, [`wsan_plan::path_cost`]).
+    pub cost: u64,
+}
+
+impl Bid {
+    /// The order bids are compared in: idle first, then cost, then actor index.
+    pub fn key(&self) -> (bool, u64, u32) {
+        (self.busy, self.cost, self.actor)
+    }
+}
+
+/// The fleet's shared state.
+#[derive(Debug)]
+pub(crate) struct Fleet {
+    /// The dispatch policy.
+    pub policy: DispatchPolicy,
+    /// Cells being put out (row-major index), and by which actor.
+    pub claimed: BTreeMap<u32, u32>,
+    /// Which actors have broken down.
+    pub broken: Vec<bool>,
+    /// Every bid sent in the run; auction mail names one by its index.
+    pub bids: Vec<Bid>,
+    /// Planned path costs by (planner, corner cutting, from, to).
+    costs: BTreeMap<(PlannerKind, bool, Cell, Cell), Option<u64>>,
+}
+
+impl Fleet {
+    /// A fleet of `actors` actors dispatched by `policy`, before anything happens.
+    pub fn new(policy: DispatchPolicy, actors: usize) -> Self {
+        Fleet {
+            policy,
+            claimed: BTreeMap::new(),
+            broken: vec![false; actors],
+            bids: Vec::new(),
+            costs: BTreeMap::new(),
+        }
+    }
+
+    /// Whether actor `a` is putting out `cell`'s fire, or nobody is.
+    pub fn free_for(&self, cell: u32, a: u32) -> bool {
+        self.claimed.get(&cell).is_none_or(|&b| b == a)
+    }
+
+    /// The cost of the plan an actor with `cfg`'s planner would make from `from` to `to` on
+    /// `grid`; `None` if it would not get there.
+    pub fn cost(
+        &mut self,
+        cfg: &ActorConfig,
+        planner: &dyn Planner,
+        grid: &Grid,
+        from: Cell,
+        to: Cell,
+    ) -> Option<u64> {
+        let key = (cfg.planner, cfg.corner_cutting, from, to);
+        if let Some(&c) = self.costs.get(&key) {
+            return c;
+        }
+        // A pure cache: starting afresh when it is full changes no result, and keeps the
+        // memory the budget counts (`wsan_model::budget::COST_MEMO_ENTRIES`).
+        if self.costs.len() as u64 >= wsan_model::budget::COST_MEMO_ENTRIES {
+            self.costs.clear();
+        }
+        let c = planner.cost(grid, from, to);
+        self.costs.insert(key, c);
+        c
+    }
+}

@@ -471,7 +471,7 @@ fn scenario_text(
         toml::from_str(&sweep.scenario_text).map_err(|e| bad(e.to_string()))?;
     for (k, v) in sweep.point(run.point) {
         if !sweep::GENERATED.contains(&k.as_str()) {
-            sweep::set(&mut doc, k, v.clone()).map_err(bad)?;
+            sweep::apply(&mut doc, k, v.clone()).map_err(bad)?;
         }
     }
     let toml::Value::Table(mut t) = doc else {

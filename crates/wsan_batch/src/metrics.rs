@@ -75,6 +75,29 @@ pub struct Metrics {
     pub corners_dead: Option<u64>,
     /// Status reports that could get no nearer their corner.
     pub reports_unreachable: Option<u64>,
+    /// When the last burning cell stopped burning − first ignition, seconds (`None` if a
+    /// cell still burned at the end).
+    pub all_out_s: Option<f64>,
+    /// Actors in the run.
+    pub fleet_size: u64,
+    /// Cells the actors put out.
+    pub extinguished_cells: u64,
+    /// Refills, all actors.
+    pub refills: u64,
+    /// Metres walked, all actors.
+    pub distance_m: f64,
+    /// Time busy, all actors, seconds.
+    pub busy_s: f64,
+    /// Actors that broke down.
+    pub broken_down: u64,
+    /// Fires given to actors.
+    pub assignments: u64,
+    /// Fires taken from one actor and given to another.
+    pub reassignments: u64,
+    /// Auction bids sent.
+    pub bids_sent: u64,
+    /// Auction bids lost.
+    pub bids_lost: u64,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -114,7 +137,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 32] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 43] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -302,10 +325,61 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 32] = [
         Some("reports"),
         "status reports that could get no nearer their corner",
     ),
+    (
+        "all_out_s",
+        Kind::Float,
+        Some("s"),
+        "the last burning cell stopped burning (put out or burned out) − first ignition; empty if fire remained",
+    ),
+    ("fleet_size", Kind::Int, Some("actors"), "actors in the run"),
+    (
+        "extinguished_cells",
+        Kind::Int,
+        Some("cells"),
+        "cells the actors put out",
+    ),
+    ("refills", Kind::Int, None, "refills of water, all actors"),
+    (
+        "distance_m",
+        Kind::Float,
+        Some("m"),
+        "distance walked, all actors",
+    ),
+    (
+        "busy_s",
+        Kind::Float,
+        Some("s"),
+        "time busy (seeing to fires, refilling), all actors",
+    ),
+    (
+        "broken_down",
+        Kind::Int,
+        Some("actors"),
+        "actors that broke down",
+    ),
+    (
+        "assignments",
+        Kind::Int,
+        Some("fires"),
+        "fires given to an actor (/dispatch/assign messages)",
+    ),
+    (
+        "reassignments",
+        Kind::Int,
+        Some("fires"),
+        "fires taken from one actor and given to another",
+    ),
+    ("bids_sent", Kind::Int, Some("bids"), "auction bids sent"),
+    (
+        "bids_lost",
+        Kind::Int,
+        Some("bids"),
+        "auction bids lost on the actors' link",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 32] {
+pub fn values(m: &Metrics) -> [Option<f64>; 43] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -340,6 +414,17 @@ pub fn values(m: &Metrics) -> [Option<f64>; 32] {
         m.dead_fire.map(|x| x as f64),
         m.corners_dead.map(|x| x as f64),
         m.reports_unreachable.map(|x| x as f64),
+        m.all_out_s,
+        u(m.fleet_size),
+        u(m.extinguished_cells),
+        u(m.refills),
+        Some(m.distance_m),
+        Some(m.busy_s),
+        u(m.broken_down),
+        u(m.assignments),
+        u(m.reassignments),
+        u(m.bids_sent),
+        u(m.bids_lost),
     ]
 }
 
@@ -440,6 +525,24 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         dead_fire: e.map(|e| e.dead.fire),
         corners_dead: e.map(|e| e.corners_dead),
         reports_unreachable: e.map(|e| e.reports.unreachable),
+        all_out_s: s
+            .fleet
+            .all_out_ns
+            .map(|o| secs(o.saturating_sub(t0.unwrap_or(0)))),
+        fleet_size: s.actors.len() as u64,
+        extinguished_cells: s.fire.extinguished_cells,
+        refills: s.actors.iter().map(|a| a.refills).sum(),
+        distance_m: round(s.actors.iter().map(|a| a.distance_m).sum()),
+        busy_s: s.actors.iter().map(|a| secs(a.busy_ns)).sum(),
+        broken_down: s
+            .actors
+            .iter()
+            .filter(|a| a.broke_down_ns.is_some())
+            .count() as u64,
+        assignments: s.fleet.dispatch.assignments,
+        reassignments: s.fleet.dispatch.reassignments,
+        bids_sent: s.fleet.dispatch.bids_sent,
+        bids_lost: s.fleet.dispatch.bids_lost,
         success: failure.is_none(),
         failure,
         failure_goal,

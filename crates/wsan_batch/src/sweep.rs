@@ -373,7 +373,7 @@ impl Sweep {
             if GENERATED.contains(&key.as_str()) {
                 continue;
             }
-            set(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, Some(v), m))?;
+            apply(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, Some(v), m))?;
         }
         let text = toml::to_string(&doc).map_err(|e| self.axis_err("", None, e.to_string()))?;
         Scenario::from_toml_str_with(&text, &self.scenario_path, load)
@@ -656,6 +656,37 @@ fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
             }
         })
         .collect())
+}
+
+/// An axis key that is not a scenario key but says how to cut the scenario: `fleet.size = N`
+/// keeps the first N of the scenario's `[[actors]]`.
+pub const FLEET_SIZE: &str = "fleet.size";
+
+/// Applies one axis value to a scenario document: [`FLEET_SIZE`] cuts its actors, any other
+/// key is [`set`].
+pub(crate) fn apply(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
+    if key != FLEET_SIZE {
+        return set(doc, key, v);
+    }
+    let listed = match doc.get("actors") {
+        Some(Value::Array(a)) => a.len(),
+        // Without `[[actors]]` a scenario has one actor, with the defaults.
+        None => 1,
+        Some(_) => return Err("the scenario's 'actors' is not a list of tables".into()),
+    };
+    let n = match v.as_integer() {
+        Some(n) if n >= 1 && n as usize <= listed => n as usize,
+        _ => {
+            return Err(format!(
+                "{} is not a fleet size from 1 to the {listed} actor(s) the scenario lists (fleet.size keeps the first N)",
+                shown(&v)
+            ))
+        }
+    };
+    if let Some(Value::Array(a)) = doc.get_mut("actors") {
+        a.truncate(n);
+    }
+    Ok(())
 }
 
 /// Sets `key` (dotted; numbers index arrays) in a TOML document, creating tables as needed.

@@ -18,7 +18,12 @@ import wsan
 
 ROOT = Path(__file__).resolve().parents[3]
 WSAN_BIN = os.environ.get("WSAN_BIN", str(ROOT / "target" / "debug" / "wsan"))
-CONFIGS = sorted((ROOT / "configs").glob("*.toml")) + sorted((ROOT / "configs" / "bench").glob("*.toml"))
+# Every shipped scenario and benchmark but the fleet benchmark, whose 200 floods of a million
+# sensors take minutes a run (scripts/bench-fleet.sh runs it with every policy).
+BENCH_ONLY = {"fleet-1000.toml"}
+CONFIGS = sorted((ROOT / "configs").glob("*.toml")) + sorted(
+    p for p in (ROOT / "configs" / "bench").glob("*.toml") if p.name not in BENCH_ONLY
+)
 GOLDEN = sorted((ROOT / "traces").glob("*.mcap"))
 PAPER = ROOT / "configs" / "paper-20x20.toml"
 

@@ -620,6 +620,55 @@ fn the_energy_layer_is_what_the_readme_shows_and_needs_energy_frames() {
     );
 }
 
+/// The README's fleet picture is `render` of the golden fleet trace: each actor wears its
+/// own colour, every cell it put out carries a dot of that colour, and the actor that broke
+/// down is crossed.
+#[test]
+fn the_fleet_picture_gives_each_actor_its_colour_and_its_fires() {
+    let golden = root().join("traces/fleet__seed5.mcap");
+    let committed = root().join("docs/fleet.png");
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("fleet.png");
+    ok(&["render", s(&golden), "--out", s(&out)]);
+    let drawn = std::fs::read(&out).expect("drawn");
+    if std::env::var_os("WSAN_BLESS").is_some() {
+        std::fs::write(&committed, &drawn).expect("bless");
+    }
+    assert!(std::fs::read_to_string(root().join("README.md"))
+        .expect("README")
+        .contains("docs/fleet.png"));
+    assert!(
+        std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
+        "docs/fleet.png is stale: rerun with WSAN_BLESS=1"
+    );
+    let svg = dir.path().join("fleet.svg");
+    ok(&["render", s(&golden), "--out", s(&svg)]);
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    let summary = wsan_trace::replay::summary(&trace(&golden)).expect("summary");
+    for a in &summary.actors {
+        let fill = format!(
+            "fill=\"#{:02x}{:02x}{:02x}\"",
+            wsan_trace::view::colour::path(a.id as usize)[0],
+            wsan_trace::view::colour::path(a.id as usize)[1],
+            wsan_trace::view::colour::path(a.id as usize)[2]
+        );
+        let elements = |tag: &str| -> usize {
+            text.split(tag)
+                .skip(1)
+                .filter(|e| e.split('>').next().unwrap_or("").contains(&fill))
+                .count()
+        };
+        let (ovals, dots) = (elements("<ellipse"), elements("<circle"));
+        assert!(ovals >= 1, "actor {} wears its colour", a.id);
+        assert_eq!(
+            dots as u64, a.cells_put_out,
+            "actor {}: one dot per cell",
+            a.id
+        );
+    }
+    assert!(summary.actors.iter().any(|a| a.broke_down_ns.is_some()));
+}
+
 #[test]
 fn every_golden_trace_renders_in_every_format() {
     let dir = tempfile::tempdir().expect("tmp");

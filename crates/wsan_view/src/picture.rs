@@ -375,7 +375,7 @@ fn corner_square(out: &mut String, x: f64, y: f64, side: f64) {
     );
 }
 
-fn actor_oval(out: &mut String, x: f64, y: f64, rx: f64, ry: f64) {
+fn actor_oval(out: &mut String, x: f64, y: f64, rx: f64, ry: f64, fill: [u8; 4]) {
     let _ = write!(
         out,
         "<ellipse cx=\"{}\" cy=\"{}\" rx=\"{}\" ry=\"{}\" fill=\"{}\" stroke=\"{INK}\" stroke-width=\"{}\"/>",
@@ -383,7 +383,7 @@ fn actor_oval(out: &mut String, x: f64, y: f64, rx: f64, ry: f64) {
         num(y),
         num(rx),
         num(ry),
-        hex(colour::ACTOR),
+        hex(fill),
         num((rx * 0.08).clamp(1.0, 3.0))
     );
 }
@@ -484,9 +484,40 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         corner_square(&mut out, x, y, side);
     }
     let (rx, ry) = geo.actor_radii();
-    for c in &snap.view.actors {
+    let fleet = snap.view.actors.len() > 1;
+    if fleet {
+        // Which fires each actor took: a dot of its colour on every cell it put out.
+        for &(i, a) in &snap.view.put_out_by {
+            let (x, y) = geo.centre_of(i);
+            let _ = write!(
+                out,
+                "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\" stroke=\"{INK}\" stroke-width=\"{}\"/>",
+                num(x),
+                num(y),
+                num((0.22 * cell).max(1.0)),
+                hex(colour::path(a as usize)),
+                num((0.04 * cell).clamp(0.5, 1.5))
+            );
+        }
+    }
+    for (a, c) in snap.view.actors.iter().enumerate() {
         let (x, y) = geo.centre(*c);
-        actor_oval(&mut out, x, y, rx, ry);
+        // With several actors each wears its own colour (its path's); one is the paper's green.
+        let fill = if fleet {
+            colour::path(a)
+        } else {
+            colour::ACTOR
+        };
+        actor_oval(&mut out, x, y, rx, ry, fill);
+        if snap.view.broken.get(a).copied().unwrap_or(false) {
+            let mut d = String::new();
+            cross(&mut d, x, y, ry * 0.8);
+            let _ = write!(
+                out,
+                "<path d=\"{d}\" stroke=\"{INK}\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
+                num((ry * 0.25).max(1.0))
+            );
+        }
     }
     legend(&mut out, geo, snap.time_ns, caption);
     out
@@ -528,7 +559,14 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 &hex(*c),
                 " stroke=\"#444444\" stroke-width=\"0.8\"",
             ),
-            Key::Actor => actor_oval(out, sx + s / 2.0, sy + s / 2.0, s * 0.5, s * 0.36),
+            Key::Actor => actor_oval(
+                out,
+                sx + s / 2.0,
+                sy + s / 2.0,
+                s * 0.5,
+                s * 0.36,
+                colour::ACTOR,
+            ),
             Key::Path | Key::Planned => {
                 let d = legend_stroke(sx, sy, s);
                 let w = (s * 0.22).max(2.0);

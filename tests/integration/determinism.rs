@@ -1,7 +1,7 @@
 //! Same scenario and seed ⇒ the same events and summary, whatever the wake order.
 
 use wsan_kernel::{RunOptions, WakeOrder};
-use wsan_tests::{load, run_lines, shipped_configs};
+use wsan_tests::{load, run_lines, same_under_wake_orders, shipped_configs};
 
 #[test]
 fn same_seed_same_events_for_every_shipped_config() {
@@ -19,31 +19,15 @@ fn same_seed_same_events_for_every_shipped_config() {
 fn wake_and_spawn_order_cannot_reach_the_result() {
     for p in shipped_configs() {
         let scn = load(&p);
-        let (base_s, base_e) = run_lines(&scn, scn.seed, RunOptions::default());
-        for order in [
-            WakeOrder::Descending,
-            WakeOrder::Shuffled(1),
-            WakeOrder::Shuffled(99),
-        ] {
-            let (s, e) = run_lines(
-                &scn,
-                scn.seed,
-                RunOptions {
-                    wake_order: order,
-                    ..RunOptions::default()
-                },
-            );
-            assert_eq!(s, base_s, "{} with {order:?}", p.display());
-            if let Some(i) = (0..base_e.len().min(e.len())).find(|&i| base_e[i] != e[i]) {
-                panic!(
-                    "{} with {order:?}: first difference at event {i}:\n  {:?}\n  {:?}",
-                    p.display(),
-                    base_e[i],
-                    e[i]
-                );
-            }
-            assert_eq!(e.len(), base_e.len(), "{} with {order:?}", p.display());
-        }
+        same_under_wake_orders(
+            &scn,
+            &[
+                WakeOrder::Descending,
+                WakeOrder::Shuffled(1),
+                WakeOrder::Shuffled(99),
+            ],
+            &p.display().to_string(),
+        );
     }
 }
 

@@ -4,10 +4,10 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use wsan_kernel::{Event, Observer, RunOptions, SimTime, Summary, SummaryObserver, WakeOrder};
+use wsan_kernel::{Event, Observer, SimTime, Summary, SummaryObserver, WakeOrder};
 use wsan_model::{Cell, Grid, Scenario};
 use wsan_plan::Planner;
-use wsan_tests::{load, root, run_lines};
+use wsan_tests::{load, root, same_under_wake_orders};
 
 fn scenario(text: &str) -> Scenario {
     Scenario::from_toml_str(text, "fleet.toml").unwrap_or_else(|e| panic!("{e}"))
@@ -323,19 +323,11 @@ fn every_policy_is_the_same_under_every_wake_order() {
         if policy == wsan_model::DispatchPolicy::Auction {
             scn.dispatch.link_loss = 0.2;
         }
-        let (s0, e0) = run_lines(&scn, scn.seed, RunOptions::default());
-        for order in [WakeOrder::Descending, WakeOrder::Shuffled(7)] {
-            let (s, e) = run_lines(
-                &scn,
-                scn.seed,
-                RunOptions {
-                    wake_order: order,
-                    ..RunOptions::default()
-                },
-            );
-            assert_eq!(s, s0, "{} {order:?}", policy.name());
-            assert!(e == e0, "{} {order:?}: events differ", policy.name());
-        }
+        let (s0, _) = same_under_wake_orders(
+            &scn,
+            &[WakeOrder::Descending, WakeOrder::Shuffled(7)],
+            policy.name(),
+        );
         assert!(s0.fleet.dispatch.assignments > 0, "{}", policy.name());
     }
 }

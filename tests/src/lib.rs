@@ -69,6 +69,35 @@ pub fn run_lines(scn: &Scenario, seed: u64, opts: RunOptions) -> (Summary, Vec<(
     (sum.finish(), lines.0)
 }
 
+/// Runs `scn` with its own seed in the normal wake order and in `orders`, and panics at the
+/// first event (or the summary) that differs, naming `label`; returns the normal run.
+pub fn same_under_wake_orders(
+    scn: &Scenario,
+    orders: &[wsan_kernel::WakeOrder],
+    label: &str,
+) -> (Summary, Vec<(SimTime, String)>) {
+    let (base_s, base_e) = run_lines(scn, scn.seed, RunOptions::default());
+    for &order in orders {
+        let (s, e) = run_lines(
+            scn,
+            scn.seed,
+            RunOptions {
+                wake_order: order,
+                ..RunOptions::default()
+            },
+        );
+        assert_eq!(s, base_s, "{label} with {order:?}");
+        if let Some(i) = (0..base_e.len().min(e.len())).find(|&i| base_e[i] != e[i]) {
+            panic!(
+                "{label} with {order:?}: first difference at event {i}:\n  {:?}\n  {:?}",
+                base_e[i], e[i]
+            );
+        }
+        assert_eq!(e.len(), base_e.len(), "{label} with {order:?}");
+    }
+    (base_s, base_e)
+}
+
 /// Runs a scenario and returns its summary.
 pub fn run_summary(scn: &Scenario, seed: u64) -> Summary {
     let scn = &Scenario {

@@ -21,24 +21,45 @@ pub(crate) enum MailKind {
         /// report's random draws on each hop.
         seq: u16,
     },
-    /// An actor's own timer, numbered: only its latest counts (an actor that changes course
-    /// leaves its earlier timer to expire unheeded).
-    Tick(u32),
-    /// The dispatcher gives an actor a fire (row-major cell index), or, [`NO_CELL`], nothing.
-    Assign(u32),
-    /// Another actor's auction bid: an index into the run's table of bids.
-    Bid(u32),
-    /// A broken-down actor hands on its task for this cell (auction).
-    Handed(u32),
-    /// The auction for this cell closes at this actor.
-    Deadline(u32),
-    /// The actor breaks down.
-    BreakDown,
-    /// The cell the actor began to put out is being put out by another actor already.
-    Taken(u32),
+    /// Mail only actors get: what it is, and its number (a cell, a bid, a timer's).
+    /// (Its fields inline, so a piece of mail stays four 32-bit words.)
+    Actor {
+        /// What.
+        what: ActorMail,
+        /// Its number: see [`ActorMail`].
+        arg: u32,
+    },
 }
 
-/// [`MailKind::Assign`] of nothing: the dispatcher has no fire for the actor.
+/// What only an actor is sent: its timers, the dispatcher's word, the other actors' bids.
+/// The number each carries is [`MailKind::Actor`]'s `arg`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum ActorMail {
+    /// Its own timer, numbered `arg`: only its latest counts (an actor that changes course
+    /// leaves its earlier timer to expire unheeded).
+    Tick,
+    /// The dispatcher gives it the fire in cell `arg` (row-major), or, [`NO_CELL`], nothing.
+    Assign,
+    /// Another actor's auction bid: `arg` indexes the run's table of bids.
+    Bid,
+    /// A broken-down actor hands on its fire in cell `arg` (auction).
+    Handed,
+    /// The auction for cell `arg` closes here.
+    Deadline,
+    /// It breaks down (`arg` unused, 0).
+    BreakDown,
+    /// The cell `arg` it began to put out is being put out by another actor already.
+    Taken,
+}
+
+impl ActorMail {
+    /// This mail with its number.
+    pub fn with(self, arg: u32) -> MailKind {
+        MailKind::Actor { what: self, arg }
+    }
+}
+
+/// [`ActorMail::Assign`] of nothing: the dispatcher has no fire for the actor.
 pub(crate) const NO_CELL: u32 = u32::MAX;
 
 /// One piece of mail for one node.
@@ -50,4 +71,15 @@ pub(crate) struct Mail {
     pub from: NodeId,
     /// Content.
     pub kind: MailKind,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mail_stays_four_words_of_32_bits() {
+        // The flood moves millions of these: actors' mail must not make every piece bigger.
+        assert_eq!(std::mem::size_of::<Mail>(), 16);
+    }
 }

@@ -13,7 +13,7 @@ use crate::dispatch::Dispatch;
 use crate::event::{Corner, Deliveries, Event, Layout, Observer};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
-use crate::mail::{Mail, MailKind, NodeId};
+use crate::mail::{ActorMail, Mail, MailKind, NodeId};
 use crate::nodes::actor::Standing;
 use crate::nodes::{Nodes, Output, RunCtx};
 use crate::queue::EventQueue;
@@ -525,7 +525,7 @@ impl<'s> Kernel<'s> {
                     Mail {
                         dst: id,
                         from: id,
-                        kind: MailKind::BreakDown,
+                        kind: ActorMail::BreakDown.with(0),
                     },
                 );
             }
@@ -843,7 +843,7 @@ impl<'s> Kernel<'s> {
                     Mail {
                         dst: node,
                         from: node,
-                        kind: MailKind::Tick(n),
+                        kind: ActorMail::Tick.with(n),
                     },
                 );
             }
@@ -859,7 +859,7 @@ impl<'s> Kernel<'s> {
                         Mail {
                             dst: node,
                             from: node,
-                            kind: MailKind::Deadline(cell),
+                            kind: ActorMail::Deadline.with(cell),
                         },
                     );
                 }
@@ -903,13 +903,13 @@ impl<'s> Kernel<'s> {
     }
 
     /// Mail from the kernel (the dispatcher) or over the actors' link to actor `a` at `at`.
-    fn mail_actor(&mut self, at: SimTime, from: NodeId, a: u32, kind: MailKind) {
+    fn mail_actor(&mut self, at: SimTime, from: NodeId, a: u32, m: MailKind) {
         self.queue.push_mail(
             at,
             Mail {
                 dst: self.layout.actor_id(a),
                 from,
-                kind,
+                kind: m,
             },
         );
     }
@@ -931,7 +931,7 @@ impl<'s> Kernel<'s> {
             })
         };
         if taken {
-            self.mail_actor(t, node, actor, MailKind::Taken(cell));
+            self.mail_actor(t, node, actor, ActorMail::Taken.with(cell));
         } else {
             obs.event(
                 t,
@@ -988,7 +988,7 @@ impl<'s> Kernel<'s> {
                 },
             );
             if let (false, Some(at)) = (lost, at) {
-                self.mail_actor(at, node, j, MailKind::Bid(k));
+                self.mail_actor(at, node, j, ActorMail::Bid.with(k));
             }
         }
     }
@@ -1052,7 +1052,7 @@ impl<'s> Kernel<'s> {
                             let cost =
                                 wsan_plan::astar::octile_cost(ctx.actors[b as usize].start, c);
                             given.push((b, cell, cost, true));
-                            mail.push((b, MailKind::Assign(cell)));
+                            mail.push((b, ActorMail::Assign.with(cell)));
                         }
                     }
                 }
@@ -1080,7 +1080,7 @@ impl<'s> Kernel<'s> {
                         {
                             busy[b] = true;
                             given.push((b as u32, cell, cost, from != u32::MAX));
-                            mail.push((b as u32, MailKind::Assign(cell)));
+                            mail.push((b as u32, ActorMail::Assign.with(cell)));
                         }
                     }
                 }
@@ -1111,7 +1111,7 @@ impl<'s> Kernel<'s> {
                         }
                         mail.push((
                             j as u32,
-                            MailKind::Assign(new.unwrap_or(crate::mail::NO_CELL)),
+                            ActorMail::Assign.with(new.unwrap_or(crate::mail::NO_CELL)),
                         ));
                         if let (Some(cell), Some(k)) = (new, served[r]) {
                             if new != cur {
@@ -1143,7 +1143,7 @@ impl<'s> Kernel<'s> {
                                     Mail {
                                         dst: layout.actor_id(j),
                                         from: layout.actor_id(from),
-                                        kind: MailKind::Handed(cell),
+                                        kind: ActorMail::Handed.with(cell),
                                     },
                                 );
                             }

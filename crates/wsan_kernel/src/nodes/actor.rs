@@ -23,7 +23,7 @@ use super::{Out, Output, RunCtx};
 use crate::event::{Event, Goal};
 use crate::fleet::{Bid, Fleet};
 use crate::inbox::{Batch, Seen};
-use crate::mail::{MailKind, NO_CELL};
+use crate::mail::{ActorMail, MailKind, NO_CELL};
 
 #[derive(Debug)]
 enum Doing {
@@ -322,9 +322,18 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                     alarm_heard(a, io, policy, alarm);
                 }
             }
-            MailKind::Tick(n) => tick |= n == a.timer,
-            MailKind::Assign(c) => assigned.push(c),
-            MailKind::Bid(b) => {
+            MailKind::Actor {
+                what: ActorMail::Tick,
+                arg: n,
+            } => tick |= n == a.timer,
+            MailKind::Actor {
+                what: ActorMail::Assign,
+                arg: c,
+            } => assigned.push(c),
+            MailKind::Actor {
+                what: ActorMail::Bid,
+                arg: b,
+            } => {
                 let bid = io.fleet.bids[b as usize];
                 let auction = a.auctions.entry(bid.cell).or_default();
                 // A bid that comes after the auction closed here is too late.
@@ -332,10 +341,22 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                     auction.offer(bid.key());
                 }
             }
-            MailKind::Handed(c) => handed.push(c),
-            MailKind::Deadline(c) => deadlines.push(c),
-            MailKind::BreakDown => breakdown = true,
-            MailKind::Taken(c) => taken = Some(c),
+            MailKind::Actor {
+                what: ActorMail::Handed,
+                arg: c,
+            } => handed.push(c),
+            MailKind::Actor {
+                what: ActorMail::Deadline,
+                arg: c,
+            } => deadlines.push(c),
+            MailKind::Actor {
+                what: ActorMail::BreakDown,
+                ..
+            } => breakdown = true,
+            MailKind::Actor {
+                what: ActorMail::Taken,
+                arg: c,
+            } => taken = Some(c),
             MailKind::Detected | MailKind::Timer | MailKind::Report { .. } => {}
         }
     }

@@ -35,13 +35,7 @@ pub(crate) fn handle(
             MailKind::Report { .. } => out.push(Output::ReportArrived),
             MailKind::Detected | MailKind::Timer => {}
             // Actors' mail.
-            MailKind::Tick(_)
-            | MailKind::Assign(_)
-            | MailKind::Bid(_)
-            | MailKind::Handed(_)
-            | MailKind::Deadline(_)
-            | MailKind::BreakDown
-            | MailKind::Taken(_) => {}
+            MailKind::Actor { .. } => {}
         }
     }
 }

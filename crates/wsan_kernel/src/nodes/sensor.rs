@@ -70,13 +70,7 @@ pub(crate) fn handle(
             }
             MailKind::Report { origin, seq } => out.push(Output::Report { origin, seq }),
             // Actors' mail.
-            MailKind::Tick(_)
-            | MailKind::Assign(_)
-            | MailKind::Bid(_)
-            | MailKind::Handed(_)
-            | MailKind::Deadline(_)
-            | MailKind::BreakDown
-            | MailKind::Taken(_) => {}
+            MailKind::Actor { .. } => {}
         }
     }
 }

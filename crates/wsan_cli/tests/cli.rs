@@ -1032,6 +1032,42 @@ fn a_replay_window_is_the_timeline_cut_to_it() {
 /// The readable summary of a run on batteries says what the JSON says: the energy spent and
 /// left, who died of what, the milestones, the reports, and what stopped the run.
 #[test]
+fn the_readable_summary_words_the_fleet() {
+    let fleet = root().join("configs/fleet.toml");
+    let o = wsan(&["run", fleet.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let json: serde_json::Value = serde_json::from_str(&stdout(&wsan(&[
+        "run",
+        fleet.to_str().expect("utf-8"),
+        "--json",
+    ])))
+    .expect("json");
+    let d = &json["fleet"]["dispatch"];
+    let a1 = &json["actors"][1];
+    for want in [
+        format!(
+            "fleet:     hungarian dispatch: {} assignments ({} taken from another actor); every fire out at ",
+            d["assignments"], d["reassignments"]
+        ),
+        format!(
+            "           {} fires given, {} cells put out, {} refills, ",
+            a1["tasks"], a1["cells_put_out"], a1["refills"]
+        ),
+        "; broke down at 600.000 s".to_string(),
+    ] {
+        assert!(text.contains(&want), "{want:?} missing from:\n{text}");
+    }
+    // One actor without water or a breakdown reads as it always did.
+    let paper = root().join("configs/paper-20x20.toml");
+    let text = stdout(&wsan(&["run", paper.to_str().expect("utf-8")]));
+    assert!(
+        !text.contains("fleet:") && !text.contains("fires given"),
+        "{text}"
+    );
+}
+
+#[test]
 fn the_readable_summary_words_the_energy_account() {
     let hole = root().join("configs/energy-hole.toml");
     let o = wsan(&["run", hole.to_str().expect("utf-8")]);

@@ -20,6 +20,7 @@
 pub mod assign;
 pub mod astar;
 pub mod direction;
+pub mod dstar;
 pub mod paper;
 
 use std::fmt;

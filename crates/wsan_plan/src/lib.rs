@@ -22,6 +22,7 @@ pub mod astar;
 pub mod direction;
 pub mod dstar;
 pub mod paper;
+pub mod theta;
 
 use std::fmt;
 

@@ -1,0 +1,264 @@
+//! Theta* (Nash, Daniel, Koenig & Felner, AAAI 2007): any-angle paths between cell centres.
+//! A* on the 8-connected grid, except that a node reached from a cell whose parent sees it
+//! takes that parent as its own, so a path is a few straight segments instead of many
+//! 45° steps. A segment has line of sight when it touches no blocked cell — so it never
+//! passes between two diagonally touching blocked cells — which [`line_of_sight`] decides in
+//! exact integer arithmetic.
+//!
+//! Costs are Euclidean lengths in the fixed point of [`crate::astar`] (10⁹ per cell), each
+//! segment rounded once.
+//!
+//! ```
+//! use wsan_model::{Cell, Grid};
+//! use wsan_plan::theta::theta_star;
+//! // Open ground: one straight segment, √(3² + 4²) = 5 cells.
+//! let p = theta_star(&Grid::new(10, 10), Cell::new(1, 1), Cell::new(4, 5)).expect("a path");
+//! assert_eq!(p.waypoints, vec![Cell::new(1, 1), Cell::new(4, 5)]);
+//! assert_eq!(p.cost, 5_000_000_000);
+//! ```
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use wsan_model::{Cell, Grid};
+
+use crate::astar::AStar;
+
+/// An any-angle path: its corners, from start to goal, and its length.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AnyAnglePath {
+    /// Start, every turn, goal.
+    pub waypoints: Vec<Cell>,
+    /// Length, fixed point (10⁹ per cell): the sum of the segments' rounded lengths.
+    pub cost: u64,
+    /// Nodes expanded by the search.
+    pub expanded: u64,
+}
+
+impl AnyAnglePath {
+    /// Length in cells.
+    pub fn length(&self) -> f64 {
+        self.waypoints.windows(2).map(|w| euclid(w[0], w[1])).sum()
+    }
+}
+
+/// The distance between two cell centres, in cells.
+pub fn euclid(a: Cell, b: Cell) -> f64 {
+    let dr = f64::from(a.row) - f64::from(b.row);
+    let dc = f64::from(a.col) - f64::from(b.col);
+    (dr * dr + dc * dc).sqrt()
+}
+
+/// [`euclid`] in fixed point, rounded once.
+pub fn segment_cost(a: Cell, b: Cell) -> u64 {
+    (euclid(a, b) * 1e9).round() as u64
+}
+
+/// Whether the segment between the centres of `a` and `b` touches only free cells of
+/// `grid` (both ends included). Cell `[r, c]` is the closed square of side 1 around its
+/// centre: a segment through a corner touches all four cells there.
+pub fn line_of_sight(grid: &Grid, a: Cell, b: Cell) -> bool {
+    touched(a, b, |c| grid.contains(c) && grid.is_free(c))
+}
+
+/// Calls `ok` on every cell the segment `a`–`b` touches, column by column, until one is not;
+/// whether all were.
+fn touched(a: Cell, b: Cell, mut ok: impl FnMut(Cell) -> bool) -> bool {
+    // x is the column, y the row; work in doubled coordinates, where centres are even and
+    // cell edges odd: cell (x, y) is [2x − 1, 2x + 1] × [2y − 1, 2y + 1].
+    let (mut x0, mut y0) = (i64::from(a.col), i64::from(a.row));
+    let (mut x1, mut y1) = (i64::from(b.col), i64::from(b.row));
+    if x0 > x1 {
+        std::mem::swap(&mut x0, &mut x1);
+        std::mem::swap(&mut y0, &mut y1);
+    }
+    let cell = |x: i64, y: i64| Cell::new(y as u32, x as u32);
+    let dx = x1 - x0;
+    let dy = y1 - y0;
+    if dx == 0 {
+        return (y0.min(y1)..=y0.max(y1)).all(|y| ok(cell(x0, y)));
+    }
+    for x in x0..=x1 {
+        // The part of the segment over column x: doubled x from max(2x − 1, 2x0) to
+        // min(2x + 1, 2x1); there doubled y = n / dx with n = 2·y0·dx + (X − 2x0)·dy.
+        let lo = (2 * x - 1).max(2 * x0);
+        let hi = (2 * x + 1).min(2 * x1);
+        let n_at = |xx: i64| 2 * y0 * dx + (xx - 2 * x0) * dy;
+        let (n1, n2) = (n_at(lo), n_at(hi));
+        let (nmin, nmax) = (n1.min(n2), n1.max(n2));
+        // Rows y whose band [2y − 1, 2y + 1] meets [nmin / dx, nmax / dx].
+        let first = (nmin - dx).div_euclid(2 * dx) + i64::from((nmin - dx).rem_euclid(2 * dx) != 0);
+        let last = (nmax + dx).div_euclid(2 * dx);
+        for y in first..=last {
+            if y < 1 || x < 1 || !ok(cell(x, y)) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Theta* from `from` to `to` on `grid`: `None` when no path exists (or either end is not a
+/// free cell). Successors come in the paper's direction order, and equal priorities are
+/// taken first come, first served, so the path is the same on every machine.
+pub fn theta_star(grid: &Grid, from: Cell, to: Cell) -> Option<AnyAnglePath> {
+    if !grid.contains(from) || !grid.contains(to) || !grid.is_free(from) || !grid.is_free(to) {
+        return None;
+    }
+    let steps = AStar {
+        corner_cutting: false,
+    };
+    let n = grid.len();
+    let mut g = vec![u64::MAX; n];
+    let mut parent: Vec<u32> = vec![u32::MAX; n];
+    let mut closed = vec![false; n];
+    let mut open: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
+    let (s, t) = (grid.index(from), grid.index(to));
+    g[s] = 0;
+    parent[s] = s as u32;
+    let mut seq = 0u64;
+    open.push(Reverse((segment_cost(from, to), seq, s as u32)));
+    let mut expanded = 0u64;
+    while let Some(Reverse((_, _, i))) = open.pop() {
+        let i = i as usize;
+        if closed[i] {
+            continue;
+        }
+        closed[i] = true;
+        expanded += 1;
+        if i == t {
+            let mut waypoints = vec![to];
+            let mut at = t;
+            while at != s {
+                at = parent[at] as usize;
+                waypoints.push(grid.cell(at));
+            }
+            waypoints.reverse();
+            return Some(AnyAnglePath {
+                cost: g[t],
+                waypoints,
+                expanded,
+            });
+        }
+        let here = grid.cell(i);
+        let p = parent[i] as usize;
+        let from_parent = grid.cell(p);
+        for (next, step) in steps.successors(grid, here) {
+            let j = grid.index(next);
+            if closed[j] {
+                continue;
+            }
+            let (cost, via) = if line_of_sight(grid, from_parent, next) {
+                (g[p].saturating_add(segment_cost(from_parent, next)), p)
+            } else {
+                (g[i].saturating_add(step), i)
+            };
+            if cost < g[j] {
+                g[j] = cost;
+                parent[j] = via as u32;
+                seq += 1;
+                open.push(Reverse((
+                    cost.saturating_add(segment_cost(next, to)),
+                    seq,
+                    j as u32,
+                )));
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Planner;
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_segment_through_a_corner_touches_all_four_cells_there() {
+        let mut g = Grid::new(4, 4);
+        assert!(line_of_sight(&g, Cell::new(1, 1), Cell::new(2, 2)));
+        g.set_blocked(Cell::new(1, 2), true);
+        // The diagonal passes the corner of [1, 2]: not between two blocked cells, but
+        // touching one.
+        assert!(!line_of_sight(&g, Cell::new(1, 1), Cell::new(2, 2)));
+        assert!(!line_of_sight(&g, Cell::new(2, 2), Cell::new(1, 1)));
+        // A shallow segment from [1, 1] to [2, 4] crosses [1, 2] too.
+        assert!(!line_of_sight(&g, Cell::new(1, 1), Cell::new(2, 4)));
+        // One that stays in row 2 does not.
+        assert!(line_of_sight(&g, Cell::new(2, 1), Cell::new(2, 4)));
+    }
+
+    #[test]
+    fn the_cells_a_segment_touches_are_those_its_square_test_finds() {
+        // Against the definition, by brute force: cell (x, y) touched iff the closed square
+        // [x ± ½] × [y ± ½] meets the segment (sampled finely, plus exact corner passes).
+        for (a, b) in [
+            ((1u32, 1u32), (3u32, 6u32)),
+            ((5, 2), (1, 7)),
+            ((2, 2), (6, 6)),
+            ((4, 1), (4, 9)),
+            ((1, 3), (8, 3)),
+            ((7, 2), (2, 8)),
+        ] {
+            let (a, b) = (Cell::new(a.0, a.1), Cell::new(b.0, b.1));
+            let mut got = Vec::new();
+            touched(a, b, |c| {
+                got.push(c);
+                true
+            });
+            got.sort();
+            got.dedup();
+            let mut want = Vec::new();
+            for r in 1..=10u32 {
+                for c in 1..=10u32 {
+                    let meets = (0..=4000).any(|k| {
+                        let t = f64::from(k) / 4000.0;
+                        let x = f64::from(a.col) + t * (f64::from(b.col) - f64::from(a.col));
+                        let y = f64::from(a.row) + t * (f64::from(b.row) - f64::from(a.row));
+                        (x - f64::from(c)).abs() <= 0.5 + 1e-12
+                            && (y - f64::from(r)).abs() <= 0.5 + 1e-12
+                    });
+                    if meets {
+                        want.push(Cell::new(r, c));
+                    }
+                }
+            }
+            want.sort();
+            assert_eq!(got, want, "{a} - {b}");
+        }
+    }
+
+    proptest! {
+        /// Every Theta* path has line of sight on every segment, is no longer than A*'s and
+        /// no shorter than the straight line; it exists exactly when A*'s does.
+        #[test]
+        fn paths_see_along_every_segment_and_lie_between_the_line_and_astar(
+            blocked in proptest::collection::vec((1u32..=14, 1u32..=14), 0..60),
+            ends in (1u32..=14, 1u32..=14, 1u32..=14, 1u32..=14),
+        ) {
+            let mut g = Grid::new(14, 14);
+            for (r, c) in blocked {
+                g.set_blocked(Cell::new(r, c), true);
+            }
+            let (a, b) = (Cell::new(ends.0, ends.1), Cell::new(ends.2, ends.3));
+            g.set_blocked(a, false);
+            g.set_blocked(b, false);
+            let astar = AStar::default().plan(&g, a, b).expect("free ends");
+            let theta = theta_star(&g, a, b);
+            prop_assert_eq!(theta.is_some(), astar.reached);
+            if let Some(p) = theta {
+                prop_assert_eq!(p.waypoints.first().copied(), Some(a));
+                prop_assert_eq!(p.waypoints.last().copied(), Some(b));
+                for w in p.waypoints.windows(2) {
+                    prop_assert!(line_of_sight(&g, w[0], w[1]), "{} - {}", w[0], w[1]);
+                }
+                let slack = 1e-9 * p.waypoints.len() as f64;
+                prop_assert!(p.length() <= astar.length() + slack, "{} > {}", p.length(), astar.length());
+                prop_assert!(p.length() + slack >= euclid(a, b));
+                let summed: u64 = p.waypoints.windows(2).map(|w| segment_cost(w[0], w[1])).sum();
+                prop_assert_eq!(summed, p.cost);
+            }
+        }
+    }
+}

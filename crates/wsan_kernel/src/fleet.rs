@@ -75,13 +75,67 @@ impl Fleet {
         if let Some(&c) = self.costs.get(&key) {
             return c;
         }
-        // A pure cache: starting afresh when it is full changes no result, and keeps the
-        // memory the budget counts (`wsan_model::budget::COST_MEMO_ENTRIES`).
+        let c = planner.cost(grid, from, to);
+        self.remember(key, c);
+        c
+    }
+
+    /// [`Fleet::cost`] to each of `targets` from one cell. For `astar`, the targets no open
+    /// octile line reaches are found in one Dijkstra search when there are more than a few
+    /// (the same optimal costs, one search instead of one each).
+    pub fn costs(
+        &mut self,
+        cfg: &ActorConfig,
+        planner: &dyn Planner,
+        grid: &Grid,
+        from: Cell,
+        targets: &[Cell],
+    ) -> Vec<Option<u64>> {
+        /// Below this many searches, one A* each is cheaper than a Dijkstra over the map.
+        const ONE_SEARCH_FROM: usize = 8;
+        let key = |to: Cell| (cfg.planner, cfg.corner_cutting, from, to);
+        let mut out = vec![None; targets.len()];
+        let mut missing = Vec::new();
+        for (k, &t) in targets.iter().enumerate() {
+            match self.costs.get(&key(t)) {
+                Some(&c) => out[k] = c,
+                None => missing.push(k),
+            }
+        }
+        if cfg.planner == PlannerKind::Astar && grid.contains(from) && grid.is_free(from) {
+            let a = wsan_plan::AStar {
+                corner_cutting: cfg.corner_cutting,
+            };
+            missing.retain(|&k| match a.line_cost(grid, from, targets[k]) {
+                Some(c) => {
+                    out[k] = Some(c);
+                    false
+                }
+                None => true,
+            });
+            if missing.len() > ONE_SEARCH_FROM {
+                let far: Vec<Cell> = missing.iter().map(|&k| targets[k]).collect();
+                for (&k, c) in missing.iter().zip(a.costs_to(grid, from, &far)) {
+                    out[k] = c;
+                }
+                missing.clear();
+            }
+        }
+        for &k in &missing {
+            out[k] = planner.cost(grid, from, targets[k]);
+        }
+        for (k, &t) in targets.iter().enumerate() {
+            self.remember(key(t), out[k]);
+        }
+        out
+    }
+
+    /// Keeps a cost. A pure cache: starting afresh when it is full changes no result, and
+    /// keeps the memory the budget counts (`wsan_model::budget::COST_MEMO_ENTRIES`).
+    fn remember(&mut self, key: (PlannerKind, bool, Cell, Cell), c: Option<u64>) {
         if self.costs.len() as u64 >= wsan_model::budget::COST_MEMO_ENTRIES {
             self.costs.clear();
         }
-        let c = planner.cost(grid, from, to);
         self.costs.insert(key, c);
-        c
     }
 }

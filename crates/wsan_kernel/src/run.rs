@@ -1093,9 +1093,15 @@ impl<'s> Kernel<'s> {
                     let avail: Vec<usize> = (0..actors.len())
                         .filter(|&j| standings[j].available && !fleet.broken[j])
                         .collect();
+                    // Available actors have water: their costs are straight to each fire,
+                    // found for the whole pool at once.
+                    let cells: Vec<_> = pool.iter().map(|&c| layout.cell(c)).collect();
                     let costs: Vec<Vec<Option<u64>>> = avail
                         .iter()
-                        .map(|&j| pool.iter().map(|&c| trip(fleet, j, c)).collect())
+                        .map(|&j| {
+                            let a = &actors[j];
+                            fleet.costs(a.cfg(), a.planner(), &ctx.grid, standings[j].at, &cells)
+                        })
                         .collect();
                     let served = wsan_plan::assign::assign(&costs);
                     let owner = |cell: u32| {

@@ -49,6 +49,64 @@ impl AStar {
 }
 
 impl AStar {
+    /// The octile distance from `from` to `to` when one of the two octile-shaped paths is
+    /// open (then it is the optimal cost); `None` when both are blocked, and a search must
+    /// decide.
+    pub fn line_cost(&self, grid: &Grid, from: Cell, to: Cell) -> Option<u64> {
+        (self.open_line(grid, from, to, true) || self.open_line(grid, from, to, false))
+            .then(|| octile_cost(from, to))
+    }
+
+    /// The optimal costs from `from` to each of `targets` in one Dijkstra search, stopped
+    /// when every target is settled: what [`Planner::cost`] gives for each, found at once
+    /// (`None` for a target with no path, or not a free cell).
+    pub fn costs_to(&self, grid: &Grid, from: Cell, targets: &[Cell]) -> Vec<Option<u64>> {
+        use std::cmp::Reverse;
+        let mut out = vec![None; targets.len()];
+        if !grid.contains(from) || grid.is_blocked(from) {
+            return out;
+        }
+        let mut wanted: Vec<Vec<usize>> = Vec::new();
+        let mut slot = std::collections::BTreeMap::new();
+        for (k, t) in targets.iter().enumerate() {
+            if grid.contains(*t) && grid.is_free(*t) {
+                let e = slot.entry(grid.index(*t)).or_insert_with(|| {
+                    wanted.push(Vec::new());
+                    wanted.len() - 1
+                });
+                wanted[*e].push(k);
+            }
+        }
+        let mut left = slot.len();
+        let mut dist = vec![u64::MAX; grid.len()];
+        let mut heap = std::collections::BinaryHeap::new();
+        dist[grid.index(from)] = 0;
+        heap.push(Reverse((0u64, grid.index(from))));
+        while let Some(Reverse((d, i))) = heap.pop() {
+            if d > dist[i] {
+                continue;
+            }
+            if let Some(&w) = slot.get(&i) {
+                for &k in &wanted[w] {
+                    out[k] = Some(d);
+                }
+                left -= 1;
+                if left == 0 {
+                    break;
+                }
+            }
+            for (n, c) in self.successors(grid, grid.cell(i)) {
+                let j = grid.index(n);
+                let nd = d.saturating_add(c);
+                if nd < dist[j] {
+                    dist[j] = nd;
+                    heap.push(Reverse((nd, j)));
+                }
+            }
+        }
+        out
+    }
+
     /// Whether the octile-shaped path from `from` to `to` with its diagonal steps first
     /// (`diagonal_first`) or last is open: every step one [`AStar::successors`] allows.
     fn open_line(&self, grid: &Grid, from: Cell, to: Cell, diagonal_first: bool) -> bool {
@@ -112,8 +170,8 @@ impl Planner for AStar {
     /// it is the cost, found in a walk along the line instead of a search.
     fn cost(&self, grid: &Grid, from: Cell, to: Cell) -> Option<u64> {
         check_endpoints(grid, from, to).ok()?;
-        if self.open_line(grid, from, to, true) || self.open_line(grid, from, to, false) {
-            return Some(octile_cost(from, to));
+        if let Some(c) = self.line_cost(grid, from, to) {
+            return Some(c);
         }
         pathfinding::directed::astar::astar(
             &from,
@@ -184,6 +242,27 @@ mod tests {
             let plan = p.plan(&g, a, b).expect("free ends");
             let searched = plan.reached.then(|| crate::path_cost(&plan.path));
             proptest::prop_assert_eq!(p.cost(&g, a, b), searched);
+        }
+    }
+
+    proptest::proptest! {
+        /// One search to many targets gives each the cost a search to it alone gives.
+        #[test]
+        fn costs_to_many_equal_costs_to_each(
+            blocked in proptest::collection::vec((1u32..=12, 1u32..=12), 0..50),
+            from in (1u32..=12, 1u32..=12),
+            targets in proptest::collection::vec((1u32..=12, 1u32..=12), 0..12),
+            cut: bool,
+        ) {
+            let mut g = Grid::new(12, 12);
+            for (r, c) in blocked {
+                g.set_blocked(Cell::new(r, c), true);
+            }
+            let from = Cell::new(from.0, from.1);
+            let targets: Vec<Cell> = targets.into_iter().map(|(r, c)| Cell::new(r, c)).collect();
+            let p = AStar { corner_cutting: cut };
+            let each: Vec<Option<u64>> = targets.iter().map(|t| p.cost(&g, from, *t)).collect();
+            proptest::prop_assert_eq!(p.costs_to(&g, from, &targets), each);
         }
     }
 

@@ -1,7 +1,7 @@
 //! D* Lite (Koenig & Likhachev, AAAI 2002, the optimised version of their figure 4): an
 //! incremental search from the goal that repairs itself as cells of its map change and as
 //! its start moves, on the same 8-connected graph, costs and corner-cutting rule as
-//! [`AStar`](crate::AStar). After every repair the cost it gives is the optimal cost on its
+//! [`AStar`]. After every repair the cost it gives is the optimal cost on its
 //! map from its start, the cost a fresh A* finds (a property test holds them equal over random
 //! maps and random sequences of changes and moves).
 //!

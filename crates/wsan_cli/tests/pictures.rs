@@ -554,27 +554,41 @@ fn plot_refuses_bad_tables_and_columns_with_one_line() {
     assert!(!Path::new("p.svg").exists() && !Path::new("p.gif").exists());
 }
 
-/// The README's picture is exactly what its command makes of the golden paper trace;
-/// `WSAN_BLESS=1` redraws it.
-#[test]
-fn the_readme_picture_is_what_render_draws() {
-    let golden = root().join("traces/paper-20x20__seed42.mcap");
-    let committed = root().join("docs/paper-20x20.png");
+/// Renders `golden` with `extra` arguments to a PNG and checks it is byte for byte the
+/// README's `picture` (under `docs/`), which the README shows; `WSAN_BLESS=1` redraws it.
+/// Returns the drawn bytes.
+fn readme_picture(golden: &Path, extra: &[&str], picture: &str) -> Vec<u8> {
+    let committed = root().join("docs").join(picture);
     let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("paper.png");
-    ok(&["render", s(&golden), "--out", s(&out)]);
+    let out = dir.path().join(picture);
+    let mut args = vec!["render", s(golden)];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", s(&out)]);
+    ok(&args);
     let drawn = std::fs::read(&out).expect("drawn");
     if std::env::var_os("WSAN_BLESS").is_some() {
         std::fs::write(&committed, &drawn).expect("bless");
     }
     let readme = std::fs::read_to_string(root().join("README.md")).expect("README");
     assert!(
-        readme.contains("docs/paper-20x20.png"),
-        "the README shows the picture"
+        readme.contains(&format!("docs/{picture}")),
+        "the README shows docs/{picture}"
     );
     assert!(
         std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
-        "docs/paper-20x20.png is stale: rerun with WSAN_BLESS=1"
+        "docs/{picture} is stale: rerun with WSAN_BLESS=1"
+    );
+    drawn
+}
+
+/// The README's picture is exactly what its command makes of the golden paper trace;
+/// `WSAN_BLESS=1` redraws it.
+#[test]
+fn the_readme_picture_is_what_render_draws() {
+    readme_picture(
+        &root().join("traces/paper-20x20__seed42.mcap"),
+        &[],
+        "paper-20x20.png",
     );
 }
 
@@ -583,21 +597,9 @@ fn the_readme_picture_is_what_render_draws() {
 #[test]
 fn the_energy_layer_is_what_the_readme_shows_and_needs_energy_frames() {
     let golden = root().join("traces/energy-hole__seed42.mcap");
-    let committed = root().join("docs/energy-hole.png");
+    let drawn = readme_picture(&golden, &["--layer", "energy"], "energy-hole.png");
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("hole.png");
-    ok(&["render", s(&golden), "--layer", "energy", "--out", s(&out)]);
-    let drawn = std::fs::read(&out).expect("drawn");
-    if std::env::var_os("WSAN_BLESS").is_some() {
-        std::fs::write(&committed, &drawn).expect("bless");
-    }
-    assert!(std::fs::read_to_string(root().join("README.md"))
-        .expect("README")
-        .contains("docs/energy-hole.png"));
-    assert!(
-        std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
-        "docs/energy-hole.png is stale: rerun with WSAN_BLESS=1"
-    );
     // The fire layer of the same trace differs: the layer is what is drawn.
     let fire = dir.path().join("fire.png");
     ok(&["render", s(&golden), "--out", s(&fire)]);
@@ -626,21 +628,8 @@ fn the_energy_layer_is_what_the_readme_shows_and_needs_energy_frames() {
 #[test]
 fn the_fleet_picture_gives_each_actor_its_colour_and_its_fires() {
     let golden = root().join("traces/fleet__seed5.mcap");
-    let committed = root().join("docs/fleet.png");
+    readme_picture(&golden, &[], "fleet.png");
     let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("fleet.png");
-    ok(&["render", s(&golden), "--out", s(&out)]);
-    let drawn = std::fs::read(&out).expect("drawn");
-    if std::env::var_os("WSAN_BLESS").is_some() {
-        std::fs::write(&committed, &drawn).expect("bless");
-    }
-    assert!(std::fs::read_to_string(root().join("README.md"))
-        .expect("README")
-        .contains("docs/fleet.png"));
-    assert!(
-        std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
-        "docs/fleet.png is stale: rerun with WSAN_BLESS=1"
-    );
     let svg = dir.path().join("fleet.svg");
     ok(&["render", s(&golden), "--out", s(&svg)]);
     let text = std::fs::read_to_string(&svg).expect("svg");

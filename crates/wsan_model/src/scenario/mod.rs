@@ -242,12 +242,6 @@ impl DispatchPolicy {
             DispatchPolicy::Auction => "auction",
         }
     }
-
-    /// Whether a dispatcher that sees the whole fleet makes the assignments (`nearest`,
-    /// `hungarian`); the others are decided by the actors themselves.
-    pub fn central(self) -> bool {
-        matches!(self, DispatchPolicy::Nearest | DispatchPolicy::Hungarian)
-    }
 }
 
 /// `[dispatch]`: the policy, and the actors' own link for `auction`.

@@ -126,6 +126,14 @@ pub enum Owned {
         path: Vec<wsan_model::Cell>,
         /// Reached.
         reached: bool,
+        /// Why it was made.
+        reason: wsan_kernel::Reason,
+        /// Its failure's name, if it failed.
+        failure: Option<&'static str>,
+        /// Nodes it expanded.
+        expanded: u64,
+        /// Its planner.
+        planner: &'static str,
     },
     /// An energy frame's levels.
     EnergyFrame(Vec<u8>),
@@ -134,11 +142,29 @@ pub enum Owned {
 impl Observer for Events {
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         let o = match ev {
-            Event::Plan { actor, plan, .. } => Owned::Plan {
+            Event::Plan {
+                actor,
+                plan,
+                reason,
+                ..
+            } => Owned::Plan {
                 actor: *actor,
                 path: plan.path.clone(),
                 reached: plan.reached,
+                reason: *reason,
+                failure: plan.failure.as_ref().map(|f| f.name()),
+                expanded: plan.expanded,
+                planner: plan.planner,
             },
+            Event::WorldChange { cell, blocked } => Owned::Plain(Event::WorldChange {
+                cell: *cell,
+                blocked: *blocked,
+            }),
+            Event::Sensed { actor, at, cells } => Owned::Plain(Event::Sensed {
+                actor: *actor,
+                at: *at,
+                cells: cells.clone(),
+            }),
             Event::Ignition { cell } => Owned::Plain(Event::Ignition { cell: *cell }),
             Event::BurnOut { cell } => Owned::Plain(Event::BurnOut { cell: *cell }),
             Event::SensorDied { cell, cause } => Owned::Plain(Event::SensorDied {

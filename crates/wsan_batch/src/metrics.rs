@@ -26,8 +26,9 @@ pub struct Metrics {
     pub path_moves: Option<u64>,
     /// Actor 0's length to that fire, cells.
     pub path_length: Option<f64>,
-    /// Optimal length from actor 0's start to that fire (A* with corner cutting: a lower
-    /// bound for every planner), cells.
+    /// Optimal length from actor 0's start to that fire on the scenario's initial map (A*
+    /// with corner cutting: a lower bound for every 8-connected planner; `theta`'s
+    /// any-angle paths can be shorter), cells.
     pub optimal_length: Option<f64>,
     /// `path_length / optimal_length`.
     pub stretch: Option<f64>,
@@ -98,6 +99,18 @@ pub struct Metrics {
     pub bids_sent: u64,
     /// Auction bids lost.
     pub bids_lost: u64,
+    /// Grid changes that happened.
+    #[serde(default)]
+    pub grid_changes: u64,
+    /// Plans re-made (blocked or shorter), all actors.
+    #[serde(default)]
+    pub replans: u64,
+    /// Search nodes expanded by every plan, all actors.
+    #[serde(default)]
+    pub expanded: u64,
+    /// Steps the paper planner found blocked, all actors.
+    #[serde(default)]
+    pub blocked_steps: u64,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -137,7 +150,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 43] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 47] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -376,10 +389,34 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 43] = [
         Some("bids"),
         "auction bids lost on the actors' link",
     ),
+    (
+        "grid_changes",
+        Kind::Int,
+        Some("cells"),
+        "grid changes that happened ([[grid.changes]] and generated ones)",
+    ),
+    (
+        "replans",
+        Kind::Int,
+        Some("plans"),
+        "plans re-made because what an actor knew blocked its path or could shorten it, all actors",
+    ),
+    (
+        "expanded",
+        Kind::Int,
+        Some("nodes"),
+        "search nodes expanded by every plan, all actors",
+    ),
+    (
+        "blocked_steps",
+        Kind::Int,
+        Some("steps"),
+        "steps the paper planner found blocked, all actors",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 43] {
+pub fn values(m: &Metrics) -> [Option<f64>; 47] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -425,6 +462,10 @@ pub fn values(m: &Metrics) -> [Option<f64>; 43] {
         u(m.reassignments),
         u(m.bids_sent),
         u(m.bids_lost),
+        u(m.grid_changes),
+        u(m.replans),
+        u(m.expanded),
+        u(m.blocked_steps),
     ]
 }
 
@@ -543,6 +584,10 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         reassignments: s.fleet.dispatch.reassignments,
         bids_sent: s.fleet.dispatch.bids_sent,
         bids_lost: s.fleet.dispatch.bids_lost,
+        grid_changes: s.grid.changes,
+        replans: s.actors.iter().map(|a| a.replans).sum(),
+        expanded: s.actors.iter().map(|a| a.expanded).sum(),
+        blocked_steps: s.actors.iter().map(|a| a.blocked_steps).sum(),
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -9,6 +9,8 @@
 //! "radio.loss" = { from = 0.0, to = 0.2, step = 0.05 }
 //! "obstacles.count" = [9]                 # generated: 9 random single-cell obstacles per seed
 //! "fire.random_ignition" = [true]         # generated: one ignition on a random cell that can burn
+//! "changes.count" = [0, 10]               # generated: 10 cells that become blocked per seed,
+//! "changes.window_s" = [[20.0, 200.0]]    #   at times drawn in this window
 //! ```
 //!
 //! Order: axes in the alphabetical order of their keys, the first varying slowest; seeds
@@ -27,10 +29,12 @@ use wsan_model::{Cell, ConfigError, Ignition, Scenario};
 use wsan_world::rng::{Purpose, Streams};
 
 /// Keys that are not scenario keys but generated per run from its seed.
-pub const GENERATED: [&str; 3] = [
+pub const GENERATED: [&str; 5] = [
     "obstacles.count",
     "obstacles.density",
     "fire.random_ignition",
+    "changes.count",
+    "changes.window_s",
 ];
 
 /// The most axis points (the product of the axes' lengths) a sweep may have.
@@ -44,6 +48,8 @@ pub const MAX_RANGE_VALUES: usize = 100_000;
 const SWEEP_OBSTACLES: Purpose = Purpose::numbered(7);
 /// Draws of generated ignition cells.
 const SWEEP_IGNITION: Purpose = Purpose::numbered(8);
+/// Draws of generated grid changes (cells, then times).
+const SWEEP_CHANGES: Purpose = Purpose::numbered(12);
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -541,7 +547,113 @@ impl Sweep {
                 scn.grid.set_blocked(free[i], true);
             }
         }
+        self.generate_changes(&mut scn, &generated, &streams)?;
         Ok(scn)
+    }
+
+    /// `changes.count` cells, drawn among the free cells where no actor starts and no fire
+    /// is lit, become blocked at times drawn in `changes.window_s` (whole nanoseconds,
+    /// uniform), added to the scenario's own changes.
+    fn generate_changes(
+        &self,
+        scn: &mut Scenario,
+        generated: &BTreeMap<&str, &Value>,
+        streams: &Streams,
+    ) -> Result<(), ConfigError> {
+        let (count, window) = match (
+            generated.get("changes.count"),
+            generated.get("changes.window_s"),
+        ) {
+            (None, None) => return Ok(()),
+            (None, Some(w)) => {
+                return Err(self.axis_err(
+                    "changes.window_s",
+                    Some(w),
+                    "needs changes.count (how many cells change)".into(),
+                ))
+            }
+            (Some(c), w) => (c, w),
+        };
+        let n = match count.as_integer() {
+            Some(n) if (0..=wsan_model::scenario::MAX_CHANGES as i64).contains(&n) => n as usize,
+            _ => {
+                return Err(self.axis_err(
+                    "changes.count",
+                    Some(count),
+                    format!(
+                        "{} is not a whole number from 0 to {}",
+                        shown(count),
+                        wsan_model::scenario::MAX_CHANGES
+                    ),
+                ))
+            }
+        };
+        if n == 0 {
+            return Ok(());
+        }
+        let Some(w) = window else {
+            return Err(self.axis_err(
+                "changes.count",
+                Some(count),
+                "needs changes.window_s = [from, to] (when the cells change, seconds)".into(),
+            ));
+        };
+        let secs = |v: &Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+        let (from, to) = match w.as_array().map(|a| a.iter().map(secs).collect::<Vec<_>>()) {
+            Some(v) if v.len() == 2 => match (v[0], v[1]) {
+                (Some(a), Some(b)) => (a, b),
+                _ => (f64::NAN, f64::NAN),
+            },
+            _ => (f64::NAN, f64::NAN),
+        };
+        let clock = |x: f64| wsan_model::time::seconds_to_clock(x).filter(|_| x >= 0.0);
+        let (Some(from_ns), Some(to_ns)) = (clock(from), clock(to)) else {
+            return Err(self.axis_err(
+                "changes.window_s",
+                Some(w),
+                format!(
+                    "{} is not a window [from, to] of seconds from 0 the clock holds",
+                    shown(w)
+                ),
+            ));
+        };
+        if to_ns < from_ns {
+            return Err(self.axis_err(
+                "changes.window_s",
+                Some(w),
+                format!("{} ends before it begins", shown(w)),
+            ));
+        }
+        let keep: Vec<Cell> = scn
+            .actors
+            .iter()
+            .map(|a| a.start)
+            .chain(scn.fire.ignitions.iter().map(|i| i.cell))
+            .collect();
+        let mut free: Vec<Cell> = (0..scn.grid.len())
+            .map(|i| scn.grid.cell(i))
+            .filter(|c| scn.grid.is_free(*c) && !keep.contains(c))
+            .collect();
+        if n > free.len() {
+            return Err(self.axis_err(
+                "changes.count",
+                Some(count),
+                format!("{n} changing cells do not fit ({} free cells)", free.len()),
+            ));
+        }
+        let mut d = streams.stream(SWEEP_CHANGES, 0, 0);
+        let mut t = streams.stream(SWEEP_CHANGES, 1, 0);
+        for i in 0..n {
+            let j = i + d.up_to((free.len() - 1 - i) as u64) as usize;
+            free.swap(i, j);
+            scn.changes.push(wsan_model::GridChange {
+                cell: free[i],
+                at_ns: from_ns + t.up_to(to_ns - from_ns),
+                blocked: true,
+            });
+        }
+        scn.changes.sort_by_key(|c| c.at_ns);
+        Ok(())
     }
 
     /// An error about axis `key` (at its value `v` when given), located in the sweep file.

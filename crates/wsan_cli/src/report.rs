@@ -133,10 +133,18 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "wsan run: {} x {} grid, {}, seed {}",
+        "wsan run: {} x {} grid, {}{}, seed {}",
         s.grid.rows,
         s.grid.cols,
         count(scn.grid.obstacle_count() as u64, "obstacle", "obstacles"),
+        if s.grid.changes > 0 {
+            format!(
+                ", {}",
+                count(s.grid.changes, "cell changed", "cells changed")
+            )
+        } else {
+            String::new()
+        },
         s.seed
     );
     let f = &s.fire;
@@ -272,11 +280,16 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
     for act in &s.actors {
         let plans = match (&act.failure, act.plans) {
             (Some(f), _) => format!(
-                "a plan {} failed: {f}",
+                "a plan {} failed: {f}{}",
                 match act.failure_goal.as_deref() {
                     Some("home") => "home",
                     Some("refill") => "to refill",
                     _ => "to a fire",
+                },
+                match act.failure_reason.as_deref() {
+                    Some("blocked") => " (re-made when its path was blocked)",
+                    Some("shorter") => " (re-made when a cell came free)",
+                    _ => "",
                 }
             ),
             (None, 0) => "no plan made".to_string(),
@@ -293,6 +306,22 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             act.length,
             plans
         );
+        if s.grid.changes > 0 || act.replans > 0 {
+            let _ = writeln!(
+                o,
+                "           {}, {} expanded{}",
+                count(act.replans, "re-plan", "re-plans"),
+                count(act.expanded, "search node", "search nodes"),
+                if act.blocked_steps > 0 {
+                    format!(
+                        ", {}",
+                        count(act.blocked_steps, "blocked step", "blocked steps")
+                    )
+                } else {
+                    String::new()
+                }
+            );
+        }
         if fleet {
             let _ = writeln!(
                 o,

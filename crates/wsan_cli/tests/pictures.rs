@@ -664,12 +664,25 @@ fn every_golden_trace_renders_in_every_format() {
     let traces = files("traces", "mcap");
     assert!(traces.len() >= 4, "{traces:?}");
     for t in &traces {
-        let start = wsan_trace::replay::start(&trace(t)).expect("start");
+        let tr = trace(t);
+        let start = wsan_trace::replay::start(&tr).expect("start");
+        // A run whose grid changed names fallen trees in its legend: one line more.
+        let changes = tr
+            .messages
+            .iter()
+            .any(|m| m.topic == wsan_trace::Topic::WorldChange);
         for ext in ["png", "svg", "gif"] {
             let out = dir.path().join(format!("x.{ext}"));
             ok(&["render", s(t), "--out", s(&out), "--size", "320"]);
             let bytes = std::fs::read(&out).expect("picture");
-            let geo = Geometry::for_run(start.rows, start.cols, 320, start.actors.len());
+            let geo = Geometry::for_layer(
+                start.rows,
+                start.cols,
+                320,
+                start.actors.len(),
+                wsan_view::picture::Layer::Fire,
+                changes,
+            );
             match ext {
                 "png" => assert_eq!((png(&out).width(), png(&out).height()), (320, geo.height)),
                 "svg" => assert!(String::from_utf8(bytes)

@@ -873,6 +873,21 @@ fn a_foreign_trace_with_an_edited_scenario_fails_verify() {
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
 }
 
+/// The offset of the middle byte of the chunk (opcode 0x06) at or after the middle of an
+/// MCAP file: a chunk's records are covered by its CRC, message indexes are not.
+fn middle_of_a_chunk(b: &[u8]) -> usize {
+    let mut pos = 8;
+    while pos + 9 <= b.len() {
+        let op = b[pos];
+        let len = u64::from_le_bytes(b[pos + 1..pos + 9].try_into().expect("8 bytes")) as usize;
+        if op == 0x06 && pos + 9 + len > b.len() / 2 {
+            return pos + 9 + len / 2;
+        }
+        pos += 9 + len;
+    }
+    panic!("no chunk in the second half")
+}
+
 /// Accepting what other writers write does not mean accepting corruption: a flipped byte
 /// in a chunk whose CRC is present is refused, so is a file cut short; in a file with no
 /// CRC at all, a changed message no longer verifies.
@@ -909,7 +924,7 @@ fn foreign_traces_are_still_checked() {
                         .position(|w| w == b"\"cell\":[")
                         .expect("a cell in the first half")
             } else {
-                bytes.len() / 2
+                middle_of_a_chunk(&bytes)
             };
             flipped[at] ^= 0x55;
             std::fs::write(&p, &flipped).expect("write");

@@ -39,6 +39,51 @@ impl Goal {
     }
 }
 
+/// Why an actor made a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Reason {
+    /// It took a task: a fire, the way home, the way to refill.
+    Task,
+    /// What it knows now blocks the rest of its path (for `paper`: the cell its rule
+    /// chose before is blocked now).
+    Blocked,
+    /// A cell it knows of became free, and could shorten its path (for `paper`: its rule now
+    /// takes a cell other than the one it chose before).
+    Shorter,
+}
+
+impl Reason {
+    /// `task`, `blocked` or `shorter`, as traces and summaries write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Task => "task",
+            Reason::Blocked => "blocked",
+            Reason::Shorter => "shorter",
+        }
+    }
+
+    /// The reason a name gives.
+    pub fn from_name(s: &str) -> Option<Reason> {
+        match s {
+            "task" => Some(Reason::Task),
+            "blocked" => Some(Reason::Blocked),
+            "shorter" => Some(Reason::Shorter),
+            _ => None,
+        }
+    }
+}
+
+/// A cell an actor learned by sensing: its state as the actor now believes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SensedCell {
+    /// The cell.
+    pub cell: Cell,
+    /// Whether it is an obstacle.
+    pub blocked: bool,
+    /// Whether it burns (told only to actors that avoid burning cells; else false).
+    pub burning: bool,
+}
+
 /// One thing that happened.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event<'a> {
@@ -132,6 +177,24 @@ pub enum Event<'a> {
         goal: Goal,
         /// The plan.
         plan: &'a Plan,
+        /// Why it was made.
+        reason: Reason,
+    },
+    /// A cell of the grid became blocked or free for the actors (`[[grid.changes]]`).
+    WorldChange {
+        /// The cell.
+        cell: Cell,
+        /// Whether it is blocked now.
+        blocked: bool,
+    },
+    /// A `sensed` actor learned cells it did not know as they are.
+    Sensed {
+        /// Actor index.
+        actor: u32,
+        /// The cell it stood in.
+        at: Cell,
+        /// What it learned, row-major. (Boxed: the event stays four words.)
+        cells: Box<Vec<SensedCell>>,
     },
     /// An actor moved one cell.
     Move {
@@ -241,6 +304,8 @@ impl Event<'_> {
             Event::CornerForward { .. } => "corner-forward",
             Event::ActorAlarm { .. } => "actor-alarm",
             Event::Plan { .. } => "plan",
+            Event::WorldChange { .. } => "world-change",
+            Event::Sensed { .. } => "sensed",
             Event::Move { .. } => "move",
             Event::ExtinguishStart { .. } => "extinguish-start",
             Event::Extinguished { .. } => "extinguished",

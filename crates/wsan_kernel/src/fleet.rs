@@ -42,17 +42,22 @@ pub(crate) struct Fleet {
     pub bids: Vec<Bid>,
     /// Planned path costs by (planner, corner cutting, from, to).
     costs: BTreeMap<(PlannerKind, bool, Cell, Cell), Option<u64>>,
+    /// Whether costs are kept: not where the map changes, or each actor plans on what it
+    /// believes of it.
+    memo: bool,
 }
 
 impl Fleet {
     /// A fleet of `actors` actors dispatched by `policy`, before anything happens.
-    pub fn new(policy: DispatchPolicy, actors: usize) -> Self {
+    /// `memo`: whether a cost, once found, holds for the rest of the run.
+    pub fn new(policy: DispatchPolicy, actors: usize, memo: bool) -> Self {
         Fleet {
             policy,
             claimed: BTreeMap::new(),
             broken: vec![false; actors],
             bids: Vec::new(),
             costs: BTreeMap::new(),
+            memo,
         }
     }
 
@@ -71,6 +76,9 @@ impl Fleet {
         from: Cell,
         to: Cell,
     ) -> Option<u64> {
+        if !self.memo {
+            return planner.cost(grid, from, to);
+        }
         let key = (cfg.planner, cfg.corner_cutting, from, to);
         if let Some(&c) = self.costs.get(&key) {
             return c;
@@ -102,7 +110,9 @@ impl Fleet {
                 None => missing.push(k),
             }
         }
-        if cfg.planner == PlannerKind::Astar && grid.contains(from) && grid.is_free(from) {
+        // D* Lite's costs are A*'s.
+        let astar_costs = matches!(cfg.planner, PlannerKind::Astar | PlannerKind::DstarLite);
+        if astar_costs && grid.contains(from) && grid.is_free(from) {
             let a = wsan_plan::AStar {
                 corner_cutting: cfg.corner_cutting,
             };
@@ -133,6 +143,9 @@ impl Fleet {
     /// Keeps a cost. A pure cache: starting afresh when it is full changes no result, and
     /// keeps the memory the budget counts (`wsan_model::budget::COST_MEMO_ENTRIES`).
     fn remember(&mut self, key: (PlannerKind, bool, Cell, Cell), c: Option<u64>) {
+        if !self.memo {
+            return;
+        }
         if self.costs.len() as u64 >= wsan_model::budget::COST_MEMO_ENTRIES {
             self.costs.clear();
         }

@@ -65,7 +65,8 @@ mod state;
 pub mod summary;
 
 pub use event::{
-    Cause, Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Tee,
+    Cause, Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Reason,
+    SensedCell, Tee,
 };
 pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
 pub use summary::{EnergySummary, Summary, SummaryObserver};

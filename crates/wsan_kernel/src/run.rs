@@ -174,6 +174,10 @@ impl Effects for Fx<'_, '_> {
                 cause,
             },
             Happened::CornerDied(corner) => Event::CornerDied { corner },
+            Happened::Changed(i, blocked) => Event::WorldChange {
+                cell: self.layout.cell(i),
+                blocked,
+            },
         };
         self.obs.event(self.now, &ev);
     }
@@ -264,6 +268,12 @@ impl<'s> Kernel<'s> {
             layout,
             policy: scn.sensors.alarm,
             grid: scn.grid.clone(),
+            cell_size_m: scn.cell_size_m,
+            dynamic: !scn.changes.is_empty()
+                || scn
+                    .actors
+                    .iter()
+                    .any(|a| a.avoid_burning || a.knowledge != wsan_model::Knowledge::Full),
             actors: scn.actors.clone(),
             dispatch: scn.dispatch,
         };
@@ -891,12 +901,18 @@ impl<'s> Kernel<'s> {
                 }
                 obs.event(t, &ev);
             }
-            Output::Plan { actor, goal, plan } => obs.event(
+            Output::Plan {
+                actor,
+                goal,
+                plan,
+                reason,
+            } => obs.event(
                 t,
                 &Event::Plan {
                     actor,
                     goal,
                     plan: &plan,
+                    reason,
                 },
             ),
         }
@@ -1026,13 +1042,17 @@ impl<'s> Kernel<'s> {
                 let a = &actors[j];
                 let to = layout.cell(cell);
                 let from = standings[j].at;
+                let mut cost = |x: wsan_model::Cell, y: wsan_model::Cell| {
+                    let grid = a.plan_grid(&ctx.grid, x, y);
+                    fleet.cost(a.cfg(), a.planner(), &grid, x, y)
+                };
                 if a.cfg().water_cells.is_some() && !standings[j].available && !standings[j].out {
                     let home = a.cfg().start;
-                    let x = fleet.cost(a.cfg(), a.planner(), &ctx.grid, from, home)?;
-                    let y = fleet.cost(a.cfg(), a.planner(), &ctx.grid, home, to)?;
+                    let x = cost(from, home)?;
+                    let y = cost(home, to)?;
                     return Some(x.saturating_add(y));
                 }
-                fleet.cost(a.cfg(), a.planner(), &ctx.grid, from, to)
+                cost(from, to)
             };
             match policy {
                 P::NearestStart => {
@@ -1100,7 +1120,18 @@ impl<'s> Kernel<'s> {
                         .iter()
                         .map(|&j| {
                             let a = &actors[j];
-                            fleet.costs(a.cfg(), a.planner(), &ctx.grid, standings[j].at, &cells)
+                            let from = standings[j].at;
+                            if ctx.dynamic {
+                                // Each on the map the actor believes, its fire open.
+                                return cells
+                                    .iter()
+                                    .map(|&c| {
+                                        let grid = a.plan_grid(&ctx.grid, from, c);
+                                        fleet.cost(a.cfg(), a.planner(), &grid, from, c)
+                                    })
+                                    .collect();
+                            }
+                            fleet.costs(a.cfg(), a.planner(), &ctx.grid, from, &cells)
                         })
                         .collect();
                     let served = wsan_plan::assign::assign(&costs);

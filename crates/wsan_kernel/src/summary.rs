@@ -15,6 +15,9 @@ pub struct GridSize {
     pub rows: u32,
     /// Columns.
     pub cols: u32,
+    /// Grid changes that happened (`[[grid.changes]]` up to the run's end).
+    #[serde(default)]
+    pub changes: u64,
 }
 
 /// A cell and a time.
@@ -139,6 +142,21 @@ pub struct ActorSummary {
     /// When it broke down; `null` if it did not.
     #[serde(default)]
     pub broke_down_ns: Option<SimTime>,
+    /// Plans after the first for the same task (re-made because what it knew blocked its
+    /// path, or could shorten it).
+    #[serde(default)]
+    pub replans: u64,
+    /// Search nodes its plans expanded over the run (`paper`: the cells its rule decided a
+    /// step from; D* Lite: each repair's own).
+    #[serde(default)]
+    pub expanded: u64,
+    /// `paper`: steps its rule found blocked (the cell it had chosen was blocked when it
+    /// came to take it).
+    #[serde(default)]
+    pub blocked_steps: u64,
+    /// Why the failed plan was made: `task`, `blocked` or `shorter`.
+    #[serde(default)]
+    pub failure_reason: Option<String>,
 }
 
 /// How the fleet did, and what dispatching it took.
@@ -259,6 +277,10 @@ impl SummaryObserver {
                 distance_m: 0.0,
                 busy_ns: 0,
                 broke_down_ns: None,
+                replans: 0,
+                expanded: 0,
+                blocked_steps: 0,
+                failure_reason: None,
             })
             .collect();
         Self {
@@ -267,6 +289,7 @@ impl SummaryObserver {
                 grid: GridSize {
                     rows: g.rows(),
                     cols: g.cols(),
+                    changes: 0,
                 },
                 fire: FireSummary {
                     ignitions: Vec::new(),
@@ -402,6 +425,8 @@ impl Observer for SummaryObserver {
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         self.s.end_ns = t;
         match ev {
+            Event::WorldChange { .. } => self.s.grid.changes += 1,
+            Event::Sensed { .. } => {}
             Event::Ignition { cell } => {
                 let i = self.idx(*cell);
                 self.cells[i].ignite();
@@ -474,13 +499,26 @@ impl Observer for SummaryObserver {
                     self.s.actors[*actor as usize].alarms_accepted += 1;
                 }
             }
-            Event::Plan { actor, plan, goal } => {
+            Event::Plan {
+                actor,
+                plan,
+                goal,
+                reason,
+            } => {
                 let a = &mut self.s.actors[*actor as usize];
                 a.plans += 1;
+                a.expanded += plan.expanded;
+                if *reason != crate::event::Reason::Task {
+                    a.replans += 1;
+                    if *reason == crate::event::Reason::Blocked && plan.planner == "paper" {
+                        a.blocked_steps += 1;
+                    }
+                }
                 if let Some(f) = &plan.failure {
                     if a.failure.is_none() {
                         a.failure = Some(f.name().to_string());
                         a.failure_goal = Some(goal.name().to_string());
+                        a.failure_reason = Some(reason.name().to_string());
                         a.reached = false;
                     }
                 }

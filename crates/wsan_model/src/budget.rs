@@ -276,7 +276,8 @@ impl Estimate {
                     0
                 },
             )
-            .saturating_add(fleet_bytes(scn, floods));
+            .saturating_add(fleet_bytes(scn, floods))
+            .saturating_add(world_bytes(scn, reach));
         Estimate {
             nodes,
             neighbours,
@@ -287,6 +288,51 @@ impl Estimate {
             memory_bytes,
         }
     }
+}
+
+/// Per cell, what an actor that plans on what it believes keeps: its obstacles, the fires
+/// it knows of and the two together (a byte each), and a `dstar-lite` actor's search (its
+/// map, g and rhs, the open list's keys and entries).
+const PER_KNOWN_CELL: u64 = 3;
+/// Per cell, a D* Lite search.
+const PER_DSTAR_CELL: u64 = 1 + 8 + 8 + 24 + 24;
+/// One item of the world's news.
+const PER_NEWS: u64 = 8;
+
+/// What a changing world keeps: the actors' track (a byte a cell), each actor's beliefs
+/// when the map can change or it learns it or avoids fire, and the news of every change
+/// (and of every fire's start and end, when an actor with full knowledge avoids fire).
+fn world_bytes(scn: &Scenario, reach: u64) -> u64 {
+    use crate::scenario::{Knowledge, PlannerKind};
+    let dynamic = !scn.changes.is_empty()
+        || scn
+            .actors
+            .iter()
+            .any(|a| a.avoid_burning || a.knowledge != Knowledge::Full);
+    if !dynamic {
+        return 0;
+    }
+    let cells = scn.grid.len() as u64;
+    let per_actor: u64 = scn
+        .actors
+        .iter()
+        .map(|a| {
+            PER_KNOWN_CELL
+                + if a.planner == PlannerKind::DstarLite {
+                    PER_DSTAR_CELL
+                } else {
+                    0
+                }
+        })
+        .sum();
+    let fire_news = scn
+        .actors
+        .iter()
+        .any(|a| a.avoid_burning && a.knowledge == Knowledge::Full);
+    let news = scn.changes.len() as u64 + if fire_news { 2 * reach } else { 0 };
+    cells
+        .saturating_mul(1 + per_actor)
+        .saturating_add(news.saturating_mul(PER_NEWS))
 }
 
 /// What dispatch keeps: the memo of planned path costs for a fleet dispatched by cost (at

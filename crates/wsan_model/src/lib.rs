@@ -35,7 +35,7 @@ pub use error::ConfigError;
 pub use scenario::{
     to_aj, to_j, ActorConfig, AlarmPolicy, Attojoules, AutomatonConfig, CornerConfig,
     DispatchConfig, DispatchPolicy, EnergyConfig, EnergyModel, FireConfig, FireModel, Fuel,
-    Ignition, MapSource, Neighbourhood, PlannerKind, RadioConfig, RunConfig, Scenario,
-    SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
+    GridChange, Ignition, Knowledge, KnownMap, MapSource, Neighbourhood, PlannerKind, RadioConfig,
+    RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

@@ -184,12 +184,18 @@ impl Planner for AStar {
 
     fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError> {
         check_endpoints(grid, from, to)?;
+        // `pathfinding` asks for a node's successors once, when it expands the node.
+        let expanded = std::cell::Cell::new(0u64);
         let found = pathfinding::directed::astar::astar(
             &from,
-            |c| self.successors(grid, *c),
+            |c| {
+                expanded.set(expanded.get() + 1);
+                self.successors(grid, *c)
+            },
             |c| octile_cost(*c, to),
             |c| *c == to,
         );
+        let expanded = expanded.get();
         Ok(match found {
             Some((path, _)) => Plan {
                 planner: "astar",
@@ -198,6 +204,7 @@ impl Planner for AStar {
                 path,
                 reached: true,
                 failure: None,
+                expanded,
             },
             None => Plan {
                 planner: "astar",
@@ -206,6 +213,7 @@ impl Planner for AStar {
                 path: vec![from],
                 reached: false,
                 failure: Some(Failure::Unreachable),
+                expanded,
             },
         })
     }

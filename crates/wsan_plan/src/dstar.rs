@@ -24,6 +24,35 @@ use std::collections::BinaryHeap;
 use wsan_model::{Cell, Grid};
 
 use crate::astar::{octile_cost, AStar};
+use crate::{check_endpoints, Failure, Plan, PlanError, Planner};
+
+/// D* Lite as a [`Planner`] for one-off plans (a fresh search from the goal each time). An
+/// actor that replans keeps its [`DStarLite`] and repairs it instead.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DStarPlanner {
+    /// As [`AStar::corner_cutting`].
+    pub corner_cutting: bool,
+}
+
+impl Planner for DStarPlanner {
+    fn name(&self) -> &'static str {
+        "dstar-lite"
+    }
+
+    fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError> {
+        check_endpoints(grid, from, to)?;
+        let mut d = DStarLite::new(grid, self.corner_cutting, from, to);
+        Ok(d.make_plan())
+    }
+
+    fn cost(&self, grid: &Grid, from: Cell, to: Cell) -> Option<u64> {
+        check_endpoints(grid, from, to).ok()?;
+        AStar {
+            corner_cutting: self.corner_cutting,
+        }
+        .cost(grid, from, to)
+    }
+}
 
 /// No path (yet).
 const INF: u64 = u64::MAX;
@@ -217,6 +246,40 @@ impl DStarLite {
             path.push(at);
         }
         Some(path)
+    }
+
+    /// Repairs the search and gives its path as a [`Plan`] from its start, with the nodes
+    /// this repair expanded.
+    pub fn make_plan(&mut self) -> Plan {
+        let before = self.expanded;
+        let cost = self.plan();
+        let expanded = self.expanded - before;
+        let (from, to) = (self.start, self.goal);
+        match cost.and_then(|_| self.path()) {
+            Some(path) => Plan {
+                planner: "dstar-lite",
+                from,
+                to,
+                path,
+                reached: true,
+                failure: None,
+                expanded,
+            },
+            None => Plan {
+                planner: "dstar-lite",
+                from,
+                to,
+                path: vec![from],
+                reached: false,
+                failure: Some(Failure::Unreachable),
+                expanded,
+            },
+        }
+    }
+
+    /// Its goal.
+    pub fn goal(&self) -> Cell {
+        self.goal
     }
 
     /// Its start moves to `c` (the actor walked there).

@@ -4,6 +4,8 @@
 //!   goal, else search anticlockwise for the first free neighbour; fails with a livelock
 //!   naming the cycle, or with no free neighbour.
 //! - [`astar`]: optimal 8-connected octile paths, with or without corner cutting.
+//! - [`dstar`]: D* Lite, A*'s costs repaired as cells change instead of searched afresh.
+//! - [`theta`]: Theta*, any-angle paths of straight segments between cell centres.
 //!
 //! ```
 //! use wsan_model::{Cell, Grid};
@@ -96,6 +98,8 @@ pub struct Plan {
     pub reached: bool,
     /// Why not, when it does not.
     pub failure: Option<Failure>,
+    /// Search nodes expanded to make it (`paper`: the cells the rule decided a step from).
+    pub expanded: u64,
 }
 
 impl Plan {
@@ -104,18 +108,27 @@ impl Plan {
         self.path.len().saturating_sub(1)
     }
 
-    /// Length in cells: 1 per straight step, √2 per diagonal.
+    /// Length in cells: 1 per straight step, √2 per diagonal, the Euclidean length of a
+    /// longer segment.
     pub fn length(&self) -> f64 {
         path_length(&self.path)
     }
 }
 
-/// The fixed-point cost of a path of 8-connected steps ([`astar::STRAIGHT`] per straight
-/// step, [`astar::DIAGONAL`] per diagonal), the measure dispatch compares.
+/// Whether `a` and `b` are one 8-connected step apart (or the same cell).
+pub fn is_step(a: Cell, b: Cell) -> bool {
+    a.row.abs_diff(b.row) <= 1 && a.col.abs_diff(b.col) <= 1
+}
+
+/// The fixed-point cost of a path, the measure dispatch compares: [`astar::STRAIGHT`] per
+/// straight step, [`astar::DIAGONAL`] per diagonal, [`theta::segment_cost`] for a longer
+/// segment (a Theta* path).
 pub fn path_cost(path: &[Cell]) -> u64 {
     path.windows(2)
         .map(|w| {
-            if w[0].row != w[1].row && w[0].col != w[1].col {
+            if !is_step(w[0], w[1]) {
+                theta::segment_cost(w[0], w[1])
+            } else if w[0].row != w[1].row && w[0].col != w[1].col {
                 astar::DIAGONAL
             } else {
                 astar::STRAIGHT
@@ -124,8 +137,12 @@ pub fn path_cost(path: &[Cell]) -> u64 {
         .sum()
 }
 
-/// Length in cells of a path of 8-connected steps.
+/// Length in cells of a path: of 8-connected steps, 1 per straight step and √2 per
+/// diagonal; with longer segments (a Theta* path), the sum of their Euclidean lengths.
 pub fn path_length(path: &[Cell]) -> f64 {
+    if path.windows(2).any(|w| !is_step(w[0], w[1])) {
+        return path.windows(2).map(|w| theta::euclid(w[0], w[1])).sum();
+    }
     let diagonal = path
         .windows(2)
         .filter(|w| w[0].row != w[1].row && w[0].col != w[1].col)
@@ -195,9 +212,12 @@ pub trait Planner {
 }
 
 /// The planner a config names.
+/// `theta` ignores `corner_cutting`: a segment never touches a blocked cell.
 pub fn planner(kind: PlannerKind, corner_cutting: bool) -> Box<dyn Planner> {
     match kind {
         PlannerKind::Paper => Box::new(PaperPlanner),
         PlannerKind::Astar => Box::new(AStar { corner_cutting }),
+        PlannerKind::DstarLite => Box::new(dstar::DStarPlanner { corner_cutting }),
+        PlannerKind::Theta => Box::new(theta::ThetaStar),
     }
 }

@@ -55,6 +55,7 @@ impl Planner for PaperPlanner {
             to,
             reached: failure.is_none(),
             failure,
+            expanded: path.len() as u64,
             path,
         })
     }

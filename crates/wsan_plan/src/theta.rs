@@ -23,6 +23,42 @@ use std::collections::BinaryHeap;
 use wsan_model::{Cell, Grid};
 
 use crate::astar::AStar;
+use crate::{check_endpoints, Failure, Plan, PlanError, Planner};
+
+/// Theta* as a [`Planner`]: a plan's path is its waypoints, joined by straight segments.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ThetaStar;
+
+impl Planner for ThetaStar {
+    fn name(&self) -> &'static str {
+        "theta"
+    }
+
+    fn plan(&self, grid: &Grid, from: Cell, to: Cell) -> Result<Plan, PlanError> {
+        check_endpoints(grid, from, to)?;
+        let (found, expanded) = search(grid, from, to);
+        Ok(match found {
+            Some((waypoints, _)) => Plan {
+                planner: "theta",
+                from,
+                to,
+                path: waypoints,
+                reached: true,
+                failure: None,
+                expanded,
+            },
+            None => Plan {
+                planner: "theta",
+                from,
+                to,
+                path: vec![from],
+                reached: false,
+                failure: Some(Failure::Unreachable),
+                expanded,
+            },
+        })
+    }
+}
 
 /// An any-angle path: its corners, from start to goal, and its length.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -102,8 +138,18 @@ fn touched(a: Cell, b: Cell, mut ok: impl FnMut(Cell) -> bool) -> bool {
 /// free cell). Successors come in the paper's direction order, and equal priorities are
 /// taken first come, first served, so the path is the same on every machine.
 pub fn theta_star(grid: &Grid, from: Cell, to: Cell) -> Option<AnyAnglePath> {
+    let (found, expanded) = search(grid, from, to);
+    found.map(|(waypoints, cost)| AnyAnglePath {
+        waypoints,
+        cost,
+        expanded,
+    })
+}
+
+/// Theta*'s search: the waypoints and cost if a path exists, and the nodes expanded.
+fn search(grid: &Grid, from: Cell, to: Cell) -> (Option<(Vec<Cell>, u64)>, u64) {
     if !grid.contains(from) || !grid.contains(to) || !grid.is_free(from) || !grid.is_free(to) {
-        return None;
+        return (None, 0);
     }
     let steps = AStar {
         corner_cutting: false,
@@ -134,11 +180,7 @@ pub fn theta_star(grid: &Grid, from: Cell, to: Cell) -> Option<AnyAnglePath> {
                 waypoints.push(grid.cell(at));
             }
             waypoints.reverse();
-            return Some(AnyAnglePath {
-                cost: g[t],
-                waypoints,
-                expanded,
-            });
+            return (Some((waypoints, g[t])), expanded);
         }
         let here = grid.cell(i);
         let p = parent[i] as usize;
@@ -165,7 +207,7 @@ pub fn theta_star(grid: &Grid, from: Cell, to: Cell) -> Option<AnyAnglePath> {
             }
         }
     }
-    None
+    (None, expanded)
 }
 
 #[cfg(test)]

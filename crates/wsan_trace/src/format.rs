@@ -155,11 +155,15 @@ pub enum Topic {
     Refill,
     /// An actor broke down.
     BrokeDown,
+    /// A cell became blocked or free for the actors.
+    WorldChange,
+    /// A `sensed` actor learned cells.
+    Sensed,
 }
 
 impl Topic {
     /// All topics in channel order.
-    pub const ALL: [Topic; 27] = [
+    pub const ALL: [Topic; 29] = [
         Topic::Start,
         Topic::Ignition,
         Topic::BurnOut,
@@ -187,6 +191,8 @@ impl Topic {
         Topic::Bid,
         Topic::Refill,
         Topic::BrokeDown,
+        Topic::WorldChange,
+        Topic::Sensed,
     ];
 
     /// The topic name.
@@ -219,6 +225,8 @@ impl Topic {
             Topic::Bid => "/dispatch/bid",
             Topic::Refill => "/actors/refill",
             Topic::BrokeDown => "/actors/breakdown",
+            Topic::WorldChange => "/world/change",
+            Topic::Sensed => "/actors/sensed",
         }
     }
 
@@ -248,6 +256,8 @@ impl Topic {
             Topic::Assign => "wsan.Assign",
             Topic::Bid => "wsan.Bid",
             Topic::Refill => "wsan.Refill",
+            Topic::WorldChange => "wsan.WorldChange",
+            Topic::Sensed => "wsan.Sensed",
             Topic::Finished => "wsan.Finished",
             Topic::Summary => "wsan.Summary",
             Topic::ViewGrid => "foxglove.Grid",

@@ -198,8 +198,13 @@ impl Msg {
                     "refill" => "its start to refill",
                     _ => "the fire",
                 };
+                let why = match p.reason.as_str() {
+                    "blocked" => "re-plans (its path is blocked)",
+                    "shorter" => "re-plans (a cell it knows of is free)",
+                    _ => "plans",
+                };
                 format!(
-                    "actor {} plans from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
+                    "actor {} {why} from {} to {goal} at {} with {}: {} moves, length {:.6}{}",
                     p.actor,
                     p.from,
                     p.to,
@@ -245,6 +250,34 @@ impl Msg {
                 }
             }
             Msg::BrokeDown(a) => format!("actor {} breaks down at {}", a.actor, a.cell),
+            Msg::WorldChange(w) => format!(
+                "{} becomes {}",
+                w.cell,
+                if w.blocked {
+                    "blocked (a fallen tree)"
+                } else {
+                    "free"
+                }
+            ),
+            Msg::Sensed(m) => {
+                let cells: Vec<String> = m
+                    .cells
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "{} {}",
+                            c.cell,
+                            match (c.blocked, c.burning) {
+                                (true, true) => "blocked, burning",
+                                (true, false) => "blocked",
+                                (false, true) => "burning",
+                                (false, false) => "free",
+                            }
+                        )
+                    })
+                    .collect();
+                format!("actor {} at {} learns: {}", m.actor, m.at, cells.join(", "))
+            }
             Msg::Finished(f) => {
                 let mut s = "run ends".to_string();
                 if f.cut_short {

@@ -43,6 +43,8 @@ impl Topic {
             Topic::Assign => gen(schemars::schema_for!(Assign)),
             Topic::Bid => gen(schemars::schema_for!(Bid)),
             Topic::Refill => gen(schemars::schema_for!(Refill)),
+            Topic::WorldChange => gen(schemars::schema_for!(WorldChange)),
+            Topic::Sensed => gen(schemars::schema_for!(Sensed)),
             Topic::Finished => gen(schemars::schema_for!(Finished)),
             Topic::Summary => gen(schemars::schema_for!(Summary)),
             Topic::ViewGrid | Topic::ViewEnergy => include_bytes!("../schemas/Grid.json").to_vec(),
@@ -212,6 +214,52 @@ pub struct PlanMsg {
     pub failure: Option<String>,
     /// The failure in words.
     pub detail: Option<String>,
+    /// Why it was made: `task` (it took a task), `blocked` (what it knew blocked its path)
+    /// or `shorter` (a cell it knew of became free). Absent in traces before replanning:
+    /// `task`.
+    #[serde(default = "task")]
+    pub reason: String,
+    /// Search nodes expanded to make it (absent in older traces: 0).
+    #[serde(default)]
+    pub expanded: u64,
+}
+
+fn task() -> String {
+    "task".into()
+}
+
+/// A cell that became blocked or free for the actors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WorldChange {
+    /// The cell.
+    pub cell: Cell,
+    /// Whether it is blocked now (a fallen tree), else free.
+    pub blocked: bool,
+}
+
+/// What a `sensed` actor learned in one cell: the cells it did not know as they are.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Sensed {
+    /// Actor index.
+    pub actor: u32,
+    /// The cell it stood in.
+    pub at: Cell,
+    /// What it learned, row-major.
+    pub cells: Vec<SensedCell>,
+}
+
+/// One cell as a `sensed` actor now believes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SensedCell {
+    /// The cell.
+    pub cell: Cell,
+    /// Whether it is an obstacle.
+    pub blocked: bool,
+    /// Whether it burns (learned only by actors that avoid burning cells).
+    pub burning: bool,
 }
 
 /// One step of an actor.
@@ -356,6 +404,10 @@ pub enum Msg {
     Refill(Refill),
     /// `/actors/breakdown`.
     BrokeDown(ActorCell),
+    /// `/world/change`.
+    WorldChange(WorldChange),
+    /// `/actors/sensed`.
+    Sensed(Sensed),
     /// `/run/finished`.
     Finished(Finished),
     /// `/run/summary`.
@@ -407,7 +459,29 @@ impl Msg {
                 alarm,
                 accepted,
             }),
-            Event::Plan { actor, goal, plan } => Msg::Plan(PlanMsg {
+            Event::WorldChange { cell, blocked } => Msg::WorldChange(WorldChange { cell, blocked }),
+            Event::Sensed {
+                actor,
+                at,
+                ref cells,
+            } => Msg::Sensed(Sensed {
+                actor,
+                at,
+                cells: cells
+                    .iter()
+                    .map(|c| SensedCell {
+                        cell: c.cell,
+                        blocked: c.blocked,
+                        burning: c.burning,
+                    })
+                    .collect(),
+            }),
+            Event::Plan {
+                actor,
+                goal,
+                plan,
+                reason,
+            } => Msg::Plan(PlanMsg {
                 actor,
                 goal: goal.name().into(),
                 planner: plan.planner.to_string(),
@@ -419,6 +493,8 @@ impl Msg {
                 reached: plan.reached,
                 failure: plan.failure.as_ref().map(|f| f.name().to_string()),
                 detail: plan.failure.as_ref().map(|f| f.to_string()),
+                reason: reason.name().into(),
+                expanded: plan.expanded,
             }),
             Event::Move { actor, from, to } => Msg::Move(Move { actor, from, to }),
             Event::ExtinguishStart { actor, cell } => {
@@ -497,6 +573,8 @@ impl Msg {
             Msg::Bid(_) => Topic::Bid,
             Msg::Refill(_) => Topic::Refill,
             Msg::BrokeDown(_) => Topic::BrokeDown,
+            Msg::WorldChange(_) => Topic::WorldChange,
+            Msg::Sensed(_) => Topic::Sensed,
             Msg::Finished(_) => Topic::Finished,
             Msg::Summary(_) => Topic::Summary,
         }
@@ -535,6 +613,8 @@ impl Msg {
             Msg::Assign(m) => json(buf, m),
             Msg::Bid(m) => json(buf, m),
             Msg::Refill(m) => json(buf, m),
+            Msg::WorldChange(m) => json(buf, m),
+            Msg::Sensed(m) => json(buf, m),
             Msg::Finished(m) => json(buf, m),
             Msg::Summary(m) => json(buf, m.as_ref()),
         }
@@ -570,7 +650,20 @@ impl Msg {
             Topic::Loss => Msg::Loss(p(m)?),
             Topic::CornerForward => Msg::CornerForward(p(m)?),
             Topic::ActorAlarm => Msg::ActorAlarm(p(m)?),
-            Topic::Plan => Msg::Plan(p(m)?),
+            Topic::Plan => {
+                let plan: PlanMsg = p(m)?;
+                if wsan_kernel::Reason::from_name(&plan.reason).is_none() {
+                    return Err(TraceError::BadMessage {
+                        topic: m.topic.name(),
+                        time_ns: m.time_ns,
+                        reason: format!(
+                            "reason {:?} is not \"task\", \"blocked\" or \"shorter\"",
+                            plan.reason
+                        ),
+                    });
+                }
+                Msg::Plan(plan)
+            }
             Topic::Move => Msg::Move(p(m)?),
             Topic::ExtinguishStart => Msg::ExtinguishStart(p(m)?),
             Topic::Extinguished => Msg::Extinguished(p(m)?),
@@ -592,6 +685,8 @@ impl Msg {
             Topic::Bid => Msg::Bid(p(m)?),
             Topic::Refill => Msg::Refill(p(m)?),
             Topic::BrokeDown => Msg::BrokeDown(p(m)?),
+            Topic::WorldChange => Msg::WorldChange(p(m)?),
+            Topic::Sensed => Msg::Sensed(p(m)?),
             Topic::Finished => Msg::Finished(p(m)?),
             Topic::Summary => Msg::Summary(Box::new(p(m)?)),
             Topic::ViewGrid | Topic::ViewScene | Topic::ViewEnergy => return Ok(None),
@@ -648,7 +743,7 @@ mod tests {
     /// Every event kind, with arbitrary values (plans built from arbitrary paths).
     fn event() -> impl Strategy<Value = (u8, u32, u32, Cell, Cell, bool, Vec<Cell>, u8)> {
         (
-            0u8..23,
+            0u8..25,
             any::<u32>(),
             any::<u32>(),
             cell(),
@@ -677,7 +772,17 @@ mod tests {
             path,
             reached: failure.is_none(),
             failure,
+            expanded: u64::from(b),
         };
+        let sensed: Vec<wsan_kernel::SensedCell> = plan
+            .path
+            .iter()
+            .map(|&cell| wsan_kernel::SensedCell {
+                cell,
+                blocked: cell.row % 2 == 0,
+                burning: flag,
+            })
+            .collect();
         let corners: Vec<u8> = (0..k).collect();
         let energy = (k % 2 == 1).then(|| {
             Box::new(EnergySummary {
@@ -755,6 +860,11 @@ mod tests {
                 actor: a,
                 goal: if flag { Goal::Fire } else { Goal::Home },
                 plan: &plan,
+                reason: [
+                    wsan_kernel::Reason::Task,
+                    wsan_kernel::Reason::Blocked,
+                    wsan_kernel::Reason::Shorter,
+                ][usize::from(k % 3)],
             },
             10 => Event::Move {
                 actor: a,
@@ -787,6 +897,15 @@ mod tests {
                 done: flag,
             },
             19 => Event::BrokeDown { actor: a, cell: d },
+            20 => Event::WorldChange {
+                cell: c,
+                blocked: flag,
+            },
+            21 => Event::Sensed {
+                actor: a,
+                at: d,
+                cells: Box::new(sensed),
+            },
             _ => Event::Finished {
                 isolated_corners: Box::new(corners),
                 cut_short: flag,
@@ -832,7 +951,7 @@ mod tests {
     #[test]
     fn every_event_kind_has_its_own_topic() {
         let mut seen = std::collections::BTreeSet::new();
-        for kind in 0..21u8 {
+        for kind in 0..23u8 {
             for flag in [false, true] {
                 let e = (
                     kind,

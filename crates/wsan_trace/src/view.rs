@@ -25,6 +25,11 @@ pub mod colour {
     pub const EXTINGUISHED: [u8; 4] = [110, 140, 190, 255];
     /// Obstacle (the paper's yellow).
     pub const OBSTACLE: [u8; 4] = [255, 215, 0, 255];
+    /// A cell that became blocked during the run (a fallen tree): brown, unlike an
+    /// original obstacle.
+    pub const FALLEN: [u8; 4] = [139, 69, 19, 255];
+    /// An original obstacle cleared during the run: a pale yellow.
+    pub const CLEARED: [u8; 4] = [250, 240, 190, 255];
     /// An actor (the paper's green oval).
     pub const ACTOR: [u8; 4] = [0, 200, 0, 255];
     /// A planned path (the paper's cyan line), actor 0's.
@@ -141,6 +146,12 @@ pub struct ViewState {
     pub put_out_by: Vec<(usize, u32)>,
     /// Which actors have broken down.
     pub broken: Vec<bool>,
+    /// Each cell's track as grid changes left it: `None` as at the start, `Some(true)`
+    /// blocked by a change (a fallen tree), `Some(false)` cleared by one.
+    pub track: Vec<Option<bool>>,
+    /// The cells each `sensed` actor has learned are impassable (blocked or burning), as it
+    /// last learned them.
+    pub known: Vec<std::collections::BTreeSet<Cell>>,
 }
 
 impl ViewState {
@@ -166,6 +177,8 @@ impl ViewState {
             energy: None,
             put_out_by: Vec::new(),
             broken: vec![false; starts.len()],
+            track: vec![None; fuel.len()],
+            known: vec![std::collections::BTreeSet::new(); starts.len()],
         }
     }
 
@@ -359,6 +372,28 @@ impl ViewState {
                 self.paths[a].clear();
                 BOTH
             }
+            Msg::WorldChange(w) => {
+                let i = self.index(w.cell)?;
+                let original = self.cells[i].phase() == Phase::Obstacle;
+                self.track[i] = (w.blocked != original).then_some(w.blocked);
+                GRID
+            }
+            Msg::Sensed(m) => {
+                let a = self.actor(m.actor)?;
+                self.index(m.at)?;
+                for c in &m.cells {
+                    self.index(c.cell)?;
+                    if c.blocked || c.burning {
+                        self.known[a].insert(c.cell);
+                    } else {
+                        self.known[a].remove(&c.cell);
+                    }
+                }
+                Changed {
+                    scene: true,
+                    ..Changed::default()
+                }
+            }
             _ => Changed::default(),
         })
     }
@@ -399,6 +434,11 @@ impl ViewState {
 
     /// The colour of cell `i`'s state (row-major index), nothing drawn over it.
     pub fn base(&self, i: usize) -> [u8; 4] {
+        match self.track[i] {
+            Some(true) => return colour::FALLEN,
+            Some(false) => return colour::CLEARED,
+            None => {}
+        }
         match self.phase(i) {
             Phase::Fuel => colour::FUEL,
             Phase::Bare => colour::BARE,
@@ -592,6 +632,23 @@ pub fn scene_message(v: &ViewState, t: SimTime) -> Vec<u8> {
                      "points": points, "color": rgba(colour::path(i)), "colors": [], "indices": []}]),
         );
         entities.push(Value::Object(p));
+        if v.known[i].is_empty() {
+            continue;
+        }
+        // What the actor has learned by sensing is impassable: a translucent layer of its
+        // colour.
+        let mut k = entity(t, format!("known/{i}"));
+        let [r, g, b, _] = colour::path(i);
+        let cubes: Vec<Value> = v.known[i]
+            .iter()
+            .map(|c| {
+                let (x, y) = v.position(*c);
+                json!({"pose": pose(x, y, 0.1 * l), "size": {"x": 0.9 * l, "y": 0.9 * l, "z": 0.2 * l},
+                       "color": rgba([r, g, b, 110])})
+            })
+            .collect();
+        k.insert("cubes".into(), Value::Array(cubes));
+        entities.push(Value::Object(k));
     }
     serde_json::to_vec(&json!({"deletions": [], "entities": entities})).unwrap_or_default()
 }

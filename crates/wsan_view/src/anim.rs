@@ -32,6 +32,8 @@ pub struct Animation {
     pub size: u32,
     /// What the cells show.
     pub layer: crate::picture::Layer,
+    /// Whether the run's grid changed (the legend then names fallen trees).
+    pub changes: bool,
 }
 
 /// The frame plan of a run `end_ns` long: frame times and the delay of each frame.
@@ -113,6 +115,7 @@ pub fn gif(
         anim.size,
         story.layout().actors.len(),
         anim.layer,
+        anim.changes,
     );
     let (w, h) = (geo.width as u16, geo.height as u16);
     let mut out = Vec::new();
@@ -241,6 +244,7 @@ mod tests {
 
     fn anim(every_s: Option<f64>, speedup: Option<f64>) -> Animation {
         Animation {
+            changes: false,
             layer: Default::default(),
             every_ns: every_s.map(|s| (s * 1e9) as u64),
             speedup,

@@ -294,15 +294,20 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     {
         return Err(ViewError::NoEnergy { at_ns: end });
     }
+    let changes = trace
+        .messages
+        .iter()
+        .any(|m| m.topic == wsan_trace::Topic::WorldChange);
     if format == Format::Gif {
         let anim = anim::Animation {
+            changes,
             every_ns: opts.every_ns,
             speedup: opts.speedup,
             max_frames: opts.max_frames.unwrap_or(anim::DEFAULT_MAX_FRAMES),
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
             layer: opts.layer,
         };
-        let geo = picture::Geometry::for_layer(rows, cols, anim.size, actors, opts.layer);
+        let geo = picture::Geometry::for_layer(rows, cols, anim.size, actors, opts.layer, changes);
         let (bytes, plan) = anim::gif(story, &caption, &anim)?;
         return Ok(Rendered {
             bytes,
@@ -325,6 +330,7 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
         size(opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?,
         actors,
         opts.layer,
+        changes,
     );
     let snap = story.advance_to(at)?;
     let bytes = match format {

@@ -132,11 +132,20 @@ impl Geometry {
     /// As [`Geometry::new`], for a run of `actors` actors: with several, the legend also
     /// gives each actor's path colour.
     pub fn for_run(rows: u32, cols: u32, width: u32, actors: usize) -> Self {
-        Self::for_layer(rows, cols, width, actors, Layer::Fire)
+        Self::for_layer(rows, cols, width, actors, Layer::Fire, false)
     }
 
-    /// As [`Geometry::for_run`], with the cells showing `layer` (and its legend).
-    pub fn for_layer(rows: u32, cols: u32, width: u32, actors: usize, layer: Layer) -> Self {
+    /// As [`Geometry::for_run`], with the cells showing `layer` (and its legend); with
+    /// `changes` (the grid changed during the run) the legend names fallen trees and
+    /// cleared obstacles.
+    pub fn for_layer(
+        rows: u32,
+        cols: u32,
+        width: u32,
+        actors: usize,
+        layer: Layer,
+        changes: bool,
+    ) -> Self {
         let w = f64::from(width);
         let margin = (w * 0.03).round().max(8.0);
         let span = w - 2.0 * margin;
@@ -159,6 +168,11 @@ impl Geometry {
             keys.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
         if layer == Layer::Energy {
             entries[0].0 = Key::More;
+        }
+        if changes && layer == Layer::Fire {
+            let at = entries.len().min(6);
+            entries.insert(at, (Key::Fill(colour::FALLEN), "fallen tree".to_string()));
+            entries.insert(at + 1, (Key::Fill(colour::CLEARED), "cleared".to_string()));
         }
         if actors > 1 {
             entries.extend(

@@ -10,7 +10,9 @@
 //! fire.
 
 use wsan_model::time::{after, seconds_to_clock};
-use wsan_model::{FireModel, Neighbourhood, Scenario, SensorConfig, SimTime};
+use wsan_model::{
+    FireModel, Grid, GridChange, Knowledge, Neighbourhood, Scenario, SensorConfig, SimTime,
+};
 
 use crate::cell::CellFire;
 use crate::energy::{Batteries, Spend};
@@ -36,6 +38,29 @@ pub enum WorldEvent {
     SensorDeath(u32),
     /// A battery-powered node's drain may have emptied it (node index: sensors, then corners).
     Drained(u32),
+    /// The scenario's grid change number `k` (`Scenario::changes`) happens.
+    Change(u32),
+}
+
+/// What an actor that knows the true map learns the moment it happens, in the order it
+/// happens: [`World::news`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum News {
+    /// A cell became blocked or free for the actors.
+    Track {
+        /// Row-major cell index.
+        cell: u32,
+        /// Whether it is blocked now.
+        blocked: bool,
+    },
+    /// A cell caught fire or stopped burning (kept only when some actor avoids burning
+    /// cells and knows the true map).
+    Fire {
+        /// Row-major cell index.
+        cell: u32,
+        /// Whether it burns now.
+        burning: bool,
+    },
 }
 
 /// Why a node died.
@@ -77,6 +102,8 @@ pub enum Happened {
     SensorDied(u32, Cause),
     /// A corner node's battery ran out.
     CornerDied(u8),
+    /// A cell became blocked (`true`) or free for the actors.
+    Changed(u32, bool),
 }
 
 /// Where a world event's consequences go.
@@ -117,6 +144,12 @@ pub struct World {
     model: FireModel,
     sensors: SensorConfig,
     streams: Streams,
+    /// Where actors may go now: the scenario's obstacles, changed by its grid changes.
+    track: Grid,
+    changes: Vec<GridChange>,
+    news: Vec<News>,
+    /// Whether fires go in the news.
+    fire_news: bool,
 }
 
 impl World {
@@ -143,6 +176,31 @@ impl World {
             model: scn.fire.model.clone(),
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
+            track: scn.grid.clone(),
+            changes: scn.changes.clone(),
+            news: Vec::new(),
+            fire_news: scn
+                .actors
+                .iter()
+                .any(|a| a.avoid_burning && a.knowledge == Knowledge::Full),
+        }
+    }
+
+    /// Where actors may go now: the scenario's obstacles as its grid changes left them.
+    pub fn track(&self) -> &Grid {
+        &self.track
+    }
+
+    /// Everything an actor with full knowledge has learned so far, oldest first: the grid
+    /// changes, and the fires' starts and ends when some such actor avoids burning cells.
+    /// Each actor reads on from where it stopped.
+    pub fn news(&self) -> &[News] {
+        &self.news
+    }
+
+    fn fire_news(&mut self, cell: u32, burning: bool) {
+        if self.fire_news {
+            self.news.push(News::Fire { cell, burning });
         }
     }
 
@@ -253,6 +311,9 @@ impl World {
                 }
             }
         }
+        for (k, ch) in scn.changes.iter().enumerate() {
+            fx.schedule(ch.at_ns, WorldEvent::Change(k as u32));
+        }
         match &scn.fire.model {
             FireModel::Radial { speed_mps, .. } => {
                 let l = scn.cell_size_m;
@@ -301,8 +362,19 @@ impl World {
             WorldEvent::Ignite(i) => self.ignite(t, i, fx),
             WorldEvent::BurnOut(i) => {
                 if self.cells[i as usize].burn_out() {
+                    self.fire_news(i, false);
                     fx.happened(Happened::BurnOut(i));
                 }
+            }
+            WorldEvent::Change(k) => {
+                let ch = self.changes[k as usize];
+                let cell = (ch.cell.row - 1) * self.cols + (ch.cell.col - 1);
+                self.track.set_blocked(ch.cell, ch.blocked);
+                self.news.push(News::Track {
+                    cell,
+                    blocked: ch.blocked,
+                });
+                fx.happened(Happened::Changed(cell, ch.blocked));
             }
             WorldEvent::Spread { from, dir } => {
                 let FireModel::Automaton(a) = &self.model else {
@@ -361,13 +433,18 @@ impl World {
 
     /// An actor puts cell `i` out; false if it was not burning.
     pub fn put_out(&mut self, i: u32) -> bool {
-        self.cells[i as usize].put_out()
+        let out = self.cells[i as usize].put_out();
+        if out {
+            self.fire_news(i, false);
+        }
+        out
     }
 
     fn ignite(&mut self, t: SimTime, i: u32, fx: &mut impl Effects) {
         if !self.cells[i as usize].ignite() {
             return;
         }
+        self.fire_news(i, true);
         fx.happened(Happened::Ignition(i));
         // Every time below is checked: one past the end of the clock never comes.
         let s = &self.sensors;

@@ -28,7 +28,7 @@ pub mod rng;
 
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
-pub use fire::{Cause, Effects, Happened, World, WorldEvent};
+pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
 
 use wsan_model::{FireModel, Fuel, Scenario};
 

@@ -25,6 +25,7 @@ use rand_chacha::{ChaCha20Rng, ChaCha8Rng};
 /// | 9 | status report losses, per hop | the kernel's radio |
 /// | 10 | status report jitter, per hop | the kernel's radio |
 /// | 11 | actor → actor link losses (auction bids, hand-ons) | the kernel's dispatch |
+/// | 12 | generated grid changes: cells and times | sweeps (`wsan_batch`) |
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Purpose(u8);
 

@@ -14,13 +14,15 @@
 
 use std::collections::BTreeMap;
 
-use wsan_model::time::after;
-use wsan_model::{ActorConfig, Cell, DispatchPolicy, SimTime};
+use wsan_model::time::{after, seconds_to_clock};
+use wsan_model::{ActorConfig, Cell, DispatchPolicy, PlannerKind, SimTime};
+use wsan_plan::dstar::DStarLite;
 use wsan_plan::{planner, Direction, Plan, Planner};
 use wsan_world::World;
 
+use super::known::{Known, Learned};
 use super::{Out, Output, RunCtx};
-use crate::event::{Event, Goal};
+use crate::event::{Event, Goal, Reason};
 use crate::fleet::{Bid, Fleet};
 use crate::inbox::{Batch, Seen};
 use crate::mail::{ActorMail, MailKind, NO_CELL};
@@ -83,6 +85,18 @@ pub(crate) struct ActorState {
     busy_since: Option<SimTime>,
     /// Time busy before `busy_since`.
     busy_ns: SimTime,
+    /// What it believes of the map, in a run where the map can change (else it plans on
+    /// the scenario's grid).
+    known: Option<Known>,
+    /// `dstar-lite` in a changing world: its search for the current goal, repaired as it
+    /// learns.
+    dstar: Option<DStarLite>,
+    /// Cells whose belief changed since its search last saw the map, and the two cells the
+    /// search last held open (where it stood, its goal).
+    dirty: Vec<Cell>,
+    held_open: [Option<Cell>; 2],
+    /// `theta`: the direction of its last segment, for the turn to the next.
+    vector: Option<(i64, i64)>,
 }
 
 impl std::fmt::Debug for ActorState {
@@ -115,8 +129,13 @@ pub(crate) struct Standing {
 
 impl ActorState {
     /// Actor `index` at its start, idle.
-    pub fn new(index: u32, cfg: ActorConfig) -> Self {
+    pub fn new(index: u32, cfg: ActorConfig, ctx: &RunCtx) -> Self {
         ActorState {
+            known: ctx.dynamic.then(|| Known::new(&cfg, &ctx.grid)),
+            dstar: None,
+            dirty: Vec::new(),
+            held_open: [None; 2],
+            vector: None,
             index,
             planner: planner(cfg.planner, cfg.corner_cutting),
             cfg,
@@ -144,6 +163,20 @@ impl ActorState {
     /// Its settings.
     pub fn cfg(&self) -> &ActorConfig {
         &self.cfg
+    }
+
+    /// The map its plans from `from` to `to` are made on: what it believes, in a changing
+    /// world; else the scenario's grid.
+    pub fn plan_grid<'g>(
+        &'g self,
+        grid: &'g wsan_model::Grid,
+        from: Cell,
+        to: Cell,
+    ) -> std::borrow::Cow<'g, wsan_model::Grid> {
+        match &self.known {
+            Some(k) => k.plan_grid(from, to),
+            None => std::borrow::Cow::Borrowed(grid),
+        }
     }
 
     fn is_busy(&self) -> bool {
@@ -303,6 +336,69 @@ fn step_time(
     (dt, dir)
 }
 
+/// The time of one straight segment of an any-angle path and its direction: its length
+/// over the speed, plus the turn from the last segment's direction at
+/// `rotation_s_per_45deg` per 45°, pro rata. `None` when it takes longer than the clock holds.
+fn segment_time(
+    cfg: &ActorConfig,
+    cell_size_m: f64,
+    last: Option<(i64, i64)>,
+    from: Cell,
+    to: Cell,
+) -> (Option<SimTime>, (i64, i64)) {
+    let v = (
+        i64::from(to.row) - i64::from(from.row),
+        i64::from(to.col) - i64::from(from.col),
+    );
+    let d = wsan_plan::theta::euclid(from, to);
+    let travel = seconds_to_clock(d * cell_size_m / cfg.speed_mps);
+    let eighths = last.map_or(0.0, |u| turn_in_eighths(u, v));
+    let turn = seconds_to_clock(cfg.rotation_ns_per_45deg as f64 * 1e-9 * eighths);
+    (travel.zip(turn).and_then(|(x, y)| x.checked_add(y)), v)
+}
+
+/// The angle between two directions in units of 45° (0 to 4), from `+ − × ÷` and `√` alone,
+/// so the same on every machine (libm's `atan2` need not be).
+fn turn_in_eighths(u: (i64, i64), v: (i64, i64)) -> f64 {
+    let cross = (u.0 * v.1 - u.1 * v.0).unsigned_abs() as f64;
+    let dot = (u.0 * v.0 + u.1 * v.1) as f64;
+    angle(cross, dot) / std::f64::consts::FRAC_PI_4
+}
+
+/// `atan2(y, x)` for `y ≥ 0`, in radians.
+fn angle(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    if y == 0.0 {
+        return if x < 0.0 { PI } else { 0.0 };
+    }
+    if x < 0.0 {
+        return PI - angle(y, -x);
+    }
+    if y > x {
+        FRAC_PI_2 - atan01(x / y)
+    } else {
+        atan01(y / x)
+    }
+}
+
+/// `atan(z)` for `0 ≤ z ≤ 1`: halved twice (`atan z = 2 atan(z / (1 + √(1 + z²)))`) to
+/// `z ≤ 0.2`, then its series to 10⁻¹⁷.
+fn atan01(z: f64) -> f64 {
+    let mut z = z;
+    let mut scale = 1.0;
+    for _ in 0..2 {
+        z /= 1.0 + (1.0 + z * z).sqrt();
+        scale *= 2.0;
+    }
+    let z2 = z * z;
+    let mut sum = 0.0;
+    for k in (0..14).rev() {
+        let term = 1.0 / f64::from(2 * k + 1);
+        sum = term - z2 * sum;
+    }
+    scale * z * sum
+}
+
 /// One round's mail to the actor: alarms (first copies), the dispatcher's and the other
 /// actors' messages, and its timers.
 pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
@@ -402,12 +498,17 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                     to,
                 }));
                 a.pos = to;
+                let learned = learn(a, io);
                 if next + 1 < path.len() {
                     if goal == Goal::Home && a.pending.iter().any(|c| io.burning(*c)) {
                         // A new alarm came in on the way home: go there from here.
                         Doing::Idle
                     } else if a.retarget {
                         Doing::Idle
+                    } else if let Some(reason) =
+                        replan_reason(a, io, &path, next + 1, target, &learned)
+                    {
+                        follow(a, io, goal, target, reason)
                     } else {
                         step_towards(a, io, goal, target, path, next + 1)
                     }
@@ -490,18 +591,17 @@ fn open_auction(a: &mut ActorState, io: &mut ActorIo<'_, '_>, alarm: u32) {
     let cell = io.ctx.layout.cell(alarm);
     let from = a.standing().at;
     let busy = a.is_busy();
+    let mut cost_of = |x: Cell, y: Cell| {
+        let grid = a.plan_grid(&io.ctx.grid, x, y);
+        io.fleet.cost(&a.cfg, a.planner.as_ref(), &grid, x, y)
+    };
     let cost = if a.out_of_water() {
         // Its way to the fire passes its start, where it refills.
-        let home = io
-            .fleet
-            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, from, a.cfg.start);
-        let on = io
-            .fleet
-            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, a.cfg.start, cell);
+        let home = cost_of(from, a.cfg.start);
+        let on = cost_of(a.cfg.start, cell);
         home.zip(on).map(|(x, y)| x.saturating_add(y))
     } else {
-        io.fleet
-            .cost(&a.cfg, a.planner.as_ref(), &io.ctx.grid, from, cell)
+        cost_of(from, cell)
     };
     let auction = a.auctions.entry(alarm).or_default();
     if auction.open || auction.closed {
@@ -669,6 +769,9 @@ fn refill(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
 /// its queue that still burns (and nobody else is putting out), else home.
 fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
     let me = a.index;
+    if a.known.is_some() {
+        learn(a, io);
+    }
     a.pending.retain(|c| io.open_fire(*c, me));
     let pos = a.pos;
     let (goal, target) = if a.out_of_water() {
@@ -698,19 +801,20 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         }
         return Doing::Idle;
     };
-    let plan: Plan = match a.planner.plan(&io.ctx.grid, pos, target) {
-        Ok(p) => p,
-        // Alarms name sensor cells and actors stand on free cells, so this cannot happen
-        // with a valid scenario; treat it as the planner's failure all the same.
-        Err(_) => Plan {
-            planner: a.planner.name(),
-            from: pos,
-            to: target,
-            path: vec![pos],
-            reached: false,
-            failure: Some(wsan_plan::Failure::Unreachable),
-        },
-    };
+    follow(a, io, goal, target, Reason::Task)
+}
+
+/// Plans from where the actor stands to `target` (for `reason`), says so, and sets off; a
+/// plan that does not reach its goal stops the actor where it stands, its fires handed on.
+fn follow(
+    a: &mut ActorState,
+    io: &mut ActorIo<'_, '_>,
+    goal: Goal,
+    target: Cell,
+    reason: Reason,
+) -> Doing {
+    let pos = a.pos;
+    let plan = make_plan(a, io, target, reason);
     let reached = plan.reached;
     tracing::debug!(
         target: "wsan_kernel",
@@ -720,6 +824,7 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         to = %target,
         moves = plan.moves(),
         reached,
+        reason = reason.name(),
         "actor plans"
     );
     let path = plan.path.clone();
@@ -727,6 +832,7 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         actor: a.index,
         goal,
         plan: Box::new(plan),
+        reason,
     });
     if !reached {
         // Its fires go back to the dispatcher, which gives them to others if it can.
@@ -744,6 +850,7 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
             }
         }
         a.pending.clear();
+        a.dstar = None;
         return Doing::Failed;
     }
     a.away = true;
@@ -751,6 +858,151 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         return arrive(a, io, goal, target);
     }
     step_towards(a, io, goal, target, path, 1)
+}
+
+/// The actor's plan from where it stands to `target`: on the scenario's grid, or on what it
+/// believes of the map; `dstar-lite` in a changing world repairs the search it keeps for
+/// its goal (a new one for a new task).
+fn make_plan(a: &mut ActorState, io: &ActorIo<'_, '_>, target: Cell, reason: Reason) -> Plan {
+    let pos = a.pos;
+    let failed = |a: &ActorState| Plan {
+        planner: a.planner.name(),
+        from: pos,
+        to: target,
+        path: vec![pos],
+        reached: false,
+        failure: Some(wsan_plan::Failure::Unreachable),
+        expanded: 0,
+    };
+    let Some(known) = &a.known else {
+        // Alarms name sensor cells and actors stand on free cells, so an error cannot
+        // happen with a valid scenario; treat it as the planner's failure all the same.
+        return a
+            .planner
+            .plan(&io.ctx.grid, pos, target)
+            .unwrap_or_else(|_| failed(a));
+    };
+    if a.cfg.planner != PlannerKind::DstarLite {
+        let grid = known.plan_grid(pos, target);
+        return a
+            .planner
+            .plan(&grid, pos, target)
+            .unwrap_or_else(|_| failed(a));
+    }
+    let view = known.view();
+    let mut d = match a.dstar.take() {
+        Some(d) if reason != Reason::Task && d.goal() == target => d,
+        _ => {
+            a.dirty.clear();
+            a.held_open = [None; 2];
+            DStarLite::new(
+                &known.plan_grid(pos, target),
+                a.cfg.corner_cutting,
+                pos,
+                target,
+            )
+        }
+    };
+    // Bring its map to what the actor believes, the cell it stands in and its goal open.
+    let mut touched = std::mem::take(&mut a.dirty);
+    touched.extend(a.held_open.iter().flatten());
+    for c in touched {
+        d.set_blocked(c, view.is_blocked(c) && c != pos && c != target);
+    }
+    d.set_blocked(pos, false);
+    d.set_blocked(target, false);
+    a.held_open = [Some(pos), Some(target)];
+    d.move_to(pos);
+    let plan = d.make_plan();
+    a.dstar = Some(d);
+    plan
+}
+
+/// What the actor learns where it stands: by sensing (and then says what it learned), or
+/// from the world's news. The cells whose passability it now believes changed.
+fn learn(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Vec<Learned> {
+    let Some(known) = a.known.as_mut() else {
+        return Vec::new();
+    };
+    let changed: Vec<Learned> = if known.senses() {
+        let sensed = known.sense(io.world, a.pos);
+        if !sensed.is_empty() {
+            io.out.push(Output::Event(Event::Sensed {
+                actor: a.index,
+                at: a.pos,
+                cells: Box::new(sensed.iter().map(|(l, _)| *l).collect()),
+            }));
+        }
+        sensed
+            .into_iter()
+            .filter(|(_, v)| *v)
+            .map(|(l, _)| l)
+            .collect()
+    } else {
+        known.read_news(io.world)
+    };
+    if a.dstar.is_some() {
+        a.dirty.extend(changed.iter().map(|l| l.cell));
+    }
+    changed
+}
+
+/// Whether the actor, standing in `path[next - 1]` on its way to `target`, makes a new
+/// plan, and why: its remaining path is blocked in what it believes now, or a cell it
+/// learned is free could make it shorter (never for `paper`, whose rule decides each step
+/// afresh: it re-plans when the rule now takes another cell than its plan did).
+fn replan_reason(
+    a: &ActorState,
+    io: &ActorIo<'_, '_>,
+    path: &[Cell],
+    next: usize,
+    target: Cell,
+    learned: &[Learned],
+) -> Option<Reason> {
+    let known = a.known.as_ref()?;
+    let pos = a.pos;
+    let grid = known.plan_grid(pos, target);
+    let _ = io;
+    if a.cfg.planner == PlannerKind::Paper {
+        let rule = wsan_plan::paper::step(&grid, pos, target);
+        return (rule != Some(path[next])).then(|| {
+            if grid.is_blocked(path[next]) || rule.is_none() {
+                Reason::Blocked
+            } else {
+                Reason::Shorter
+            }
+        });
+    }
+    let rest = &path[next - 1..];
+    let open = if a.cfg.planner == PlannerKind::Theta {
+        rest.windows(2)
+            .all(|w| wsan_plan::theta::line_of_sight(&grid, w[0], w[1]))
+    } else {
+        let moves = wsan_plan::AStar {
+            corner_cutting: a.cfg.corner_cutting,
+        };
+        rest.windows(2)
+            .all(|w| moves.successors(&grid, w[0]).any(|(n, _)| n == w[1]))
+    };
+    if !open {
+        return Some(Reason::Blocked);
+    }
+    let left = wsan_plan::path_cost(rest);
+    let bound = |x: Cell, y: Cell| {
+        if a.cfg.planner == PlannerKind::Theta {
+            // Rounded once per segment, as the path's cost is.
+            wsan_plan::theta::segment_cost(x, y)
+        } else {
+            wsan_plan::astar::octile_cost(x, y)
+        }
+    };
+    learned
+        .iter()
+        .any(|l| {
+            !(l.blocked || l.burning)
+                && bound(pos, l.cell).saturating_add(bound(l.cell, target)) < left
+        })
+        .then_some(Reason::Shorter)
 }
 
 /// Starts the step from where the actor stands to `path[next]`: turns it, sets the timer
@@ -763,8 +1015,15 @@ fn step_towards(
     path: Vec<Cell>,
     next: usize,
 ) -> Doing {
-    let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next]);
-    a.heading = Some(dir);
+    let dt = if a.cfg.planner == PlannerKind::Theta {
+        let (dt, v) = segment_time(&a.cfg, io.ctx.cell_size_m, a.vector, a.pos, path[next]);
+        a.vector = Some(v);
+        dt
+    } else {
+        let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next]);
+        a.heading = Some(dir);
+        dt
+    };
     io.timer(a, dt);
     Doing::Moving {
         goal,

@@ -7,6 +7,7 @@
 
 pub(crate) mod actor;
 pub(crate) mod corner;
+pub(crate) mod known;
 pub(crate) mod sensor;
 
 use std::collections::BTreeMap;
@@ -14,7 +15,7 @@ use std::collections::BTreeMap;
 use wsan_model::{ActorConfig, AlarmPolicy, Cell, DispatchConfig, Grid, SimTime};
 use wsan_plan::Plan;
 
-use crate::event::{Event, Goal, Layout};
+use crate::event::{Event, Goal, Layout, Reason};
 use crate::fleet::{Bid, Fleet};
 use crate::mail::NodeId;
 
@@ -92,6 +93,8 @@ pub(crate) enum Output {
         goal: Goal,
         /// The plan.
         plan: Box<Plan>,
+        /// Why it was made.
+        reason: Reason,
     },
 }
 
@@ -114,6 +117,11 @@ pub(crate) struct RunCtx {
     pub layout: Layout,
     pub policy: AlarmPolicy,
     pub grid: Grid,
+    /// Cell side, metres (an any-angle segment's time is its length over the speed).
+    pub cell_size_m: f64,
+    /// Whether the map can change during the run, or some actor learns it or avoids fire:
+    /// then each actor plans on what it believes ([`known::Known`]).
+    pub dynamic: bool,
     pub actors: Vec<ActorConfig>,
     pub dispatch: DispatchConfig,
 }
@@ -141,10 +149,10 @@ impl Nodes {
                 .actors
                 .iter()
                 .enumerate()
-                .map(|(i, cfg)| actor::ActorState::new(i as u32, *cfg))
+                .map(|(i, cfg)| actor::ActorState::new(i as u32, *cfg, ctx))
                 .collect(),
             assigned: BTreeMap::new(),
-            fleet: Fleet::new(ctx.dispatch.policy, ctx.actors.len()),
+            fleet: Fleet::new(ctx.dispatch.policy, ctx.actors.len(), !ctx.dynamic),
         }
     }
 }

@@ -91,6 +91,8 @@ mod tests {
             },
             policy,
             grid: wsan_model::Grid::new(5, 5),
+            cell_size_m: 10.0,
+            dynamic: false,
             actors: Vec::new(),
             dispatch: wsan_model::DispatchConfig::default(),
         }

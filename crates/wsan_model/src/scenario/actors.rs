@@ -5,9 +5,12 @@ use crate::cell::Grid;
 use crate::path;
 use crate::time::{seconds_to_clock, CLOCK_MAX_SECONDS};
 
-use super::raw::RawActor;
+use super::raw::{RawActor, RawKnowledge};
 use super::validate::{Validator, R};
-use super::{ActorConfig, PlannerKind};
+use super::{ActorConfig, Knowledge, KnownMap, PlannerKind};
+
+/// The farthest a `sensed` actor may see, in cells.
+pub const MAX_SENSE_RADIUS_CELLS: i64 = 1000;
 
 impl Validator<'_> {
     pub(super) fn actors(
@@ -44,6 +47,7 @@ impl Validator<'_> {
                     "a start cell that is not an obstacle (set 'start')".to_string(),
                 ));
             }
+            let knowledge = self.knowledge(i, &a)?;
             let speed_mps = self.positive(&key("speed_mps"), a.speed_mps.unwrap_or(1.0))?;
             let (straight_ns, diagonal_ns) = self.steps(i, cell_size_m, speed_mps)?;
             actors.push(ActorConfig {
@@ -84,9 +88,42 @@ impl Validator<'_> {
                     .breaks_down_at_s
                     .map(|v| self.seconds(&key("breaks_down_at_s"), v, true))
                     .transpose()?,
+                avoid_burning: a.avoid_burning.unwrap_or(false),
+                knowledge,
             });
         }
         Ok(actors)
+    }
+
+    /// Actor `i`'s knowledge: `known_map` and `sense_radius_cells` belong to `sensed` alone.
+    fn knowledge(&self, i: usize, a: &RawActor) -> R<Knowledge> {
+        let key = |k: &'static str| path!["actors", i, k];
+        match a.knowledge.unwrap_or(RawKnowledge::Full) {
+            RawKnowledge::Full => {
+                for (k, set) in [
+                    ("known_map", a.known_map.is_some()),
+                    ("sense_radius_cells", a.sense_radius_cells.is_some()),
+                ] {
+                    if set {
+                        return Err(self.err(
+                            &key(k),
+                            format!("key 'actors.{i}.{k}' needs actors.{i}.knowledge = \"sensed\" (with full knowledge the actor knows the true map)"),
+                            None,
+                        ));
+                    }
+                }
+                Ok(Knowledge::Full)
+            }
+            RawKnowledge::Sensed => Ok(Knowledge::Sensed {
+                known: a.known_map.unwrap_or(KnownMap::Initial),
+                radius: self.whole(
+                    &key("sense_radius_cells"),
+                    a.sense_radius_cells.unwrap_or(1),
+                    0,
+                    MAX_SENSE_RADIUS_CELLS,
+                )? as u32,
+            }),
+        }
     }
 
     /// The rounded times of a straight and a diagonal step of actor `i`; a step longer than

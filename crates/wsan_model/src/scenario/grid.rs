@@ -5,9 +5,12 @@ use crate::movingai::{self, MapError};
 use crate::path;
 use crate::text::oneline;
 
-use super::raw::RawGrid;
+use super::raw::{Becomes, RawChange, RawGrid};
 use super::validate::{Validator, R};
-use super::{LoadFile, MapSource, MAX_CELL_SIZE_M};
+use super::{ActorConfig, GridChange, LoadFile, MapSource, MAX_CELL_SIZE_M};
+
+/// The most `[[grid.changes]]` a scenario may list.
+pub const MAX_CHANGES: usize = 1_000_000;
 
 impl Validator<'_> {
     /// Reads a file the scenario names at `key`, and parses it as a Moving AI map.
@@ -112,5 +115,51 @@ impl Validator<'_> {
             grid.set_blocked(cell, true);
         }
         Ok((grid, cell_size_m, None))
+    }
+
+    /// `[[grid.changes]]`: inside the grid, never an actor's start, one change of a cell at a
+    /// time. Kept in time order, ties in file order.
+    pub(super) fn changes(
+        &self,
+        raw: Vec<RawChange>,
+        grid: &Grid,
+        actors: &[ActorConfig],
+    ) -> R<Vec<GridChange>> {
+        if raw.len() > MAX_CHANGES {
+            return Err(self.err(
+                &path!["grid", "changes"],
+                format!("{} grid changes are too many", raw.len()),
+                format!("at most {MAX_CHANGES}"),
+            ));
+        }
+        let mut out: Vec<GridChange> = Vec::with_capacity(raw.len());
+        let mut seen = std::collections::BTreeSet::new();
+        for (i, ch) in raw.into_iter().enumerate() {
+            let at = path!["grid", "changes", i, "cell"];
+            let cell = self.cell(&at, grid, ch.cell)?;
+            if let Some(k) = actors.iter().position(|a| a.start == cell) {
+                return Err(self.err(
+                    &at,
+                    format!("grid change of {cell} is at actor {k}'s start"),
+                    "a cell where no actor starts".to_string(),
+                ));
+            }
+            let at_ns = self.seconds(&path!["grid", "changes", i, "at_s"], ch.at_s, true)?;
+            if !seen.insert((cell, at_ns)) {
+                return Err(self.err(
+                    &at,
+                    format!("{cell} changes twice at {} s in 'grid.changes'", ch.at_s),
+                    "one change of a cell at a time".to_string(),
+                ));
+            }
+            out.push(GridChange {
+                cell,
+                at_ns,
+                blocked: ch.becomes == Becomes::Blocked,
+            });
+        }
+        // A stable sort: changes at one time keep the file's order.
+        out.sort_by_key(|c| c.at_ns);
+        Ok(out)
     }
 }

@@ -7,6 +7,7 @@ mod actors;
 mod energy;
 mod fire;
 mod grid;
+pub use grid::MAX_CHANGES;
 mod network;
 pub(crate) mod raw;
 mod validate;
@@ -25,6 +26,8 @@ pub struct Scenario {
     pub seed: u64,
     /// The grid with its obstacles.
     pub grid: Grid,
+    /// The cells that change during the run, in time order (ties in file order).
+    pub changes: Vec<GridChange>,
     /// Cell side `L` in metres.
     pub cell_size_m: f64,
     /// The Moving AI map the obstacles came from, if any.
@@ -273,6 +276,10 @@ pub enum PlannerKind {
     Paper,
     /// Optimal 8-connected A* with octile costs.
     Astar,
+    /// D* Lite: A*'s costs, repaired as cells change rather than searched afresh.
+    DstarLite,
+    /// Theta*: any-angle paths between cell centres along lines of sight.
+    Theta,
 }
 
 impl PlannerKind {
@@ -281,6 +288,8 @@ impl PlannerKind {
         match self {
             PlannerKind::Paper => "paper",
             PlannerKind::Astar => "astar",
+            PlannerKind::DstarLite => "dstar-lite",
+            PlannerKind::Theta => "theta",
         }
     }
 
@@ -289,6 +298,8 @@ impl PlannerKind {
         match s {
             "paper" => Some(PlannerKind::Paper),
             "astar" => Some(PlannerKind::Astar),
+            "dstar-lite" => Some(PlannerKind::DstarLite),
+            "theta" => Some(PlannerKind::Theta),
             _ => None,
         }
     }
@@ -321,6 +332,57 @@ pub struct ActorConfig {
     pub refill_ns: SimTime,
     /// When it breaks down and stops where it is; `None`: never.
     pub breaks_down_at_ns: Option<SimTime>,
+    /// Whether burning cells (other than the one it goes to put out) are impassable for it.
+    pub avoid_burning: bool,
+    /// What it knows of the map.
+    pub knowledge: Knowledge,
+}
+
+/// What an actor knows of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Knowledge {
+    /// The true map, changes included the moment they happen.
+    Full,
+    /// What it has seen: it starts from `known` and learns the true state of every cell
+    /// within `radius` (Chebyshev) of each cell it arrives in.
+    Sensed {
+        /// What it knows at the start.
+        known: KnownMap,
+        /// How far it sees, in cells.
+        radius: u32,
+    },
+}
+
+impl Knowledge {
+    /// `full` or `sensed`, as configs spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Knowledge::Full => "full",
+            Knowledge::Sensed { .. } => "sensed",
+        }
+    }
+}
+
+/// What a `sensed` actor knows of the map before it has seen anything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum KnownMap {
+    /// The obstacles of the scenario file.
+    Initial,
+    /// Nothing: every cell free.
+    None,
+}
+
+/// A cell of the grid that changes during a run (a tree falls across a track, or one is
+/// cleared). It changes where actors may go; the cell's sensor and fuel stay as they were.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GridChange {
+    /// The cell.
+    pub cell: Cell,
+    /// When.
+    pub at_ns: SimTime,
+    /// Whether it becomes blocked (else free).
+    pub blocked: bool,
 }
 
 /// How much a trace records.
@@ -525,7 +587,7 @@ impl Scenario {
 
     /// The actor planner names known to this build.
     pub fn planner_names() -> &'static [&'static str] {
-        &["paper", "astar"]
+        &["paper", "astar", "dstar-lite", "theta"]
     }
 
     /// The JSON Schema (2020-12) of scenario files, with every key's description.

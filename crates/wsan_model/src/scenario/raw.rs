@@ -5,7 +5,7 @@
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use super::{DispatchPolicy, Neighbourhood, PlannerKind, TraceDetail};
+use super::{DispatchPolicy, KnownMap, Neighbourhood, PlannerKind, TraceDetail};
 
 /// A cell as written, `[row, col]`: exactly two whole numbers (serde's fixed-size arrays
 /// would quietly drop a third).
@@ -117,6 +117,40 @@ pub(crate) struct RawGrid {
     /// A Moving AI `.map` file, relative to the scenario file; its blocked terrain are the
     /// obstacles.
     pub map: Option<String>,
+    /// Cells that change during the run: `{ cell = [row, col], at_s = T, becomes = "blocked" | "free" }`.
+    pub changes: Option<Vec<RawChange>>,
+}
+
+/// A cell that becomes blocked (a falling tree) or free at a time.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawChange {
+    /// The cell, `[row, col]`.
+    pub cell: RawCell,
+    /// When, seconds.
+    pub at_s: f64,
+    /// `blocked` or `free`.
+    pub becomes: Becomes,
+}
+
+/// What a changing cell becomes.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum Becomes {
+    /// An obstacle.
+    Blocked,
+    /// Free.
+    Free,
+}
+
+/// What an actor knows of the map.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawKnowledge {
+    /// The true map, changes included as they happen.
+    Full,
+    /// What it has sensed around the cells it arrived in.
+    Sensed,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
@@ -234,7 +268,7 @@ pub(crate) struct RawActor {
     pub start: Option<RawCell>,
     /// Speed, metres per second (default 1).
     pub speed_mps: Option<f64>,
-    /// `paper` (default) or `astar`.
+    /// `paper` (default), `astar`, `dstar-lite` or `theta`.
     pub planner: Option<PlannerKind>,
     /// Whether a diagonal step may cut an obstacle's corner (default false).
     pub corner_cutting: Option<bool>,
@@ -250,6 +284,14 @@ pub(crate) struct RawActor {
     pub refill_s: Option<f64>,
     /// When it breaks down, seconds (default: never).
     pub breaks_down_at_s: Option<f64>,
+    /// Whether burning cells other than its target are impassable for it (default false).
+    pub avoid_burning: Option<bool>,
+    /// `full` (default: the true map, changes as they happen) or `sensed`.
+    pub knowledge: Option<RawKnowledge>,
+    /// `sensed`: what it knows at the start, `initial` (default: the scenario's obstacles) or `none`.
+    pub known_map: Option<KnownMap>,
+    /// `sensed`: how far it sees from the cell it arrives in, cells (Chebyshev, default 1).
+    pub sense_radius_cells: Option<i64>,
 }
 
 /// What a trace records.

@@ -130,13 +130,16 @@ impl Validator<'_> {
             None => 0,
             Some(s) => self.whole(&path!["seed"], s, 0, i64::MAX)? as u64,
         };
-        let (grid, cell_size_m, map) = self.grid(raw.grid.unwrap_or_default(), load)?;
+        let mut raw_grid = raw.grid.unwrap_or_default();
+        let raw_changes = raw_grid.changes.take();
+        let (grid, cell_size_m, map) = self.grid(raw_grid, load)?;
         let fire = self.fire(raw.fire.unwrap_or_default(), &grid, load)?;
         let sensors = self.sensors(raw.sensors.unwrap_or_default())?;
         let radio = self.radio(raw.radio.unwrap_or_default(), cell_size_m)?;
         let corners = self.corners(raw.corners.unwrap_or_default())?;
         let actors = self.actors(raw.actors, &grid, cell_size_m)?;
         let dispatch = self.dispatch(raw.dispatch.unwrap_or_default())?;
+        let changes = self.changes(raw_changes.unwrap_or_default(), &grid, &actors)?;
         let t = raw.trace.unwrap_or_default();
         let trace = TraceConfig {
             detail: t.detail.unwrap_or(TraceDetail::Full),
@@ -186,6 +189,7 @@ impl Validator<'_> {
         Ok(Scenario {
             seed,
             grid,
+            changes,
             cell_size_m,
             map,
             fire,

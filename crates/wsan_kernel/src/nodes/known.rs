@@ -1,0 +1,167 @@
+//! What an actor believes of the map in a changing world: the obstacles it knows of, the
+//! burning cells it knows of (when it avoids them), and the two together, the map it plans
+//! on. An actor in a run whose map never changes plans on the scenario's grid and has none.
+//!
+//! - `full` knowledge reads the world's news (every grid change, and every fire's start and
+//!   end when it avoids burning cells) from where it stopped, each time it decides.
+//! - `sensed` knowledge starts from the scenario's obstacles or from nothing, and learns the
+//!   true state of every cell within its radius of the cell it stands in, each time it
+//!   arrives in a cell or takes a task.
+
+use std::borrow::Cow;
+
+use wsan_model::{ActorConfig, Cell, Grid, Knowledge, KnownMap};
+use wsan_world::{News, World};
+
+/// One cell whose belief changed, as the actor believes it now.
+pub(crate) type Learned = crate::event::SensedCell;
+
+/// An actor's beliefs.
+#[derive(Clone, Debug)]
+pub(crate) struct Known {
+    obstacles: Grid,
+    /// Cells it believes burning, when it avoids them.
+    burning: Option<Grid>,
+    /// Obstacles and burning cells: where it believes it may not go.
+    view: Grid,
+    /// `sensed`: how far it sees.
+    radius: Option<u32>,
+    /// `full`: how much of the world's news it has read.
+    read: usize,
+}
+
+impl Known {
+    /// The beliefs of an actor with `cfg` at the start of a run on `grid`.
+    pub fn new(cfg: &ActorConfig, grid: &Grid) -> Known {
+        let (obstacles, radius) = match cfg.knowledge {
+            Knowledge::Full => (grid.clone(), None),
+            Knowledge::Sensed {
+                known: KnownMap::Initial,
+                radius,
+            } => (grid.clone(), Some(radius)),
+            Knowledge::Sensed {
+                known: KnownMap::None,
+                radius,
+            } => (Grid::new(grid.rows(), grid.cols()), Some(radius)),
+        };
+        Known {
+            burning: cfg
+                .avoid_burning
+                .then(|| Grid::new(grid.rows(), grid.cols())),
+            view: obstacles.clone(),
+            obstacles,
+            radius,
+            read: 0,
+        }
+    }
+
+    /// Where it believes it may not go.
+    pub fn view(&self) -> &Grid {
+        &self.view
+    }
+
+    /// Whether it learns by sensing.
+    pub fn senses(&self) -> bool {
+        self.radius.is_some()
+    }
+
+    /// The map to plan from `from` to `to` on: its view, with the two ends passable (it can
+    /// leave the cell it stands in, and it may enter the fire it goes to put out).
+    pub fn plan_grid(&self, from: Cell, to: Cell) -> Cow<'_, Grid> {
+        let open = |c: Cell| !self.view.contains(c) || self.view.is_free(c);
+        if open(from) && open(to) {
+            return Cow::Borrowed(&self.view);
+        }
+        let mut g = self.view.clone();
+        for c in [from, to] {
+            if g.contains(c) {
+                g.set_blocked(c, false);
+            }
+        }
+        Cow::Owned(g)
+    }
+
+    /// Sets one belief; the cell if its view changed.
+    fn believe(&mut self, cell: Cell, blocked: Option<bool>, burning: Option<bool>) -> bool {
+        let before = self.view.is_blocked(cell);
+        if let Some(b) = blocked {
+            self.obstacles.set_blocked(cell, b);
+        }
+        if let (Some(f), Some(grid)) = (burning, self.burning.as_mut()) {
+            grid.set_blocked(cell, f);
+        }
+        let now = self.obstacles.is_blocked(cell)
+            || self.burning.as_ref().is_some_and(|g| g.is_blocked(cell));
+        self.view.set_blocked(cell, now);
+        before != now
+    }
+
+    fn learned(&self, cell: Cell) -> Learned {
+        Learned {
+            cell,
+            blocked: self.obstacles.is_blocked(cell),
+            burning: self.burning.as_ref().is_some_and(|g| g.is_blocked(cell)),
+        }
+    }
+
+    /// `full`: reads the world's news since it last did; the cells whose view changed.
+    pub fn read_news(&mut self, world: &World) -> Vec<Learned> {
+        let news = &world.news()[self.read.min(world.news().len())..];
+        self.read = world.news().len();
+        let grid = world.track();
+        let mut out: Vec<Learned> = Vec::new();
+        for n in news {
+            let (cell, changed) = match *n {
+                News::Track { cell, blocked } => {
+                    let c = grid.cell(cell as usize);
+                    (c, self.believe(c, Some(blocked), None))
+                }
+                News::Fire { cell, burning } => {
+                    let c = grid.cell(cell as usize);
+                    (
+                        c,
+                        self.burning.is_some() && self.believe(c, None, Some(burning)),
+                    )
+                }
+            };
+            if changed {
+                out.retain(|l| l.cell != cell);
+                out.push(self.learned(cell));
+            }
+        }
+        out
+    }
+
+    /// `sensed`: looks at every cell within its radius of `at`; the cells whose belief
+    /// changed (obstacle or fire), in row-major order, and whether each changed its view.
+    pub fn sense(&mut self, world: &World, at: Cell) -> Vec<(Learned, bool)> {
+        let Some(r) = self.radius else {
+            return Vec::new();
+        };
+        let grid = world.track();
+        let r = i64::from(r);
+        let mut out = Vec::new();
+        for dr in -r..=r {
+            for dc in -r..=r {
+                let (row, col) = (i64::from(at.row) + dr, i64::from(at.col) + dc);
+                if row < 1
+                    || col < 1
+                    || row > i64::from(grid.rows())
+                    || col > i64::from(grid.cols())
+                {
+                    continue;
+                }
+                let c = Cell::new(row as u32, col as u32);
+                let blocked = grid.is_blocked(c);
+                let burning = self.burning.is_some() && world.cells()[grid.index(c)].is_burning();
+                let old = self.learned(c);
+                if old.blocked == blocked && old.burning == burning {
+                    continue;
+                }
+                let changed = self.believe(c, Some(blocked), Some(burning));
+                out.push((self.learned(c), changed));
+            }
+        }
+        out
+    }
+}

@@ -1,5 +1,6 @@
 //! wsan's integration tests, one module per behaviour.
 
+mod changing;
 mod config_files;
 mod determinism;
 mod energy;

@@ -134,6 +134,57 @@ fn touched(a: Cell, b: Cell, mut ok: impl FnMut(Cell) -> bool) -> bool {
     true
 }
 
+/// The cells a walk along the segment from the centre of `a` to the centre of `b` enters,
+/// in order, each with the fraction of the segment walked when it enters it (`num / den`,
+/// exact): the cell across a side it crosses, or the diagonal cell at a corner it passes
+/// through. The last is `b`, at 1.
+pub fn crossings(a: Cell, b: Cell) -> Vec<(Cell, (i64, i64))> {
+    let (r0, c0) = (i64::from(a.row), i64::from(a.col));
+    let (dr, dc) = (i64::from(b.row) - r0, i64::from(b.col) - c0);
+    let (sr, sc) = (dr.signum(), dc.signum());
+    // In doubled coordinates the k-th side crossed along rows lies at 2·r0 + sr·(2k − 1):
+    // fraction (2k − 1) / (2·|dr|); along columns (2m − 1) / (2·|dc|).
+    let (nr, nc) = (dr.abs(), dc.abs());
+    let (mut k, mut m) = (1i64, 1i64);
+    let (mut row, mut col) = (r0, c0);
+    let mut out = Vec::with_capacity((nr + nc) as usize);
+    while k <= nr || m <= nc {
+        // Compare (2k − 1) / 2nr with (2m − 1) / 2nc exactly; a finished axis never comes.
+        let order = match (k <= nr, m <= nc) {
+            (true, true) => ((2 * k - 1) * nc).cmp(&((2 * m - 1) * nr)),
+            (true, false) => std::cmp::Ordering::Less,
+            _ => std::cmp::Ordering::Greater,
+        };
+        let at = match order {
+            std::cmp::Ordering::Less => {
+                row += sr;
+                let f = (2 * k - 1, 2 * nr);
+                k += 1;
+                f
+            }
+            std::cmp::Ordering::Greater => {
+                col += sc;
+                let f = (2 * m - 1, 2 * nc);
+                m += 1;
+                f
+            }
+            std::cmp::Ordering::Equal => {
+                row += sr;
+                col += sc;
+                let f = (2 * k - 1, 2 * nr);
+                k += 1;
+                m += 1;
+                f
+            }
+        };
+        out.push((Cell::new(row as u32, col as u32), at));
+    }
+    if let Some(last) = out.last_mut() {
+        last.1 = (1, 1);
+    }
+    out
+}
+
 /// Theta* from `from` to `to` on `grid`: `None` when no path exists (or either end is not a
 /// free cell). Successors come in the paper's direction order, and equal priorities are
 /// taken first come, first served, so the path is the same on every machine.
@@ -215,6 +266,38 @@ mod tests {
     use super::*;
     use crate::Planner;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_walk_along_a_segment_enters_each_cell_it_crosses_in_order() {
+        let c = |r, c| Cell::new(r, c);
+        // Straight: one cell per side crossed, the last at the end.
+        let x = crossings(c(2, 2), c(2, 5));
+        assert_eq!(
+            x,
+            vec![(c(2, 3), (1, 6)), (c(2, 4), (3, 6)), (c(2, 5), (1, 1))]
+        );
+        // A diagonal passes corners: the diagonal cells, no others.
+        let x = crossings(c(3, 3), c(1, 1));
+        assert_eq!(x, vec![(c(2, 2), (1, 4)), (c(1, 1), (1, 1))]);
+        // A shallow one: every cell it enters is one step from the last, in the order of
+        // the fractions, and touched by the segment (line of sight sees them).
+        for (a, b) in [(c(1, 1), c(3, 6)), (c(5, 2), c(1, 7)), (c(4, 9), c(7, 1))] {
+            let x = crossings(a, b);
+            let mut at = a;
+            let mut last = 0.0;
+            for &(cell, (n, d)) in &x {
+                assert!(crate::is_step(at, cell) && at != cell, "{at} -> {cell}");
+                let f = n as f64 / d as f64;
+                assert!(f > last && f <= 1.0, "{f}");
+                last = f;
+                at = cell;
+                let mut g = Grid::new(10, 10);
+                g.set_blocked(cell, true);
+                assert!(!line_of_sight(&g, a, b), "{cell} is on {a} -> {b}");
+            }
+            assert_eq!(at, b);
+        }
+    }
 
     #[test]
     fn a_segment_through_a_corner_touches_all_four_cells_there() {

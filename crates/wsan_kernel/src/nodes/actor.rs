@@ -97,6 +97,15 @@ pub(crate) struct ActorState {
     held_open: [Option<Cell>; 2],
     /// `theta`: the direction of its last segment, for the turn to the next.
     vector: Option<(i64, i64)>,
+    /// `theta` in a changing world: the cells its segment under way enters, each with the
+    /// time from the segment's start when it does (the last is the segment's end), and how
+    /// many it has entered; where the segment began; the segment's turning time.
+    legs: Vec<(Cell, SimTime)>,
+    leg: usize,
+    segment_from: Option<Cell>,
+    turn_ns: SimTime,
+    /// It stopped a segment short to re-plan (for this reason) from the cell it reached.
+    then_replan: Option<Reason>,
 }
 
 impl std::fmt::Debug for ActorState {
@@ -136,6 +145,11 @@ impl ActorState {
             dirty: Vec::new(),
             held_open: [None; 2],
             vector: None,
+            legs: Vec::new(),
+            leg: 0,
+            segment_from: None,
+            turn_ns: 0,
+            then_replan: None,
             index,
             planner: planner(cfg.planner, cfg.corner_cutting),
             cfg,
@@ -336,25 +350,130 @@ fn step_time(
     (dt, dir)
 }
 
-/// The time of one straight segment of an any-angle path and its direction: its length
-/// over the speed, plus the turn from the last segment's direction at
-/// `rotation_s_per_45deg` per 45°, pro rata. `None` when it takes longer than the clock holds.
+/// One straight segment of an any-angle path: its time, direction and turning time.
+struct Segment {
+    /// Its time: its length over the speed plus the turn; `None` when longer than the
+    /// clock holds.
+    total: Option<SimTime>,
+    vector: (i64, i64),
+    /// The turn from the last segment's direction at `rotation_s_per_45deg` per 45°, pro
+    /// rata.
+    turn_ns: Option<SimTime>,
+}
+
+/// The segment from `from` to `to` after one in direction `last`.
 fn segment_time(
     cfg: &ActorConfig,
     cell_size_m: f64,
     last: Option<(i64, i64)>,
     from: Cell,
     to: Cell,
-) -> (Option<SimTime>, (i64, i64)) {
+) -> Segment {
     let v = (
         i64::from(to.row) - i64::from(from.row),
         i64::from(to.col) - i64::from(from.col),
     );
-    let d = wsan_plan::theta::euclid(from, to);
-    let travel = seconds_to_clock(d * cell_size_m / cfg.speed_mps);
+    let travel = travel_ns(cfg, cell_size_m, from, to, 1.0);
     let eighths = last.map_or(0.0, |u| turn_in_eighths(u, v));
     let turn = seconds_to_clock(cfg.rotation_ns_per_45deg as f64 * 1e-9 * eighths);
-    (travel.zip(turn).and_then(|(x, y)| x.checked_add(y)), v)
+    Segment {
+        total: travel.zip(turn).and_then(|(x, y)| x.checked_add(y)),
+        vector: v,
+        turn_ns: turn,
+    }
+}
+
+/// The time to walk the fraction `f` of the segment from `from` to `to`.
+fn travel_ns(cfg: &ActorConfig, cell_size_m: f64, from: Cell, to: Cell, f: f64) -> Option<SimTime> {
+    let d = wsan_plan::theta::euclid(from, to);
+    seconds_to_clock(f * d * cell_size_m / cfg.speed_mps)
+}
+
+/// The cells a segment enters, each with its time from the segment's start (`turn` first).
+fn legs(
+    cfg: &ActorConfig,
+    cell_size_m: f64,
+    turn: SimTime,
+    from: Cell,
+    to: Cell,
+) -> Vec<(Cell, SimTime)> {
+    wsan_plan::theta::crossings(from, to)
+        .into_iter()
+        .map(|(cell, (n, d))| {
+            let f = if n == d { 1.0 } else { n as f64 / d as f64 };
+            let t = travel_ns(cfg, cell_size_m, from, to, f).unwrap_or(SimTime::MAX);
+            (cell, t.saturating_add(turn))
+        })
+        .collect()
+}
+
+/// A `theta` actor in a changing world enters the next cell of its segment: it learns
+/// there, and if what it knows now blocks the rest of its way (or could shorten it), it
+/// walks on to the centre of this cell and plans again from there; else on to the next.
+fn mid_segment(
+    a: &mut ActorState,
+    io: &mut ActorIo<'_, '_>,
+    goal: Goal,
+    target: Cell,
+    path: Vec<Cell>,
+    next: usize,
+) -> Doing {
+    let (here, at) = a.legs[a.leg];
+    a.pos = here;
+    let learned = learn(a, io);
+    // The rest of the way: the cells this segment still enters, then the segments after.
+    let ahead: Vec<Cell> = a.legs[a.leg + 1..].iter().map(|l| l.0).collect();
+    let reason = a.known.as_ref().and_then(|known| {
+        let grid = known.plan_grid(here, target);
+        if ahead.iter().any(|c| grid.is_blocked(*c))
+            || !path[next..]
+                .windows(2)
+                .all(|w| wsan_plan::theta::line_of_sight(&grid, w[0], w[1]))
+        {
+            return Some(Reason::Blocked);
+        }
+        let left = wsan_plan::theta::segment_cost(here, path[next])
+            .saturating_add(wsan_plan::path_cost(&path[next..]));
+        learned
+            .iter()
+            .any(|l| {
+                !(l.blocked || l.burning)
+                    && wsan_plan::theta::segment_cost(here, l.cell)
+                        .saturating_add(wsan_plan::theta::segment_cost(l.cell, target))
+                        < left
+            })
+            .then_some(Reason::Shorter)
+    });
+    let Some(reason) = reason else {
+        a.leg += 1;
+        let dt = a.legs[a.leg].1.saturating_sub(at);
+        io.timer(a, Some(dt));
+        return Doing::Moving {
+            goal,
+            target,
+            path,
+            next,
+        };
+    };
+    // On to the centre of this cell, as if the segment had been aimed there.
+    let from = a.segment_from.unwrap_or(here);
+    let to_centre = travel_ns(&a.cfg, io.ctx.cell_size_m, from, here, 1.0)
+        .map(|t| t.saturating_add(a.turn_ns).saturating_sub(at));
+    a.vector = Some((
+        i64::from(here.row) - i64::from(from.row),
+        i64::from(here.col) - i64::from(from.col),
+    ));
+    a.legs.clear();
+    a.leg = 0;
+    a.then_replan = Some(reason);
+    a.pos = from;
+    io.timer(a, to_centre);
+    Doing::Moving {
+        goal,
+        target,
+        path: vec![from, here],
+        next: 1,
+    }
 }
 
 /// The angle between two directions in units of 45° (0 to 4), from `+ − × ÷` and `√` alone,
@@ -490,16 +609,26 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                 target,
                 path,
                 next,
+            } if a.leg + 1 < a.legs.len() => mid_segment(a, io, goal, target, path, next),
+            Doing::Moving {
+                goal,
+                target,
+                path,
+                next,
             } => {
                 let to = path[next];
                 io.out.push(Output::Event(Event::Move {
                     actor: a.index,
-                    from: a.pos,
+                    from: a.segment_from.take().unwrap_or(a.pos),
                     to,
                 }));
+                a.legs.clear();
+                a.leg = 0;
                 a.pos = to;
                 let learned = learn(a, io);
-                if next + 1 < path.len() {
+                if let Some(reason) = a.then_replan.take() {
+                    follow(a, io, goal, target, reason)
+                } else if next + 1 < path.len() {
                     if goal == Goal::Home && a.pending.iter().any(|c| io.burning(*c)) {
                         // A new alarm came in on the way home: go there from here.
                         Doing::Idle
@@ -711,6 +840,12 @@ fn break_down(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
         }
     }
     a.timer = a.timer.wrapping_add(1);
+    // A segment under way is not finished: it stops where its last move ended.
+    if let Some(from) = a.segment_from.take() {
+        a.pos = from;
+    }
+    a.legs.clear();
+    a.then_replan = None;
     a.doing = Doing::Broken;
     a.pending.clear();
     a.waiting = false;
@@ -1016,9 +1151,20 @@ fn step_towards(
     next: usize,
 ) -> Doing {
     let dt = if a.cfg.planner == PlannerKind::Theta {
-        let (dt, v) = segment_time(&a.cfg, io.ctx.cell_size_m, a.vector, a.pos, path[next]);
-        a.vector = Some(v);
-        dt
+        let seg = segment_time(&a.cfg, io.ctx.cell_size_m, a.vector, a.pos, path[next]);
+        a.vector = Some(seg.vector);
+        a.segment_from = Some(a.pos);
+        match (seg.turn_ns, a.known.is_some()) {
+            (Some(turn), true) if seg.total.is_some() => {
+                // In a changing world it learns in every cell the segment enters: a timer
+                // for each entry, the times rounded from the segment's start so they add up.
+                a.turn_ns = turn;
+                a.legs = legs(&a.cfg, io.ctx.cell_size_m, turn, a.pos, path[next]);
+                a.leg = 0;
+                a.legs.first().map(|l| l.1)
+            }
+            _ => seg.total,
+        }
     } else {
         let (dt, dir) = step_time(&a.cfg, a.heading, a.pos, path[next]);
         a.heading = Some(dir);

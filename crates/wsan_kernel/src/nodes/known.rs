@@ -165,3 +165,69 @@ impl Known {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wsan_model::{Scenario, SimTime};
+    use wsan_world::{Effects, Happened, WorldEvent};
+
+    struct Quiet;
+    impl Effects for Quiet {
+        fn schedule(&mut self, _: SimTime, _: WorldEvent) {}
+        fn happened(&mut self, _: Happened) {}
+        fn detected(&mut self, _: SimTime, _: u32) {}
+    }
+
+    fn scn(actor: &str) -> Scenario {
+        Scenario::from_toml_str(
+            &format!("[grid]\nrows = 5\ncols = 5\nobstacles = [[1, 1]]\nchanges = [{{ cell = [2, 2], at_s = 1.0, becomes = \"blocked\" }}, {{ cell = [1, 1], at_s = 2.0, becomes = \"free\" }}]\n[fire]\nmodel = \"automaton\"\nspread_probability = 0.0\n[[actors]]\n{actor}\n"),
+            "k.toml",
+        )
+        .expect("valid")
+    }
+
+    #[test]
+    fn full_knowledge_follows_the_news_and_burning_cells_open_again() {
+        let s = scn("avoid_burning = true");
+        let mut w = World::new(&s);
+        let mut k = Known::new(&s.actors[0], &s.grid);
+        assert!(k.view().is_blocked(Cell::new(1, 1)));
+        w.apply(1, WorldEvent::Change(0), &mut Quiet);
+        w.apply(1, WorldEvent::Ignite(12), &mut Quiet);
+        let learned = k.read_news(&w);
+        let cells: Vec<Cell> = learned.iter().map(|l| l.cell).collect();
+        assert_eq!(cells, vec![Cell::new(2, 2), Cell::new(3, 3)]);
+        assert!(k.view().is_blocked(Cell::new(3, 3)), "burning: closed");
+        // The fire's end opens the cell again; the cleared obstacle opens too.
+        w.apply(2, WorldEvent::BurnOut(12), &mut Quiet);
+        w.apply(2, WorldEvent::Change(1), &mut Quiet);
+        let learned = k.read_news(&w);
+        assert!(
+            learned.iter().all(|l| !l.blocked && !l.burning),
+            "{learned:?}"
+        );
+        assert!(k.view().is_free(Cell::new(3, 3)) && k.view().is_free(Cell::new(1, 1)));
+        // Read once: nothing new.
+        assert!(k.read_news(&w).is_empty());
+        // The two ends of a plan are open even when closed in the view.
+        let g = k.plan_grid(Cell::new(2, 2), Cell::new(5, 5));
+        assert!(g.is_free(Cell::new(2, 2)) && k.view().is_blocked(Cell::new(2, 2)));
+    }
+
+    #[test]
+    fn sensing_sees_its_radius_and_no_further() {
+        let s = scn("knowledge = \"sensed\"\nknown_map = \"none\"\nsense_radius_cells = 1");
+        let mut w = World::new(&s);
+        w.apply(1, WorldEvent::Change(0), &mut Quiet);
+        let mut k = Known::new(&s.actors[0], &s.grid);
+        assert!(k.view().is_free(Cell::new(1, 1)), "knows nothing");
+        // From [4, 4] neither [1, 1] nor [2, 2] is in sight.
+        assert!(k.sense(&w, Cell::new(4, 4)).is_empty());
+        let seen = k.sense(&w, Cell::new(2, 1));
+        let cells: Vec<Cell> = seen.iter().map(|(l, _)| l.cell).collect();
+        assert_eq!(cells, vec![Cell::new(1, 1), Cell::new(2, 2)]);
+        assert!(seen.iter().all(|(l, changed)| l.blocked && *changed));
+        assert!(k.sense(&w, Cell::new(2, 1)).is_empty(), "nothing new");
+    }
+}

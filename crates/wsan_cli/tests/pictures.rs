@@ -693,3 +693,52 @@ fn every_golden_trace_renders_in_every_format() {
         }
     }
 }
+
+/// The README's falling-trees picture is `render` of the golden trace: each cell a grid
+/// change blocked is brown, apart from the yellow of the scenario's obstacles, a cleared one
+/// is drawn as it is now, and the legend names them; a `theta` path is drawn segment by
+/// segment.
+#[test]
+fn fallen_trees_are_drawn_apart_from_obstacles() {
+    let golden = root().join("traces/falling-trees__seed42.mcap");
+    readme_picture(&golden, &["--at", "100"], "falling-trees.png");
+    let dir = tempfile::tempdir().expect("tmp");
+    let svg = dir.path().join("trees.svg");
+    ok(&["render", s(&golden), "--at", "100", "--out", s(&svg)]);
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    let hex = |c: [u8; 4]| format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
+    let fills = |c: [u8; 4]| text.matches(&format!("fill=\"{}\"", hex(c))).count();
+    let tr = trace(&golden);
+    let fallen: std::collections::BTreeSet<Cell> = tr
+        .messages
+        .iter()
+        .filter(|m| m.topic == Topic::WorldChange && m.time_ns <= 100_000_000_000)
+        .map(|m| {
+            let w: wsan_trace::topics::WorldChange = wsan_trace::topics::parse(m).expect("change");
+            assert!(w.blocked);
+            w.cell
+        })
+        .collect();
+    assert_eq!(fallen.len(), 6);
+    // Every fallen tree is brown where the actor's path does not cross it, every original
+    // obstacle yellow (the picture at 800 pixels).
+    let png_out = dir.path().join("trees.png");
+    ok(&["render", s(&golden), "--at", "100", "--out", s(&png_out)]);
+    let p = png(&png_out);
+    let geo = Geometry::for_layer(20, 20, 800, 1, wsan_view::picture::Layer::Fire, true);
+    for c in &fallen {
+        assert_eq!(px(&p, geo.centre(*c)), rgb(colour::FALLEN), "fallen {c}");
+    }
+    for c in wsan_trace::replay::start(&tr).expect("start").obstacles {
+        assert_eq!(px(&p, geo.centre(c)), rgb(colour::OBSTACLE), "obstacle {c}");
+    }
+    assert!(fills(colour::FALLEN) >= 2, "cells and the legend's key");
+    assert!(text.contains(">fallen tree<"), "the legend names them");
+    // Without changes the legend has no such entry.
+    let paper = dir.path().join("paper.svg");
+    let golden_paper = root().join("traces/paper-20x20__seed42.mcap");
+    ok(&["render", s(&golden_paper), "--out", s(&paper)]);
+    assert!(!std::fs::read_to_string(&paper)
+        .expect("svg")
+        .contains("fallen tree"));
+}

@@ -266,6 +266,28 @@ fn a_goal_walled_off_is_a_failure_with_its_reason_and_the_actor_waits() {
 }
 
 #[test]
+fn a_tree_on_the_goal_itself_makes_it_unreachable() {
+    let grid = "changes = [{ cell = [3, 17], at_s = 20.0, becomes = \"blocked\" }]";
+    for planner in PLANNERS {
+        let (s, seen) = run(&world(
+            grid,
+            "{ cell = [3, 17] }",
+            &format!("planner = \"{planner}\""),
+        ));
+        let a = &s.actors[0];
+        assert_eq!(
+            a.failure.as_deref(),
+            Some("unreachable"),
+            "{planner}: {a:?}"
+        );
+        assert_eq!(a.failure_reason.as_deref(), Some("blocked"), "{planner}");
+        // It never stood on the blocked goal.
+        assert!(!a.path.contains(&Cell::new(3, 17)), "{planner}");
+        assert!(seen.put_out.is_empty(), "{planner}");
+    }
+}
+
+#[test]
 fn full_knowledge_learns_every_change_sensing_only_what_is_within_its_radius() {
     // At 1 s a wall falls across column 16 (rows 5 to 15), far ahead of the actor walking
     // along row 10 to [10, 19].

@@ -634,8 +634,7 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                         Doing::Idle
                     } else if a.retarget {
                         Doing::Idle
-                    } else if let Some(reason) =
-                        replan_reason(a, io, &path, next + 1, target, &learned)
+                    } else if let Some(reason) = replan_reason(a, &path, next + 1, target, &learned)
                     {
                         follow(a, io, goal, target, reason)
                     } else {
@@ -1024,7 +1023,6 @@ fn make_plan(a: &mut ActorState, io: &ActorIo<'_, '_>, target: Cell, reason: Rea
             .plan(&grid, pos, target)
             .unwrap_or_else(|_| failed(a));
     }
-    let view = known.view();
     let mut d = match a.dstar.take() {
         Some(d) if reason != Reason::Task && d.goal() == target => d,
         _ => {
@@ -1041,11 +1039,10 @@ fn make_plan(a: &mut ActorState, io: &ActorIo<'_, '_>, target: Cell, reason: Rea
     // Bring its map to what the actor believes, the cell it stands in and its goal open.
     let mut touched = std::mem::take(&mut a.dirty);
     touched.extend(a.held_open.iter().flatten());
+    touched.extend([pos, target]);
     for c in touched {
-        d.set_blocked(c, view.is_blocked(c) && c != pos && c != target);
+        d.set_blocked(c, known.closed(c, pos, target));
     }
-    d.set_blocked(pos, false);
-    d.set_blocked(target, false);
     a.held_open = [Some(pos), Some(target)];
     d.move_to(pos);
     let plan = d.make_plan();
@@ -1088,7 +1085,6 @@ fn learn(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Vec<Learned> {
 /// afresh: it re-plans when the rule now takes another cell than its plan did).
 fn replan_reason(
     a: &ActorState,
-    io: &ActorIo<'_, '_>,
     path: &[Cell],
     next: usize,
     target: Cell,
@@ -1097,7 +1093,6 @@ fn replan_reason(
     let known = a.known.as_ref()?;
     let pos = a.pos;
     let grid = known.plan_grid(pos, target);
-    let _ = io;
     if a.cfg.planner == PlannerKind::Paper {
         let rule = wsan_plan::paper::step(&grid, pos, target);
         return (rule != Some(path[next])).then(|| {

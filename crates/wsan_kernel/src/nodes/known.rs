@@ -56,6 +56,7 @@ impl Known {
     }
 
     /// Where it believes it may not go.
+    #[cfg(test)]
     pub fn view(&self) -> &Grid {
         &self.view
     }
@@ -65,18 +66,27 @@ impl Known {
         self.radius.is_some()
     }
 
-    /// The map to plan from `from` to `to` on: its view, with the two ends passable (it can
-    /// leave the cell it stands in, and it may enter the fire it goes to put out).
+    /// Whether `c` is closed on the map to plan from `from` to `to` on ([`Known::plan_grid`]).
+    pub fn closed(&self, c: Cell, from: Cell, to: Cell) -> bool {
+        self.view.is_blocked(c) && c != from && (c != to || self.obstacles.is_blocked(c))
+    }
+
+    /// The map to plan from `from` to `to` on: its view, with the cell it stands in
+    /// passable (it can always leave it) and its goal passable if only fire closes it (it
+    /// may enter the fire it goes to put out; a goal it knows is blocked stays blocked).
     pub fn plan_grid(&self, from: Cell, to: Cell) -> Cow<'_, Grid> {
-        let open = |c: Cell| !self.view.contains(c) || self.view.is_free(c);
-        if open(from) && open(to) {
+        let inside = |c: Cell| self.view.contains(c);
+        let open_from = inside(from) && self.view.is_blocked(from);
+        let open_to = inside(to) && self.view.is_blocked(to) && self.obstacles.is_free(to);
+        if !open_from && !open_to {
             return Cow::Borrowed(&self.view);
         }
         let mut g = self.view.clone();
-        for c in [from, to] {
-            if g.contains(c) {
-                g.set_blocked(c, false);
-            }
+        if open_from {
+            g.set_blocked(from, false);
+        }
+        if open_to {
+            g.set_blocked(to, false);
         }
         Cow::Owned(g)
     }
@@ -210,9 +220,19 @@ mod tests {
         assert!(k.view().is_free(Cell::new(3, 3)) && k.view().is_free(Cell::new(1, 1)));
         // Read once: nothing new.
         assert!(k.read_news(&w).is_empty());
-        // The two ends of a plan are open even when closed in the view.
+        // Where it stands is open even when closed in the view; a goal it knows is an
+        // obstacle is not, a burning one is.
         let g = k.plan_grid(Cell::new(2, 2), Cell::new(5, 5));
         assert!(g.is_free(Cell::new(2, 2)) && k.view().is_blocked(Cell::new(2, 2)));
+        assert!(k
+            .plan_grid(Cell::new(5, 5), Cell::new(2, 2))
+            .is_blocked(Cell::new(2, 2)));
+        w.apply(3, WorldEvent::Ignite(18), &mut Quiet);
+        k.read_news(&w);
+        assert!(k.view().is_blocked(Cell::new(4, 4)));
+        assert!(k
+            .plan_grid(Cell::new(1, 1), Cell::new(4, 4))
+            .is_free(Cell::new(4, 4)));
     }
 
     #[test]

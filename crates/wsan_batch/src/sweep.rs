@@ -522,16 +522,7 @@ impl Sweep {
             (None, None) => None,
         };
         if let Some((key, value, n)) = count {
-            let keep: Vec<Cell> = scn
-                .actors
-                .iter()
-                .map(|a| a.start)
-                .chain(scn.fire.ignitions.iter().map(|i| i.cell))
-                .collect();
-            let mut free: Vec<Cell> = (0..scn.grid.len())
-                .map(|i| scn.grid.cell(i))
-                .filter(|c| scn.grid.is_free(*c) && !keep.contains(c))
-                .collect();
+            let mut free = open_cells(&scn);
             if n > free.len() {
                 return Err(self.axis_err(
                     key,
@@ -624,16 +615,7 @@ impl Sweep {
                 format!("{} ends before it begins", shown(w)),
             ));
         }
-        let keep: Vec<Cell> = scn
-            .actors
-            .iter()
-            .map(|a| a.start)
-            .chain(scn.fire.ignitions.iter().map(|i| i.cell))
-            .collect();
-        let mut free: Vec<Cell> = (0..scn.grid.len())
-            .map(|i| scn.grid.cell(i))
-            .filter(|c| scn.grid.is_free(*c) && !keep.contains(c))
-            .collect();
+        let mut free = open_cells(scn);
         if n > free.len() {
             return Err(self.axis_err(
                 "changes.count",
@@ -676,6 +658,21 @@ impl Sweep {
         e.key = Some(key.to_string());
         e
     }
+}
+
+/// The free cells where no actor starts and no fire is lit, row-major: where generated
+/// obstacles and changes may go.
+fn open_cells(scn: &Scenario) -> Vec<Cell> {
+    let keep: Vec<Cell> = scn
+        .actors
+        .iter()
+        .map(|a| a.start)
+        .chain(scn.fire.ignitions.iter().map(|i| i.cell))
+        .collect();
+    (0..scn.grid.len())
+        .map(|i| scn.grid.cell(i))
+        .filter(|c| scn.grid.is_free(*c) && !keep.contains(c))
+        .collect()
 }
 
 fn seeds(file: &str, text: &str, raw: Option<Value>) -> Result<Vec<u64>, ConfigError> {

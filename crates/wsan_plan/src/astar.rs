@@ -6,7 +6,7 @@
 
 use wsan_model::{Cell, Grid};
 
-use crate::{check_endpoints, Direction, Failure, Plan, PlanError, Planner};
+use crate::{check_endpoints, Direction, Plan, PlanError, Planner};
 
 /// Fixed-point cost of a straight step.
 pub const STRAIGHT: u64 = 1_000_000_000;
@@ -197,24 +197,8 @@ impl Planner for AStar {
         );
         let expanded = expanded.get();
         Ok(match found {
-            Some((path, _)) => Plan {
-                planner: "astar",
-                from,
-                to,
-                path,
-                reached: true,
-                failure: None,
-                expanded,
-            },
-            None => Plan {
-                planner: "astar",
-                from,
-                to,
-                path: vec![from],
-                reached: false,
-                failure: Some(Failure::Unreachable),
-                expanded,
-            },
+            Some((path, _)) => Plan::found("astar", path, expanded),
+            None => Plan::unreachable("astar", from, to, expanded),
         })
     }
 }
@@ -222,6 +206,7 @@ impl Planner for AStar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Failure;
 
     #[test]
     fn octile_length_in_open_grid() {

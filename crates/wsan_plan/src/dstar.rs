@@ -24,7 +24,7 @@ use std::collections::BinaryHeap;
 use wsan_model::{Cell, Grid};
 
 use crate::astar::{octile_cost, AStar};
-use crate::{check_endpoints, Failure, Plan, PlanError, Planner};
+use crate::{check_endpoints, Plan, PlanError, Planner};
 
 /// D* Lite as a [`Planner`] for one-off plans (a fresh search from the goal each time). An
 /// actor that replans keeps its [`DStarLite`] and repairs it instead.
@@ -256,24 +256,8 @@ impl DStarLite {
         let expanded = self.expanded - before;
         let (from, to) = (self.start, self.goal);
         match cost.and_then(|_| self.path()) {
-            Some(path) => Plan {
-                planner: "dstar-lite",
-                from,
-                to,
-                path,
-                reached: true,
-                failure: None,
-                expanded,
-            },
-            None => Plan {
-                planner: "dstar-lite",
-                from,
-                to,
-                path: vec![from],
-                reached: false,
-                failure: Some(Failure::Unreachable),
-                expanded,
-            },
+            Some(path) => Plan::found("dstar-lite", path, expanded),
+            None => Plan::unreachable("dstar-lite", from, to, expanded),
         }
     }
 

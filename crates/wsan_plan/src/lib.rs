@@ -103,6 +103,33 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// A plan by `planner` along `path` (from its first cell to its last), found after
+    /// expanding `expanded` nodes.
+    pub fn found(planner: &'static str, path: Vec<Cell>, expanded: u64) -> Plan {
+        Plan {
+            planner,
+            from: path.first().copied().unwrap_or(Cell::new(1, 1)),
+            to: path.last().copied().unwrap_or(Cell::new(1, 1)),
+            path,
+            reached: true,
+            failure: None,
+            expanded,
+        }
+    }
+
+    /// No path from `from` to `to` exists: the plan stays at `from`.
+    pub fn unreachable(planner: &'static str, from: Cell, to: Cell, expanded: u64) -> Plan {
+        Plan {
+            planner,
+            from,
+            to,
+            path: vec![from],
+            reached: false,
+            failure: Some(Failure::Unreachable),
+            expanded,
+        }
+    }
+
     /// Number of steps.
     pub fn moves(&self) -> usize {
         self.path.len().saturating_sub(1)

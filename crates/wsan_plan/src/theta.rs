@@ -23,7 +23,7 @@ use std::collections::BinaryHeap;
 use wsan_model::{Cell, Grid};
 
 use crate::astar::AStar;
-use crate::{check_endpoints, Failure, Plan, PlanError, Planner};
+use crate::{check_endpoints, Plan, PlanError, Planner};
 
 /// Theta* as a [`Planner`]: a plan's path is its waypoints, joined by straight segments.
 #[derive(Clone, Copy, Debug, Default)]
@@ -38,24 +38,8 @@ impl Planner for ThetaStar {
         check_endpoints(grid, from, to)?;
         let (found, expanded) = search(grid, from, to);
         Ok(match found {
-            Some((waypoints, _)) => Plan {
-                planner: "theta",
-                from,
-                to,
-                path: waypoints,
-                reached: true,
-                failure: None,
-                expanded,
-            },
-            None => Plan {
-                planner: "theta",
-                from,
-                to,
-                path: vec![from],
-                reached: false,
-                failure: Some(Failure::Unreachable),
-                expanded,
-            },
+            Some((waypoints, _)) => Plan::found("theta", waypoints, expanded),
+            None => Plan::unreachable("theta", from, to, expanded),
         })
     }
 }

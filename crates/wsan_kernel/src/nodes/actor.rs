@@ -999,15 +999,7 @@ fn follow(
 /// its goal (a new one for a new task).
 fn make_plan(a: &mut ActorState, io: &ActorIo<'_, '_>, target: Cell, reason: Reason) -> Plan {
     let pos = a.pos;
-    let failed = |a: &ActorState| Plan {
-        planner: a.planner.name(),
-        from: pos,
-        to: target,
-        path: vec![pos],
-        reached: false,
-        failure: Some(wsan_plan::Failure::Unreachable),
-        expanded: 0,
-    };
+    let failed = |a: &ActorState| Plan::unreachable(a.planner.name(), pos, target, 0);
     let Some(known) = &a.known else {
         // Alarms name sensor cells and actors stand on free cells, so an error cannot
         // happen with a valid scenario; treat it as the planner's failure all the same.

@@ -1165,3 +1165,58 @@ fn step_towards(
         next,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn turns_are_measured_in_eighths_of_a_turn_exactly_enough() {
+        let e = |u, v| turn_in_eighths(u, v);
+        assert_eq!(e((0, 1), (0, 5)), 0.0);
+        assert!((e((0, 1), (1, 1)) - 1.0).abs() < 1e-15);
+        assert!((e((0, 1), (1, 0)) - 2.0).abs() < 1e-15);
+        assert!((e((1, 1), (-1, -1)) - 4.0).abs() < 1e-15);
+        assert!((e((0, 1), (-3, -3)) - 3.0).abs() < 1e-15);
+        // Against the platform's atan2 where it is exact enough: every angle a grid allows.
+        for (a, b) in [((1, 2), (2, -1)), ((3, 1), (1, 3)), ((5, -2), (-1, 7))] {
+            let want = {
+                let (ua, va) = (
+                    f64::atan2(a.0 as f64, a.1 as f64),
+                    f64::atan2(b.0 as f64, b.1 as f64),
+                );
+                let mut d = (ua - va).abs();
+                if d > std::f64::consts::PI {
+                    d = 2.0 * std::f64::consts::PI - d;
+                }
+                d / std::f64::consts::FRAC_PI_4
+            };
+            assert!(
+                (e(a, b) - want).abs() < 1e-12,
+                "{a:?} {b:?}: {} vs {want}",
+                e(a, b)
+            );
+        }
+    }
+
+    #[test]
+    fn a_segment_takes_its_length_over_the_speed_and_its_turn_pro_rata() {
+        let scn = wsan_model::Scenario::from_toml_str(
+            "[grid]\nrows = 9\ncols = 9\ncell_size_m = 10.0\n[[actors]]\nspeed_mps = 2.0\nplanner = \"theta\"\nrotation_s_per_45deg = 4.0\n",
+            "t.toml",
+        )
+        .expect("valid");
+        let cfg = &scn.actors[0];
+        // 3-4-5: 50 m at 2 m/s, no turn from rest.
+        let s = segment_time(cfg, 10.0, None, Cell::new(1, 1), Cell::new(4, 5));
+        assert_eq!(s.total, Some(25_000_000_000));
+        // After a segment along the row, a right angle: two eighths, 8 s.
+        let s = segment_time(cfg, 10.0, Some((0, 1)), Cell::new(1, 1), Cell::new(3, 1));
+        assert_eq!(s.turn_ns, Some(8_000_000_000));
+        assert_eq!(s.total, Some(18_000_000_000));
+        // The cells it enters add up to the segment's time.
+        let l = legs(cfg, 10.0, 8_000_000_000, Cell::new(1, 1), Cell::new(3, 1));
+        assert_eq!(l.last().map(|x| x.1), s.total);
+        assert!(l.windows(2).all(|w| w[0].1 <= w[1].1));
+    }
+}

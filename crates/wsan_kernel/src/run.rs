@@ -269,11 +269,7 @@ impl<'s> Kernel<'s> {
             policy: scn.sensors.alarm,
             grid: scn.grid.clone(),
             cell_size_m: scn.cell_size_m,
-            dynamic: !scn.changes.is_empty()
-                || scn
-                    .actors
-                    .iter()
-                    .any(|a| a.avoid_burning || a.knowledge != wsan_model::Knowledge::Full),
+            dynamic: scn.is_dynamic(),
             actors: scn.actors.clone(),
             dispatch: scn.dispatch,
         };

@@ -304,12 +304,7 @@ const PER_NEWS: u64 = 8;
 /// (and of every fire's start and end, when an actor with full knowledge avoids fire).
 fn world_bytes(scn: &Scenario, reach: u64) -> u64 {
     use crate::scenario::{Knowledge, PlannerKind};
-    let dynamic = !scn.changes.is_empty()
-        || scn
-            .actors
-            .iter()
-            .any(|a| a.avoid_burning || a.knowledge != Knowledge::Full);
-    if !dynamic {
+    if !scn.is_dynamic() {
         return 0;
     }
     let cells = scn.grid.len() as u64;

@@ -144,8 +144,9 @@ pub struct World {
     model: FireModel,
     sensors: SensorConfig,
     streams: Streams,
-    /// Where actors may go now: the scenario's obstacles, changed by its grid changes.
-    track: Grid,
+    /// Where actors may go now: the scenario's obstacles, changed by its grid changes (kept
+    /// only in a run whose actors plan on what they believe of the map).
+    track: Option<Grid>,
     changes: Vec<GridChange>,
     news: Vec<News>,
     /// Whether fires go in the news.
@@ -176,7 +177,7 @@ impl World {
             model: scn.fire.model.clone(),
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
-            track: scn.grid.clone(),
+            track: scn.is_dynamic().then(|| scn.grid.clone()),
             changes: scn.changes.clone(),
             news: Vec::new(),
             fire_news: scn
@@ -186,9 +187,11 @@ impl World {
         }
     }
 
-    /// Where actors may go now: the scenario's obstacles as its grid changes left them.
-    pub fn track(&self) -> &Grid {
-        &self.track
+    /// Where actors may go now: the scenario's obstacles as its grid changes left them;
+    /// `None` in a run whose map cannot change and whose actors know it
+    /// ([`Scenario::is_dynamic`]).
+    pub fn track(&self) -> Option<&Grid> {
+        self.track.as_ref()
     }
 
     /// Everything an actor with full knowledge has learned so far, oldest first: the grid
@@ -369,7 +372,9 @@ impl World {
             WorldEvent::Change(k) => {
                 let ch = self.changes[k as usize];
                 let cell = (ch.cell.row - 1) * self.cols + (ch.cell.col - 1);
-                self.track.set_blocked(ch.cell, ch.blocked);
+                if let Some(track) = self.track.as_mut() {
+                    track.set_blocked(ch.cell, ch.blocked);
+                }
                 self.news.push(News::Track {
                     cell,
                     blocked: ch.blocked,

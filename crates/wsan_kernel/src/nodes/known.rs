@@ -118,16 +118,17 @@ impl Known {
     pub fn read_news(&mut self, world: &World) -> Vec<Learned> {
         let news = &world.news()[self.read.min(world.news().len())..];
         self.read = world.news().len();
-        let grid = world.track();
+        let cols = self.view.cols();
+        let cell_of = |i: u32| Cell::new(i / cols + 1, i % cols + 1);
         let mut out: Vec<Learned> = Vec::new();
         for n in news {
             let (cell, changed) = match *n {
                 News::Track { cell, blocked } => {
-                    let c = grid.cell(cell as usize);
+                    let c = cell_of(cell);
                     (c, self.believe(c, Some(blocked), None))
                 }
                 News::Fire { cell, burning } => {
-                    let c = grid.cell(cell as usize);
+                    let c = cell_of(cell);
                     (
                         c,
                         self.burning.is_some() && self.believe(c, None, Some(burning)),
@@ -145,10 +146,9 @@ impl Known {
     /// `sensed`: looks at every cell within its radius of `at`; the cells whose belief
     /// changed (obstacle or fire), in row-major order, and whether each changed its view.
     pub fn sense(&mut self, world: &World, at: Cell) -> Vec<(Learned, bool)> {
-        let Some(r) = self.radius else {
+        let (Some(r), Some(grid)) = (self.radius, world.track()) else {
             return Vec::new();
         };
-        let grid = world.track();
         let r = i64::from(r);
         let mut out = Vec::new();
         for dr in -r..=r {

@@ -585,6 +585,16 @@ impl Scenario {
         validate::Validator { text, file }.scenario(raw, load)
     }
 
+    /// Whether the map can change during a run, or some actor learns it or avoids fire: then
+    /// each actor plans on what it believes of the map, not on the scenario's grid.
+    pub fn is_dynamic(&self) -> bool {
+        !self.changes.is_empty()
+            || self
+                .actors
+                .iter()
+                .any(|a| a.avoid_burning || a.knowledge != Knowledge::Full)
+    }
+
     /// The actor planner names known to this build.
     pub fn planner_names() -> &'static [&'static str] {
         &["paper", "astar", "dstar-lite", "theta"]

@@ -71,7 +71,18 @@ pub fn plan_text(grid: &Grid, p: &Plan) -> String {
         }
         s.push('\n');
     }
-    let on_path: std::collections::BTreeSet<Cell> = p.path.iter().copied().collect();
+    // Every cell the path passes: its cells, and along a longer (any-angle) segment every
+    // cell the segment enters.
+    let mut on_path: std::collections::BTreeSet<Cell> = p.path.iter().copied().collect();
+    for w in p.path.windows(2) {
+        if !wsan_plan::is_step(w[0], w[1]) {
+            on_path.extend(
+                wsan_plan::theta::crossings(w[0], w[1])
+                    .into_iter()
+                    .map(|x| x.0),
+            );
+        }
+    }
     let mut r = r0;
     while r <= r1 {
         let mut c = c0;

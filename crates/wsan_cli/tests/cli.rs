@@ -100,6 +100,43 @@ fn plan_json_has_the_spec_shape() {
 }
 
 #[test]
+fn plan_takes_the_replanning_planners_and_draws_theta_segments_cell_by_cell() {
+    let p = root().join("configs/paper-20x20.toml");
+    let plan = |planner: &str, json: bool| {
+        let mut args = vec![
+            "plan",
+            "--map",
+            p.to_str().expect("utf-8"),
+            "--from",
+            "10,10",
+            "--to",
+            "3,17",
+            "--planner",
+            planner,
+        ];
+        if json {
+            args.push("--json");
+        }
+        let o = wsan(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        stdout(&o)
+    };
+    let astar: serde_json::Value = serde_json::from_str(&plan("astar", true)).expect("json");
+    let dstar: serde_json::Value = serde_json::from_str(&plan("dstar-lite", true)).expect("json");
+    assert_eq!(dstar["planner"], "dstar-lite");
+    assert_eq!(dstar["length"], astar["length"], "D* Lite's cost is A*'s");
+    let theta: serde_json::Value = serde_json::from_str(&plan("theta", true)).expect("json");
+    assert!(theta["length"].as_f64() < astar["length"].as_f64());
+    // Drawn: every cell a segment enters is on the path, not only its corners.
+    let text = plan("theta", false);
+    let stars = text.matches('*').count() - 1; // the legend's
+    assert!(
+        stars + 1 > theta["path"].as_array().expect("path").len(),
+        "{text}"
+    );
+}
+
+#[test]
 fn plan_works_on_every_config_and_every_moving_ai_map() {
     for p in configs() {
         for planner in ["paper", "astar"] {

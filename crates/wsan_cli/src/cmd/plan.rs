@@ -18,7 +18,7 @@ pub struct Args {
     /// Goal cell, ROW,COL (1-based).
     #[arg(long)]
     to: String,
-    /// Planner: paper or astar.
+    /// Planner: paper, astar, dstar-lite or theta.
     #[arg(long, default_value = "paper")]
     planner: String,
     /// Let diagonal steps cut obstacle corners (planners that honour it).

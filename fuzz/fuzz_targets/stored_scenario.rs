@@ -22,6 +22,7 @@ fuzz_target!(|data: &[u8]| {
     let budget = Budget {
         memory_bytes: 64 << 20,
         deliveries: 200_000,
+        dispatch_steps: 10_000_000,
     };
     if budget.check(&scn).is_ok() {
         let (summary, out, _) =

@@ -57,7 +57,7 @@ proptest! {
                 return Ok(());
             }
         };
-        let budget = Budget { memory_bytes: 2 << 30, deliveries: 20_000_000 };
+        let budget = Budget { memory_bytes: 2 << 30, deliveries: 20_000_000, dispatch_steps: 1 << 32 };
         if budget.check(&scn).is_err() {
             return Ok(());
         }

@@ -25,12 +25,20 @@ fn deps_of(v: &toml::Value, table: &str) -> Vec<(String, toml::Value)> {
 fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
     BTreeMap::from([
         ("wsan_model", vec![]),
+        // Files written and read safely: a leaf, used by whatever touches the file system.
+        ("wsan_fs", vec![]),
         ("wsan_plan", vec!["wsan_model"]),
         ("wsan_world", vec!["wsan_model"]),
         ("wsan_kernel", vec!["wsan_model", "wsan_plan", "wsan_world"]),
         (
             "wsan_trace",
-            vec!["wsan_model", "wsan_plan", "wsan_world", "wsan_kernel"],
+            vec![
+                "wsan_model",
+                "wsan_plan",
+                "wsan_world",
+                "wsan_kernel",
+                "wsan_fs",
+            ],
         ),
         (
             "wsan_batch",
@@ -40,6 +48,7 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
                 "wsan_world",
                 "wsan_kernel",
                 "wsan_trace",
+                "wsan_fs",
             ],
         ),
         ("wsan_view", vec!["wsan_model", "wsan_trace"]),
@@ -53,6 +62,7 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
                 "wsan_trace",
                 "wsan_batch",
                 "wsan_view",
+                "wsan_fs",
             ],
         ),
         // The Python package: its own workspace, over the command line's library.

@@ -114,7 +114,7 @@ pub(crate) struct Read {
 /// Reads `dir`'s journal of `sweep` (an absent journal is an empty one).
 pub(crate) fn read(sweep: &Sweep, dir: &Path) -> Result<Read, BatchError> {
     let path = dir.join(JOURNAL);
-    let bytes = match std::fs::read(&path) {
+    let bytes = match crate::read_own(&path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
         Err(e) => return Err(BatchError::io(&path, e)),

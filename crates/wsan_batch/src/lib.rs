@@ -179,22 +179,20 @@ pub trait Progress: Sync {
     }
 }
 
-/// Writes `bytes` to a temporary name, syncs it and renames it into place, so a reader
-/// (or a resumed batch) sees the whole file or none of it; on failure nothing is left.
+/// Writes `bytes` to a temporary file of its own (created exclusively, never through a
+/// link), syncs it and renames it into place, so a reader (or a resumed batch) sees the
+/// whole file or none of it; on failure nothing is left.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = PathBuf::from(tmp);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp).map_err(|e| BatchError::io(&tmp, e))?;
-        f.write_all(bytes).map_err(|e| BatchError::io(path, e))?;
-        f.sync_all().map_err(|e| BatchError::io(path, e))?;
-        std::fs::rename(&tmp, path).map_err(|e| BatchError::io(path, e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    wsan_fs::write(path, bytes).map_err(|e| BatchError::io(path, e))
+}
+
+/// The most bytes a file of an output folder that wsan reads back may have (a journal of a
+/// million runs is some hundreds of MB).
+const MAX_OWN_FILE: u64 = 16 << 30;
+
+/// Reads a file of an output folder: never through a link, only a regular file.
+pub(crate) fn read_own(path: &Path) -> std::io::Result<Vec<u8>> {
+    wsan_fs::read_own(path, MAX_OWN_FILE)
 }
 
 /// The runs of `sweep` this invocation owns (its shard), in run-list order.
@@ -208,7 +206,7 @@ pub fn owned_runs(sweep: &Sweep, shard: Option<(usize, usize)>) -> Vec<RunSpec> 
 /// The sweep an output folder holds (`OUT/sweep.json`), parsed again from it alone.
 pub fn folder_sweep(dir: &Path) -> Result<Sweep, BatchError> {
     let path = dir.join("sweep.json");
-    let bytes = std::fs::read(&path).map_err(|e| BatchError::NotBatch {
+    let bytes = read_own(&path).map_err(|e| BatchError::NotBatch {
         dir: dir.to_path_buf(),
         reason: format!("sweep.json: {}", io_reason(&e)),
     })?;
@@ -224,7 +222,7 @@ fn prepare_dir(sweep: &Sweep, dir: &Path) -> Result<(), BatchError> {
     std::fs::create_dir_all(dir).map_err(|e| BatchError::io(dir, e))?;
     let stamp = dir.join("sweep.json");
     let mine = serde_json::to_vec_pretty(&sweep.stamp()).map_err(BatchError::json)?;
-    match std::fs::read(&stamp) {
+    match read_own(&stamp) {
         Ok(old) => {
             let same = serde_json::from_slice::<Stamp>(&old)
                 .ok()
@@ -259,7 +257,7 @@ pub fn run_batch(
     prepare_dir(sweep, dir)?;
     if opts.traces {
         let t = dir.join("traces");
-        std::fs::create_dir_all(&t).map_err(|e| BatchError::io(&t, e))?;
+        wsan_fs::own_folder(&t).map_err(|e| BatchError::io(&t, e))?;
     }
     let owned = owned_runs(sweep, opts.shard);
     let journal::Read {
@@ -296,11 +294,7 @@ pub fn run_batch(
         }
     }
     let path = dir.join(journal::JOURNAL);
-    let mut journal = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&path)
-        .map_err(|e| BatchError::io(&path, e))?;
+    let mut journal = wsan_fs::open_journal(&path).map_err(|e| BatchError::io(&path, e))?;
     // Drop a last line a kill cut short, so the next line starts on its own.
     let len = journal
         .metadata()

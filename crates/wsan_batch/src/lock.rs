@@ -18,13 +18,9 @@ pub struct FolderLock {
 /// Takes `dir`'s lock, or says which process holds it.
 pub fn lock(dir: &Path) -> Result<FolderLock, BatchError> {
     let path: PathBuf = dir.join(LOCK);
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .read(true)
-        .write(true)
-        .open(&path)
-        .map_err(|e| BatchError::io(&path, e))?;
+    // Never through a link, and only a regular file: a link planted at the lock's name
+    // would have the batch write its pid into another file.
+    let mut file = wsan_fs::open_lock(&path).map_err(|e| BatchError::io(&path, e))?;
     match file.try_lock() {
         Ok(()) => {
             let pid = std::process::id().to_string();

@@ -20,7 +20,7 @@ pub fn run_json(
 ) -> Result<String, String> {
     let mut sink = std::io::sink();
     let stop = AtomicBool::new(false);
-    let budget = input::budget(None, None).map_err(|e| oneline(&e.to_string()))?;
+    let budget = input::budget(None, None, None).map_err(|e| oneline(&e.to_string()))?;
     let mut ctx = Ctx {
         out: &mut sink,
         budget,

@@ -68,25 +68,8 @@ pub fn file_text(path: &Path) -> Result<String, String> {
         }
         return Ok(text);
     }
-    let meta = std::fs::metadata(path).map_err(|e| io_reason(&e))?;
-    if !meta.is_file() {
-        return Err(if meta.is_dir() {
-            "a folder, not a file".into()
-        } else {
-            "not a regular file (a device, pipe or socket)".into()
-        });
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(format!(
-            "{} bytes, more than the {MAX_INPUT_BYTES} an input may have",
-            meta.len()
-        ));
-    }
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_string(&mut text))
-        .map_err(|e| io_reason(&e))?;
-    Ok(text)
+    let bytes = wsan_fs::read_input(path, MAX_INPUT_BYTES).map_err(|e| io_reason(&e))?;
+    String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())
 }
 
 /// Reads an input file, naming it in the error.
@@ -97,11 +80,7 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
 /// Reads a binary input (a CSV table), naming it in the error.
 pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, CliError> {
     let fail = |e: String| input(format_args!("cannot read {what} '{}': {e}", shown(path)));
-    let meta = std::fs::metadata(path).map_err(|e| fail(io_reason(&e)))?;
-    if !meta.is_file() {
-        return Err(fail("not a regular file".into()));
-    }
-    std::fs::read(path).map_err(|e| fail(io_reason(&e)))
+    wsan_fs::read_input(path, MAX_INPUT_BYTES).map_err(|e| fail(io_reason(&e)))
 }
 
 /// A trace error about `path`, in one line.
@@ -131,53 +110,53 @@ pub fn load_trace_topics_parallel(
     wsan_trace::read_file_topics_parallel(path, keep, threads).map_err(|e| trace_error(path, e))
 }
 
-/// Writes an output file safely: to `path.partial`, synced, then renamed, so an interrupted
-/// command never leaves a file that looks complete; on failure the partial file is removed.
+/// Writes an output file safely: to a temporary file of its own beside it (created
+/// exclusively, never through a link), synced, then renamed, so an interrupted command never
+/// leaves a file that looks complete; on failure the temporary file is removed.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    use std::io::Write as _;
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = std::path::PathBuf::from(partial);
-    let fail = |e: std::io::Error| {
+    wsan_fs::write(path, bytes).map_err(|e| {
         input(format_args!(
             "cannot write '{}': {}",
             shown(path),
             io_reason(&e)
         ))
-    };
-    let result = (|| {
-        let mut f = std::fs::File::create(&partial).map_err(fail)?;
-        f.write_all(bytes).map_err(fail)?;
-        f.sync_all().map_err(fail)?;
-        std::fs::rename(&partial, path).map_err(fail)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&partial);
-    }
-    result
+    })
 }
 
 /// Reads and validates a scenario file; files it names are read relative to it.
-pub fn load_scenario(path: &Path) -> Result<(Scenario, String), CliError> {
+pub fn load_scenario(path: &Path, budget: &Budget) -> Result<(Scenario, String), CliError> {
     let text = read_text(path, "scenario")?;
-    let scn = parse_scenario(&text, path)?;
+    let scn = parse_scenario(&text, path, budget)?;
     Ok((scn, text))
 }
 
+/// Holds reading TOML `text` to the memory budget, before it is parsed: `what` names it.
+pub fn text_within_budget(budget: &Budget, text: &str, what: &str) -> Result<(), CliError> {
+    budget
+        .check_text(text)
+        .map_err(|e| input(format_args!("{what}: {e}")))
+}
+
 /// Validates scenario text that came from `path`.
-pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, CliError> {
+pub fn parse_scenario(text: &str, path: &Path, budget: &Budget) -> Result<Scenario, CliError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let name = if path == Path::new("-") {
         "<stdin>".to_string()
     } else {
         path.display().to_string()
     };
-    parse_scenario_named(text, &name, &dir)
+    parse_scenario_named(text, &name, &dir, budget)
 }
 
-/// Validates scenario text called `name` in messages; the files it names are read relative
-/// to `dir`.
-pub fn parse_scenario_named(text: &str, name: &str, dir: &Path) -> Result<Scenario, CliError> {
+/// Validates scenario text called `name` in messages (held to the budget before it is
+/// parsed); the files it names are read relative to `dir`.
+pub fn parse_scenario_named(
+    text: &str,
+    name: &str,
+    dir: &Path,
+    budget: &Budget,
+) -> Result<Scenario, CliError> {
+    text_within_budget(budget, text, &format!("scenario '{}'", oneline(name)))?;
     let mut load = |p: &str| file_text(&dir.join(p));
     Scenario::from_toml_str_with(text, name, &mut load).map_err(input)
 }
@@ -193,8 +172,28 @@ pub fn within_budget(budget: &Budget, scn: &Scenario, what: &str) -> Result<(), 
     }
 }
 
-/// The budget from `--max-memory` and `--max-deliveries`, or their defaults.
-pub fn budget(memory: Option<&str>, deliveries: Option<&str>) -> Result<Budget, CliError> {
+/// A count flag's value (`2e10`, `1000000`): a whole number from 1 to 2⁶⁴ − 1.
+fn count_flag(flag: &str, s: &str) -> Result<u64, CliError> {
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x >= 1.0 && *x <= u64::MAX as f64)
+        .map(|x| x as u64)
+        .ok_or_else(|| {
+            input(format_args!(
+                "invalid {flag} '{}' (expected a count such as 2e10)",
+                oneline(s)
+            ))
+        })
+}
+
+/// The budget from `--max-memory`, `--max-deliveries` and `--max-dispatch-steps`, or their
+/// defaults.
+pub fn budget(
+    memory: Option<&str>,
+    deliveries: Option<&str>,
+    dispatch: Option<&str>,
+) -> Result<Budget, CliError> {
     let memory_bytes = match memory {
         Some(s) => parse_size(s).ok_or_else(|| {
             input(format_args!(
@@ -202,26 +201,24 @@ pub fn budget(memory: Option<&str>, deliveries: Option<&str>) -> Result<Budget, 
                 oneline(s)
             ))
         })?,
-        None => machine_memory().map_or(Budget::default().memory_bytes, |m| m / 2),
+        None => {
+            let limit = crate::limits::default_memory();
+            tracing::info!(target: "wsan_cli", bytes = limit.bytes, source = limit.source, "default memory budget");
+            limit.bytes
+        }
     };
     let deliveries = match deliveries {
-        Some(s) => s
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite() && *x >= 1.0 && *x <= u64::MAX as f64)
-            .map(|x| x as u64)
-            .ok_or_else(|| {
-                input(format_args!(
-                    "invalid --max-deliveries '{}' (expected a count such as 2e10)",
-                    oneline(s)
-                ))
-            })?,
+        Some(s) => count_flag("--max-deliveries", s)?,
         None => wsan_model::budget::DEFAULT_DELIVERIES,
+    };
+    let dispatch_steps = match dispatch {
+        Some(s) => count_flag("--max-dispatch-steps", s)?,
+        None => wsan_model::budget::DEFAULT_DISPATCH_STEPS,
     };
     Ok(Budget {
         memory_bytes,
         deliveries,
+        dispatch_steps,
     })
 }
 
@@ -242,14 +239,6 @@ fn parse_size(s: &str) -> Option<u64> {
     let x: f64 = num.trim().parse().ok()?;
     let bytes = x * scale as f64;
     (bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64).then_some(bytes as u64)
-}
-
-/// This machine's memory, from `/proc/meminfo`.
-fn machine_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    kib.checked_mul(1024)
 }
 
 /// A `--flag SECONDS` value as virtual ns, or an error naming the flag.

@@ -9,6 +9,7 @@
 pub mod api;
 mod cmd;
 mod input;
+mod limits;
 mod report;
 
 use std::ffi::OsString;
@@ -31,12 +32,17 @@ pub(crate) struct Cli {
     /// More log output on stderr (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
-    /// Memory one run may use, such as 8G or 512M (default: half of this machine's memory).
+    /// Memory one run may use, such as 8G or 512M (default: the least of half this machine's
+    /// memory, the process's ulimit -v and -d, and its control group's memory limit).
     #[arg(long, value_name = "SIZE", global = true)]
     max_memory: Option<String>,
     /// Alarm deliveries one run may make (default 1e10, some minutes on one core).
     #[arg(long, value_name = "N", global = true)]
     max_deliveries: Option<String>,
+    /// Steps the dispatcher may take in one run, path-cost search and assignment, estimated
+    /// for the worst case (default 1e12).
+    #[arg(long, value_name = "N", global = true)]
+    max_dispatch_steps: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -126,24 +132,27 @@ where
         }
     };
     init_logging(cli.verbose);
-    let result = input::budget(cli.max_memory.as_deref(), cli.max_deliveries.as_deref()).and_then(
-        |budget| {
-            let mut ctx = Ctx { out, budget, stop };
-            match cli.command {
-                Command::Run(a) => cmd::run::run(a, &mut ctx),
-                Command::Plan(a) => cmd::plan::run(a, &mut ctx),
-                Command::Replay(a) => cmd::replay::run(a, &mut ctx),
-                Command::Verify(a) => cmd::verify::run(a, &mut ctx),
-                Command::Batch(a) => cmd::batch::run(a, &mut ctx),
-                Command::Merge(a) => cmd::batch::merge(a, &mut ctx),
-                Command::Render(a) => cmd::render::run(a, &mut ctx),
-                Command::Plot(a) => cmd::plot::run(a, &mut ctx),
-                Command::Schema(a) => cmd::schema::run(a, &mut ctx),
-                Command::Completions(a) => cmd::shell::completions(a, &mut ctx),
-                Command::Man(a) => cmd::shell::man(a, &mut ctx),
-            }
-        },
-    );
+    let result = input::budget(
+        cli.max_memory.as_deref(),
+        cli.max_deliveries.as_deref(),
+        cli.max_dispatch_steps.as_deref(),
+    )
+    .and_then(|budget| {
+        let mut ctx = Ctx { out, budget, stop };
+        match cli.command {
+            Command::Run(a) => cmd::run::run(a, &mut ctx),
+            Command::Plan(a) => cmd::plan::run(a, &mut ctx),
+            Command::Replay(a) => cmd::replay::run(a, &mut ctx),
+            Command::Verify(a) => cmd::verify::run(a, &mut ctx),
+            Command::Batch(a) => cmd::batch::run(a, &mut ctx),
+            Command::Merge(a) => cmd::batch::merge(a, &mut ctx),
+            Command::Render(a) => cmd::render::run(a, &mut ctx),
+            Command::Plot(a) => cmd::plot::run(a, &mut ctx),
+            Command::Schema(a) => cmd::schema::run(a, &mut ctx),
+            Command::Completions(a) => cmd::shell::completions(a, &mut ctx),
+            Command::Man(a) => cmd::shell::man(a, &mut ctx),
+        }
+    });
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -55,6 +55,7 @@ mod event;
 mod executor;
 mod fleet;
 mod inbox;
+mod life;
 mod mail;
 mod nodes;
 mod queue;

@@ -13,6 +13,7 @@ use crate::dispatch::Dispatch;
 use crate::event::{Corner, Deliveries, Event, Layout, Observer};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
+use crate::life::Life;
 use crate::mail::{ActorMail, Mail, MailKind, NodeId};
 use crate::nodes::actor::Standing;
 use crate::nodes::{Nodes, Output, RunCtx};
@@ -226,19 +227,6 @@ struct Costs {
     link: Vec<Attojoules>,
 }
 
-/// When the network passed the milestones of its life.
-#[derive(Default)]
-struct Life {
-    /// Deaths (sensors and corners) already looked at.
-    deaths: u64,
-    first_death: Option<SimTime>,
-    half_dead: Option<SimTime>,
-    partitioned: Option<SimTime>,
-    /// Whether to look for a partition (a search over the live network per instant with a
-    /// death, until the first partition).
-    track_partition: bool,
-}
-
 /// The corner points of `layout`'s grid in cell units.
 fn corner_points(layout: &Layout) -> [(f64, f64); 4] {
     crate::radio::corner_points(layout.rows, layout.cols)
@@ -311,12 +299,12 @@ impl<'s> Kernel<'s> {
                 }
             }),
             reports: Reports::default(),
-            life: Life {
-                track_partition: scn.energy.on()
+            life: Life::new(
+                scn.energy.on()
                     || scn.sensors.report_period_ns.is_some()
                     || scn.run.stop_when == Some(StopWhen::Partitioned),
-                ..Life::default()
-            },
+                scn.radio.enabled,
+            ),
             dispatch: Dispatch::default(),
         }
     }
@@ -326,70 +314,13 @@ impl<'s> Kernel<'s> {
         self.scn.energy.on() || self.scn.sensors.report_period_ns.is_some()
     }
 
-    /// Whether some live sensor can reach no live corner over live sensors.
-    fn partitioned(&self, world: &World) -> bool {
-        let n = self.layout.sensors();
-        // Before any death a lattice whose range reaches the four orthogonal neighbours is
-        // connected: it is split only if no corner hears a sensor.
-        if world.deaths() == 0
-            && (0..4u8).all(|k| world.corner_alive(k))
-            && self.topo.reaches_orthogonal()
-        {
-            return (0..4u8).all(|k| self.topo.corner_cells(k).is_empty());
-        }
-        let live = u64::from(n) - world.deaths();
-        let mut seen = vec![false; n as usize];
-        let mut stack = Vec::new();
-        let mut reached = 0u64;
-        for k in 0..4u8 {
-            if !world.corner_alive(k) {
-                continue;
-            }
-            for &i in self.topo.corner_cells(k) {
-                if world.alive(i) && !seen[i as usize] {
-                    seen[i as usize] = true;
-                    reached += 1;
-                    stack.push(i);
-                }
-            }
-        }
-        while let Some(i) = stack.pop() {
-            for j in self.topo.neighbours(i).flatten() {
-                if world.alive(j) && !seen[j as usize] {
-                    seen[j as usize] = true;
-                    reached += 1;
-                    stack.push(j);
-                }
-            }
-        }
-        reached < live
-    }
-
     /// After an instant: the milestones it passed; true if `run.stop_when` ends the run.
     fn milestones(&mut self, t: SimTime) -> bool {
         let st = self.tasks.shared.state.borrow();
         let Some(world) = st.as_ref().map(|s| &s.world) else {
             return false;
         };
-        let corners_dead = (0..4u8).filter(|&k| !world.corner_alive(k)).count() as u64;
-        let deaths = world.deaths() + corners_dead;
-        if deaths > self.life.deaths || (t == 0 && self.life.deaths == 0) {
-            let sensors_dead = world.deaths();
-            if sensors_dead > 0 {
-                self.life.first_death.get_or_insert(t);
-            }
-            if sensors_dead > 0 && sensors_dead >= u64::from(self.layout.sensors()).div_ceil(2) {
-                self.life.half_dead.get_or_insert(t);
-            }
-            if self.life.track_partition
-                && self.life.partitioned.is_none()
-                && (deaths > self.life.deaths || t == 0)
-                && self.partitioned(world)
-            {
-                self.life.partitioned = Some(t);
-            }
-            self.life.deaths = deaths;
-        }
+        self.life.look(t, world, &self.topo, self.layout.sensors());
         match self.scn.run.stop_when {
             None => false,
             Some(StopWhen::FirstDeath) => self.life.first_death.is_some(),

@@ -20,17 +20,26 @@ pub struct Budget {
     pub memory_bytes: u64,
     /// Alarm deliveries one run may make (about 30 million a second on one core).
     pub deliveries: u64,
+    /// Steps the dispatcher may take in one run (search nodes for path costs, and the
+    /// minimum-cost assignment's steps), estimated for the worst case.
+    pub dispatch_steps: u64,
 }
+
+/// The default dispatch budget: 10¹² steps of the worst case (a fleet of 300 actors and
+/// 1 500 fires under `hungarian`, estimated at 4.9·10¹¹, runs in some seconds).
+pub const DEFAULT_DISPATCH_STEPS: u64 = 1_000_000_000_000;
 
 /// The default work budget: 10¹⁰ deliveries, some minutes on one core.
 pub const DEFAULT_DELIVERIES: u64 = 10_000_000_000;
 
 impl Default for Budget {
-    /// 8 GiB and [`DEFAULT_DELIVERIES`]; the command line sets the memory to half the machine's.
+    /// 8 GiB, [`DEFAULT_DELIVERIES`] and [`DEFAULT_DISPATCH_STEPS`]; the command line sets the
+    /// memory to what the process may use.
     fn default() -> Self {
         Budget {
             memory_bytes: 8 << 30,
             deliveries: DEFAULT_DELIVERIES,
+            dispatch_steps: DEFAULT_DISPATCH_STEPS,
         }
     }
 }
@@ -50,6 +59,8 @@ pub struct Estimate {
     pub report_deliveries: u64,
     /// Deliveries of the whole run, alarms and reports.
     pub deliveries: u64,
+    /// The dispatcher's steps, at most: see [`dispatch_work`].
+    pub dispatch_steps: u64,
     /// Peak memory, bytes.
     pub memory_bytes: u64,
 }
@@ -97,6 +108,80 @@ pub enum BudgetError {
         /// What to change in the scenario.
         advice: String,
     },
+    /// More dispatch steps than the budget.
+    #[error("the dispatcher would take about {} steps ({} dispatch rounds, each finding the costs of {} actors over {} cells{}), more than the budget of {}; choose another dispatch.policy, fewer actors or fires, or raise the budget with --max-dispatch-steps", sci(*need), sci(work.rounds), work.actors, sci(work.cells), if work.assign > 0 { format!(" and assigning them to up to {} fires", sci(work.fires)) } else { String::new() }, sci(*budget))]
+    Dispatch {
+        /// The estimate.
+        need: u64,
+        /// Where it comes from.
+        work: DispatchWork,
+        /// The budget.
+        budget: u64,
+    },
+    /// Reading a file would take more memory than the budget (its text holds too many
+    /// values: a parsed TOML value costs some hundred bytes).
+    #[error("reading it would need about {} of memory ({} values in {} of text), more than the budget of {}; shorten the file, or raise the budget with --max-memory", bytes(*need), sci(*values), bytes(*text), bytes(*budget))]
+    Text {
+        /// The estimate, bytes.
+        need: u64,
+        /// Values the text holds, about.
+        values: u64,
+        /// The text's length, bytes.
+        text: u64,
+        /// The budget, bytes.
+        budget: u64,
+    },
+}
+
+/// Bytes a parsed TOML value takes while a file is read and checked (the parser's item, its
+/// place in the document and the typed copy), measured at about 350 and rounded up.
+const PER_TOML_VALUE: u64 = 400;
+
+/// How many values TOML `text` holds, about, and never fewer: every separator that can
+/// start one (`=`, `,`, `[`, `{`) and every string, outside strings and comments.
+pub fn toml_values(text: &str) -> u64 {
+    let b = text.as_bytes();
+    let mut n = 0u64;
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            q @ (b'"' | b'\'') => {
+                n += 1;
+                let triple = b[i..].starts_with(&[q, q, q]);
+                i += if triple { 3 } else { 1 };
+                while i < b.len() {
+                    if q == b'"' && b[i] == b'\\' {
+                        i += 2;
+                        continue;
+                    }
+                    if triple && b[i..].starts_with(&[q, q, q]) {
+                        i += 2;
+                        break;
+                    }
+                    if !triple && (b[i] == q || b[i] == b'\n') {
+                        break;
+                    }
+                    i += 1;
+                }
+            }
+            b'=' | b',' | b'[' | b'{' => n += 1,
+            _ => {}
+        }
+        i += 1;
+    }
+    n
+}
+
+/// The memory that reading TOML `text` takes, about: its values, and copies of the text.
+pub fn toml_bytes(text: &str) -> u64 {
+    toml_values(text)
+        .saturating_mul(PER_TOML_VALUE)
+        .saturating_add(4 * text.len() as u64)
 }
 
 /// A byte count for people: `1.5 GiB`.
@@ -285,6 +370,7 @@ impl Estimate {
             floods,
             report_deliveries,
             deliveries,
+            dispatch_steps: dispatch_work(scn, floods.max(ignitions)).steps(),
             memory_bytes,
         }
     }
@@ -303,7 +389,7 @@ const PER_NEWS: u64 = 8;
 /// when the map can change or it learns it or avoids fire, and the news of every change
 /// (and of every fire's start and end, when an actor with full knowledge avoids fire).
 fn world_bytes(scn: &Scenario, reach: u64) -> u64 {
-    use crate::scenario::{Knowledge, PlannerKind};
+    use crate::scenario::PlannerKind;
     if !scn.is_dynamic() {
         return 0;
     }
@@ -320,14 +406,73 @@ fn world_bytes(scn: &Scenario, reach: u64) -> u64 {
                 }
         })
         .sum();
-    let fire_news = scn
-        .actors
-        .iter()
-        .any(|a| a.avoid_burning && a.knowledge == Knowledge::Full);
+    let fire_news = scn.actors.iter().any(|a| a.avoid_burning);
     let news = scn.changes.len() as u64 + if fire_news { 2 * reach } else { 0 };
     cells
         .saturating_mul(1 + per_actor)
         .saturating_add(news.saturating_mul(PER_NEWS))
+}
+
+/// The dispatcher's work in one run, at most.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct DispatchWork {
+    /// Dispatch rounds: one per alarm heard first, per actor freed and per fire handed on.
+    pub rounds: u64,
+    /// Actors.
+    pub actors: u64,
+    /// Fires (alarms) that can be pending at once.
+    pub fires: u64,
+    /// Cells a path-cost search may visit.
+    pub cells: u64,
+    /// Steps of one round's assignment (`hungarian`: Kuhn–Munkres on actors × fires).
+    pub assign: u64,
+}
+
+impl DispatchWork {
+    /// Steps of the whole run: every round searching each actor's costs and assigning.
+    pub fn steps(&self) -> u64 {
+        self.rounds.saturating_mul(
+            self.actors
+                .saturating_mul(self.cells)
+                .saturating_add(self.assign),
+        )
+    }
+}
+
+/// The dispatcher's work, at most, for a run that raises `alarms` alarms: `nearest-start`
+/// compares octile distances from the starts (no search, no budget); `nearest` and
+/// `auction` find each actor's path cost per alarm; `hungarian` finds every available
+/// actor's costs and solves the assignment (O(n²·m) for n ≤ m) whenever an alarm comes, an
+/// actor is freed or a fire is handed on.
+pub fn dispatch_work(scn: &Scenario, alarms: u64) -> DispatchWork {
+    use crate::scenario::DispatchPolicy;
+    let actors = scn.actors.len() as u64;
+    let policy = scn.dispatch.policy;
+    if actors == 0 || policy == DispatchPolicy::NearestStart {
+        return DispatchWork::default();
+    }
+    let breakdowns = scn
+        .actors
+        .iter()
+        .filter(|a| a.breaks_down_at_ns.is_some())
+        .count() as u64;
+    let rounds = alarms
+        .saturating_add(actors)
+        .saturating_mul(2)
+        .saturating_add(breakdowns);
+    let assign = if policy == DispatchPolicy::Hungarian {
+        let (lo, hi) = (actors.min(alarms), actors.max(alarms));
+        lo.saturating_mul(lo).saturating_mul(hi)
+    } else {
+        0
+    };
+    DispatchWork {
+        rounds,
+        actors,
+        fires: alarms,
+        cells: scn.grid.len() as u64,
+        assign,
+    }
 }
 
 /// What dispatch keeps: the memo of planned path costs for a fleet dispatched by cost (at
@@ -389,6 +534,21 @@ fn burnable(scn: &Scenario) -> u64 {
 }
 
 impl Budget {
+    /// Whether reading TOML `text` (a scenario or a sweep) fits the memory budget: checked
+    /// before it is parsed, since a short file can hold millions of values.
+    pub fn check_text(&self, text: &str) -> Result<(), BudgetError> {
+        let need = toml_bytes(text);
+        if need > self.memory_bytes {
+            return Err(BudgetError::Text {
+                need,
+                values: toml_values(text),
+                text: text.len() as u64,
+                budget: self.memory_bytes,
+            });
+        }
+        Ok(())
+    }
+
     /// The estimate of `scn`, if it fits; otherwise the reason it does not.
     pub fn check(&self, scn: &Scenario) -> Result<Estimate, BudgetError> {
         let e = Estimate::of(scn);
@@ -431,6 +591,13 @@ impl Budget {
                 periods,
                 hops,
                 budget: self.deliveries,
+            });
+        }
+        if e.dispatch_steps > self.dispatch_steps {
+            return Err(BudgetError::Dispatch {
+                need: e.dispatch_steps,
+                work: dispatch_work(scn, e.floods.max(scn.fire.ignitions.len() as u64)),
+                budget: self.dispatch_steps,
             });
         }
         if e.deliveries > self.deliveries {
@@ -519,6 +686,7 @@ mod tests {
         let b = Budget {
             memory_bytes: 12 << 30,
             deliveries: DEFAULT_DELIVERIES,
+            dispatch_steps: DEFAULT_DISPATCH_STEPS,
         };
         // Every sensor hears every other: 10⁸ pieces of mail in the flood's second instant.
         let everyone_hears_everyone = scn("[grid]\nrows = 100\ncols = 100\n[radio]\nrange_m = 1500.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n");
@@ -559,6 +727,71 @@ mod tests {
             scn("[grid]\nrows = 1000\ncols = 1000\n[fire]\nignitions = [{ cell = [251, 251] }]\n");
         let e = b.check(&flood).expect("the million-node flood fits");
         assert!(e.memory_bytes < 400 << 20, "{}", bytes(e.memory_bytes));
+    }
+
+    /// `hungarian` with `actors` actors and `fires` fires at random cells of an n × n grid.
+    fn fleet(actors: u64, fires: u64, n: u64, policy: &str) -> Scenario {
+        let mut cells = (0..n * n).map(|i| (1 + i / n, 1 + i % n));
+        let ign: Vec<String> = cells
+            .by_ref()
+            .take(fires as usize)
+            .map(|(r, c)| format!("{{ cell = [{r}, {c}] }}"))
+            .collect();
+        let mut t = format!(
+            "[grid]\nrows = {n}\ncols = {n}\n[fire]\nignitions = [{}]\n[dispatch]\npolicy = \"{policy}\"\n",
+            ign.join(", ")
+        );
+        for (r, c) in cells.take(actors as usize) {
+            t += &format!("[[actors]]\nstart = [{r}, {c}]\n");
+        }
+        scn(&t)
+    }
+
+    #[test]
+    fn the_dispatchers_work_is_bounded_before_the_run() {
+        let b = Budget::default();
+        // 300 actors and 1 500 fires run in seconds; 1 000 and 5 000 would take hours.
+        let fits = fleet(300, 1500, 70, "hungarian");
+        let e = b.check(&fits).expect("fits");
+        assert!(e.dispatch_steps > 10u64.pow(11), "{}", e.dispatch_steps);
+        let big = fleet(1000, 5000, 110, "hungarian");
+        let err = b.check(&big).expect_err("too much dispatch");
+        assert!(matches!(err, BudgetError::Dispatch { .. }), "{err}");
+        let text = err.to_string();
+        assert!(text.contains("--max-dispatch-steps"), "{text}");
+        assert!(text.contains("1000 actors"), "{text}");
+        // The fixed rule compares distances from the starts: no search, no steps.
+        assert_eq!(
+            Estimate::of(&fleet(1000, 5000, 110, "nearest-start")).dispatch_steps,
+            0
+        );
+        // Costs per alarm, no assignment: far fewer steps.
+        let nearest = Estimate::of(&fleet(1000, 5000, 110, "nearest")).dispatch_steps;
+        assert!(nearest < Estimate::of(&big).dispatch_steps / 100);
+    }
+
+    #[test]
+    fn a_files_values_are_counted_before_it_is_parsed() {
+        assert_eq!(toml_values(""), 0);
+        // rows, cols: two '='; obstacles: '=', the outer '[', two inner '[' and two commas;
+        // the table header one '['.
+        let t = "[grid]\nrows = 3 # a, comment, with [brackets]\ncols = 3\nobstacles = [[1, 2], [2, 3]]\n";
+        assert_eq!(toml_values(t), 1 + 2 + 1 + 1 + 2 + 3);
+        // Separators inside strings are not values; each string is one.
+        assert_eq!(
+            toml_values("a = \"x,y=[z\\\",\"\nb = 'p,q'\nc = '''m,\nn'''\n"),
+            6
+        );
+        let zeros = format!("x = [{}]", vec!["0"; 1000].join(","));
+        assert_eq!(toml_values(&zeros), 1001);
+        let b = Budget {
+            memory_bytes: 1 << 20,
+            ..Budget::default()
+        };
+        let big = format!("x = [{}]", vec!["0"; 100_000].join(","));
+        let e = b.check_text(&big).expect_err("too many values");
+        assert!(e.to_string().contains("100001 values"), "{e}");
+        b.check_text(t).expect("a small file fits");
     }
 
     #[test]

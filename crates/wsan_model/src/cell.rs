@@ -146,6 +146,11 @@ impl Grid {
         self.contains(cell) && !self.blocked[self.index(cell)]
     }
 
+    /// Whether each cell is an obstacle, row-major.
+    pub fn blocked_cells(&self) -> &[bool] {
+        &self.blocked
+    }
+
     /// Whether `cell` (inside the grid) is an obstacle.
     pub fn is_blocked(&self, cell: Cell) -> bool {
         self.contains(cell) && self.blocked[self.index(cell)]

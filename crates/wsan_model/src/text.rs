@@ -59,6 +59,10 @@ pub fn count(n: u64, singular: &str, plural: &str) -> String {
 /// "permission denied", "no space left on device"), without the error number.
 pub fn io_reason(e: &std::io::Error) -> String {
     use std::io::ErrorKind::*;
+    // An error made with its own words (a folder that does not exist, a link not followed).
+    if e.raw_os_error().is_none() && e.get_ref().is_some() {
+        return oneline(&e.to_string());
+    }
     match e.kind() {
         NotFound => "no such file".to_string(),
         PermissionDenied => "permission denied".to_string(),

@@ -84,19 +84,29 @@ pub fn line_of_sight(grid: &Grid, a: Cell, b: Cell) -> bool {
 /// Calls `ok` on every cell the segment `a`–`b` touches, column by column, until one is not;
 /// whether all were.
 fn touched(a: Cell, b: Cell, mut ok: impl FnMut(Cell) -> bool) -> bool {
-    // x is the column, y the row; work in doubled coordinates, where centres are even and
-    // cell edges odd: cell (x, y) is [2x − 1, 2x + 1] × [2y − 1, 2y + 1].
-    let (mut x0, mut y0) = (i64::from(a.col), i64::from(a.row));
-    let (mut x1, mut y1) = (i64::from(b.col), i64::from(b.row));
+    let (x0, y0, x1, y1) = (a.col, a.row, b.col, b.row);
+    bands(x0, y0, x1, y1, |x, first, last| {
+        (first..=last).all(|y| y >= 1 && x >= 1 && ok(Cell::new(y as u32, x as u32)))
+    })
+}
+
+/// Calls `band(x, first, last)` for every column `x` the segment from `(x0, y0)` to
+/// `(x1, y1)` (cell centres, x the column and y the row) passes over, with the rows
+/// `first..=last` of the cells it touches there, until one returns false; whether none did.
+/// The same with rows and columns swapped gives the same cells, row by row.
+fn bands(x0: u32, y0: u32, x1: u32, y1: u32, mut band: impl FnMut(i64, i64, i64) -> bool) -> bool {
+    // Work in doubled coordinates, where centres are even and cell edges odd: cell (x, y) is
+    // [2x − 1, 2x + 1] × [2y − 1, 2y + 1].
+    let (mut x0, mut y0) = (i64::from(x0), i64::from(y0));
+    let (mut x1, mut y1) = (i64::from(x1), i64::from(y1));
     if x0 > x1 {
         std::mem::swap(&mut x0, &mut x1);
         std::mem::swap(&mut y0, &mut y1);
     }
-    let cell = |x: i64, y: i64| Cell::new(y as u32, x as u32);
     let dx = x1 - x0;
     let dy = y1 - y0;
     if dx == 0 {
-        return (y0.min(y1)..=y0.max(y1)).all(|y| ok(cell(x0, y)));
+        return band(x0, y0.min(y1), y0.max(y1));
     }
     for x in x0..=x1 {
         // The part of the segment over column x: doubled x from max(2x − 1, 2x0) to
@@ -109,13 +119,81 @@ fn touched(a: Cell, b: Cell, mut ok: impl FnMut(Cell) -> bool) -> bool {
         // Rows y whose band [2y − 1, 2y + 1] meets [nmin / dx, nmax / dx].
         let first = (nmin - dx).div_euclid(2 * dx) + i64::from((nmin - dx).rem_euclid(2 * dx) != 0);
         let last = (nmax + dx).div_euclid(2 * dx);
-        for y in first..=last {
-            if y < 1 || x < 1 || !ok(cell(x, y)) {
-                return false;
-            }
+        if !band(x, first, last) {
+            return false;
         }
     }
     true
+}
+
+/// A grid's blocked cells counted over any rectangle at once (a summed-area table), so that
+/// line of sight costs one step per row or column along the segment's shorter side, and one
+/// in all across open ground — where [`line_of_sight`] visits every cell the segment
+/// touches. The answers are [`line_of_sight`]'s.
+#[derive(Clone, Debug)]
+pub struct Sight {
+    cols: usize,
+    rows: u32,
+    grid_cols: u32,
+    /// `sum[(r)·(cols) + c]`: blocked cells in rows `1..=r`, columns `1..=c`.
+    sum: Vec<u32>,
+}
+
+impl Sight {
+    /// The table of `grid` (one pass over it).
+    pub fn new(grid: &Grid) -> Sight {
+        let (rows, cols) = (grid.rows() as usize, grid.cols() as usize);
+        let w = cols + 1;
+        let mut sum = vec![0u32; (rows + 1) * w];
+        for (r, cells) in grid.blocked_cells().chunks(cols.max(1)).enumerate() {
+            let (above, here) = sum.split_at_mut((r + 1) * w);
+            let above = &above[r * w + 1..];
+            let mut line = 0u32;
+            for ((out, up), b) in here[1..w].iter_mut().zip(above).zip(cells) {
+                line += u32::from(*b);
+                *out = up + line;
+            }
+        }
+        Sight {
+            cols: w,
+            rows: grid.rows(),
+            grid_cols: grid.cols(),
+            sum,
+        }
+    }
+
+    /// Blocked cells in rows `r0..=r1`, columns `c0..=c1` (1-based, inside the grid).
+    fn count(&self, r0: i64, r1: i64, c0: i64, c1: i64) -> u32 {
+        let w = self.cols;
+        let at = |r: i64, c: i64| self.sum[r as usize * w + c as usize];
+        at(r1, c1) + at(r0 - 1, c0 - 1) - at(r0 - 1, c1) - at(r1, c0 - 1)
+    }
+
+    /// Whether the segment between the centres of `a` and `b` touches only free cells, as
+    /// [`line_of_sight`] decides it.
+    pub fn clear(&self, a: Cell, b: Cell) -> bool {
+        let inside = |c: Cell| (1..=self.rows).contains(&c.row) && (1..=self.grid_cols).contains(&c.col);
+        if !inside(a) || !inside(b) {
+            return false;
+        }
+        let (r0, r1) = (i64::from(a.row.min(b.row)), i64::from(a.row.max(b.row)));
+        let (c0, c1) = (i64::from(a.col.min(b.col)), i64::from(a.col.max(b.col)));
+        // Every cell the segment touches lies in its bounding box.
+        if self.count(r0, r1, c0, c1) == 0 {
+            return true;
+        }
+        let in_range = |lo: i64, hi: i64, min: i64, max: i64| lo >= min && hi <= max;
+        if r1 - r0 <= c1 - c0 {
+            // Fewer rows: the columns the segment touches in each row.
+            bands(a.row, a.col, b.row, b.col, |row, first, last| {
+                in_range(first, last, c0, c1) && self.count(row, row, first, last) == 0
+            })
+        } else {
+            bands(a.col, a.row, b.col, b.row, |col, first, last| {
+                in_range(first, last, r0, r1) && self.count(first, last, col, col) == 0
+            })
+        }
+    }
 }
 
 /// The cells a walk along the segment from the centre of `a` to the centre of `b` enters,
@@ -186,15 +264,95 @@ fn search(grid: &Grid, from: Cell, to: Cell) -> (Option<(Vec<Cell>, u64)>, u64) 
     if !grid.contains(from) || !grid.contains(to) || !grid.is_free(from) || !grid.is_free(to) {
         return (None, 0);
     }
+    SCRATCH.with_borrow_mut(|scratch| search_in(scratch, grid, from, to))
+}
+
+/// A search's per-cell state, kept from one search on a thread to the next so that a small
+/// search on a large map pays for the cells it touches, not for the map: a cell's g, parent
+/// and closed flag count only when its stamp is the search's.
+#[derive(Default)]
+struct Scratch {
+    epoch: u32,
+    stamp: Vec<u32>,
+    closed: Vec<u32>,
+    g: Vec<u64>,
+    parent: Vec<u32>,
+}
+
+impl Scratch {
+    fn begin(&mut self, n: usize) -> u32 {
+        if self.stamp.len() < n {
+            self.stamp.resize(n, 0);
+            self.closed.resize(n, 0);
+            self.g.resize(n, u64::MAX);
+            self.parent.resize(n, u32::MAX);
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.iter_mut().for_each(|x| *x = 0);
+            self.closed.iter_mut().for_each(|x| *x = 0);
+            self.epoch = 1;
+        }
+        self.epoch
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// Line of sight for one search: cell by cell while the search is small, then from a
+/// [`Sight`] table once walking has cost as much as building one (the answers are the same).
+enum Seeing {
+    Walk { left: u64 },
+    Table(Sight),
+}
+
+impl Seeing {
+    fn clear(&mut self, grid: &Grid, a: Cell, b: Cell) -> bool {
+        match self {
+            Seeing::Table(t) => t.clear(a, b),
+            Seeing::Walk { left } => {
+                let cost = u64::from(a.row.abs_diff(b.row) + a.col.abs_diff(b.col) + 1);
+                if cost > *left {
+                    let t = Sight::new(grid);
+                    let seen = t.clear(a, b);
+                    *self = Seeing::Table(t);
+                    return seen;
+                }
+                *left -= cost;
+                line_of_sight(grid, a, b)
+            }
+        }
+    }
+}
+
+fn search_in(
+    scratch: &mut Scratch,
+    grid: &Grid,
+    from: Cell,
+    to: Cell,
+) -> (Option<(Vec<Cell>, u64)>, u64) {
     let steps = AStar {
         corner_cutting: false,
     };
     let n = grid.len();
-    let mut g = vec![u64::MAX; n];
-    let mut parent: Vec<u32> = vec![u32::MAX; n];
-    let mut closed = vec![false; n];
+    let e = scratch.begin(n);
+    let Scratch {
+        stamp,
+        closed,
+        g,
+        parent,
+        ..
+    } = scratch;
+    // Walking costs about three times a cell of the table: walk a sixteenth of the map.
+    let mut sight = Seeing::Walk {
+        left: n as u64 / 16,
+    };
+    let g_of = |stamp: &[u32], g: &[u64], i: usize| if stamp[i] == e { g[i] } else { u64::MAX };
     let mut open: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
     let (s, t) = (grid.index(from), grid.index(to));
+    stamp[s] = e;
     g[s] = 0;
     parent[s] = s as u32;
     let mut seq = 0u64;
@@ -202,10 +360,10 @@ fn search(grid: &Grid, from: Cell, to: Cell) -> (Option<(Vec<Cell>, u64)>, u64) 
     let mut expanded = 0u64;
     while let Some(Reverse((_, _, i))) = open.pop() {
         let i = i as usize;
-        if closed[i] {
+        if closed[i] == e {
             continue;
         }
-        closed[i] = true;
+        closed[i] = e;
         expanded += 1;
         if i == t {
             let mut waypoints = vec![to];
@@ -222,15 +380,16 @@ fn search(grid: &Grid, from: Cell, to: Cell) -> (Option<(Vec<Cell>, u64)>, u64) 
         let from_parent = grid.cell(p);
         for (next, step) in steps.successors(grid, here) {
             let j = grid.index(next);
-            if closed[j] {
+            if closed[j] == e {
                 continue;
             }
-            let (cost, via) = if line_of_sight(grid, from_parent, next) {
+            let (cost, via) = if sight.clear(grid, from_parent, next) {
                 (g[p].saturating_add(segment_cost(from_parent, next)), p)
             } else {
                 (g[i].saturating_add(step), i)
             };
-            if cost < g[j] {
+            if cost < g_of(stamp, g, j) {
+                stamp[j] = e;
                 g[j] = cost;
                 parent[j] = via as u32;
                 seq += 1;
@@ -367,6 +526,27 @@ mod tests {
                 prop_assert!(p.length() + slack >= euclid(a, b));
                 let summed: u64 = p.waypoints.windows(2).map(|w| segment_cost(w[0], w[1])).sum();
                 prop_assert_eq!(summed, p.cost);
+            }
+        }
+
+        /// The summed-area table decides line of sight as the cell-by-cell walk does, for
+        /// every pair of cells of random grids (sparse and dense, wide and tall).
+        #[test]
+        fn the_table_sees_what_the_walk_sees(
+            rows in 1u32..=24,
+            cols in 1u32..=24,
+            blocked in proptest::collection::vec((0u32..24, 0u32..24), 0..120),
+            pairs in proptest::collection::vec((0u32..24, 0u32..24, 0u32..24, 0u32..24), 1..40),
+        ) {
+            let mut g = Grid::new(rows, cols);
+            for (r, c) in blocked {
+                g.set_blocked(Cell::new(1 + r % rows, 1 + c % cols), true);
+            }
+            let sight = Sight::new(&g);
+            for (r0, c0, r1, c1) in pairs {
+                let a = Cell::new(1 + r0 % rows, 1 + c0 % cols);
+                let b = Cell::new(1 + r1 % rows, 1 + c1 % cols);
+                prop_assert_eq!(sight.clear(a, b), line_of_sight(&g, a, b), "{} - {}", a, b);
             }
         }
     }

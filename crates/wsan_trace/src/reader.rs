@@ -138,11 +138,7 @@ fn open_file(path: &Path) -> Result<std::fs::File, TraceError> {
             "a .partial file is an interrupted recording, never a complete trace".into(),
         ));
     }
-    let meta = std::fs::metadata(path).map_err(|e| fail(io_reason(&e)))?;
-    if !meta.is_file() {
-        return Err(fail("not a regular file".into()));
-    }
-    std::fs::File::open(path).map_err(|e| fail(io_reason(&e)))
+    wsan_fs::open_input(path).map_err(|e| fail(io_reason(&e)))
 }
 
 /// A source a trace is read from.

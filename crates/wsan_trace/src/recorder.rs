@@ -393,38 +393,25 @@ pub fn run_into<S: Sink>(scn: &Scenario, sink: S) -> Result<(Summary, S, u64), T
     Ok((summary, sink, n))
 }
 
-/// Records a run into `path` safely: written to `path.partial`, flushed and synced, then
-/// renamed; on any failure the partial file is removed. A run killed midway leaves only a
-/// `.partial` file without an MCAP footer, which no reader takes for a complete trace.
+/// Records a run into `path` safely: written to a temporary file of its own beside it
+/// (`path.XXXXXX.partial`, created exclusively, so nothing planted at any name is written
+/// through), flushed and synced, then renamed; on any failure the temporary file is removed.
+/// A run killed midway leaves only a `.partial` file without an MCAP footer, which no reader
+/// takes for a complete trace.
 pub fn record_to_file(
     scn: &Scenario,
     meta: &RunMeta,
     path: &std::path::Path,
 ) -> Result<(Summary, u64), TraceError> {
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = std::path::PathBuf::from(partial);
     let io = |source: std::io::Error| TraceError::Io {
-        path: partial.clone(),
+        path: path.to_path_buf(),
         source,
     };
-    let result = (|| {
-        let file = std::fs::File::create(&partial).map_err(io)?;
-        let (summary, w, n) =
-            record_run(scn, meta, std::io::BufWriter::with_capacity(1 << 20, file))?;
-        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        drop(file);
-        std::fs::rename(&partial, path).map_err(|source| TraceError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Ok((summary, n))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&partial);
-    }
-    result
+    let (file, pending) = wsan_fs::create(path).map_err(io)?;
+    let (summary, w, n) = record_run(scn, meta, std::io::BufWriter::with_capacity(1 << 20, file))?;
+    let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+    pending.commit(file).map_err(io)?;
+    Ok((summary, n))
 }
 
 /// Writes `messages` under `meta` as a trace, with the recorder's options: for tools that

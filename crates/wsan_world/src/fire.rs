@@ -10,9 +10,7 @@
 //! fire.
 
 use wsan_model::time::{after, seconds_to_clock};
-use wsan_model::{
-    FireModel, Grid, GridChange, Knowledge, Neighbourhood, Scenario, SensorConfig, SimTime,
-};
+use wsan_model::{FireModel, Grid, GridChange, Neighbourhood, Scenario, SensorConfig, SimTime};
 
 use crate::cell::CellFire;
 use crate::energy::{Batteries, Spend};
@@ -54,7 +52,8 @@ pub enum News {
         blocked: bool,
     },
     /// A cell caught fire or stopped burning (kept only when some actor avoids burning
-    /// cells and knows the true map).
+    /// cells: one with full knowledge reads it, one that senses looks again at the cells in
+    /// its sight the news names).
     Fire {
         /// Row-major cell index.
         cell: u32,
@@ -138,6 +137,8 @@ pub struct World {
     cells: Vec<CellFire>,
     alive: Vec<bool>,
     deaths: u64,
+    /// Every sensor that died, in the order it did.
+    dead: Vec<u32>,
     battery_deaths: u64,
     corner_deaths: u8,
     energy: Option<Batteries>,
@@ -168,6 +169,7 @@ impl World {
             cells,
             alive: vec![true; g.len()],
             deaths: 0,
+            dead: Vec::new(),
             battery_deaths: 0,
             corner_deaths: 0,
             energy: scn
@@ -180,10 +182,7 @@ impl World {
             track: scn.is_dynamic().then(|| scn.grid.clone()),
             changes: scn.changes.clone(),
             news: Vec::new(),
-            fire_news: scn
-                .actors
-                .iter()
-                .any(|a| a.avoid_burning && a.knowledge == Knowledge::Full),
+            fire_news: scn.actors.iter().any(|a| a.avoid_burning),
         }
     }
 
@@ -194,9 +193,9 @@ impl World {
         self.track.as_ref()
     }
 
-    /// Everything an actor with full knowledge has learned so far, oldest first: the grid
-    /// changes, and the fires' starts and ends when some such actor avoids burning cells.
-    /// Each actor reads on from where it stopped.
+    /// Everything that changed what an actor may know, oldest first: the grid changes, and
+    /// the fires' starts and ends when some actor avoids burning cells. Each actor reads on
+    /// from where it stopped.
     pub fn news(&self) -> &[News] {
         &self.news
     }
@@ -232,6 +231,11 @@ impl World {
     /// How many sensors have died, of any cause.
     pub fn deaths(&self) -> u64 {
         self.deaths
+    }
+
+    /// Every sensor that has died, in the order it did (of any cause).
+    pub fn dead(&self) -> &[u32] {
+        &self.dead
     }
 
     /// How many sensors have died of their battery.
@@ -288,6 +292,7 @@ impl World {
             if self.alive[node as usize] {
                 self.alive[node as usize] = false;
                 self.deaths += 1;
+                self.dead.push(node);
                 self.battery_deaths += 1;
                 fx.happened(Happened::SensorDied(node, Cause::Battery));
             }
@@ -422,6 +427,7 @@ impl World {
                 if self.cells[i as usize].is_burning() && self.alive[i as usize] {
                     self.alive[i as usize] = false;
                     self.deaths += 1;
+                    self.dead.push(i);
                     if let Some(b) = self.energy.as_mut() {
                         b.kill(i, t);
                     }

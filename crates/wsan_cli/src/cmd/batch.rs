@@ -6,7 +6,10 @@ use std::sync::Mutex;
 
 use wsan_batch::{BatchOptions, Progress, Sweep, MAX_JOBS};
 
-use crate::input::{file_text, input, read_text, shown, CliError};
+use wsan_model::budget::Budget;
+use wsan_model::text::oneline;
+
+use crate::input::{file_text, input, read_text, shown, text_within_budget, CliError};
 use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
@@ -39,8 +42,9 @@ pub struct MergeArgs {
 
 /// Loads and validates a sweep (every point's scenario included): its scenario is read
 /// relative to the sweep, the scenario's own files relative to the scenario.
-fn load_sweep(path: &Path) -> Result<Sweep, CliError> {
+fn load_sweep(path: &Path, budget: &Budget) -> Result<Sweep, CliError> {
     let text = read_text(path, "sweep")?;
+    text_within_budget(budget, &text, &format!("sweep '{}'", shown(path)))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let scenario = toml::from_str::<toml::Table>(&text)
         .ok()
@@ -57,7 +61,12 @@ fn load_sweep(path: &Path) -> Result<Sweep, CliError> {
         .unwrap_or_default();
     let mut load = |p: &str| {
         if p == scenario {
-            file_text(&dir.join(p))
+            let text = file_text(&dir.join(p))?;
+            // The base scenario is parsed again for every axis point: held to the budget once.
+            budget
+                .check_text(&text)
+                .map_err(|e| format!("scenario '{}': {e}", oneline(p)))?;
+            Ok(text)
         } else {
             file_text(&scenario_dir.join(p))
         }
@@ -162,7 +171,7 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         Some(j) => j,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let sweep = load_sweep(&a.sweep)?;
+    let sweep = load_sweep(&a.sweep, &ctx.budget)?;
     // Every point held to the budget before any run starts: `jobs` runs share the memory.
     let per_run = wsan_model::budget::Budget {
         memory_bytes: ctx.budget.memory_bytes / jobs.min(sweep.len()).max(1) as u64,

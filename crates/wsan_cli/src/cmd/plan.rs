@@ -39,7 +39,7 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         ))
     })?;
     let grid: Grid = if a.map.extension().is_some_and(|e| e == "toml") {
-        load_scenario(&a.map)?.0.grid
+        load_scenario(&a.map, &ctx.budget)?.0.grid
     } else {
         let text = read_text(&a.map, "map")?;
         movingai::parse_map(&text)

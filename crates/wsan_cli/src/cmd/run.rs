@@ -24,7 +24,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
-    let (scn, text) = load_scenario(&a.scenario)?;
+    let (scn, text) = load_scenario(&a.scenario, &ctx.budget)?;
     let name = format!("scenario '{}'", shown(&a.scenario));
     let origin = a.scenario.display().to_string();
     let summary = execute(scn, &text, &origin, &name, a.seed, a.trace.as_deref(), ctx)?;
@@ -49,7 +49,7 @@ pub fn json_from_text(
     trace: Option<&Path>,
     ctx: &mut Ctx<'_>,
 ) -> Result<String, CliError> {
-    let scn = parse_scenario_named(text, name, dir)?;
+    let scn = parse_scenario_named(text, name, dir, &ctx.budget)?;
     let what = format!("scenario {name}");
     let (_, summary) = execute(scn, text, name, &what, seed, trace, ctx)?;
     Ok(report::summary_json(&summary))

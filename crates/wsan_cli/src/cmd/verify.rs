@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use crate::input::{input, open_trace, shown, trace_error, within_budget, CliError};
+use crate::input::{
+    input, open_trace, shown, text_within_budget, trace_error, within_budget, CliError,
+};
 use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
@@ -17,15 +19,13 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         let mut file = open_trace(path)?;
         // The stored scenario is input like any other: validated and held to the budget
         // before it is re-run.
+        let what = format!("the scenario stored in trace '{}'", shown(path));
+        text_within_budget(&ctx.budget, &file.meta().scenario, &what)?;
         let scn = file
             .meta()
             .scenario()
             .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(path))))?;
-        within_budget(
-            &ctx.budget,
-            &scn,
-            &format!("the scenario stored in trace '{}'", shown(path)),
-        )?;
+        within_budget(&ctx.budget, &scn, &what)?;
         match wsan_trace::verify_file(&mut file).map_err(|e| trace_error(path, e))? {
             None => {
                 let _ = writeln!(

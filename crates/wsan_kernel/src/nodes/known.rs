@@ -26,8 +26,38 @@ pub(crate) struct Known {
     view: Grid,
     /// `sensed`: how far it sees.
     radius: Option<u32>,
-    /// `full`: how much of the world's news it has read.
+    /// `full`: how much of the world's news it has read; `sensed`: how much it had when it
+    /// last looked round.
     read: usize,
+    /// `sensed`: the square it saw when it last looked round (rows and columns, inclusive).
+    seen: Option<Square>,
+}
+
+/// A square of cells clipped to the grid: first and last row, first and last column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Square {
+    rows: (u32, u32),
+    cols: (u32, u32),
+}
+
+impl Square {
+    /// The cells within `r` of `at` (Chebyshev) inside a `rows × cols` grid.
+    fn around(at: Cell, r: u32, rows: u32, cols: u32) -> Square {
+        Square {
+            rows: (
+                at.row.saturating_sub(r).max(1),
+                at.row.saturating_add(r).min(rows),
+            ),
+            cols: (
+                at.col.saturating_sub(r).max(1),
+                at.col.saturating_add(r).min(cols),
+            ),
+        }
+    }
+
+    fn contains(&self, c: Cell) -> bool {
+        (self.rows.0..=self.rows.1).contains(&c.row) && (self.cols.0..=self.cols.1).contains(&c.col)
+    }
 }
 
 impl Known {
@@ -52,6 +82,7 @@ impl Known {
             obstacles,
             radius,
             read: 0,
+            seen: None,
         }
     }
 
@@ -145,32 +176,61 @@ impl Known {
 
     /// `sensed`: looks at every cell within its radius of `at`; the cells whose belief
     /// changed (obstacle or fire), in row-major order, and whether each changed its view.
+    ///
+    /// Only what it could not know is looked at: the cells newly in sight (all of them the
+    /// first time), and the cells still in sight that the world's news says changed since it
+    /// last looked (a grid change, or a fire's start or end when it avoids fire). Every other
+    /// cell in sight it saw then, and it has not changed since: its belief is the truth.
     pub fn sense(&mut self, world: &World, at: Cell) -> Vec<(Learned, bool)> {
         let (Some(r), Some(grid)) = (self.radius, world.track()) else {
             return Vec::new();
         };
-        let r = i64::from(r);
-        let mut out = Vec::new();
-        for dr in -r..=r {
-            for dc in -r..=r {
-                let (row, col) = (i64::from(at.row) + dr, i64::from(at.col) + dc);
-                if row < 1
-                    || col < 1
-                    || row > i64::from(grid.rows())
-                    || col > i64::from(grid.cols())
-                {
-                    continue;
+        let (rows, cols) = (grid.rows(), grid.cols());
+        let now = Square::around(at, r, rows, cols);
+        let news = &world.news()[self.read.min(world.news().len())..];
+        self.read = world.news().len();
+        let mut look: Vec<Cell> = Vec::new();
+        match self.seen.replace(now) {
+            Some(old) if old == now => {}
+            Some(old) => {
+                for row in now.rows.0..=now.rows.1 {
+                    let inside = (old.rows.0..=old.rows.1).contains(&row);
+                    for col in now.cols.0..=now.cols.1 {
+                        if inside && (old.cols.0..=old.cols.1).contains(&col) {
+                            continue;
+                        }
+                        look.push(Cell::new(row, col));
+                    }
                 }
-                let c = Cell::new(row as u32, col as u32);
-                let blocked = grid.is_blocked(c);
-                let burning = self.burning.is_some() && world.cells()[grid.index(c)].is_burning();
-                let old = self.learned(c);
-                if old.blocked == blocked && old.burning == burning {
-                    continue;
-                }
-                let changed = self.believe(c, Some(blocked), Some(burning));
-                out.push((self.learned(c), changed));
             }
+            None => {
+                for row in now.rows.0..=now.rows.1 {
+                    look.extend((now.cols.0..=now.cols.1).map(|col| Cell::new(row, col)));
+                }
+            }
+        }
+        // A changed cell newly in sight is looked at already; the dedup keeps it once.
+        for n in news {
+            let i = match *n {
+                News::Track { cell, .. } | News::Fire { cell, .. } => cell,
+            };
+            let c = Cell::new(i / cols + 1, i % cols + 1);
+            if now.contains(c) {
+                look.push(c);
+            }
+        }
+        look.sort_unstable_by_key(|c| (c.row, c.col));
+        look.dedup();
+        let mut out = Vec::new();
+        for c in look {
+            let blocked = grid.is_blocked(c);
+            let burning = self.burning.is_some() && world.cells()[grid.index(c)].is_burning();
+            let old = self.learned(c);
+            if old.blocked == blocked && old.burning == burning {
+                continue;
+            }
+            let changed = self.believe(c, Some(blocked), Some(burning));
+            out.push((self.learned(c), changed));
         }
         out
     }
@@ -233,6 +293,78 @@ mod tests {
         assert!(k
             .plan_grid(Cell::new(1, 1), Cell::new(4, 4))
             .is_free(Cell::new(4, 4)));
+    }
+
+    /// What looking round once learns: every cell in sight checked, as sensing did before it
+    /// looked only at what it could not know.
+    fn rescan(k: &mut Known, world: &World, at: Cell) -> Vec<(Learned, bool)> {
+        let (r, grid) = (k.radius.expect("senses"), world.track().expect("track"));
+        let sq = Square::around(at, r, grid.rows(), grid.cols());
+        let mut out = Vec::new();
+        for row in sq.rows.0..=sq.rows.1 {
+            for col in sq.cols.0..=sq.cols.1 {
+                let c = Cell::new(row, col);
+                let blocked = grid.is_blocked(c);
+                let burning = k.burning.is_some() && world.cells()[grid.index(c)].is_burning();
+                let old = k.learned(c);
+                if old.blocked != blocked || old.burning != burning {
+                    let changed = k.believe(c, Some(blocked), Some(burning));
+                    out.push((k.learned(c), changed));
+                }
+            }
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Looking only at the cells newly in sight and those the news names learns what
+        /// looking at every cell in sight learns, step after step of a walk in a world whose
+        /// trees fall and fires start and end.
+        #[test]
+        fn sensing_what_is_new_learns_what_a_full_look_learns(
+            radius in 0u32..4,
+            known_none in proptest::bool::ANY,
+            steps in proptest::collection::vec((0u8..8, 0u8..4, 0u32..64), 1..60),
+        ) {
+            let changes: Vec<String> = (0..40)
+                .map(|i| format!("{{ cell = [{}, {}], at_s = {}, becomes = \"{}\" }}", 1 + (i * 7) % 8, 1 + (i * 3) % 8, i + 1, if i % 3 == 0 { "free" } else { "blocked" }))
+                .collect();
+            let text = format!(
+                "[grid]\nrows = 8\ncols = 8\nobstacles = [[2, 2], [5, 6]]\nchanges = [{}]\n[fire]\nmodel = \"automaton\"\nspread_probability = 0.0\n[[actors]]\nstart = [1, 8]\navoid_burning = true\nknowledge = \"sensed\"\nknown_map = \"{}\"\nsense_radius_cells = {radius}\n",
+                changes.join(", "),
+                if known_none { "none" } else { "initial" }
+            );
+            let s = Scenario::from_toml_str(&text, "k.toml").expect("valid");
+            let mut w = World::new(&s);
+            let mut fast = Known::new(&s.actors[0], &s.grid);
+            let mut slow = fast.clone();
+            let mut at = Cell::new(4, 4);
+            let mut change = 0u32;
+            for (t, (dir, what, x)) in steps.into_iter().enumerate() {
+                let t = t as SimTime + 1;
+                match what {
+                    0 if change < 40 => {
+                        w.apply(t, WorldEvent::Change(change), &mut Quiet);
+                        change += 1;
+                    }
+                    1 => w.apply(t, WorldEvent::Ignite(x), &mut Quiet),
+                    2 => w.apply(t, WorldEvent::BurnOut(x), &mut Quiet),
+                    _ => {
+                        let _ = w.put_out(x);
+                    }
+                }
+                let (dr, dc) = [(-1i64, -1i64), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)][dir as usize];
+                at = Cell::new(
+                    (i64::from(at.row) + dr).clamp(1, 8) as u32,
+                    (i64::from(at.col) + dc).clamp(1, 8) as u32,
+                );
+                let a = fast.sense(&w, at);
+                let b = rescan(&mut slow, &w, at);
+                proptest::prop_assert_eq!(a, b);
+                proptest::prop_assert_eq!(fast.view(), slow.view());
+            }
+        }
     }
 
     #[test]

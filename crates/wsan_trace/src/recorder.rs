@@ -190,7 +190,10 @@ pub struct Recorder<S: Sink> {
     starts: Vec<Cell>,
     planners: Vec<String>,
     cell_size_m: f64,
+    /// The grid changed at this time and its frame is not written yet.
     dirty_since: Option<SimTime>,
+    /// The same for the scene (actors and their plans).
+    scene_since: Option<SimTime>,
     last_t: SimTime,
     stopped: bool,
     fault: Option<TraceError>,
@@ -216,6 +219,7 @@ impl<S: Sink> Recorder<S> {
                 .collect(),
             cell_size_m: scn.cell_size_m,
             dirty_since: None,
+            scene_since: None,
             last_t: 0,
             stopped: false,
             fault: None,
@@ -241,6 +245,46 @@ impl<S: Sink> Recorder<S> {
         self.dirty_since = None;
     }
 
+    fn scene_frame(&mut self, t: SimTime) {
+        if let Some(v) = &self.view {
+            let msg = scene_message(v, t);
+            self.write(Topic::ViewScene, t, &msg);
+        }
+        self.scene_since = None;
+    }
+
+    /// The frame boundary at or after `since`.
+    fn boundary(&self, since: SimTime) -> SimTime {
+        since.div_ceil(self.frame_ns).saturating_mul(self.frame_ns)
+    }
+
+    /// Writes the grid and scene frames whose boundary comes before `t`, in time order (the
+    /// grid first at one instant): each shows the state after every event up to it.
+    fn frames_before(&mut self, t: SimTime) {
+        let grid = self
+            .dirty_since
+            .map(|s| self.boundary(s))
+            .filter(|b| *b < t);
+        let scene = self
+            .scene_since
+            .map(|s| self.boundary(s))
+            .filter(|b| *b < t);
+        match (grid, scene) {
+            (Some(g), Some(s)) if s < g => {
+                self.scene_frame(s);
+                self.frame(g);
+            }
+            (g, s) => {
+                if let Some(g) = g {
+                    self.frame(g);
+                }
+                if let Some(s) = s {
+                    self.scene_frame(s);
+                }
+            }
+        }
+    }
+
     fn message(&mut self, t: SimTime, msg: &Msg) {
         let mut buf = std::mem::take(&mut self.buf);
         msg.write(&mut buf);
@@ -259,6 +303,9 @@ impl<S: Sink> Recorder<S> {
         let t = self.last_t.max(summary.end_ns);
         if self.dirty_since.is_some() {
             self.frame(t);
+        }
+        if self.scene_since.is_some() {
+            self.scene_frame(t);
         }
         self.message(t, &Msg::Summary(Box::new(summary.clone())));
         Ok((self.sink, self.messages))
@@ -325,13 +372,10 @@ impl<S: Sink> Observer for Recorder<S> {
     }
 
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
-        // A frame shows the forest after every event up to its boundary: emit it once the
-        // first later event arrives.
-        if let Some(since) = self.dirty_since {
-            let boundary = since.div_ceil(self.frame_ns).saturating_mul(self.frame_ns);
-            if boundary < t {
-                self.frame(boundary);
-            }
+        // A frame shows the forest (or the scene) after every event up to its boundary:
+        // emit it once the first later event arrives.
+        if self.dirty_since.is_some() || self.scene_since.is_some() {
+            self.frames_before(t);
         }
         self.last_t = t;
         let msg = Msg::of(ev);
@@ -358,11 +402,11 @@ impl<S: Sink> Observer for Recorder<S> {
                 self.write(Topic::ViewEnergy, t, &msg);
             }
         }
-        if scene {
-            if let Some(v) = &self.view {
-                let msg = scene_message(v, t);
-                self.write(Topic::ViewScene, t, &msg);
-            }
+        // The scene, like the grid, is drawn at most once per frame interval: with every
+        // actor's whole plan in it, a scene per step would grow with the steps times the
+        // plans' lengths.
+        if scene && self.scene_since.is_none() {
+            self.scene_since = Some(t);
         }
         if grid && self.dirty_since.is_none() {
             self.dirty_since = Some(t);

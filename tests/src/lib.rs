@@ -270,13 +270,13 @@ impl Observer for Events {
                 cut_short,
                 stopped_by,
                 energy,
-                busy_ns,
+                fleet,
             } => Owned::Plain(Event::Finished {
                 isolated_corners: isolated_corners.clone(),
                 cut_short: *cut_short,
                 stopped_by: *stopped_by,
                 energy: energy.clone(),
-                busy_ns: busy_ns.clone(),
+                fleet: fleet.clone(),
             }),
         };
         self.0.push((t, o));

@@ -111,6 +111,9 @@ pub struct Metrics {
     /// Steps the paper planner found blocked, all actors.
     #[serde(default)]
     pub blocked_steps: u64,
+    /// Fires an actor heard of that no actor was ever given (`fleet.unserved`).
+    #[serde(default)]
+    pub unserved: u64,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -150,7 +153,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 47] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 48] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -413,10 +416,16 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 47] = [
         Some("steps"),
         "steps the paper planner found blocked, all actors",
     ),
+    (
+        "unserved",
+        Kind::Int,
+        Some("fires"),
+        "fires an actor heard of that no actor was ever given (fleet.unserved)",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 47] {
+pub fn values(m: &Metrics) -> [Option<f64>; 48] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -466,6 +475,7 @@ pub fn values(m: &Metrics) -> [Option<f64>; 47] {
         u(m.replans),
         u(m.expanded),
         u(m.blocked_steps),
+        u(m.unserved),
     ]
 }
 
@@ -588,6 +598,7 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         replans: s.actors.iter().map(|a| a.replans).sum(),
         expanded: s.actors.iter().map(|a| a.expanded).sum(),
         blocked_steps: s.actors.iter().map(|a| a.blocked_steps).sum(),
+        unserved: s.fleet.unserved.len() as u64,
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -381,6 +381,26 @@ impl Sweep {
             }
             apply(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, Some(v), m))?;
         }
+        // An axis that sets an actor `fleet.size` drops would change nothing.
+        if let Some(n) = values
+            .iter()
+            .find(|(k, _)| k == FLEET_SIZE)
+            .and_then(|(_, v)| v.as_integer())
+        {
+            for (key, v) in values {
+                let actor = match undotted(key).as_slice() {
+                    [Seg::Key(a), Seg::Index(i), ..] if a == "actors" => Some(*i),
+                    _ => None,
+                };
+                if let Some(i) = actor.filter(|&i| i as i64 >= n) {
+                    return Err(self.axis_err(
+                        key,
+                        Some(v),
+                        format!("it sets actor {i}, which fleet.size = {n} leaves out (fleet.size keeps the first {n}), so it would change nothing; give fleet sizes that keep actor {i} their own sweep"),
+                    ));
+                }
+            }
+        }
         let text = toml::to_string(&doc).map_err(|e| self.axis_err("", None, e.to_string()))?;
         Scenario::from_toml_str_with(&text, &self.scenario_path, load)
             .map_err(|e| self.point_error(values, e, load))

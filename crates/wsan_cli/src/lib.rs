@@ -27,7 +27,7 @@ pub use input::CliError;
 /// mobile actors, and actors that plan a path, put the fire out and go home, all in virtual
 /// time: the same scenario and seed give the same result, event for event, on every machine.
 #[derive(Parser, Debug)]
-#[command(name = "wsan", version, propagate_version = true)]
+#[command(name = "wsan", version, propagate_version = true, styles = clap::builder::Styles::plain())]
 pub(crate) struct Cli {
     /// More log output on stderr (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -110,8 +110,10 @@ where
         Ok(c) => c,
         Err(e) if e.use_stderr() => {
             // One line, like every other bad input: clap's first paragraph (up to its first
-            // blank line) joined, without its prefix.
-            let text = e.to_string();
+            // blank line) joined, without its prefix. Rendered without styles and read raw
+            // (its Display drops escape sequences, the user's among them, so it would echo
+            // another value than the one given); control characters are escaped below.
+            let text = e.render().ansi().to_string();
             let para: Vec<&str> = text
                 .lines()
                 .take_while(|l| !l.trim().is_empty())
@@ -119,10 +121,19 @@ where
                 .collect();
             let joined = para.join(" ");
             let first = joined.trim_start_matches("error: ");
+            // clap's did-you-mean ("tip: a similar argument exists: '--seed'") comes in a
+            // later paragraph: kept, in our words.
+            let tips: String = text
+                .lines()
+                .filter_map(|l| l.trim().strip_prefix("tip: "))
+                .filter_map(|t| t.rsplit_once(": ").map(|(_, x)| x.trim().to_string()))
+                .map(|x| format!("; did you mean {x}?"))
+                .collect();
             let _ = writeln!(
                 err,
-                "wsan: error: {} (see 'wsan --help')",
-                wsan_model::text::oneline(first)
+                "wsan: error: {}{} (see 'wsan --help')",
+                wsan_model::text::oneline(first),
+                wsan_model::text::oneline(&tips)
             );
             return 2;
         }

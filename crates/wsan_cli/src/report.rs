@@ -288,6 +288,27 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             }
         );
     }
+    if !s.fleet.unserved.is_empty() {
+        let shown: Vec<String> = s
+            .fleet
+            .unserved
+            .iter()
+            .take(LISTED)
+            .map(|u| format!("{} ({})", u.cell, u.reason))
+            .collect();
+        let more = s.fleet.unserved.len().saturating_sub(LISTED);
+        let _ = writeln!(
+            o,
+            "unserved:  {} heard but never given to an actor: {}{}",
+            count(s.fleet.unserved.len() as u64, "fire", "fires"),
+            shown.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
     for act in &s.actors {
         let plans = match (&act.failure, act.plans) {
             (Some(f), _) => format!(
@@ -434,6 +455,9 @@ fn oneline_lines(text: &str) -> String {
 }
 
 /// A picture error in the words of the command line: settings as its flags.
+/// How many cells a line of the readable summary names before it says how many more.
+const LISTED: usize = 5;
+
 pub fn view_error(e: &wsan_view::ViewError) -> String {
     use wsan_view::{Format, Setting, ViewError as E};
     let flag = |s: Setting| match s {
@@ -463,6 +487,11 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             "--every {} s needs {frames} frames for this {:.3} s run (expected at most --max-frames {max_frames}); raise --every or --max-frames",
             secs(*every_ns),
             secs(*end_ns)
+        ),
+        E::TooManyActors { frames, actors, max } => format!(
+            "{frames} frames of {actors} actors would draw {} actors (expected at most {max}, about a minute); draw fewer frames with --max-frames {} or a longer --every, or one instant as a PNG with --at",
+            frames * actors,
+            max / (*actors).max(1)
         ),
         E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
         E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),

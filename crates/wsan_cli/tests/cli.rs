@@ -446,7 +446,7 @@ fn trace_replay_and_verify_end_to_end() {
             p.display(),
             stderr(&run)
         );
-        assert!(!dir.path().join("t.mcap.partial").exists());
+        assert!(common::partials(dir.path()).is_empty());
         let replay = wsan(&["replay", out.to_str().expect("utf-8"), "--json"]);
         assert_eq!(replay.status.code(), Some(0), "{}", stderr(&replay));
         assert_eq!(
@@ -604,8 +604,15 @@ fn a_killed_run_leaves_no_complete_looking_trace() {
         "a killed run must not leave {}",
         out.display()
     );
-    let partial = dir.path().join("big.mcap.partial");
-    if partial.exists() {
+    // What the killed run left: its own temporary file, `big.mcap.XXXXXX.partial`.
+    for partial in common::partials(dir.path()) {
+        assert!(
+            partial
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("big.mcap.")),
+            "{}",
+            partial.display()
+        );
         let o = wsan(&["replay", partial.to_str().expect("utf-8")]);
         assert_eq!(
             o.status.code(),

@@ -706,7 +706,7 @@ fn a_file_size_limit_is_an_ordinary_write_error() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("t.mcap"), "names the file: {err}");
-    assert!(!t.exists() && !dir.path().join("t.mcap.partial").exists());
+    assert!(!t.exists() && common::partials(dir.path()).is_empty());
 }
 
 #[test]
@@ -931,4 +931,397 @@ fn foreign_traces_are_still_checked() {
             refused(&["verify", s(&p)], &[s(&p)]);
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// Round three: work nobody bounded, answers that went missing, words.
+
+/// Under `ulimit -v 4G` a scenario estimated at 6 GiB ran 56 s and died of SIGABRT: the
+/// default budget ignored the process's own limits.
+#[cfg(unix)]
+#[test]
+fn the_default_budget_is_the_least_of_the_machine_and_the_processs_limits() {
+    let dir = tempfile::tempdir().expect("tmp");
+    // Every sensor hears every other: about 1.5 GiB of mail in one instant.
+    let p = write(
+        dir.path(),
+        "wide.toml",
+        "[grid]\nrows = 70\ncols = 70\n[radio]\nrange_m = 1000.0\n[fire]\nignitions = [{ cell = [5, 5] }]\n",
+    );
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 1048576; exec '{}' run '{}' --json",
+            env!("CARGO_BIN_EXE_wsan"),
+            s(&p)
+        ))
+        .output()
+        .expect("sh");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("more than the budget of 1.0 GiB"), "{err}");
+    // The same run fits a budget that says so.
+    let o = wsan(&["run", s(&p), "--json", "--max-memory", "64G"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// A 63 MiB scenario of one array of 33 M zeros aborted on a 2.95 GB allocation under
+/// `--max-memory 100M`; 10⁶ grid changes peaked at 2 GB before `--max-memory 1M` refused them.
+#[test]
+fn reading_a_file_is_held_to_the_budget_before_it_is_parsed() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let zeros = format!("[grid]\nx = [{}]\n", vec!["0"; 1_000_000].join(","));
+    let p = write(dir.path(), "zeros.toml", &zeros);
+    refused(
+        &["run", s(&p), "--max-memory", "100M"],
+        &[
+            "zeros.toml",
+            "reading it would need about",
+            "1.0e6 values",
+            "--max-memory",
+        ],
+    );
+    let changes: String = (0..100_000)
+        .map(|i| format!("[[grid.changes]]\ncell = [2, 2]\nat_s = {i}\nbecomes = \"blocked\"\n"))
+        .collect();
+    let p = write(
+        dir.path(),
+        "changes.toml",
+        &format!("[grid]\nrows = 10\ncols = 10\n{changes}"),
+    );
+    refused(
+        &["run", s(&p), "--max-memory", "1M"],
+        &["changes.toml", "reading it"],
+    );
+    // A sweep, and the scenario it names, are held to it too.
+    let sweep = write(
+        dir.path(),
+        "sweep.toml",
+        "scenario = \"zeros.toml\"\nseeds = 1\n",
+    );
+    refused(
+        &[
+            "batch",
+            s(&sweep),
+            "--out",
+            s(&dir.path().join("o")),
+            "--max-memory",
+            "100M",
+        ],
+        &["zeros.toml", "reading it would need"],
+    );
+}
+
+/// `hungarian` with 1 000 actors and 5 000 fires ran for more than ten minutes, not refused.
+#[test]
+fn a_dispatch_that_would_take_hours_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let n = 110u32;
+    let cells: Vec<(u32, u32)> = (0..n * n).map(|i| (1 + i / n, 1 + i % n)).collect();
+    let fires: Vec<String> = cells[..5000]
+        .iter()
+        .map(|(r, c)| format!("{{ cell = [{r}, {c}] }}"))
+        .collect();
+    let mut t = format!(
+        "[grid]\nrows = {n}\ncols = {n}\n[fire]\nignitions = [{}]\n[dispatch]\npolicy = \"hungarian\"\n",
+        fires.join(", ")
+    );
+    for (r, c) in &cells[5000..6000] {
+        t += &format!("[[actors]]\nstart = [{r}, {c}]\n");
+    }
+    let p = write(dir.path(), "big.toml", &t);
+    refused(
+        &["run", s(&p)],
+        &[
+            "the dispatcher would take about",
+            "1000 actors",
+            "--max-dispatch-steps",
+        ],
+    );
+    refused(
+        &["run", s(&p), "--max-dispatch-steps", "lots"],
+        &["--max-dispatch-steps 'lots'"],
+    );
+}
+
+/// Under `nearest-start` with every actor broken down at 0 s the fire was given to actor 0;
+/// a fire every actor heard but none could reach was reported nowhere.
+#[test]
+fn fires_no_actor_was_given_are_reported_with_why() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let broken = write(
+        dir.path(),
+        "broken.toml",
+        "[grid]\nrows = 10\ncols = 10\n[fire]\nignitions = [{ cell = [2, 2], at_s = 5 }]\n[[actors]]\nstart = [9, 9]\nbreaks_down_at_s = 0\n[[actors]]\nstart = [1, 9]\nbreaks_down_at_s = 0\n",
+    );
+    let v = summary(&["run", s(&broken), "--json"]);
+    assert_eq!(v["fleet"]["dispatch"]["assignments"], 0, "{v}");
+    assert!(v["actors"]
+        .as_array()
+        .expect("actors")
+        .iter()
+        .all(|a| a["tasks"] == 0));
+    assert_eq!(
+        v["fleet"]["unserved"],
+        serde_json::json!([{"cell": [2, 2], "reason": "no-working-actor"}])
+    );
+    for policy in ["nearest", "hungarian", "auction"] {
+        let p = write(
+            dir.path(),
+            &format!("{policy}.toml"),
+            &format!("[grid]\nrows = 10\ncols = 10\nobstacles = [[1, 3], [2, 3], [3, 3], [3, 2], [3, 1]]\n[fire]\nignitions = [{{ cell = [1, 1] }}]\n[dispatch]\npolicy = \"{policy}\"\n[[actors]]\nstart = [9, 9]\nplanner = \"astar\"\n[[actors]]\nstart = [9, 1]\nplanner = \"astar\"\n"),
+        );
+        let v = summary(&["run", s(&p), "--json"]);
+        assert_eq!(
+            v["fleet"]["unserved"],
+            serde_json::json!([{"cell": [1, 1], "reason": "unreachable"}]),
+            "{policy}: {v}"
+        );
+        let text = stdout(&wsan(&["run", s(&p)]));
+        assert!(
+            text.contains(
+                "unserved:  1 fire heard but never given to an actor: [1, 1] (unreachable)"
+            ),
+            "{policy}: {text}"
+        );
+        // The trace says so, and replay gives the same summary.
+        let t = dir.path().join(format!("{policy}.mcap"));
+        let o = wsan(&["run", s(&p), "--trace", s(&t)]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_eq!(summary(&["replay", s(&t), "--json"]), v);
+        assert!(stdout(&wsan(&["replay", s(&t), "--topic", "finished"]))
+            .contains("never given to an actor: [1, 1] (unreachable)"));
+    }
+    // runs.csv counts them.
+    let sweep = write(
+        dir.path(),
+        "sweep.toml",
+        "scenario = \"nearest.toml\"\nseeds = 1\n[axes]\n\"dispatch.policy\" = [\"nearest\", \"hungarian\"]\n",
+    );
+    let out = dir.path().join("out");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).expect("runs.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "unserved")
+        .expect("an unserved column");
+    for row in csv.lines().skip(1) {
+        assert_eq!(row.split(',').nth(col), Some("1"), "{row}");
+    }
+}
+
+/// `radio.enabled = false` with `stop_when = "partitioned"` never stopped: no sensor reaching
+/// a corner is a partition at 0, as a range too short to reach one already was.
+#[test]
+fn a_network_without_a_radio_is_partitioned_from_the_start() {
+    let dir = tempfile::tempdir().expect("tmp");
+    for radio in ["enabled = false", "range_m = 1.0"] {
+        let p = write(
+            dir.path(),
+            "p.toml",
+            &format!("actors = []\n[grid]\nrows = 5\ncols = 5\n[radio]\n{radio}\n[energy]\nmodel = \"first-order\"\nidle_mw = 1.0\n[run]\nstop_when = \"partitioned\"\n"),
+        );
+        let v = summary(&["run", s(&p), "--json"]);
+        assert_eq!(v["energy"]["partitioned_ns"], 0, "{radio}: {v}");
+        assert_eq!(v["end_ns"], 0, "{radio}");
+        assert_eq!(v["stopped_by"], "partitioned", "{radio}");
+    }
+}
+
+/// A `fleet.size` axis that dropped an actor turned an `actors.2.*` axis into a no-op.
+#[test]
+fn an_axis_on_an_actor_the_fleet_size_leaves_out_is_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let fleet = root()
+        .join("configs/fleet.toml")
+        .canonicalize()
+        .expect("config");
+    let p = write(
+        dir.path(),
+        "s.toml",
+        &format!("scenario = \"{}\"\nseeds = 1\n[axes]\n\"fleet.size\" = [2, 3]\n\"actors.2.planner\" = [\"paper\", \"astar\"]\n", fleet.display()),
+    );
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("o"))],
+        &[
+            "'actors.2.planner'",
+            "fleet.size = 2 leaves out",
+            "s.toml:5:",
+        ],
+    );
+    let p = write(
+        dir.path(),
+        "big.toml",
+        &format!(
+            "scenario = \"{}\"\n[axes]\n\"fleet.size\" = [18446744073709551615]\n",
+            fleet.display()
+        ),
+    );
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("o"))],
+        &["'axes.fleet.size' is too large", "big.toml:3:"],
+    );
+}
+
+/// `render` drew a trace whose `/view/grid` messages `replay` refused.
+#[test]
+fn every_reader_checks_every_message_alike() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    let trace = wsan_trace::read_file(&t).expect("reads");
+    let mut messages = trace.messages.clone();
+    let i = messages
+        .iter()
+        .position(|m| m.topic == wsan_trace::Topic::ViewGrid)
+        .expect("a frame");
+    messages[i].data = br#"{"column_count": "x"}"#.to_vec();
+    let bad = dir.path().join("bad.mcap");
+    write_trace(&bad, &trace.meta, &messages);
+    let png = dir.path().join("x.png");
+    for args in [
+        vec!["replay", s(&bad)],
+        vec!["render", s(&bad), "--out", s(&png)],
+    ] {
+        refused(&args, &["bad message on /view/grid", "bad.mcap"]);
+    }
+    assert!(!png.exists());
+}
+
+/// Words: a key with a control character named twice; flag values echoed without their
+/// escape sequences; control characters raw in an SVG title; `--every 1e-12` called
+/// `--every 0`; a missing output folder named as `x.mcap.partial`.
+#[test]
+fn words_say_what_was_given() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = write(dir.path(), "k.toml", "[grid]\n\"x\\ty\" = 1\n");
+    let err = refused(&["run", s(&p)], &["unknown key 'grid.x\\ty' at"]);
+    assert_eq!(err.matches("x\\ty").count(), 1, "{err}");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    refused(
+        &[
+            "render",
+            s(&t),
+            "--out",
+            s(&dir.path().join("a.gif")),
+            "--layer",
+            "fi\u{1b}re",
+        ],
+        &["invalid value 'fi\\ere' for '--layer"],
+    );
+    refused(
+        &["run", s(&p), "--sed", "3"],
+        &["'--sed'", "did you mean '--seed'?"],
+    );
+    refused(
+        &[
+            "render",
+            s(&t),
+            "--out",
+            s(&dir.path().join("a.gif")),
+            "--every",
+            "1e-12",
+        ],
+        &["--every 1e-12 s is shorter than the clock's nanosecond"],
+    );
+    refused(
+        &[
+            "run",
+            s(&p)
+                .replace("k.toml", "../configs-none/paper.toml")
+                .as_str(),
+        ],
+        &["cannot read scenario"],
+    );
+    let paper = root().join("configs/paper-20x20.toml");
+    refused(
+        &[
+            "run",
+            s(&paper),
+            "--trace",
+            s(&dir.path().join("nope/x.mcap")),
+        ],
+        &["the folder", "nope' does not exist"],
+    );
+    // A title with ESC, BEL and XML's own characters is well-formed SVG.
+    let sweep = paper_sweep(dir.path(), 2);
+    let out = dir.path().join("b");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = dir.path().join("t.svg");
+    let o = wsan(&[
+        "plot",
+        s(&out.join("runs.csv")),
+        "--x",
+        "actors.0.planner",
+        "--y",
+        "stretch",
+        "--out",
+        s(&svg),
+        "--title",
+        "a\u{1b}b\u{7}c<&>",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    assert!(
+        !text.chars().any(|c| c.is_control() && c != '\n'),
+        "raw control characters"
+    );
+    assert!(
+        text.contains("a\\eb\\u{7}c&lt;&amp;&gt;"),
+        "escaped visibly"
+    );
+    roxmltree_like_check(&text);
+}
+
+/// Every tag opened is closed, in order: enough to tell a well-formed document from one a
+/// raw control character or an unescaped `<` broke.
+fn roxmltree_like_check(svg: &str) {
+    let mut stack: Vec<String> = Vec::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i + 1..];
+        let end = rest.find('>').expect("a closed tag");
+        let tag = &rest[..end];
+        rest = &rest[end + 1..];
+        if tag.starts_with('?') || tag.starts_with('!') || tag.ends_with('/') {
+            continue;
+        }
+        let name = tag.split_whitespace().next().unwrap_or("").to_string();
+        if let Some(closing) = name.strip_prefix('/') {
+            assert_eq!(stack.pop().as_deref(), Some(closing), "tags nest");
+        } else {
+            stack.push(name);
+        }
+    }
+    assert!(stack.is_empty(), "every tag closed: {stack:?}");
+}
+
+/// A GIF of a big fleet ran for minutes (every actor drawn in every frame): refused with a
+/// hint, as too many frames are.
+#[test]
+fn a_gif_of_too_many_actor_drawings_is_refused_with_a_hint() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mut t = String::from("[grid]\nrows = 60\ncols = 60\n[fire]\nignitions = [{ cell = [60, 60] }]\n[trace]\ndetail = \"off\"\nframe_interval_s = 1000\n");
+    for i in 0..2000u32 {
+        t += &format!("[[actors]]\nstart = [{}, {}]\n", 1 + i / 50, 1 + i % 50);
+    }
+    let p = write(dir.path(), "many.toml", &t);
+    let trace = dir.path().join("many.mcap");
+    let o = wsan(&["run", s(&p), "--trace", s(&trace)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    refused(
+        &[
+            "render",
+            s(&trace),
+            "--out",
+            s(&dir.path().join("m.gif")),
+            "--every",
+            "0.05",
+            "--max-frames",
+            "100000",
+        ],
+        &["2000 actors would draw", "--max-frames 1000", "--at"],
+    );
 }

@@ -39,6 +39,53 @@ impl Goal {
     }
 }
 
+/// Why a fire the fleet heard of was never given to an actor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Unserved {
+    /// Every actor had broken down.
+    NoWorkingActor,
+    /// No working actor can reach it from where it stands, on the map it knows.
+    Unreachable,
+    /// It burned out by itself before any actor was given it.
+    BurnedOut,
+    /// It still burned, within reach, when the run ended (other work came first).
+    Pending,
+}
+
+impl Unserved {
+    /// `no-working-actor`, `unreachable`, `burned-out` or `pending`, as traces and summaries
+    /// write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unserved::NoWorkingActor => "no-working-actor",
+            Unserved::Unreachable => "unreachable",
+            Unserved::BurnedOut => "burned-out",
+            Unserved::Pending => "pending",
+        }
+    }
+
+    /// The reason a name gives, as [`Unserved::name`] writes it.
+    pub fn from_name(s: &str) -> Option<Unserved> {
+        [
+            Unserved::NoWorkingActor,
+            Unserved::Unreachable,
+            Unserved::BurnedOut,
+            Unserved::Pending,
+        ]
+        .into_iter()
+        .find(|u| u.name() == s)
+    }
+}
+
+/// How the fleet ended a run.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FleetEnd {
+    /// Each actor's time busy (seeing to a fire, putting it out, refilling).
+    pub busy_ns: Vec<SimTime>,
+    /// The fires the fleet heard of that no actor was ever given, in cell order, and why.
+    pub unserved: Vec<(Cell, Unserved)>,
+}
+
 /// Why an actor made a plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Reason {
@@ -283,8 +330,8 @@ pub enum Event<'a> {
         stopped_by: Option<StopWhen>,
         /// The energy account, when an energy model or status reports are on.
         energy: Option<Box<EnergySummary>>,
-        /// Each actor's time busy (seeing to a fire, putting it out, refilling).
-        busy_ns: Box<Vec<SimTime>>,
+        /// How the fleet ended (boxed, one word: the event stays as small as the hot ones).
+        fleet: Box<FleetEnd>,
     },
 }
 

@@ -66,9 +66,9 @@ mod state;
 pub mod summary;
 
 pub use event::{
-    Cause, Corner, Deliveries, Event, Goal, Layout, Node, NodeId, NullObserver, Observer, Reason,
-    SensedCell, Tee,
+    Cause, Corner, Deliveries, Event, FleetEnd, Goal, Layout, Node, NodeId, NullObserver, Observer,
+    Reason, SensedCell, Tee, Unserved,
 };
 pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
-pub use summary::{EnergySummary, Summary, SummaryObserver};
+pub use summary::{EnergySummary, Summary, SummaryObserver, UnservedFire};
 pub use wsan_model::SimTime;

@@ -192,6 +192,7 @@ impl Search {
         }
         loop {
             let mut active = false;
+            #[allow(clippy::needless_range_loop)] // w names a wave in groups and marks too
             for w in 0..n {
                 let g = groups.find(w);
                 if anchored[g] {
@@ -231,8 +232,8 @@ impl Search {
             }
             // A group whose every wave is spent and that reached no corner is cut off.
             let mut spent = vec![true; n];
-            for w in 0..n {
-                if !frontier[w].is_empty() {
+            for (w, f) in frontier.iter().enumerate() {
+                if !f.is_empty() {
                     spent[groups.find(w)] = false;
                 }
             }

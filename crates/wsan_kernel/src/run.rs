@@ -4,13 +4,13 @@
 //! extinguishing — reporting every event to the observer.
 
 use wsan_model::time::after;
-use wsan_model::{to_j, Attojoules, Scenario, SimTime, StopWhen};
+use wsan_model::{to_j, Attojoules, Cell, Scenario, SimTime, StopWhen};
 use wsan_world::rng::{Purpose, Streams};
 use wsan_world::{Effects, Happened, Spend, World, WorldEvent};
 
 use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 use crate::dispatch::Dispatch;
-use crate::event::{Corner, Deliveries, Event, Layout, Observer};
+use crate::event::{Corner, Deliveries, Event, Layout, Observer, Unserved};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
 use crate::life::Life;
@@ -121,10 +121,29 @@ fn emptied<T>(v: &mut Vec<T>) -> Vec<T> {
     v
 }
 
-/// Passes every event on and remembers the time of the last one.
+/// Passes every event on and remembers the time of the last one, and (for a run with
+/// actors) which fires the fleet heard of and which it gave to an actor.
 struct Stamped<'o> {
     inner: &'o mut dyn Observer,
     last: SimTime,
+    /// A bit per cell: an actor heard its alarm.
+    heard: Vec<u64>,
+    /// A bit per cell: some actor was given it.
+    given: Vec<u64>,
+    cols: u32,
+}
+
+impl Stamped<'_> {
+    fn mark(bits: &mut [u64], cols: u32, c: Cell) {
+        let i = ((c.row - 1) * cols + (c.col - 1)) as usize;
+        if let Some(w) = bits.get_mut(i / 64) {
+            *w |= 1 << (i % 64);
+        }
+    }
+
+    fn has(bits: &[u64], i: usize) -> bool {
+        bits.get(i / 64).is_some_and(|w| w >> (i % 64) & 1 == 1)
+    }
 }
 
 impl Observer for Stamped<'_> {
@@ -135,8 +154,17 @@ impl Observer for Stamped<'_> {
         self.inner.energy_frames()
     }
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
-        if !matches!(ev, Event::EnergyFrame { .. }) {
-            self.last = t;
+        match ev {
+            Event::EnergyFrame { .. } => {}
+            Event::ActorAlarm { alarm, .. } => {
+                Self::mark(&mut self.heard, self.cols, *alarm);
+                self.last = t;
+            }
+            Event::Assign { cell, .. } => {
+                Self::mark(&mut self.given, self.cols, *cell);
+                self.last = t;
+            }
+            _ => self.last = t,
         }
         self.inner.event(t, ev);
     }
@@ -428,9 +456,17 @@ impl<'s> Kernel<'s> {
     }
 
     async fn main(&mut self, obs: &mut dyn Observer) -> RunStats {
+        let words = if self.layout.actors > 0 {
+            (self.layout.sensors() as usize).div_ceil(64)
+        } else {
+            0
+        };
         let obs = &mut Stamped {
             inner: obs,
             last: 0,
+            heard: vec![0; words],
+            given: vec![0; words],
+            cols: self.layout.cols,
         };
         tracing::debug!(
             target: "wsan_kernel",
@@ -563,6 +599,7 @@ impl<'s> Kernel<'s> {
                 .map(|s| s.nodes.actors.iter().map(|a| a.busy_ns(end)).collect())
                 .unwrap_or_default()
         };
+        let unserved = self.unserved(obs);
         obs.event(
             end,
             &Event::Finished {
@@ -570,7 +607,7 @@ impl<'s> Kernel<'s> {
                 cut_short: cut_short.is_some(),
                 stopped_by: stopped,
                 energy,
-                busy_ns: Box::new(busy_ns),
+                fleet: Box::new(crate::event::FleetEnd { busy_ns, unserved }),
             },
         );
         RunStats {
@@ -579,6 +616,55 @@ impl<'s> Kernel<'s> {
             tasks: 0,
             wakes: self.wakes,
         }
+    }
+
+    /// The fires an actor heard of that no actor was ever given (nor put out), in cell order,
+    /// each with why: every actor broken down, none that works can reach it from where it
+    /// stands on the map it knows, it burned out by itself, or it still waited at the end.
+    fn unserved(&self, obs: &Stamped<'_>) -> Vec<(Cell, Unserved)> {
+        let mut st = self.tasks.shared.state.borrow_mut();
+        let Some(s) = st.as_mut() else {
+            return Vec::new();
+        };
+        let State {
+            nodes, world, ctx, ..
+        } = s;
+        let mut out = Vec::new();
+        for i in 0..self.layout.sensors() as usize {
+            if !Stamped::has(&obs.heard, i) || Stamped::has(&obs.given, i) {
+                continue;
+            }
+            let state = world.cells()[i];
+            if state.phase() == wsan_world::Phase::Extinguished {
+                continue;
+            }
+            let cell = self.layout.cell(i as u32);
+            let working: Vec<usize> = (0..nodes.actors.len())
+                .filter(|&j| !nodes.fleet.broken[j])
+                .collect();
+            let reason = if working.is_empty() {
+                Unserved::NoWorkingActor
+            } else if !state.is_burning() {
+                Unserved::BurnedOut
+            } else {
+                let reach = working.iter().any(|&j| {
+                    let a = &nodes.actors[j];
+                    let from = a.standing().at;
+                    let grid = a.plan_grid(&ctx.grid, from, cell);
+                    nodes
+                        .fleet
+                        .cost(a.cfg(), a.planner(), &grid, from, cell)
+                        .is_some()
+                });
+                if reach {
+                    Unserved::Pending
+                } else {
+                    Unserved::Unreachable
+                }
+            };
+            out.push((cell, reason));
+        }
+        out
     }
 
     /// Delivers one round of mail: to each receiver in id order (each node's mail sorted by

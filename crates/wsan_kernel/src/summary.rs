@@ -171,6 +171,21 @@ pub struct FleetSummary {
     pub burned_cells: u64,
     /// What the dispatch did.
     pub dispatch: DispatchCounts,
+    /// The fires an actor heard of that no actor was ever given (nor put out), in cell order,
+    /// with why: `no-working-actor` (every actor had broken down), `unreachable` (no working
+    /// actor can reach it from where it stands, on the map it knows), `burned-out` (it burned
+    /// out by itself first) or `pending` (it still burned, within reach, when the run ended).
+    #[serde(default)]
+    pub unserved: Vec<UnservedFire>,
+}
+
+/// A fire the fleet heard of and never gave to an actor.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct UnservedFire {
+    /// The fire's cell.
+    pub cell: Cell,
+    /// Why: `no-working-actor`, `unreachable`, `burned-out` or `pending`.
+    pub reason: String,
 }
 
 /// Dispatch counts.
@@ -310,6 +325,7 @@ impl SummaryObserver {
                     all_out_ns: None,
                     burned_cells: 0,
                     dispatch: DispatchCounts::default(),
+                    unserved: Vec::new(),
                 },
                 end_ns: 0,
                 cut_short: false,
@@ -566,11 +582,19 @@ impl Observer for SummaryObserver {
                 cut_short,
                 stopped_by,
                 energy,
-                busy_ns,
+                fleet,
             } => {
-                for (a, b) in self.s.actors.iter_mut().zip(busy_ns.iter()) {
+                for (a, b) in self.s.actors.iter_mut().zip(fleet.busy_ns.iter()) {
                     a.busy_ns = *b;
                 }
+                self.s.fleet.unserved = fleet
+                    .unserved
+                    .iter()
+                    .map(|&(cell, why)| UnservedFire {
+                        cell,
+                        reason: why.name().to_string(),
+                    })
+                    .collect();
                 self.s.alarms.isolated_corners = isolated_corners.to_vec();
                 self.s.cut_short = *cut_short;
                 self.s.stopped_by = stopped_by.map(|s| s.name().to_string());

@@ -327,7 +327,9 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
         ..ConfigError::new(file, msg.clone())
     };
     // serde: "unknown field `obstacle`, expected one of `rows`, `cols`" / "expected `rows`"
-    if let Some(rest) = msg.strip_prefix("unknown field `") {
+    // (read from the message as it is, so a key holding a control character compares
+    // equal to the one in the path; it is escaped where it is printed).
+    if let Some(rest) = e.message().trim().strip_prefix("unknown field `") {
         if let Some((key, tail)) = rest.split_once('`') {
             if path.last() != Some(&Seg::Key(key.to_string())) {
                 path.push(Seg::Key(key.to_string()));
@@ -397,8 +399,158 @@ pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> ConfigError {
     } else if let Some((what, exp)) = msg.split_once(", expected ") {
         err.what = what.to_string();
         err.expected = Some(exp.to_string());
+    } else if let Some(o) = offset {
+        // A syntax error: the parser's words (several lines, in backticks) said as a person
+        // would, naming the key being written.
+        let (what, expected, key) = syntax_words(text, o, e.message());
+        err.what = what;
+        err.expected = expected;
+        err.key = key;
     }
     err
+}
+
+/// The key whose value is written at `offset` of TOML `text` that does not parse, dotted
+/// with the table it is in: the last `key =` at or before the offset, and the last table
+/// header before that.
+fn key_before(text: &str, offset: usize) -> Option<(String, bool)> {
+    let upto = &text[..offset.min(text.len())];
+    let mut key = None;
+    let mut table = String::new();
+    let line_start = upto.rfind('\n').map_or(0, |i| i + 1);
+    for (start, line) in line_starts(upto) {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            // The table the key is in (a header after no key found yet is not its table).
+            if key.is_some() {
+                let name = t.trim_start_matches('[');
+                let name = name.split(']').next().unwrap_or(name).trim();
+                table = name.replace(['"', '\''], "");
+                break;
+            }
+            continue;
+        }
+        if key.is_none() {
+            if let Some((k, _)) = t.split_once('=') {
+                let k = k.trim().replace(['"', '\''], "");
+                if !k.is_empty() && !k.starts_with('#') {
+                    key = Some((k, start == line_start));
+                }
+            }
+        }
+    }
+    let (k, same_line) = key?;
+    Some((
+        if table.is_empty() {
+            k
+        } else {
+            format!("{table}.{k}")
+        },
+        same_line,
+    ))
+}
+
+/// Each line of `text` with its offset, last first.
+fn line_starts(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let mut starts: Vec<usize> = vec![0];
+    starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+    starts
+        .into_iter()
+        .rev()
+        .map(move |s| (s, text[s..].split('\n').next().unwrap_or("")))
+}
+
+/// What a TOML syntax error means, in words: (what, expected, key).
+fn syntax_words(
+    text: &str,
+    offset: usize,
+    message: &str,
+) -> (String, Option<String>, Option<String>) {
+    let first = message.lines().next().unwrap_or("").trim();
+    let key = key_before(text, offset);
+    let line_start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let line = text[line_start..].split('\n').next().unwrap_or("");
+    let after_eq = line
+        .split_once('=')
+        .map(|(_, v)| v.split('#').next().unwrap_or("").trim());
+    let name = key.as_ref().map(|(k, _)| excerpt(k, 60));
+    let on_line = key.as_ref().is_some_and(|(_, same)| *same);
+    let of = |n: &Option<String>| n.as_ref().map_or(String::new(), |k| format!(" for '{k}'"));
+    let values = "a number, a \"string\", true or false, a [list] or an { inline = table }";
+    let (what, expected) = if on_line && after_eq == Some("") {
+        // In the words of the line, and the full key when it is in a table.
+        let written = line.split_once('=').map_or("", |(k, _)| k.trim());
+        let full = name.clone().unwrap_or_default();
+        let within = if full == written.replace(['"', '\''], "") {
+            String::new()
+        } else {
+            format!(" (key '{full}')")
+        };
+        (
+            format!(
+                "a value is missing after '{} ='{within}",
+                excerpt(written, 60)
+            ),
+            Some(values.to_string()),
+        )
+    } else if first.starts_with("number too large") {
+        (
+            format!("the number{} is too large", of(&name)),
+            Some("a whole number from -9223372036854775808 to 9223372036854775807".to_string()),
+        )
+    } else if first.starts_with("invalid basic string")
+        || first.starts_with("invalid literal string")
+    {
+        (
+            format!("a string{} is not closed on its line", of(&name)),
+            Some("its closing quote before the end of the line".to_string()),
+        )
+    } else if first.starts_with("invalid table header") {
+        (
+            "a table header is not closed".to_string(),
+            Some("']' after its name".to_string()),
+        )
+    } else if first.starts_with("invalid array") {
+        (
+            format!("a list{} is not closed", of(&name)),
+            Some("']' after its last entry".to_string()),
+        )
+    } else if first.starts_with("invalid inline table") {
+        (
+            format!("an inline table{} is not closed", of(&name)),
+            Some("'}' after its last entry, all on one line".to_string()),
+        )
+    } else if first.starts_with("expected newline") {
+        (
+            format!("something follows the value{} on its line", of(&name)),
+            Some("one value per line, then a new line or a # comment".to_string()),
+        )
+    } else if first.starts_with("duplicate key") {
+        let k = backticked(first);
+        let full = match (k.first(), k.get(1)) {
+            (Some(k), Some(t)) => format!("{t}.{k}"),
+            (Some(k), None) => k.clone(),
+            _ => String::new(),
+        };
+        (format!("key '{}' is given twice", excerpt(&full, 60)), None)
+    } else if first.starts_with("invalid integer")
+        || first.starts_with("invalid float")
+        || first.starts_with("invalid number")
+    {
+        (
+            format!("an invalid number{}", of(&name)),
+            Some("a number such as 5, -2.5 or 1e-3".to_string()),
+        )
+    } else {
+        let words = oneline(&message.replace('`', "'").replace('\n', "; "));
+        (
+            format!("{}{}", words.trim_end_matches("; "), of(&name)),
+            None,
+        )
+    };
+    (what, expected, key.map(|(k, _)| k))
 }
 
 #[cfg(test)]
@@ -430,6 +582,40 @@ mod tests {
         assert_eq!(at("strenght"), "fire.wind.strenght");
         assert_eq!(at("2 }"), "fire.wind.strenght");
         assert_eq!(at("speed"), "actors.1.speed");
+    }
+
+    #[test]
+    fn syntax_errors_are_said_in_words_naming_the_key() {
+        let said = |t: &str| {
+            let e = toml::from_str::<toml::Table>(t).expect_err("bad TOML");
+            let c = toml_error(t, "s.toml", &e);
+            (c.what.clone(), c.to_string())
+        };
+        let (what, all) = said("[grid]\nrows = 5\ncols =\n");
+        assert_eq!(what, "a value is missing after 'cols =' (key 'grid.cols')");
+        assert!(all.contains("s.toml:3:7"), "{all}");
+        assert!(!all.contains('`') && !all.contains("\\n"), "{all}");
+        assert!(said("[grid]\nrows = 99999999999999999999\n")
+            .0
+            .contains("'grid.rows' is too large"));
+        assert!(said("[grid]\ncols = \"abc\n")
+            .0
+            .contains("'grid.cols' is not closed"));
+        assert!(said("[grid]\nrows = 5 6\n")
+            .0
+            .contains("follows the value for 'grid.rows'"));
+        assert!(said("[grid\nrows = 5\n")
+            .0
+            .contains("table header is not closed"));
+        assert_eq!(
+            said("[grid]\nrows = 5\nrows = 6\n").0,
+            "key 'grid.rows' is given twice"
+        );
+        assert!(said("[grid]\nobstacles = [[1,2], [3,4\n")
+            .0
+            .contains("list for 'grid.obstacles' is not closed"));
+        let (_, all) = said("[axes]\n\"fleet.size\" = [18446744073709551615]\n");
+        assert!(all.contains("'axes.fleet.size'"), "{all}");
     }
 
     #[test]

@@ -172,7 +172,8 @@ impl Sight {
     /// Whether the segment between the centres of `a` and `b` touches only free cells, as
     /// [`line_of_sight`] decides it.
     pub fn clear(&self, a: Cell, b: Cell) -> bool {
-        let inside = |c: Cell| (1..=self.rows).contains(&c.row) && (1..=self.grid_cols).contains(&c.col);
+        let inside =
+            |c: Cell| (1..=self.rows).contains(&c.row) && (1..=self.grid_cols).contains(&c.col);
         if !inside(a) || !inside(b) {
             return false;
         }

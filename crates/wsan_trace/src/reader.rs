@@ -1126,6 +1126,9 @@ pub fn read_file_topics_parallel(
                                         time_ns,
                                         data: data.to_vec(),
                                     });
+                                } else {
+                                    // What is not kept is checked as replay checks it.
+                                    crate::replay::check(topic, time_ns, data)?;
                                 }
                                 Ok(())
                             },
@@ -1253,6 +1256,9 @@ fn keep_topics(
     let mut kept = 0usize;
     for m in file.messages() {
         let m = m?;
+        if !keep(m.topic) {
+            crate::replay::check(m.topic, m.time_ns, &m.data)?;
+        }
         if keep(m.topic) || messages.is_empty() {
             kept = kept.saturating_add(m.data.len());
             if kept > max_bytes {

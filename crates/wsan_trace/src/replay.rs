@@ -76,19 +76,85 @@ fn node(layout: &Layout, id: u32) -> String {
     }
 }
 
+/// What a reader checks of a view frame (a picture: only its size is worth a line).
+#[derive(serde::Deserialize)]
+struct Grid {
+    column_count: u64,
+}
+
+/// What a reader checks of a scene update.
+#[derive(serde::Deserialize)]
+struct Scene {
+    entities: Vec<serde::de::IgnoredAny>,
+}
+
+/// Checks one message as every reader does (`replay` describing it, `render` passing over
+/// the topics it does not draw): a run message must be its topic's type, a view frame or
+/// scene must say its size.
+pub fn check(topic: Topic, time_ns: u64, data: &[u8]) -> Result<(), TraceError> {
+    let bad = |e: serde_json::Error| TraceError::BadMessage {
+        topic: topic.name(),
+        time_ns,
+        reason: e.to_string(),
+    };
+    match topic {
+        Topic::ViewGrid | Topic::ViewEnergy => serde_json::from_slice::<Grid>(data)
+            .map(|_| ())
+            .map_err(bad),
+        Topic::ViewScene => serde_json::from_slice::<Scene>(data)
+            .map(|_| ())
+            .map_err(bad),
+        // Most of a big trace is radio copies in the form wsan writes them: one that is
+        // exactly that form is one serde takes; any other is left to serde to judge.
+        Topic::Transmit if canonical_copy(data, true) => Ok(()),
+        Topic::Delivery | Topic::Duplicate | Topic::Loss if canonical_copy(data, false) => Ok(()),
+        _ => Msg::parse_parts(topic, time_ns, data).map(|_| ()),
+    }
+}
+
+/// Whether `data` is exactly `{"from":N,"to":N,"alarm":[N,N]}` (`"to":null` too when
+/// `null_to`) with each N a `u32` in JSON's own form: what wsan writes for a radio copy, and
+/// what the message types read without a doubt.
+fn canonical_copy(data: &[u8], null_to: bool) -> bool {
+    fn number(b: &[u8], at: &mut usize) -> bool {
+        let start = *at;
+        let mut n: u64 = 0;
+        while let Some(d) = b.get(*at).filter(|c| c.is_ascii_digit()) {
+            n = n * 10 + u64::from(d - b'0');
+            *at += 1;
+            if *at - start > 10 {
+                return false;
+            }
+        }
+        let len = *at - start;
+        len > 0 && (len == 1 || b[start] != b'0') && n <= u64::from(u32::MAX)
+    }
+    fn lit(b: &[u8], at: &mut usize, s: &[u8]) -> bool {
+        if b[*at..].starts_with(s) {
+            *at += s.len();
+            true
+        } else {
+            false
+        }
+    }
+    let b = data;
+    let mut at = 0;
+    lit(b, &mut at, b"{\"from\":")
+        && number(b, &mut at)
+        && lit(b, &mut at, b",\"to\":")
+        && ((null_to && lit(b, &mut at, b"null")) || number(b, &mut at))
+        && lit(b, &mut at, b",\"alarm\":[")
+        && number(b, &mut at)
+        && lit(b, &mut at, b",")
+        && number(b, &mut at)
+        && lit(b, &mut at, b"]}")
+        && at == b.len()
+}
+
 /// One readable line for a message: its run message in words, or a view frame's size.
 pub fn describe(layout: &Layout, m: &TraceMessage) -> Result<String, TraceError> {
     if let Some(msg) = Msg::parse(m)? {
         return Ok(msg.describe(layout));
-    }
-    // The view topics: pictures, only their size is worth a line.
-    #[derive(serde::Deserialize)]
-    struct Grid {
-        column_count: u64,
-    }
-    #[derive(serde::Deserialize)]
-    struct Scene {
-        entities: Vec<serde::de::IgnoredAny>,
     }
     Ok(match m.topic {
         Topic::ViewGrid => format!("view frame ({} columns)", parse::<Grid>(m)?.column_count),
@@ -294,6 +360,14 @@ impl Msg {
                         .collect();
                     s.push_str(&format!("; isolated corners: {}", names.join(", ")));
                 }
+                if !f.unserved.is_empty() {
+                    let fires: Vec<String> = f
+                        .unserved
+                        .iter()
+                        .map(|u| format!("{} ({})", u.cell, u.reason))
+                        .collect();
+                    s.push_str(&format!("; never given to an actor: {}", fires.join(", ")));
+                }
                 s
             }
             Msg::Summary(_) => "summary".to_string(),
@@ -367,4 +441,60 @@ pub fn summary(trace: &Trace) -> Result<wsan_kernel::Summary, TraceError> {
         .last()
         .ok_or(TraceError::Truncated { len: 0 })?;
     parse(m)
+}
+#[cfg(test)]
+mod check_tests {
+    use super::*;
+
+    #[test]
+    fn a_radio_copy_in_wsans_form_is_what_serde_reads_and_anything_else_is_left_to_it() {
+        let serde_ok = |t: Topic, d: &[u8]| Msg::parse_parts(t, 0, d).is_ok();
+        let cases: [&[u8]; 14] = [
+            b"{\"from\":0,\"to\":12,\"alarm\":[3,17]}",
+            b"{\"from\":4294967295,\"to\":1,\"alarm\":[1,1]}",
+            b"{\"from\":4294967296,\"to\":1,\"alarm\":[1,1]}",
+            b"{\"from\":01,\"to\":1,\"alarm\":[1,1]}",
+            b"{\"from\":1,\"to\":null,\"alarm\":[1,1]}",
+            b"{\"from\":1,\"to\":\"x\",\"alarm\":[1,1]}",
+            b"{\"from\":1,\"to\":2,\"alarm\":[1,1,1]}",
+            b"{\"from\":1,\"to\":2,\"alarm\":[1,1]} ",
+            b"{ \"from\":1,\"to\":2,\"alarm\":[1,1]}",
+            b"{\"to\":2,\"from\":1,\"alarm\":[1,1]}",
+            b"{\"from\":1,\"to\":2,\"alarm\":[1,1],\"x\":1}",
+            b"{\"from\":-1,\"to\":2,\"alarm\":[1,1]}",
+            b"{\"from\":1,\"to\":2}",
+            b"",
+        ];
+        for t in [
+            Topic::Transmit,
+            Topic::Delivery,
+            Topic::Duplicate,
+            Topic::Loss,
+        ] {
+            for d in cases {
+                let fast = canonical_copy(d, t == Topic::Transmit);
+                // The fast path only ever accepts what serde accepts, and check says what
+                // serde says.
+                assert!(
+                    !fast || serde_ok(t, d),
+                    "{t:?} {}",
+                    String::from_utf8_lossy(d)
+                );
+                assert_eq!(
+                    check(t, 0, d).is_ok(),
+                    serde_ok(t, d),
+                    "{t:?} {}",
+                    String::from_utf8_lossy(d)
+                );
+            }
+        }
+        assert!(canonical_copy(
+            b"{\"from\":0,\"to\":12,\"alarm\":[3,17]}",
+            false
+        ));
+        assert!(!canonical_copy(
+            b"{\"from\":1,\"to\":null,\"alarm\":[1,1]}",
+            false
+        ));
+    }
 }

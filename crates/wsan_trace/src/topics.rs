@@ -349,6 +349,9 @@ pub struct Finished {
     /// Each actor's time busy, ns (absent in traces of versions before it).
     #[serde(default)]
     pub busy_ns: Vec<u64>,
+    /// The fires an actor heard of that no actor was ever given, and why; absent when none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unserved: Vec<wsan_kernel::UnservedFire>,
 }
 
 /// A fixed-point cost (10⁹ per cell) in cells.
@@ -537,13 +540,21 @@ impl Msg {
                 cut_short,
                 stopped_by,
                 ref energy,
-                ref busy_ns,
+                ref fleet,
             } => Msg::Finished(Finished {
                 isolated_corners: isolated_corners.to_vec(),
                 cut_short,
                 stopped_by: stopped_by.map(|s| s.name().to_string()),
                 energy: energy.clone(),
-                busy_ns: busy_ns.to_vec(),
+                busy_ns: fleet.busy_ns.clone(),
+                unserved: fleet
+                    .unserved
+                    .iter()
+                    .map(|&(cell, why)| wsan_kernel::UnservedFire {
+                        cell,
+                        reason: why.name().to_string(),
+                    })
+                    .collect(),
             }),
         }
     }
@@ -623,9 +634,28 @@ impl Msg {
     /// Reads a message back as its topic's type; `None` for the view topics (pictures, see
     /// [`crate::view`]). A message that does not fit its topic is an error naming both.
     pub fn parse(m: &TraceMessage) -> Result<Option<Msg>, TraceError> {
-        fn p<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
-            parse(m)
+        Msg::parse_parts(m.topic, m.time_ns, &m.data)
+    }
+
+    /// [`Msg::parse`] of a message given as its topic, time and bytes.
+    pub fn parse_parts(topic: Topic, time_ns: u64, data: &[u8]) -> Result<Option<Msg>, TraceError> {
+        struct Parts<'a> {
+            topic: Topic,
+            time_ns: u64,
+            data: &'a [u8],
         }
+        fn p<T: DeserializeOwned>(m: &Parts<'_>) -> Result<T, TraceError> {
+            serde_json::from_slice(m.data).map_err(|e| TraceError::BadMessage {
+                topic: m.topic.name(),
+                time_ns: m.time_ns,
+                reason: e.to_string(),
+            })
+        }
+        let m = &Parts {
+            topic,
+            time_ns,
+            data,
+        };
         Ok(Some(match m.topic {
             Topic::Start => Msg::Start(p(m)?),
             Topic::Ignition => Msg::Ignition(p(m)?),
@@ -916,7 +946,14 @@ mod tests {
                     Some(wsan_model::StopWhen::Partitioned),
                 ][usize::from(k)],
                 energy,
-                busy_ns: Box::new(vec![u64::from(a); usize::from(k)]),
+                fleet: Box::new(wsan_kernel::FleetEnd {
+                    busy_ns: vec![u64::from(a); usize::from(k)],
+                    unserved: if flag {
+                        vec![(c, wsan_kernel::Unserved::Unreachable)]
+                    } else {
+                        Vec::new()
+                    },
+                }),
             },
         };
         f(&ev)

@@ -15,6 +15,10 @@ pub const DEFAULT_FRAMES: u64 = 120;
 pub const DEFAULT_SECONDS: f64 = 12.0;
 /// Default bound on the number of frames.
 pub const DEFAULT_MAX_FRAMES: u64 = 600;
+/// The most actor drawings a GIF makes (frames × actors): each costs some tens of
+/// microseconds, so 2·10⁶ is about a minute. Paths are bounded frame by frame (see
+/// `picture`), actors cannot be.
+pub const MAX_ACTOR_FRAMES: u64 = 2_000_000;
 /// How long the last frame is held, centiseconds (at least).
 const HOLD_CS: u16 = 150;
 
@@ -108,6 +112,14 @@ pub fn gif(
 ) -> Result<(Vec<u8>, FramePlan), ViewError> {
     let end = story.end_ns();
     let plan = anim.plan(end)?;
+    let actors = story.layout().actors.len() as u64;
+    if plan.frames.saturating_mul(actors) > MAX_ACTOR_FRAMES {
+        return Err(ViewError::TooManyActors {
+            frames: plan.frames,
+            actors,
+            max: MAX_ACTOR_FRAMES,
+        });
+    }
     let (rows, cols) = (story.layout().rows, story.layout().cols);
     let geo = Geometry::for_layer(
         rows,

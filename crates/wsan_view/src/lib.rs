@@ -130,6 +130,16 @@ pub enum ViewError {
         /// The limit.
         max_frames: u64,
     },
+    /// More actor drawings than a GIF may make (every actor in every frame).
+    #[error("{frames} frames of {actors} actors would draw {} actors (expected at most {max}); ask for fewer frames with max_frames {} or a longer every, or draw one instant as a PNG", *frames * *actors, max / actors.max(&1))]
+    TooManyActors {
+        /// Frames of the plan.
+        frames: u64,
+        /// Actors each frame draws.
+        actors: u64,
+        /// The most actor drawings allowed.
+        max: u64,
+    },
     /// A speed-up that is not a positive number.
     #[error("speedup {0} (expected a number above 0)")]
     Speedup(f64),

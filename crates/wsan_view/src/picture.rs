@@ -301,16 +301,26 @@ fn run_rect(geo: &Geometry, run: &(u32, u32, u32, [u8; 4])) -> (f64, f64, f64, f
     )
 }
 
+/// Cells narrower than this many pixels get their paths simplified to the pixels.
+const SIMPLIFY_UNDER: f64 = 4.0;
+/// The most points a path is drawn with: a longer one is simplified more coarsely, so a frame
+/// costs the same however long the path (a plan of millions of cells in a small picture).
+const MAX_PATH_POINTS: usize = 4_000;
+
 /// Path data through the centres of `cells`, broken at burning cells: a line stops at the
-/// edge of a cell on fire (half-way to its centre), so the fire stays visible.
-fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
+/// edge of a cell on fire (half-way to its centre), so the fire stays visible. When cells
+/// are narrower than [`SIMPLIFY_UNDER`] pixels, each stretch of the line is simplified: a
+/// point within the tolerance of the last one kept is dropped (the ends stay), the tolerance
+/// one pixel, doubled until the line has at most [`MAX_PATH_POINTS`] points.
+fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> Line {
     let cols = geo.cols as usize;
     let burning = |c: Cell| {
         snap.view
             .phase((c.row - 1) as usize * cols + (c.col - 1) as usize)
             == Phase::Burning
     };
-    let mut d = String::new();
+    // Stretches of the line, each a list of points.
+    let mut parts: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut pen: Option<(f64, f64)> = None;
     for w in cells.windows(2) {
         let (a, b) = (geo.centre(w[0]), geo.centre(w[1]));
@@ -323,12 +333,73 @@ fn polyline(snap: &Snapshot, geo: &Geometry, cells: &[Cell]) -> String {
         let from = if ba { mid } else { a };
         let to = if bb { mid } else { b };
         if pen != Some(from) {
-            let _ = write!(d, "M{} {}", num(from.0), num(from.1));
+            parts.push(vec![from]);
         }
-        let _ = write!(d, "L{} {}", num(to.0), num(to.1));
+        if let Some(part) = parts.last_mut() {
+            part.push(to);
+        }
         pen = if bb { None } else { Some(to) };
     }
-    d
+    if geo.cell < SIMPLIFY_UNDER {
+        let mut tol = 1.0;
+        loop {
+            let kept: Vec<Vec<(f64, f64)>> = parts.iter().map(|p| simplify(p, tol)).collect();
+            if kept.iter().map(Vec::len).sum::<usize>() <= MAX_PATH_POINTS || tol > 1e6 {
+                parts = kept;
+                break;
+            }
+            tol *= 2.0;
+        }
+    }
+    let mut d = String::new();
+    let mut length = 0.0;
+    for part in &parts {
+        for (k, p) in part.iter().enumerate() {
+            let op = if k == 0 { 'M' } else { 'L' };
+            let _ = write!(d, "{op}{} {}", num(p.0), num(p.1));
+            if k > 0 {
+                let q = part[k - 1];
+                length += ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
+            }
+        }
+    }
+    Line { d, length }
+}
+
+/// SVG path data and its length in pixels.
+struct Line {
+    d: String,
+    length: f64,
+}
+
+/// The most dashes a dashed line is drawn with: a longer line has longer dashes.
+const MAX_DASHES: f64 = 2_000.0;
+
+/// `points` without those in the middle of a straight run (which change nothing drawn) and
+/// without those within `tol` (in x and in y) of the last point kept; the first and the last
+/// always stay.
+fn simplify(points: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
+    let Some((&last, inner)) = points.split_last() else {
+        return Vec::new();
+    };
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for (k, &p) in inner.iter().enumerate() {
+        let next = points[k + 1];
+        let Some(&q) = out.last() else {
+            out.push(p);
+            continue;
+        };
+        let near = (p.0 - q.0).abs() < tol && (p.1 - q.1).abs() < tol;
+        // q → p → next without a turn: p lies on the segment from q to next.
+        let (ux, uy, vx, vy) = (p.0 - q.0, p.1 - q.1, next.0 - p.0, next.1 - p.1);
+        let scale = (ux.abs() + uy.abs()) * (vx.abs() + vy.abs());
+        let straight = (ux * vy - uy * vx).abs() <= 1e-9 * scale && ux * vx + uy * vy > 0.0;
+        if !(near || straight) {
+            out.push(p);
+        }
+    }
+    out.push(last);
+    out
 }
 
 /// The SVG path of a legend swatch's line: across the swatch at `(sx, sy)` of side `s`,
@@ -343,15 +414,17 @@ fn legend_stroke(sx: f64, sy: f64, s: f64) -> String {
     )
 }
 
-fn path_line(out: &mut String, d: &str, width: f64, dashed: bool, colour: [u8; 4]) {
+fn path_line(out: &mut String, line: &Line, width: f64, dashed: bool, colour: [u8; 4]) {
+    let d = &line.d;
     if d.is_empty() {
         return;
     }
     let dash = if dashed {
+        let stretch = (line.length / (5.0 * width * MAX_DASHES)).max(1.0);
         format!(
             " stroke-dasharray=\"{} {}\"",
-            num(width * 3.0),
-            num(width * 2.0)
+            num(width * 3.0 * stretch),
+            num(width * 2.0 * stretch)
         )
     } else {
         String::new()
@@ -582,7 +655,10 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 colour::ACTOR,
             ),
             Key::Path | Key::Planned => {
-                let d = legend_stroke(sx, sy, s);
+                let d = Line {
+                    d: legend_stroke(sx, sy, s),
+                    length: s,
+                };
                 let w = (s * 0.22).max(2.0);
                 match key {
                     Key::Path => path_line(out, &d, w, false, colour::PATH),
@@ -590,7 +666,10 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 }
             }
             Key::ActorPath(a) => {
-                let d = legend_stroke(sx, sy, s);
+                let d = Line {
+                    d: legend_stroke(sx, sy, s),
+                    length: s,
+                };
                 path_line(out, &d, (s * 0.22).max(2.0), false, colour::path(*a));
             }
             Key::Dead => {

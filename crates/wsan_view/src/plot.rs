@@ -4,6 +4,7 @@
 use plotters::prelude::*;
 
 use wsan_model::stats::{stat, Stat};
+use wsan_model::text::oneline;
 
 use crate::{font, Setting, ViewError};
 
@@ -333,12 +334,16 @@ fn draw_err<E: std::error::Error + Send + Sync>(
 pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
     font::register_for_plots();
     let (w, h) = spec.size;
-    let xlabel = label(&spec.x);
-    let ylabel = label(&spec.y);
-    let title = spec
-        .title
-        .clone()
-        .unwrap_or_else(|| format!("{} against {}", capitalise(&ylabel), xlabel));
+    // Every word drawn comes from the user (a title, column names, values): control
+    // characters, which XML forbids, are escaped as visible text (plotters escapes the rest).
+    let xlabel = oneline(&label(&spec.x));
+    let ylabel = oneline(&label(&spec.y));
+    let title = oneline(
+        &spec
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{} against {}", capitalise(&ylabel), xlabel)),
+    );
     let all: Vec<&(f64, Stat)> = d.series.iter().flat_map(|s| &s.points).collect();
     let (mut x0, mut x1) = all
         .iter()
@@ -396,7 +401,7 @@ pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
             Some(c) => {
                 let i = v.round();
                 if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < c.len() {
-                    c[i as usize].clone()
+                    oneline(&c[i as usize])
                 } else {
                     String::new()
                 }
@@ -422,7 +427,7 @@ pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
             let pts: Vec<(f64, &Stat)> = s.points.iter().map(|(x, st)| (x + off, st)).collect();
             let name = s.name.as_deref().map_or_else(
                 || ylabel.clone(),
-                |v| series_name(spec.by.as_deref().unwrap_or_default(), v),
+                |v| oneline(&series_name(spec.by.as_deref().unwrap_or_default(), v)),
             );
             if d.categories.is_none() && pts.len() > 1 {
                 chart

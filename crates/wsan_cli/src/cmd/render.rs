@@ -61,6 +61,13 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             "--every and --speedup animate a run (expected a .gif --out)",
         ));
     }
+    if let Some(e) = a.every {
+        if e.is_finite() && e > 0.0 && wsan_model::time::seconds_to_ns(e) == Some(0) {
+            return Err(input(format_args!(
+                "--every {e:?} s is shorter than the clock's nanosecond (expected a frame interval of at least 1e-9 seconds)"
+            )));
+        }
+    }
     let opts = RenderOptions {
         at_ns: seconds("--at", a.at)?,
         size: a.size,

@@ -59,3 +59,14 @@ pub fn write_trace(path: &Path, meta: &wsan_trace::RunMeta, messages: &[wsan_tra
         .into_inner();
     std::fs::write(path, bytes).expect("write");
 }
+
+/// The `.partial` files in `dir`: what an interrupted or failed write leaves.
+pub fn partials(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "partial"))
+        .collect();
+    v.sort();
+    v
+}

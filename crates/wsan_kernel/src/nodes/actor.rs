@@ -290,16 +290,19 @@ impl ActorIo<'_, '_> {
     /// to the lowest index. Each alarm's actor is found once per run, by the first actor
     /// that hears it, and kept: every actor asks about every alarm, and searching the fleet
     /// each time would cost the square of its size.
-    fn nearest_actor(&mut self, cell: Cell) -> u32 {
+    /// `None` when every actor has broken down: nobody takes the alarm.
+    fn nearest_actor(&mut self, cell: Cell) -> Option<u32> {
         let actors = &self.ctx.actors;
-        if actors.len() <= 1 {
-            return 0;
-        }
         let broken = &self.fleet.broken;
-        *self
-            .assigned
-            .entry(cell)
-            .or_insert_with(|| nearest_start(actors, broken, cell, None).unwrap_or(0))
+        if actors.len() <= 1 {
+            return (!broken.first().copied().unwrap_or(true)).then_some(0);
+        }
+        if let Some(&a) = self.assigned.get(&cell) {
+            return Some(a);
+        }
+        let a = nearest_start(actors, broken, cell, None)?;
+        self.assigned.insert(cell, a);
+        Some(a)
     }
 
     fn timer(&mut self, a: &mut ActorState, dt: Option<SimTime>) {
@@ -677,7 +680,8 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
 /// The first copy of an alarm.
 fn alarm_heard(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: DispatchPolicy, alarm: u32) {
     let cell = io.ctx.layout.cell(alarm);
-    let accepted = policy == DispatchPolicy::NearestStart && io.nearest_actor(cell) == a.index;
+    let accepted =
+        policy == DispatchPolicy::NearestStart && io.nearest_actor(cell) == Some(a.index);
     io.out.push(Output::Event(Event::ActorAlarm {
         actor: a.index,
         alarm: cell,

@@ -791,6 +791,45 @@ mod tests {
         }
     }
 
+    #[test]
+    fn a_path_of_millions_of_cells_is_drawn_with_a_bounded_number_of_points() {
+        // A serpentine over every cell of 1000 x 1000 at 480 px: two million points as is.
+        let n = 1000u32;
+        let snap = one_fire(n, Cell::new(n, n));
+        let geo = Geometry::new(n, n, 480);
+        let path: Vec<Cell> = (1..=n)
+            .flat_map(|r| {
+                let cols: Vec<u32> = if r % 2 == 1 {
+                    (1..=n).collect()
+                } else {
+                    (1..=n).rev().collect()
+                };
+                cols.into_iter().map(move |c| Cell::new(r, c))
+            })
+            .collect();
+        let line = polyline(&snap, &geo, &path);
+        let points = line.d.matches(['M', 'L']).count();
+        assert!(points <= MAX_PATH_POINTS + 2, "{points} points");
+        // The line still runs from the first cell's centre to the last one's edge.
+        let (x0, y0) = geo.centre(path[0]);
+        assert!(line.d.starts_with(&format!("M{} {}", num(x0), num(y0))), "{}", &line.d[..40]);
+        // Dashes of a long line lengthen, so there are at most MAX_DASHES of them.
+        let mut svg = String::new();
+        path_line(&mut svg, &line, 1.0, true, colour::PATH);
+        let dash: f64 = svg
+            .split("stroke-dasharray=\"")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|x| x.parse().ok())
+            .expect("a dash pattern");
+        assert!(line.length / (dash / 3.0 * 5.0) <= MAX_DASHES + 1.0);
+        // Cells of the paper's size keep every point.
+        let small = one_fire(20, Cell::new(20, 20));
+        let geo = Geometry::new(20, 20, 800);
+        let steps: Vec<Cell> = (1..=10).map(|c| Cell::new(1, c)).collect();
+        assert_eq!(polyline(&small, &geo, &steps).d.matches('L').count(), 9);
+    }
+
     /// A snapshot of an empty `n x n` forest (no fuel but in one cell, no actors) with that
     /// cell burning.
     fn one_fire(n: u32, fire: Cell) -> Snapshot {

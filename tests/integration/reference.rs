@@ -105,3 +105,55 @@ fn every_summary_field_and_runs_csv_column_is_documented() {
         );
     }
 }
+
+#[test]
+fn every_sweep_key_and_generated_axis_is_documented_and_accepted() {
+    let schema = wsan_batch::Sweep::json_schema();
+    let reference = doc("sweep.md");
+    let top: Vec<String> = schema["properties"]
+        .as_object()
+        .expect("properties")
+        .keys()
+        .cloned()
+        .collect();
+    let generated: Vec<&str> = wsan_batch::sweep::GENERATED
+        .iter()
+        .copied()
+        .chain([wsan_batch::sweep::FLEET_SIZE])
+        .collect();
+    for k in &top {
+        assert!(
+            reference.contains(&format!("| `{k}` |")),
+            "docs/sweep.md: `{k}`"
+        );
+    }
+    let axes = schema["properties"]["axes"]["description"]
+        .as_str()
+        .expect("a description");
+    for g in &generated {
+        assert!(
+            reference.contains(&format!("| `{g}` |")),
+            "docs/sweep.md: axis `{g}`"
+        );
+        assert!(
+            axes.contains(g),
+            "the schema's axes description names `{g}`"
+        );
+    }
+    for k in wsan_batch::sweep::KEEPS {
+        assert!(
+            reference.contains(&format!("`\"{k}\"`")),
+            "docs/sweep.md: keep `{k}`"
+        );
+    }
+    // The reverse: every key in a table's first column is one the sweep reader knows.
+    for line in reference.lines().filter(|l| l.starts_with("| `")) {
+        let first = line.split('|').nth(1).unwrap_or_default();
+        for key in first.split('`').skip(1).step_by(2) {
+            assert!(
+                top.iter().any(|k| k == key) || generated.contains(&key),
+                "docs/sweep.md documents `{key}`, which a sweep does not accept"
+            );
+        }
+    }
+}

@@ -102,6 +102,8 @@ struct PointSummary<'a> {
     point: BTreeMap<&'a str, &'a toml::Value>,
     runs: usize,
     success_rate: f64,
+    /// Wilson's 95% score interval of the success rate.
+    success_ci95: [f64; 2],
     failures: BTreeMap<String, usize>,
     metrics: BTreeMap<&'static str, Option<Stat>>,
 }
@@ -198,7 +200,9 @@ pub fn write(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<(), Bat
             .iter()
             .map(|r| f64::from(u8::from(r.metrics.success)))
             .collect();
-        rows.push(("success", stat(&ok)));
+        let success = wsan_model::stats::proportion(&ok);
+        let success_ci95 = success.as_ref().and_then(|s| s.ci95).unwrap_or([0.0, 1.0]);
+        rows.push(("success", success));
         let mut failures = BTreeMap::new();
         for r in runs {
             if let Some(f) = &r.metrics.failure {
@@ -237,6 +241,7 @@ pub fn write(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<(), Bat
                 .collect(),
             runs: runs.len(),
             success_rate: round(ok.iter().sum::<f64>() / runs.len() as f64),
+            success_ci95,
             failures,
             metrics,
         });

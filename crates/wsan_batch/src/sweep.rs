@@ -57,7 +57,12 @@ struct RawSweep {
     scenario: String,
     seeds: Option<Value>,
     axes: Option<toml::Table>,
+    keep: Option<Vec<String>>,
 }
+
+/// What a generated axis may keep of the base scenario (`keep = [...]`): by default drawn
+/// obstacles replace the scenario's own, drawn changes replace its `[[grid.changes]]`.
+pub const KEEPS: [&str; 2] = ["obstacles", "changes"];
 
 /// One axis: a key and its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -90,6 +95,10 @@ pub struct Sweep {
     pub seeds: Vec<u64>,
     points: Vec<Point>,
     base: toml::Table,
+    /// Drawn obstacles are added to the scenario's own (`keep = ["obstacles"]`).
+    keep_obstacles: bool,
+    /// Drawn changes are added to the scenario's own (`keep = ["changes"]`).
+    keep_changes: bool,
 }
 
 /// One run of the list.
@@ -144,7 +153,42 @@ impl Sweep {
     /// Parses a sweep; `load` reads the base scenario (and the files it names), relative
     /// to the sweep file. Every axis point must make a valid scenario.
     pub fn parse(text: &str, file: &str, load: &mut LoadFile<'_>) -> Result<Sweep, ConfigError> {
+        // A sweep must name its scenario: said so, rather than as a key missing from the
+        // first table the parser met.
+        if let Ok(t) = toml::from_str::<toml::Table>(text) {
+            if !t.contains_key("scenario") {
+                return Err(ConfigError {
+                    key: Some("scenario".into()),
+                    expected: Some(
+                        "scenario = \"path/to/base.toml\", the base scenario relative to the sweep file"
+                            .into(),
+                    ),
+                    ..ConfigError::new(file, "missing key 'scenario'".to_string())
+                });
+            }
+        }
         let raw: RawSweep = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+        let mut keep_obstacles = false;
+        let mut keep_changes = false;
+        for (i, k) in raw.keep.iter().flatten().enumerate() {
+            match k.as_str() {
+                "obstacles" => keep_obstacles = true,
+                "changes" => keep_changes = true,
+                other => {
+                    let options: Vec<String> = KEEPS.iter().map(|s| s.to_string()).collect();
+                    let mut e = err(
+                        file,
+                        text,
+                        &path!["keep", i],
+                        format!("unknown keep \"{}\"", excerpt(other, 40)),
+                        Some(format!("one of: {}", KEEPS.join(", "))),
+                    );
+                    e.hint = wsan_model::error::did_you_mean(other, &options)
+                        .map(|b| format!("did you mean \"{b}\"?"));
+                    return Err(e);
+                }
+            }
+        }
         let scenario_text = load(&raw.scenario).map_err(|e| {
             err(
                 file,
@@ -234,6 +278,8 @@ impl Sweep {
             axes,
             seeds,
             base,
+            keep_obstacles,
+            keep_changes,
         };
         for i in 0..sweep.points.len() {
             let run = RunSpec {
@@ -268,8 +314,14 @@ impl Sweep {
                         {"type": "array", "minItems": 1, "items": {"type": "integer", "minimum": 0}}
                     ]
                 },
+                "keep": {
+                    "description": "What generated axes keep of the base scenario: by default drawn obstacles (obstacles.count, obstacles.density) replace the scenario's own and drawn changes (changes.count) replace its [[grid.changes]]; \"obstacles\" and \"changes\" add them instead.",
+                    "type": "array",
+                    "uniqueItems": true,
+                    "items": {"enum": KEEPS}
+                },
                 "axes": {
-                    "description": "Each key a dotted scenario key (radio.loss, actors.0.planner) or a generated one (obstacles.count, obstacles.density, fire.random_ignition), each value a non-empty list of values or a range.",
+                    "description": "Each key a dotted scenario key (radio.loss, actors.0.planner), a generated one drawn per seed (obstacles.count, obstacles.density, fire.random_ignition, changes.count, changes.window_s) or fleet.size (keep the first N actors); each value a non-empty list of values or a range { from, to, step }. See docs/sweep.md.",
                     "type": "object",
                     "additionalProperties": {
                         "oneOf": [
@@ -422,6 +474,17 @@ impl Sweep {
                     || axis.starts_with(&format!("{key}.")))
         };
         if let Some((axis, v)) = values.iter().find(|(a, _)| matches(a)) {
+            // A key that is no scenario key may be a generated one mistyped.
+            let generated: Vec<String> = GENERATED
+                .iter()
+                .chain(std::iter::once(&FLEET_SIZE))
+                .map(|k| k.to_string())
+                .collect();
+            let near_generated = e
+                .what
+                .starts_with("unknown key")
+                .then(|| wsan_model::error::did_you_mean(axis, &generated))
+                .flatten();
             let at = self
                 .axes
                 .iter()
@@ -437,7 +500,10 @@ impl Sweep {
                 format!("{} (from axis '{}' = {})", e.what, oneline(axis), shown(v)),
                 e.expected,
             );
-            out.hint = e.hint;
+            out.hint = match near_generated {
+                Some(g) => Some(format!("did you mean the generated axis '{g}'?")),
+                None => e.hint,
+            };
             out.key = Some(axis.clone());
             return out;
         }
@@ -542,13 +608,31 @@ impl Sweep {
             (None, None) => None,
         };
         if let Some((key, value, n)) = count {
+            if !self.keep_obstacles {
+                // The drawn obstacles replace the scenario's own; a map's are the map.
+                if self.base_has_map() {
+                    return Err(self.axis_err(
+                        key,
+                        Some(value),
+                        "the scenario's obstacles come from its grid.map, which drawn obstacles would replace; write keep = [\"obstacles\"] in the sweep to add them to the map's".into(),
+                    ));
+                }
+                for i in 0..scn.grid.len() {
+                    let c = scn.grid.cell(i);
+                    scn.grid.set_blocked(c, false);
+                }
+            }
             let mut free = open_cells(&scn);
             if n > free.len() {
-                return Err(self.axis_err(
-                    key,
-                    Some(value),
-                    format!("{n} obstacles do not fit ({} free cells)", free.len()),
-                ));
+                let what = match key {
+                    "obstacles.density" => format!(
+                        "density {} is {n} obstacles, which do not fit the {} free cells",
+                        shown(value),
+                        free.len()
+                    ),
+                    _ => format!("{n} obstacles do not fit the {} free cells", free.len()),
+                };
+                return Err(self.axis_err(key, Some(value), what));
             }
             // A seeded partial Fisher–Yates shuffle: the first n cells become obstacles.
             let mut d = streams.stream(SWEEP_OBSTACLES, 0, 0);
@@ -562,9 +646,16 @@ impl Sweep {
         Ok(scn)
     }
 
+    /// Whether the base scenario (or an axis) gives the grid a Moving AI map.
+    fn base_has_map(&self) -> bool {
+        self.base.get("grid").and_then(|g| g.get("map")).is_some()
+            || self.axes.iter().any(|a| a.key == "grid.map")
+    }
+
     /// `changes.count` cells, drawn among the free cells where no actor starts and no fire
     /// is lit, become blocked at times drawn in `changes.window_s` (whole nanoseconds,
-    /// uniform), added to the scenario's own changes.
+    /// uniform), replacing the scenario's own changes (added to them with
+    /// `keep = ["changes"]`).
     fn generate_changes(
         &self,
         scn: &mut Scenario,
@@ -599,6 +690,9 @@ impl Sweep {
                 ))
             }
         };
+        if !self.keep_changes {
+            scn.changes.clear();
+        }
         if n == 0 {
             return Ok(());
         }

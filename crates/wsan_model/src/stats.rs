@@ -1,6 +1,7 @@
 //! Statistics of some numbers, as `summary.json` and the plots report them: count, mean,
 //! sample standard deviation, the 95% confidence interval of the mean with Student's t
-//! (from `statrs`), min and max.
+//! (from `statrs`) — or, for 0/1 numbers such as success, Wilson's score interval of the
+//! proportion — min and max.
 
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -77,9 +78,77 @@ pub fn stat(xs: &[f64]) -> Option<Stat> {
     })
 }
 
+/// The statistics of 0/1 numbers (a success rate): as [`stat`], except that the 95%
+/// interval is Wilson's score interval for a proportion, which stays within [0, 1] and is
+/// not empty at 0% or 100% (Student's t around the mean does neither). Defined from one run.
+pub fn proportion(xs: &[f64]) -> Option<Stat> {
+    let mut s = stat(xs)?;
+    let k = xs.iter().filter(|x| **x >= 0.5).count() as u64;
+    let [lo, hi] = wilson95(k, xs.len() as u64);
+    s.ci95 = Some([round(lo), round(hi)]);
+    Some(s)
+}
+
+/// Wilson's 95% score interval for `k` successes in `n` trials (`n` ≥ 1): with p = k/n and
+/// z the normal 97.5% quantile, `(p + z²/2n ± z·√(p(1−p)/n + z²/4n²)) / (1 + z²/n)`.
+pub fn wilson95(k: u64, n: u64) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let z = statrs::distribution::Normal::standard().inverse_cdf(0.975);
+    let (n, p) = (n as f64, k as f64 / n as f64);
+    let z2 = z * z;
+    let centre = p + z2 / (2.0 * n);
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    let d = 1.0 + z2 / n;
+    [
+        ((centre - half) / d).max(0.0),
+        ((centre + half) / d).min(1.0),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_proportions_interval_is_wilsons_and_stays_in_zero_one() {
+        // Wilson (1927): 0 of 10 → [0, 0.2775], 10 of 10 → [0.7225, 1], 5 of 10 →
+        // [0.2366, 0.7634] (as R's prop.test without continuity correction, and
+        // statsmodels' proportion_confint(method="wilson")).
+        let near =
+            |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4;
+        assert!(
+            near(wilson95(0, 10), [0.0, 0.27753]),
+            "{:?}",
+            wilson95(0, 10)
+        );
+        assert!(
+            near(wilson95(10, 10), [0.72247, 1.0]),
+            "{:?}",
+            wilson95(10, 10)
+        );
+        assert!(
+            near(wilson95(5, 10), [0.23659, 0.76341]),
+            "{:?}",
+            wilson95(5, 10)
+        );
+        assert!(
+            near(wilson95(195, 200), [0.94277, 0.98928]),
+            "{:?}",
+            wilson95(195, 200)
+        );
+        let all = proportion(&[1.0; 20]).expect("some");
+        let ci = all.ci95.expect("an interval at 100%");
+        assert!(ci[0] < 1.0 && ci[1] == 1.0, "{ci:?}");
+        let one = proportion(&[1.0]).expect("one run");
+        assert!(one.ci95.is_some(), "defined from one run");
+        // Student's t around 19 of 20 goes above 1; Wilson's does not.
+        let mut xs = vec![1.0; 19];
+        xs.push(0.0);
+        assert!(stat(&xs).expect("s").ci95.expect("t")[1] > 1.0);
+        assert!(proportion(&xs).expect("s").ci95.expect("w")[1] <= 1.0);
+    }
 
     #[test]
     fn statistics_of_known_numbers() {

@@ -812,7 +812,11 @@ mod tests {
         assert!(points <= MAX_PATH_POINTS + 2, "{points} points");
         // The line still runs from the first cell's centre to the last one's edge.
         let (x0, y0) = geo.centre(path[0]);
-        assert!(line.d.starts_with(&format!("M{} {}", num(x0), num(y0))), "{}", &line.d[..40]);
+        assert!(
+            line.d.starts_with(&format!("M{} {}", num(x0), num(y0))),
+            "{}",
+            &line.d[..40]
+        );
         // Dashes of a long line lengthen, so there are at most MAX_DASHES of them.
         let mut svg = String::new();
         path_line(&mut svg, &line, 1.0, true, colour::PATH);

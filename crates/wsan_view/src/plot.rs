@@ -1,9 +1,10 @@
 //! Plots of a batch's `runs.csv`: a metric's mean against an axis with 95% confidence
-//! intervals (Student's t, as in `summary.json`), one series per value of another axis.
+//! intervals (Student's t, as in `summary.json`; Wilson's score interval for a success rate),
+//! one series per value of another axis.
 
 use plotters::prelude::*;
 
-use wsan_model::stats::{stat, Stat};
+use wsan_model::stats::{proportion, stat, Stat};
 use wsan_model::text::oneline;
 
 use crate::{font, Setting, ViewError};
@@ -52,6 +53,16 @@ impl Table {
     /// Parses CSV text; every row must have as many fields as the header.
     pub fn parse(name: &str, bytes: &[u8]) -> Result<Table, ViewError> {
         let bad = |line: u64, what: String| ViewError::Table(format!("{what} at {name}:{line}"));
+        if bytes.starts_with(b"\x89MCAP") {
+            return Err(ViewError::Table(format!(
+                "{name} is not a runs.csv but an MCAP trace (plot reads the runs.csv of a wsan batch; render draws a trace)"
+            )));
+        }
+        if std::str::from_utf8(bytes).is_err() {
+            return Err(ViewError::Table(format!(
+                "{name} is not a runs.csv: it is not text (plot reads the runs.csv of a wsan batch)"
+            )));
+        }
         let mut r = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(false)
@@ -165,6 +176,8 @@ pub struct PlotData {
     pub categories: Option<Vec<String>>,
     /// Rows whose y was empty (the metric was undefined for that run).
     pub skipped: usize,
+    /// y is true or false (a success rate): its intervals are Wilson's score intervals.
+    pub proportion: bool,
 }
 
 fn number(table: &Table, line: u64, column: &str, s: &str) -> Result<f64, ViewError> {
@@ -242,6 +255,12 @@ pub fn data(table: &Table, spec: &PlotSpec) -> Result<PlotData, ViewError> {
             table.rows.len()
         )));
     }
+    // A column of true and false (success) is a proportion: its interval is Wilson's.
+    let boolean = table
+        .rows
+        .iter()
+        .all(|(_, r)| matches!(r[yi].as_str(), "true" | "false" | ""));
+    let summarise = |ys: &[f64]| if boolean { proportion(ys) } else { stat(ys) };
     let series = names
         .into_iter()
         .zip(groups)
@@ -251,7 +270,7 @@ pub fn data(table: &Table, spec: &PlotSpec) -> Result<PlotData, ViewError> {
                 name,
                 points: pts
                     .into_iter()
-                    .filter_map(|(x, ys)| stat(&ys).map(|s| (x, s)))
+                    .filter_map(|(x, ys)| summarise(&ys).map(|s| (x, s)))
                     .collect(),
             }
         })
@@ -260,6 +279,7 @@ pub fn data(table: &Table, spec: &PlotSpec) -> Result<PlotData, ViewError> {
         series,
         categories: (!numeric_x).then_some(categories),
         skipped,
+        proportion: boolean,
     })
 }
 
@@ -471,9 +491,13 @@ pub fn svg(d: &PlotData, spec: &PlotSpec) -> Result<String, ViewError> {
         } else {
             format!("{nmin} to {nmax} runs per point")
         };
-        let mut note = format!(
-            "points: mean over {runs}; bars: 95% confidence interval of the mean (Student's t)"
-        );
+        let mut note = if d.proportion {
+            format!("points: rate over {runs}; bars: 95% Wilson score interval of the rate")
+        } else {
+            format!(
+                "points: mean over {runs}; bars: 95% confidence interval of the mean (Student's t)"
+            )
+        };
         if d.skipped > 0 {
             note.push_str(&format!("; {} runs without a value left out", d.skipped));
         }
@@ -606,6 +630,15 @@ mod tests {
             Some(vec!["paper".to_string(), "astar".to_string()])
         );
         assert!((s.series[0].points[0].1.mean - 0.75).abs() < 1e-9);
+        // A rate's bars are Wilson's: inside [0, 1], and not empty at 100%.
+        assert!(s.proportion);
+        for series in &s.series {
+            for (_, st) in &series.points {
+                let [lo, hi] = interval(st);
+                assert!((0.0..=1.0).contains(&lo) && (0.0..=1.0).contains(&hi) && lo < hi);
+            }
+        }
+        assert!(!d.proportion);
     }
 
     #[test]

@@ -1,8 +1,11 @@
 """The paper's claim from Python: run the paper-claim sweep, load its runs, print the
 stretch of each planner with its 95% confidence interval, and save a plot.
 
-    pip install "./crates/wsan_py[pandas]" matplotlib
+    pip install "./crates/wsan_py[pandas,plot]"
     python examples/paper_claim.py --out out/paper-claim
+
+It needs pandas and matplotlib (the extras ``pandas`` and ``plot``) and says so before it
+runs anything if either is missing.
 
 The sweep (configs/sweeps/paper-claim.toml) draws 9 obstacles and a fire per seed on the
 paper's 20 x 20 grid and runs the paper's planner and optimal A* on each; stretch is the
@@ -10,7 +13,9 @@ path length over the optimal one.
 """
 
 import argparse
+import importlib.util
 import json
+import sys
 from pathlib import Path
 
 import wsan
@@ -18,7 +23,18 @@ import wsan
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def needs(*modules: str) -> None:
+    """Stops with what to install if a module this example uses is missing, before any work."""
+    missing = [m for m in modules if importlib.util.find_spec(m) is None]
+    if missing:
+        sys.exit(
+            f"{Path(__file__).name} needs {', '.join(missing)}: "
+            'pip install "./crates/wsan_py[pandas,plot]" (from the repository root)'
+        )
+
+
 def main() -> None:
+    needs("pandas", "matplotlib")
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("out/paper-claim"), help="batch folder")
     parser.add_argument("--jobs", type=int, default=None, help="worker threads")
@@ -27,7 +43,7 @@ def main() -> None:
     wsan.batch(ROOT / "configs/sweeps/paper-claim.toml", args.out, jobs=args.jobs)
     runs = wsan.load_runs(args.out)
 
-    # The batch's own statistics (Student's t intervals), per planner.
+    # The batch's own statistics (Student's t intervals of the mean), per planner.
     summary = json.loads((args.out / "summary.json").read_text())
     print(f"{'planner':8} {'runs':>5} {'success':>8} {'stretch':>8}   95% CI")
     rows = []

@@ -357,3 +357,22 @@ fn the_python_package_locks_the_same_versions_as_the_workspace() {
         }
     }
 }
+
+/// The Python extension shares the root's target folder and builds with the root's release
+/// profile, setting for setting, so what `cargo build --release` compiled is reused by
+/// `pip install ./crates/wsan_py`.
+#[test]
+fn the_python_extension_builds_with_the_roots_release_profile_in_its_target_folder() {
+    let read = |p: &str| -> toml::Value {
+        toml::from_str(&std::fs::read_to_string(wsan_tests::root().join(p)).expect("read"))
+            .expect("parses")
+    };
+    let root = read("Cargo.toml");
+    let py = read("crates/wsan_py/Cargo.toml");
+    assert_eq!(
+        py["profile"]["release"], root["profile"]["release"],
+        "crates/wsan_py/Cargo.toml's [profile.release] differs from the root's"
+    );
+    let config = read("crates/wsan_py/.cargo/config.toml");
+    assert_eq!(config["build"]["target-dir"].as_str(), Some("../../target"));
+}

@@ -114,6 +114,9 @@ pub struct Metrics {
     /// Fires an actor heard of that no actor was ever given (`fleet.unserved`).
     #[serde(default)]
     pub unserved: u64,
+    /// Cells that caught fire whose alarm no actor heard (`fleet.unheard_cells`).
+    #[serde(default)]
+    pub unheard_cells: u64,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -153,7 +156,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 48] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 49] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -422,10 +425,16 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 48] = [
         Some("fires"),
         "fires an actor heard of that no actor was ever given (fleet.unserved)",
     ),
+    (
+        "unheard_cells",
+        Kind::Int,
+        Some("cells"),
+        "cells that caught fire whose alarm no actor heard (fleet.unheard_cells)",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 48] {
+pub fn values(m: &Metrics) -> [Option<f64>; 49] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -476,6 +485,7 @@ pub fn values(m: &Metrics) -> [Option<f64>; 48] {
         u(m.expanded),
         u(m.blocked_steps),
         u(m.unserved),
+        u(m.unheard_cells),
     ]
 }
 
@@ -599,6 +609,7 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         expanded: s.actors.iter().map(|a| a.expanded).sum(),
         blocked_steps: s.actors.iter().map(|a| a.blocked_steps).sum(),
         unserved: s.fleet.unserved.len() as u64,
+        unheard_cells: s.fleet.unheard_cells,
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -25,6 +25,7 @@ pub fn run_json(
         out: &mut sink,
         budget,
         stop: &stop,
+        verbose: false,
     };
     crate::cmd::run::json_from_text(text, name, dir, seed, trace, &mut ctx)
         .map_err(|e| oneline(&e.to_string()))

@@ -82,6 +82,8 @@ pub struct Ctx<'a> {
     pub budget: wsan_model::budget::Budget,
     /// Set (by another thread) to stop a batch: its runs under way finish and are kept.
     pub stop: &'a AtomicBool,
+    /// `-v` given (at any level): the readable summary lists every cell.
+    pub verbose: bool,
 }
 
 /// Runs `wsan` with `args` (the program name first), printing to `out` and `err`; returns
@@ -149,7 +151,12 @@ where
         cli.max_dispatch_steps.as_deref(),
     )
     .and_then(|budget| {
-        let mut ctx = Ctx { out, budget, stop };
+        let mut ctx = Ctx {
+            out,
+            budget,
+            stop,
+            verbose: cli.verbose > 0,
+        };
         match cli.command {
             Command::Run(a) => cmd::run::run(a, &mut ctx),
             Command::Plan(a) => cmd::plan::run(a, &mut ctx),

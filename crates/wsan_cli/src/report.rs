@@ -140,7 +140,8 @@ fn secs(t: u64) -> String {
 }
 
 /// A readable summary.
-pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
+/// The run summary in words; `detail` (`-v`) lists every cell put out however many.
+pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -309,6 +310,24 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
             }
         );
     }
+    if s.fleet.unheard_cells > 0 {
+        let _ = writeln!(
+            o,
+            "unheard:   {} of the {} that burned raised no alarm an actor heard ({}), so no actor learned of {}",
+            count(s.fleet.unheard_cells, "cell", "cells"),
+            count(s.fire.burned_cells, "cell", "cells"),
+            match scn.sensors.alarm {
+                wsan_model::AlarmPolicy::NewArea { radius_cells } => format!(
+                    "sensors.alarm = \"new-area\": a sensor that heard an alarm from within {radius_cells} cells raises none"
+                ),
+                wsan_model::AlarmPolicy::FirstOnly => {
+                    "sensors.alarm = \"first-only\": a sensor that heard any alarm raises none".to_string()
+                }
+                wsan_model::AlarmPolicy::EveryCell => "their alarms were lost or cut off".to_string(),
+            },
+            if s.fleet.unheard_cells == 1 { "it" } else { "them" }
+        );
+    }
     for act in &s.actors {
         let plans = match (&act.failure, act.plans) {
             (Some(f), _) => format!(
@@ -368,13 +387,32 @@ pub fn summary_text(scn: &Scenario, s: &Summary) -> String {
                     .unwrap_or_default()
             );
         }
-        for e in &act.extinguished {
-            let _ = writeln!(
-                o,
-                "           extinguished {} at {}",
-                e.cell,
-                secs(e.time_ns)
-            );
+        // Totals first: each cell put out has its own line only when they are few, or
+        // with -v.
+        match act.extinguished.as_slice() {
+            [] => {}
+            list if detail || list.len() <= LISTED => {
+                for e in list {
+                    let _ = writeln!(
+                        o,
+                        "           extinguished {} at {}",
+                        e.cell,
+                        secs(e.time_ns)
+                    );
+                }
+            }
+            [first, .., last] => {
+                let _ = writeln!(
+                    o,
+                    "           extinguished {}, the first at {} ({}), the last at {} ({}); -v lists them",
+                    count(act.extinguished.len() as u64, "cell", "cells"),
+                    secs(first.time_ns),
+                    first.cell,
+                    secs(last.time_ns),
+                    last.cell
+                );
+            }
+            [_] => {}
         }
         match act.returned_ns {
             Some(t) => {
@@ -432,9 +470,25 @@ fn energy_text(o: &mut String, e: &wsan_kernel::EnergySummary) {
         );
     }
     let when = |t: Option<u64>| t.map_or("never".to_string(), |t| format!("at {}", secs(t)));
+    let where_ = match e.first_dead.as_slice() {
+        [] => String::new(),
+        cells => {
+            let shown: Vec<String> = cells.iter().take(LISTED).map(Cell::to_string).collect();
+            let more = cells.len().saturating_sub(LISTED);
+            format!(
+                " ({}{})",
+                shown.join(", "),
+                if more > 0 {
+                    format!(" and {more} more")
+                } else {
+                    String::new()
+                }
+            )
+        }
+    };
     let _ = writeln!(
         o,
-        "           first death {}, half dead {}, partitioned {}",
+        "           first death {}{where_}, half dead {}, partitioned {}",
         when(e.first_death_ns),
         when(e.half_dead_ns),
         when(e.partitioned_ns)
@@ -454,10 +508,10 @@ fn oneline_lines(text: &str) -> String {
     text.lines().map(|l| oneline(l) + "\n").collect()
 }
 
-/// A picture error in the words of the command line: settings as its flags.
 /// How many cells a line of the readable summary names before it says how many more.
 const LISTED: usize = 5;
 
+/// A picture error in the words of the command line: settings as its flags.
 pub fn view_error(e: &wsan_view::ViewError) -> String {
     use wsan_view::{Format, Setting, ViewError as E};
     let flag = |s: Setting| match s {

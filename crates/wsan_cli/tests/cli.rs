@@ -873,7 +873,7 @@ fn batch_traces_verify_on_their_own_including_generated_obstacles_on_a_map() {
     let sweep = dir.path().join("s.toml");
     std::fs::write(
         &sweep,
-        format!("scenario = \"{}\"\nseeds = 2\n[axes]\n\"obstacles.count\" = [25]\n\"fire.random_ignition\" = [true]\n", arena.display()),
+        format!("scenario = \"{}\"\nseeds = 2\nkeep = [\"obstacles\"]\n[axes]\n\"obstacles.count\" = [25]\n\"fire.random_ignition\" = [true]\n", arena.display()),
     )
     .expect("write");
     let out = dir.path().join("out");
@@ -1121,7 +1121,7 @@ fn the_readable_summary_words_the_energy_account() {
         "0 sensors died in the fire",
         "energy:    first-order: ",
         "16 sensors died of their battery",
-        "first death at 7080.020 s, half dead never, partitioned at 9720.020 s",
+        "first death at 7080.020 s ([1, 1], [1, 20], [20, 1], [20, 20]), half dead never, partitioned at 9720.020 s",
         "reports: 64476 sent, 64084 delivered, 304 lost, 0 unreachable, 88 in flight",
         "end:       9720.020 s (stopped by run.stop_when = \"partitioned\")",
     ] {
@@ -1134,4 +1134,86 @@ fn the_readable_summary_words_the_energy_account() {
         text.contains("0 sensors died\n") && !text.contains("energy:"),
         "{text}"
     );
+}
+
+/// The README's counts (not its times) are what the shipped commands produce: the paper
+/// trace's messages, deliveries and size, the paper GIF's frames and size, the traced
+/// flood's messages, chunks and size.
+#[test]
+fn the_readmes_counts_are_what_the_commands_produce() {
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README");
+    let dir = tempfile::tempdir().expect("tmp");
+    // "the paper scenario's full trace (3447 messages, 2972 deliveries) is 183 KiB"
+    let paper = traced_paper(dir.path(), "paper.mcap");
+    let file = wsan_trace::TraceFile::open(&paper).expect("opens");
+    let messages = file.message_count().expect("statistics");
+    let summary: serde_json::Value = serde_json::from_str(&stdout(&wsan(&[
+        "replay",
+        paper.to_str().expect("utf-8"),
+        "--json",
+    ])))
+    .expect("json");
+    let kib = (std::fs::metadata(&paper).expect("size").len() as f64 / 1024.0).round();
+    let said = format!(
+        "the paper scenario's full trace ({messages} messages, {} deliveries) is {kib} KiB",
+        summary["messages"]["delivered"]
+    );
+    assert!(readme.contains(&said), "the README should say: {said}");
+    // "The paper's run: 121 frames, 325 KB"
+    let gif = dir.path().join("paper.gif");
+    let o = wsan(&[
+        "render",
+        paper.to_str().expect("utf-8"),
+        "--out",
+        gif.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let bytes = std::fs::read(&gif).expect("gif");
+    let mut decoder = gif::DecodeOptions::new()
+        .read_info(std::io::Cursor::new(&bytes))
+        .expect("a GIF");
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("frame").is_some() {
+        frames += 1;
+    }
+    let said = format!(
+        "The paper's run: {frames} frames, {} KB",
+        (bytes.len() as f64 / 1000.0).round()
+    );
+    assert!(readme.contains(&said), "the README should say: {said}");
+    // "(`detail = "full"`: 178.8 MB,\n8 988 549 messages in 2 601 chunks)"
+    let flood = dir.path().join("flood.mcap");
+    let o = wsan(&[
+        "run",
+        root()
+            .join("configs/bench/flood-1000.toml")
+            .to_str()
+            .expect("utf-8"),
+        "--trace",
+        flood.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let file = wsan_trace::TraceFile::open(&flood).expect("opens");
+    let spaced = |n: u64| {
+        let s = n.to_string();
+        let mut out = String::new();
+        for (i, ch) in s.chars().enumerate() {
+            if i > 0 && (s.len() - i).is_multiple_of(3) {
+                out.push(' ');
+            }
+            out.push(ch);
+        }
+        out
+    };
+    let mb = std::fs::metadata(&flood).expect("size").len() as f64 / 1e6;
+    let said = format!(
+        "(`detail = \"full\"`: {mb:.1} MB,\n{} messages in {} chunks)",
+        spaced(file.message_count().expect("statistics")),
+        spaced(file.chunk_count() as u64)
+    );
+    assert!(readme.contains(&said), "the README should say: {said}");
+    assert!(readme.contains(&format!(
+        "{} messages in",
+        spaced(file.message_count().expect("statistics"))
+    )));
 }

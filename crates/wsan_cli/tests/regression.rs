@@ -1325,3 +1325,276 @@ fn a_gif_of_too_many_actor_drawings_is_refused_with_a_hint() {
         &["2000 actors would draw", "--max-frames 1000", "--at"],
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// Tried as a new user would, round three: what misled a researcher on the way in.
+
+/// `obstacles.density = 0.1` on the paper grid gave 49 obstacles: the 40 drawn and the
+/// base's 9.
+#[test]
+fn generated_obstacles_replace_the_scenarios_own_unless_kept() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let paper = root()
+        .join("configs/paper-20x20.toml")
+        .canonicalize()
+        .expect("config");
+    let obstacles = |keep: &str| {
+        let sweep = write(
+            dir.path(),
+            "s.toml",
+            &format!(
+                "scenario = \"{}\"\nseeds = 1\n{keep}\n[axes]\n\"obstacles.density\" = [0.1]\n",
+                paper.display()
+            ),
+        );
+        let out = dir.path().join(format!("out{}", keep.len()));
+        let o = wsan(&["batch", s(&sweep), "--out", s(&out), "--traces"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let r = wsan(&[
+            "replay",
+            s(&out.join("traces/00000000.mcap")),
+            "--summary-only",
+        ]);
+        stdout(&r).lines().next().expect("a first line").to_string()
+    };
+    assert!(obstacles("").contains("40 obstacles"), "{}", obstacles(""));
+    assert!(obstacles("keep = [\"obstacles\"]").contains("49 obstacles"));
+    // On a map the drawn obstacles would replace the map's: said, with what to write.
+    let arena = root()
+        .join("configs/arena.toml")
+        .canonicalize()
+        .expect("config");
+    let sweep = write(
+        dir.path(),
+        "m.toml",
+        &format!(
+            "scenario = \"{}\"\n[axes]\n\"obstacles.count\" = [5]\n",
+            arena.display()
+        ),
+    );
+    refused(
+        &["batch", s(&sweep), "--out", s(&dir.path().join("m"))],
+        &["grid.map", "keep = [\"obstacles\"]", "m.toml:3:"],
+    );
+    // Words: a sweep without its scenario, a mistyped generated axis, a density that does
+    // not fit, an unknown keep.
+    let p = write(dir.path(), "n.toml", "seeds = 3\n");
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("n"))],
+        &["missing key 'scenario' in", "n.toml"],
+    );
+    let p = write(
+        dir.path(),
+        "t.toml",
+        &format!(
+            "scenario = \"{}\"\n[axes]\n\"obstacle.density\" = [0.1]\n",
+            paper.display()
+        ),
+    );
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("t"))],
+        &["did you mean the generated axis 'obstacles.density'?"],
+    );
+    let p = write(
+        dir.path(),
+        "d.toml",
+        &format!(
+            "scenario = \"{}\"\n[axes]\n\"obstacles.density\" = [1.0]\n",
+            paper.display()
+        ),
+    );
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("d"))],
+        &["density 1.0 is 400 obstacles", "398 free cells"],
+    );
+    let p = write(
+        dir.path(),
+        "k.toml",
+        &format!(
+            "scenario = \"{}\"\nkeep = [\"obstacle\"]\n",
+            paper.display()
+        ),
+    );
+    refused(
+        &["batch", s(&p), "--out", s(&dir.path().join("k"))],
+        &["unknown keep \"obstacle\"", "did you mean \"obstacles\"?"],
+    );
+}
+
+/// `wsan plot --y success` drew Student-t bars above 1.0 and none at 100%.
+#[test]
+fn a_success_rate_has_wilsons_interval() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let sweep = paper_sweep(dir.path(), 20);
+    let out = dir.path().join("out");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("json"))
+            .expect("json");
+    for p in summary["points"].as_array().expect("points") {
+        let rate = p["success_rate"].as_f64().expect("rate");
+        let ci = p["success_ci95"].as_array().expect("an interval");
+        let (lo, hi) = (ci[0].as_f64().expect("low"), ci[1].as_f64().expect("high"));
+        assert!(
+            0.0 <= lo && lo <= rate && rate <= hi && hi <= 1.0 && lo < hi,
+            "{p}"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("summary.csv")).expect("csv");
+    for row in csv.lines().filter(|l| l.contains(",success,")) {
+        let f: Vec<&str> = row.split(',').collect();
+        let n = f.len();
+        let (lo, hi): (f64, f64) = (
+            f[n - 4].parse().expect("low"),
+            f[n - 3].parse().expect("high"),
+        );
+        assert!(lo < hi && hi <= 1.0, "{row}");
+    }
+    let svg = dir.path().join("s.svg");
+    let o = wsan(&[
+        "plot",
+        s(&out.join("runs.csv")),
+        "--x",
+        "actors.0.planner",
+        "--y",
+        "success",
+        "--out",
+        s(&svg),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&svg)
+        .expect("svg")
+        .contains("Wilson score interval"));
+    // A trace is not a runs.csv.
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    refused(
+        &["plot", s(&t), "--x", "a", "--y", "b", "--out", s(&svg)],
+        &["not a runs.csv but an MCAP trace"],
+    );
+}
+
+/// The default alarm policy hid fires from a fleet, and nothing said how many.
+#[test]
+fn the_summary_says_how_many_burning_cells_no_actor_heard_of() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let fleet = std::fs::read_to_string(root().join("configs/fleet.toml")).expect("fleet");
+    assert!(fleet.contains("alarm = \"every-cell\""));
+    let every = write(dir.path(), "every.toml", &fleet);
+    let quiet = write(
+        dir.path(),
+        "quiet.toml",
+        &fleet.replace("alarm = \"every-cell\"", "alarm = \"new-area\""),
+    );
+    let heard_all = summary(&["run", s(&every), "--json"]);
+    assert_eq!(
+        heard_all["fleet"]["unheard_cells"], 0,
+        "every cell raises its alarm"
+    );
+    let v = summary(&["run", s(&quiet), "--json"]);
+    let unheard = v["fleet"]["unheard_cells"].as_u64().expect("a count");
+    assert!(
+        unheard > 0,
+        "new-area keeps part of a spreading fire quiet: {v}"
+    );
+    let text = stdout(&wsan(&["run", s(&quiet)]));
+    assert!(
+        text.contains(&format!("unheard:   {unheard} cell")) && text.contains("\"new-area\""),
+        "{text}"
+    );
+    assert!(!stdout(&wsan(&["run", s(&every)])).contains("unheard:"));
+    // runs.csv has it.
+    let sweep = write(
+        dir.path(),
+        "s.toml",
+        "scenario = \"quiet.toml\"\nseeds = [5]\n[axes]\n\"sensors.alarm\" = [\"new-area\", \"every-cell\"]\n",
+    );
+    let out = dir.path().join("o");
+    let o = wsan(&["batch", s(&sweep), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).expect("runs.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "unheard_cells")
+        .expect("a column");
+    let values: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|r| r.split(',').nth(col).unwrap_or(""))
+        .collect();
+    assert_eq!(
+        values,
+        vec![unheard.to_string().as_str(), "0"],
+        "seed 5, as the scenario's"
+    );
+}
+
+/// A 1 GB trace was written without a word.
+#[test]
+fn a_big_trace_is_warned_of_before_the_run() {
+    let dir = tempfile::tempdir().expect("tmp");
+    // Every cell could burn and flood the network: estimated at gigabytes, though nothing
+    // spreads.
+    let p = write(
+        dir.path(),
+        "big.toml",
+        "[grid]\nrows = 60\ncols = 60\n[fire]\nmodel = \"automaton\"\nspread_probability = 0.0\nignitions = [{ cell = [30, 30] }]\n[sensors]\nalarm = \"every-cell\"\n[[actors]]\n",
+    );
+    let t = dir.path().join("big.mcap");
+    let o = wsan(&["run", s(&p), "--trace", s(&t)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("wsan: warning: the trace")
+            && err.contains("GiB")
+            && err.contains("detail = \"first-copies\"")
+            && err.contains("new-area"),
+        "{err}"
+    );
+    // A small one is not.
+    let t = dir.path().join("small.mcap");
+    let o = wsan(&[
+        "run",
+        s(&root().join("configs/paper-20x20.toml")),
+        "--trace",
+        s(&t),
+    ]);
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+/// The readable summary of a 235-cell fleet run was 235 `extinguished …` lines; the energy
+/// summary said when the first sensor died, not where; `replay --topic` printed the summary.
+#[test]
+fn the_readable_summary_gives_totals_first_and_says_where() {
+    let fleet = root().join("configs/fleet.toml");
+    let short = stdout(&wsan(&["run", s(&fleet)]));
+    let long = stdout(&wsan(&["run", s(&fleet), "-v"]));
+    let listed = |t: &str| {
+        t.lines()
+            .filter(|l| l.trim_start().starts_with("extinguished ["))
+            .count()
+    };
+    assert!(listed(&long) > 5, "-v lists every cell: {long}");
+    assert!(listed(&short) <= 5 * 3, "{short}");
+    assert!(short.contains("-v lists them"), "{short}");
+    let hole = root().join("configs/energy-hole.toml");
+    let text = stdout(&wsan(&["run", s(&hole)]));
+    let line = text
+        .lines()
+        .find(|l| l.contains("first death at"))
+        .expect("a first death");
+    assert!(line.contains("([1, 1]") || line.contains("(["), "{line}");
+    let dir = tempfile::tempdir().expect("tmp");
+    let t = common::traced_paper(dir.path(), "t.mcap");
+    let only = stdout(&wsan(&["replay", s(&t), "--topic", "actors/move"]));
+    assert!(!only.contains("end:"), "{only}");
+    let with = stdout(&wsan(&[
+        "replay",
+        s(&t),
+        "--topic",
+        "actors/move",
+        "--summary",
+    ]));
+    assert!(with.contains("end:"), "{with}");
+}

@@ -71,6 +71,9 @@ pub struct EnergySummary {
     pub remaining_j: Option<MinMeanMax>,
     /// When the first sensor died, of any cause.
     pub first_death_ns: Option<SimTime>,
+    /// The cells whose sensors died at that instant, in the order they died.
+    #[serde(default)]
+    pub first_dead: Vec<wsan_model::Cell>,
     /// When half the sensors (rounded up) were dead.
     pub half_dead_ns: Option<SimTime>,
     /// When some live sensor could first no longer reach any live corner node over live

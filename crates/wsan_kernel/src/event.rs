@@ -84,6 +84,9 @@ pub struct FleetEnd {
     pub busy_ns: Vec<SimTime>,
     /// The fires the fleet heard of that no actor was ever given, in cell order, and why.
     pub unserved: Vec<(Cell, Unserved)>,
+    /// Cells that caught fire whose alarm no actor heard (the alarm policy kept it quiet,
+    /// or it never reached an actor); 0 in a run without actors.
+    pub unheard: u64,
 }
 
 /// Why an actor made a plan.

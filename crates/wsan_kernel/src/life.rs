@@ -29,6 +29,9 @@ pub(crate) struct Life {
     /// Corner nodes dead when last looked at.
     corners_dead: u64,
     pub first_death: Option<SimTime>,
+    /// How many sensors had died by the end of the first death's instant (the first of the
+    /// world's list of the dead).
+    pub first_dead: usize,
     pub half_dead: Option<SimTime>,
     pub partitioned: Option<SimTime>,
     /// Whether to look for a partition.
@@ -75,8 +78,9 @@ impl Life {
             return;
         }
         let sensors_dead = world.deaths();
-        if sensors_dead > 0 {
-            self.first_death.get_or_insert(t);
+        if sensors_dead > 0 && self.first_death.is_none() {
+            self.first_death = Some(t);
+            self.first_dead = sensors_dead as usize;
         }
         if sensors_dead > 0 && sensors_dead >= u64::from(sensors).div_ceil(2) {
             self.half_dead.get_or_insert(t);

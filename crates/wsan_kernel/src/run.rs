@@ -130,6 +130,8 @@ struct Stamped<'o> {
     heard: Vec<u64>,
     /// A bit per cell: some actor was given it.
     given: Vec<u64>,
+    /// A bit per cell: it caught fire.
+    ignited: Vec<u64>,
     cols: u32,
 }
 
@@ -162,6 +164,10 @@ impl Observer for Stamped<'_> {
             }
             Event::Assign { cell, .. } => {
                 Self::mark(&mut self.given, self.cols, *cell);
+                self.last = t;
+            }
+            Event::Ignition { cell } => {
+                Self::mark(&mut self.ignited, self.cols, *cell);
                 self.last = t;
             }
             _ => self.last = t,
@@ -416,6 +422,12 @@ impl<'s> Kernel<'s> {
             spent_j,
             remaining_j,
             first_death_ns: self.life.first_death,
+            first_dead: world.map_or(Vec::new(), |w| {
+                w.dead()[..self.life.first_dead.min(w.dead().len())]
+                    .iter()
+                    .map(|&i| self.layout.cell(i))
+                    .collect()
+            }),
             half_dead_ns: self.life.half_dead,
             partitioned_ns: self.life.partitioned,
             dead: DeadBy {
@@ -466,6 +478,7 @@ impl<'s> Kernel<'s> {
             last: 0,
             heard: vec![0; words],
             given: vec![0; words],
+            ignited: vec![0; words],
             cols: self.layout.cols,
         };
         tracing::debug!(
@@ -600,6 +613,12 @@ impl<'s> Kernel<'s> {
                 .unwrap_or_default()
         };
         let unserved = self.unserved(obs);
+        let unheard = obs
+            .ignited
+            .iter()
+            .zip(&obs.heard)
+            .map(|(i, h)| u64::from((i & !h).count_ones()))
+            .sum();
         obs.event(
             end,
             &Event::Finished {
@@ -607,7 +626,11 @@ impl<'s> Kernel<'s> {
                 cut_short: cut_short.is_some(),
                 stopped_by: stopped,
                 energy,
-                fleet: Box::new(crate::event::FleetEnd { busy_ns, unserved }),
+                fleet: Box::new(crate::event::FleetEnd {
+                    busy_ns,
+                    unserved,
+                    unheard,
+                }),
             },
         );
         RunStats {

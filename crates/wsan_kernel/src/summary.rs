@@ -177,6 +177,11 @@ pub struct FleetSummary {
     /// out by itself first) or `pending` (it still burned, within reach, when the run ended).
     #[serde(default)]
     pub unserved: Vec<UnservedFire>,
+    /// Cells that caught fire whose alarm no actor heard: the alarm policy kept it quiet (a
+    /// detection near an alarm already raised, under `new-area` or `first-only`) or it never
+    /// reached an actor. The actors never learn of them; 0 without actors.
+    #[serde(default)]
+    pub unheard_cells: u64,
 }
 
 /// A fire the fleet heard of and never gave to an actor.
@@ -326,6 +331,7 @@ impl SummaryObserver {
                     burned_cells: 0,
                     dispatch: DispatchCounts::default(),
                     unserved: Vec::new(),
+                    unheard_cells: 0,
                 },
                 end_ns: 0,
                 cut_short: false,
@@ -587,6 +593,7 @@ impl Observer for SummaryObserver {
                 for (a, b) in self.s.actors.iter_mut().zip(fleet.busy_ns.iter()) {
                     a.busy_ns = *b;
                 }
+                self.s.fleet.unheard_cells = fleet.unheard;
                 self.s.fleet.unserved = fleet
                     .unserved
                     .iter()

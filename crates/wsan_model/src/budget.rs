@@ -618,6 +618,44 @@ impl Budget {
     }
 }
 
+/// Bytes a radio message takes in a trace, about: 40 bytes of JSON and 22 of MCAP header
+/// in a zstd chunk (to about 4 bytes), and 16 of message index (measured: the traced flood
+/// of 10⁶ sensors, 8 989 041 messages in 178.9 MB, 19.9 bytes each).
+pub const TRACE_BYTES_PER_MESSAGE: u64 = 20;
+
+/// A trace's size, about, before the run: its radio messages, which dominate any big trace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TraceEstimate {
+    /// Radio messages at the scenario's `[trace] detail`, at most.
+    pub messages: u64,
+    /// Bytes, about.
+    pub bytes: u64,
+    /// Bytes at `detail = "first-copies"`, about.
+    pub first_copies_bytes: u64,
+}
+
+/// The size of a trace of `scn`, about: every transmission and every copy at `full` (one
+/// broadcast per sensor per flood, each copy delivered, duplicate or lost), the first copies
+/// alone at `first-copies`, none at `off`, each [`TRACE_BYTES_PER_MESSAGE`].
+pub fn trace_estimate(scn: &Scenario) -> TraceEstimate {
+    use crate::scenario::TraceDetail;
+    let e = Estimate::of(scn);
+    let sensors = u64::from(scn.grid.rows()) * u64::from(scn.grid.cols());
+    let sends = e.floods.saturating_mul(sensors);
+    let full = e.deliveries.saturating_add(sends);
+    let first = sends.min(e.deliveries);
+    let messages = match scn.trace.detail {
+        TraceDetail::Full => full,
+        TraceDetail::FirstCopies => first,
+        TraceDetail::Off => 0,
+    };
+    TraceEstimate {
+        messages,
+        bytes: messages.saturating_mul(TRACE_BYTES_PER_MESSAGE),
+        first_copies_bytes: first.saturating_mul(TRACE_BYTES_PER_MESSAGE),
+    }
+}
+
 impl fmt::Display for Estimate {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -84,8 +84,36 @@ def test_errors_carry_the_cli_line(tmp_path):
         wsan.run({"grid": {"rows": 10, "cols": None}})
     with pytest.raises(wsan.ScenarioError, match="no such file"):
         wsan.run(tmp_path / "missing.toml")
-    with pytest.raises(wsan.ScenarioError, match="--jobs"):
+    with pytest.raises(ValueError, match="jobs must be from 1 to 256, not 0"):
         wsan.batch(ROOT / "configs/sweeps/paper-claim.toml", tmp_path / "out", jobs=0)
+
+
+def test_arguments_and_output_folders_fail_in_pythons_words(tmp_path):
+    # Arguments of the wrong kind are Python's TypeError and ValueError, not the command
+    # line's flag errors.
+    with pytest.raises(TypeError, match="seed must be an int, not str"):
+        wsan.run(PAPER, seed="x")
+    with pytest.raises(TypeError, match="seed must be an int, not bool"):
+        wsan.run(PAPER, seed=True)
+    with pytest.raises(ValueError, match="seed must be from 0"):
+        wsan.run(PAPER, seed=-1)
+    with pytest.raises(TypeError, match="trace must be a path"):
+        wsan.run(PAPER, trace=3)
+    with pytest.raises(TypeError, match="jobs must be an int"):
+        wsan.batch(ROOT / "configs/sweeps/paper-claim.toml", tmp_path / "out", jobs="2")
+    with pytest.raises(ValueError, match="I must be from 1 to N"):
+        wsan.batch(ROOT / "configs/sweeps/paper-claim.toml", tmp_path / "out", shard=(3, 2))
+    with pytest.raises(TypeError, match="start must be a \\(row, col\\) pair"):
+        wsan.plan(PAPER, 5, (2, 2))
+    # An output that cannot be written is an OSError, for a file scenario, text and a dict
+    # alike; a bad scenario is still a ScenarioError, not an OSError.
+    for scenario in (PAPER, PAPER.read_text(), {"grid": {"rows": 5, "cols": 5}}):
+        with pytest.raises(wsan.OutputError, match="does not exist") as e:
+            wsan.run(scenario, trace=tmp_path / "nope" / "t.mcap")
+        assert isinstance(e.value, OSError) and not isinstance(e.value, wsan.ScenarioError)
+    with pytest.raises(wsan.ScenarioError) as e:
+        wsan.run({"grid": {"rows": "x"}})
+    assert not isinstance(e.value, OSError)
 
 
 def small_sweep(tmp_path, seeds):

@@ -40,7 +40,8 @@ pub use reader::{
     Window,
 };
 pub use recorder::{
-    record_run, record_to_file, run_into, write_messages, McapSink, Recorder, Sink,
+    record_run, record_to_file, record_to_file_with, run_into, write_messages, McapSink, Progress,
+    Recorder, Sink,
 };
 pub use topics::Msg;
 pub use verify::{verify, verify_file, Mismatch};

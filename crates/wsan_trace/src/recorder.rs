@@ -147,7 +147,17 @@ pub struct McapSink<W: Write + Seek + Send + 'static> {
     pipe: Pipe<W>,
     channels: Vec<u16>,
     seqs: Vec<u32>,
+    /// Messages written, and who is told every [`PROGRESS_EVERY`] of them.
+    written: u64,
+    progress: Option<Progress>,
 }
+
+/// Told, every [`PROGRESS_EVERY`] messages, how many a recording has written and the
+/// virtual time it has reached.
+pub type Progress = Box<dyn FnMut(u64, SimTime)>;
+
+/// How often a recording tells its [`Progress`].
+pub const PROGRESS_EVERY: u64 = 1 << 16;
 
 impl<W: Write + Seek + Send + 'static> McapSink<W> {
     /// Starts a trace in `out`: header, the `wsan.run` metadata, schemas and channels.
@@ -157,7 +167,17 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             pipe: Pipe::new(writer)?,
             channels,
             seqs: vec![0; Topic::ALL.len()],
+            written: 0,
+            progress: None,
         })
+    }
+
+    /// The same, telling `progress` how far it has got as it writes.
+    pub fn with_progress(self, progress: Progress) -> Self {
+        McapSink {
+            progress: Some(progress),
+            ..self
+        }
     }
 
     /// Writes out what is left and the file's summary; returns the output.
@@ -173,6 +193,12 @@ impl<W: Write + Seek + Send + 'static> Sink for McapSink<W> {
         let i = topic.index();
         let seq = self.seqs[i];
         self.seqs[i] = seq.wrapping_add(1);
+        self.written += 1;
+        if self.written.is_multiple_of(PROGRESS_EVERY) {
+            if let Some(p) = self.progress.as_mut() {
+                p(self.written, time_ns);
+            }
+        }
         self.pipe
             .push(self.channels[i], seq, time_ns + LOG_TIME_OFFSET_NS, data)
     }
@@ -447,12 +473,28 @@ pub fn record_to_file(
     meta: &RunMeta,
     path: &std::path::Path,
 ) -> Result<(Summary, u64), TraceError> {
+    record_to_file_with(scn, meta, path, None)
+}
+
+/// [`record_to_file`], telling `progress` (when given) how far the recording has got.
+pub fn record_to_file_with(
+    scn: &Scenario,
+    meta: &RunMeta,
+    path: &std::path::Path,
+    progress: Option<Progress>,
+) -> Result<(Summary, u64), TraceError> {
     let io = |source: std::io::Error| TraceError::Io {
         path: path.to_path_buf(),
         source,
     };
     let (file, pending) = wsan_fs::create(path).map_err(io)?;
-    let (summary, w, n) = record_run(scn, meta, std::io::BufWriter::with_capacity(1 << 20, file))?;
+    let out = std::io::BufWriter::with_capacity(1 << 20, file);
+    let mut sink = McapSink::new(out, meta)?;
+    if let Some(p) = progress {
+        sink = sink.with_progress(p);
+    }
+    let (summary, sink, n) = run_into(scn, sink)?;
+    let w = sink.finish()?;
     let file = w.into_inner().map_err(|e| io(e.into_error()))?;
     pending.commit(file).map_err(io)?;
     Ok((summary, n))

@@ -352,6 +352,13 @@ pub struct Finished {
     /// The fires an actor heard of that no actor was ever given, and why; absent when none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unserved: Vec<wsan_kernel::UnservedFire>,
+    /// Cells that caught fire whose alarm no actor heard; absent when none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub unheard_cells: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// A fixed-point cost (10⁹ per cell) in cells.
@@ -547,6 +554,7 @@ impl Msg {
                 stopped_by: stopped_by.map(|s| s.name().to_string()),
                 energy: energy.clone(),
                 busy_ns: fleet.busy_ns.clone(),
+                unheard_cells: fleet.unheard,
                 unserved: fleet
                     .unserved
                     .iter()
@@ -830,6 +838,7 @@ mod tests {
                     max: 2.0,
                 }),
                 first_death_ns: Some(u64::from(b)),
+                first_dead: vec![c],
                 half_dead_ns: None,
                 partitioned_ns: Some(7),
                 dead: wsan_kernel::summary::DeadBy {
@@ -953,6 +962,7 @@ mod tests {
                     } else {
                         Vec::new()
                     },
+                    unheard: u64::from(k),
                 }),
             },
         };

@@ -175,6 +175,9 @@ impl Geometry {
             entries.insert(at + 1, (Key::Fill(colour::CLEARED), "cleared".to_string()));
         }
         if actors > 1 {
+            // A fleet's actors each wear their own colour: each is shown as drawn, and the
+            // paper's one green actor is not.
+            entries.retain(|(k, _)| !matches!(k, Key::Actor));
             entries.extend(
                 (0..actors.min(LEGEND_ACTORS)).map(|a| (Key::ActorPath(a), format!("actor {a}"))),
             );
@@ -666,11 +669,20 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 }
             }
             Key::ActorPath(a) => {
+                // The actor as the grid draws it: an oval of its colour on its path's line.
                 let d = Line {
                     d: legend_stroke(sx, sy, s),
                     length: s,
                 };
                 path_line(out, &d, (s * 0.22).max(2.0), false, colour::path(*a));
+                actor_oval(
+                    out,
+                    sx + s / 2.0,
+                    sy + s / 2.0,
+                    s * 0.42,
+                    s * 0.3,
+                    colour::path(*a),
+                );
             }
             Key::Dead => {
                 let mut d = String::new();

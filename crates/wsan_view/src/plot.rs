@@ -60,7 +60,7 @@ impl Table {
         }
         if std::str::from_utf8(bytes).is_err() {
             return Err(ViewError::Table(format!(
-                "{name} is not a runs.csv: it is not text (plot reads the runs.csv of a wsan batch)"
+                "{name} is not a runs.csv: it is not UTF-8 text (plot reads the runs.csv of a wsan batch)"
             )));
         }
         let mut r = csv::ReaderBuilder::new()

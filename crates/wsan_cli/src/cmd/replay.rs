@@ -28,6 +28,10 @@ pub struct Args {
     /// Print the summary only, no timeline.
     #[arg(long)]
     summary_only: bool,
+    /// With --topic: print the summary after the topic's lines too (without --topic the
+    /// summary always follows the timeline).
+    #[arg(long)]
+    summary: bool,
 }
 
 pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
@@ -105,9 +109,13 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             if let Some(e) = failed {
                 return Err(input(format_args!("cannot print the replay: {e}")));
             }
+            // A topic asked for is all that is printed, unless the summary is asked for too.
+            if !a.topic.is_empty() && !a.summary {
+                return Ok(0);
+            }
             text.push('\n');
         }
-        text.push_str(&report::summary_text(&scn, &s));
+        text.push_str(&report::summary_text(&scn, &s, ctx.verbose));
     }
     ctx.out
         .write_all(text.as_bytes())

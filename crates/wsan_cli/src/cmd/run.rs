@@ -31,7 +31,7 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     let text = if a.json {
         report::summary_json(&summary.1) + "\n"
     } else {
-        report::summary_text(&summary.0, &summary.1)
+        report::summary_text(&summary.0, &summary.1, ctx.verbose)
     };
     ctx.out
         .write_all(text.as_bytes())
@@ -80,7 +80,13 @@ fn execute(
     let summary = match trace {
         Some(out) => {
             let meta = wsan_trace::RunMeta::new(text, origin, &scn);
-            let (summary, messages) = wsan_trace::record_to_file(&scn, &meta, out)
+            let est = wsan_model::budget::trace_estimate(&scn);
+            if est.bytes > WARN_TRACE_BYTES {
+                warn_big_trace(&scn, &est, out);
+            }
+            let progress =
+                (est.messages >= PROGRESS_FROM).then(|| trace_progress(&scn, est.messages));
+            let (summary, messages) = wsan_trace::record_to_file_with(&scn, &meta, out, progress)
                 .map_err(|e| input(format_args!("{e} ('{}')", shown(out))))?;
             tracing::info!(target: "wsan_cli", messages, trace = %out.display(), "trace written");
             summary
@@ -98,4 +104,73 @@ fn execute(
         }
     };
     Ok((scn, summary))
+}
+
+/// A trace estimated above this many bytes is warned of before the run (512 MiB).
+pub const WARN_TRACE_BYTES: u64 = 512 << 20;
+/// A recording estimated at this many messages or more shows its progress.
+const PROGRESS_FROM: u64 = 2_000_000;
+
+/// Says, before the run, that its trace will be big and what makes it smaller.
+fn warn_big_trace(scn: &Scenario, est: &wsan_model::budget::TraceEstimate, out: &Path) {
+    use wsan_model::budget::{bytes, sci};
+    use wsan_model::TraceDetail;
+    let advice = match scn.trace.detail {
+        TraceDetail::Full => format!(
+            "[trace] detail = \"first-copies\" records the first copies alone (about {}), \"off\" no radio messages",
+            bytes(est.first_copies_bytes)
+        ),
+        _ => "[trace] detail = \"off\" records no radio messages".to_string(),
+    };
+    let alarms = if matches!(scn.sensors.alarm, wsan_model::AlarmPolicy::EveryCell) {
+        "; sensors.alarm = \"new-area\" raises fewer floods"
+    } else {
+        ""
+    };
+    eprintln!(
+        "wsan: warning: the trace '{}' may take about {} ({} radio messages); {advice}{alarms}",
+        shown(out),
+        bytes(est.bytes),
+        sci(est.messages)
+    );
+}
+
+/// Progress of a long recording on stderr: a bar on a terminal (messages written against the
+/// estimate, which is an upper bound, and the virtual time reached), else a plain line about
+/// every 10 s.
+fn trace_progress(scn: &Scenario, estimate: u64) -> wsan_trace::Progress {
+    use std::io::IsTerminal;
+    let until = scn.run.until_ns;
+    let clock = move |t: u64| match until {
+        Some(u) => format!("t = {:.1} s of {:.1} s", t as f64 / 1e9, u as f64 / 1e9),
+        None => format!("t = {:.1} s", t as f64 / 1e9),
+    };
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(estimate);
+        let style = indicatif::ProgressStyle::with_template(
+            "trace {bar:40} {pos} messages of at most {len}, {per_sec}, {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        bar.set_style(style);
+        /// Clears the bar when the recording is done with it.
+        struct Clear(indicatif::ProgressBar);
+        impl Drop for Clear {
+            fn drop(&mut self) {
+                self.0.finish_and_clear();
+            }
+        }
+        let bar = Clear(bar);
+        Box::new(move |n, t| {
+            bar.0.set_position(n.min(estimate));
+            bar.0.set_message(clock(t));
+        })
+    } else {
+        let mut last = std::time::Instant::now();
+        Box::new(move |n, t| {
+            if last.elapsed().as_secs() >= 10 {
+                eprintln!("trace: {n} messages written, {}", clock(t));
+                last = std::time::Instant::now();
+            }
+        })
+    }
 }

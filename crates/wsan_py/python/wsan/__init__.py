@@ -25,6 +25,7 @@ from . import _native
 __all__ = [
     "ScenarioError",
     "TraceError",
+    "OutputError",
     "run",
     "batch",
     "load_runs",
@@ -39,13 +40,49 @@ PathLike = Union[str, "os.PathLike[str]"]
 _PREFIX = "wsan: error: "
 
 
+class OutputError(OSError):
+    """An output could not be written: its folder is missing, not writable, or a file in the
+    way is not one wsan writes over (a folder, a link in an output folder). An ``OSError``,
+    as Python's own file errors are; the message is the command line's one line."""
+
+
+# The command line's words for a file it could not write (see wsan_fs and the CLI's input.rs).
+_OUTPUT_WORDS = ("cannot write", "cannot use '")
+
+
+def _error(message: str, error: type) -> Exception:
+    """The exception for one of the command line's error lines."""
+    if message.startswith(_OUTPUT_WORDS):
+        return OutputError(message)
+    return error(message)
+
+
 def _cli(args: Sequence[str], error: type = ScenarioError) -> str:
-    """Runs ``wsan ARGS`` in-process and returns what it printed; exit 2 raises ``error``."""
+    """Runs ``wsan ARGS`` in-process and returns what it printed; exit 2 raises ``error``
+    (``OutputError`` for an output it could not write)."""
     code, out, err = _native.cli([str(a) for a in args])
     if code != 0:
         line = err.strip().splitlines()[-1] if err.strip() else f"exit code {code}"
-        raise error(line[len(_PREFIX):] if line.startswith(_PREFIX) else line)
+        raise _error(line[len(_PREFIX):] if line.startswith(_PREFIX) else line, error)
     return out
+
+
+def _whole(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
+    """``value`` as a whole number for the argument ``name``, or ``TypeError``/``ValueError``
+    in Python's words (a bool is not a number here)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"{name} must be an int, not {type(value).__name__}")
+    if not minimum <= value <= maximum:
+        raise ValueError(f"{name} must be from {minimum} to {maximum}, not {value}")
+    return value
+
+
+def _path(name: str, value: Any) -> str:
+    """``value`` as a path for the argument ``name``, or ``TypeError``."""
+    try:
+        return os.fspath(value)
+    except TypeError:
+        raise TypeError(f"{name} must be a path (str or os.PathLike), not {type(value).__name__}") from None
 
 
 def _looks_like_toml(text: str) -> bool:
@@ -65,14 +102,20 @@ def run(
     Moving AI map) are read relative to the current folder. ``seed`` overrides the
     scenario's seed; ``trace`` records the run to that ``.mcap`` file.
 
-    Raises ``ScenarioError`` for a scenario wsan refuses.
+    Raises ``ScenarioError`` for a scenario wsan refuses, ``OutputError`` (an ``OSError``)
+    for a trace it cannot write, and ``TypeError``/``ValueError`` for arguments of the wrong
+    kind.
     """
+    if seed is not None:
+        seed = _whole("seed", seed, 0)
+    if trace is not None:
+        trace = _path("trace", trace)
     if isinstance(scenario, Mapping):
         text = _native.toml_from_json(json.dumps(scenario))
-        return json.loads(_native.run_text(text, "<dict>", os.getcwd(), seed, _opt(trace)))
+        return _run_text(text, "<dict>", seed, trace)
     if isinstance(scenario, str) and _looks_like_toml(scenario) and not Path(scenario).is_file():
-        return json.loads(_native.run_text(scenario, "<string>", os.getcwd(), seed, _opt(trace)))
-    args = ["run", os.fspath(scenario), "--json"]
+        return _run_text(scenario, "<string>", seed, trace)
+    args = ["run", _path("scenario", scenario), "--json"]
     if seed is not None:
         args += ["--seed", str(seed)]
     if trace is not None:
@@ -82,6 +125,13 @@ def run(
 
 def _opt(p: Optional[PathLike]) -> Optional[str]:
     return None if p is None else os.fspath(p)
+
+
+def _run_text(text: str, name: str, seed: Optional[int], trace: Optional[str]) -> Dict[str, Any]:
+    try:
+        return json.loads(_native.run_text(text, name, os.getcwd(), seed, _opt(trace)))
+    except ScenarioError as e:
+        raise _error(str(e), ScenarioError) from None
 
 
 def batch(
@@ -99,13 +149,20 @@ def batch(
     run. Calling it again on the same folder resumes the batch. Ctrl-C stops it after the
     runs under way, which are kept, and raises ``KeyboardInterrupt``.
     """
-    args = ["batch", os.fspath(sweep), "--out", os.fspath(out)]
+    args = ["batch", _path("sweep", sweep), "--out", _path("out", out)]
     if jobs is not None:
-        args += ["--jobs", str(jobs)]
+        args += ["--jobs", str(_whole("jobs", jobs, 1, 256))]
     if shard is not None:
         if isinstance(shard, tuple):
-            shard = f"{shard[0]}/{shard[1]}"
-        args += ["--shard", str(shard)]
+            if len(shard) != 2:
+                raise ValueError(f"shard must be (I, N), not a tuple of {len(shard)}")
+            i, n = _whole("shard's I", shard[0], 1), _whole("shard's N", shard[1], 1)
+            if i > n:
+                raise ValueError(f"shard ({i}, {n}): I must be from 1 to N")
+            shard = f"{i}/{n}"
+        elif not isinstance(shard, str):
+            raise TypeError(f"shard must be \"I/N\" or (I, N), not {type(shard).__name__}")
+        args += ["--shard", shard]
     if traces:
         args.append("--traces")
     _cli(args)
@@ -205,10 +262,15 @@ def plan(
     Moving AI ``.map``: cells are ``(row, col)``, 1-based. Returns the plan (planner, from,
     to, path, moves, length, reached, failure); a failed plan is a result, not an error.
     """
+    for name, cell in (("start", start), ("goal", goal)):
+        if not (isinstance(cell, (tuple, list)) and len(cell) == 2):
+            raise TypeError(f"{name} must be a (row, col) pair, not {cell!r}")
+        for x in cell:
+            _whole(f"{name}'s row and column", x, 1, 2**32 - 1)
     args = [
         "plan",
         "--map",
-        os.fspath(map_or_scenario),
+        _path("map_or_scenario", map_or_scenario),
         "--from",
         f"{start[0]},{start[1]}",
         "--to",

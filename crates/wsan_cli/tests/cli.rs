@@ -1217,3 +1217,54 @@ fn the_readmes_counts_are_what_the_commands_produce() {
         spaced(file.message_count().expect("statistics"))
     )));
 }
+
+/// What a newcomer misread, said plainly in the README: generated axes replace what they
+/// generate, a success rate's interval is Wilson's, what the actors do not learn under the
+/// default alarm policy, what the Python package costs to build and what the example needs;
+/// and the files its commands write into the checkout are ignored by git.
+#[test]
+fn the_readme_says_what_a_newcomer_misread_and_its_outputs_are_ignored() {
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README");
+    for words in [
+        "which **replace** the scenario's own obstacles",
+        "`keep = [\"obstacles\"]`",
+        "**[docs/sweep.md](docs/sweep.md)**",
+        "Wilson's score",
+        "**What the actors do not learn.**",
+        "`fleet.unheard_cells`",
+        "compiles only the extension",
+        "`pip install\n  \"./crates/wsan_py[pandas,plot]\"`",
+        "a trace estimated above\n  512 MiB is warned of",
+    ] {
+        assert!(readme.contains(words), "the README should say {words:?}");
+    }
+    // Every name the README's commands write in the checkout is ignored.
+    let names = [
+        "paper.mcap",
+        "paper.png",
+        "run.gif",
+        "at60.svg",
+        "hole.mcap",
+        "hole.png",
+        "fleet.mcap",
+        "trees.mcap",
+        "out/paper-claim/runs.csv",
+        "wsan.1",
+        "paper.mcap.a1b2c3.partial",
+    ];
+    for n in names {
+        let o = Command::new("git")
+            .args(["check-ignore", "-q", n])
+            .current_dir(root())
+            .output()
+            .expect("git runs");
+        assert_eq!(o.status.code(), Some(0), "{n} is not ignored by .gitignore");
+    }
+    // A shipped file is not.
+    let o = Command::new("git")
+        .args(["check-ignore", "-q", "docs/paper-20x20.png"])
+        .current_dir(root())
+        .output()
+        .expect("git runs");
+    assert_eq!(o.status.code(), Some(1), "docs/ pictures are shipped");
+}

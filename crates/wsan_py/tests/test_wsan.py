@@ -243,3 +243,16 @@ def test_ctrl_c_ends_a_long_run_at_once():
     with pytest.raises(KeyboardInterrupt):
         wsan.run(ROOT / "configs" / "bench" / "flood-2000.toml")
     assert time.monotonic() - started < 1.0
+
+
+def test_the_example_says_what_it_needs_before_it_works():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("paper_claim", ROOT / "examples" / "paper_claim.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    with pytest.raises(SystemExit) as e:
+        example.needs("pandas", "no_such_module_for_wsan")
+    assert "no_such_module_for_wsan" in str(e.value) and "[pandas,plot]" in str(e.value)
+    assert "pandas" not in str(e.value).split("needs")[1].split(":")[0]
+    example.needs("json")  # present: nothing happens

@@ -26,7 +26,7 @@ fuzz_target!(|data: &[u8]| {
     };
     if budget.check(&scn).is_ok() {
         let (summary, out, _) =
-            wsan_trace::record_run(&scn, &meta, std::io::Cursor::new(Vec::new())).expect("records");
+            wsan_record::record_run(&scn, &meta, std::io::Cursor::new(Vec::new())).expect("records");
         let trace = wsan_trace::read(&out.into_inner()).expect("its own trace reads back");
         assert_eq!(wsan_trace::replay::summary(&trace).expect("summary"), summary);
     }

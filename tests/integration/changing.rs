@@ -488,13 +488,15 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     /// Every plan a `dstar-lite` actor makes, first or repaired, costs what a fresh A*
-    /// finds on the map it knows then (the true map: full knowledge) from the same cell.
+    /// finds on the map it knows then (the true map: full knowledge) from the same cell. The
+    /// cell it stands in is open to it; its goal is not when a tree fell on it (a goal it
+    /// knows is blocked stays blocked: the plan fails, as A* does there).
     #[test]
     fn every_dstar_lite_plan_costs_what_a_fresh_astar_finds(scn in arb_world("dstar-lite")) {
         let (_, seen) = run(&scn);
         let astar = wsan_plan::AStar { corner_cutting: scn.actors[0].corner_cutting };
         for p in &seen.plans {
-            let g = open(&map_at(&scn, p.t), &[p.from, p.to]);
+            let g = open(&map_at(&scn, p.t), &[p.from]);
             let fresh = astar.cost(&g, p.from, p.to);
             let got = p.reached.then(|| wsan_plan::path_cost(&p.path));
             prop_assert_eq!(got, fresh, "{:?}", p);

@@ -62,7 +62,7 @@ proptest! {
             return Ok(());
         }
         let meta = wsan_trace::RunMeta::new(&text, "extreme.toml", &scn);
-        let (s, out, _) = wsan_trace::record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))
+        let (s, out, _) = wsan_record::record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))
             .expect("records");
         let end = s.end_ns;
         for ig in &s.fire.ignitions {
@@ -96,6 +96,6 @@ proptest! {
         }
         let trace = wsan_trace::read(&out.into_inner()).expect("every trace it writes reads back");
         prop_assert_eq!(wsan_trace::replay::summary(&trace).expect("summary"), s);
-        prop_assert!(wsan_trace::verify(&trace).expect("verifies").is_none());
+        prop_assert!(wsan_record::verify(&trace).expect("verifies").is_none());
     }
 }

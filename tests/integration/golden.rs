@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+use wsan_record::record_run;
 use wsan_tests::{root, shipped_configs};
 use wsan_trace::digest::{digest, first_difference};
-use wsan_trace::{read, record_run, RunMeta};
+use wsan_trace::{read, RunMeta};
 
 fn golden_path(config: &Path, seed: u64) -> PathBuf {
     let stem = config
@@ -66,7 +67,7 @@ fn golden_traces_match_fresh_runs() {
                 path.display()
             );
         }
-        assert!(wsan_trace::verify(&golden).expect("verifies").is_none());
+        assert!(wsan_record::verify(&golden).expect("verifies").is_none());
     }
 }
 

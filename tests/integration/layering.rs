@@ -29,14 +29,30 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
         ("wsan_fs", vec![]),
         ("wsan_plan", vec!["wsan_model"]),
         ("wsan_world", vec!["wsan_model"]),
-        ("wsan_kernel", vec!["wsan_model", "wsan_plan", "wsan_world"]),
+        // The event vocabulary, below the kernel: the trace and the pictures read it.
+        ("wsan_event", vec!["wsan_model", "wsan_plan", "wsan_world"]),
+        (
+            "wsan_kernel",
+            vec!["wsan_model", "wsan_plan", "wsan_world", "wsan_event"],
+        ),
         (
             "wsan_trace",
             vec![
                 "wsan_model",
                 "wsan_plan",
                 "wsan_world",
+                "wsan_event",
+                "wsan_fs",
+            ],
+        ),
+        // Where the kernel and the trace meet: runs recorded, traces verified.
+        (
+            "wsan_record",
+            vec![
+                "wsan_model",
+                "wsan_event",
                 "wsan_kernel",
+                "wsan_trace",
                 "wsan_fs",
             ],
         ),
@@ -46,28 +62,76 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
                 "wsan_model",
                 "wsan_plan",
                 "wsan_world",
+                "wsan_event",
                 "wsan_kernel",
                 "wsan_trace",
+                "wsan_record",
                 "wsan_fs",
             ],
         ),
-        ("wsan_view", vec!["wsan_model", "wsan_trace"]),
+        ("wsan_view", vec!["wsan_model", "wsan_event", "wsan_trace"]),
         (
             "wsan_cli",
             vec![
                 "wsan_model",
                 "wsan_plan",
                 "wsan_world",
+                "wsan_event",
                 "wsan_kernel",
                 "wsan_trace",
+                "wsan_record",
                 "wsan_batch",
                 "wsan_view",
                 "wsan_fs",
             ],
         ),
         // The Python package: its own workspace, over the command line's library.
-        ("wsan_py", vec!["wsan_cli", "wsan_trace"]),
+        (
+            "wsan_py",
+            vec![
+                "wsan_cli",
+                "wsan_trace",
+                "wsan_kernel",
+                "wsan_event",
+                "wsan_model",
+            ],
+        ),
     ])
+}
+
+/// The crates `name` reaches through its dependencies (not its dev-dependencies), itself
+/// excluded.
+fn reach(name: &str) -> BTreeSet<String> {
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![name.to_string()];
+    while let Some(n) = todo.pop() {
+        for (d, _) in deps_of(&manifest(&n), "dependencies") {
+            if d.starts_with("wsan_") && seen.insert(d.clone()) {
+                todo.push(d);
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn the_trace_and_the_pictures_have_no_path_to_the_kernel() {
+    for lib in ["wsan_event", "wsan_trace", "wsan_view"] {
+        let r = reach(lib);
+        assert!(
+            !r.contains("wsan_kernel"),
+            "{lib} reaches wsan_kernel through {r:?}"
+        );
+        for table in ["dev-dependencies", "build-dependencies"] {
+            assert!(
+                deps_of(&manifest(lib), table)
+                    .iter()
+                    .filter(|(d, _)| d.starts_with("wsan_"))
+                    .all(|(d, _)| d != "wsan_kernel" && !reach(d).contains("wsan_kernel")),
+                "{lib}'s {table} reach wsan_kernel"
+            );
+        }
+    }
 }
 
 #[test]

@@ -3,9 +3,10 @@
 
 use std::io::Cursor;
 
+use wsan_record::{record_run, verify};
 use wsan_tests::schema::violation;
 use wsan_tests::{load, root, shipped_configs};
-use wsan_trace::{read, record_run, verify, RunMeta, Topic, Trace};
+use wsan_trace::{read, RunMeta, Topic, Trace};
 
 fn record(text: &str, seed: u64) -> Vec<u8> {
     let scn = wsan_model::Scenario::from_toml_str(text, "t.toml").expect("valid");
@@ -183,7 +184,7 @@ fn foreign_and_future_files_are_refused() {
 #[test]
 fn every_message_fits_its_schema_and_foxglove_topics_fit_the_shipped_ones() {
     // Foxglove's own schemas, as shipped in the repository (see their README there).
-    let shipped = root().join("crates/wsan_trace/schemas");
+    let shipped = root().join("crates/wsan_event/schemas");
     let foxglove = |name: &str| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(shipped.join(name)).expect("shipped schema"))
             .expect("json")

@@ -431,7 +431,7 @@ fn one_run(
             files: files.into_iter().collect(),
             ..wsan_trace::RunMeta::new(&sweep.scenario_text, &sweep.scenario_path, &scn)
         };
-        wsan_trace::record_to_file(&scn, &meta, &path)
+        wsan_record::record_to_file(&scn, &meta, &path)
             .map_err(|source| BatchError::Trace { path, source })?
             .0
     } else {

@@ -18,10 +18,10 @@ use std::pin::Pin;
 use std::rc::Rc;
 use std::task::{Context, Poll, Waker};
 
-use crate::event::Layout;
 use crate::inbox::{Inboxes, Slot, IDLE, NO_ALARM};
-use crate::mail::NodeId;
 use crate::state::State;
+use wsan_event::event::Layout;
+use wsan_event::mail::NodeId;
 
 /// What a thread's node tasks and its kernel share.
 pub(crate) struct Shared {

@@ -10,7 +10,7 @@
 use std::ops::Range;
 use std::task::{Context, Waker};
 
-use crate::mail::{Mail, MailKind, NodeId};
+use wsan_event::mail::{Mail, MailKind, NodeId};
 
 /// A slot with no mail this round.
 pub(crate) const IDLE: u32 = u32::MAX;

@@ -49,26 +49,24 @@
 //! ```
 #![warn(missing_docs)]
 
-mod account;
 mod dispatch;
-mod event;
 mod executor;
 mod fleet;
 mod inbox;
 mod life;
-mod mail;
 mod nodes;
 mod queue;
 mod radio;
 mod run;
 mod sort;
 mod state;
-pub mod summary;
 
-pub use event::{
-    Cause, Corner, Deliveries, Event, FleetEnd, Goal, Layout, Node, NodeId, NullObserver, Observer,
-    Reason, SensedCell, Tee, Unserved,
-};
+// The vocabulary the kernel speaks, from the crate below it, for callers that hold only the
+// kernel.
 pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
-pub use summary::{EnergySummary, Summary, SummaryObserver, UnservedFire};
+pub use wsan_event::{
+    Cause, Corner, Deliveries, EnergySummary, Event, FleetEnd, Goal, Layout, Node, NodeId,
+    NullObserver, Observer, Reason, SensedCell, Summary, SummaryObserver, Tee, Unserved,
+    UnservedFire,
+};
 pub use wsan_model::SimTime;

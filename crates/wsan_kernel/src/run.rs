@@ -8,19 +8,19 @@ use wsan_model::{to_j, Attojoules, Cell, Scenario, SimTime, StopWhen};
 use wsan_world::rng::{Purpose, Streams};
 use wsan_world::{Effects, Happened, Spend, World, WorldEvent};
 
-use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 use crate::dispatch::Dispatch;
-use crate::event::{Corner, Deliveries, Event, Layout, Observer, Unserved};
 use crate::executor::{self, Tasks};
 use crate::inbox::Round;
 use crate::life::Life;
-use crate::mail::{ActorMail, Mail, MailKind, NodeId};
 use crate::nodes::actor::Standing;
 use crate::nodes::{Nodes, Output, RunCtx};
 use crate::queue::EventQueue;
 use crate::radio::Topology;
 use crate::sort::{sort_mail, SortRoom};
 use crate::state::State;
+use wsan_event::event::{Corner, Deliveries, Event, Layout, Observer, Unserved};
+use wsan_event::mail::{ActorMail, Mail, MailKind, NodeId};
+use wsan_event::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 
 /// The order in which the kernel wakes (and first spawns) the nodes that have mail in a
 /// round. Results never depend on it; it exists so tests can prove that.
@@ -626,7 +626,7 @@ impl<'s> Kernel<'s> {
                 cut_short: cut_short.is_some(),
                 stopped_by: stopped,
                 energy,
-                fleet: Box::new(crate::event::FleetEnd {
+                fleet: Box::new(wsan_event::event::FleetEnd {
                     busy_ns,
                     unserved,
                     unheard,
@@ -1184,7 +1184,7 @@ impl<'s> Kernel<'s> {
                         }
                         mail.push((
                             j as u32,
-                            ActorMail::Assign.with(new.unwrap_or(crate::mail::NO_CELL)),
+                            ActorMail::Assign.with(new.unwrap_or(wsan_event::mail::NO_CELL)),
                         ));
                         if let (Some(cell), Some(k)) = (new, served[r]) {
                             if new != cur {

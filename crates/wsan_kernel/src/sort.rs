@@ -1,7 +1,7 @@
 //! Sorting a round's mail by receiver, then sender, stably: counting, radix or comparison
 //! sort, whichever the round's size and spread of receivers make cheapest.
 
-use crate::mail::{Mail, MailKind};
+use wsan_event::mail::{Mail, MailKind};
 
 /// The room a sort needs besides the mail itself, kept between rounds (and runs).
 #[derive(Debug, Default)]

@@ -6,9 +6,9 @@ use wsan_model::SimTime;
 use wsan_world::World;
 
 use crate::inbox::{Batch, Inboxes, Round};
-use crate::mail::NodeId;
 use crate::nodes::actor::ActorIo;
 use crate::nodes::{actor, corner, sensor, Nodes, Out, Output, RunCtx};
+use wsan_event::mail::NodeId;
 
 /// One run's shared state.
 pub(crate) struct State {

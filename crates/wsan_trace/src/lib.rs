@@ -1,26 +1,27 @@
 //! MCAP traces of wsan runs: record every event, read a trace back with every check, replay
 //! its timeline and verify it against a fresh run.
 //!
-//! - [`mod@format`]: the bottom of the crate — the format version, the topics, the `wsan.run`
-//!   metadata ([`RunMeta`]) and [`TraceMessage`].
-//! - [`topics`]: one JSON message type per topic, schemas generated from the types, and
-//!   [`Msg`], the one place where an event becomes a message and a message is read back.
-//! - [`recorder`]: [`Recorder`] (an observer) and [`record_to_file`] (temp file, then rename).
+//! It knows nothing of the kernel: it reads and writes the event vocabulary of `wsan_event`
+//! (`wsan_record` runs the kernel into it, and verifies a trace against a fresh run).
+//!
+//! - [`mod@format`]: the bottom of the crate — the format version, the `wsan.run` metadata
+//!   ([`RunMeta`]); the topics and [`TraceMessage`] come from `wsan_event`.
+//! - [`topics`]: one JSON message type per topic (`wsan_event::message`), and [`Msg`], the
+//!   one place where an event becomes a message and a message is read back.
+//! - [`recorder`]: [`Recorder`] (an observer writing to a [`Sink`]), [`McapSink`].
 //! - [`view`]: the Foxglove `foxglove.Grid` and `foxglove.SceneUpdate` view topics.
 //! - [`reader`]: [`read`] validates CRCs, footer and the `wsan.run` record.
-//! - [`replay`]: a readable timeline; [`mod@verify`]: re-run and compare message by message;
+//! - [`replay`]: a readable timeline; [`mod@verify`]: compare with a re-run message by message;
 //!   [`digest`]: canonical one-line-per-message text for golden tests.
 //!
 //! ```
-//! use wsan_model::Scenario;
-//! use wsan_trace::{read, record_run, RunMeta};
-//! let text = "[grid]\nrows = 4\ncols = 4\n[fire]\nignitions = [{ cell = [1, 1] }]\n";
-//! let scn = Scenario::from_toml_str(text, "demo.toml")?;
-//! let meta = RunMeta::new(text, "demo.toml", &scn);
-//! let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
-//! let trace = read(&out.into_inner())?;
-//! assert_eq!(trace.meta.seed, 0);
-//! assert!(wsan_trace::verify(&trace)?.is_none());
+//! use wsan_trace::{read_file, Msg, Topic};
+//! // A golden trace of the paper's run (traces/paper-20x20__seed42.mcap).
+//! let trace = read_file("../../traces/paper-20x20__seed42.mcap".as_ref())?;
+//! assert_eq!(trace.meta.seed, 42);
+//! assert_eq!(trace.messages[0].topic, Topic::Start);
+//! let first_move = trace.messages.iter().find(|m| m.topic == Topic::Move).expect("a move");
+//! assert!(matches!(Msg::parse(first_move)?, Some(Msg::Move(_))));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
@@ -30,7 +31,8 @@ pub mod format;
 pub mod reader;
 pub mod recorder;
 pub mod replay;
-pub mod topics;
+/// One message type per topic, and [`Msg`]: the event vocabulary's message form.
+pub use wsan_event::message as topics;
 pub mod verify;
 pub mod view;
 
@@ -39,12 +41,9 @@ pub use reader::{
     read, read_file, read_file_topics, read_file_topics_parallel, read_topics, Trace, TraceFile,
     Window,
 };
-pub use recorder::{
-    record_run, record_to_file, record_to_file_with, run_into, write_messages, McapSink, Progress,
-    Recorder, Sink,
-};
+pub use recorder::{write_messages, McapSink, Progress, Recorder, Sink};
 pub use topics::Msg;
-pub use verify::{verify, verify_file, Mismatch};
+pub use verify::{first_difference, Compare, Mismatch};
 
 /// Why a trace could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -123,6 +122,16 @@ pub enum TraceError {
         /// What is wrong with it.
         reason: String,
     },
+}
+
+impl From<wsan_event::MessageError> for TraceError {
+    fn from(e: wsan_event::MessageError) -> Self {
+        TraceError::BadMessage {
+            topic: e.topic,
+            time_ns: e.time_ns,
+            reason: e.reason,
+        }
+    }
 }
 
 impl From<mcap::McapError> for TraceError {

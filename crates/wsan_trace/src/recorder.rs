@@ -6,7 +6,7 @@ use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
 use base64::Engine as _;
-use wsan_kernel::{Event, Layout, Observer, Summary, SummaryObserver, Tee};
+use wsan_event::{Event, Layout, Observer, Summary};
 use wsan_model::{Cell, Scenario, SimTime, TraceDetail};
 
 use crate::format::{RunMeta, Topic, CHUNK_SIZE, LOG_TIME_OFFSET_NS, PROFILE, RUN_METADATA};
@@ -50,7 +50,7 @@ struct Batch {
 }
 
 /// A batch is handed over when it holds this many messages or bytes.
-const BATCH_MESSAGES: usize = 8192;
+pub const BATCH_MESSAGES: usize = 8192;
 const BATCH_BYTES: usize = 1 << 20;
 /// Batches in flight before the simulation waits for the writer.
 const BATCHES_IN_FLIGHT: usize = 4;
@@ -440,66 +440,6 @@ impl<S: Sink> Observer for Recorder<S> {
     }
 }
 
-/// Runs `scn` with `seed`, recording to `out`; returns the summary, the writer and the
-/// number of messages.
-pub fn record_run<W: Write + Seek + Send + 'static>(
-    scn: &Scenario,
-    meta: &RunMeta,
-    out: W,
-) -> Result<(Summary, W, u64), TraceError> {
-    let (summary, sink, n) = run_into(scn, McapSink::new(out, meta)?)?;
-    Ok((summary, sink.finish()?, n))
-}
-
-/// Runs `scn`, its trace's messages going to `sink`; returns the summary, the sink and the
-/// number of messages.
-pub fn run_into<S: Sink>(scn: &Scenario, sink: S) -> Result<(Summary, S, u64), TraceError> {
-    let mut rec = Recorder::new(sink, scn);
-    let mut sum = SummaryObserver::new(scn);
-    wsan_kernel::run(scn, &mut Tee(&mut sum, &mut rec))
-        .map_err(|e| TraceError::Write(e.to_string()))?;
-    let summary = sum.finish();
-    let (sink, n) = rec.finish(&summary)?;
-    Ok((summary, sink, n))
-}
-
-/// Records a run into `path` safely: written to a temporary file of its own beside it
-/// (`path.XXXXXX.partial`, created exclusively, so nothing planted at any name is written
-/// through), flushed and synced, then renamed; on any failure the temporary file is removed.
-/// A run killed midway leaves only a `.partial` file without an MCAP footer, which no reader
-/// takes for a complete trace.
-pub fn record_to_file(
-    scn: &Scenario,
-    meta: &RunMeta,
-    path: &std::path::Path,
-) -> Result<(Summary, u64), TraceError> {
-    record_to_file_with(scn, meta, path, None)
-}
-
-/// [`record_to_file`], telling `progress` (when given) how far the recording has got.
-pub fn record_to_file_with(
-    scn: &Scenario,
-    meta: &RunMeta,
-    path: &std::path::Path,
-    progress: Option<Progress>,
-) -> Result<(Summary, u64), TraceError> {
-    let io = |source: std::io::Error| TraceError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let (file, pending) = wsan_fs::create(path).map_err(io)?;
-    let out = std::io::BufWriter::with_capacity(1 << 20, file);
-    let mut sink = McapSink::new(out, meta)?;
-    if let Some(p) = progress {
-        sink = sink.with_progress(p);
-    }
-    let (summary, sink, n) = run_into(scn, sink)?;
-    let w = sink.finish()?;
-    let file = w.into_inner().map_err(|e| io(e.into_error()))?;
-    pending.commit(file).map_err(io)?;
-    Ok((summary, n))
-}
-
 /// Writes `messages` under `meta` as a trace, with the recorder's options: for tools that
 /// filter or re-stamp a trace, and for tests that need a trace which lies about its run.
 pub fn write_messages<W: Write + Seek>(
@@ -522,64 +462,4 @@ pub fn write_messages<W: Write + Seek>(
     }
     w.finish()?;
     Ok(w.into_inner())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::io::{Cursor, SeekFrom};
-
-    /// A file that fills up after `limit` bytes.
-    struct Full {
-        inner: Cursor<Vec<u8>>,
-        limit: u64,
-    }
-
-    impl Write for Full {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            if self.inner.position() + b.len() as u64 > self.limit {
-                return Err(std::io::Error::other("no space left on device"));
-            }
-            self.inner.write(b)
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-
-    impl Seek for Full {
-        fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
-            self.inner.seek(to)
-        }
-    }
-
-    const FLOOD: &str = "[grid]\nrows = 60\ncols = 60\n[fire]\nignitions = [{ cell = [5, 5] }]\n[trace]\ndetail = \"full\"\n";
-
-    #[test]
-    fn a_writer_failure_midway_is_reported_not_lost() {
-        let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
-        let meta = RunMeta::new(FLOOD, "flood.toml", &scn);
-        let out = Full {
-            inner: Cursor::new(Vec::new()),
-            limit: 40_000,
-        };
-        let e = record_run(&scn, &meta, out)
-            .err()
-            .expect("the disk fills up");
-        assert!(e.to_string().contains("no space left on device"), "{e}");
-    }
-
-    #[test]
-    fn the_writer_thread_writes_what_inline_writing_would() {
-        let scn = Scenario::from_toml_str(FLOOD, "flood.toml").expect("valid");
-        let meta = RunMeta::new(FLOOD, "flood.toml", &scn);
-        let (_, out, n) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
-        let trace = crate::read(&out.into_inner()).expect("reads");
-        assert_eq!(trace.messages.len() as u64, n);
-        assert!(n > 2 * BATCH_MESSAGES as u64, "several batches: {n}");
-        let again =
-            write_messages(&meta, &trace.messages, Cursor::new(Vec::new())).expect("writes inline");
-        let (_, out2, _) = record_run(&scn, &meta, Cursor::new(Vec::new())).expect("records");
-        assert_eq!(out2.into_inner(), again.into_inner());
-    }
 }

@@ -1,6 +1,7 @@
-//! Verifying a trace: re-run its stored scenario and seed, and compare the messages the run
-//! makes with the recorded ones as both stream by — neither is ever held whole, so memory
-//! is the run's own plus one chunk of the file.
+//! Comparing a trace with a fresh run of its stored scenario and seed (`wsan_record::verify`
+//! makes the run): the messages the run makes are checked against the recorded ones as both
+//! stream by — neither is ever held whole, so memory is the run's own plus one chunk of the
+//! file.
 
 use std::fmt;
 
@@ -8,8 +9,8 @@ use wsan_model::SimTime;
 
 use crate::format::Topic;
 use crate::format::TraceMessage;
-use crate::reader::{Messages, Trace, TraceFile};
-use crate::recorder::{run_into, Sink};
+use crate::reader::Trace;
+use crate::recorder::Sink;
 use crate::TraceError;
 
 /// The first place a re-run differs from the recording.
@@ -85,12 +86,25 @@ fn mismatch(
     }
 }
 
-/// A sink that compares each message of a re-run with the next recorded one.
-struct Compare<I: Iterator<Item = Result<TraceMessage, TraceError>>> {
+/// A sink that compares each message of a re-run with the next recorded one: give it to the
+/// recorder of the re-run, then ask [`Compare::finish`].
+pub struct Compare<I: Iterator<Item = Result<TraceMessage, TraceError>>> {
     recorded: I,
     index: usize,
     found: Option<Mismatch>,
     error: Option<TraceError>,
+}
+
+impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Compare<I> {
+    /// A comparison with the `recorded` messages, in order.
+    pub fn new(recorded: I) -> Self {
+        Compare {
+            recorded,
+            index: 0,
+            found: None,
+            error: None,
+        }
+    }
 }
 
 impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Sink for Compare<I> {
@@ -119,8 +133,9 @@ impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Sink for Compare<I> {
 }
 
 impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Compare<I> {
-    /// The outcome once the re-run has ended: the recording must end too.
-    fn finish(mut self) -> Result<Option<Mismatch>, TraceError> {
+    /// The outcome once the re-run has ended: the recording must end too. `None` when every
+    /// message matched; a corrupt file is an error, wherever the corruption lies.
+    pub fn finish(mut self) -> Result<Option<Mismatch>, TraceError> {
         if let Some(e) = self.error {
             return Err(e);
         }
@@ -137,45 +152,6 @@ impl<I: Iterator<Item = Result<TraceMessage, TraceError>>> Compare<I> {
             Some(Err(e)) => Err(e),
         }
     }
-}
-
-fn compare_with<I: Iterator<Item = Result<TraceMessage, TraceError>>>(
-    meta: &crate::RunMeta,
-    recorded: I,
-) -> Result<Option<Mismatch>, TraceError> {
-    let scn = meta.scenario()?;
-    let sink = Compare {
-        recorded,
-        index: 0,
-        found: None,
-        error: None,
-    };
-    let (_, sink, _) = run_into(&scn, sink)?;
-    sink.finish()
-}
-
-/// Re-runs a trace file's scenario and seed and compares as both stream: `None` when every
-/// message matches. A corrupt file is an error, wherever the corruption lies.
-pub fn verify_file(file: &mut TraceFile) -> Result<Option<Mismatch>, TraceError> {
-    let meta = file.meta().clone();
-    let messages: Messages<'_> = file.messages();
-    compare_with(&meta, messages)
-}
-
-/// Compares a trace held in memory with a fresh run: `None` when every message matches.
-pub fn verify(trace: &Trace) -> Result<Option<Mismatch>, TraceError> {
-    compare_with(&trace.meta, trace.messages.iter().cloned().map(Ok))
-}
-
-/// Re-runs the trace's scenario and seed and returns the trace it writes now.
-pub fn rerun(trace: &Trace) -> Result<Trace, TraceError> {
-    let scn = trace.meta.scenario()?;
-    let meta = crate::RunMeta {
-        wsan_version: env!("CARGO_PKG_VERSION").to_string(),
-        ..trace.meta.clone()
-    };
-    let (_, out, _) = crate::record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
-    crate::read(&out.into_inner())
 }
 
 /// The first message where two traces differ (time, topic or content).

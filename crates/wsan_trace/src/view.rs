@@ -3,7 +3,7 @@
 
 use base64::Engine as _;
 use serde_json::{json, Value};
-use wsan_kernel::Layout;
+use wsan_event::Layout;
 use wsan_model::{Cell, SimTime};
 pub use wsan_world::{CellFire, Phase};
 

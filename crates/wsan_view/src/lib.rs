@@ -8,14 +8,9 @@
 //! - [`font`]: the embedded font, so PNGs and GIFs are the same on every machine.
 //!
 //! ```
-//! use wsan_model::Scenario;
-//! use wsan_trace::{read, record_run, RunMeta};
 //! use wsan_view::{render, Format, RenderOptions};
-//! let text = "[grid]\nrows = 6\ncols = 6\nobstacles = [[2, 3]]\n[fire]\nignitions = [{ cell = [1, 5] }]\n";
-//! let scn = Scenario::from_toml_str(text, "demo.toml")?;
-//! let meta = RunMeta::new(text, "demo.toml", &scn);
-//! let (_, out, _) = record_run(&scn, &meta, std::io::Cursor::new(Vec::new()))?;
-//! let trace = read(&out.into_inner())?;
+//! // A golden trace of the paper's run (traces/paper-20x20__seed42.mcap).
+//! let trace = wsan_trace::read_file("../../traces/paper-20x20__seed42.mcap".as_ref())?;
 //! let png = render(&trace, Format::Png, &RenderOptions { size: Some(200), ..RenderOptions::default() })?;
 //! assert_eq!(png.width, 200);
 //! assert!(png.bytes.starts_with(b"\x89PNG"));

@@ -69,7 +69,8 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         text.push_str(&String::from_utf8_lossy(&last.data));
         text.push('\n');
     } else {
-        let s: wsan_kernel::Summary = wsan_trace::replay::parse_message(&last).map_err(where_)?;
+        let s: wsan_event::Summary =
+            wsan_trace::replay::parse_message(&last).map_err(|e| where_(e.into()))?;
         let scn = meta
             .scenario()
             .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;

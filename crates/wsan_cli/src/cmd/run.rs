@@ -86,7 +86,7 @@ fn execute(
             }
             let progress =
                 (est.messages >= PROGRESS_FROM).then(|| trace_progress(&scn, est.messages));
-            let (summary, messages) = wsan_trace::record_to_file_with(&scn, &meta, out, progress)
+            let (summary, messages) = wsan_record::record_to_file_with(&scn, &meta, out, progress)
                 .map_err(|e| input(format_args!("{e} ('{}')", shown(out))))?;
             tracing::info!(target: "wsan_cli", messages, trace = %out.display(), "trace written");
             summary

@@ -26,7 +26,7 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             .scenario()
             .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(path))))?;
         within_budget(&ctx.budget, &scn, &what)?;
-        match wsan_trace::verify_file(&mut file).map_err(|e| trace_error(path, e))? {
+        match wsan_record::verify_file(&mut file).map_err(|e| trace_error(path, e))? {
             None => {
                 let _ = writeln!(
                     ctx.out,

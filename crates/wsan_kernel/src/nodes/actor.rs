@@ -22,10 +22,10 @@ use wsan_world::World;
 
 use super::known::{Known, Learned};
 use super::{Out, Output, RunCtx};
-use crate::event::{Event, Goal, Reason};
 use crate::fleet::{Bid, Fleet};
 use crate::inbox::{Batch, Seen};
-use crate::mail::{ActorMail, MailKind, NO_CELL};
+use wsan_event::event::{Event, Goal, Reason};
+use wsan_event::mail::{ActorMail, MailKind, NO_CELL};
 
 #[derive(Debug)]
 enum Doing {

@@ -3,7 +3,7 @@
 
 use super::{Out, Output};
 use crate::inbox::{Batch, Seen};
-use crate::mail::MailKind;
+use wsan_event::mail::MailKind;
 
 /// What a corner node keeps of its own (nothing yet; the alarms it has seen are its inbox's).
 #[derive(Clone, Copy, Debug)]
@@ -44,7 +44,7 @@ pub(crate) fn handle(
 mod tests {
     use super::*;
     use crate::inbox::{Inboxes, Slot};
-    use crate::mail::Mail;
+    use wsan_event::mail::Mail;
 
     #[test]
     fn forwards_each_alarm_once() {

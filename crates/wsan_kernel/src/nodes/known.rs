@@ -14,7 +14,7 @@ use wsan_model::{ActorConfig, Cell, Grid, Knowledge, KnownMap};
 use wsan_world::{News, World};
 
 /// One cell whose belief changed, as the actor believes it now.
-pub(crate) type Learned = crate::event::SensedCell;
+pub(crate) type Learned = wsan_event::event::SensedCell;
 
 /// An actor's beliefs.
 #[derive(Clone, Debug)]

@@ -15,9 +15,9 @@ use std::collections::BTreeMap;
 use wsan_model::{ActorConfig, AlarmPolicy, Cell, DispatchConfig, Grid, SimTime};
 use wsan_plan::Plan;
 
-use crate::event::{Event, Goal, Layout, Reason};
 use crate::fleet::{Bid, Fleet};
-use crate::mail::NodeId;
+use wsan_event::event::{Event, Goal, Layout, Reason};
+use wsan_event::mail::NodeId;
 
 /// Something a node did, for the kernel to carry out after the round.
 #[derive(Debug)]

@@ -4,9 +4,9 @@
 use wsan_model::AlarmPolicy;
 
 use super::{Out, Output, RunCtx};
-use crate::event::Event;
 use crate::inbox::{Batch, Seen};
-use crate::mail::{MailKind, NodeId};
+use wsan_event::event::Event;
+use wsan_event::mail::{MailKind, NodeId};
 
 /// What a sensor keeps of its own: how many status reports it has made (the alarms it has
 /// seen are its inbox's).
@@ -78,9 +78,9 @@ pub(crate) fn handle(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::event::Layout;
     use crate::inbox::{Inboxes, Slot};
-    use crate::mail::Mail;
+    use wsan_event::event::Layout;
+    use wsan_event::mail::Mail;
 
     fn ctx(policy: AlarmPolicy) -> RunCtx {
         RunCtx {

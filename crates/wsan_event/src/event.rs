@@ -402,7 +402,7 @@ pub struct Deliveries<'a> {
 
 impl<'a> Deliveries<'a> {
     /// The copies among `mail` (all to `to`), with `first` telling first copies.
-    pub(crate) fn new(layout: &'a Layout, to: NodeId, mail: &'a [Mail], first: &'a [bool]) -> Self {
+    pub fn new(layout: &'a Layout, to: NodeId, mail: &'a [Mail], first: &'a [bool]) -> Self {
         debug_assert_eq!(mail.len(), first.len());
         Deliveries {
             layout,

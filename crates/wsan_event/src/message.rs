@@ -5,12 +5,23 @@
 use schemars::JsonSchema;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use wsan_kernel::{Cause, EnergySummary, Event, Summary};
 use wsan_model::Cell;
 
-pub use crate::format::Topic;
-use crate::format::TraceMessage;
-use crate::TraceError;
+pub use crate::topic::Topic;
+use crate::topic::TraceMessage;
+use crate::{Cause, EnergySummary, Event, Summary};
+
+/// A message that does not fit its topic.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("bad message on {topic} at {time_ns} ns: {reason}")]
+pub struct MessageError {
+    /// The topic.
+    pub topic: &'static str,
+    /// Its time.
+    pub time_ns: u64,
+    /// What is wrong.
+    pub reason: String,
+}
 
 impl Topic {
     /// The JSON Schema of the topic's messages.
@@ -351,7 +362,7 @@ pub struct Finished {
     pub busy_ns: Vec<u64>,
     /// The fires an actor heard of that no actor was ever given, and why; absent when none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub unserved: Vec<wsan_kernel::UnservedFire>,
+    pub unserved: Vec<crate::UnservedFire>,
     /// Cells that caught fire whose alarm no actor heard; absent when none.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub unheard_cells: u64,
@@ -558,7 +569,7 @@ impl Msg {
                 unserved: fleet
                     .unserved
                     .iter()
-                    .map(|&(cell, why)| wsan_kernel::UnservedFire {
+                    .map(|&(cell, why)| crate::UnservedFire {
                         cell,
                         reason: why.name().to_string(),
                     })
@@ -641,19 +652,23 @@ impl Msg {
 
     /// Reads a message back as its topic's type; `None` for the view topics (pictures, see
     /// [`crate::view`]). A message that does not fit its topic is an error naming both.
-    pub fn parse(m: &TraceMessage) -> Result<Option<Msg>, TraceError> {
+    pub fn parse(m: &TraceMessage) -> Result<Option<Msg>, MessageError> {
         Msg::parse_parts(m.topic, m.time_ns, &m.data)
     }
 
     /// [`Msg::parse`] of a message given as its topic, time and bytes.
-    pub fn parse_parts(topic: Topic, time_ns: u64, data: &[u8]) -> Result<Option<Msg>, TraceError> {
+    pub fn parse_parts(
+        topic: Topic,
+        time_ns: u64,
+        data: &[u8],
+    ) -> Result<Option<Msg>, MessageError> {
         struct Parts<'a> {
             topic: Topic,
             time_ns: u64,
             data: &'a [u8],
         }
-        fn p<T: DeserializeOwned>(m: &Parts<'_>) -> Result<T, TraceError> {
-            serde_json::from_slice(m.data).map_err(|e| TraceError::BadMessage {
+        fn p<T: DeserializeOwned>(m: &Parts<'_>) -> Result<T, MessageError> {
+            serde_json::from_slice(m.data).map_err(|e| MessageError {
                 topic: m.topic.name(),
                 time_ns: m.time_ns,
                 reason: e.to_string(),
@@ -671,7 +686,7 @@ impl Msg {
             Topic::SensorDied => {
                 let d: SensorDied = p(m)?;
                 if Cause::from_name(&d.cause).is_none() {
-                    return Err(TraceError::BadMessage {
+                    return Err(MessageError {
                         topic: m.topic.name(),
                         time_ns: m.time_ns,
                         reason: format!("cause {:?} is neither \"fire\" nor \"battery\"", d.cause),
@@ -690,8 +705,8 @@ impl Msg {
             Topic::ActorAlarm => Msg::ActorAlarm(p(m)?),
             Topic::Plan => {
                 let plan: PlanMsg = p(m)?;
-                if wsan_kernel::Reason::from_name(&plan.reason).is_none() {
-                    return Err(TraceError::BadMessage {
+                if crate::Reason::from_name(&plan.reason).is_none() {
+                    return Err(MessageError {
                         topic: m.topic.name(),
                         time_ns: m.time_ns,
                         reason: format!(
@@ -712,7 +727,7 @@ impl Msg {
                     .iter()
                     .all(|d| d.name() != a.policy)
                 {
-                    return Err(TraceError::BadMessage {
+                    return Err(MessageError {
                         topic: m.topic.name(),
                         time_ns: m.time_ns,
                         reason: format!("policy {:?} is not a dispatch policy", a.policy),
@@ -733,8 +748,8 @@ impl Msg {
 }
 
 /// A message's JSON as type `T`, or an error naming its topic and time.
-pub fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, TraceError> {
-    serde_json::from_slice(&m.data).map_err(|e| TraceError::BadMessage {
+pub fn parse<T: DeserializeOwned>(m: &TraceMessage) -> Result<T, MessageError> {
+    serde_json::from_slice(&m.data).map_err(|e| MessageError {
         topic: m.topic.name(),
         time_ns: m.time_ns,
         reason: e.to_string(),
@@ -770,8 +785,8 @@ fn copy_json(buf: &mut Vec<u8>, from: u32, to: Option<u32>, alarm: Cell) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Goal;
     use proptest::prelude::*;
-    use wsan_kernel::Goal;
     use wsan_plan::{Failure, Plan};
 
     fn cell() -> impl Strategy<Value = Cell> {
@@ -812,10 +827,10 @@ mod tests {
             failure,
             expanded: u64::from(b),
         };
-        let sensed: Vec<wsan_kernel::SensedCell> = plan
+        let sensed: Vec<crate::SensedCell> = plan
             .path
             .iter()
-            .map(|&cell| wsan_kernel::SensedCell {
+            .map(|&cell| crate::SensedCell {
                 cell,
                 blocked: cell.row % 2 == 0,
                 burning: flag,
@@ -825,14 +840,14 @@ mod tests {
         let energy = (k % 2 == 1).then(|| {
             Box::new(EnergySummary {
                 model: "first-order".into(),
-                spent_j: wsan_kernel::summary::SpentJ {
+                spent_j: crate::summary::SpentJ {
                     transmit: f64::from(a) * 1e-9,
                     receive: 0.1,
                     sample: 0.0,
                     idle: 1.0 / 3.0,
                     total: 1.5,
                 },
-                remaining_j: flag.then_some(wsan_kernel::summary::MinMeanMax {
+                remaining_j: flag.then_some(crate::summary::MinMeanMax {
                     min: 0.0,
                     mean: 1.25,
                     max: 2.0,
@@ -841,12 +856,12 @@ mod tests {
                 first_dead: vec![c],
                 half_dead_ns: None,
                 partitioned_ns: Some(7),
-                dead: wsan_kernel::summary::DeadBy {
+                dead: crate::summary::DeadBy {
                     fire: 1,
                     battery: u64::from(a),
                 },
                 corners_dead: u64::from(k),
-                reports: wsan_kernel::summary::Reports {
+                reports: crate::summary::Reports {
                     sent: 9,
                     delivered: 5,
                     lost: 1,
@@ -861,9 +876,9 @@ mod tests {
             2 => Event::SensorDied {
                 cell: c,
                 cause: if flag {
-                    wsan_kernel::Cause::Battery
+                    crate::Cause::Battery
                 } else {
-                    wsan_kernel::Cause::Fire
+                    crate::Cause::Fire
                 },
             },
             3 => Event::Detection {
@@ -900,9 +915,9 @@ mod tests {
                 goal: if flag { Goal::Fire } else { Goal::Home },
                 plan: &plan,
                 reason: [
-                    wsan_kernel::Reason::Task,
-                    wsan_kernel::Reason::Blocked,
-                    wsan_kernel::Reason::Shorter,
+                    crate::Reason::Task,
+                    crate::Reason::Blocked,
+                    crate::Reason::Shorter,
                 ][usize::from(k % 3)],
             },
             10 => Event::Move {
@@ -955,10 +970,10 @@ mod tests {
                     Some(wsan_model::StopWhen::Partitioned),
                 ][usize::from(k)],
                 energy,
-                fleet: Box::new(wsan_kernel::FleetEnd {
+                fleet: Box::new(crate::FleetEnd {
                     busy_ns: vec![u64::from(a); usize::from(k)],
                     unserved: if flag {
-                        vec![(c, wsan_kernel::Unserved::Unreachable)]
+                        vec![(c, crate::Unserved::Unreachable)]
                     } else {
                         Vec::new()
                     },

@@ -1,12 +1,12 @@
-//! Mail: what the kernel delivers to a node in a round. The bottom of the kernel: it names
-//! nothing else.
+//! Mail: what the kernel delivers to a node in a round, the vocabulary nodes speak to each
+//! other. It names nothing else.
 
 /// A node: sensors `0..cells` (row-major), then the four corners, then the actors.
 pub type NodeId = u32;
 
 /// What a piece of mail carries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) enum MailKind {
+pub enum MailKind {
     /// An alarm copy; the payload is the row-major index of the cell it reports.
     Alarm(u32),
     /// The node's own sensor detected fire in its cell.
@@ -34,7 +34,7 @@ pub(crate) enum MailKind {
 /// What only an actor is sent: its timers, the dispatcher's word, the other actors' bids.
 /// The number each carries is [`MailKind::Actor`]'s `arg`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) enum ActorMail {
+pub enum ActorMail {
     /// Its own timer, numbered `arg`: only its latest counts (an actor that changes course
     /// leaves its earlier timer to expire unheeded).
     Tick,
@@ -60,11 +60,11 @@ impl ActorMail {
 }
 
 /// [`ActorMail::Assign`] of nothing: the dispatcher has no fire for the actor.
-pub(crate) const NO_CELL: u32 = u32::MAX;
+pub const NO_CELL: u32 = u32::MAX;
 
 /// One piece of mail for one node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Mail {
+pub struct Mail {
     /// Receiver.
     pub dst: NodeId,
     /// Sender (the node itself for `Detected` and `Timer`).

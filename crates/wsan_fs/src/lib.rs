@@ -1,7 +1,7 @@
 //! The files wsan writes and reads, opened so that nothing planted at their names can turn
 //! a write against another file or make a read hang.
 //!
-//! - An output ([`create`], [`write`]) is written to a temporary file of its own, created
+//! - An output ([`create`], [`write()`]) is written to a temporary file of its own, created
 //!   exclusively (`O_CREAT | O_EXCL`, so a link or a pipe already at any name is never
 //!   opened) next to it as `NAME.XXXXXX.partial`, synced, and renamed over `NAME` only when
 //!   complete. Two writers of one name each have their own temporary file, so the name always

@@ -651,7 +651,7 @@ impl Msg {
     }
 
     /// Reads a message back as its topic's type; `None` for the view topics (pictures, see
-    /// [`crate::view`]). A message that does not fit its topic is an error naming both.
+    /// `wsan_trace::view`). A message that does not fit its topic is an error naming both.
     pub fn parse(m: &TraceMessage) -> Result<Option<Msg>, MessageError> {
         Msg::parse_parts(m.topic, m.time_ns, &m.data)
     }

@@ -17,7 +17,8 @@
 //! The rooms: `run` (the time loop, the radio, the corners' links), `executor` (the tasks,
 //! the runtime, the task pool reused between runs), `inbox` (slots and first-message
 //! deduplication), `nodes` (`sensor`, `corner`, `actor`: a state type and a handler each),
-//! `sort` (a round's mail), `queue`, `radio` (who hears whom), [`summary`].
+//! `sort` (a round's mail), `queue`, `radio` (who hears whom); the events, the mail and the
+//! summary's fold live below the kernel, in `wsan_event`.
 //!
 //! **Simultaneous events.** At one instant the kernel first applies world events (ignition,
 //! burn-out, spread, sampling, sensor death) in the order they were scheduled, then delivers

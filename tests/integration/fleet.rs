@@ -317,7 +317,11 @@ fn water_runs_out_and_the_actor_refills_at_its_start_and_comes_back() {
 #[test]
 fn every_policy_is_the_same_under_every_wake_order() {
     let base = load(&root().join("configs/fleet.toml"));
-    for policy in wsan_model::DispatchPolicy::ALL {
+    // `external` waits for a caller: the tests of `Sim` step it (tests/integration/sim.rs).
+    for policy in wsan_model::DispatchPolicy::ALL
+        .into_iter()
+        .filter(|p| *p != wsan_model::DispatchPolicy::External)
+    {
         let mut scn = base.clone();
         scn.dispatch.policy = policy;
         if policy == wsan_model::DispatchPolicy::Auction {

@@ -391,6 +391,22 @@ pub trait Observer {
     }
 }
 
+/// An observer borrowed is an observer: a run can report to one its caller keeps.
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn start(&mut self, layout: &Layout, fuel: &[bool]) {
+        (**self).start(layout, fuel);
+    }
+    fn energy_frames(&self) -> Option<SimTime> {
+        (**self).energy_frames()
+    }
+    fn event(&mut self, t: SimTime, ev: &Event<'_>) {
+        (**self).event(t, ev);
+    }
+    fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        (**self).deliveries(t, d);
+    }
+}
+
 /// The alarm copies one node got in one round, in sender order, and which were first copies.
 #[derive(Clone, Copy, Debug)]
 pub struct Deliveries<'a> {
@@ -516,17 +532,38 @@ impl Layout {
 
     /// What an id names, if anything.
     pub fn node(&self, id: NodeId) -> Option<Node> {
+        Some(match self.kind(id)? {
+            Kind::Sensor(i) => Node::Sensor(self.cell(i)),
+            Kind::Corner(k) => Node::Corner(k),
+            Kind::Actor(a) => Node::Actor(a),
+        })
+    }
+
+    /// What an id names, by index (the one place ids are decoded).
+    #[inline]
+    pub fn kind(&self, id: NodeId) -> Option<Kind> {
         let n = self.sensors();
         if id < n {
-            Some(Node::Sensor(self.cell(id)))
+            Some(Kind::Sensor(id))
         } else if id < n + 4 {
-            Some(Node::Corner((id - n) as Corner))
+            Some(Kind::Corner((id - n) as Corner))
         } else if id < n + 4 + self.actors {
-            Some(Node::Actor(id - n - 4))
+            Some(Kind::Actor(id - n - 4))
         } else {
             None
         }
     }
+}
+
+/// What a node id names, by index: [`Node`] without the cell's coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// The sensor of row-major cell index `i`.
+    Sensor(u32),
+    /// A corner node.
+    Corner(Corner),
+    /// Actor `a`.
+    Actor(u32),
 }
 
 /// An observer that ignores everything.

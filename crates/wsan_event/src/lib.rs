@@ -26,8 +26,8 @@ pub mod words;
 
 pub use account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 pub use event::{
-    Cause, Corner, Deliveries, Event, FleetEnd, Goal, Layout, Node, NodeId, NullObserver, Observer,
-    Reason, SensedCell, Tee, Unserved,
+    Cause, Corner, Deliveries, Event, FleetEnd, Goal, Kind, Layout, Node, NodeId, NullObserver,
+    Observer, Reason, SensedCell, Tee, Unserved,
 };
 pub use message::{MessageError, Msg};
 pub use summary::{Summary, SummaryObserver, UnservedFire};

@@ -50,6 +50,9 @@ pub enum ActorMail {
     BreakDown,
     /// The cell `arg` it began to put out is being put out by another actor already.
     Taken,
+    /// The external dispatcher sends it home: it drops the fires it was given (`arg`
+    /// unused, 0).
+    Recall,
 }
 
 impl ActorMail {

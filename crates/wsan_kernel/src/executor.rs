@@ -125,6 +125,15 @@ pub(crate) struct Tasks {
 }
 
 impl Tasks {
+    /// No tasks: what a run leaves in its place once its own are parked.
+    pub fn empty() -> Self {
+        Tasks {
+            shared: Rc::new(Shared::new(0)),
+            spawned: Vec::new(),
+            spawned_now: 0,
+        }
+    }
+
     /// Hands node `node` group `g` of the round's mail and wakes its task (spawning it at
     /// its first mail). The kernel then waits for [`Tasks::all_idle`].
     pub fn wake(&mut self, node: NodeId, g: u32) {
@@ -165,77 +174,69 @@ impl Tasks {
     }
 }
 
-/// Runs `body` with the node tasks of `layout` on this thread's runtime: the tasks parked by
-/// the last run of the same layout, or fresh ones. With `skip_teardown` the tasks are left
-/// to the process's exit instead of being parked or torn down (for a process's last run:
-/// tearing down a million tasks takes tokio about a tenth of a second).
-pub(crate) fn run<R, F, Fut>(
-    layout: Layout,
-    skip_teardown: bool,
-    body: F,
-) -> Result<(R, u64), std::io::Error>
-where
-    F: FnOnce(Tasks) -> Fut,
-    Fut: Future<Output = (R, Tasks)>,
-{
-    RUNTIME.with(|cell| {
-        let rt = match cell.get() {
-            Some(rt) => rt,
-            None => {
-                let built = tokio::runtime::Builder::new_current_thread().build()?;
-                cell.get_or_init(|| built)
+/// The task pool for a run of `layout` on this thread: the one the last run of that layout
+/// parked, else a new one (its tasks are spawned as their nodes first get mail). Every
+/// inbox starts empty.
+pub(crate) fn take_pool(layout: Layout) -> (tokio::task::LocalSet, Tasks) {
+    let pool = match POOL.with(|p| p.borrow_mut().take()) {
+        Some(pool) if pool.layout == layout => pool,
+        _ => {
+            let nodes = layout.sensors() as usize + 4 + layout.actors as usize;
+            Pool {
+                layout,
+                local: tokio::task::LocalSet::new(),
+                shared: Rc::new(Shared::new(nodes)),
+                spawned: vec![false; nodes],
             }
-        };
-        let pool = match POOL.with(|p| p.borrow_mut().take()) {
-            Some(pool) if pool.layout == layout => pool,
-            // Another layout: the old pool's tasks are torn down here.
-            _ => {
-                let nodes = layout.sensors() as usize + 4 + layout.actors as usize;
-                Pool {
-                    layout,
-                    local: tokio::task::LocalSet::new(),
-                    shared: Rc::new(Shared::new(nodes)),
-                    spawned: vec![false; nodes],
-                }
-            }
-        };
-        {
-            let mut inboxes = pool.shared.inboxes.borrow_mut();
-            for slot in inboxes.slots.iter_mut() {
-                slot.state = IDLE;
-                slot.seen = NO_ALARM;
-            }
-            inboxes.more.clear();
         }
-        let Pool {
+    };
+    {
+        let mut inboxes = pool.shared.inboxes.borrow_mut();
+        for slot in inboxes.slots.iter_mut() {
+            slot.state = IDLE;
+            slot.seen = NO_ALARM;
+        }
+        inboxes.more.clear();
+    }
+    let tasks = Tasks {
+        shared: pool.shared,
+        spawned: pool.spawned,
+        spawned_now: 0,
+    };
+    (pool.local, tasks)
+}
+
+/// Parks a run's tasks on the thread for the next run of the same layout (the run's state
+/// must be gone from them: [`Tasks::shared`]'s state is `None`).
+pub(crate) fn park(layout: Layout, local: tokio::task::LocalSet, tasks: Tasks) {
+    POOL.with(|p| {
+        *p.borrow_mut() = Some(Pool {
             layout,
             local,
-            shared,
-            spawned,
-        } = pool;
-        let tasks = Tasks {
-            shared: Rc::clone(&shared),
-            spawned,
-            spawned_now: 0,
-        };
-        let (r, tasks) = local.block_on(rt, body(tasks));
-        let spawned_now = tasks.spawned_now;
-        let Tasks { spawned, .. } = tasks;
-        if skip_teardown {
-            // The tasks stay parked, never to be woken: no task, waker or slot is dropped.
-            std::mem::forget(local);
-            std::mem::forget(shared);
-        } else {
-            POOL.with(|p| {
-                *p.borrow_mut() = Some(Pool {
-                    layout,
-                    local,
-                    shared,
-                    spawned,
-                })
-            });
+            shared: tasks.shared,
+            spawned: tasks.spawned,
+        })
+    });
+}
+
+/// Makes sure this thread has its runtime (a current-thread tokio runtime, built once).
+pub(crate) fn runtime() -> Result<(), std::io::Error> {
+    RUNTIME.with(|cell| {
+        if cell.get().is_none() {
+            let built = tokio::runtime::Builder::new_current_thread().build()?;
+            let _ = cell.set(built);
         }
-        Ok((r, spawned_now))
+        Ok(())
+    })
+}
+
+/// Runs `fut` to completion on this thread's runtime, inside `local` (where node tasks are
+/// spawned). The thread-locals are borrowed for the call only: two runs on one thread each
+/// keep their own task set and take turns.
+pub(crate) fn block_on<F: Future>(local: &tokio::task::LocalSet, fut: F) -> F::Output {
+    RUNTIME.with(|cell| match cell.get() {
+        Some(rt) => local.block_on(rt, fut),
+        None => unreachable!("runtime() is called before any run starts"),
     })
 }
 

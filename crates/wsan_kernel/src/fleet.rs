@@ -1,8 +1,11 @@
 //! What the actors of a run share: the cells being put out, who has broken down, the bids in
 //! flight, and a memo of planned path costs. The kernel changes the first three between
-//! rounds only; during a round handlers read them, and add to the memo, whose entries are
-//! a pure function of their key, so the order the handlers run in never shows.
+//! rounds only; during a round handlers only read them (a handler asks the kernel for a
+//! change with an [`crate::nodes::Output`]). The memo is a cache behind a shared reference:
+//! its entries are a pure function of their key, so the order the handlers fill it in never
+//! shows.
 
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 use wsan_model::{ActorConfig, Cell, DispatchPolicy, Grid, PlannerKind};
@@ -29,6 +32,9 @@ impl Bid {
     }
 }
 
+/// A memo entry's key: (planner, corner cutting, from, to).
+type CostKey = (PlannerKind, bool, Cell, Cell);
+
 /// The fleet's shared state.
 #[derive(Debug)]
 pub(crate) struct Fleet {
@@ -41,7 +47,7 @@ pub(crate) struct Fleet {
     /// Every bid sent in the run; auction mail names one by its index.
     pub bids: Vec<Bid>,
     /// Planned path costs by (planner, corner cutting, from, to).
-    costs: BTreeMap<(PlannerKind, bool, Cell, Cell), Option<u64>>,
+    costs: RefCell<BTreeMap<CostKey, Option<u64>>>,
     /// Whether costs are kept: not where the map changes, or each actor plans on what it
     /// believes of it.
     memo: bool,
@@ -56,7 +62,7 @@ impl Fleet {
             claimed: BTreeMap::new(),
             broken: vec![false; actors],
             bids: Vec::new(),
-            costs: BTreeMap::new(),
+            costs: RefCell::new(BTreeMap::new()),
             memo,
         }
     }
@@ -69,7 +75,7 @@ impl Fleet {
     /// The cost of the plan an actor with `cfg`'s planner would make from `from` to `to` on
     /// `grid`; `None` if it would not get there.
     pub fn cost(
-        &mut self,
+        &self,
         cfg: &ActorConfig,
         planner: &dyn Planner,
         grid: &Grid,
@@ -80,7 +86,7 @@ impl Fleet {
             return planner.cost(grid, from, to);
         }
         let key = (cfg.planner, cfg.corner_cutting, from, to);
-        if let Some(&c) = self.costs.get(&key) {
+        if let Some(&c) = self.costs.borrow().get(&key) {
             return c;
         }
         let c = planner.cost(grid, from, to);
@@ -92,7 +98,7 @@ impl Fleet {
     /// octile line reaches are found in one Dijkstra search when there are more than a few
     /// (the same optimal costs, one search instead of one each).
     pub fn costs(
-        &mut self,
+        &self,
         cfg: &ActorConfig,
         planner: &dyn Planner,
         grid: &Grid,
@@ -105,7 +111,7 @@ impl Fleet {
         let mut out = vec![None; targets.len()];
         let mut missing = Vec::new();
         for (k, &t) in targets.iter().enumerate() {
-            match self.costs.get(&key(t)) {
+            match self.costs.borrow().get(&key(t)) {
                 Some(&c) => out[k] = c,
                 None => missing.push(k),
             }
@@ -142,13 +148,14 @@ impl Fleet {
 
     /// Keeps a cost. A pure cache: starting afresh when it is full changes no result, and
     /// keeps the memory the budget counts (`wsan_model::budget::COST_MEMO_ENTRIES`).
-    fn remember(&mut self, key: (PlannerKind, bool, Cell, Cell), c: Option<u64>) {
+    fn remember(&self, key: CostKey, c: Option<u64>) {
         if !self.memo {
             return;
         }
-        if self.costs.len() as u64 >= wsan_model::budget::COST_MEMO_ENTRIES {
-            self.costs.clear();
+        let mut costs = self.costs.borrow_mut();
+        if costs.len() as u64 >= wsan_model::budget::COST_MEMO_ENTRIES {
+            costs.clear();
         }
-        self.costs.insert(key, c);
+        costs.insert(key, c);
     }
 }

@@ -54,17 +54,30 @@ mod dispatch;
 mod executor;
 mod fleet;
 mod inbox;
+mod kernel;
+mod ledger;
 mod life;
+mod link;
 mod nodes;
+mod orders;
 mod queue;
 mod radio;
+mod round;
 mod run;
+mod sim;
 mod sort;
 mod state;
+mod tally;
+mod transmit;
 
 // The vocabulary the kernel speaks, from the crate below it, for callers that hold only the
 // kernel.
-pub use run::{run, run_with, RunError, RunOptions, RunStats, WakeOrder};
+pub use dispatch::external::{
+    DecideError, Decision, DecisionActor, DecisionReason, Order, PendingFire,
+};
+pub use sim::{
+    cell_code, run, run_with, ActorView, RunError, RunOptions, RunStats, Sim, StepError, WakeOrder,
+};
 pub use wsan_event::{
     Cause, Corner, Deliveries, EnergySummary, Event, FleetEnd, Goal, Layout, Node, NodeId,
     NullObserver, Observer, Reason, SensedCell, Summary, SummaryObserver, Tee, Unserved,

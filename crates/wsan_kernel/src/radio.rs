@@ -9,6 +9,16 @@ pub fn corner_points(rows: u32, cols: u32) -> [(f64, f64); 4] {
     [(0.0, 0.0), (c, 0.0), (0.0, r), (c, r)]
 }
 
+/// The centre of sensor `i`'s cell in cell units, `(x, y)` as [`corner_points`].
+pub fn centre(cols: u32, i: u32) -> (f64, f64) {
+    (f64::from(i % cols) + 0.5, f64::from(i / cols) + 0.5)
+}
+
+/// The squared distance between two points.
+pub fn dist2((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
+    (ax - bx).powi(2) + (ay - by).powi(2)
+}
+
 /// The radio neighbourhood of the grid.
 #[derive(Clone, Debug)]
 pub struct Topology {

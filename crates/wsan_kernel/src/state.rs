@@ -8,6 +8,7 @@ use wsan_world::World;
 use crate::inbox::{Batch, Inboxes, Round};
 use crate::nodes::actor::ActorIo;
 use crate::nodes::{actor, corner, sensor, Nodes, Out, Output, RunCtx};
+use wsan_event::event::Kind;
 use wsan_event::mail::NodeId;
 
 /// One run's shared state.
@@ -51,32 +52,23 @@ impl State {
         };
         let mut seen = inboxes.seen(me);
         let mut o = Out { me, list: out };
-        let n = ctx.layout.sensors();
-        if me < n {
-            sensor::handle(
-                &mut nodes.sensors[me as usize],
+        match ctx.layout.kind(me) {
+            Some(Kind::Sensor(i)) => sensor::handle(
+                &mut nodes.sensors[i as usize],
                 me,
                 &mut batch,
                 &mut seen,
                 &mut o,
                 ctx,
-            );
-        } else if me < n + 4 {
-            corner::handle(
-                &mut nodes.corners[(me - n) as usize],
+            ),
+            Some(Kind::Corner(k)) => corner::handle(
+                &mut nodes.corners[usize::from(k)],
                 &mut batch,
                 &mut seen,
                 &mut o,
-            );
-        } else {
-            let Nodes {
-                actors,
-                assigned,
-                fleet,
-                ..
-            } = nodes;
-            actor::handle(
-                &mut actors[(me - n - 4) as usize],
+            ),
+            Some(Kind::Actor(j)) => actor::handle(
+                &mut nodes.actors[j as usize],
                 &mut ActorIo {
                     now: *now,
                     batch,
@@ -84,10 +76,11 @@ impl State {
                     out: o,
                     world,
                     ctx,
-                    assigned,
-                    fleet,
+                    assigned: &nodes.assigned,
+                    fleet: &nodes.fleet,
                 },
-            );
+            ),
+            None => {}
         }
     }
 }

@@ -246,6 +246,36 @@ impl ActorState {
         }
     }
 
+    /// What it is doing, as [`crate::ActorView::doing`] codes it.
+    pub fn doing_code(&self) -> u8 {
+        match &self.doing {
+            Doing::Idle => 0,
+            Doing::Moving {
+                goal: Goal::Fire, ..
+            } => 1,
+            Doing::Extinguishing { .. } => 2,
+            Doing::Moving {
+                goal: Goal::Refill, ..
+            } => 3,
+            Doing::Refilling => 4,
+            Doing::Moving {
+                goal: Goal::Home, ..
+            } => 5,
+            Doing::Failed => 6,
+            Doing::Broken => 7,
+        }
+    }
+
+    /// The cell it is in (a move under way not yet made).
+    pub fn pos(&self) -> Cell {
+        self.pos
+    }
+
+    /// Cells of water left; `None`: unlimited.
+    pub fn water(&self) -> Option<u32> {
+        self.water
+    }
+
     /// Time busy up to `t`.
     pub fn busy_ns(&self, t: SimTime) -> SimTime {
         self.busy_ns + self.busy_since.map_or(0, |s| t.saturating_sub(s))
@@ -272,8 +302,8 @@ pub(crate) struct ActorIo<'a, 'b> {
     pub out: Out<'a>,
     pub world: &'b World,
     pub ctx: &'b RunCtx,
-    pub assigned: &'a mut BTreeMap<Cell, u32>,
-    pub fleet: &'a mut Fleet,
+    pub assigned: &'a BTreeMap<Cell, u32>,
+    pub fleet: &'a Fleet,
 }
 
 impl ActorIo<'_, '_> {
@@ -287,11 +317,10 @@ impl ActorIo<'_, '_> {
     }
 
     /// `nearest-start`: alarms go to the working actor whose start is nearest (octile), ties
-    /// to the lowest index. Each alarm's actor is found once per run, by the first actor
-    /// that hears it, and kept: every actor asks about every alarm, and searching the fleet
-    /// each time would cost the square of its size.
+    /// to the lowest index. The kernel finds each alarm's actor once, before the round in
+    /// which the fleet first hears it, and keeps it.
     /// `None` when every actor has broken down: nobody takes the alarm.
-    fn nearest_actor(&mut self, cell: Cell) -> Option<u32> {
+    fn nearest_actor(&self, cell: Cell) -> Option<u32> {
         let actors = &self.ctx.actors;
         let broken = &self.fleet.broken;
         if actors.len() <= 1 {
@@ -300,9 +329,7 @@ impl ActorIo<'_, '_> {
         if let Some(&a) = self.assigned.get(&cell) {
             return Some(a);
         }
-        let a = nearest_start(actors, broken, cell, None)?;
-        self.assigned.insert(cell, a);
-        Some(a)
+        nearest_start(actors, broken, cell, None)
     }
 
     fn timer(&mut self, a: &mut ActorState, dt: Option<SimTime>) {
@@ -531,6 +558,7 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
     let mut handed: Vec<u32> = Vec::new();
     let mut assigned: Vec<u32> = Vec::new();
     let mut taken: Option<u32> = None;
+    let mut recall = false;
     for k in 0..io.batch.passed.len() {
         let i = io.batch.passed[k] as usize;
         match io.batch.mail[i].kind {
@@ -575,6 +603,10 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
                 what: ActorMail::Taken,
                 arg: c,
             } => taken = Some(c),
+            MailKind::Actor {
+                what: ActorMail::Recall,
+                ..
+            } => recall = true,
             MailKind::Detected | MailKind::Timer | MailKind::Report { .. } => {}
         }
     }
@@ -592,6 +624,9 @@ pub(crate) fn handle(a: &mut ActorState, io: &mut ActorIo<'_, '_>) {
     }
     for c in deadlines {
         close_auction(a, io, c);
+    }
+    if recall {
+        go_home(a);
     }
     for c in assigned {
         take_assignment(a, io, policy, c);
@@ -706,7 +741,7 @@ fn alarm_heard(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: DispatchPol
                 a.pending.push(cell);
             }
         }
-        DispatchPolicy::Nearest | DispatchPolicy::Hungarian => {
+        DispatchPolicy::Nearest | DispatchPolicy::Hungarian | DispatchPolicy::External => {
             if !matches!(a.doing, Doing::Broken) {
                 io.out.push(Output::Heard { cell: alarm });
             }
@@ -723,7 +758,7 @@ fn open_auction(a: &mut ActorState, io: &mut ActorIo<'_, '_>, alarm: u32) {
     let cell = io.ctx.layout.cell(alarm);
     let from = a.standing().at;
     let busy = a.is_busy();
-    let mut cost_of = |x: Cell, y: Cell| {
+    let cost_of = |x: Cell, y: Cell| {
         let grid = a.plan_grid(&io.ctx.grid, x, y);
         io.fleet.cost(&a.cfg, a.planner.as_ref(), &grid, x, y)
     };
@@ -822,6 +857,22 @@ fn take_assignment(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: Dispatc
         }
     } else if !a.pending.contains(&cell) {
         a.pending.push(cell);
+    }
+}
+
+/// The external dispatcher sends it home: it drops its queue, and turns back from a fire
+/// it is walking to at its next cell (one it is putting out it finishes).
+fn go_home(a: &mut ActorState) {
+    a.pending.clear();
+    a.asked = true;
+    if matches!(
+        a.doing,
+        Doing::Moving {
+            goal: Goal::Fire,
+            ..
+        }
+    ) {
+        a.retarget = true;
     }
 }
 
@@ -927,17 +978,23 @@ fn decide(a: &mut ActorState, io: &mut ActorIo<'_, '_>) -> Doing {
         a.waiting = true;
         io.out.push(Output::Free);
         return Doing::Idle;
-    } else if a.cfg.return_home && a.away && pos != a.cfg.start {
-        (Goal::Home, a.cfg.start)
     } else {
-        if pos == a.cfg.start && a.away {
-            a.away = false;
-            io.out.push(Output::Event(Event::Returned {
-                actor: a.index,
-                cell: pos,
-            }));
+        if io.fleet.policy == DispatchPolicy::External && !a.asked {
+            // Free, once: the caller may send it to a fire; meanwhile it does what it would.
+            a.asked = true;
+            io.out.push(Output::Free);
         }
-        return Doing::Idle;
+        if !(a.cfg.return_home && a.away && pos != a.cfg.start) {
+            if pos == a.cfg.start && a.away {
+                a.away = false;
+                io.out.push(Output::Event(Event::Returned {
+                    actor: a.index,
+                    cell: pos,
+                }));
+            }
+            return Doing::Idle;
+        }
+        (Goal::Home, a.cfg.start)
     };
     follow(a, io, goal, target, Reason::Task)
 }

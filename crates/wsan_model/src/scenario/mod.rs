@@ -225,15 +225,19 @@ pub enum DispatchPolicy {
     Hungarian,
     /// The actors bid their path costs to each other over their own link; the lowest wins.
     Auction,
+    /// The run stops at each decision `nearest` or `hungarian` would make and waits for its
+    /// caller (a stepped simulation: `wsan_kernel::Sim`, Python's `wsan.Sim`) to decide.
+    External,
 }
 
 impl DispatchPolicy {
     /// Every policy, in the order configs list them.
-    pub const ALL: [DispatchPolicy; 4] = [
+    pub const ALL: [DispatchPolicy; 5] = [
         DispatchPolicy::NearestStart,
         DispatchPolicy::Nearest,
         DispatchPolicy::Hungarian,
         DispatchPolicy::Auction,
+        DispatchPolicy::External,
     ];
 
     /// The name used in configs and output.
@@ -243,6 +247,7 @@ impl DispatchPolicy {
             DispatchPolicy::Nearest => "nearest",
             DispatchPolicy::Hungarian => "hungarian",
             DispatchPolicy::Auction => "auction",
+            DispatchPolicy::External => "external",
         }
     }
 }

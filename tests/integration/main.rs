@@ -15,4 +15,5 @@ mod planners;
 mod radio_flood;
 mod reference;
 mod robustness;
+mod sim;
 mod trace;

@@ -163,6 +163,9 @@ pub fn parse_scenario_named(
 
 /// Holds a scenario to the budget before anything is allocated for it.
 pub fn within_budget(budget: &Budget, scn: &Scenario, what: &str) -> Result<(), CliError> {
+    if scn.needs_caller() {
+        return Err(input(format_args!("{what}: {}", Scenario::NEEDS_CALLER)));
+    }
     match budget.check(scn) {
         Ok(e) => {
             tracing::info!(target: "wsan_cli", estimate = %e, "{what} fits its budget");

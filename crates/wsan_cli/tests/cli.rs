@@ -343,6 +343,34 @@ fn every_bad_scenario_is_exit_2_with_one_clear_line() {
 }
 
 #[test]
+fn an_external_dispatcher_run_is_refused_on_the_command_line() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = dir.path().join("external.toml");
+    std::fs::write(&p, "[dispatch]\npolicy = \"external\"\n[[actors]]\n").expect("write");
+    let out = dir.path().join("out.mcap");
+    let scn = p.to_str().expect("utf-8");
+    for args in [
+        vec!["run", scn],
+        vec!["run", scn, "--trace", out.to_str().expect("utf-8")],
+    ] {
+        let o = wsan(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err:?}");
+        assert!(
+            err.contains("policy = \"external\" waits for a caller"),
+            "{err}"
+        );
+        assert!(err.contains("wsan.Sim"), "{err}");
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).expect("dir").count(),
+        1,
+        "no trace, no partial file"
+    );
+}
+
+#[test]
 fn bad_arguments_are_exit_2_with_one_line() {
     let paper = root().join("configs/paper-20x20.toml");
     let paper = paper.to_str().expect("utf-8");

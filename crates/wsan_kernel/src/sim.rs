@@ -6,7 +6,7 @@
 use std::borrow::Cow;
 
 use wsan_event::event::{Layout, Observer};
-use wsan_model::{Cell, DispatchPolicy, Scenario, SimTime};
+use wsan_model::{Cell, Scenario, SimTime};
 use wsan_world::Phase;
 
 use crate::dispatch::external::{DecideError, Decision, Order, PendingFire};
@@ -22,10 +22,7 @@ pub enum RunError {
     #[error("cannot start the simulation runtime: {0}")]
     Runtime(#[from] std::io::Error),
     /// `[dispatch] policy = "external"` in a run nobody steps.
-    #[error(
-        "[dispatch] policy = \"external\" waits for a caller to decide: step the run with \
-         wsan.Sim (Python) or wsan_kernel::Sim, or choose another policy"
-    )]
+    #[error("{}", Scenario::NEEDS_CALLER)]
     External,
 }
 
@@ -437,7 +434,7 @@ pub fn run_with(
     obs: &mut dyn Observer,
     opts: RunOptions,
 ) -> Result<RunStats, RunError> {
-    if scn.dispatch.policy == DispatchPolicy::External && !scn.actors.is_empty() {
+    if scn.needs_caller() {
         return Err(RunError::External);
     }
     let mut sim = Sim::new(scn, obs, opts)?;

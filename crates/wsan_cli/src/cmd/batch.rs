@@ -181,7 +181,12 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         let scn = sweep
             .point_scenario(p, &mut sweep.loader())
             .map_err(input)?;
-        if let Err(e) = per_run.check(&scn) {
+        let checked = if scn.needs_caller() {
+            Err(wsan_model::Scenario::NEEDS_CALLER.to_string())
+        } else {
+            per_run.check(&scn).map(|_| ()).map_err(|e| e.to_string())
+        };
+        if let Err(e) = checked {
             let point: Vec<String> = sweep
                 .point(p)
                 .iter()

@@ -590,6 +590,15 @@ impl Scenario {
         validate::Validator { text, file }.scenario(raw, load)
     }
 
+    /// Whether a run of it waits for a caller to decide (`[dispatch] policy = "external"`
+    /// with actors): the command line cannot run it, a stepped simulation can.
+    pub fn needs_caller(&self) -> bool {
+        self.dispatch.policy == DispatchPolicy::External && !self.actors.is_empty()
+    }
+
+    /// Why the command line cannot run it, if it cannot.
+    pub const NEEDS_CALLER: &'static str = "[dispatch] policy = \"external\" waits for a caller to decide: step the run with wsan.Sim (Python) or wsan_kernel::Sim, or choose another policy";
+
     /// Whether the map can change during a run, or some actor learns it or avoids fire: then
     /// each actor plans on what it believes of the map, not on the scenario's grid.
     pub fn is_dynamic(&self) -> bool {

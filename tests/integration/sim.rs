@@ -124,8 +124,9 @@ fn run_until_stops_at_the_time_and_goes_on_from_there() {
     let scn = load(&root().join("configs/fleet.toml"));
     let mut want = SummaryObserver::new(&scn);
     wsan_kernel::run(&scn, &mut want).expect("runs");
-    let mut sim = Sim::new(&scn, SummaryObserver::new(&scn), RunOptions::default()).unwrap();
-    assert!(sim.run_until(600_000_000_000).unwrap());
+    let mut sim =
+        Sim::new(&scn, SummaryObserver::new(&scn), RunOptions::default()).expect("as documented");
+    assert!(sim.run_until(600_000_000_000).expect("as documented"));
     assert!(sim.now() <= 600_000_000_000 && sim.now() > 0);
     let cells = sim.cells();
     assert_eq!(cells.len(), 900);
@@ -136,7 +137,7 @@ fn run_until_stops_at_the_time_and_goes_on_from_there() {
     assert_eq!(cells[14 * 30 + 5], cell_code::OBSTACLE);
     assert_eq!(sim.actors().len(), 3);
     assert_eq!(sim.sensors_alive().len(), 900);
-    let stats = sim.run_to_end().unwrap();
+    let stats = sim.run_to_end().expect("as documented");
     assert_eq!(stats.end_ns, sim.now());
     assert_eq!(sim.into_observer().finish(), want.finish());
 }
@@ -145,7 +146,7 @@ fn run_until_stops_at_the_time_and_goes_on_from_there() {
 fn the_command_line_path_refuses_an_external_run() {
     let mut scn = load(&root().join("configs/fleet.toml"));
     scn.dispatch.policy = DispatchPolicy::External;
-    let e = wsan_kernel::run(&scn, &mut wsan_kernel::NullObserver).unwrap_err();
+    let e = wsan_kernel::run(&scn, &mut wsan_kernel::NullObserver).expect_err("refused");
     assert!(e.to_string().contains("wsan.Sim"), "{e}");
 }
 
@@ -229,7 +230,8 @@ fn external_nearest_is_nearest(scn: &Scenario, label: &str) -> usize {
         ..scn.clone()
     };
     let (mut want_s, want_m) = alone(&nearest);
-    let mut sim = Sim::new(&external, Both::new(&external), RunOptions::default()).unwrap();
+    let mut sim =
+        Sim::new(&external, Both::new(&external), RunOptions::default()).expect("as documented");
     let mut decisions = 0;
     loop {
         if let Some(d) = sim.pending_decision().cloned() {
@@ -344,7 +346,8 @@ fn the_nearest_rule_from_outside_is_nearest_on_50_random_fleets() {
 fn a_pending_decision_must_be_answered_and_bad_answers_are_refused() {
     let mut scn = load(&root().join("configs/fleet.toml"));
     scn.dispatch.policy = DispatchPolicy::External;
-    let mut sim = Sim::new(&scn, SummaryObserver::new(&scn), RunOptions::default()).unwrap();
+    let mut sim =
+        Sim::new(&scn, SummaryObserver::new(&scn), RunOptions::default()).expect("as documented");
     assert_eq!(sim.decide(&[]), Err(DecideError::NothingPending));
     while sim.pending_decision().is_none() {
         assert!(sim.step().expect("nothing pending yet"));
@@ -388,12 +391,12 @@ fn a_pending_decision_must_be_answered_and_bad_answers_are_refused() {
         sim.pending_decision().is_some(),
         "a refused answer leaves it pending"
     );
-    assert!(sim.cost(0, fire).unwrap().is_some());
+    assert!(sim.cost(0, fire).expect("as documented").is_some());
     sim.decide(&[Order::Fire {
         actor: 0,
         cell: fire,
     }])
-    .unwrap();
+    .expect("as documented");
     assert!(sim.pending_decision().is_none());
     // Carry on with every decision after: the actors still put out what they are given.
     let mut going = true;
@@ -407,9 +410,9 @@ fn a_pending_decision_must_be_answered_and_bad_answers_are_refused() {
                     _ => None,
                 })
                 .collect();
-            sim.decide(&orders).unwrap();
+            sim.decide(&orders).expect("as documented");
         }
-        going = sim.step().unwrap();
+        going = sim.step().expect("as documented");
     }
     let s = sim.into_observer().finish();
     assert!(s.fleet.dispatch.assignments >= 1);

@@ -440,3 +440,56 @@ fn the_python_extension_builds_with_the_roots_release_profile_in_its_target_fold
     let config = read("crates/wsan_py/.cargo/config.toml");
     assert_eq!(config["build"]["target-dir"].as_str(), Some("../../target"));
 }
+
+/// Each function in `src` (tests left out) that runs longer than `limit` lines, as
+/// `(name, lines)`: from its `fn` line to the `}` at the same indent.
+fn long_functions(src: &str, limit: usize) -> Vec<(String, usize)> {
+    let src = src.split("#[cfg(test)]").next().unwrap_or(src);
+    let lines: Vec<&str> = src.lines().collect();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let body = line.trim_start();
+        let indent = &line[..line.len() - body.len()];
+        let rest = ["pub(crate) ", "pub(super) ", "pub ", "const ", "async "]
+            .iter()
+            .fold(body, |b, p| b.strip_prefix(p).unwrap_or(b));
+        let Some(name) = rest.strip_prefix("fn ") else {
+            continue;
+        };
+        if body.ends_with(';') {
+            continue;
+        }
+        let close = format!("{indent}}}");
+        if let Some(end) = lines[i + 1..].iter().position(|l| *l == close) {
+            let n = end + 2;
+            if n > limit {
+                let name = name.split(['(', '<']).next().unwrap_or(name);
+                out.push((name.to_string(), n));
+            }
+        }
+    }
+    out
+}
+
+/// The kernel stays a house of small rooms: no source file over 700 lines and no function
+/// over 120 (tests aside), so each concern can be read whole.
+#[test]
+fn the_kernel_has_no_file_over_700_lines_and_no_function_over_120() {
+    let dir = wsan_tests::root().join("crates/wsan_kernel/src");
+    for p in sources(&dir) {
+        let src = std::fs::read_to_string(&p).expect("source");
+        let code = src.split("#[cfg(test)]").next().unwrap_or(&src);
+        let n = code.lines().count();
+        assert!(n <= 700, "{} has {n} lines before its tests", p.display());
+        let long = long_functions(&src, 120);
+        assert!(long.is_empty(), "{}: {long:?}", p.display());
+    }
+}
+
+#[test]
+fn the_length_check_finds_a_long_function() {
+    let body = "    x += 1;\n".repeat(130);
+    let src = format!("fn short() {{\n}}\n\npub(crate) fn long(a: u32) {{\n{body}}}\n");
+    assert_eq!(long_functions(&src, 120), vec![("long".to_string(), 132)]);
+    assert!(long_functions(&src, 140).is_empty());
+}

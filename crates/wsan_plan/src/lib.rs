@@ -6,6 +6,7 @@
 //! - [`astar`]: optimal 8-connected octile paths, with or without corner cutting.
 //! - [`dstar`]: D* Lite, A*'s costs repaired as cells change instead of searched afresh.
 //! - [`theta`]: Theta*, any-angle paths of straight segments between cell centres.
+//! - [`motion`]: how long an actor takes for a step or a segment, its turn included.
 //!
 //! ```
 //! use wsan_model::{Cell, Grid};
@@ -23,6 +24,7 @@ pub mod assign;
 pub mod astar;
 pub mod direction;
 pub mod dstar;
+pub mod motion;
 pub mod paper;
 pub mod theta;
 

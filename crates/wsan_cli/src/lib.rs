@@ -8,6 +8,7 @@
 
 pub mod api;
 mod cmd;
+pub mod held;
 mod input;
 mod limits;
 mod report;

@@ -188,6 +188,14 @@ impl<'s, O: Observer> Sim<'s, O> {
         Ok(true)
     }
 
+    /// The time of the next instant, if there is one.
+    pub fn next_at(&self) -> Option<SimTime> {
+        if self.stats.is_some() {
+            return None;
+        }
+        self.engine.kernel.next_time()
+    }
+
     /// Steps until the next instant lies past `t_ns`, the run ends, or a decision waits;
     /// says whether the run goes on.
     pub fn run_until(&mut self, t_ns: SimTime) -> Result<bool, StepError> {
@@ -282,6 +290,12 @@ impl<'s, O: Observer> Sim<'s, O> {
     /// The observer, for a look during the run.
     pub fn observer(&self) -> &O {
         &self.obs
+    }
+
+    /// The observer, to take what it built once the run is over (changed during the run,
+    /// it changes only what it records).
+    pub fn observer_mut(&mut self) -> &mut O {
+        &mut self.obs
     }
 
     /// The observer, once done with the run (a run not over yet is dropped where it is).

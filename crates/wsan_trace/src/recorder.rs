@@ -318,6 +318,12 @@ impl<S: Sink> Recorder<S> {
         self.buf = buf;
     }
 
+    /// The sink, as it stands: what has been recorded so far (a sink that keeps its
+    /// messages can be read between the steps of a run).
+    pub fn sink_mut(&mut self) -> &mut S {
+        &mut self.sink
+    }
+
     /// Ends the trace with the run summary; returns the sink (to finish it: a sink that
     /// stopped says why there) and the number of messages. An event the view could not
     /// take (which a run never reports) fails the recording rather than leave a trace

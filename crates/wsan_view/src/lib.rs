@@ -284,6 +284,46 @@ fn size(opts: &RenderOptions, default: u32, max: u32) -> Result<u32, ViewError> 
     Ok(s)
 }
 
+/// The picture `wsan render` draws as a PNG, as RGB pixels (row-major, 3 bytes a pixel):
+/// the state at `at_ns`, which may lie after the trace's last message (a run still going,
+/// nothing new since). Returns the width, the height and the pixels.
+pub fn pixels(
+    trace: &Trace,
+    at_ns: u64,
+    size: Option<u32>,
+) -> Result<(u32, u32, Vec<u8>), ViewError> {
+    let mut story = story::Story::new(trace)?;
+    let (rows, cols) = (story.layout().rows, story.layout().cols);
+    let actors = story.layout().actors.len();
+    let caption = caption(trace, rows, cols);
+    let changes = trace
+        .messages
+        .iter()
+        .any(|m| m.topic == wsan_trace::Topic::WorldChange);
+    let opts = RenderOptions {
+        size,
+        ..RenderOptions::default()
+    };
+    let geo = picture::Geometry::for_layer(
+        rows,
+        cols,
+        self::size(&opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?,
+        actors,
+        picture::Layer::Fire,
+        changes,
+    );
+    let snap = story.advance_to(at_ns)?;
+    let pixmap = picture::raster(snap, &geo, &caption)?;
+    // The picture is painted on opaque white, so every pixel is opaque and its
+    // premultiplied colour is its colour.
+    let rgb = pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    Ok((geo.width, geo.height, rgb))
+}
+
 /// Draws `trace` as `format`.
 pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Rendered, ViewError> {
     let mut story = story::Story::new(trace)?;

@@ -21,12 +21,16 @@ from typing import Any, Dict, Iterable, Iterator, Mapping, Optional, Sequence, T
 
 from ._native import ScenarioError, TraceError, TraceReader, __version__
 from . import _native
+from .sim import ACTOR_DOING, CELL_CODES, Sim
 
 __all__ = [
     "ScenarioError",
     "TraceError",
     "OutputError",
     "run",
+    "Sim",
+    "CELL_CODES",
+    "ACTOR_DOING",
     "batch",
     "load_runs",
     "read_trace",
@@ -100,7 +104,9 @@ def run(
     ``scenario`` is a path to a scenario file, the TOML text of one, or a dict of its keys
     (``{"grid": {"rows": 20, "cols": 20}, ...}``). Files a text or dict scenario names (a
     Moving AI map) are read relative to the current folder. ``seed`` overrides the
-    scenario's seed; ``trace`` records the run to that ``.mcap`` file.
+    scenario's seed; ``trace`` records the run to that ``.mcap`` file (written as the
+    command line writes it: to a temporary file of its own, renamed when complete).
+    Without ``trace`` this is ``Sim(scenario, seed).run_to_end().summary()``.
 
     Raises ``ScenarioError`` for a scenario wsan refuses, ``OutputError`` (an ``OSError``)
     for a trace it cannot write, and ``TypeError``/``ValueError`` for arguments of the wrong
@@ -108,18 +114,18 @@ def run(
     """
     if seed is not None:
         seed = _whole("seed", seed, 0)
-    if trace is not None:
-        trace = _path("trace", trace)
+    if trace is None:
+        # One path with the stepping simulation: the summary a held run ends with.
+        return Sim(scenario, seed=seed, frames=False, _caller=False).run_to_end().summary()
+    trace = _path("trace", trace)
     if isinstance(scenario, Mapping):
         text = _native.toml_from_json(json.dumps(scenario))
         return _run_text(text, "<dict>", seed, trace)
     if isinstance(scenario, str) and _looks_like_toml(scenario) and not Path(scenario).is_file():
         return _run_text(scenario, "<string>", seed, trace)
-    args = ["run", _path("scenario", scenario), "--json"]
+    args = ["run", _path("scenario", scenario), "--json", "--trace", trace]
     if seed is not None:
         args += ["--seed", str(seed)]
-    if trace is not None:
-        args += ["--trace", os.fspath(trace)]
     return json.loads(_cli(args))
 
 

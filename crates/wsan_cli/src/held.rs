@@ -1,0 +1,402 @@
+//! A run held by a caller (the Python package's `wsan.Sim`): read and checked as `wsan run`
+//! reads a scenario, then stepped, looked at and answered between steps. Its summary is the
+//! one `wsan run --json` prints for the same scenario and seed; its picture is the one
+//! `wsan render` draws. Errors are the command line's one line, without its prefix.
+//!
+//! A [`Held`] is not `Send` (the run's tasks live on the thread that made it): a front end
+//! keeps it on a thread of its own.
+
+use std::borrow::Cow;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use serde_json::json;
+use wsan_kernel::{
+    Decision, DecisionReason, Order, RunOptions, Sim, StepError, Summary, SummaryObserver,
+};
+use wsan_model::budget::Budget;
+use wsan_model::text::oneline;
+use wsan_model::{Cell, Scenario, SimTime};
+use wsan_trace::{Recorder, RunMeta, Sink, Topic, Trace, TraceMessage};
+
+use crate::input;
+
+/// Keeps every message of a run in memory, for pictures of it while it runs.
+#[derive(Default)]
+struct Kept(Vec<TraceMessage>);
+
+impl Sink for Kept {
+    fn push(&mut self, topic: Topic, time_ns: SimTime, data: &[u8]) -> bool {
+        self.0.push(TraceMessage {
+            topic,
+            time_ns,
+            data: data.to_vec(),
+        });
+        true
+    }
+}
+
+/// What a held run reports to: its summary, and (for pictures) its trace so far.
+struct Watch {
+    summary: Option<SummaryObserver>,
+    recorder: Option<Recorder<Kept>>,
+}
+
+impl wsan_kernel::Observer for Watch {
+    fn start(&mut self, layout: &wsan_kernel::Layout, fuel: &[bool]) {
+        if let Some(s) = &mut self.summary {
+            s.start(layout, fuel);
+        }
+        if let Some(r) = &mut self.recorder {
+            r.start(layout, fuel);
+        }
+    }
+    fn energy_frames(&self) -> Option<SimTime> {
+        self.recorder.as_ref().and_then(|r| r.energy_frames())
+    }
+    fn event(&mut self, t: SimTime, ev: &wsan_kernel::Event<'_>) {
+        if let Some(s) = &mut self.summary {
+            s.event(t, ev);
+        }
+        if let Some(r) = &mut self.recorder {
+            r.event(t, ev);
+        }
+    }
+    fn deliveries(&mut self, t: SimTime, d: &wsan_kernel::Deliveries<'_>) {
+        if let Some(s) = &mut self.summary {
+            s.deliveries(t, d);
+        }
+        if let Some(r) = &mut self.recorder {
+            r.deliveries(t, d);
+        }
+    }
+}
+
+/// A scenario's state at one instant, row-major where it is per cell.
+#[derive(Clone, Debug)]
+pub struct Observation {
+    /// Rows of the grid.
+    pub rows: u32,
+    /// Columns of the grid.
+    pub cols: u32,
+    /// Every cell's code (`wsan_kernel::cell_code`).
+    pub cells: Vec<u8>,
+    /// Whether each cell's sensor lives.
+    pub sensors_alive: Vec<bool>,
+    /// Per actor: row, column, what it is doing (`ActorView::doing`), water left (−1:
+    /// unlimited), broken down (0 or 1).
+    pub actors: Vec<[i64; 5]>,
+    /// The pending fires: row, column, when first heard (ns).
+    pub fires: Vec<[i64; 3]>,
+}
+
+/// How a run is opened.
+#[derive(Clone, Copy, Debug)]
+struct How {
+    seed: Option<u64>,
+    /// Keep what pictures need.
+    frames: bool,
+    /// Someone will answer an external dispatcher.
+    caller: bool,
+}
+
+/// One run, held.
+pub struct Held {
+    sim: Sim<'static, Watch>,
+    meta: Option<RunMeta>,
+    summary: Option<Summary>,
+}
+
+/// One answer for [`Held::decide`]: an actor's index and what it does.
+#[derive(Clone, Copy, Debug)]
+pub enum Answer {
+    /// Take the fire at (row, col).
+    Fire(u32, u32, u32),
+    /// Carry on.
+    CarryOn(u32),
+    /// Go home.
+    GoHome(u32),
+}
+
+impl Held {
+    /// The scenario in the file at `path`, read as `wsan run` reads it.
+    pub fn open_file(
+        path: &Path,
+        seed: Option<u64>,
+        frames: bool,
+        caller: bool,
+    ) -> Result<Self, String> {
+        let budget = budget()?;
+        let (scn, text) = input::load_scenario(path, &budget).map_err(line)?;
+        let what = format!("scenario '{}'", input::shown(path));
+        let origin = path.display().to_string();
+        let how = How {
+            seed,
+            frames,
+            caller,
+        };
+        Self::start(scn, &text, &origin, &what, how, &budget)
+    }
+
+    /// The scenario `text` (`name` in messages; the files it names are read relative to
+    /// `dir`).
+    pub fn open_text(
+        text: &str,
+        name: &str,
+        dir: &Path,
+        seed: Option<u64>,
+        frames: bool,
+        caller: bool,
+    ) -> Result<Self, String> {
+        let budget = budget()?;
+        let scn = input::parse_scenario_named(text, name, dir, &budget).map_err(line)?;
+        let how = How {
+            seed,
+            frames,
+            caller,
+        };
+        Self::start(scn, text, name, &format!("scenario {name}"), how, &budget)
+    }
+
+    fn start(
+        mut scn: Scenario,
+        text: &str,
+        origin: &str,
+        what: &str,
+        how: How,
+        budget: &Budget,
+    ) -> Result<Self, String> {
+        let How {
+            seed,
+            frames,
+            caller,
+        } = how;
+        if let Some(seed) = seed {
+            scn.seed = seed;
+        }
+        if !caller && scn.needs_caller() {
+            return Err(oneline(&format!("{what}: {}", Scenario::NEEDS_CALLER)));
+        }
+        // As `wsan run` holds it (a caller may answer an external dispatcher).
+        budget
+            .check(&scn)
+            .map_err(|e| oneline(&format!("{what}: {e}")))?;
+        let meta = frames.then(|| RunMeta::new(text, origin, &scn));
+        let watch = Watch {
+            summary: Some(SummaryObserver::new(&scn)),
+            recorder: frames.then(|| Recorder::new(Kept::default(), &scn)),
+        };
+        let sim = Sim::from_cow(Cow::Owned(scn), watch, RunOptions::default())
+            .map_err(|e| oneline(&e.to_string()))?;
+        Ok(Held {
+            sim,
+            meta,
+            summary: None,
+        })
+    }
+
+    /// Carries out the next instant; false once the run is over.
+    pub fn step(&mut self) -> Result<bool, String> {
+        let on = self.sim.step().map_err(step_error)?;
+        self.settle();
+        Ok(on)
+    }
+
+    /// Steps until the next instant would come after `t_ns`, the run ends, a decision
+    /// waits, or `stop` is set (then `None`); else whether the run goes on.
+    pub fn run_until(&mut self, t_ns: SimTime, stop: &AtomicBool) -> Result<Option<bool>, String> {
+        loop {
+            if self.sim.is_done() {
+                return Ok(Some(false));
+            }
+            if self.sim.pending_decision().is_some() || self.sim.next_at().is_none_or(|n| n > t_ns)
+            {
+                return Ok(Some(true));
+            }
+            if stop.swap(false, Ordering::Relaxed) {
+                return Ok(None);
+            }
+            self.step()?;
+        }
+    }
+
+    /// Steps to the end of the run; false if `stop` was set first (the run stopped between
+    /// two instants). A decision left unanswered is an error naming it.
+    pub fn run_to_end(&mut self, stop: &AtomicBool) -> Result<bool, String> {
+        while !self.sim.is_done() {
+            if stop.swap(false, Ordering::Relaxed) {
+                return Ok(false);
+            }
+            self.step()?;
+        }
+        Ok(true)
+    }
+
+    /// Once the run is over, its summary is made (once).
+    fn settle(&mut self) {
+        if self.sim.is_done() && self.summary.is_none() {
+            if let Some(obs) = self.sim.observer_mut().summary.take() {
+                self.summary = Some(obs.finish());
+            }
+        }
+    }
+
+    /// The virtual time, ns.
+    pub fn now_ns(&self) -> SimTime {
+        self.sim.now()
+    }
+
+    /// Whether the run is over.
+    pub fn done(&self) -> bool {
+        self.sim.is_done()
+    }
+
+    /// The state now.
+    pub fn observe(&mut self) -> Observation {
+        let layout = self.sim.layout();
+        let (rows, cols) = (layout.rows, layout.cols);
+        let pair = |c: Cell| (i64::from(c.row), i64::from(c.col));
+        let actors = self
+            .sim
+            .actors()
+            .iter()
+            .map(|a| {
+                let (r, c) = pair(a.cell);
+                let water = a.water.map_or(-1, i64::from);
+                [r, c, i64::from(a.doing), water, i64::from(a.broken)]
+            })
+            .collect();
+        let fires = self
+            .sim
+            .fires()
+            .iter()
+            .map(|f| {
+                let (r, c) = pair(f.cell);
+                [r, c, i64::try_from(f.heard_at_ns).unwrap_or(i64::MAX)]
+            })
+            .collect();
+        Observation {
+            rows,
+            cols,
+            cells: self.sim.cells(),
+            sensors_alive: self.sim.sensors_alive(),
+            actors,
+            fires,
+        }
+    }
+
+    /// The decision the external dispatcher waits for, as JSON text (`null` if none).
+    pub fn pending_decision_json(&mut self) -> String {
+        self.sim
+            .pending_decision()
+            .map_or_else(|| "null".to_string(), |d| decision_json(d).to_string())
+    }
+
+    /// Answers the pending decision.
+    pub fn decide(&mut self, answers: &[Answer]) -> Result<(), String> {
+        let orders: Vec<Order> = answers
+            .iter()
+            .map(|a| match *a {
+                Answer::Fire(actor, row, col) => Order::Fire {
+                    actor,
+                    cell: Cell::new(row, col),
+                },
+                Answer::CarryOn(actor) => Order::CarryOn { actor },
+                Answer::GoHome(actor) => Order::GoHome { actor },
+            })
+            .collect();
+        self.sim
+            .decide(&orders)
+            .map_err(|e| oneline(&e.to_string()))
+    }
+
+    /// The cost of `actor`'s own plan from where it stands to (row, col), as `hungarian`
+    /// weighs it; `None` when its planner finds no way.
+    pub fn cost(&mut self, actor: u32, row: u32, col: u32) -> Result<Option<u64>, String> {
+        self.sim
+            .cost(actor, Cell::new(row, col))
+            .map_err(|e| oneline(&e.to_string()))
+    }
+
+    /// The summary as `wsan run --json` prints it; an error before the run is over.
+    pub fn summary_json(&self) -> Result<String, String> {
+        match &self.summary {
+            Some(s) => Ok(crate::report::summary_json(s)),
+            None => Err(format!(
+                "the run is not over (at {} s): its summary comes after run_to_end()",
+                self.sim.now() as f64 * 1e-9
+            )),
+        }
+    }
+
+    /// The picture `wsan render` draws at this instant, as RGB pixels: width, height and
+    /// the pixels. An error if the run was opened without frames.
+    pub fn frame(&mut self, size: Option<u32>) -> Result<(u32, u32, Vec<u8>), String> {
+        let now = self.sim.now();
+        let Some(meta) = self.meta.clone() else {
+            return Err("this Sim keeps no pictures (it was made with frames=False)".to_string());
+        };
+        let Some(rec) = self.sim.observer_mut().recorder.as_mut() else {
+            return Err("this Sim keeps no pictures".to_string());
+        };
+        let messages = std::mem::take(&mut rec.sink_mut().0);
+        let trace = Trace { meta, messages };
+        let drawn = wsan_view::pixels(&trace, now, size);
+        rec.sink_mut().0 = trace.messages;
+        drawn.map_err(|e| oneline(&e.to_string()))
+    }
+}
+
+/// The command line's default budget.
+fn budget() -> Result<Budget, String> {
+    input::budget(None, None, None).map_err(line)
+}
+
+fn line(e: input::CliError) -> String {
+    oneline(&e.to_string())
+}
+
+fn step_error(e: StepError) -> String {
+    oneline(&e.to_string())
+}
+
+fn cell_json(c: Cell) -> serde_json::Value {
+    json!([c.row, c.col])
+}
+
+/// A decision as JSON: `at_ns`, `reasons` (`{"kind": "alarm", "cell": [r, c]}`,
+/// `{"kind": "free", "actor": i}`, `{"kind": "handed-back", "actor": i, "cell": [r, c]}`),
+/// `actors` and `fires`.
+fn decision_json(d: &Decision) -> serde_json::Value {
+    let reasons: Vec<_> = d
+        .reasons
+        .iter()
+        .map(|r| match *r {
+            DecisionReason::Alarm { cell } => json!({"kind": "alarm", "cell": cell_json(cell)}),
+            DecisionReason::Free { actor } => json!({"kind": "free", "actor": actor}),
+            DecisionReason::HandedBack { actor, cell } => {
+                json!({"kind": "handed-back", "actor": actor, "cell": cell_json(cell)})
+            }
+        })
+        .collect();
+    let actors: Vec<_> = d
+        .actors
+        .iter()
+        .map(|a| {
+            json!({
+                "index": a.index,
+                "cell": cell_json(a.cell),
+                "busy": a.busy,
+                "available": a.available,
+                "task": a.task.map(cell_json),
+                "out": a.out,
+            })
+        })
+        .collect();
+    let fires: Vec<_> = d
+        .fires
+        .iter()
+        .map(|f| json!({"cell": cell_json(f.cell), "heard_at_ns": f.heard_at_ns}))
+        .collect();
+    json!({"at_ns": d.at_ns, "reasons": reasons, "actors": actors, "fires": fires})
+}

@@ -143,6 +143,19 @@ fn run_until_stops_at_the_time_and_goes_on_from_there() {
 }
 
 #[test]
+fn run_until_past_the_last_instant_ends_the_run() {
+    let scn = load(&root().join("configs/paper-20x20.toml"));
+    let mut want = SummaryObserver::new(&scn);
+    wsan_kernel::run(&scn, &mut want).expect("runs");
+    let mut sim =
+        Sim::new(&scn, SummaryObserver::new(&scn), RunOptions::default()).expect("as documented");
+    assert!(!sim.run_until(SimTime::MAX).expect("as documented"));
+    assert!(sim.is_done() && sim.next_at().is_none());
+    assert!(!sim.step().expect("over"));
+    assert_eq!(sim.into_observer().finish(), want.finish());
+}
+
+#[test]
 fn the_command_line_path_refuses_an_external_run() {
     let mut scn = load(&root().join("configs/fleet.toml"));
     scn.dispatch.policy = DispatchPolicy::External;

@@ -40,6 +40,34 @@ impl Sink for Kept {
 struct Watch {
     summary: Option<SummaryObserver>,
     recorder: Option<Recorder<Kept>>,
+    fire: FireTally,
+}
+
+/// How much has burned: cells that caught fire, and burning cell-time, from the events.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FireTally {
+    /// Cells that caught fire so far.
+    pub ignited: u64,
+    /// Cells burning now.
+    pub burning: u64,
+    /// Burning cell-nanoseconds up to `at_ns`.
+    pub burning_cell_ns: u128,
+    /// The time the integral is taken to.
+    pub at_ns: SimTime,
+}
+
+impl FireTally {
+    /// Moves the integral on to `t`.
+    fn to(&mut self, t: SimTime) {
+        let dt = t.saturating_sub(self.at_ns);
+        self.burning_cell_ns += u128::from(self.burning) * u128::from(dt);
+        self.at_ns = self.at_ns.max(t);
+    }
+
+    /// Burning cell-seconds up to the time it was last moved to.
+    pub fn burning_cell_s(&self) -> f64 {
+        self.burning_cell_ns as f64 * 1e-9
+    }
 }
 
 impl wsan_kernel::Observer for Watch {
@@ -55,6 +83,19 @@ impl wsan_kernel::Observer for Watch {
         self.recorder.as_ref().and_then(|r| r.energy_frames())
     }
     fn event(&mut self, t: SimTime, ev: &wsan_kernel::Event<'_>) {
+        use wsan_kernel::Event;
+        match ev {
+            Event::Ignition { .. } => {
+                self.fire.to(t);
+                self.fire.ignited += 1;
+                self.fire.burning += 1;
+            }
+            Event::BurnOut { .. } | Event::Extinguished { .. } => {
+                self.fire.to(t);
+                self.fire.burning = self.fire.burning.saturating_sub(1);
+            }
+            _ => {}
+        }
         if let Some(s) = &mut self.summary {
             s.event(t, ev);
         }
@@ -100,9 +141,27 @@ struct How {
     caller: bool,
 }
 
+/// What a turn ends with: the next decision (or the end) and how the world stands.
+#[derive(Clone, Debug)]
+pub struct Turn {
+    /// Orders of the answer that could not be carried out (dropped).
+    pub invalid: u32,
+    /// The state now.
+    pub observation: Observation,
+    /// The pending decision as JSON text, if one waits.
+    pub decision: Option<String>,
+    /// The decision's costs, actor by actor, fire by fire (its `fires` order): `None` where
+    /// the actor is out of action or has no way there.
+    pub costs: Vec<Option<u64>>,
+    /// How much has burned.
+    pub fire: FireTally,
+}
+
 /// One run, held.
 pub struct Held {
     sim: Sim<'static, Watch>,
+    /// Its dispatcher is the caller (`policy = "external"`).
+    external: bool,
     meta: Option<RunMeta>,
     summary: Option<Summary>,
 }
@@ -182,14 +241,17 @@ impl Held {
             .check(&scn)
             .map_err(|e| oneline(&format!("{what}: {e}")))?;
         let meta = frames.then(|| RunMeta::new(text, origin, &scn));
+        let external = scn.needs_caller();
         let watch = Watch {
             summary: Some(SummaryObserver::new(&scn)),
             recorder: frames.then(|| Recorder::new(Kept::default(), &scn)),
+            fire: FireTally::default(),
         };
         let sim = Sim::from_cow(Cow::Owned(scn), watch, RunOptions::default())
             .map_err(|e| oneline(&e.to_string()))?;
         Ok(Held {
             sim,
+            external,
             meta,
             summary: None,
         })
@@ -209,7 +271,8 @@ impl Held {
             if self.sim.is_done() {
                 return Ok(Some(false));
             }
-            if self.sim.pending_decision().is_some() || self.sim.next_at().is_none_or(|n| n > t_ns)
+            // Nothing left at all: the next step ends the run.
+            if self.sim.pending_decision().is_some() || self.sim.next_at().is_some_and(|n| n > t_ns)
             {
                 return Ok(Some(true));
             }
@@ -239,6 +302,11 @@ impl Held {
                 self.summary = Some(obs.finish());
             }
         }
+    }
+
+    /// Whether its dispatcher is the caller (`[dispatch] policy = "external"`).
+    pub fn external(&self) -> bool {
+        self.external
     }
 
     /// The virtual time, ns.
@@ -308,6 +376,66 @@ impl Held {
         self.sim
             .decide(&orders)
             .map_err(|e| oneline(&e.to_string()))
+    }
+
+    /// How much has burned, up to now.
+    pub fn fire_tally(&mut self) -> FireTally {
+        let now = self.sim.now();
+        let tally = &mut self.sim.observer_mut().fire;
+        tally.to(now);
+        *tally
+    }
+
+    /// One turn of a caller that answers every decision (a learning environment): carries
+    /// out `answers` to the pending decision, dropping the orders that cannot be carried out
+    /// (a fire not pending, an actor out of action, no way there), then runs on to the next
+    /// decision or the end. `None` if `stop` was set first.
+    pub fn turn(
+        &mut self,
+        answers: Option<&[Answer]>,
+        stop: &AtomicBool,
+    ) -> Result<Option<Turn>, String> {
+        let mut invalid = 0;
+        if let (Some(answers), Some(d)) = (answers, self.sim.pending_decision().cloned()) {
+            let mut kept = Vec::new();
+            for a in answers {
+                if let Answer::Fire(actor, row, col) = *a {
+                    let cell = Cell::new(row, col);
+                    let ok = d.actors.get(actor as usize).is_some_and(|x| !x.out)
+                        && d.fires.iter().any(|f| f.cell == cell)
+                        && self.sim.cost(actor, cell).ok().flatten().is_some();
+                    if !ok {
+                        invalid += 1;
+                        continue;
+                    }
+                }
+                kept.push(*a);
+            }
+            self.decide(&kept)?;
+        }
+        if self.run_until(SimTime::MAX, stop)?.is_none() {
+            return Ok(None);
+        }
+        let decision = self.sim.pending_decision().cloned();
+        let mut costs = Vec::new();
+        if let Some(d) = &decision {
+            for a in &d.actors {
+                for f in &d.fires {
+                    costs.push(if a.out {
+                        None
+                    } else {
+                        self.sim.cost(a.index, f.cell).ok().flatten()
+                    });
+                }
+            }
+        }
+        Ok(Some(Turn {
+            invalid,
+            observation: self.observe(),
+            decision: decision.as_ref().map(|d| decision_json(d).to_string()),
+            costs,
+            fire: self.fire_tally(),
+        }))
     }
 
     /// The cost of `actor`'s own plan from where it stands to (row, col), as `hungarian`

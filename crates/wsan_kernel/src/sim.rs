@@ -201,7 +201,8 @@ impl<'s, O: Observer> Sim<'s, O> {
     pub fn run_until(&mut self, t_ns: SimTime) -> Result<bool, StepError> {
         self.refuse_undecided()?;
         while self.stats.is_none() {
-            if self.engine.kernel.next_time().is_none_or(|n| n > t_ns) {
+            // Nothing left at all: the next step ends the run.
+            if self.engine.kernel.next_time().is_some_and(|n| n > t_ns) {
                 return Ok(true);
             }
             if !self.step()? {

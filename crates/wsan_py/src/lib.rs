@@ -17,7 +17,7 @@ use std::time::Duration;
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
-use wsan_cli::held::{Answer, Held, Observation};
+use wsan_cli::held::{Answer, Held, Observation, Turn};
 
 pyo3::create_exception!(
     _native,
@@ -270,6 +270,7 @@ enum Cmd {
     Cost(u32, u32, u32),
     Summary,
     Frame(Option<u32>),
+    Turn(Option<Vec<Answer>>),
 }
 
 /// Its answer; every answer says where the run stands after it.
@@ -280,6 +281,7 @@ enum Reply {
     Text(String),
     Cost(Option<u64>),
     Frame(u32, u32, Vec<u8>),
+    Turn(Box<Turn>),
     /// Ctrl-C came while it ran: it stopped between two instants.
     Interrupted,
 }
@@ -297,6 +299,8 @@ struct Sim {
     stop: Arc<AtomicBool>,
     /// The number of the last command sent, the clock and whether the run is over.
     state: Mutex<(u64, u64, bool)>,
+    /// Its dispatcher is the caller.
+    external: bool,
 }
 
 fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, String> {
@@ -318,6 +322,10 @@ fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, Stri
         }
         Cmd::Cost(a, r, c) => Reply::Cost(held.cost(a, r, c)?),
         Cmd::Summary => Reply::Text(held.summary_json()?),
+        Cmd::Turn(answers) => match held.turn(answers.as_deref(), stop)? {
+            Some(t) => Reply::Turn(Box::new(t)),
+            None => Reply::Interrupted,
+        },
         Cmd::Frame(size) => {
             let (w, h, px) = held.frame(size)?;
             Reply::Frame(w, h, px)
@@ -330,18 +338,14 @@ impl Sim {
     /// is raised at once and the run stops at its next instant (the Sim stays usable; the
     /// next call waits for it).
     fn call(&self, py: Python<'_>, cmd: Cmd) -> PyResult<Reply> {
-        let seq = {
-            let mut st = self.lock_state()?;
-            st.0 += 1;
-            st.0
-        };
-        self.tx
-            .lock()
-            .map_err(|_| PyValueError::new_err("the Sim failed"))?
-            .send((seq, cmd))
-            .map_err(|_| PyValueError::new_err("the Sim's thread has ended"))?;
-        // Taken out while waiting (a receiver cannot be shared with the waiting thread), put
-        // back after: a second Python thread calling meanwhile is told the Sim is busy.
+        let (seq, rx) = self.send(cmd)?;
+        self.finish(py, seq, rx)
+    }
+
+    /// Sends `cmd` to the run's thread: its number, and the receiver of the answers, taken
+    /// out while waiting (a receiver cannot be shared with the waiting thread; a second
+    /// Python thread calling meanwhile is told the Sim is busy).
+    fn send(&self, cmd: Cmd) -> PyResult<(u64, Receiver<Answered>)> {
         let taken = self
             .rx
             .lock()
@@ -352,11 +356,37 @@ impl Sim {
                 "the Sim is busy with a call from another thread",
             ));
         };
+        let seq = {
+            let mut st = self.lock_state()?;
+            st.0 += 1;
+            st.0
+        };
+        let sent = self
+            .tx
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))
+            .and_then(|tx| {
+                tx.send((seq, cmd))
+                    .map_err(|_| PyValueError::new_err("the Sim's thread has ended"))
+            });
+        if let Err(e) = sent {
+            self.put_back(rx);
+            return Err(e);
+        }
+        Ok((seq, rx))
+    }
+
+    /// Waits for the answer to `seq` and puts the receiver back.
+    fn finish(&self, py: Python<'_>, seq: u64, rx: Receiver<Answered>) -> PyResult<Reply> {
         let (answer, rx) = self.wait(py, seq, rx);
+        self.put_back(rx);
+        answer
+    }
+
+    fn put_back(&self, rx: Receiver<Answered>) {
         if let Ok(mut slot) = self.rx.lock() {
             *slot = Some(rx);
         }
-        answer
     }
 
     /// Waits for the answer to command `seq` (answers to calls Ctrl-C cut short are
@@ -426,7 +456,7 @@ impl Sim {
     ) -> PyResult<Sim> {
         let (tx, cmds) = mpsc::channel::<(u64, Cmd)>();
         let (answers, rx) = mpsc::channel::<Answered>();
-        let (ready_tx, ready) = mpsc::sync_channel::<Result<(), String>>(1);
+        let (ready_tx, ready) = mpsc::sync_channel::<Result<bool, String>>(1);
         let stop = Arc::new(AtomicBool::new(false));
         let flag = stop.clone();
         std::thread::Builder::new()
@@ -439,7 +469,7 @@ impl Sim {
                 };
                 let mut held = match opened {
                     Ok(h) => {
-                        let _ = ready_tx.send(Ok(()));
+                        let _ = ready_tx.send(Ok(h.external()));
                         h
                     }
                     Err(e) => {
@@ -461,11 +491,11 @@ impl Sim {
             })
             .map_err(|e| PyValueError::new_err(format!("cannot start a thread: {e}")))?;
         let mut ready = ready;
-        loop {
+        let external = loop {
             let (got, back) = py.detach(move || (ready.recv_timeout(POLL), ready));
             ready = back;
             match got {
-                Ok(Ok(())) => break,
+                Ok(Ok(external)) => break external,
                 Ok(Err(e)) => return Err(ScenarioError::new_err(e)),
                 Err(RecvTimeoutError::Disconnected) => {
                     return Err(PyValueError::new_err("the Sim's thread ended at its start"))
@@ -473,11 +503,12 @@ impl Sim {
                 // Ctrl-C: the thread drops the run once it is made, nobody waiting for it.
                 Err(RecvTimeoutError::Timeout) => py.check_signals()?,
             }
-        }
+        };
         Ok(Sim {
             tx: Mutex::new(tx),
             rx: Mutex::new(Some(rx)),
             stop,
+            external,
             state: Mutex::new((0, 0, false)),
         })
     }
@@ -507,6 +538,12 @@ impl Sim {
     #[getter]
     fn now_ns(&self) -> PyResult<u64> {
         Ok(self.lock_state()?.1)
+    }
+
+    /// Whether its dispatcher is the caller (`[dispatch] policy = "external"`).
+    #[getter]
+    fn external(&self) -> bool {
+        self.external
     }
 
     /// Whether the run is over.
@@ -556,20 +593,20 @@ impl Sim {
 
     /// Answers the pending decision: `(actor, kind, row, col)` per order, `kind` one of
     /// `fire`, `carry-on`, `home`.
-    fn decide(&self, py: Python<'_>, orders: Vec<(u32, String, u32, u32)>) -> PyResult<()> {
-        let answers = orders
-            .into_iter()
-            .map(|(a, kind, r, c)| match kind.as_str() {
-                "fire" => Ok(Answer::Fire(a, r, c)),
-                "carry-on" => Ok(Answer::CarryOn(a)),
-                "home" => Ok(Answer::GoHome(a)),
-                other => Err(PyValueError::new_err(format!(
-                    "unknown order '{}' (expected fire, carry-on or home)",
-                    other.escape_debug()
-                ))),
-            })
-            .collect::<PyResult<Vec<_>>>()?;
-        self.call(py, Cmd::Decide(answers)).map(|_| ())
+    fn decide(&self, py: Python<'_>, orders: PyOrders) -> PyResult<()> {
+        let a = answers(orders)?;
+        self.call(py, Cmd::Decide(a)).map(|_| ())
+    }
+
+    /// One turn: answers the pending decision with `orders` (if given), dropping what
+    /// cannot be carried out, then runs on to the next decision or the end.
+    #[pyo3(signature = (orders=None))]
+    fn turn<'py>(&self, py: Python<'py>, orders: Option<PyOrders>) -> PyResult<PyTurn<'py>> {
+        let a = orders.map(answers).transpose()?;
+        match self.call(py, Cmd::Turn(a))? {
+            Reply::Turn(t) => Ok(py_turn(py, *t)),
+            _ => Err(unexpected()),
+        }
     }
 
     /// The cost of `actor`'s plan from where it stands to (row, col); `None`: no way.
@@ -602,6 +639,93 @@ impl Sim {
     }
 }
 
+/// A turn as Python takes it: `(invalid, rows, cols, cells, sensors_alive, actors, fires,
+/// decision_json, costs, ignited, burning, burning_cell_s)`.
+type PyTurn<'py> = (
+    u32,
+    u32,
+    u32,
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Vec<[i64; 5]>,
+    Vec<[i64; 3]>,
+    Option<String>,
+    Vec<Option<u64>>,
+    u64,
+    u64,
+    f64,
+);
+
+fn py_turn<'py>(py: Python<'py>, t: Turn) -> PyTurn<'py> {
+    let o = t.observation;
+    let alive: Vec<u8> = o.sensors_alive.iter().map(|&b| u8::from(b)).collect();
+    (
+        t.invalid,
+        o.rows,
+        o.cols,
+        pyo3::types::PyBytes::new(py, &o.cells),
+        pyo3::types::PyBytes::new(py, &alive),
+        o.actors,
+        o.fires,
+        t.decision,
+        t.costs,
+        t.fire.ignited,
+        t.fire.burning,
+        t.fire.burning_cell_s(),
+    )
+}
+
+/// Orders as Python gives them: `(actor, kind, row, col)`, `kind` one of `fire`,
+/// `carry-on`, `home`.
+type PyOrders = Vec<(u32, String, u32, u32)>;
+
+/// Parses orders.
+fn answers(orders: PyOrders) -> PyResult<Vec<Answer>> {
+    orders
+        .into_iter()
+        .map(|(a, kind, r, c)| match kind.as_str() {
+            "fire" => Ok(Answer::Fire(a, r, c)),
+            "carry-on" => Ok(Answer::CarryOn(a)),
+            "home" => Ok(Answer::GoHome(a)),
+            other => Err(PyValueError::new_err(format!(
+                "unknown order '{}' (expected fire, carry-on or home)",
+                other.escape_debug()
+            ))),
+        })
+        .collect()
+}
+
+/// One turn of every Sim in `sims` at once, each on its own thread: `orders[i]` answers
+/// Sim `i`'s pending decision (`None`: none to answer), then each runs on to its next
+/// decision or its end. The turns, in order.
+#[pyfunction]
+fn turn_many<'py>(
+    py: Python<'py>,
+    sims: Vec<PyRef<'py, Sim>>,
+    orders: Vec<Option<PyOrders>>,
+) -> PyResult<Vec<PyTurn<'py>>> {
+    if sims.len() != orders.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} Sims but {} answers",
+            sims.len(),
+            orders.len()
+        )));
+    }
+    let mut sent = Vec::with_capacity(sims.len());
+    for (sim, o) in sims.iter().zip(orders) {
+        let a = o.map(answers).transpose()?;
+        sent.push(sim.send(Cmd::Turn(a))?);
+    }
+    let mut out = Vec::with_capacity(sims.len());
+    for (sim, (seq, rx)) in sims.iter().zip(sent) {
+        match sim.finish(py, seq, rx)? {
+            Reply::Turn(t) => out.push(py_turn(py, *t)),
+            _ => return Err(unexpected()),
+        }
+    }
+    Ok(out)
+}
+
 fn unexpected() -> PyErr {
     PyValueError::new_err("the Sim's thread gave an answer to another question")
 }
@@ -614,6 +738,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
     m.add_class::<TraceReader>()?;
     m.add_class::<Sim>()?;
+    m.add_function(wrap_pyfunction!(turn_many, m)?)?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("TraceError", m.py().get_type::<TraceError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -1,0 +1,114 @@
+"""Baseline policies for ``FireDispatchEnv``: functions from an observation (and the step's
+``info``) to an action.
+
+- ``random(obs, info, rng=None)``: each actor is sent to a random pending fire, or carries
+  on, with equal chances.
+- ``nearest(obs, info)``: the rule of ``policy = "nearest"``, from outside: each new or
+  handed-back fire, in the decision's order, goes to the working actor with the lowest
+  ``(busy, cost, index)`` (never back to the one that gave it back), an actor given one
+  counting as busy for the next. Played through the environment it gives the summary
+  ``policy = "nearest"`` gives, for as long as no actor is due two fires in one decision
+  (an action sends an actor to one fire) and no more than ``max_fires`` are pending.
+- ``hungarian(obs, info)``: the available actors (idle or busy, working, with water) and the
+  pending fires matched by a minimum-cost assignment, as many fires served as can be, at the
+  least total cost; an actor left without a fire carries on.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+__all__ = ["random", "nearest", "hungarian"]
+
+
+def _sizes(obs: Dict[str, np.ndarray]):
+    actors = obs["actors"].shape[0]
+    max_fires = obs["fire_mask"].shape[0]
+    return actors, max_fires
+
+
+def random(obs: Dict[str, np.ndarray], info: Optional[Dict[str, Any]] = None, rng=None) -> np.ndarray:
+    """A random valid action (``rng``: a ``numpy.random.Generator``; a fresh one if None)."""
+    rng = rng if rng is not None else np.random.default_rng()
+    actors, mf = _sizes(obs)
+    choices = [i for i in range(mf) if obs["fire_mask"][i]] + [mf]
+    return np.array([choices[int(rng.integers(len(choices)))] for _ in range(actors)], dtype=np.int64)
+
+
+def _row_of(obs: Dict[str, np.ndarray], cell) -> Optional[int]:
+    for i in range(obs["fire_mask"].shape[0]):
+        if obs["fire_mask"][i] and (int(obs["fires"][i][0]), int(obs["fires"][i][1])) == tuple(cell):
+            return i
+    return None
+
+
+def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
+    """The ``nearest`` rule (see the module's documentation)."""
+    actors, mf = _sizes(obs)
+    action = np.full(actors, mf, dtype=np.int64)
+    d = info.get("decision")
+    if d is None:
+        return action
+    busy = [a["busy"] for a in d["actors"]]
+    out = [a["out"] for a in d["actors"]]
+    costs = info["costs"]
+    for r in d["reasons"]:
+        if r["kind"] == "free":
+            continue
+        row = _row_of(obs, r["cell"])
+        if row is None:
+            continue
+        best = None
+        for j in range(actors):
+            if out[j] or (r["kind"] == "handed-back" and j == r["actor"]):
+                continue
+            c = costs[j][row]
+            if not np.isfinite(c):
+                continue
+            key = (busy[j], float(c), j)
+            if best is None or key < best:
+                best = key
+        if best is not None:
+            j = best[2]
+            busy[j] = True
+            if action[j] == mf:
+                action[j] = row
+    return action
+
+
+def hungarian(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
+    """A minimum-cost assignment of available actors to pending fires."""
+    actors, mf = _sizes(obs)
+    action = np.full(actors, mf, dtype=np.int64)
+    d = info.get("decision")
+    if d is None:
+        return action
+    free = [a["index"] for a in d["actors"] if a["available"] and not a["out"]]
+    rows = [i for i in range(mf) if obs["fire_mask"][i]]
+    costs = info["costs"]
+    if not free or not rows:
+        return action
+    best = None
+    k = min(len(free), len(rows))
+    # Small fleets: every way of giving k fires to k of the actors, the most fires served
+    # first, then the least total cost.
+    for chosen in itertools.combinations(free, k):
+        for fires in itertools.permutations(rows, k):
+            total = 0.0
+            served = 0
+            for j, i in zip(chosen, fires):
+                c = costs[j][i]
+                if np.isfinite(c):
+                    total += float(c)
+                    served += 1
+            key = (-served, total, chosen, fires)
+            if best is None or key < best:
+                best = key
+    if best is not None:
+        for j, i in zip(best[2], best[3]):
+            if np.isfinite(costs[j][i]):
+                action[j] = i
+    return action

@@ -51,7 +51,8 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, default=100)
     a = p.parse_args()
-    rows = []
+    print("| scenario | policy | burned cells | all out (s) | runs never all out |")
+    print("|---|---|---|---|---|", flush=True)
     for config in sorted((ROOT / "configs" / "learn").glob("*.toml")):
         env = FireDispatchEnv(config, max_fires=64)
         for name in ("random", "nearest", "hungarian"):
@@ -66,10 +67,7 @@ def main() -> None:
                     times.append(t)
             bm, bc = mean_ci(burned)
             tm, tc = mean_ci(times) if times else (float("nan"), float("nan"))
-            rows.append(f"| `{config.name}` | `{name}` | {bm:.1f} ± {bc:.1f} | {tm:.0f} ± {tc:.0f} | {never} |")
-    print("| scenario | policy | burned cells | all out (s) | runs never all out |")
-    print("|---|---|---|---|---|")
-    print("\n".join(rows))
+            print(f"| `{config.name}` | `{name}` | {bm:.1f} ± {bc:.1f} | {tm:.0f} ± {tc:.0f} | {never} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -150,8 +150,8 @@ pub struct Turn {
     pub observation: Observation,
     /// The pending decision as JSON text, if one waits.
     pub decision: Option<String>,
-    /// The decision's costs, actor by actor, fire by fire (its `fires` order): `None` where
-    /// the actor is out of action or has no way there.
+    /// The decision's costs, actor by actor, fire by fire (its first fires, in its `fires`
+    /// order): `None` where the actor is out of action or has no way there.
     pub costs: Vec<Option<u64>>,
     /// How much has burned.
     pub fire: FireTally,
@@ -389,10 +389,12 @@ impl Held {
     /// One turn of a caller that answers every decision (a learning environment): carries
     /// out `answers` to the pending decision, dropping the orders that cannot be carried out
     /// (a fire not pending, an actor out of action, no way there), then runs on to the next
-    /// decision or the end. `None` if `stop` was set first.
+    /// decision or the end, weighing each actor's way to its first `cost_fires` fires.
+    /// `None` if `stop` was set first.
     pub fn turn(
         &mut self,
         answers: Option<&[Answer]>,
+        cost_fires: usize,
         stop: &AtomicBool,
     ) -> Result<Option<Turn>, String> {
         let mut invalid = 0;
@@ -420,7 +422,7 @@ impl Held {
         let mut costs = Vec::new();
         if let Some(d) = &decision {
             for a in &d.actors {
-                for f in &d.fires {
+                for f in d.fires.iter().take(cost_fires) {
                     costs.push(if a.out {
                         None
                     } else {

@@ -270,7 +270,7 @@ enum Cmd {
     Cost(u32, u32, u32),
     Summary,
     Frame(Option<u32>),
-    Turn(Option<Vec<Answer>>),
+    Turn(Option<Vec<Answer>>, usize),
 }
 
 /// Its answer; every answer says where the run stands after it.
@@ -322,7 +322,7 @@ fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, Stri
         }
         Cmd::Cost(a, r, c) => Reply::Cost(held.cost(a, r, c)?),
         Cmd::Summary => Reply::Text(held.summary_json()?),
-        Cmd::Turn(answers) => match held.turn(answers.as_deref(), stop)? {
+        Cmd::Turn(answers, fires) => match held.turn(answers.as_deref(), fires, stop)? {
             Some(t) => Reply::Turn(Box::new(t)),
             None => Reply::Interrupted,
         },
@@ -599,11 +599,17 @@ impl Sim {
     }
 
     /// One turn: answers the pending decision with `orders` (if given), dropping what
-    /// cannot be carried out, then runs on to the next decision or the end.
-    #[pyo3(signature = (orders=None))]
-    fn turn<'py>(&self, py: Python<'py>, orders: Option<PyOrders>) -> PyResult<PyTurn<'py>> {
+    /// cannot be carried out, then runs on to the next decision or the end, weighing each
+    /// actor's way to the first `cost_fires` pending fires.
+    #[pyo3(signature = (orders=None, cost_fires=usize::MAX))]
+    fn turn<'py>(
+        &self,
+        py: Python<'py>,
+        orders: Option<PyOrders>,
+        cost_fires: usize,
+    ) -> PyResult<PyTurn<'py>> {
         let a = orders.map(answers).transpose()?;
-        match self.call(py, Cmd::Turn(a))? {
+        match self.call(py, Cmd::Turn(a, cost_fires))? {
             Reply::Turn(t) => Ok(py_turn(py, *t)),
             _ => Err(unexpected()),
         }
@@ -697,12 +703,13 @@ fn answers(orders: PyOrders) -> PyResult<Vec<Answer>> {
 
 /// One turn of every Sim in `sims` at once, each on its own thread: `orders[i]` answers
 /// Sim `i`'s pending decision (`None`: none to answer), then each runs on to its next
-/// decision or its end. The turns, in order.
+/// decision or its end, weighing the first `cost_fires` pending fires. The turns, in order.
 #[pyfunction]
 fn turn_many<'py>(
     py: Python<'py>,
     sims: Vec<PyRef<'py, Sim>>,
     orders: Vec<Option<PyOrders>>,
+    cost_fires: usize,
 ) -> PyResult<Vec<PyTurn<'py>>> {
     if sims.len() != orders.len() {
         return Err(PyValueError::new_err(format!(
@@ -714,7 +721,7 @@ fn turn_many<'py>(
     let mut sent = Vec::with_capacity(sims.len());
     for (sim, o) in sims.iter().zip(orders) {
         let a = o.map(answers).transpose()?;
-        sent.push(sim.send(Cmd::Turn(a))?);
+        sent.push(sim.send(Cmd::Turn(a, cost_fires))?);
     }
     let mut out = Vec::with_capacity(sims.len());
     for (sim, (seq, rx)) in sims.iter().zip(sent) {

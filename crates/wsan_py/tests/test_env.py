@@ -169,3 +169,28 @@ def test_rgb_render_is_the_sims_frame():
     env.reset(seed=4)
     picture = env.render()
     assert picture.ndim == 3 and picture.shape[2] == 3 and picture.dtype == np.uint8
+
+
+def test_the_hungarian_baseline_finds_the_least_cost_assignment():
+    import itertools
+
+    rng = np.random.default_rng(9)
+    for _ in range(200):
+        actors, fires, mf = 3, int(rng.integers(1, 7)), 8
+        costs = np.full((actors, mf), np.inf)
+        costs[:, :fires] = rng.integers(1, 20, (actors, fires))
+        costs[rng.random((actors, mf)) < 0.2] = np.inf
+        obs = {"actors": np.zeros((actors, 6), np.float32), "fire_mask": np.array([1] * fires + [0] * (mf - fires))}
+        d = {"actors": [{"index": j, "available": True, "out": False} for j in range(actors)]}
+        action = policies.hungarian(obs, {"decision": d, "costs": costs})
+        got = [(j, int(a)) for j, a in enumerate(action) if a < mf]
+        assert len({i for _, i in got}) == len(got)
+        # Brute force: every injective partial assignment.
+        best = None
+        for pick in itertools.product(*[[None] + list(range(fires))] * actors):
+            taken = [i for i in pick if i is not None]
+            if len(taken) != len(set(taken)) or any(i is not None and not np.isfinite(costs[j][i]) for j, i in enumerate(pick)):
+                continue
+            key = (-len(taken), sum(costs[j][i] for j, i in enumerate(pick) if i is not None))
+            best = key if best is None or key < best else best
+        assert (-len(got), sum(costs[j][i] for j, i in got)) == best

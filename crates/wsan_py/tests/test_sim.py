@@ -222,7 +222,8 @@ def test_bad_arguments_fail_in_pythons_words():
 
 
 def test_ctrl_c_stops_a_long_run_between_instants_and_the_sim_goes_on():
-    sim = wsan.Sim(ROOT / "configs" / "bench" / "flood-300.toml", frames=False)
+    flood = ROOT / "configs" / "bench" / "flood-1000.toml"
+    sim = wsan.Sim(flood, frames=False)
     threading.Timer(0.2, _thread.interrupt_main).start()
     started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
@@ -230,4 +231,4 @@ def test_ctrl_c_stops_a_long_run_between_instants_and_the_sim_goes_on():
     assert time.monotonic() - started < 1.5
     assert not sim.done
     sim.run_to_end()
-    assert sim.summary() == cli_json(ROOT / "configs" / "bench" / "flood-300.toml")
+    assert sim.summary() == wsan.Sim(flood, frames=False).run_to_end().summary()

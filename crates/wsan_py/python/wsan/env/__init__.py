@@ -47,6 +47,7 @@ plan cost to each shown fire in cells, ``inf`` where it has no way or is out),
 
 from __future__ import annotations
 
+import json
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
@@ -97,7 +98,7 @@ class _Episode:
             "cells": np.frombuffer(cells, dtype=np.uint8).reshape(rows, cols).copy(),
             "actors": np.array(actors, dtype=np.int64).reshape(len(actors), 5),
             "decision": None if decision is None else _decision(decision),
-            "costs": costs,
+            "costs": _cost_matrix(costs, len(actors)),
             "now_ns": self.sim.now_ns,
             "invalid": int(invalid),
         }
@@ -128,22 +129,25 @@ class _Episode:
         cost = np.full((n, mf), np.inf, dtype=np.float64)
         view = None
         if d is not None:
-            nf = len(d["fires"])
-            keep = [i for i, f in enumerate(d["fires"]) if f["cell"] not in given_cells][:mf]
+            keep = [i for i, f in enumerate(d["fires"][:mf + len(given_cells)]) if f["cell"] not in given_cells][:mf]
+            now_ns = raw["now_ns"]
             for row, i in enumerate(keep):
                 f = d["fires"][i]
-                obs_fires[row] = (f["cell"][0], f["cell"][1], (raw["now_ns"] - f["heard_at_ns"]) * 1e-9)
-                mask[row] = 1
-                for j in range(n):
-                    c = raw["costs"][j * nf + i]
-                    if c is not None:
-                        cost[j, row] = c / _COST_UNIT
-            view = {
-                "at_ns": d["at_ns"],
-                "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
-                "actors": [dict(a, busy=a["busy"] or a["index"] in given_actors) for a in d["actors"]],
-                "fires": [d["fires"][i] for i in keep],
-            }
+                obs_fires[row] = (f["cell"][0], f["cell"][1], (now_ns - f["heard_at_ns"]) * 1e-9)
+            mask[: len(keep)] = 1
+            if keep and keep[-1] >= raw["costs"].shape[1]:
+                self._weigh_to(keep[-1] + 1)
+            for row, i in enumerate(keep):
+                cost[:, row] = raw["costs"][:, i]
+            if given_cells:
+                view = {
+                    "at_ns": d["at_ns"],
+                    "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
+                    "actors": [dict(a, busy=a["busy"] or a["index"] in given_actors) for a in d["actors"]],
+                    "fires": [d["fires"][i] for i in keep],
+                }
+            else:
+                view = dict(d, fires=d["fires"][:mf])
         obs = {"cells": raw["cells"], "actors": obs_actors, "fires": obs_fires, "fire_mask": mask}
         info = {
             "time_s": raw["now_ns"] * 1e-9,
@@ -154,6 +158,20 @@ class _Episode:
         }
         self.last = (obs, view)
         return obs, info
+
+    def _weigh_to(self, count: int) -> None:
+        """Weighs the decision's first `count` fires (an open decision shows fires past
+        those its turn weighed), each once."""
+        raw = self.raw
+        d = raw["decision"]
+        have = raw["costs"].shape[1]
+        more = np.full((len(d["actors"]), count - have), np.inf)
+        for i in range(have, count):
+            for j, a in enumerate(d["actors"]):
+                c = None if a["out"] else self.sim.cost(j, d["fires"][i]["cell"])
+                if c is not None:
+                    more[j, i - have] = c / _COST_UNIT
+        raw["costs"] = np.concatenate([raw["costs"].reshape(len(d["actors"]), have), more], axis=1)
 
     def orders(self, action) -> Tuple[List[Tuple[int, str, int, int]], int]:
         """An action as orders, and how many of its entries named a masked row."""
@@ -180,11 +198,11 @@ class _Episode:
         orders, invalid = self.orders(action)
         self.given.extend(orders)
         gave = any(o[1] == "fire" for o in orders)
-        _, info = self.view()
-        view = info["decision"]
-        if gave and view is not None and view["fires"]:
-            return None, invalid
         d = self.raw["decision"]
+        if gave and d is not None:
+            given_cells = {(o[2], o[3]) for o in self.given if o[1] == "fire"}
+            if any(f["cell"] not in given_cells for f in d["fires"]):
+                return None, invalid
         order = {} if d is None else {f["cell"]: i for i, f in enumerate(d["fires"])}
         # Fires in the decision's order, as the dispatcher would give them.
         answer = sorted(self.given, key=lambda o: (o[1] != "fire", order.get((o[2], o[3]), 0)))
@@ -199,16 +217,24 @@ class _Episode:
 
 
 def _decision(text: str) -> Dict[str, Any]:
-    import json
+    """A decision from its JSON text, cells as (row, col) tuples."""
+    d = json.loads(text)
+    for r in d["reasons"]:
+        if "cell" in r:
+            r["cell"] = tuple(r["cell"])
+    for a in d["actors"]:
+        a["cell"] = tuple(a["cell"])
+        if a["task"] is not None:
+            a["task"] = tuple(a["task"])
+    for f in d["fires"]:
+        f["cell"] = tuple(f["cell"])
+    return d
 
-    def cells(x: Any) -> Any:
-        if isinstance(x, dict):
-            return {k: (tuple(v) if k in ("cell", "task") and v is not None else cells(v)) for k, v in x.items()}
-        if isinstance(x, list):
-            return [cells(v) for v in x]
-        return x
 
-    return cells(json.loads(text))
+def _cost_matrix(costs: List[Optional[int]], actors: int) -> np.ndarray:
+    """The native costs (actor by actor, fire by fire; None: no way) in cells, inf for none."""
+    m = np.array([np.inf if c is None else c / _COST_UNIT for c in costs], dtype=np.float64)
+    return m.reshape(actors, -1) if actors else m.reshape(0, 0)
 
 
 def _check(reward: str, max_fires: int, render_mode: Optional[str], max_decisions: int) -> None:
@@ -280,7 +306,7 @@ class FireDispatchEnv(gymnasium.Env):
             run_seed = int(self.np_random.integers(0, 2**63))
         self._episodes += 1
         self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array")
-        obs, info, _, _ = self._episode.take(self._episode.sim._native.turn(None))
+        obs, info, _, _ = self._episode.take(self._episode.sim._native.turn(None, self.max_fires))
         info["seed"] = run_seed
         self._finish_info(info)
         return obs, info
@@ -289,7 +315,7 @@ class FireDispatchEnv(gymnasium.Env):
         done, answer, invalid = self._begin(action)
         if done is not None:
             return done
-        turn = None if answer is None else self._episode.sim._native.turn(answer)
+        turn = None if answer is None else self._episode.sim._native.turn(answer, self.max_fires)
         return self._end(turn, invalid)
 
     def _begin(self, action):

@@ -80,7 +80,8 @@ def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
 
 
 def hungarian(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
-    """A minimum-cost assignment of available actors to pending fires."""
+    """A minimum-cost assignment of available actors to pending fires: as many fires served
+    as can be, then the least total cost (ties to the lower actor, then the lower row)."""
     actors, mf = _sizes(obs)
     action = np.full(actors, mf, dtype=np.int64)
     d = info.get("decision")
@@ -91,24 +92,25 @@ def hungarian(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
     costs = info["costs"]
     if not free or not rows:
         return action
+    # An actor's fire in a best assignment is one of its len(free) cheapest (were it not,
+    # one of those would be left over by the others, and cheaper), so few choices remain:
+    # (len(free) + 1) ** len(free) at most.
+    k = len(free)
+    choices = []
+    for j in free:
+        ranked = sorted((float(costs[j][i]), i) for i in rows if np.isfinite(costs[j][i]))
+        choices.append([None] + [i for _, i in ranked[:k]])
     best = None
-    k = min(len(free), len(rows))
-    # Small fleets: every way of giving k fires to k of the actors, the most fires served
-    # first, then the least total cost.
-    for chosen in itertools.combinations(free, k):
-        for fires in itertools.permutations(rows, k):
-            total = 0.0
-            served = 0
-            for j, i in zip(chosen, fires):
-                c = costs[j][i]
-                if np.isfinite(c):
-                    total += float(c)
-                    served += 1
-            key = (-served, total, chosen, fires)
-            if best is None or key < best:
-                best = key
+    for pick in itertools.product(*choices):
+        taken = [i for i in pick if i is not None]
+        if len(taken) != len(set(taken)):
+            continue
+        total = sum(float(costs[j][i]) for j, i in zip(free, pick) if i is not None)
+        key = (-len(taken), total, tuple(mf if i is None else i for i in pick))
+        if best is None or key < best:
+            best = key
     if best is not None:
-        for j, i in zip(best[2], best[3]):
-            if np.isfinite(costs[j][i]):
+        for j, i in zip(free, best[2]):
+            if i != mf:
                 action[j] = i
     return action

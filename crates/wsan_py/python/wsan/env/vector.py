@@ -102,7 +102,9 @@ class FireDispatchVectorEnv(VectorEnv):
                 answers.append(answer)
                 invalid[i] = bad
         if waiting:
-            turns = _native.turn_many([self.envs[i]._episode.sim._native for i in waiting], answers)
+            turns = _native.turn_many(
+                [self.envs[i]._episode.sim._native for i in waiting], answers, self.envs[0].max_fires
+            )
             for i, turn in zip(waiting, turns):
                 results[i] = self.envs[i]._end(turn, invalid[i])
         obs, per_env = [], []

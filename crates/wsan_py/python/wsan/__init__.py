@@ -21,7 +21,7 @@ from typing import Any, Dict, Iterable, Iterator, Mapping, Optional, Sequence, T
 
 from ._native import ScenarioError, TraceError, TraceReader, __version__
 from . import _native
-from .sim import ACTOR_DOING, CELL_CODES, Sim
+from .sim import ACTOR_DOING, CELL_CODES, Sim, _looks_like_toml, _whole
 
 __all__ = [
     "ScenarioError",
@@ -71,26 +71,12 @@ def _cli(args: Sequence[str], error: type = ScenarioError) -> str:
     return out
 
 
-def _whole(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
-    """``value`` as a whole number for the argument ``name``, or ``TypeError``/``ValueError``
-    in Python's words (a bool is not a number here)."""
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise TypeError(f"{name} must be an int, not {type(value).__name__}")
-    if not minimum <= value <= maximum:
-        raise ValueError(f"{name} must be from {minimum} to {maximum}, not {value}")
-    return value
-
-
 def _path(name: str, value: Any) -> str:
     """``value`` as a path for the argument ``name``, or ``TypeError``."""
     try:
         return os.fspath(value)
     except TypeError:
         raise TypeError(f"{name} must be a path (str or os.PathLike), not {type(value).__name__}") from None
-
-
-def _looks_like_toml(text: str) -> bool:
-    return "\n" in text or "=" in text or text.lstrip().startswith("[")
 
 
 def run(

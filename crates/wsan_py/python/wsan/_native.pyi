@@ -66,7 +66,9 @@ class Sim:
     def external(self) -> bool: ...
     def turn(
         self, orders: Optional[List[Tuple[int, str, int, int]]] = None, cost_fires: int = ...
-    ) -> tuple: ...
+    ) -> tuple:
+        """(invalid, observation as observe() gives it, decision JSON or None, costs,
+        ignited, burning, burning cell-seconds)."""
 
 def turn_many(sims: List[Sim], orders: List[Optional[List[Tuple[int, str, int, int]]]], cost_fires: int) -> List[tuple]:
     """One turn of every Sim at once, each on its own thread."""

@@ -55,11 +55,28 @@ def _looks_like_toml(text: str) -> bool:
 
 
 def _whole(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
+    """``value`` as a whole number for the argument ``name``, or ``TypeError``/``ValueError``
+    in Python's words (a bool is not a number here)."""
     if isinstance(value, bool) or not isinstance(value, int):
         raise TypeError(f"{name} must be an int, not {type(value).__name__}")
     if not minimum <= value <= maximum:
         raise ValueError(f"{name} must be from {minimum} to {maximum}, not {value}")
     return value
+
+
+def _decision_from_json(text: str) -> Dict[str, Any]:
+    """A decision from the extension's JSON text, its cells as (row, col) tuples."""
+    d = json.loads(text)
+    for r in d["reasons"]:
+        if "cell" in r:
+            r["cell"] = tuple(r["cell"])
+    for a in d["actors"]:
+        a["cell"] = tuple(a["cell"])
+        if a["task"] is not None:
+            a["task"] = tuple(a["task"])
+    for f in d["fires"]:
+        f["cell"] = tuple(f["cell"])
+    return d
 
 
 def _numpy():
@@ -212,18 +229,8 @@ class Sim:
         ``{"index", "cell", "busy", "available", "task", "out"}``; a fire is
         ``{"cell", "heard_at_ns"}``. Cells are (row, col) tuples.
         """
-        d = json.loads(self._native.pending_decision())
-        if d is None:
-            return None
-
-        def cells(x: Any) -> Any:
-            if isinstance(x, dict):
-                return {k: (tuple(v) if k in ("cell", "task") and v is not None else cells(v)) for k, v in x.items()}
-            if isinstance(x, list):
-                return [cells(v) for v in x]
-            return x
-
-        return cells(d)
+        text = self._native.pending_decision()
+        return None if text == "null" else _decision_from_json(text)
 
     def decide(self, orders: Union[Mapping[int, Order], Sequence[Order]]) -> None:
         """Answers the pending decision. ``orders`` maps an actor's index (or, as a list,

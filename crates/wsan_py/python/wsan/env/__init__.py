@@ -47,7 +47,6 @@ plan cost to each shown fire in cells, ``inf`` where it has no way or is out),
 
 from __future__ import annotations
 
-import json
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
@@ -61,7 +60,7 @@ except ImportError:  # pragma: no cover - says what to install
     ) from None
 
 from .. import _native
-from ..sim import Sim, ScenarioError
+from ..sim import ScenarioError, Sim, _decision_from_json
 
 __all__ = ["FireDispatchEnv", "parallel_env", "vector_env", "REWARDS"]
 
@@ -92,12 +91,11 @@ class _Episode:
 
     def take(self, turn) -> Tuple[Dict[str, np.ndarray], Dict[str, Any], float, float]:
         """Reads one turn: the observation, the info and the two rewards since the last."""
-        (invalid, rows, cols, cells, alive, actors, fires, decision, costs, ignited, burning,
-         cell_s) = turn
+        invalid, (rows, cols, cells, _, actors, _), decision, costs, ignited, burning, cell_s = turn
         self.raw = {
             "cells": np.frombuffer(cells, dtype=np.uint8).reshape(rows, cols).copy(),
             "actors": np.array(actors, dtype=np.int64).reshape(len(actors), 5),
-            "decision": None if decision is None else _decision(decision),
+            "decision": None if decision is None else _decision_from_json(decision),
             "costs": _cost_matrix(costs, len(actors)),
             "now_ns": self.sim.now_ns,
             "invalid": int(invalid),
@@ -214,21 +212,6 @@ class _Episode:
             return False, False
         terminated = self.burning == 0
         return terminated, not terminated
-
-
-def _decision(text: str) -> Dict[str, Any]:
-    """A decision from its JSON text, cells as (row, col) tuples."""
-    d = json.loads(text)
-    for r in d["reasons"]:
-        if "cell" in r:
-            r["cell"] = tuple(r["cell"])
-    for a in d["actors"]:
-        a["cell"] = tuple(a["cell"])
-        if a["task"] is not None:
-            a["task"] = tuple(a["task"])
-    for f in d["fires"]:
-        f["cell"] = tuple(f["cell"])
-    return d
 
 
 def _cost_matrix(costs: List[Optional[int]], actors: int) -> np.ndarray:

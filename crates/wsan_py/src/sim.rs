@@ -1,0 +1,480 @@
+//! `wsan.Sim`'s native half: one run held on a thread of its own, answering commands.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::{Arc, Mutex};
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::prelude::*;
+use wsan_cli::held::{Answer, Held, Observation, Turn};
+
+use crate::{ScenarioError, POLL};
+
+/// What a held run's thread is asked to do.
+enum Cmd {
+    Step,
+    RunUntil(u64),
+    RunToEnd,
+    Observe,
+    Pending,
+    Decide(Vec<Answer>),
+    Cost(u32, u32, u32),
+    Summary,
+    Frame(Option<u32>),
+    Turn(Option<Vec<Answer>>, usize),
+}
+
+/// Its answer; every answer says where the run stands after it.
+enum Reply {
+    Bool(bool),
+    Unit,
+    Observation(Observation),
+    Text(String),
+    Cost(Option<u64>),
+    Frame(u32, u32, Vec<u8>),
+    Turn(Box<Turn>),
+    /// Ctrl-C came while it ran: it stopped between two instants.
+    Interrupted,
+}
+
+/// A reply, the command it answers, and the clock and whether the run is over after it.
+type Answered = (u64, Result<Reply, String>, u64, bool);
+
+/// One run, held on a thread of its own (the run's tasks cannot leave the thread that made
+/// them); each call sends the thread a command and waits for its answer with the
+/// interpreter released.
+#[pyclass(module = "wsan._native")]
+pub(crate) struct Sim {
+    tx: Mutex<mpsc::Sender<(u64, Cmd)>>,
+    rx: Mutex<Option<Receiver<Answered>>>,
+    stop: Arc<AtomicBool>,
+    /// The number of the last command sent, the clock and whether the run is over.
+    state: Mutex<(u64, u64, bool)>,
+    /// Its dispatcher is the caller.
+    external: bool,
+}
+
+fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, String> {
+    Ok(match cmd {
+        Cmd::Step => Reply::Bool(held.step()?),
+        Cmd::RunUntil(t) => match held.run_until(t, stop)? {
+            Some(on) => Reply::Bool(on),
+            None => Reply::Interrupted,
+        },
+        Cmd::RunToEnd => match held.run_to_end(stop)? {
+            true => Reply::Unit,
+            false => Reply::Interrupted,
+        },
+        Cmd::Observe => Reply::Observation(held.observe()),
+        Cmd::Pending => Reply::Text(held.pending_decision_json()),
+        Cmd::Decide(a) => {
+            held.decide(&a)?;
+            Reply::Unit
+        }
+        Cmd::Cost(a, r, c) => Reply::Cost(held.cost(a, r, c)?),
+        Cmd::Summary => Reply::Text(held.summary_json()?),
+        Cmd::Turn(answers, fires) => match held.turn(answers.as_deref(), fires, stop)? {
+            Some(t) => Reply::Turn(Box::new(t)),
+            None => Reply::Interrupted,
+        },
+        Cmd::Frame(size) => {
+            let (w, h, px) = held.frame(size)?;
+            Reply::Frame(w, h, px)
+        }
+    })
+}
+
+impl Sim {
+    /// Sends `cmd` and waits for its answer, looking for Ctrl-C: on one `KeyboardInterrupt`
+    /// is raised at once and the run stops at its next instant (the Sim stays usable; the
+    /// next call waits for it).
+    fn call(&self, py: Python<'_>, cmd: Cmd) -> PyResult<Reply> {
+        let (seq, rx) = self.send(cmd)?;
+        self.finish(py, seq, rx)
+    }
+
+    /// Sends `cmd` to the run's thread: its number, and the receiver of the answers, taken
+    /// out while waiting (a receiver cannot be shared with the waiting thread; a second
+    /// Python thread calling meanwhile is told the Sim is busy).
+    fn send(&self, cmd: Cmd) -> PyResult<(u64, Receiver<Answered>)> {
+        let taken = self
+            .rx
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))?
+            .take();
+        let Some(rx) = taken else {
+            return Err(PyValueError::new_err(
+                "the Sim is busy with a call from another thread",
+            ));
+        };
+        let seq = {
+            let mut st = self.lock_state()?;
+            st.0 += 1;
+            st.0
+        };
+        let sent = self
+            .tx
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))
+            .and_then(|tx| {
+                tx.send((seq, cmd))
+                    .map_err(|_| PyValueError::new_err("the Sim's thread has ended"))
+            });
+        if let Err(e) = sent {
+            self.put_back(rx);
+            return Err(e);
+        }
+        Ok((seq, rx))
+    }
+
+    /// Waits for the answer to `seq` and puts the receiver back.
+    fn finish(&self, py: Python<'_>, seq: u64, rx: Receiver<Answered>) -> PyResult<Reply> {
+        let (answer, rx) = self.wait(py, seq, rx);
+        self.put_back(rx);
+        answer
+    }
+
+    fn put_back(&self, rx: Receiver<Answered>) {
+        if let Ok(mut slot) = self.rx.lock() {
+            *slot = Some(rx);
+        }
+    }
+
+    /// Waits for the answer to command `seq` (answers to calls Ctrl-C cut short are
+    /// dropped).
+    fn wait(
+        &self,
+        py: Python<'_>,
+        seq: u64,
+        mut rx: Receiver<Answered>,
+    ) -> (PyResult<Reply>, Receiver<Answered>) {
+        loop {
+            let (got, back) = py.detach(move || (rx.recv_timeout(POLL), rx));
+            rx = back;
+            match got {
+                Ok((n, result, now, done)) if n == seq => {
+                    if let Ok(mut st) = self.state.lock() {
+                        st.1 = now;
+                        st.2 = done;
+                    }
+                    let reply = match result {
+                        Ok(Reply::Interrupted) => Err(PyKeyboardInterrupt::new_err("interrupted")),
+                        Ok(r) => Ok(r),
+                        Err(e) => Err(ScenarioError::new_err(e)),
+                    };
+                    return (reply, rx);
+                }
+                // The answer to a call that Ctrl-C cut short: nobody waits for it.
+                Ok(_) => {}
+                Err(RecvTimeoutError::Disconnected) => {
+                    let e = PyValueError::new_err("the Sim's thread has ended");
+                    return (Err(e), rx);
+                }
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            if let Err(interrupt) = py.check_signals() {
+                // The run stops at its next instant; its answer, when it comes, is dropped.
+                self.stop.store(true, Ordering::Relaxed);
+                return (Err(interrupt), rx);
+            }
+        }
+    }
+
+    fn lock_state(&self) -> PyResult<std::sync::MutexGuard<'_, (u64, u64, bool)>> {
+        self.state
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))
+    }
+}
+
+#[pymethods]
+impl Sim {
+    /// Opens a run of the scenario file `path`, or of scenario `text` (`name` in messages,
+    /// its files read relative to `dir`). `frames` keeps what pictures need; `caller`
+    /// says someone will answer an external dispatcher.
+    #[new]
+    #[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None, frames=true, caller=true))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        path: Option<PathBuf>,
+        text: Option<String>,
+        name: String,
+        dir: PathBuf,
+        seed: Option<u64>,
+        frames: bool,
+        caller: bool,
+    ) -> PyResult<Sim> {
+        let (tx, cmds) = mpsc::channel::<(u64, Cmd)>();
+        let (answers, rx) = mpsc::channel::<Answered>();
+        let (ready_tx, ready) = mpsc::sync_channel::<Result<bool, String>>(1);
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = stop.clone();
+        std::thread::Builder::new()
+            .name("wsan-sim".into())
+            .spawn(move || {
+                let opened = match (&path, &text) {
+                    (Some(p), _) => Held::open_file(p, seed, frames, caller),
+                    (None, Some(t)) => Held::open_text(t, &name, &dir, seed, frames, caller),
+                    (None, None) => Err("a Sim needs a scenario".to_string()),
+                };
+                let mut held = match opened {
+                    Ok(h) => {
+                        let _ = ready_tx.send(Ok(h.external()));
+                        h
+                    }
+                    Err(e) => {
+                        let _ = ready_tx.send(Err(e));
+                        return;
+                    }
+                };
+                // Ends when the Sim is dropped; the run is dropped here, on its thread.
+                while let Ok((seq, cmd)) = cmds.recv() {
+                    flag.store(false, Ordering::Relaxed);
+                    let result = carry_out(&mut held, cmd, &flag);
+                    if answers
+                        .send((seq, result, held.now_ns(), held.done()))
+                        .is_err()
+                    {
+                        return;
+                    }
+                }
+            })
+            .map_err(|e| PyValueError::new_err(format!("cannot start a thread: {e}")))?;
+        let mut ready = ready;
+        let external = loop {
+            let (got, back) = py.detach(move || (ready.recv_timeout(POLL), ready));
+            ready = back;
+            match got {
+                Ok(Ok(external)) => break external,
+                Ok(Err(e)) => return Err(ScenarioError::new_err(e)),
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(PyValueError::new_err("the Sim's thread ended at its start"))
+                }
+                // Ctrl-C: the thread drops the run once it is made, nobody waiting for it.
+                Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            }
+        };
+        Ok(Sim {
+            tx: Mutex::new(tx),
+            rx: Mutex::new(Some(rx)),
+            stop,
+            external,
+            state: Mutex::new((0, 0, false)),
+        })
+    }
+
+    /// Carries out the next instant; false once the run is over.
+    fn step(&self, py: Python<'_>) -> PyResult<bool> {
+        match self.call(py, Cmd::Step)? {
+            Reply::Bool(b) => Ok(b),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// Carries out every instant up to `t_ns`; false once the run is over.
+    fn run_until(&self, py: Python<'_>, t_ns: u64) -> PyResult<bool> {
+        match self.call(py, Cmd::RunUntil(t_ns))? {
+            Reply::Bool(b) => Ok(b),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// Runs to the end.
+    fn run_to_end(&self, py: Python<'_>) -> PyResult<()> {
+        self.call(py, Cmd::RunToEnd).map(|_| ())
+    }
+
+    /// The virtual time, ns.
+    #[getter]
+    fn now_ns(&self) -> PyResult<u64> {
+        Ok(self.lock_state()?.1)
+    }
+
+    /// Whether its dispatcher is the caller (`[dispatch] policy = "external"`).
+    #[getter]
+    fn external(&self) -> bool {
+        self.external
+    }
+
+    /// Whether the run is over.
+    #[getter]
+    fn done(&self) -> PyResult<bool> {
+        Ok(self.lock_state()?.2)
+    }
+
+    /// `(rows, cols, cells, sensors_alive, actors, fires)`: the two grids as bytes
+    /// (row-major), actors as (row, col, doing, water, broken) and fires as
+    /// (row, col, heard_at_ns).
+    fn observe<'py>(&self, py: Python<'py>) -> PyResult<PyObservation<'py>> {
+        match self.call(py, Cmd::Observe)? {
+            Reply::Observation(o) => Ok(py_observation(py, o)),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// The pending decision as JSON text (`null`: none).
+    fn pending_decision(&self, py: Python<'_>) -> PyResult<String> {
+        match self.call(py, Cmd::Pending)? {
+            Reply::Text(t) => Ok(t),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// Answers the pending decision: `(actor, kind, row, col)` per order, `kind` one of
+    /// `fire`, `carry-on`, `home`.
+    fn decide(&self, py: Python<'_>, orders: PyOrders) -> PyResult<()> {
+        let a = answers(orders)?;
+        self.call(py, Cmd::Decide(a)).map(|_| ())
+    }
+
+    /// One turn: answers the pending decision with `orders` (if given), dropping what
+    /// cannot be carried out, then runs on to the next decision or the end, weighing each
+    /// actor's way to the first `cost_fires` pending fires.
+    #[pyo3(signature = (orders=None, cost_fires=usize::MAX))]
+    fn turn<'py>(
+        &self,
+        py: Python<'py>,
+        orders: Option<PyOrders>,
+        cost_fires: usize,
+    ) -> PyResult<PyTurn<'py>> {
+        let a = orders.map(answers).transpose()?;
+        match self.call(py, Cmd::Turn(a, cost_fires))? {
+            Reply::Turn(t) => Ok(py_turn(py, *t)),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// The cost of `actor`'s plan from where it stands to (row, col); `None`: no way.
+    fn cost(&self, py: Python<'_>, actor: u32, row: u32, col: u32) -> PyResult<Option<u64>> {
+        match self.call(py, Cmd::Cost(actor, row, col))? {
+            Reply::Cost(c) => Ok(c),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// The summary as JSON text, once the run is over.
+    fn summary(&self, py: Python<'_>) -> PyResult<String> {
+        match self.call(py, Cmd::Summary)? {
+            Reply::Text(t) => Ok(t),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// The picture at this instant: `(width, height, rgb bytes)`.
+    #[pyo3(signature = (size=None))]
+    fn frame<'py>(
+        &self,
+        py: Python<'py>,
+        size: Option<u32>,
+    ) -> PyResult<(u32, u32, Bound<'py, pyo3::types::PyBytes>)> {
+        match self.call(py, Cmd::Frame(size))? {
+            Reply::Frame(w, h, px) => Ok((w, h, pyo3::types::PyBytes::new(py, &px))),
+            _ => Err(unexpected()),
+        }
+    }
+}
+
+/// A turn as Python takes it: `(invalid, observation, decision_json, costs, ignited,
+/// burning, burning_cell_s)`.
+type PyTurn<'py> = (
+    u32,
+    PyObservation<'py>,
+    Option<String>,
+    Vec<Option<u64>>,
+    u64,
+    u64,
+    f64,
+);
+
+/// An observation as Python takes it: `(rows, cols, cells, sensors_alive, actors, fires)`,
+/// the two grids as bytes (row-major).
+type PyObservation<'py> = (
+    u32,
+    u32,
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Vec<[i64; 5]>,
+    Vec<[i64; 3]>,
+);
+
+fn py_observation<'py>(py: Python<'py>, o: Observation) -> PyObservation<'py> {
+    let alive: Vec<u8> = o.sensors_alive.iter().map(|&b| u8::from(b)).collect();
+    (
+        o.rows,
+        o.cols,
+        pyo3::types::PyBytes::new(py, &o.cells),
+        pyo3::types::PyBytes::new(py, &alive),
+        o.actors,
+        o.fires,
+    )
+}
+
+fn py_turn<'py>(py: Python<'py>, t: Turn) -> PyTurn<'py> {
+    (
+        t.invalid,
+        py_observation(py, t.observation),
+        t.decision,
+        t.costs,
+        t.fire.ignited,
+        t.fire.burning,
+        t.fire.burning_cell_s(),
+    )
+}
+
+/// Orders as Python gives them: `(actor, kind, row, col)`, `kind` one of `fire`,
+/// `carry-on`, `home`.
+type PyOrders = Vec<(u32, String, u32, u32)>;
+
+/// Parses orders.
+fn answers(orders: PyOrders) -> PyResult<Vec<Answer>> {
+    orders
+        .into_iter()
+        .map(|(a, kind, r, c)| match kind.as_str() {
+            "fire" => Ok(Answer::Fire(a, r, c)),
+            "carry-on" => Ok(Answer::CarryOn(a)),
+            "home" => Ok(Answer::GoHome(a)),
+            other => Err(PyValueError::new_err(format!(
+                "unknown order '{}' (expected fire, carry-on or home)",
+                other.escape_debug()
+            ))),
+        })
+        .collect()
+}
+
+/// One turn of every Sim in `sims` at once, each on its own thread: `orders[i]` answers
+/// Sim `i`'s pending decision (`None`: none to answer), then each runs on to its next
+/// decision or its end, weighing the first `cost_fires` pending fires. The turns, in order.
+#[pyfunction]
+pub(crate) fn turn_many<'py>(
+    py: Python<'py>,
+    sims: Vec<PyRef<'py, Sim>>,
+    orders: Vec<Option<PyOrders>>,
+    cost_fires: usize,
+) -> PyResult<Vec<PyTurn<'py>>> {
+    if sims.len() != orders.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} Sims but {} answers",
+            sims.len(),
+            orders.len()
+        )));
+    }
+    let mut sent = Vec::with_capacity(sims.len());
+    for (sim, o) in sims.iter().zip(orders) {
+        let a = o.map(answers).transpose()?;
+        sent.push(sim.send(Cmd::Turn(a, cost_fires))?);
+    }
+    let mut out = Vec::with_capacity(sims.len());
+    for (sim, (seq, rx)) in sims.iter().zip(sent) {
+        match sim.finish(py, seq, rx)? {
+            Reply::Turn(t) => out.push(py_turn(py, *t)),
+            _ => return Err(unexpected()),
+        }
+    }
+    Ok(out)
+}
+
+fn unexpected() -> PyErr {
+    PyValueError::new_err("the Sim's thread gave an answer to another question")
+}

@@ -155,6 +155,10 @@ pub struct Turn {
     pub costs: Vec<Option<u64>>,
     /// How much has burned.
     pub fire: FireTally,
+    /// The clock (ns).
+    pub now_ns: u64,
+    /// The decision's fires, in its order: row, column, when first heard (ns).
+    pub fires: Vec<(u32, u32, u64)>,
 }
 
 /// One run, held.
@@ -421,18 +425,29 @@ impl Held {
         let decision = self.sim.pending_decision().cloned();
         let mut costs = Vec::new();
         if let Some(d) = &decision {
+            let cells: Vec<Cell> = d.fires.iter().take(cost_fires).map(|f| f.cell).collect();
             for a in &d.actors {
-                for f in d.fires.iter().take(cost_fires) {
-                    costs.push(if a.out {
-                        None
-                    } else {
-                        self.sim.cost(a.index, f.cell).ok().flatten()
-                    });
+                if a.out {
+                    costs.extend(std::iter::repeat_n(None, cells.len()));
+                } else {
+                    let weighed = self
+                        .sim
+                        .costs(a.index, &cells)
+                        .map_err(|e| oneline(&e.to_string()))?;
+                    costs.extend(weighed);
                 }
             }
         }
+        let fires = decision.as_ref().map_or_else(Vec::new, |d| {
+            d.fires
+                .iter()
+                .map(|f| (f.cell.row, f.cell.col, f.heard_at_ns))
+                .collect()
+        });
         Ok(Some(Turn {
             invalid,
+            now_ns: self.sim.now(),
+            fires,
             observation: self.observe(),
             decision: decision.as_ref().map(|d| decision_json(d).to_string()),
             costs,
@@ -445,6 +460,14 @@ impl Held {
     pub fn cost(&mut self, actor: u32, row: u32, col: u32) -> Result<Option<u64>, String> {
         self.sim
             .cost(actor, Cell::new(row, col))
+            .map_err(|e| oneline(&e.to_string()))
+    }
+
+    /// [`Held::cost`] to each of `cells`, weighed together.
+    pub fn costs(&mut self, actor: u32, cells: &[(u32, u32)]) -> Result<Vec<Option<u64>>, String> {
+        let cells: Vec<Cell> = cells.iter().map(|&(r, c)| Cell::new(r, c)).collect();
+        self.sim
+            .costs(actor, &cells)
             .map_err(|e| oneline(&e.to_string()))
     }
 

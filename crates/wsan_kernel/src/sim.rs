@@ -435,6 +435,30 @@ impl<'s, O: Observer> Sim<'s, O> {
             })
             .flatten())
     }
+
+    /// [`Sim::cost`] to each of `cells`, weighed together (one search for all of them where
+    /// the map is fixed and known): the same costs, in `cells`' order.
+    pub fn costs(&mut self, actor: u32, cells: &[Cell]) -> Result<Vec<Option<u64>>, DecideError> {
+        let layout = self.engine.kernel.layout;
+        if actor >= layout.actors {
+            return Err(DecideError::NoSuchActor {
+                actor,
+                actors: layout.actors,
+            });
+        }
+        if let Some(&cell) = cells
+            .iter()
+            .find(|c| c.row < 1 || c.col < 1 || c.row > layout.rows || c.col > layout.cols)
+        {
+            return Err(DecideError::NotAFire { cell });
+        }
+        let tally = &self.tally;
+        Ok(self
+            .engine
+            .kernel
+            .with_cx(tally, |cx, _| cx.trips(actor as usize, cells))
+            .unwrap_or_else(|| vec![None; cells.len()]))
+    }
 }
 
 /// Runs `scn` with its seed, reporting every event to `obs`.

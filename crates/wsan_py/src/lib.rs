@@ -260,7 +260,7 @@ fn topic_schema(name: &str) -> PyResult<String> {
 
 mod sim;
 
-use sim::{turn_many, Sim};
+use sim::Sim;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -270,7 +270,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
     m.add_class::<TraceReader>()?;
     m.add_class::<Sim>()?;
-    m.add_function(wrap_pyfunction!(turn_many, m)?)?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("TraceError", m.py().get_type::<TraceError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -20,6 +20,7 @@ enum Cmd {
     Pending,
     Decide(Vec<Answer>),
     Cost(u32, u32, u32),
+    Costs(u32, Vec<(u32, u32)>),
     Summary,
     Frame(Option<u32>),
     Turn(Option<Vec<Answer>>, usize),
@@ -32,6 +33,7 @@ enum Reply {
     Observation(Observation),
     Text(String),
     Cost(Option<u64>),
+    Costs(Vec<Option<u64>>),
     Frame(u32, u32, Vec<u8>),
     Turn(Box<Turn>),
     /// Ctrl-C came while it ran: it stopped between two instants.
@@ -53,6 +55,8 @@ pub(crate) struct Sim {
     state: Mutex<(u64, u64, bool)>,
     /// Its dispatcher is the caller.
     external: bool,
+    /// A turn sent by `turn_send` that `turn_wait` has not collected.
+    in_flight: Mutex<Option<(u64, Receiver<Answered>, usize)>>,
 }
 
 fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, String> {
@@ -73,6 +77,7 @@ fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, Stri
             Reply::Unit
         }
         Cmd::Cost(a, r, c) => Reply::Cost(held.cost(a, r, c)?),
+        Cmd::Costs(a, cells) => Reply::Costs(held.costs(a, &cells)?),
         Cmd::Summary => Reply::Text(held.summary_json()?),
         Cmd::Turn(answers, fires) => match held.turn(answers.as_deref(), fires, stop)? {
             Some(t) => Reply::Turn(Box::new(t)),
@@ -262,6 +267,7 @@ impl Sim {
             stop,
             external,
             state: Mutex::new((0, 0, false)),
+            in_flight: Mutex::new(None),
         })
     }
 
@@ -341,7 +347,58 @@ impl Sim {
     ) -> PyResult<PyTurn<'py>> {
         let a = orders.map(answers).transpose()?;
         match self.call(py, Cmd::Turn(a, cost_fires))? {
-            Reply::Turn(t) => Ok(py_turn(py, *t)),
+            Reply::Turn(t) => Ok(py_turn(py, *t, shown(cost_fires))),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// [`turn`] in two halves, so that many Sims can run their turns at once while the
+    /// caller goes on: sends the turn and returns at once. Until `turn_wait` collects it,
+    /// other calls are told the Sim is busy.
+    #[pyo3(signature = (orders=None, cost_fires=usize::MAX))]
+    fn turn_send(&self, orders: Option<PyOrders>, cost_fires: usize) -> PyResult<()> {
+        let mut slot = self
+            .in_flight
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))?;
+        if slot.is_some() {
+            return Err(PyValueError::new_err(
+                "a turn is already on its way: collect it with turn_wait() first",
+            ));
+        }
+        let a = orders.map(answers).transpose()?;
+        let (seq, rx) = self.send(Cmd::Turn(a, cost_fires))?;
+        *slot = Some((seq, rx, cost_fires));
+        Ok(())
+    }
+
+    /// Waits for the turn `turn_send` sent and gives it as `turn` does.
+    fn turn_wait<'py>(&self, py: Python<'py>) -> PyResult<PyTurn<'py>> {
+        let sent = self
+            .in_flight
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))?
+            .take();
+        let Some((seq, rx, cost_fires)) = sent else {
+            return Err(PyValueError::new_err(
+                "no turn was sent (call turn_send first)",
+            ));
+        };
+        match self.finish(py, seq, rx)? {
+            Reply::Turn(t) => Ok(py_turn(py, *t, shown(cost_fires))),
+            _ => Err(unexpected()),
+        }
+    }
+
+    /// `cost` to each of `cells` ((row, col) pairs), weighed together.
+    fn costs(
+        &self,
+        py: Python<'_>,
+        actor: u32,
+        cells: Vec<(u32, u32)>,
+    ) -> PyResult<Vec<Option<u64>>> {
+        match self.call(py, Cmd::Costs(actor, cells))? {
+            Reply::Costs(c) => Ok(c),
             _ => Err(unexpected()),
         }
     }
@@ -382,10 +439,11 @@ type PyTurn<'py> = (
     u32,
     PyObservation<'py>,
     Option<String>,
-    Vec<Option<u64>>,
+    Bound<'py, pyo3::types::PyBytes>,
     u64,
     u64,
     f64,
+    EnvArrays<'py>,
 );
 
 /// An observation as Python takes it: `(rows, cols, cells, sensors_alive, actors, fires)`,
@@ -411,16 +469,108 @@ fn py_observation<'py>(py: Python<'py>, o: Observation) -> PyObservation<'py> {
     )
 }
 
-fn py_turn<'py>(py: Python<'py>, t: Turn) -> PyTurn<'py> {
+fn py_turn<'py>(py: Python<'py>, t: Turn, shown: usize) -> PyTurn<'py> {
+    let env = env_arrays(py, &t, shown);
     (
         t.invalid,
         py_observation(py, t.observation),
         t.decision,
-        t.costs,
+        cost_bytes(py, &t.costs),
         t.fire.ignited,
         t.fire.burning,
         t.fire.burning_cell_s(),
+        env,
     )
+}
+
+/// How many fires a turn's environment arrays show: `cost_fires`, up to the environment's
+/// largest `max_fires`.
+fn shown(cost_fires: usize) -> usize {
+    cost_fires.min(4096)
+}
+
+/// A turn as the learning environment shows it (`wsan.env`), built here rather than from
+/// small arrays in Python: the actors (float32, actors × 6: row, col, doing, water or −1,
+/// broken down, idle), the first `shown` fires of the decision (float32, `shown` × 3: row,
+/// col, seconds since heard; zero rows beyond), their mask (int8) and each actor's costs to
+/// them (float64, actors × `shown`, cells, inf for none or beyond), and every fire of the
+/// decision (int64, fires × 3: row, col, when heard in ns), all as bytes.
+type EnvArrays<'py> = (
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Bound<'py, pyo3::types::PyBytes>,
+);
+
+fn env_arrays<'py>(py: Python<'py>, t: &Turn, shown: usize) -> EnvArrays<'py> {
+    let bytes = |b: &[u8]| pyo3::types::PyBytes::new(py, b);
+    let mut actors = Vec::with_capacity(t.observation.actors.len() * 24);
+    for a in &t.observation.actors {
+        let idle = f32::from(u8::from(a[2] == 0));
+        for x in [
+            a[0] as f32,
+            a[1] as f32,
+            a[2] as f32,
+            a[3] as f32,
+            a[4] as f32,
+            idle,
+        ] {
+            actors.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    let k = shown.min(t.fires.len());
+    let mut fires = vec![0u8; shown * 12];
+    let mut mask = vec![0u8; shown];
+    for (i, &(r, c, heard)) in t.fires.iter().take(k).enumerate() {
+        let since = t.now_ns.saturating_sub(heard) as f64 * 1e-9;
+        for (j, x) in [r as f32, c as f32, since as f32].into_iter().enumerate() {
+            fires[i * 12 + j * 4..i * 12 + j * 4 + 4].copy_from_slice(&x.to_le_bytes());
+        }
+        mask[i] = 1;
+    }
+    let n = t.observation.actors.len();
+    let weighed = t.costs.len().checked_div(n).unwrap_or(0);
+    let mut costs = Vec::with_capacity(n * shown * 8);
+    for j in 0..n {
+        for i in 0..shown {
+            let c = if i < weighed {
+                t.costs[j * weighed + i]
+            } else {
+                None
+            };
+            let x = c.map_or(f64::INFINITY, |c| c as f64 / 1e9);
+            costs.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    let mut all = Vec::with_capacity(t.fires.len() * 24);
+    for &(r, c, heard) in &t.fires {
+        for x in [
+            i64::from(r),
+            i64::from(c),
+            i64::try_from(heard).unwrap_or(i64::MAX),
+        ] {
+            all.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    (
+        bytes(&actors),
+        bytes(&fires),
+        bytes(&mask),
+        bytes(&costs),
+        bytes(&all),
+    )
+}
+
+/// Plan costs in cells (fixed point, 10⁹ a cell), as little-endian f64 bytes, infinity
+/// where there is no way.
+fn cost_bytes<'py>(py: Python<'py>, costs: &[Option<u64>]) -> Bound<'py, pyo3::types::PyBytes> {
+    let mut out = Vec::with_capacity(costs.len() * 8);
+    for c in costs {
+        let x = c.map_or(f64::INFINITY, |c| c as f64 / 1e9);
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    pyo3::types::PyBytes::new(py, &out)
 }
 
 /// Orders as Python gives them: `(actor, kind, row, col)`, `kind` one of `fire`,
@@ -441,38 +591,6 @@ fn answers(orders: PyOrders) -> PyResult<Vec<Answer>> {
             ))),
         })
         .collect()
-}
-
-/// One turn of every Sim in `sims` at once, each on its own thread: `orders[i]` answers
-/// Sim `i`'s pending decision (`None`: none to answer), then each runs on to its next
-/// decision or its end, weighing the first `cost_fires` pending fires. The turns, in order.
-#[pyfunction]
-pub(crate) fn turn_many<'py>(
-    py: Python<'py>,
-    sims: Vec<PyRef<'py, Sim>>,
-    orders: Vec<Option<PyOrders>>,
-    cost_fires: usize,
-) -> PyResult<Vec<PyTurn<'py>>> {
-    if sims.len() != orders.len() {
-        return Err(PyValueError::new_err(format!(
-            "{} Sims but {} answers",
-            sims.len(),
-            orders.len()
-        )));
-    }
-    let mut sent = Vec::with_capacity(sims.len());
-    for (sim, o) in sims.iter().zip(orders) {
-        let a = o.map(answers).transpose()?;
-        sent.push(sim.send(Cmd::Turn(a, cost_fires))?);
-    }
-    let mut out = Vec::with_capacity(sims.len());
-    for (sim, (seq, rx)) in sims.iter().zip(sent) {
-        match sim.finish(py, seq, rx)? {
-            Reply::Turn(t) => out.push(py_turn(py, *t)),
-            _ => return Err(unexpected()),
-        }
-    }
-    Ok(out)
 }
 
 fn unexpected() -> PyErr {

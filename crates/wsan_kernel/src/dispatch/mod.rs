@@ -92,6 +92,37 @@ impl Cx<'_> {
         )
     }
 
+    /// [`Cx::trip`] to each of `cells`, found together: where the map is fixed and known,
+    /// one search for all of them (the same costs as one `trip` each).
+    pub fn trips(&mut self, j: usize, cells: &[Cell]) -> Vec<Option<u64>> {
+        let a = &self.actors[j];
+        let from = self.standings[j].at;
+        let own_map = matches!(
+            a.plan_grid(&self.ctx.grid, from, from),
+            std::borrow::Cow::Owned(_)
+        );
+        if self.ctx.dynamic || own_map {
+            return cells
+                .iter()
+                .map(|&c| trip(self.fleet, self.actors, &self.standings, self.ctx, j, c))
+                .collect();
+        }
+        let grid = &self.ctx.grid;
+        if a.cfg().water_cells.is_some() && !self.standings[j].available && !self.standings[j].out {
+            let home = a.cfg().start;
+            let Some(x) = self.fleet.cost(a.cfg(), a.planner(), grid, from, home) else {
+                return vec![None; cells.len()];
+            };
+            return self
+                .fleet
+                .costs(a.cfg(), a.planner(), grid, home, cells)
+                .into_iter()
+                .map(|y| y.map(|y| x.saturating_add(y)))
+                .collect();
+        }
+        self.fleet.costs(a.cfg(), a.planner(), grid, from, cells)
+    }
+
     /// The fires the fleet knows of that still burn and that nobody is putting out, in cell
     /// order: what `hungarian` assigns and the external dispatcher is shown.
     pub fn pool(&self) -> Vec<u32> {

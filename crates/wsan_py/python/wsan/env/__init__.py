@@ -91,14 +91,24 @@ class _Episode:
 
     def take(self, turn) -> Tuple[Dict[str, np.ndarray], Dict[str, Any], float, float]:
         """Reads one turn: the observation, the info and the two rewards since the last."""
-        invalid, (rows, cols, cells, _, actors, _), decision, costs, ignited, burning, cell_s = turn
+        invalid, (rows, cols, cells, _, actors, _), decision, costs, ignited, burning, cell_s, env = turn
+        d = None if decision is None else _decision_from_json(decision)
+        n, mf = len(actors), self.max_fires
+        env_actors, env_fires, env_mask, env_costs, env_all = env
         self.raw = {
             "cells": np.frombuffer(cells, dtype=np.uint8).reshape(rows, cols).copy(),
-            "actors": np.array(actors, dtype=np.int64).reshape(len(actors), 5),
-            "decision": None if decision is None else _decision_from_json(decision),
-            "costs": _cost_matrix(costs, len(actors)),
+            "actors": np.array(actors, dtype=np.int64).reshape(n, 5),
+            "decision": d,
+            "costs": _cost_matrix(costs, n),
             "now_ns": self.sim.now_ns,
             "invalid": int(invalid),
+            # The observation of the decision as it came, built natively.
+            "obs_actors": np.frombuffer(env_actors, dtype="<f4").reshape(n, 6),
+            "obs_fires": np.frombuffer(env_fires, dtype="<f4").reshape(mf, 3),
+            "obs_mask": np.frombuffer(env_mask, dtype=np.int8),
+            "obs_costs": np.frombuffer(env_costs, dtype="<f8").reshape(n, mf),
+            # Every fire of the decision: row, col, when heard (ns).
+            "all_fires": np.frombuffer(env_all, dtype="<i8").reshape(-1, 3),
         }
         self.given: List[Tuple[int, str, int, int]] = []
         burned = -(ignited - self.ignited)
@@ -112,41 +122,18 @@ class _Episode:
         in it (an open decision) are no longer pending, their actors busy."""
         raw = self.raw
         d = raw["decision"]
-        mf = self.max_fires
         given_cells = {(o[2], o[3]) for o in self.given if o[1] == "fire"}
-        given_actors = {o[0] for o in self.given if o[1] == "fire"}
-        actors = raw["actors"]
-        n = len(actors)
-        obs_actors = np.zeros((n, 6), dtype=np.float32)
-        obs_actors[:, :5] = actors
-        obs_actors[:, 5] = actors[:, 2] == 0
-        for j in given_actors:
-            obs_actors[j, 5] = 0
-        obs_fires = np.zeros((mf, 3), dtype=np.float32)
-        mask = np.zeros(mf, dtype=np.int8)
-        cost = np.full((n, mf), np.inf, dtype=np.float64)
-        view = None
-        if d is not None:
-            keep = [i for i, f in enumerate(d["fires"][:mf + len(given_cells)]) if f["cell"] not in given_cells][:mf]
-            now_ns = raw["now_ns"]
-            for row, i in enumerate(keep):
-                f = d["fires"][i]
-                obs_fires[row] = (f["cell"][0], f["cell"][1], (now_ns - f["heard_at_ns"]) * 1e-9)
-            mask[: len(keep)] = 1
-            if keep and keep[-1] >= raw["costs"].shape[1]:
-                self._weigh_to(keep[-1] + 1)
-            for row, i in enumerate(keep):
-                cost[:, row] = raw["costs"][:, i]
-            if given_cells:
-                view = {
-                    "at_ns": d["at_ns"],
-                    "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
-                    "actors": [dict(a, busy=a["busy"] or a["index"] in given_actors) for a in d["actors"]],
-                    "fires": [d["fires"][i] for i in keep],
-                }
-            else:
-                view = dict(d, fires=d["fires"][:mf])
-        obs = {"cells": raw["cells"], "actors": obs_actors, "fires": obs_fires, "fire_mask": mask}
+        if given_cells:
+            obs, view, cost = self._open_view(given_cells)
+        else:
+            obs = {
+                "cells": raw["cells"],
+                "actors": raw["obs_actors"].copy(),
+                "fires": raw["obs_fires"].copy(),
+                "fire_mask": raw["obs_mask"].copy(),
+            }
+            view = None if d is None else dict(d, fires=d["fires"][:self.max_fires])
+            cost = raw["obs_costs"].copy()
         info = {
             "time_s": raw["now_ns"] * 1e-9,
             "reasons": [] if view is None else view["reasons"],
@@ -157,6 +144,41 @@ class _Episode:
         self.last = (obs, view)
         return obs, info
 
+    def _open_view(self, given_cells):
+        """The observation, decision and costs of an open decision: the fires given in it
+        left out, their actors busy."""
+        raw = self.raw
+        d = raw["decision"]
+        mf = self.max_fires
+        given_actors = {o[0] for o in self.given if o[1] == "fire"}
+        obs_actors = raw["obs_actors"].copy()
+        for j in given_actors:
+            obs_actors[j, 5] = 0
+        n = len(obs_actors)
+        obs_fires = np.zeros((mf, 3), dtype=np.float32)
+        mask = np.zeros(mf, dtype=np.int8)
+        cost = np.full((n, mf), np.inf, dtype=np.float64)
+        fires = d["fires"]
+        keep = [i for i, f in enumerate(fires[:mf + len(given_cells)]) if f["cell"] not in given_cells][:mf]
+        k = len(keep)
+        if k:
+            idx = np.array(keep, dtype=np.intp)
+            shown = raw["all_fires"][idx]
+            obs_fires[:k, :2] = shown[:, :2]
+            obs_fires[:k, 2] = (raw["now_ns"] - shown[:, 2]) * 1e-9
+            mask[:k] = 1
+            if keep[-1] >= raw["costs"].shape[1]:
+                self._weigh_to(keep[-1] + 1)
+            cost[:, :k] = raw["costs"][:, idx]
+        view = {
+            "at_ns": d["at_ns"],
+            "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
+            "actors": [dict(a, busy=a["busy"] or a["index"] in given_actors) for a in d["actors"]],
+            "fires": [fires[i] for i in keep],
+        }
+        obs = {"cells": raw["cells"], "actors": obs_actors, "fires": obs_fires, "fire_mask": mask}
+        return obs, view, cost
+
     def _weigh_to(self, count: int) -> None:
         """Weighs the decision's first `count` fires (an open decision shows fires past
         those its turn weighed), each once."""
@@ -164,11 +186,13 @@ class _Episode:
         d = raw["decision"]
         have = raw["costs"].shape[1]
         more = np.full((len(d["actors"]), count - have), np.inf)
-        for i in range(have, count):
-            for j, a in enumerate(d["actors"]):
-                c = None if a["out"] else self.sim.cost(j, d["fires"][i]["cell"])
+        cells = [d["fires"][i]["cell"] for i in range(have, count)]
+        for j, a in enumerate(d["actors"]):
+            if a["out"]:
+                continue
+            for i, c in enumerate(self.sim._native.costs(j, cells)):
                 if c is not None:
-                    more[j, i - have] = c / _COST_UNIT
+                    more[j, i] = c / _COST_UNIT
         raw["costs"] = np.concatenate([raw["costs"].reshape(len(d["actors"]), have), more], axis=1)
 
     def orders(self, action) -> Tuple[List[Tuple[int, str, int, int]], int]:
@@ -214,9 +238,21 @@ class _Episode:
         return terminated, not terminated
 
 
-def _cost_matrix(costs: List[Optional[int]], actors: int) -> np.ndarray:
-    """The native costs (actor by actor, fire by fire; None: no way) in cells, inf for none."""
-    m = np.array([np.inf if c is None else c / _COST_UNIT for c in costs], dtype=np.float64)
+def _valid_action(action: np.ndarray, actors: int, max_fires: int) -> bool:
+    """Whether `action` is `actors` whole numbers from 0 to `max_fires + 1` (what the action
+    space contains, checked without building a space's sample)."""
+    if action.shape != (actors,) or action.dtype.kind not in "iuf":
+        return False
+    if actors == 0:
+        return True
+    if action.dtype.kind == "f" and not (np.isfinite(action).all() and (action == np.floor(action)).all()):
+        return False
+    return 0 <= action.min() and action.max() <= max_fires + 1
+
+
+def _cost_matrix(costs: bytes, actors: int) -> np.ndarray:
+    """The native costs (actor by actor, fire by fire, float64 cells, inf for no way)."""
+    m = np.frombuffer(costs, dtype="<f8").astype(np.float64)
     return m.reshape(actors, -1) if actors else m.reshape(0, 0)
 
 
@@ -309,7 +345,7 @@ class FireDispatchEnv(gymnasium.Env):
         if ep is None:
             raise RuntimeError("call reset() before step()")
         action = np.asarray(action)
-        if action.shape != (self.num_actors,) or not self.action_space.contains(action.astype(np.int64)):
+        if not _valid_action(action, self.num_actors, self.max_fires):
             raise ValueError(
                 f"action must be {self.num_actors} whole numbers from 0 to {self.max_fires + 1}, not {action!r}"
             )

@@ -38,11 +38,11 @@ def random(obs: Dict[str, np.ndarray], info: Optional[Dict[str, Any]] = None, rn
     return np.array([choices[int(rng.integers(len(choices)))] for _ in range(actors)], dtype=np.int64)
 
 
-def _row_of(obs: Dict[str, np.ndarray], cell) -> Optional[int]:
-    for i in range(obs["fire_mask"].shape[0]):
-        if obs["fire_mask"][i] and (int(obs["fires"][i][0]), int(obs["fires"][i][1])) == tuple(cell):
-            return i
-    return None
+def _rows(obs: Dict[str, np.ndarray]) -> Dict[tuple, int]:
+    """Each shown fire's (row, col) to its row of ``fires``."""
+    shown = np.flatnonzero(obs["fire_mask"])
+    cells = obs["fires"][shown, :2].astype(np.int64).tolist()
+    return {(r, c): i for (r, c), i in zip(cells, shown.tolist())}
 
 
 def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
@@ -55,10 +55,11 @@ def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
     busy = [a["busy"] for a in d["actors"]]
     out = [a["out"] for a in d["actors"]]
     costs = info["costs"]
+    rows = _rows(obs)
     for r in d["reasons"]:
         if r["kind"] == "free":
             continue
-        row = _row_of(obs, r["cell"])
+        row = rows.get(tuple(r["cell"]))
         if row is None:
             continue
         best = None

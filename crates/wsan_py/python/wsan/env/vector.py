@@ -1,8 +1,9 @@
 """``num_envs`` ``FireDispatchEnv``s as one ``gymnasium.vector.VectorEnv``.
 
-Each env's Sim runs on its own thread; ``step`` hands every env's answer over in one native
-call (``wsan._native.turn_many``) and the Sims run on to their next decisions at the same
-time. Env by env it gives what a single ``FireDispatchEnv`` gives for the same seeds and
+Each env's Sim runs on its own thread; ``step`` hands each env's answer over as soon as it
+is read (``Sim.turn_send``) and takes the turns in as they come (``Sim.turn_wait``), so the
+Sims run on to their next decisions at the same time, and alongside the Python work of the
+step. Env by env it gives what a single ``FireDispatchEnv`` gives for the same seeds and
 actions. Autoreset is ``NEXT_STEP``: the step after an env's episode ends resets it (its
 action is ignored, its reward 0). ``seeds`` gives each env's first seed (default: 0, 1, …,
 ``num_envs - 1``); ``reset(seed=s)`` seeds env ``i`` with ``s + i``.
@@ -14,7 +15,7 @@ from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space, concatenate, create_empty_array
+from gymnasium.vector.utils import batch_space
 
 from .. import _native
 from . import FireDispatchEnv
@@ -47,23 +48,35 @@ class FireDispatchVectorEnv(VectorEnv):
     _WHOLE = ("decision", "reasons", "summary")
 
     def _infos(self, per_env: List[Dict[str, Any]]) -> Dict[str, Any]:
+        """The envs' infos as gymnasium's vector envs give them: each key an array over the
+        envs (numbers and arrays stacked, anything else an object array) and ``_key`` the
+        mask of the envs that have it. Built in one pass a key, not an env at a time."""
+        n = self.num_envs
+        keys: Dict[str, None] = {}
+        for info in per_env:
+            keys.update(dict.fromkeys(info))
         infos: Dict[str, Any] = {}
-        for i, info in enumerate(per_env):
-            rest = {k: v for k, v in info.items() if k not in self._WHOLE}
-            infos = self._add_info(infos, rest, i)
-        for key in self._WHOLE:
-            have = np.array([key in info for info in per_env])
-            if have.any():
-                whole = np.empty(self.num_envs, dtype=object)
-                for i, info in enumerate(per_env):
-                    whole[i] = info.get(key)
-                infos[key] = whole
-                infos["_" + key] = have
+        for key in keys:
+            have = np.fromiter((key in info for info in per_env), dtype=bool, count=n)
+            present = [info[key] for info in per_env if key in info]
+            first = present[0]
+            kind = type(first)
+            same = all(type(v) is kind for v in present)
+            if same and kind is np.ndarray and all(v.shape == first.shape and v.dtype == first.dtype for v in present):
+                whole = np.zeros((n, *first.shape), dtype=first.dtype)
+            elif same and key not in self._WHOLE and (kind in (int, float, bool) or issubclass(kind, np.number)):
+                whole = np.zeros(n, dtype=kind)
+            else:
+                whole = np.empty(n, dtype=object)
+            for i, info in enumerate(per_env):
+                if key in info:
+                    whole[i] = info[key]
+            infos[key] = whole
+            infos["_" + key] = have
         return infos
 
-    def _stack(self, items: List[Dict[str, np.ndarray]]):
-        out = create_empty_array(self.single_observation_space, n=self.num_envs)
-        return concatenate(self.single_observation_space, items, out)
+    def _stack(self, items: List[Dict[str, np.ndarray]]) -> Dict[str, np.ndarray]:
+        return {key: np.stack([o[key] for o in items]) for key in self.single_observation_space.spaces}
 
     def reset(self, *, seed=None, options: Optional[dict] = None):
         if seed is None:
@@ -85,8 +98,10 @@ class FireDispatchVectorEnv(VectorEnv):
         n = self.num_envs
         results: List[Any] = [None] * n
         waiting: List[int] = []
-        answers: List[Optional[list]] = []
         invalid = [0] * n
+        mf = self.envs[0].max_fires
+        # Each env's turn is sent as soon as its action is read, so its Sim runs while the
+        # next actions are read and the earlier turns are taken in.
         for i, env in enumerate(self.envs):
             if self._ended[i]:
                 o, info = env.reset()
@@ -98,15 +113,11 @@ class FireDispatchVectorEnv(VectorEnv):
             elif answer is None:
                 results[i] = env._end(None, bad)
             else:
+                env._episode.sim._native.turn_send(answer, mf)
                 waiting.append(i)
-                answers.append(answer)
                 invalid[i] = bad
-        if waiting:
-            turns = _native.turn_many(
-                [self.envs[i]._episode.sim._native for i in waiting], answers, self.envs[0].max_fires
-            )
-            for i, turn in zip(waiting, turns):
-                results[i] = self.envs[i]._end(turn, invalid[i])
+        for i in waiting:
+            results[i] = self.envs[i]._end(self.envs[i]._episode.sim._native.turn_wait(), invalid[i])
         obs, per_env = [], []
         rewards = np.zeros(n, dtype=np.float64)
         terminations = np.zeros(n, dtype=bool)

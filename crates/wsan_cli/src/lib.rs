@@ -68,6 +68,9 @@ enum Command {
     Plot(cmd::plot::Args),
     /// Print the JSON Schema of scenario or sweep files.
     Schema(cmd::schema::Args),
+    /// Rothermel's surface fire for a standard fuel model, moisture, midflame wind and
+    /// slope: rates of spread, shape, intensity and flame length, as BehavePlus gives them.
+    FireBehaviour(cmd::fire::Args),
     /// Print shell completions (bash, zsh, fish).
     Completions(cmd::shell::CompletionsArgs),
     /// Print the manual page (roff): `wsan man > wsan.1; man ./wsan.1`.
@@ -168,6 +171,7 @@ where
             Command::Render(a) => cmd::render::run(a, &mut ctx),
             Command::Plot(a) => cmd::plot::run(a, &mut ctx),
             Command::Schema(a) => cmd::schema::run(a, &mut ctx),
+            Command::FireBehaviour(a) => cmd::fire::run(a, &mut ctx),
             Command::Completions(a) => cmd::shell::completions(a, &mut ctx),
             Command::Man(a) => cmd::shell::man(a, &mut ctx),
         }

@@ -8,6 +8,8 @@
 //! - [`fire`]: the [`World`]: what each world event (ignition, spread, burn-out, sampling,
 //!   a sensor's death) changes and schedules next.
 //! - [`fuel`]: which cells can burn.
+//! - [`rothermel`]: Rothermel's surface fire on the standard fuel models, as BehavePlus
+//!   computes it (`wsan fire-behaviour`).
 //!
 //! ```
 //! use wsan_model::Scenario;
@@ -25,6 +27,7 @@ pub mod cell;
 pub mod energy;
 pub mod fire;
 pub mod rng;
+pub mod rothermel;
 
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};

@@ -226,6 +226,24 @@ fn without_policy(msgs: Vec<(Topic, SimTime, Vec<u8>)>) -> Vec<(Topic, SimTime, 
         .collect()
 }
 
+/// Each actor's costs to every pending fire weighed together (`Sim::costs`, one search
+/// where it can) are its costs weighed one by one (`Sim::cost`).
+fn costs_together_are_costs_each<O: wsan_kernel::Observer>(
+    sim: &mut Sim<'_, O>,
+    d: &Decision,
+    label: &str,
+) {
+    let cells: Vec<Cell> = d.fires.iter().map(|f| f.cell).collect();
+    for a in &d.actors {
+        let together = sim.costs(a.index, &cells).expect("a valid actor and cells");
+        let each: Vec<_> = cells
+            .iter()
+            .map(|&c| sim.cost(a.index, c).expect("a valid actor and cell"))
+            .collect();
+        assert_eq!(together, each, "{label}: actor {}'s costs", a.index);
+    }
+}
+
 /// `scn` under `nearest`, and under `external` decided by the nearest rule: the same.
 fn external_nearest_is_nearest(scn: &Scenario, label: &str) -> usize {
     let nearest = Scenario {
@@ -249,6 +267,7 @@ fn external_nearest_is_nearest(scn: &Scenario, label: &str) -> usize {
     loop {
         if let Some(d) = sim.pending_decision().cloned() {
             decisions += 1;
+            costs_together_are_costs_each(&mut sim, &d, label);
             let orders = nearest_rule(&mut sim, &d);
             sim.decide(&orders)
                 .unwrap_or_else(|e| panic!("{label}: {e}"));
@@ -353,6 +372,29 @@ fn the_nearest_rule_from_outside_is_nearest_on_50_random_fleets() {
         decisions += external_nearest_is_nearest(&random_fleet(k), &format!("fleet {k}"));
     }
     assert!(decisions > 200, "{decisions} decisions");
+}
+
+/// In a world that changes, with actors that learn their map, costs weighed together are
+/// still the costs weighed one by one.
+#[test]
+fn costs_together_are_costs_each_in_a_changing_world() {
+    let mut scn = load(&root().join("configs/falling-trees.toml"));
+    scn.dispatch.policy = DispatchPolicy::External;
+    let mut sim = Sim::new(&scn, Both::new(&scn), RunOptions::default()).expect("as documented");
+    let mut decisions = 0;
+    loop {
+        if let Some(d) = sim.pending_decision().cloned() {
+            decisions += 1;
+            costs_together_are_costs_each(&mut sim, &d, "falling-trees");
+            let orders = nearest_rule(&mut sim, &d);
+            sim.decide(&orders).expect("the nearest rule's orders");
+            continue;
+        }
+        if !sim.step().expect("decided") {
+            break;
+        }
+    }
+    assert!(decisions > 0, "{decisions} decisions");
 }
 
 #[test]

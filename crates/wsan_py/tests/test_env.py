@@ -159,6 +159,32 @@ def test_masked_and_impossible_actions_carry_on_and_are_counted():
         env.step(np.array([99, 0, 0]))
 
 
+def test_a_turn_on_its_way_keeps_the_sim_busy_until_it_is_collected():
+    env = FireDispatchEnv(FLEET_3, max_fires=8)
+    env.reset(seed=2)
+    native = env.sim._native
+    native.turn_send(None, 8)
+    with pytest.raises(ValueError, match="already on its way"):
+        native.turn_send(None, 8)
+    with pytest.raises(ValueError, match="busy"):
+        native.pending_decision()
+    turn = native.turn_wait()
+    assert len(turn) == 8
+    with pytest.raises(ValueError, match="no turn was sent"):
+        native.turn_wait()
+    native.pending_decision()  # usable again
+
+
+def test_non_integral_or_misshapen_actions_are_refused():
+    env = FireDispatchEnv(FLEET_3, max_fires=4)
+    env.reset(seed=1)
+    for bad in (np.array([0.5, 0, 0]), np.array([0, 0]), np.array([[0, 0, 0]]), np.array([-1, 0, 0]),
+                np.array([np.nan, 0, 0]), np.array(["a", "b", "c"])):
+        with pytest.raises(ValueError, match="whole numbers"):
+            env.step(bad)
+    env.step(np.array([4.0, 4.0, 4.0]))  # whole numbers as floats are whole numbers
+
+
 def test_a_scenario_the_caller_does_not_dispatch_is_refused():
     with pytest.raises(wsan.ScenarioError, match="external"):
         FireDispatchEnv(as_policy(FLEET_3, "nearest"))

@@ -154,6 +154,13 @@ impl Bed {
 /// The fuel bed's characteristic values that the spread needs.
 struct Characteristics {
     sigma: f64,
+    /// Characteristic (weighted) moisture of the dead and the live fuel (checked against
+    /// BehavePlus's by the tests; the spread needs only the reaction intensity they give).
+    #[cfg_attr(not(test), allow(dead_code))]
+    moisture: [f64; 2],
+    /// The live fuel's moisture of extinction (likewise).
+    #[cfg_attr(not(test), allow(dead_code))]
+    mx_live: f64,
     packing: f64,
     relative_packing: f64,
     reaction_intensity: f64,
@@ -295,6 +302,8 @@ fn characterise(fm: &FuelModel, m: &Moisture) -> Option<Characteristics> {
         ((0.792 + 0.681 * sigma.sqrt()) * (packing + 0.1)).exp() / (192.0 + 0.2595 * sigma);
     Some(Characteristics {
         sigma,
+        moisture,
+        mx_live,
         packing,
         relative_packing,
         reaction_intensity,

@@ -145,6 +145,17 @@ fn fireline_intensity_and_the_ellipse_are_behaveplus_s() {
 }
 
 #[test]
+fn the_fuel_bed_of_gs4_is_behaveplus_s() {
+    // The characteristic surface-area-to-volume ratio, dead and live moisture, and the
+    // live moisture of extinction BehavePlus's engine gives for GS4 at these moistures.
+    let c = characterise(model("GS4"), &low_moisture()).expect("GS4 burns");
+    close("characteristic SAVR", c.sigma, 1631.128734);
+    close("characteristic dead moisture", c.moisture[0], 0.06005463);
+    close("characteristic live moisture", c.moisture[1], 0.85874007);
+    close("live moisture of extinction", c.mx_live, 1.37968551);
+}
+
+#[test]
 fn without_wind_or_slope_the_fire_is_a_circle() {
     let f = fire("GR2", 0.0, 0.0, 0.0);
     assert_eq!(f.lb_ratio, 1.0);

@@ -122,3 +122,51 @@ fn bad_inputs_are_exit_2_with_one_line() {
         assert!(err.contains(want), "{all:?}: {err} lacks {want}");
     }
 }
+
+/// Every Rothermel scenario shipped in configs/fire/ runs, the same twice, and its fire
+/// spreads from the ignition.
+#[test]
+fn the_shipped_rothermel_fires_run_and_spread() {
+    let fires = common::files("configs/fire", "toml");
+    assert!(fires.len() >= 3, "{fires:?}");
+    for f in fires {
+        let p = f.to_str().expect("utf-8");
+        let a = wsan(&["run", p, "--json"]);
+        assert_eq!(a.status.code(), Some(0), "{p}: {}", stderr(&a));
+        assert_eq!(stdout(&a), stdout(&wsan(&["run", p, "--json"])), "{p}");
+        let v: serde_json::Value = serde_json::from_str(stdout(&a).trim()).expect("JSON");
+        let burned = v["fire"]["burned_cells"].as_u64().expect("burned cells");
+        assert!(burned > 1, "{p}: {burned} cells burned");
+    }
+}
+
+#[test]
+fn a_bad_rothermel_scenario_is_exit_2_naming_the_key() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = "[grid]\nrows = 10\ncols = 10\n[fire]\nmodel = \"rothermel\"\nignitions = [{ cell = [5, 5] }]\n";
+    let m =
+        "moisture = { d1h = 0.06, d10h = 0.07, d100h = 0.08, live_herb = 0.6, live_woody = 0.9 }\n";
+    let cases = [
+        (format!("{base}{m}"), "missing key 'fire.fuel_model'"),
+        (format!("{base}fuel_model = \"GR2\"\n"), "missing key 'fire.moisture'"),
+        (format!("{base}{m}fuel_model = \"XX9\"\n"), "unknown fuel model \"XX9\""),
+        (format!("{base}{m}fuel_model = 100\n"), "unknown fuel model 100"),
+        (
+            format!("{base}fuel_model = 102\nmoisture = {{ d1h = 6.0, d10h = 0.07, d100h = 0.08, live_herb = 0.6, live_woody = 0.9 }}\n"),
+            "fire.moisture.d1h",
+        ),
+        (format!("{base}{m}fuel_model = \"GR2\"\nwind = {{ to_deg = 0.0, strength = 0.5 }}\n"), "'fire.wind.strength' does not apply"),
+        (format!("{base}{m}fuel_model = \"GR2\"\nwind = {{ to_deg = 0.0 }}\n"), "missing key 'fire.wind.speed_mps'"),
+        (format!("{base}{m}fuel_model = \"GR2\"\nslope_deg = 90.0\n"), "fire.slope_deg"),
+        (format!("{base}{m}fuel_model = \"GR2\"\nspread_s = 10.0\n"), "'fire.spread_s' does not apply to model = \"rothermel\""),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&p, text).expect("write");
+        let o = wsan(&["run", p.to_str().expect("utf-8")]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert_eq!(err.lines().count(), 1, "{text}: {err}");
+        assert!(err.contains(want), "{text}: {err} lacks {want}");
+    }
+}

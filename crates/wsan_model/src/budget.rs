@@ -520,6 +520,13 @@ fn burnable(scn: &Scenario) -> u64 {
         FireModel::Radial { speed_mps, .. } => until_s.map_or(free, |u| {
             within((speed_mps * u / scn.cell_size_m).ceil()).max(ignitions)
         }),
+        FireModel::Rothermel(r) => match r.fire {
+            None => 0,
+            Some(f) => until_s.map_or(free, |u| {
+                let cells = f.head_ros_m_per_min / 60.0 * u / scn.cell_size_m;
+                within(cells.ceil()).max(ignitions)
+            }),
+        },
         FireModel::Automaton(a) => {
             let fuelled = match &a.fuel {
                 Fuel::Density(p) => (free as f64 * p).ceil() as u64,

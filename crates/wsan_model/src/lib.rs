@@ -6,6 +6,8 @@
 //! - [`cell`]: [`Cell`] in the paper's 1-based `[row, col]`, and the [`Grid`].
 //! - [`scenario`]: the scenario file, parsed into a validated [`Scenario`].
 //! - [`movingai`]: `.map` and `.map.scen` files of the Moving AI benchmarks.
+//! - [`rothermel`]: Rothermel's surface fire on the standard fuel models, as BehavePlus
+//!   computes it.
 //! - [`time`]: [`SimTime`] nanoseconds, the one rounding rule from seconds, the clock's range.
 //! - [`error`]: [`ConfigError`], located by file, line, column and dotted key.
 //! - [`stats`]: mean, standard deviation and the Student-t interval of some numbers.
@@ -24,6 +26,7 @@ pub mod budget;
 pub mod cell;
 pub mod error;
 pub mod movingai;
+pub mod rothermel;
 pub mod scenario;
 pub mod schema;
 pub mod stats;
@@ -36,6 +39,6 @@ pub use scenario::{
     to_aj, to_j, ActorConfig, AlarmPolicy, Attojoules, AutomatonConfig, CornerConfig,
     DispatchConfig, DispatchPolicy, EnergyConfig, EnergyModel, FireConfig, FireModel, Fuel,
     GridChange, Ignition, Knowledge, KnownMap, MapSource, Neighbourhood, PlannerKind, RadioConfig,
-    RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
+    RothermelConfig, RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

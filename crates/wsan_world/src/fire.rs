@@ -12,7 +12,7 @@
 use wsan_model::time::{after, seconds_to_clock};
 use wsan_model::{FireModel, Grid, GridChange, Neighbourhood, Scenario, SensorConfig, SimTime};
 
-use crate::cell::CellFire;
+use crate::cell::{CellFire, Phase};
 use crate::energy::{Batteries, Spend};
 use crate::rng::{Purpose, Streams};
 
@@ -143,6 +143,9 @@ pub struct World {
     corner_deaths: u8,
     energy: Option<Batteries>,
     model: FireModel,
+    /// The Rothermel fire's time from a cell's ignition to each neighbour's, in [`MOORE`]'s
+    /// order (`None`: never; all `None` under the other models).
+    crossing: [Option<SimTime>; 8],
     sensors: SensorConfig,
     streams: Streams,
     /// Where actors may go now: the scenario's obstacles, changed by its grid changes (kept
@@ -177,6 +180,12 @@ impl World {
                 .on()
                 .then(|| Batteries::new(&scn.energy, g.len() as u32, scn.sensors.sample_period_ns)),
             model: scn.fire.model.clone(),
+            crossing: match &scn.fire.model {
+                FireModel::Rothermel(r) => {
+                    MOORE.map(|(dr, dc)| r.crossing_ns(scn.cell_size_m, dr, dc))
+                }
+                _ => [None; 8],
+            },
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
             track: scn.is_dynamic().then(|| scn.grid.clone()),
@@ -387,15 +396,26 @@ impl World {
                 fx.happened(Happened::Changed(cell, ch.blocked));
             }
             WorldEvent::Spread { from, dir } => {
-                let FireModel::Automaton(a) = &self.model else {
-                    return;
-                };
-                let offs: &[(i32, i32)] = match a.neighbourhood {
-                    Neighbourhood::VonNeumann => &VON_NEUMANN,
-                    Neighbourhood::Moore => &MOORE,
+                let offs: &[(i32, i32)] = match &self.model {
+                    FireModel::Automaton(a) => match a.neighbourhood {
+                        Neighbourhood::VonNeumann => &VON_NEUMANN,
+                        Neighbourhood::Moore => &MOORE,
+                    },
+                    FireModel::Rothermel(_) => &MOORE,
+                    _ => return,
                 };
                 let (dr, dc) = offs[dir as usize];
                 let Some(to) = self.neighbour(from, (dr, dc)) else {
+                    return;
+                };
+                let FireModel::Automaton(a) = &self.model else {
+                    // Rothermel: the front passed through `from` (which may have burned out
+                    // since) and goes on, unless an actor put `from` out first.
+                    if self.cells[from as usize].phase() != Phase::Extinguished
+                        && self.cells[to as usize].can_ignite()
+                    {
+                        self.ignite(t, to, fx);
+                    }
                     return;
                 };
                 if !self.cells[from as usize].is_burning() || !self.cells[to as usize].can_ignite()
@@ -483,6 +503,21 @@ impl World {
                     }
                 }
                 Some(a.burn_ns)
+            }
+            FireModel::Rothermel(r) => {
+                for (dir, d) in self.crossing.iter().enumerate() {
+                    let at = d.and_then(|d| after(t, d));
+                    if let (Some(at), Some(_)) = (at, self.neighbour(i, MOORE[dir])) {
+                        fx.schedule(
+                            at,
+                            WorldEvent::Spread {
+                                from: i,
+                                dir: dir as u8,
+                            },
+                        );
+                    }
+                }
+                r.burn_ns()
             }
         };
         if let Some(at) = burn.and_then(|b| after(t, b)) {
@@ -584,5 +619,106 @@ mod tests {
             u64::MAX,
         );
         assert_eq!(log.happened, vec![(0, Happened::Ignition(0))]);
+    }
+
+    /// Each cell's ignition time (ns), row-major, `None` if it never caught.
+    fn arrivals(log: &Log, cells: usize) -> Vec<Option<SimTime>> {
+        let mut at = vec![None; cells];
+        for (t, h) in &log.happened {
+            if let Happened::Ignition(i) = h {
+                at[*i as usize].get_or_insert(*t);
+            }
+        }
+        at
+    }
+
+    const ROTHERMEL: &str = "actors = []\n[grid]\nrows = 21\ncols = 21\ncell_size_m = 10.0\n[fire]\nmodel = \"rothermel\"\nfuel_model = \"GR2\"\nmoisture = { d1h = 0.06, d10h = 0.07, d100h = 0.08, live_herb = 0.6, live_woody = 0.9 }\nignitions = [{ cell = [11, 11] }]\n";
+
+    /// On flat uniform fuel with the wind along a grid axis, the fire reaches the cell n
+    /// steps out along each of the eight grid directions after n times the step's length
+    /// over the ellipse's rate along that ray (within 1%: the clock's rounding).
+    #[test]
+    fn rothermel_arrives_along_each_grid_direction_at_distance_over_the_ray_rate() {
+        let text = format!("{ROTHERMEL}wind = {{ speed_mps = 2.0, to_deg = 90.0 }}\n");
+        let scn = Scenario::from_toml_str(&text, "t.toml").expect("valid");
+        let FireModel::Rothermel(r) = &scn.fire.model else {
+            panic!("a rothermel fire")
+        };
+        let fire = r.fire.expect("GR2 burns");
+        assert_eq!(r.head_to_deg(), 90.0, "the head runs with the wind");
+        let (_, log) = run(&text, u64::MAX);
+        let at = arrivals(&log, 21 * 21);
+        for (dr, dc) in MOORE {
+            let step_deg = f64::from(dc).atan2(-f64::from(dr)).to_degrees();
+            let ros = fire.ros_from_ignition_m_per_min(step_deg - 90.0);
+            let step_m = 10.0 * f64::from(dr * dr + dc * dc).sqrt();
+            for n in 1..=10i32 {
+                let i = ((10 + n * dr) * 21 + 10 + n * dc) as usize;
+                let want = f64::from(n) * step_m / ros * 60.0;
+                let got = at[i].expect("it caught") as f64 * 1e-9;
+                assert!(
+                    (got - want).abs() <= 0.01 * want,
+                    "({dr}, {dc}) x {n}: {got} s against {want} s"
+                );
+            }
+        }
+        // Downwind first, upwind last.
+        let east = at[10 * 21 + 20].expect("caught");
+        let west = at[10 * 21].expect("caught");
+        assert!(east < west, "{east} {west}");
+    }
+
+    /// With neither wind nor slope the fire spreads the same way in every direction: its
+    /// arrival times are symmetric under the grid's eight symmetries.
+    #[test]
+    fn rothermel_without_wind_or_slope_is_symmetric() {
+        let (_, log) = run(ROTHERMEL, u64::MAX);
+        let at = arrivals(&log, 21 * 21);
+        let t = |r: i32, c: i32| at[((10 + r) * 21 + 10 + c) as usize];
+        for r in -10..=10 {
+            for c in -10..=10 {
+                let a = t(r, c);
+                for (x, y) in [(-r, c), (r, -c), (c, r), (-c, -r)] {
+                    assert_eq!(t(x, y), a, "({r}, {c}) against ({x}, {y})");
+                }
+            }
+        }
+        assert!(at.iter().all(Option::is_some), "every cell caught");
+    }
+
+    /// Up a slope the head is faster than on the flat, the fire reaches the top of the grid
+    /// before the bottom, and a cell burns out after the fuel's flame residence time.
+    #[test]
+    fn rothermel_runs_uphill_and_cells_burn_out_after_the_residence_time() {
+        let flat = Scenario::from_toml_str(ROTHERMEL, "t.toml").expect("valid");
+        let hill = Scenario::from_toml_str(
+            &format!("{ROTHERMEL}slope_deg = 20.0\nupslope_to_deg = 0.0\n"),
+            "t.toml",
+        )
+        .expect("valid");
+        let (FireModel::Rothermel(f), FireModel::Rothermel(h)) =
+            (&flat.fire.model, &hill.fire.model)
+        else {
+            panic!("rothermel fires")
+        };
+        let (f, h) = (f.fire.expect("burns"), h.fire.expect("burns"));
+        assert!(h.head_ros_m_per_min > 1.5 * f.head_ros_m_per_min);
+        let (_, log) = run(&format!("{ROTHERMEL}slope_deg = 20.0\n"), u64::MAX);
+        let at = arrivals(&log, 21 * 21);
+        let up = at[10].expect("caught"); // row 1, upslope (toward row 1)
+        let down = at[20 * 21 + 10].expect("caught");
+        assert!(up < down, "{up} {down}");
+        let burn = seconds_to_clock(f.residence_time_s).expect("fits");
+        assert!(log
+            .happened
+            .contains(&(burn, Happened::BurnOut(10 * 21 + 10))));
+    }
+
+    #[test]
+    fn a_non_burnable_rothermel_fuel_never_catches() {
+        let text = ROTHERMEL.replace("\"GR2\"", "\"NB1\"");
+        let (w, log) = run(&text, u64::MAX);
+        assert!(log.happened.is_empty(), "{:?}", log.happened);
+        assert!(w.cells().iter().all(|c| !c.has_fuel()));
     }
 }

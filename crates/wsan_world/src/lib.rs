@@ -8,8 +8,6 @@
 //! - [`fire`]: the [`World`]: what each world event (ignition, spread, burn-out, sampling,
 //!   a sensor's death) changes and schedules next.
 //! - [`fuel`]: which cells can burn.
-//! - [`rothermel`]: Rothermel's surface fire on the standard fuel models, as BehavePlus
-//!   computes it (`wsan fire-behaviour`).
 //!
 //! ```
 //! use wsan_model::Scenario;
@@ -27,7 +25,6 @@ pub mod cell;
 pub mod energy;
 pub mod fire;
 pub mod rng;
-pub mod rothermel;
 
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
@@ -39,7 +36,8 @@ use rng::{Purpose, Streams};
 
 /// Which cells hold fuel, row-major: for the automaton, drawn per cell with the fuel
 /// density from the seed (one draw per cell, obstacles included, so the map stays aligned)
-/// or read from the fuel map; for the other models every cell. Obstacles never do.
+/// or read from the fuel map; for Rothermel's every cell if its fuel burns; for the other
+/// models every cell. Obstacles never do.
 pub fn fuel(scn: &Scenario, seed: u64) -> Vec<bool> {
     let g = &scn.grid;
     let free = |i: usize| !g.is_blocked(g.cell(i));
@@ -51,6 +49,8 @@ pub fn fuel(scn: &Scenario, seed: u64) -> Vec<bool> {
             }
             Fuel::Map { fuel, .. } => (0..g.len()).map(|i| fuel[i] && free(i)).collect(),
         },
+        // A fuel that does not burn (NB, or too wet) is no fuel.
+        FireModel::Rothermel(r) => (0..g.len()).map(|i| r.fire.is_some() && free(i)).collect(),
         _ => (0..g.len()).map(free).collect(),
     }
 }

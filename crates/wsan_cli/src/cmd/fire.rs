@@ -2,8 +2,8 @@
 //! wind and slope — the numbers a fire researcher checks first against BehavePlus.
 
 use serde_json::json;
+use wsan_model::rothermel::{self, fuels, Drivers, Moisture, SurfaceFire};
 use wsan_model::text::{excerpt, oneline};
-use wsan_world::rothermel::{self, fuels, Drivers, Moisture, SurfaceFire};
 
 use crate::input::{input, CliError};
 use crate::Ctx;

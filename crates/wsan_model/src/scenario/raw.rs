@@ -159,19 +159,22 @@ pub(crate) enum RawModel {
     None,
     Radial,
     Automaton,
+    Rothermel,
 }
 
 /// The fire.
 #[derive(Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawFire {
-    /// `none` (cells burn until put out), `radial` (a front at `speed_mps`) or `automaton`.
+    /// `none` (cells burn until put out), `radial` (a front at `speed_mps`), `automaton`, or
+    /// `rothermel` (Rothermel's surface fire on `fuel_model`).
     pub model: Option<RawModel>,
     /// The ignitions: `{ cell = [row, col], at_s = seconds }`.
     pub ignitions: Option<Vec<RawIgnition>>,
     /// Radial: front speed, metres per second.
     pub speed_mps: Option<f64>,
-    /// Radial, automaton: seconds a cell burns before it burns out.
+    /// Radial, automaton, rothermel: seconds a cell burns before it burns out (rothermel's
+    /// default: the fuel's flame residence time).
     pub burn_s: Option<f64>,
     /// Automaton: probability that a cell holds fuel (default 1).
     pub fuel_density: Option<f64>,
@@ -183,8 +186,47 @@ pub(crate) struct RawFire {
     pub spread_s: Option<f64>,
     /// Automaton: probability that one attempt ignites a fuelled neighbour (default 1).
     pub spread_probability: Option<f64>,
-    /// Automaton: wind `{ to_deg, strength }`.
+    /// Automaton: wind `{ to_deg, strength }`; rothermel: `{ to_deg, speed_mps }` at midflame
+    /// height (or at 20 ft with `wind_adjustment`).
     pub wind: Option<RawWind>,
+    /// Rothermel: a standard fuel model by code (`"GR2"`) or number (`102`).
+    pub fuel_model: Option<RawFuelModel>,
+    /// Rothermel: fuel moistures `{ d1h, d10h, d100h, live_herb, live_woody }`, fractions of
+    /// dry weight.
+    pub moisture: Option<RawMoisture>,
+    /// Rothermel: the share of the 20 ft wind at midflame height; given, `wind.speed_mps` is
+    /// the 20 ft wind (default: `wind.speed_mps` is the midflame wind).
+    pub wind_adjustment: Option<f64>,
+    /// Rothermel: slope, degrees (default 0).
+    pub slope_deg: Option<f64>,
+    /// Rothermel: the direction up the slope, degrees clockwise from up (default 0).
+    pub upslope_to_deg: Option<f64>,
+}
+
+/// A fuel model by code or number.
+#[derive(Deserialize, JsonSchema, Clone)]
+#[serde(untagged)]
+pub(crate) enum RawFuelModel {
+    /// Its number, such as 102.
+    Number(u16),
+    /// Its code, such as "GR2".
+    Code(String),
+}
+
+/// Fuel moistures, fractions of dry weight.
+#[derive(Deserialize, JsonSchema, Clone, Copy)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMoisture {
+    /// 1 h dead fuel.
+    pub d1h: f64,
+    /// 10 h dead fuel.
+    pub d10h: f64,
+    /// 100 h dead fuel.
+    pub d100h: f64,
+    /// Live herbaceous fuel.
+    pub live_herb: f64,
+    /// Live woody fuel.
+    pub live_woody: f64,
 }
 
 /// One ignition.
@@ -197,14 +239,16 @@ pub(crate) struct RawIgnition {
     pub at_s: Option<f64>,
 }
 
-/// Wind over the automaton fire.
+/// Wind over the automaton or the Rothermel fire.
 #[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawWind {
     /// Direction the wind blows toward, degrees clockwise from up (90 = toward the last column).
     pub to_deg: f64,
-    /// Strength from 0 to 1.
-    pub strength: f64,
+    /// Automaton: strength from 0 to 1.
+    pub strength: Option<f64>,
+    /// Rothermel: speed, metres per second.
+    pub speed_mps: Option<f64>,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]

@@ -721,4 +721,31 @@ mod tests {
         assert!(log.happened.is_empty(), "{:?}", log.happened);
         assert!(w.cells().iter().all(|c| !c.has_fuel()));
     }
+
+    /// A cell put out before the front leaves it passes the fire to no neighbour.
+    #[test]
+    fn a_rothermel_cell_put_out_in_time_stops_the_front() {
+        let scn = Scenario::from_toml_str(ROTHERMEL, "t.toml").expect("valid");
+        let mut w = World::new(&scn);
+        let mut log = Log::default();
+        w.start(&scn, &mut log);
+        let centre = 10 * 21 + 10;
+        let mut done = false;
+        while let Some((t, evs)) = log.queue.pop_first() {
+            log.now = t;
+            for ev in evs {
+                w.apply(t, ev, &mut log);
+            }
+            if !done {
+                assert!(w.put_out(centre), "it burns at 0");
+                done = true;
+            }
+        }
+        let lit = log
+            .happened
+            .iter()
+            .filter(|(_, h)| matches!(h, Happened::Ignition(_)))
+            .count();
+        assert_eq!(lit, 1, "{:?}", log.happened);
+    }
 }

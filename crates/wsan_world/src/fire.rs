@@ -505,16 +505,16 @@ impl World {
                 Some(a.burn_ns)
             }
             FireModel::Rothermel(r) => {
+                // A neighbour that cannot catch now never can (a cell burns once, and what
+                // has no fuel never gets any): no event for it.
                 for (dir, d) in self.crossing.iter().enumerate() {
                     let at = d.and_then(|d| after(t, d));
-                    if let (Some(at), Some(_)) = (at, self.neighbour(i, MOORE[dir])) {
-                        fx.schedule(
-                            at,
-                            WorldEvent::Spread {
-                                from: i,
-                                dir: dir as u8,
-                            },
-                        );
+                    let to = self.neighbour(i, MOORE[dir]);
+                    if let (Some(at), Some(to)) = (at, to) {
+                        if self.cells[to as usize].can_ignite() {
+                            let dir = dir as u8;
+                            fx.schedule(at, WorldEvent::Spread { from: i, dir });
+                        }
                     }
                 }
                 r.burn_ns()

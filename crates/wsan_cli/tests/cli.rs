@@ -979,6 +979,7 @@ fn shipped_configs_name_the_schemas_wsan_prints() {
     }
     let mut all = configs();
     all.extend(files("configs/bench", "toml"));
+    all.extend(files("configs/fire", "toml"));
     let sweeps = files("configs/sweeps", "toml");
     all.extend(sweeps.iter().cloned());
     for config in all {

@@ -1020,6 +1020,7 @@ fn completions_and_the_manual_page_cover_every_command() {
         "render",
         "plot",
         "schema",
+        "fire-behaviour",
         "completions",
         "man",
     ];

@@ -1,0 +1,221 @@
+//! The world's events against what they must do: spread, burn-out, deaths, Rothermel's front.
+
+use super::*;
+
+/// The world's effects, recorded, with the events run in time order.
+#[derive(Default)]
+struct Log {
+    queue: std::collections::BTreeMap<SimTime, Vec<WorldEvent>>,
+    happened: Vec<(SimTime, Happened)>,
+    detected: Vec<(SimTime, u32)>,
+    now: SimTime,
+}
+
+impl Effects for Log {
+    fn schedule(&mut self, at: SimTime, ev: WorldEvent) {
+        self.queue.entry(at).or_default().push(ev);
+    }
+    fn happened(&mut self, what: Happened) {
+        self.happened.push((self.now, what));
+    }
+    fn detected(&mut self, at: SimTime, sensor: u32) {
+        self.detected.push((at, sensor));
+    }
+}
+
+fn run(text: &str, until: SimTime) -> (World, Log) {
+    let scn = Scenario::from_toml_str(text, "t.toml").expect("valid");
+    let mut w = World::new(&scn);
+    let mut log = Log::default();
+    w.start(&scn, &mut log);
+    while let Some((t, evs)) = log.queue.pop_first() {
+        if t > until {
+            break;
+        }
+        log.now = t;
+        for ev in evs {
+            w.apply(t, ev, &mut log);
+        }
+    }
+    (w, log)
+}
+
+#[test]
+fn a_sure_automaton_burns_a_diamond_one_ring_per_spread() {
+    let (w, log) = run(
+        "actors = []\n[grid]\nrows = 9\ncols = 9\n[fire]\nmodel = \"automaton\"\nspread_s = 10\nburn_s = 1000\nignitions = [{ cell = [5, 5] }]\n",
+        30_000_000_000,
+    );
+    let lit: Vec<u32> = log
+        .happened
+        .iter()
+        .filter_map(|(_, h)| match h {
+            Happened::Ignition(i) => Some(*i),
+            _ => None,
+        })
+        .collect();
+    // 1 + 4 + 8 + 12 cells after 0, 10 and 20 and 30 s.
+    assert_eq!(lit.len(), 25, "{lit:?}");
+    assert!(w.cells()[40].is_burning());
+    let at_10s = log
+        .happened
+        .iter()
+        .filter(|(t, h)| *t == 10_000_000_000 && matches!(h, Happened::Ignition(_)))
+        .count();
+    assert_eq!(at_10s, 4);
+}
+
+#[test]
+fn a_sensor_dies_only_if_its_cell_still_burns() {
+    let text = "actors = []\n[grid]\nrows = 3\ncols = 3\n[fire]\nmodel = \"radial\"\nspeed_mps = 1e-3\nburn_s = 20\nignitions = [{ cell = [2, 2] }]\n[sensors]\nsample_period_s = 0\nsurvive_burning_s = 30\n";
+    let (w, log) = run(text, 1_000_000_000_000);
+    assert!(
+        w.alive(4),
+        "it burned out at 20 s, before its sensor's 30 s"
+    );
+    assert!(log
+        .happened
+        .contains(&(20_000_000_000, Happened::BurnOut(4))));
+    assert_eq!(log.detected[0], (0, 4));
+    let (w, _) = run(
+        &text.replace("survive_burning_s = 30", "survive_burning_s = 10"),
+        1_000_000_000_000,
+    );
+    assert!(!w.alive(4));
+}
+
+#[test]
+fn a_front_too_slow_for_the_clock_never_arrives() {
+    let (_, log) = run(
+        "actors = []\n[grid]\nrows = 5\ncols = 5\n[fire]\nmodel = \"radial\"\nspeed_mps = 1e-300\nignitions = [{ cell = [1, 1] }]\n",
+        u64::MAX,
+    );
+    assert_eq!(log.happened, vec![(0, Happened::Ignition(0))]);
+}
+
+/// Each cell's ignition time (ns), row-major, `None` if it never caught.
+fn arrivals(log: &Log, cells: usize) -> Vec<Option<SimTime>> {
+    let mut at = vec![None; cells];
+    for (t, h) in &log.happened {
+        if let Happened::Ignition(i) = h {
+            at[*i as usize].get_or_insert(*t);
+        }
+    }
+    at
+}
+
+const ROTHERMEL: &str = "actors = []\n[grid]\nrows = 21\ncols = 21\ncell_size_m = 10.0\n[fire]\nmodel = \"rothermel\"\nfuel_model = \"GR2\"\nmoisture = { d1h = 0.06, d10h = 0.07, d100h = 0.08, live_herb = 0.6, live_woody = 0.9 }\nignitions = [{ cell = [11, 11] }]\n";
+
+/// On flat uniform fuel with the wind along a grid axis, the fire reaches the cell n
+/// steps out along each of the eight grid directions after n times the step's length
+/// over the ellipse's rate along that ray (within 1%: the clock's rounding).
+#[test]
+fn rothermel_arrives_along_each_grid_direction_at_distance_over_the_ray_rate() {
+    let text = format!("{ROTHERMEL}wind = {{ speed_mps = 2.0, to_deg = 90.0 }}\n");
+    let scn = Scenario::from_toml_str(&text, "t.toml").expect("valid");
+    let FireModel::Rothermel(r) = &scn.fire.model else {
+        panic!("a rothermel fire")
+    };
+    let fire = r.fire.expect("GR2 burns");
+    assert_eq!(r.head_to_deg(), 90.0, "the head runs with the wind");
+    let (_, log) = run(&text, u64::MAX);
+    let at = arrivals(&log, 21 * 21);
+    for (dr, dc) in MOORE {
+        let step_deg = f64::from(dc).atan2(-f64::from(dr)).to_degrees();
+        let ros = fire.ros_from_ignition_m_per_min(step_deg - 90.0);
+        let step_m = 10.0 * f64::from(dr * dr + dc * dc).sqrt();
+        for n in 1..=10i32 {
+            let i = ((10 + n * dr) * 21 + 10 + n * dc) as usize;
+            let want = f64::from(n) * step_m / ros * 60.0;
+            let got = at[i].expect("it caught") as f64 * 1e-9;
+            assert!(
+                (got - want).abs() <= 0.01 * want,
+                "({dr}, {dc}) x {n}: {got} s against {want} s"
+            );
+        }
+    }
+    // Downwind first, upwind last.
+    let east = at[10 * 21 + 20].expect("caught");
+    let west = at[10 * 21].expect("caught");
+    assert!(east < west, "{east} {west}");
+}
+
+/// With neither wind nor slope the fire spreads the same way in every direction: its
+/// arrival times are symmetric under the grid's eight symmetries.
+#[test]
+fn rothermel_without_wind_or_slope_is_symmetric() {
+    let (_, log) = run(ROTHERMEL, u64::MAX);
+    let at = arrivals(&log, 21 * 21);
+    let t = |r: i32, c: i32| at[((10 + r) * 21 + 10 + c) as usize];
+    for r in -10..=10 {
+        for c in -10..=10 {
+            let a = t(r, c);
+            for (x, y) in [(-r, c), (r, -c), (c, r), (-c, -r)] {
+                assert_eq!(t(x, y), a, "({r}, {c}) against ({x}, {y})");
+            }
+        }
+    }
+    assert!(at.iter().all(Option::is_some), "every cell caught");
+}
+
+/// Up a slope the head is faster than on the flat, the fire reaches the top of the grid
+/// before the bottom, and a cell burns out after the fuel's flame residence time.
+#[test]
+fn rothermel_runs_uphill_and_cells_burn_out_after_the_residence_time() {
+    let flat = Scenario::from_toml_str(ROTHERMEL, "t.toml").expect("valid");
+    let hill = Scenario::from_toml_str(
+        &format!("{ROTHERMEL}slope_deg = 20.0\nupslope_to_deg = 0.0\n"),
+        "t.toml",
+    )
+    .expect("valid");
+    let (FireModel::Rothermel(f), FireModel::Rothermel(h)) = (&flat.fire.model, &hill.fire.model)
+    else {
+        panic!("rothermel fires")
+    };
+    let (f, h) = (f.fire.expect("burns"), h.fire.expect("burns"));
+    assert!(h.head_ros_m_per_min > 1.5 * f.head_ros_m_per_min);
+    let (_, log) = run(&format!("{ROTHERMEL}slope_deg = 20.0\n"), u64::MAX);
+    let at = arrivals(&log, 21 * 21);
+    let up = at[10].expect("caught"); // row 1, upslope (toward row 1)
+    let down = at[20 * 21 + 10].expect("caught");
+    assert!(up < down, "{up} {down}");
+    let burn = seconds_to_clock(f.residence_time_s).expect("fits");
+    assert!(log
+        .happened
+        .contains(&(burn, Happened::BurnOut(10 * 21 + 10))));
+}
+
+#[test]
+fn a_non_burnable_rothermel_fuel_never_catches() {
+    let text = ROTHERMEL.replace("\"GR2\"", "\"NB1\"");
+    let (w, log) = run(&text, u64::MAX);
+    assert!(log.happened.is_empty(), "{:?}", log.happened);
+    assert!(w.cells().iter().all(|c| !c.has_fuel()));
+}
+
+/// A cell put out before the front leaves it passes the fire to no neighbour.
+#[test]
+fn a_rothermel_cell_put_out_in_time_stops_the_front() {
+    let scn = Scenario::from_toml_str(ROTHERMEL, "t.toml").expect("valid");
+    let mut w = World::new(&scn);
+    let mut log = Log::default();
+    w.start(&scn, &mut log);
+    let centre = 10 * 21 + 10;
+    let mut done = false;
+    while let Some((t, evs)) = log.queue.pop_first() {
+        log.now = t;
+        for ev in evs {
+            w.apply(t, ev, &mut log);
+        }
+        if !done {
+            assert!(w.put_out(centre), "it burns at 0");
+            done = true;
+        }
+    }
+    let lit = log
+        .happened
+        .iter()
+        .filter(|(_, h)| matches!(h, Happened::Ignition(_)))
+        .count();
+    assert_eq!(lit, 1, "{:?}", log.happened);
+}

@@ -6,10 +6,67 @@ use crate::path;
 use super::raw::{RawFire, RawFuelModel, RawModel};
 use super::validate::{Validator, R};
 use super::{
-    AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, Neighbourhood,
-    RothermelConfig, Wind,
+    AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, Neighbourhood, Wind,
 };
 use crate::rothermel::{self, fuels, Drivers, Moisture};
+use crate::time::SimTime;
+
+/// Parameters of the Rothermel fire: the fuel, its moisture, the wind and the slope, and
+/// the surface fire they make (computed once, when the scenario is read).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RothermelConfig {
+    /// The fuel model of every cell.
+    pub fuel: &'static crate::rothermel::FuelModel,
+    /// Its moistures.
+    pub moisture: crate::rothermel::Moisture,
+    /// Midflame wind speed (m/s) and the direction it blows toward (degrees clockwise from
+    /// up: 0 toward row 1, 90 toward the last column).
+    pub wind_mps: f64,
+    /// See `wind_mps`.
+    pub wind_to_deg: f64,
+    /// Slope (degrees) and the direction up it, as `wind_to_deg`.
+    pub slope_deg: f64,
+    /// See `slope_deg`.
+    pub upslope_to_deg: f64,
+    /// How long a cell burns when `burn_s` sets it (default: the flame residence time).
+    pub burn_s_ns: Option<SimTime>,
+    /// The fire: `None` when the fuel does not burn at these moistures (or is `NB`).
+    pub fire: Option<crate::rothermel::SurfaceFire>,
+}
+
+impl RothermelConfig {
+    /// The compass direction of fastest spread (degrees clockwise from up).
+    pub fn head_to_deg(&self) -> f64 {
+        self.fire.map_or(0.0, |f| {
+            (self.upslope_to_deg + f.max_spread_from_upslope_deg).rem_euclid(360.0)
+        })
+    }
+
+    /// The time the front takes from a cell's centre to its neighbour's by `(dr, dc)`,
+    /// `cell_size_m` apart along a side: the distance between the centres over the rate at
+    /// which the ellipse, lit at the first centre, grows along that ray. `None` when the
+    /// fuel does not burn.
+    pub fn crossing_ns(&self, cell_size_m: f64, dr: i32, dc: i32) -> Option<SimTime> {
+        let f = self.fire?;
+        let step = f64::from(dc).atan2(-f64::from(dr)).to_degrees();
+        let metres = cell_size_m * f64::from(dr * dr + dc * dc).sqrt();
+        let ros = f.ros_from_ignition_m_per_min(step - self.head_to_deg());
+        if ros > 0.0 {
+            crate::time::seconds_to_clock(metres / ros * 60.0)
+        } else {
+            None
+        }
+    }
+
+    /// How long a cell burns: `burn_s`, or else the fuel's flame residence time (the
+    /// front's flames pass in that time; a cell of many metres takes the front longer to
+    /// cross than that, so it is out before its neighbours catch).
+    pub fn burn_ns(&self) -> Option<SimTime> {
+        let f = self.fire?;
+        self.burn_s_ns
+            .or_else(|| crate::time::seconds_to_clock(f.residence_time_s))
+    }
+}
 
 impl Validator<'_> {
     pub(super) fn fire(&self, f: RawFire, grid: &Grid, load: &mut LoadFile<'_>) -> R<FireConfig> {

@@ -170,3 +170,103 @@ fn a_bad_rothermel_scenario_is_exit_2_naming_the_key() {
         assert!(err.contains(want), "{text}: {err} lacks {want}");
     }
 }
+
+/// Raster and Alexandridis mistakes are one line, exit 2, naming the file, line or key.
+#[test]
+fn a_bad_raster_or_alexandridis_scenario_is_exit_2_in_one_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let header = "ncols 10\nnrows 10\nxllcorner 0\nyllcorner 0\ncellsize 10\n";
+    let row = |v: &str| format!("{}\n", [v; 10].join(" "));
+    let good: String = format!("{header}{}", row("100").repeat(10));
+    let files = [
+        ("short.asc", format!("{header}{}", row("100").repeat(9))),
+        (
+            "word.asc",
+            format!("{header}{}1 2 x\n", row("100").repeat(9)),
+        ),
+        ("classes.asc", format!("{header}{}", row("7").repeat(10))),
+        ("good.asc", good),
+    ];
+    for (name, text) in &files {
+        std::fs::write(dir.path().join(name), text).expect("write");
+    }
+    let r = "[grid]\nrows = 10\ncols = 10\n[fire]\nmodel = \"rothermel\"\nmoisture = { d1h = 0.06, d10h = 0.07, d100h = 0.08, live_herb = 0.6, live_woody = 0.9 }\nignitions = [{ cell = [5, 5] }]\n";
+    let a = "[grid]\nrows = 10\ncols = 10\n[fire]\nmodel = \"alexandridis\"\nignitions = [{ cell = [5, 5] }]\n";
+    let cases = [
+        (
+            format!("{r}fuel_map = \"short.asc\"\n"),
+            "malformed fuel map short.asc:14: 90 values, fewer than the 100",
+        ),
+        (
+            format!("{r}fuel_map = \"missing.asc\"\n"),
+            "cannot read fuel map 'missing.asc'",
+        ),
+        (
+            format!("{r}fuel_model = \"GR2\"\nelevation_map = \"word.asc\"\n"),
+            "malformed elevation map word.asc:15: expected a number, found 'x'",
+        ),
+        (
+            format!("{r}fuel_map = \"good.asc\"\nfuel_model = \"GR2\"\n"),
+            "'fire.fuel_model' cannot be combined with 'fire.fuel_map'",
+        ),
+        (
+            format!("{r}fuel_map = \"good.asc\"\n"),
+            "fuel map 'good.asc' holds 100 at [1, 1], not a fuel model number",
+        ),
+        (
+            format!("{r}fuel_model = \"GR2\"\nelevation_map = \"good.asc\"\nslope_deg = 5.0\n"),
+            "'fire.slope_deg' cannot be combined with 'fire.elevation_map'",
+        ),
+        (
+            format!("{a}vegetation_map = \"classes.asc\"\n"),
+            "vegetation map 'classes.asc' holds 7 at [1, 1]",
+        ),
+        (
+            format!("{a}density = \"dense\"\ndensity_map = \"good.asc\"\n"),
+            "'fire.density' cannot be combined with 'fire.density_map'",
+        ),
+        (format!("{a}vegetation = \"oak\"\n"), "fire.vegetation"),
+        (format!("{a}step_s = 0\n"), "fire.step_s"),
+        (
+            format!("{a}wind = {{ to_deg = 0.0, strength = 0.5 }}\n"),
+            "'fire.wind.strength' does not apply to model = \"alexandridis\"",
+        ),
+        (
+            format!("{a}fuel_model = \"GR2\"\n"),
+            "'fire.fuel_model' does not apply to model = \"alexandridis\"",
+        ),
+        (
+            format!("{r}fuel_model = \"GR2\"\nstep_s = 30\n"),
+            "'fire.step_s' does not apply to model = \"rothermel\"",
+        ),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&p, text).expect("write");
+        let o = wsan(&["run", p.to_str().expect("utf-8")]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert_eq!(err.lines().count(), 1, "{text}: {err}");
+        assert!(err.contains(want), "{text}: {err} lacks {want}");
+    }
+}
+
+/// A trace of a run on rasters holds them: it verifies from the trace alone, moved away
+/// from the scenario and its rasters.
+#[test]
+fn a_raster_run_verifies_from_its_trace_alone() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let trace = dir.path().join("alex.mcap");
+    let config = common::root().join("configs/fire/alexandridis-hill.toml");
+    let o = wsan(&[
+        "run",
+        config.to_str().expect("utf-8"),
+        "--trace",
+        trace.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("cells burned"), "{}", stdout(&o));
+    let o = wsan(&["verify", trace.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("match a fresh run"), "{}", stdout(&o));
+}

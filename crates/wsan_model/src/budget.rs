@@ -520,13 +520,35 @@ fn burnable(scn: &Scenario) -> u64 {
         FireModel::Radial { speed_mps, .. } => until_s.map_or(free, |u| {
             within((speed_mps * u / scn.cell_size_m).ceil()).max(ignitions)
         }),
-        FireModel::Rothermel(r) => match r.fire {
-            None => 0,
-            Some(f) => until_s.map_or(free, |u| {
-                let cells = f.head_ros_m_per_min / 60.0 * u / scn.cell_size_m;
-                within(cells.ceil()).max(ignitions)
-            }),
-        },
+        FireModel::Rothermel(r) => {
+            let fuelled = match &r.landscape {
+                crate::scenario::Landscape::Uniform(e) => {
+                    if e.is_some() {
+                        free
+                    } else {
+                        0
+                    }
+                }
+                l => (0..g.len()).filter(|&i| l.at(i).is_some()).count() as u64,
+            };
+            let fastest = r.landscape.fastest_m_per_min();
+            if fuelled == 0 || fastest <= 0.0 {
+                return 0;
+            }
+            until_s.map_or(fuelled, |u| {
+                let cells = fastest / 60.0 * u / scn.cell_size_m;
+                within(cells.ceil())
+                    .min(fuelled)
+                    .max(ignitions.min(fuelled))
+            })
+        }
+        FireModel::Alexandridis(a) => {
+            let fuelled = (0..g.len()).filter(|&i| a.vegetation(i) > 0.0).count() as u64;
+            let steps = until_s.map_or(f64::INFINITY, |u| (u / (a.step_ns as f64 / 1e9)).ceil());
+            within(steps)
+                .min(fuelled.max(ignitions))
+                .max(ignitions.min(fuelled))
+        }
         FireModel::Automaton(a) => {
             let fuelled = match &a.fuel {
                 Fuel::Density(p) => (free as f64 * p).ceil() as u64,

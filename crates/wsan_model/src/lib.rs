@@ -6,6 +6,7 @@
 //! - [`cell`]: [`Cell`] in the paper's 1-based `[row, col]`, and the [`Grid`].
 //! - [`scenario`]: the scenario file, parsed into a validated [`Scenario`].
 //! - [`movingai`]: `.map` and `.map.scen` files of the Moving AI benchmarks.
+//! - [`raster`]: ESRI ASCII grids (`.asc`) of fuel, vegetation and elevation.
 //! - [`rothermel`]: Rothermel's surface fire on the standard fuel models, as BehavePlus
 //!   computes it.
 //! - [`time`]: [`SimTime`] nanoseconds, the one rounding rule from seconds, the clock's range.
@@ -26,6 +27,7 @@ pub mod budget;
 pub mod cell;
 pub mod error;
 pub mod movingai;
+pub mod raster;
 pub mod rothermel;
 pub mod scenario;
 pub mod schema;
@@ -36,9 +38,10 @@ pub mod time;
 pub use cell::{Cell, Grid, MAX_CELLS};
 pub use error::ConfigError;
 pub use scenario::{
-    to_aj, to_j, ActorConfig, AlarmPolicy, Attojoules, AutomatonConfig, CornerConfig,
-    DispatchConfig, DispatchPolicy, EnergyConfig, EnergyModel, FireConfig, FireModel, Fuel,
-    GridChange, Ignition, Knowledge, KnownMap, MapSource, Neighbourhood, PlannerKind, RadioConfig,
-    RothermelConfig, RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
+    crossing_ns, to_aj, to_j, ActorConfig, AlarmPolicy, AlexandridisConfig, Attojoules,
+    AutomatonConfig, CornerConfig, DispatchConfig, DispatchPolicy, Ellipse, EnergyConfig,
+    EnergyModel, FireConfig, FireModel, Fuel, GridChange, Ignition, Knowledge, KnownMap, Landscape,
+    MapSource, Neighbourhood, PlannerKind, RadioConfig, RothermelConfig, RothermelFuel, RunConfig,
+    Scenario, SensorConfig, StopWhen, TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

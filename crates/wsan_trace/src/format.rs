@@ -30,7 +30,8 @@ pub struct RunMeta {
     pub scenario_path: String,
     /// The seed of the run.
     pub seed: u64,
-    /// Files the scenario names (`grid.map`, `fire.fuel_map`), by the name written in it.
+    /// Files the scenario names (`grid.map`, the fire's maps and rasters), by the name written
+    /// in it.
     pub files: BTreeMap<String, String>,
     /// The wsan version that wrote the trace.
     pub wsan_version: String,
@@ -45,10 +46,8 @@ impl RunMeta {
         if let Some(m) = &scn.map {
             files.insert(m.path.clone(), m.text.clone());
         }
-        if let wsan_model::FireModel::Automaton(a) = &scn.fire.model {
-            if let wsan_model::Fuel::Map { source, .. } = &a.fuel {
-                files.insert(source.path.clone(), source.text.clone());
-            }
+        for source in scn.fire.model.sources() {
+            files.insert(source.path.clone(), source.text.clone());
         }
         Self {
             scenario: text.to_string(),

@@ -3,14 +3,20 @@
 //! through [`Effects`], so this is tested without a runtime.
 //!
 //! Models: `none` (the ignitions burn until put out), `radial` (a cell ignites when a front
-//! from an ignition, at `speed_mps`, reaches its centre) and `automaton` (each burning cell
-//! tries each neighbour after `spread_s`, with a seeded chance biased by the wind). A burning
+//! from an ignition, at `speed_mps`, reaches its centre), `automaton` (each burning cell
+//! tries each neighbour after `spread_s`, with a seeded chance biased by the wind),
+//! `rothermel` (the front crosses from a cell's centre to each of its 8 neighbours' in the
+//! time Rothermel's ellipse takes along that ray) and `alexandridis` (each step a burning
+//! cell tries its 8 neighbours with Alexandridis et al.'s seeded chance). A burning
 //! cell's sensor samples at the next multiple of `sample_period_s` and detects after
 //! `detection_delay_s`; it dies if its cell still burns `survive_burning_s` after it caught
 //! fire.
 
 use wsan_model::time::{after, seconds_to_clock};
-use wsan_model::{FireModel, Grid, GridChange, Neighbourhood, Scenario, SensorConfig, SimTime};
+use wsan_model::{
+    crossing_ns, FireModel, Grid, GridChange, Landscape, Neighbourhood, Scenario, SensorConfig,
+    SimTime,
+};
 
 use crate::cell::{CellFire, Phase};
 use crate::energy::{Batteries, Spend};
@@ -144,8 +150,10 @@ pub struct World {
     energy: Option<Batteries>,
     model: FireModel,
     /// The Rothermel fire's time from a cell's ignition to each neighbour's, in [`MOORE`]'s
-    /// order (`None`: never; all `None` under the other models).
+    /// order, where the fire is the same everywhere (`None`: never; all `None` under the
+    /// other models and on a varied landscape).
     crossing: [Option<SimTime>; 8],
+    cell_size_m: f64,
     sensors: SensorConfig,
     streams: Streams,
     /// Where actors may go now: the scenario's obstacles, changed by its grid changes (kept
@@ -181,11 +189,15 @@ impl World {
                 .then(|| Batteries::new(&scn.energy, g.len() as u32, scn.sensors.sample_period_ns)),
             model: scn.fire.model.clone(),
             crossing: match &scn.fire.model {
-                FireModel::Rothermel(r) => {
-                    MOORE.map(|(dr, dc)| r.crossing_ns(scn.cell_size_m, dr, dc))
-                }
+                FireModel::Rothermel(r) => match &r.landscape {
+                    Landscape::Uniform(Some(e)) => {
+                        MOORE.map(|off| crossing_ns(e, e, true, scn.cell_size_m, off))
+                    }
+                    _ => [None; 8],
+                },
                 _ => [None; 8],
             },
+            cell_size_m: scn.cell_size_m,
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
             track: scn.is_dynamic().then(|| scn.grid.clone()),
@@ -401,13 +413,31 @@ impl World {
                         Neighbourhood::VonNeumann => &VON_NEUMANN,
                         Neighbourhood::Moore => &MOORE,
                     },
-                    FireModel::Rothermel(_) => &MOORE,
+                    FireModel::Rothermel(_) | FireModel::Alexandridis(_) => &MOORE,
                     _ => return,
                 };
                 let (dr, dc) = offs[dir as usize];
                 let Some(to) = self.neighbour(from, (dr, dc)) else {
                     return;
                 };
+                if let FireModel::Alexandridis(x) = &self.model {
+                    // `from` burned through its step (and may have burned out at this same
+                    // instant), unless an actor put it out first.
+                    if self.cells[from as usize].phase() == Phase::Extinguished
+                        || !self.cells[to as usize].can_ignite()
+                    {
+                        return;
+                    }
+                    let p = x.p_burn(from as usize, to as usize, (dr, dc), self.cell_size_m);
+                    if self
+                        .streams
+                        .stream(Purpose::SPREAD, u64::from(from), u32::from(dir))
+                        .chance(p)
+                    {
+                        self.ignite(t, to, fx);
+                    }
+                    return;
+                }
                 let FireModel::Automaton(a) = &self.model else {
                     // Rothermel: the front passed through `from` (which may have burned out
                     // since) and goes on, unless an actor put `from` out first.
@@ -507,17 +537,58 @@ impl World {
             FireModel::Rothermel(r) => {
                 // A neighbour that cannot catch now never can (a cell burns once, and what
                 // has no fuel never gets any): no event for it.
-                for (dir, d) in self.crossing.iter().enumerate() {
-                    let at = d.and_then(|d| after(t, d));
-                    let to = self.neighbour(i, MOORE[dir]);
-                    if let (Some(at), Some(to)) = (at, to) {
-                        if self.cells[to as usize].can_ignite() {
-                            let dir = dir as u8;
-                            fx.schedule(at, WorldEvent::Spread { from: i, dir });
+                let l = &r.landscape;
+                let here = l.at(i as usize).copied();
+                for (dir, &off) in MOORE.iter().enumerate() {
+                    let Some(to) = self.neighbour(i, off) else {
+                        continue;
+                    };
+                    if !self.cells[to as usize].can_ignite() {
+                        continue;
+                    }
+                    let d = match (l, here, l.at(to as usize)) {
+                        (Landscape::Uniform(_), ..) => self.crossing[dir],
+                        (_, Some(a), Some(b)) => crossing_ns(
+                            &a,
+                            b,
+                            l.same(i as usize, to as usize),
+                            self.cell_size_m,
+                            off,
+                        ),
+                        _ => None,
+                    };
+                    if let Some(at) = d.and_then(|d| after(t, d)) {
+                        fx.schedule(
+                            at,
+                            WorldEvent::Spread {
+                                from: i,
+                                dir: dir as u8,
+                            },
+                        );
+                    }
+                }
+                here.and_then(|e| e.burn_ns)
+            }
+            FireModel::Alexandridis(x) => {
+                if let Some(at) = after(t, x.step_ns) {
+                    for (dir, &off) in MOORE.iter().enumerate() {
+                        let Some(to) = self.neighbour(i, off) else {
+                            continue;
+                        };
+                        if self.cells[to as usize].can_ignite()
+                            && x.p_burn(i as usize, to as usize, off, self.cell_size_m) > 0.0
+                        {
+                            fx.schedule(
+                                at,
+                                WorldEvent::Spread {
+                                    from: i,
+                                    dir: dir as u8,
+                                },
+                            );
                         }
                     }
                 }
-                r.burn_ns()
+                Some(x.step_ns)
             }
         };
         if let Some(at) = burn.and_then(|b| after(t, b)) {

@@ -50,7 +50,12 @@ pub fn fuel(scn: &Scenario, seed: u64) -> Vec<bool> {
             Fuel::Map { fuel, .. } => (0..g.len()).map(|i| fuel[i] && free(i)).collect(),
         },
         // A fuel that does not burn (NB, or too wet) is no fuel.
-        FireModel::Rothermel(r) => (0..g.len()).map(|i| r.fire.is_some() && free(i)).collect(),
+        FireModel::Rothermel(r) => (0..g.len())
+            .map(|i| r.landscape.at(i).is_some() && free(i))
+            .collect(),
+        FireModel::Alexandridis(a) => (0..g.len())
+            .map(|i| a.vegetation(i) > 0.0 && free(i))
+            .collect(),
         _ => (0..g.len()).map(free).collect(),
     }
 }

@@ -3,73 +3,20 @@
 use crate::cell::Grid;
 use crate::path;
 
-use super::raw::{RawFire, RawFuelModel, RawModel};
+use super::raw::{RawFire, RawModel};
 use super::validate::{Validator, R};
 use super::{
     AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, Neighbourhood, Wind,
 };
-use crate::rothermel::{self, fuels, Drivers, Moisture};
-use crate::time::SimTime;
-
-/// Parameters of the Rothermel fire: the fuel, its moisture, the wind and the slope, and
-/// the surface fire they make (computed once, when the scenario is read).
-#[derive(Clone, Debug, PartialEq)]
-pub struct RothermelConfig {
-    /// The fuel model of every cell.
-    pub fuel: &'static crate::rothermel::FuelModel,
-    /// Its moistures.
-    pub moisture: crate::rothermel::Moisture,
-    /// Midflame wind speed (m/s) and the direction it blows toward (degrees clockwise from
-    /// up: 0 toward row 1, 90 toward the last column).
-    pub wind_mps: f64,
-    /// See `wind_mps`.
-    pub wind_to_deg: f64,
-    /// Slope (degrees) and the direction up it, as `wind_to_deg`.
-    pub slope_deg: f64,
-    /// See `slope_deg`.
-    pub upslope_to_deg: f64,
-    /// How long a cell burns when `burn_s` sets it (default: the flame residence time).
-    pub burn_s_ns: Option<SimTime>,
-    /// The fire: `None` when the fuel does not burn at these moistures (or is `NB`).
-    pub fire: Option<crate::rothermel::SurfaceFire>,
-}
-
-impl RothermelConfig {
-    /// The compass direction of fastest spread (degrees clockwise from up).
-    pub fn head_to_deg(&self) -> f64 {
-        self.fire.map_or(0.0, |f| {
-            (self.upslope_to_deg + f.max_spread_from_upslope_deg).rem_euclid(360.0)
-        })
-    }
-
-    /// The time the front takes from a cell's centre to its neighbour's by `(dr, dc)`,
-    /// `cell_size_m` apart along a side: the distance between the centres over the rate at
-    /// which the ellipse, lit at the first centre, grows along that ray. `None` when the
-    /// fuel does not burn.
-    pub fn crossing_ns(&self, cell_size_m: f64, dr: i32, dc: i32) -> Option<SimTime> {
-        let f = self.fire?;
-        let step = f64::from(dc).atan2(-f64::from(dr)).to_degrees();
-        let metres = cell_size_m * f64::from(dr * dr + dc * dc).sqrt();
-        let ros = f.ros_from_ignition_m_per_min(step - self.head_to_deg());
-        if ros > 0.0 {
-            crate::time::seconds_to_clock(metres / ros * 60.0)
-        } else {
-            None
-        }
-    }
-
-    /// How long a cell burns: `burn_s`, or else the fuel's flame residence time (the
-    /// front's flames pass in that time; a cell of many metres takes the front longer to
-    /// cross than that, so it is out before its neighbours catch).
-    pub fn burn_ns(&self) -> Option<SimTime> {
-        let f = self.fire?;
-        self.burn_s_ns
-            .or_else(|| crate::time::seconds_to_clock(f.residence_time_s))
-    }
-}
 
 impl Validator<'_> {
-    pub(super) fn fire(&self, f: RawFire, grid: &Grid, load: &mut LoadFile<'_>) -> R<FireConfig> {
+    pub(super) fn fire(
+        &self,
+        f: RawFire,
+        grid: &Grid,
+        cell_size_m: f64,
+        load: &mut LoadFile<'_>,
+    ) -> R<FireConfig> {
         let model_name = f.model.unwrap_or(RawModel::None);
         let allowed: &[&str] = match model_name {
             RawModel::None => &[],
@@ -91,6 +38,17 @@ impl Validator<'_> {
                 "wind_adjustment",
                 "slope_deg",
                 "upslope_to_deg",
+                "fuel_map",
+                "elevation_map",
+            ],
+            RawModel::Alexandridis => &[
+                "step_s",
+                "wind",
+                "vegetation",
+                "density",
+                "vegetation_map",
+                "density_map",
+                "elevation_map",
             ],
         };
         let present = [
@@ -107,21 +65,33 @@ impl Validator<'_> {
             ("wind_adjustment", f.wind_adjustment.is_some()),
             ("slope_deg", f.slope_deg.is_some()),
             ("upslope_to_deg", f.upslope_to_deg.is_some()),
+            ("elevation_map", f.elevation_map.is_some()),
+            ("step_s", f.step_s.is_some()),
+            ("vegetation", f.vegetation.is_some()),
+            ("density", f.density.is_some()),
+            ("vegetation_map", f.vegetation_map.is_some()),
+            ("density_map", f.density_map.is_some()),
         ];
         let model_str = match model_name {
             RawModel::None => "none",
             RawModel::Radial => "radial",
             RawModel::Automaton => "automaton",
             RawModel::Rothermel => "rothermel",
+            RawModel::Alexandridis => "alexandridis",
         };
         for (key, is) in present {
             if is && !allowed.contains(&key) {
                 let wants = match key {
                     "speed_mps" => "radial",
                     "burn_s" => "radial, automaton or rothermel",
-                    "wind" => "automaton or rothermel",
+                    "wind" => "automaton, rothermel or alexandridis",
+                    "fuel_map" => "automaton or rothermel",
+                    "elevation_map" => "rothermel or alexandridis",
                     "fuel_model" | "moisture" | "wind_adjustment" | "slope_deg"
                     | "upslope_to_deg" => "rothermel",
+                    "step_s" | "vegetation" | "density" | "vegetation_map" | "density_map" => {
+                        "alexandridis"
+                    }
                     _ => "automaton",
                 };
                 return Err(self.err(
@@ -150,7 +120,12 @@ impl Validator<'_> {
                 }
             }
             RawModel::Automaton => FireModel::Automaton(self.automaton(&f, grid, load)?),
-            RawModel::Rothermel => FireModel::Rothermel(self.rothermel(&f)?),
+            RawModel::Rothermel => {
+                FireModel::Rothermel(Box::new(self.rothermel(&f, grid, cell_size_m, load)?))
+            }
+            RawModel::Alexandridis => {
+                FireModel::Alexandridis(self.alexandridis(&f, grid, cell_size_m, load)?)
+            }
         };
         let mut ignitions: Vec<Ignition> = Vec::new();
         for (i, ig) in f.ignitions.unwrap_or_default().into_iter().enumerate() {
@@ -264,132 +239,6 @@ impl Validator<'_> {
             )?,
             burn_ns: self.seconds(&path!["fire", "burn_s"], f.burn_s.unwrap_or(600.0), false)?,
             wind,
-        })
-    }
-
-    fn rothermel(&self, f: &RawFire) -> R<RothermelConfig> {
-        let at = path!["fire", "fuel_model"];
-        let fuel = match &f.fuel_model {
-            None => {
-                return Err(self.err(
-                    &path!["fire"],
-                    "missing key 'fire.fuel_model' for model = \"rothermel\"".into(),
-                    "a standard fuel model by code or number, such as \"GR2\" or 102".to_string(),
-                ))
-            }
-            Some(RawFuelModel::Number(n)) => fuels::lookup(&n.to_string()),
-            Some(RawFuelModel::Code(c)) => fuels::lookup(c),
-        };
-        let fuel = fuel.ok_or_else(|| {
-            let given = match &f.fuel_model {
-                Some(RawFuelModel::Number(n)) => n.to_string(),
-                Some(RawFuelModel::Code(c)) => format!("\"{}\"", crate::text::excerpt(c, 20)),
-                None => String::new(),
-            };
-            self.err(
-                &at,
-                format!("unknown fuel model {given} in 'fire.fuel_model'"),
-                "a standard code or number: FM1-FM13 (1-13), NB1-NB9 (91-99), GR1-GR9 (101-109), \
-                 GS1-GS4 (121-124), SH1-SH9 (141-149), TU1-TU5 (161-165), TL1-TL9 (181-189), \
-                 SB1-SB4 (201-204)"
-                    .to_string(),
-            )
-        })?;
-        let m = f.moisture.ok_or_else(|| {
-            self.err(
-                &path!["fire"],
-                "missing key 'fire.moisture' for model = \"rothermel\"".into(),
-                "{ d1h, d10h, d100h, live_herb, live_woody }, fractions of dry weight".to_string(),
-            )
-        })?;
-        let frac = |key: &'static str, v: f64, least: f64| -> R<f64> {
-            if !v.is_finite() || v < least || v > 4.0 {
-                return Err(self.bad(
-                    &path!["fire", "moisture", key],
-                    v,
-                    "a fraction of dry weight from 0 to 4 (0.06 for 6%; the 1 h above 0)",
-                ));
-            }
-            Ok(v)
-        };
-        let moisture = Moisture {
-            d1h: frac("d1h", m.d1h, f64::MIN_POSITIVE)?,
-            d10h: frac("d10h", m.d10h, 0.0)?,
-            d100h: frac("d100h", m.d100h, 0.0)?,
-            live_herb: frac("live_herb", m.live_herb, 0.0)?,
-            live_woody: frac("live_woody", m.live_woody, 0.0)?,
-        };
-        let angle = |key: &[crate::error::Seg], v: f64| -> R<f64> {
-            if !v.is_finite() {
-                return Err(self.bad(key, v, "a finite angle in degrees"));
-            }
-            Ok(v.rem_euclid(360.0))
-        };
-        let (mut wind_mps, mut wind_to_deg) = (0.0, 0.0);
-        if let Some(w) = &f.wind {
-            if w.strength.is_some() {
-                return Err(self.err(
-                    &path!["fire", "wind", "strength"],
-                    "key 'fire.wind.strength' does not apply to model = \"rothermel\"".into(),
-                    "'speed_mps', the wind speed in m/s".to_string(),
-                ));
-            }
-            wind_to_deg = angle(&path!["fire", "wind", "to_deg"], w.to_deg)?;
-            let speed = w.speed_mps.ok_or_else(|| {
-                self.err(
-                    &path!["fire", "wind"],
-                    "missing key 'fire.wind.speed_mps'".into(),
-                    "the wind speed in m/s".to_string(),
-                )
-            })?;
-            if !speed.is_finite() || !(0.0..=100.0).contains(&speed) {
-                return Err(self.bad(
-                    &path!["fire", "wind", "speed_mps"],
-                    speed,
-                    "a speed from 0 to 100 m/s",
-                ));
-            }
-            wind_mps = speed;
-        }
-        if let Some(waf) = f.wind_adjustment {
-            if !(waf.is_finite() && waf > 0.0 && waf <= 1.0) {
-                return Err(self.bad(
-                    &path!["fire", "wind_adjustment"],
-                    waf,
-                    "a share above 0, at most 1",
-                ));
-            }
-            wind_mps *= waf;
-        }
-        let slope_deg = f.slope_deg.unwrap_or(0.0);
-        if !slope_deg.is_finite() || !(0.0..85.0).contains(&slope_deg) {
-            return Err(self.bad(
-                &path!["fire", "slope_deg"],
-                slope_deg,
-                "a slope from 0 to under 85 degrees",
-            ));
-        }
-        let upslope_to_deg = angle(
-            &path!["fire", "upslope_to_deg"],
-            f.upslope_to_deg.unwrap_or(0.0),
-        )?;
-        let drivers = Drivers {
-            midflame_wind_mps: wind_mps,
-            wind_from_upslope_deg: wind_to_deg - upslope_to_deg,
-            slope_deg,
-        };
-        Ok(RothermelConfig {
-            fuel,
-            moisture,
-            wind_mps,
-            wind_to_deg,
-            slope_deg,
-            upslope_to_deg,
-            burn_s_ns: f
-                .burn_s
-                .map(|v| self.seconds(&path!["fire", "burn_s"], v, false))
-                .transpose()?,
-            fire: rothermel::surface_fire(fuel, &moisture, &drivers),
         })
     }
 }

@@ -4,10 +4,17 @@
 //! the reference of every key.
 
 mod actors;
+mod alexandridis;
 mod energy;
 mod fire;
 mod grid;
-pub use fire::RothermelConfig;
+mod rothermel;
+pub use alexandridis::{AlexandridisConfig, Vegetation};
+pub use rothermel::{crossing_ns, Ellipse, Landscape, RothermelConfig, RothermelFuel};
+/// The constants of Alexandridis et al. (2008).
+pub mod alexandridis_constants {
+    pub use super::alexandridis::{A, C1, C2, P_DEN, P_H, P_VEG};
+}
 pub use grid::MAX_CHANGES;
 mod network;
 pub(crate) mod raw;
@@ -76,8 +83,31 @@ pub enum FireModel {
     },
     /// A stochastic cellular automaton.
     Automaton(AutomatonConfig),
-    /// Rothermel's surface fire on one standard fuel model, spread cell to cell.
-    Rothermel(RothermelConfig),
+    /// Rothermel's surface fire on the standard fuel models, spread cell to cell.
+    Rothermel(Box<RothermelConfig>),
+    /// The cellular automaton of Alexandridis et al. (2008).
+    Alexandridis(AlexandridisConfig),
+}
+
+impl FireModel {
+    /// The files the model reads (fuel and terrain rasters, a fuel map), for traces.
+    pub fn sources(&self) -> Vec<&MapSource> {
+        match self {
+            FireModel::Automaton(a) => match &a.fuel {
+                Fuel::Map { source, .. } => vec![source],
+                Fuel::Density(_) => vec![],
+            },
+            FireModel::Rothermel(r) => {
+                let fuel = match &r.fuel {
+                    RothermelFuel::Map(s) => Some(s),
+                    RothermelFuel::Model(_) => None,
+                };
+                fuel.into_iter().chain(r.elevation.as_ref()).collect()
+            }
+            FireModel::Alexandridis(a) => a.sources.iter().collect(),
+            FireModel::None | FireModel::Radial { .. } => vec![],
+        }
+    }
 }
 
 /// Parameters of the cellular automaton.

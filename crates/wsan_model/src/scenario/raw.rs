@@ -160,14 +160,16 @@ pub(crate) enum RawModel {
     Radial,
     Automaton,
     Rothermel,
+    Alexandridis,
 }
 
 /// The fire.
 #[derive(Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawFire {
-    /// `none` (cells burn until put out), `radial` (a front at `speed_mps`), `automaton`, or
-    /// `rothermel` (Rothermel's surface fire on `fuel_model`).
+    /// `none` (cells burn until put out), `radial` (a front at `speed_mps`), `automaton`,
+    /// `rothermel` (Rothermel's surface fire on `fuel_model` or `fuel_map`) or `alexandridis`
+    /// (the automaton of Alexandridis et al. 2008).
     pub model: Option<RawModel>,
     /// The ignitions: `{ cell = [row, col], at_s = seconds }`.
     pub ignitions: Option<Vec<RawIgnition>>,
@@ -178,7 +180,8 @@ pub(crate) struct RawFire {
     pub burn_s: Option<f64>,
     /// Automaton: probability that a cell holds fuel (default 1).
     pub fuel_density: Option<f64>,
-    /// Automaton: a Moving AI `.map` whose `.` `G` `T` cells hold fuel.
+    /// Automaton: a Moving AI `.map` whose `.` `G` `T` cells hold fuel; rothermel: an ESRI
+    /// ASCII raster (`.asc`) of fuel model numbers (NODATA: no fuel).
     pub fuel_map: Option<String>,
     /// Automaton: `von-neumann` (4 neighbours, default) or `moore` (8).
     pub neighbourhood: Option<Neighbourhood>,
@@ -187,7 +190,7 @@ pub(crate) struct RawFire {
     /// Automaton: probability that one attempt ignites a fuelled neighbour (default 1).
     pub spread_probability: Option<f64>,
     /// Automaton: wind `{ to_deg, strength }`; rothermel: `{ to_deg, speed_mps }` at midflame
-    /// height (or at 20 ft with `wind_adjustment`).
+    /// height (or at 20 ft with `wind_adjustment`); alexandridis: `{ to_deg, speed_mps }`.
     pub wind: Option<RawWind>,
     /// Rothermel: a standard fuel model by code (`"GR2"`) or number (`102`).
     pub fuel_model: Option<RawFuelModel>,
@@ -201,6 +204,45 @@ pub(crate) struct RawFire {
     pub slope_deg: Option<f64>,
     /// Rothermel: the direction up the slope, degrees clockwise from up (default 0).
     pub upslope_to_deg: Option<f64>,
+    /// Rothermel, alexandridis: an ESRI ASCII raster (`.asc`) of elevations in metres, for
+    /// every cell's slope (NODATA cells do not burn).
+    pub elevation_map: Option<String>,
+    /// Alexandridis: seconds of one time step (default 60).
+    pub step_s: Option<f64>,
+    /// Alexandridis: `agricultural`, `thickets` (default) or `pine` everywhere.
+    pub vegetation: Option<RawVegetation>,
+    /// Alexandridis: `sparse`, `normal` (default) or `dense` everywhere.
+    pub density: Option<RawDensity>,
+    /// Alexandridis: an ESRI ASCII raster of vegetation classes: 1 agricultural, 2 thickets,
+    /// 3 pine, 0 or NODATA none (does not burn).
+    pub vegetation_map: Option<String>,
+    /// Alexandridis: an ESRI ASCII raster of density classes: 1 sparse, 2 normal, 3 dense
+    /// (NODATA does not burn).
+    pub density_map: Option<String>,
+}
+
+/// Alexandridis et al.'s vegetation classes.
+#[derive(Deserialize, JsonSchema, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawVegetation {
+    /// Agricultural land (p_veg = -0.3).
+    Agricultural,
+    /// Thickets (p_veg = 0).
+    Thickets,
+    /// Aleppo pine (p_veg = 0.4).
+    Pine,
+}
+
+/// Alexandridis et al.'s density classes.
+#[derive(Deserialize, JsonSchema, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawDensity {
+    /// Sparse (p_den = -0.4).
+    Sparse,
+    /// Normal (p_den = 0).
+    Normal,
+    /// Dense (p_den = 0.3).
+    Dense,
 }
 
 /// A fuel model by code or number.
@@ -247,7 +289,7 @@ pub(crate) struct RawWind {
     pub to_deg: f64,
     /// Automaton: strength from 0 to 1.
     pub strength: Option<f64>,
-    /// Rothermel: speed, metres per second.
+    /// Rothermel, alexandridis: speed, metres per second.
     pub speed_mps: Option<f64>,
 }
 

@@ -133,7 +133,7 @@ impl Validator<'_> {
         let mut raw_grid = raw.grid.unwrap_or_default();
         let raw_changes = raw_grid.changes.take();
         let (grid, cell_size_m, map) = self.grid(raw_grid, load)?;
-        let fire = self.fire(raw.fire.unwrap_or_default(), &grid, load)?;
+        let fire = self.fire(raw.fire.unwrap_or_default(), &grid, cell_size_m, load)?;
         let sensors = self.sensors(raw.sensors.unwrap_or_default())?;
         let radio = self.radio(raw.radio.unwrap_or_default(), cell_size_m)?;
         let corners = self.corners(raw.corners.unwrap_or_default())?;

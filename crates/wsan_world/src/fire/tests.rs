@@ -1,5 +1,7 @@
 //! The world's events against what they must do: spread, burn-out, deaths, Rothermel's front.
 
+mod physics;
+
 use super::*;
 
 /// The world's effects, recorded, with the events run in time order.
@@ -24,7 +26,19 @@ impl Effects for Log {
 }
 
 fn run(text: &str, until: SimTime) -> (World, Log) {
-    let scn = Scenario::from_toml_str(text, "t.toml").expect("valid");
+    run_with(text, &[], until)
+}
+
+/// As [`run`], with `files` (name, text) for the scenario to read.
+fn run_with(text: &str, files: &[(&str, String)], until: SimTime) -> (World, Log) {
+    let mut load = |p: &str| {
+        files
+            .iter()
+            .find(|(n, _)| *n == p)
+            .map(|(_, t)| t.clone())
+            .ok_or_else(|| format!("no file {p}"))
+    };
+    let scn = Scenario::from_toml_str_with(text, "t.toml", &mut load).expect("valid");
     let mut w = World::new(&scn);
     let mut log = Log::default();
     w.start(&scn, &mut log);

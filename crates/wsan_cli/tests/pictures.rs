@@ -742,3 +742,49 @@ fn fallen_trees_are_drawn_apart_from_obstacles() {
         .expect("svg")
         .contains("fallen tree"));
 }
+
+/// `--layer arrival` paints each cell the fire reached in the band of its ignition time
+/// (the bands fit the run) and the rest as unreached fuel, with no paths over them; the
+/// README's hill picture is what it draws of configs/fire/hill.toml.
+#[test]
+fn the_arrival_layer_paints_each_cell_by_its_ignition_time() {
+    use wsan_view::picture::{band_ns, Layer, BANDS};
+    let dir = tempfile::tempdir().expect("tmp");
+    let mcap = dir.path().join("hill.mcap");
+    let config = root().join("configs/fire/hill.toml");
+    let o = wsan(&["run", s(&config), "--trace", s(&mcap)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let drawn = readme_picture(&mcap, &["--layer", "arrival"], "fire-hill-arrival.png");
+    let p = Pixmap::decode_png(&drawn).expect("a PNG");
+    let tr = trace(&mcap);
+    let end = tr.messages.last().expect("messages").time_ns;
+    let band = band_ns(end);
+    assert_eq!(band, 1_800_000_000_000, "3 h in 30 min bands");
+    let mut lit = std::collections::BTreeMap::new();
+    for m in tr.messages.iter().filter(|m| m.topic == Topic::Ignition) {
+        let e: wsan_trace::topics::CellEvent = wsan_trace::topics::parse(m).expect("ignition");
+        lit.insert(e.cell, m.time_ns);
+    }
+    assert!(lit.len() > 500, "{} cells", lit.len());
+    let geo = Geometry::for_run_to(40, 40, 800, 0, Layer::Arrival, false, end);
+    let mut bands = std::collections::BTreeSet::new();
+    for r in 1..=40 {
+        for c in 1..=40 {
+            let cell = Cell::new(r, c);
+            let want = match lit.get(&cell) {
+                Some(t) => {
+                    let b = ((t / band) as usize).min(BANDS.len() - 1);
+                    bands.insert(b);
+                    rgb(BANDS[b])
+                }
+                None => [0xee, 0xee, 0xee],
+            };
+            // The corner nodes' squares sit on the four corner cells.
+            if (r == 1 || r == 40) && (c == 1 || c == 40) {
+                continue;
+            }
+            assert_eq!(px(&p, geo.centre(cell)), want, "{cell}");
+        }
+    }
+    assert!(bands.len() >= 6, "{bands:?}");
+}

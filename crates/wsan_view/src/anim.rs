@@ -121,13 +121,14 @@ pub fn gif(
         });
     }
     let (rows, cols) = (story.layout().rows, story.layout().cols);
-    let geo = Geometry::for_layer(
+    let geo = Geometry::for_run_to(
         rows,
         cols,
         anim.size,
         story.layout().actors.len(),
         anim.layer,
         anim.changes,
+        end,
     );
     let (w, h) = (geo.width as u16, geo.height as u16);
     let mut out = Vec::new();

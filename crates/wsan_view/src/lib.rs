@@ -352,7 +352,8 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
             layer: opts.layer,
         };
-        let geo = picture::Geometry::for_layer(rows, cols, anim.size, actors, opts.layer, changes);
+        let geo =
+            picture::Geometry::for_run_to(rows, cols, anim.size, actors, opts.layer, changes, end);
         let (bytes, plan) = anim::gif(story, &caption, &anim)?;
         return Ok(Rendered {
             bytes,
@@ -369,13 +370,14 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             end_ns: end,
         });
     }
-    let geo = picture::Geometry::for_layer(
+    let geo = picture::Geometry::for_run_to(
         rows,
         cols,
         size(opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?,
         actors,
         opts.layer,
         changes,
+        at,
     );
     let snap = story.advance_to(at)?;
     let bytes = match format {

@@ -50,6 +50,8 @@ enum Key {
     More,
     /// A battery level's colour on the energy layer.
     Level(u8),
+    /// An arrival band's colour on the arrival layer.
+    Band(u8),
 }
 
 /// With several actors the legend names this many paths' colours, then how many more.
@@ -89,6 +91,55 @@ pub enum Layer {
     Fire,
     /// Each sensor's remaining battery, from the trace's energy frames.
     Energy,
+    /// When the fire reached each cell, in bands of equal time (isochrones): the cells
+    /// lit in the same band share a colour, dark early, light late.
+    Arrival,
+}
+
+/// The arrival layer's bands, early to late (viridis).
+pub const BANDS: [[u8; 4]; 10] = [
+    [0x44, 0x01, 0x54, 255],
+    [0x48, 0x28, 0x78, 255],
+    [0x3e, 0x49, 0x89, 255],
+    [0x31, 0x68, 0x8e, 255],
+    [0x26, 0x82, 0x8e, 255],
+    [0x1f, 0x9e, 0x89, 255],
+    [0x35, 0xb7, 0x79, 255],
+    [0x6e, 0xce, 0x58, 255],
+    [0xb5, 0xde, 0x2b, 255],
+    [0xfd, 0xe7, 0x25, 255],
+];
+
+/// Fuel the fire has not reached, on the arrival layer.
+const UNREACHED: [u8; 4] = [0xee, 0xee, 0xee, 255];
+
+/// The width of an arrival band for a run that ends at `end_ns`: the least of 1, 2, 5, 10,
+/// 15 and 30 s, 1, 2, 5, 10, 15 and 30 min, 1, 2, 3, 6 and 12 h, then whole days, that
+/// fits the run in [`BANDS`]`.len()` bands.
+pub fn band_ns(end_ns: u64) -> u64 {
+    const S: u64 = 1_000_000_000;
+    let steps = [
+        1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600, 7200, 10800, 21600, 43200,
+    ];
+    let n = BANDS.len() as u64;
+    for s in steps {
+        if (s * S).saturating_mul(n) > end_ns {
+            return s * S;
+        }
+    }
+    let day = 86_400 * S;
+    (end_ns / n / day + 1).saturating_mul(day)
+}
+
+/// A band's start as a legend writes it: `0`, `30 s`, `15 min`, `2 h`.
+fn band_label(ns: u64) -> String {
+    let s = ns / 1_000_000_000;
+    match s {
+        0 => "0".to_string(),
+        s if s % 3600 == 0 => format!("{} h", s / 3600),
+        s if s % 60 == 0 => format!("{} min", s / 60),
+        s => format!("{s} s"),
+    }
 }
 
 /// Where everything goes in a picture `width` pixels wide.
@@ -115,6 +166,8 @@ pub struct Geometry {
     legend: Vec<(Key, String, f64, f64)>,
     /// What the cells show.
     pub layer: Layer,
+    /// The arrival layer's band width, ns (0 on the other layers).
+    pub band_ns: u64,
 }
 
 /// A rough width of `text` at `font` pixels (DejaVu Sans averages about 0.6 em a letter).
@@ -146,6 +199,20 @@ impl Geometry {
         layer: Layer,
         changes: bool,
     ) -> Self {
+        Self::for_run_to(rows, cols, width, actors, layer, changes, 0)
+    }
+
+    /// As [`Geometry::for_layer`], for a run that ends at `end_ns`: the arrival layer's
+    /// bands fit it.
+    pub fn for_run_to(
+        rows: u32,
+        cols: u32,
+        width: u32,
+        actors: usize,
+        layer: Layer,
+        changes: bool,
+        end_ns: u64,
+    ) -> Self {
         let w = f64::from(width);
         let margin = (w * 0.03).round().max(8.0);
         let span = w - 2.0 * margin;
@@ -159,15 +226,40 @@ impl Geometry {
         // The first legend line holds the time; entries flow below it.
         let mut legend = Vec::new();
         let (mut x, mut y) = (margin, legend_y + line);
+        let band_ns = if layer == Layer::Arrival {
+            band_ns(end_ns)
+        } else {
+            0
+        };
         let keys: &[(Key, &str)] = match layer {
             Layer::Fire => &LEGEND,
             // The first entry is a heading, drawn as text only.
             Layer::Energy => &ENERGY_LEGEND,
+            Layer::Arrival => &[],
         };
         let mut entries: Vec<(Key, String)> =
             keys.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
         if layer == Layer::Energy {
             entries[0].0 = Key::More;
+        }
+        if layer == Layer::Arrival {
+            entries.push((Key::More, "fire arrived from:".to_string()));
+            let bands = end_ns / band_ns + 1;
+            for b in 0..bands.min(BANDS.len() as u64) {
+                entries.push((Key::Band(b as u8), band_label(b * band_ns)));
+            }
+            for (k, l) in [
+                (Key::Fill(UNREACHED), "not reached"),
+                (Key::Fill(colour::BARE), "no fuel"),
+                (Key::Fill(colour::OBSTACLE), "obstacle"),
+                (Key::Actor, "actor"),
+                (Key::Corner, "corner node"),
+            ] {
+                if matches!(k, Key::Actor) && actors == 0 {
+                    continue;
+                }
+                entries.push((k, l.to_string()));
+            }
         }
         if changes && layer == Layer::Fire {
             let at = entries.len().min(6);
@@ -212,6 +304,7 @@ impl Geometry {
             legend_y,
             legend,
             layer,
+            band_ns,
         }
     }
 
@@ -263,6 +356,15 @@ fn cell_colour(snap: &Snapshot, geo: &Geometry, i: usize) -> [u8; 4] {
         // Obstacles have sensors too: every cell shows its sensor's battery, full before
         // the first frame.
         return snap.view.energy_colour(i).unwrap_or(colour::energy(255));
+    }
+    if geo.layer == Layer::Arrival {
+        return match snap.arrival_ns[i] {
+            u64::MAX => match snap.view.base(i) {
+                colour::FUEL => UNREACHED,
+                other => other,
+            },
+            t => BANDS[((t / geo.band_ns.max(1)) as usize).min(BANDS.len() - 1)],
+        };
     }
     let base = snap.view.base(i);
     if geo.cell < DEAD_CROSS_FROM {
@@ -546,7 +648,7 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             }
         }
     }
-    if cell < MIN_FIRE_PX {
+    if cell < MIN_FIRE_PX && geo.layer != Layer::Arrival {
         // Cells under a pixel or so would let a small fire vanish: burning cells are drawn
         // again, MIN_FIRE_PX wide, over their neighbours.
         let fire = hex(colour::BURNING);
@@ -558,7 +660,13 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         }
     }
     let lw = geo.line_width();
-    for (a, trail) in snap.trails.iter().enumerate() {
+    // The arrival layer's isochrones are what it shows: no paths over them.
+    let trails = if geo.layer == Layer::Arrival {
+        &[][..]
+    } else {
+        &snap.trails[..]
+    };
+    for (a, trail) in trails.iter().enumerate() {
         let c = colour::path(a);
         path_line(&mut out, &polyline(snap, geo, trail), lw, false, c);
         path_line(
@@ -700,6 +808,14 @@ fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
                 sy + s / 2.0,
                 s,
                 &hex(colour::energy(*l)),
+                " stroke=\"#444444\" stroke-width=\"0.8\"",
+            ),
+            Key::Band(b) => square(
+                out,
+                sx + s / 2.0,
+                sy + s / 2.0,
+                s,
+                &hex(BANDS[usize::from(*b)]),
                 " stroke=\"#444444\" stroke-width=\"0.8\"",
             ),
             Key::More => {}
@@ -875,6 +991,7 @@ mod tests {
             view,
             trails: Vec::new(),
             progress: Vec::new(),
+            arrival_ns: vec![u64::MAX; (n * n) as usize],
         }
     }
 

@@ -33,6 +33,8 @@ pub struct Snapshot {
     pub trails: Vec<Vec<Cell>>,
     /// Per actor: the index in its current plan of the cell it stands on.
     pub progress: Vec<usize>,
+    /// When each cell caught fire, ns, row-major (`u64::MAX`: not yet).
+    pub arrival_ns: Vec<SimTime>,
 }
 
 impl Snapshot {
@@ -61,6 +63,7 @@ impl<'a> Story<'a> {
             time_ns: 0,
             trails: view.actors.iter().map(|c| vec![*c]).collect(),
             progress: vec![0; actors],
+            arrival_ns: vec![SimTime::MAX; view.cells.len()],
             view,
         };
         Ok(Self {
@@ -103,6 +106,11 @@ impl<'a> Story<'a> {
                 })?;
             match msg {
                 Msg::Plan(p) => self.snap.progress[p.actor as usize] = 0,
+                Msg::Ignition(e) => {
+                    let cols = self.snap.view.cols as usize;
+                    let i = (e.cell.row - 1) as usize * cols + (e.cell.col - 1) as usize;
+                    self.snap.arrival_ns[i] = m.time_ns;
+                }
                 Msg::Move(v) => {
                     let a = v.actor as usize;
                     self.snap.trails[a].push(v.to);

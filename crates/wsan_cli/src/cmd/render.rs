@@ -28,8 +28,9 @@ pub struct Args {
     /// GIF: virtual seconds per real second (default: the run plays in about 12 s).
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     speedup: Option<f64>,
-    /// What the cells show: `fire` (the forest, the paper's figure) or `energy` (each
-    /// sensor's remaining battery, for traces of runs with an energy model).
+    /// What the cells show: `fire` (the forest, the paper's figure), `energy` (each
+    /// sensor's remaining battery, for traces of runs with an energy model) or `arrival`
+    /// (when the fire reached each cell, in bands of equal time: its isochrones).
     #[arg(long, value_enum, default_value_t = LayerArg::Fire)]
     layer: LayerArg,
     /// GIF: refuse to write more frames than this.
@@ -41,6 +42,7 @@ pub struct Args {
 enum LayerArg {
     Fire,
     Energy,
+    Arrival,
 }
 
 pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
@@ -77,6 +79,7 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         layer: match a.layer {
             LayerArg::Fire => wsan_view::picture::Layer::Fire,
             LayerArg::Energy => wsan_view::picture::Layer::Energy,
+            LayerArg::Arrival => wsan_view::picture::Layer::Arrival,
         },
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.

@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use crate::scenario::{AlarmPolicy, FireModel, Fuel, Scenario};
+use crate::scenario::{AlarmPolicy, Scenario};
 
 /// What a run may use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -498,68 +498,51 @@ fn fleet_bytes(scn: &Scenario, alarms: u64) -> u64 {
     memo.saturating_add(auctions.saturating_mul(actors).saturating_mul(PER_BID))
 }
 
-/// How many cells the fire can reach: the ignitions alone without spread; for a spreading
-/// fire the cells that can burn within reach of an ignition by `run.until_s` (all of them
-/// without it).
+/// What a fire model's bound on the cells it can reach starts from.
+#[derive(Clone, Copy, Debug)]
+pub struct Reach {
+    /// Cells that are not obstacles.
+    pub free: u64,
+    /// The scenario's ignitions.
+    pub ignitions: u64,
+    /// The end of the clock (`run.until_s`), if any.
+    pub until_s: Option<f64>,
+    /// The grid's longer side, cells.
+    side: f64,
+}
+
+impl Reach {
+    /// Cells within `steps` (Chebyshev) of some ignition, at most (all free cells for an
+    /// infinite `steps`).
+    pub fn within(&self, steps: f64) -> u64 {
+        if !steps.is_finite() {
+            return self.free;
+        }
+        let side = (2.0 * steps + 1.0).min(self.side);
+        let box_ = (side * side).min(self.free as f64) as u64;
+        box_.saturating_mul(self.ignitions.max(1)).min(self.free)
+    }
+
+    /// A fire that takes `step_s` seconds a cell, at most `fuelled` cells of fuel: the
+    /// cells within that many steps of an ignition by the end of the clock.
+    pub fn stepping(&self, step_s: f64, fuelled: u64) -> u64 {
+        let steps = self.until_s.map_or(f64::INFINITY, |u| (u / step_s).ceil());
+        self.within(steps)
+            .min(fuelled.max(self.ignitions))
+            .max(self.ignitions.min(fuelled))
+    }
+}
+
+/// How many cells the fire can reach: its model's bound (`FireSpec::reach`).
 fn burnable(scn: &Scenario) -> u64 {
     let g = &scn.grid;
-    let free = (g.len() - g.obstacle_count()) as u64;
-    let ignitions = scn.fire.ignitions.len() as u64;
-    let until_s = scn.run.until_ns.map(|u| u as f64 / 1e9);
-    // Cells within `steps` (Chebyshev) of some ignition, at most.
-    let within = |steps: f64| -> u64 {
-        if !steps.is_finite() {
-            return free;
-        }
-        let side = (2.0 * steps + 1.0).min(f64::from(g.rows().max(g.cols())));
-        let box_ = (side * side).min(free as f64) as u64;
-        box_.saturating_mul(ignitions.max(1)).min(free)
+    let reach = Reach {
+        free: (g.len() - g.obstacle_count()) as u64,
+        ignitions: scn.fire.ignitions.len() as u64,
+        until_s: scn.run.until_ns.map(|u| u as f64 / 1e9),
+        side: f64::from(g.rows().max(g.cols())),
     };
-    match &scn.fire.model {
-        FireModel::None => ignitions,
-        FireModel::Radial { speed_mps, .. } => until_s.map_or(free, |u| {
-            within((speed_mps * u / scn.cell_size_m).ceil()).max(ignitions)
-        }),
-        FireModel::Rothermel(r) => {
-            let fuelled = match &r.landscape {
-                crate::scenario::Landscape::Uniform(e) => {
-                    if e.is_some() {
-                        free
-                    } else {
-                        0
-                    }
-                }
-                l => (0..g.len()).filter(|&i| l.at(i).is_some()).count() as u64,
-            };
-            let fastest = r.landscape.fastest_m_per_min();
-            if fuelled == 0 || fastest <= 0.0 {
-                return 0;
-            }
-            until_s.map_or(fuelled, |u| {
-                let cells = fastest / 60.0 * u / scn.cell_size_m;
-                within(cells.ceil())
-                    .min(fuelled)
-                    .max(ignitions.min(fuelled))
-            })
-        }
-        FireModel::Alexandridis(a) => {
-            let fuelled = (0..g.len()).filter(|&i| a.vegetation(i) > 0.0).count() as u64;
-            let steps = until_s.map_or(f64::INFINITY, |u| (u / (a.step_ns as f64 / 1e9)).ceil());
-            within(steps)
-                .min(fuelled.max(ignitions))
-                .max(ignitions.min(fuelled))
-        }
-        FireModel::Automaton(a) => {
-            let fuelled = match &a.fuel {
-                Fuel::Density(p) => (free as f64 * p).ceil() as u64,
-                Fuel::Map { fuel, .. } => fuel.iter().filter(|f| **f).count() as u64,
-            };
-            let steps = until_s.map_or(f64::INFINITY, |u| (u / (a.spread_ns as f64 / 1e9)).ceil());
-            within(steps)
-                .min(fuelled.max(ignitions))
-                .max(ignitions.min(fuelled))
-        }
-    }
+    scn.fire.model.spec().reach(scn, &reach)
 }
 
 impl Budget {

@@ -12,15 +12,20 @@
 //! `detection_delay_s`; it dies if its cell still burns `survive_burning_s` after it caught
 //! fire.
 
-use wsan_model::time::{after, seconds_to_clock};
-use wsan_model::{
-    crossing_ns, FireModel, Grid, GridChange, Landscape, Neighbourhood, Scenario, SensorConfig,
-    SimTime,
-};
+use wsan_model::time::after;
+use wsan_model::{Grid, GridChange, Scenario, SensorConfig, SimTime};
 
-use crate::cell::{CellFire, Phase};
+use crate::cell::CellFire;
 use crate::energy::{Batteries, Spend};
-use crate::rng::{Purpose, Streams};
+use crate::rng::Streams;
+
+mod alexandridis;
+mod automaton;
+pub(crate) mod model;
+mod radial;
+mod rothermel;
+
+use model::{Land, Model};
 
 /// Something scheduled in the world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,11 +153,9 @@ pub struct World {
     battery_deaths: u64,
     corner_deaths: u8,
     energy: Option<Batteries>,
-    model: FireModel,
-    /// The Rothermel fire's time from a cell's ignition to each neighbour's, in [`MOORE`]'s
-    /// order, where the fire is the same everywhere (`None`: never; all `None` under the
-    /// other models and on a varied landscape).
-    crossing: [Option<SimTime>; 8],
+    model: Box<dyn Model>,
+    /// The model's [`Model::offsets`].
+    offsets: &'static [(i32, i32)],
     cell_size_m: f64,
     sensors: SensorConfig,
     streams: Streams,
@@ -169,7 +172,8 @@ impl World {
     /// The world of `scn` before anything happens: fuel drawn from its seed.
     pub fn new(scn: &Scenario) -> World {
         let g = &scn.grid;
-        let cells = crate::fuel(scn, scn.seed)
+        let model = model::for_scenario(scn);
+        let cells = fuel_of(&*model, scn, scn.seed)
             .into_iter()
             .enumerate()
             .map(|(i, fuel)| CellFire::new(fuel, g.is_blocked(g.cell(i))))
@@ -187,16 +191,8 @@ impl World {
                 .energy
                 .on()
                 .then(|| Batteries::new(&scn.energy, g.len() as u32, scn.sensors.sample_period_ns)),
-            model: scn.fire.model.clone(),
-            crossing: match &scn.fire.model {
-                FireModel::Rothermel(r) => match &r.landscape {
-                    Landscape::Uniform(Some(e)) => {
-                        MOORE.map(|off| crossing_ns(e, e, true, scn.cell_size_m, off))
-                    }
-                    _ => [None; 8],
-                },
-                _ => [None; 8],
-            },
+            offsets: model.offsets(),
+            model,
             cell_size_m: scn.cell_size_m,
             sensors: scn.sensors,
             streams: Streams::new(scn.seed),
@@ -343,46 +339,18 @@ impl World {
         for (k, ch) in scn.changes.iter().enumerate() {
             fx.schedule(ch.at_ns, WorldEvent::Change(k as u32));
         }
-        match &scn.fire.model {
-            FireModel::Radial { speed_mps, .. } => {
-                let l = scn.cell_size_m;
-                let g = &scn.grid;
-                for i in 0..g.len() {
-                    let c = g.cell(i);
-                    if g.is_blocked(c) {
-                        continue;
-                    }
-                    let t = scn
-                        .fire
-                        .ignitions
-                        .iter()
-                        .filter_map(|ig| {
-                            let dr = f64::from(c.row) - f64::from(ig.cell.row);
-                            let dc = f64::from(c.col) - f64::from(ig.cell.col);
-                            let secs = (dr * dr + dc * dc).sqrt() * l / speed_mps;
-                            after(ig.at_ns, seconds_to_clock(secs)?)
-                        })
-                        .min();
-                    if let Some(t) = t {
-                        fx.schedule(t, WorldEvent::Ignite(i as u32));
-                    }
-                }
-            }
-            _ => {
-                for ig in &scn.fire.ignitions {
-                    let i = (ig.cell.row - 1) * self.cols + (ig.cell.col - 1);
-                    fx.schedule(ig.at_ns, WorldEvent::Ignite(i));
-                }
-            }
-        }
+        self.model.start(scn, fx);
     }
 
-    /// The neighbour of cell `i` by `(dr, dc)`, if inside the grid.
-    fn neighbour(&self, i: u32, (dr, dc): (i32, i32)) -> Option<u32> {
-        let r = i64::from(i / self.cols) + i64::from(dr);
-        let c = i64::from(i % self.cols) + i64::from(dc);
-        (r >= 0 && c >= 0 && r < i64::from(self.rows) && c < i64::from(self.cols))
-            .then(|| r as u32 * self.cols + c as u32)
+    /// What the fire model may read of the world.
+    fn land(&self) -> Land<'_> {
+        Land {
+            rows: self.rows,
+            cols: self.cols,
+            cell_size_m: self.cell_size_m,
+            cells: &self.cells,
+            streams: &self.streams,
+        }
     }
 
     /// Carries out world event `ev` at `t`.
@@ -408,58 +376,14 @@ impl World {
                 fx.happened(Happened::Changed(cell, ch.blocked));
             }
             WorldEvent::Spread { from, dir } => {
-                let offs: &[(i32, i32)] = match &self.model {
-                    FireModel::Automaton(a) => match a.neighbourhood {
-                        Neighbourhood::VonNeumann => &VON_NEUMANN,
-                        Neighbourhood::Moore => &MOORE,
-                    },
-                    FireModel::Rothermel(_) | FireModel::Alexandridis(_) => &MOORE,
-                    _ => return,
-                };
-                let (dr, dc) = offs[dir as usize];
-                let Some(to) = self.neighbour(from, (dr, dc)) else {
+                let Some(&off) = self.offsets.get(dir as usize) else {
                     return;
                 };
-                if let FireModel::Alexandridis(x) = &self.model {
-                    // `from` burned through its step (and may have burned out at this same
-                    // instant), unless an actor put it out first.
-                    if self.cells[from as usize].phase() == Phase::Extinguished
-                        || !self.cells[to as usize].can_ignite()
-                    {
-                        return;
-                    }
-                    let p = x.p_burn(from as usize, to as usize, (dr, dc), self.cell_size_m);
-                    if self
-                        .streams
-                        .stream(Purpose::SPREAD, u64::from(from), u32::from(dir))
-                        .chance(p)
-                    {
-                        self.ignite(t, to, fx);
-                    }
-                    return;
-                }
-                let FireModel::Automaton(a) = &self.model else {
-                    // Rothermel: the front passed through `from` (which may have burned out
-                    // since) and goes on, unless an actor put `from` out first.
-                    if self.cells[from as usize].phase() != Phase::Extinguished
-                        && self.cells[to as usize].can_ignite()
-                    {
-                        self.ignite(t, to, fx);
-                    }
+                let land = self.land();
+                let Some(to) = land.neighbour(from, off) else {
                     return;
                 };
-                if !self.cells[from as usize].is_burning() || !self.cells[to as usize].can_ignite()
-                {
-                    return;
-                }
-                let p = a.wind.map_or(a.spread_probability, |w| {
-                    w.bias(a.spread_probability, dr, dc)
-                });
-                if self
-                    .streams
-                    .stream(Purpose::SPREAD, u64::from(from), u32::from(dir))
-                    .chance(p)
-                {
+                if self.model.catches(&land, from, dir, off, to) {
                     self.ignite(t, to, fx);
                 }
             }
@@ -519,82 +443,21 @@ impl World {
         if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
             fx.schedule(at, WorldEvent::SensorDeath(i));
         }
-        let burn = match &self.model {
-            FireModel::None => None,
-            FireModel::Radial { burn_ns, .. } => *burn_ns,
-            FireModel::Automaton(a) => {
-                let n = match a.neighbourhood {
-                    Neighbourhood::VonNeumann => 4,
-                    Neighbourhood::Moore => 8,
-                };
-                if let Some(at) = after(t, a.spread_ns) {
-                    for dir in 0..n {
-                        fx.schedule(at, WorldEvent::Spread { from: i, dir });
-                    }
-                }
-                Some(a.burn_ns)
-            }
-            FireModel::Rothermel(r) => {
-                // A neighbour that cannot catch now never can (a cell burns once, and what
-                // has no fuel never gets any): no event for it.
-                let l = &r.landscape;
-                let here = l.at(i as usize).copied();
-                for (dir, &off) in MOORE.iter().enumerate() {
-                    let Some(to) = self.neighbour(i, off) else {
-                        continue;
-                    };
-                    if !self.cells[to as usize].can_ignite() {
-                        continue;
-                    }
-                    let d = match (l, here, l.at(to as usize)) {
-                        (Landscape::Uniform(_), ..) => self.crossing[dir],
-                        (_, Some(a), Some(b)) => crossing_ns(
-                            &a,
-                            b,
-                            l.same(i as usize, to as usize),
-                            self.cell_size_m,
-                            off,
-                        ),
-                        _ => None,
-                    };
-                    if let Some(at) = d.and_then(|d| after(t, d)) {
-                        fx.schedule(
-                            at,
-                            WorldEvent::Spread {
-                                from: i,
-                                dir: dir as u8,
-                            },
-                        );
-                    }
-                }
-                here.and_then(|e| e.burn_ns)
-            }
-            FireModel::Alexandridis(x) => {
-                if let Some(at) = after(t, x.step_ns) {
-                    for (dir, &off) in MOORE.iter().enumerate() {
-                        let Some(to) = self.neighbour(i, off) else {
-                            continue;
-                        };
-                        if self.cells[to as usize].can_ignite()
-                            && x.p_burn(i as usize, to as usize, off, self.cell_size_m) > 0.0
-                        {
-                            fx.schedule(
-                                at,
-                                WorldEvent::Spread {
-                                    from: i,
-                                    dir: dir as u8,
-                                },
-                            );
-                        }
-                    }
-                }
-                Some(x.step_ns)
-            }
-        };
+        let burn = self.model.ignited(&self.land(), t, i, fx);
         if let Some(at) = burn.and_then(|b| after(t, b)) {
             fx.schedule(at, WorldEvent::BurnOut(i));
         }
     }
+}
+
+/// Which cells hold fuel under `model`, row-major; obstacles never do.
+pub(crate) fn fuel_of(model: &dyn Model, scn: &Scenario, seed: u64) -> Vec<bool> {
+    let g = &scn.grid;
+    let mut fuel = model.fuel(scn, seed);
+    for (i, f) in fuel.iter_mut().enumerate() {
+        *f = *f && !g.is_blocked(g.cell(i));
+    }
+    fuel
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 //! - [`cell`]: [`CellFire`], a cell's fire state in one byte, read by the kernel, the run
 //!   summary and the trace view alike.
 //! - [`fire`]: the [`World`]: what each world event (ignition, spread, burn-out, sampling,
-//!   a sensor's death) changes and schedules next.
+//!   a sensor's death) changes and schedules next; each fire model a type behind one trait
+//!   (`fire/model.rs`), in a file of its own.
 //! - [`fuel`]: which cells can burn.
 //!
 //! ```
@@ -30,34 +31,14 @@ pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
 pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
 
-use wsan_model::{FireModel, Fuel, Scenario};
-
-use rng::{Purpose, Streams};
+use wsan_model::Scenario;
 
 /// Which cells hold fuel, row-major: for the automaton, drawn per cell with the fuel
 /// density from the seed (one draw per cell, obstacles included, so the map stays aligned)
 /// or read from the fuel map; for Rothermel's every cell if its fuel burns; for the other
 /// models every cell. Obstacles never do.
 pub fn fuel(scn: &Scenario, seed: u64) -> Vec<bool> {
-    let g = &scn.grid;
-    let free = |i: usize| !g.is_blocked(g.cell(i));
-    match &scn.fire.model {
-        FireModel::Automaton(a) => match &a.fuel {
-            Fuel::Density(p) => {
-                let mut d = Streams::new(seed).stream(Purpose::FUEL, 0, 0);
-                (0..g.len()).map(|i| d.chance(*p) && free(i)).collect()
-            }
-            Fuel::Map { fuel, .. } => (0..g.len()).map(|i| fuel[i] && free(i)).collect(),
-        },
-        // A fuel that does not burn (NB, or too wet) is no fuel.
-        FireModel::Rothermel(r) => (0..g.len())
-            .map(|i| r.landscape.at(i).is_some() && free(i))
-            .collect(),
-        FireModel::Alexandridis(a) => (0..g.len())
-            .map(|i| a.vegetation(i) > 0.0 && free(i))
-            .collect(),
-        _ => (0..g.len()).map(free).collect(),
-    }
+    fire::fuel_of(&*fire::model::for_scenario(scn), scn, seed)
 }
 
 #[cfg(test)]

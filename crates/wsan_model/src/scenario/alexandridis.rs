@@ -104,6 +104,23 @@ impl AlexandridisConfig {
     }
 }
 
+impl super::FireSpec for AlexandridisConfig {
+    fn name(&self) -> &'static str {
+        "alexandridis"
+    }
+    /// The cells with vegetation within one cell a step of an ignition by the end of the
+    /// clock.
+    fn reach(&self, scn: &super::Scenario, r: &crate::budget::Reach) -> u64 {
+        let fuelled = (0..scn.grid.len())
+            .filter(|&i| self.vegetation(i) > 0.0)
+            .count() as u64;
+        r.stepping(self.step_ns as f64 / 1e9, fuelled)
+    }
+    fn sources(&self) -> Vec<&MapSource> {
+        self.sources.iter().collect()
+    }
+}
+
 impl RawVegetation {
     fn index(self) -> usize {
         match self {

@@ -6,8 +6,97 @@ use crate::path;
 use super::raw::{RawFire, RawModel};
 use super::validate::{Validator, R};
 use super::{
-    AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, Neighbourhood, Wind,
+    AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, MapSource, Neighbourhood,
+    Scenario, Wind,
 };
+use crate::budget::Reach;
+use crate::time::SimTime;
+
+/// What the rest of the model needs of a fire model's configuration, one implementation a
+/// model (the world's side of a model is `wsan_world`'s `Model`).
+pub trait FireSpec {
+    /// Its name, as `fire.model` writes it.
+    fn name(&self) -> &'static str;
+    /// At most how many cells it can set alight in a run of `scn` (the memory budget's
+    /// bound).
+    fn reach(&self, scn: &Scenario, r: &Reach) -> u64;
+    /// The files it reads (maps, rasters), for traces.
+    fn sources(&self) -> Vec<&MapSource> {
+        Vec::new()
+    }
+}
+
+/// `none`: the ignitions burn until put out; nothing spreads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoFire;
+
+impl FireSpec for NoFire {
+    fn name(&self) -> &'static str {
+        "none"
+    }
+    fn reach(&self, _: &Scenario, r: &Reach) -> u64 {
+        r.ignitions
+    }
+}
+
+/// `radial`: a front at one speed from each ignition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RadialConfig {
+    /// Front speed in metres per second.
+    pub speed_mps: f64,
+    /// How long a cell burns before it burns out; `None`: until extinguished.
+    pub burn_ns: Option<SimTime>,
+}
+
+impl FireSpec for RadialConfig {
+    fn name(&self) -> &'static str {
+        "radial"
+    }
+    fn reach(&self, scn: &Scenario, r: &Reach) -> u64 {
+        r.until_s.map_or(r.free, |u| {
+            r.within((self.speed_mps * u / scn.cell_size_m).ceil())
+                .max(r.ignitions)
+        })
+    }
+}
+
+impl FireSpec for AutomatonConfig {
+    fn name(&self) -> &'static str {
+        "automaton"
+    }
+    fn reach(&self, _: &Scenario, r: &Reach) -> u64 {
+        let fuelled = match &self.fuel {
+            Fuel::Density(p) => (r.free as f64 * p).ceil() as u64,
+            Fuel::Map { fuel, .. } => fuel.iter().filter(|f| **f).count() as u64,
+        };
+        r.stepping(self.spread_ns as f64 / 1e9, fuelled)
+    }
+    fn sources(&self) -> Vec<&MapSource> {
+        match &self.fuel {
+            Fuel::Map { source, .. } => vec![source],
+            Fuel::Density(_) => Vec::new(),
+        }
+    }
+}
+
+impl FireModel {
+    /// The model's configuration as a [`FireSpec`]: the one place a model is registered
+    /// on this side.
+    pub fn spec(&self) -> &dyn FireSpec {
+        match self {
+            FireModel::None => &NoFire,
+            FireModel::Radial(c) => c,
+            FireModel::Automaton(c) => c,
+            FireModel::Rothermel(c) => &**c,
+            FireModel::Alexandridis(c) => c,
+        }
+    }
+
+    /// The files the model reads (maps, rasters), for traces.
+    pub fn sources(&self) -> Vec<&MapSource> {
+        self.spec().sources()
+    }
+}
 
 impl Validator<'_> {
     pub(super) fn fire(
@@ -111,13 +200,13 @@ impl Validator<'_> {
                         "a front speed in m/s".to_string(),
                     )
                 })?;
-                FireModel::Radial {
+                FireModel::Radial(RadialConfig {
                     speed_mps: self.positive(&path!["fire", "speed_mps"], speed)?,
                     burn_ns: f
                         .burn_s
                         .map(|v| self.seconds(&path!["fire", "burn_s"], v, false))
                         .transpose()?,
-                }
+                })
             }
             RawModel::Automaton => FireModel::Automaton(self.automaton(&f, grid, load)?),
             RawModel::Rothermel => {

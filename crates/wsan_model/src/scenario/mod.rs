@@ -10,6 +10,7 @@ mod fire;
 mod grid;
 mod rothermel;
 pub use alexandridis::{AlexandridisConfig, Vegetation};
+pub use fire::{FireSpec, NoFire, RadialConfig};
 pub use rothermel::{crossing_ns, Ellipse, Landscape, RothermelConfig, RothermelFuel};
 /// The constants of Alexandridis et al. (2008).
 pub mod alexandridis_constants {
@@ -75,39 +76,13 @@ pub enum FireModel {
     /// The paper's simulation: ignition cells burn until extinguished; nothing spreads.
     None,
     /// Constant front speed in all directions from each ignition (the paper's §2.1 item 9).
-    Radial {
-        /// Front speed in metres per second.
-        speed_mps: f64,
-        /// How long a cell burns before it burns out; `None`: until extinguished.
-        burn_ns: Option<SimTime>,
-    },
+    Radial(RadialConfig),
     /// A stochastic cellular automaton.
     Automaton(AutomatonConfig),
     /// Rothermel's surface fire on the standard fuel models, spread cell to cell.
     Rothermel(Box<RothermelConfig>),
     /// The cellular automaton of Alexandridis et al. (2008).
     Alexandridis(AlexandridisConfig),
-}
-
-impl FireModel {
-    /// The files the model reads (fuel and terrain rasters, a fuel map), for traces.
-    pub fn sources(&self) -> Vec<&MapSource> {
-        match self {
-            FireModel::Automaton(a) => match &a.fuel {
-                Fuel::Map { source, .. } => vec![source],
-                Fuel::Density(_) => vec![],
-            },
-            FireModel::Rothermel(r) => {
-                let fuel = match &r.fuel {
-                    RothermelFuel::Map(s) => Some(s),
-                    RothermelFuel::Model(_) => None,
-                };
-                fuel.into_iter().chain(r.elevation.as_ref()).collect()
-            }
-            FireModel::Alexandridis(a) => a.sources.iter().collect(),
-            FireModel::None | FireModel::Radial { .. } => vec![],
-        }
-    }
 }
 
 /// Parameters of the cellular automaton.

@@ -161,6 +161,42 @@ pub fn crossing_ns(
     crate::time::seconds_to_clock(minutes * 60.0)
 }
 
+impl super::FireSpec for RothermelConfig {
+    fn name(&self) -> &'static str {
+        "rothermel"
+    }
+    /// The cells whose fuel burns within the fastest head's reach by the end of the clock.
+    fn reach(&self, scn: &super::Scenario, r: &crate::budget::Reach) -> u64 {
+        let fuelled = match &self.landscape {
+            Landscape::Uniform(e) => {
+                if e.is_some() {
+                    r.free
+                } else {
+                    0
+                }
+            }
+            l => (0..scn.grid.len()).filter(|&i| l.at(i).is_some()).count() as u64,
+        };
+        let fastest = self.landscape.fastest_m_per_min();
+        if fuelled == 0 || fastest <= 0.0 {
+            return 0;
+        }
+        r.until_s.map_or(fuelled, |u| {
+            let cells = fastest / 60.0 * u / scn.cell_size_m;
+            r.within(cells.ceil())
+                .min(fuelled)
+                .max(r.ignitions.min(fuelled))
+        })
+    }
+    fn sources(&self) -> Vec<&MapSource> {
+        let fuel = match &self.fuel {
+            RothermelFuel::Map(s) => Some(s),
+            RothermelFuel::Model(_) => None,
+        };
+        fuel.into_iter().chain(self.elevation.as_ref()).collect()
+    }
+}
+
 impl RothermelConfig {
     /// The compass direction of fastest spread of the one fire (degrees clockwise from up).
     pub fn head_to_deg(&self) -> f64 {

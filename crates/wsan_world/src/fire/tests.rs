@@ -3,6 +3,8 @@
 mod physics;
 
 use super::*;
+use wsan_model::time::seconds_to_clock;
+use wsan_model::FireModel;
 
 /// The world's effects, recorded, with the events run in time order.
 #[derive(Default)]

@@ -120,6 +120,15 @@ fn fireline_intensity_and_the_ellipse_are_behaveplus_s() {
         f.ros_normal_m_per_min(90.0),
         5.596433 * 0.3048,
     );
+    // And the flame length there, 6.598148 ft: Byram's from the heat per unit area times
+    // that rate, which holds the heat per unit area to BehavePlus's too.
+    let btu_per_ft2 = f.heat_per_unit_area_kj_per_m2 / 11.356_538_5;
+    let fli_btu_per_ft_s = btu_per_ft2 * 5.596433 / 60.0;
+    close(
+        "flame length at 90 degrees",
+        0.45 * fli_btu_per_ft_s.powf(0.46),
+        6.598148,
+    );
     // 5 mph at midflame on flat ground: after 3.5869124 min the ellipse's semi-axes are
     // a = 0.628905 and b = 1 chain, its centre c = 0.777482 chains ahead of the ignition,
     // so the head runs b + c, the back b − c and the flanks a.

@@ -73,6 +73,8 @@ pub struct SurfaceFire {
     pub fireline_intensity_kw_per_m: f64,
     /// Flame length at the head (m).
     pub flame_length_m: f64,
+    /// The fuel bed's packing ratio β (the slope factor is `5.275 · β^−0.3 · tan² slope`).
+    pub packing_ratio: f64,
 }
 
 impl SurfaceFire {
@@ -392,6 +394,7 @@ pub fn surface_fire(fm: &FuelModel, m: &Moisture, d: &Drivers) -> Option<Surface
             / 0.092_903_04,
         fireline_intensity_kw_per_m: intensity * KW_PER_M_PER_BTU_FT_S,
         flame_length_m: flame_ft / FT_PER_M,
+        packing_ratio: c.packing,
     })
 }
 

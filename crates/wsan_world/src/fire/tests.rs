@@ -189,7 +189,28 @@ fn rothermel_runs_uphill_and_cells_burn_out_after_the_residence_time() {
         panic!("rothermel fires")
     };
     let (f, h) = (f.fire.expect("burns"), h.fire.expect("burns"));
-    assert!(h.head_ros_m_per_min > 1.5 * f.head_ros_m_per_min);
+    // Up the slope the head runs at R0 · (1 + φs), φs = 5.275 · β^−0.3 · tan² 20°
+    // (Rothermel 1972), and so does the front straight up the grid: the arrival n cells
+    // up on the flat over that on the slope is 1 + φs, within the clock's rounding.
+    let phi_s = 5.275 * f.packing_ratio.powf(-0.3) * 20f64.to_radians().tan().powi(2);
+    let ratio = h.head_ros_m_per_min / f.head_ros_m_per_min;
+    assert!(
+        (ratio - (1.0 + phi_s)).abs() < 1e-9 * ratio,
+        "{ratio} against {}",
+        1.0 + phi_s
+    );
+    let (_, flat_log) = run(ROTHERMEL, u64::MAX);
+    let (_, hill_log) = run(&format!("{ROTHERMEL}slope_deg = 20.0\n"), u64::MAX);
+    let (a, b) = (arrivals(&flat_log, 21 * 21), arrivals(&hill_log, 21 * 21));
+    for n in 1..=10usize {
+        let i = (10 - n) * 21 + 10;
+        let got = a[i].expect("caught") as f64 / b[i].expect("caught") as f64;
+        assert!(
+            (got - (1.0 + phi_s)).abs() < 0.01 * got,
+            "{n} up: {got} against {}",
+            1.0 + phi_s
+        );
+    }
     let (_, log) = run(&format!("{ROTHERMEL}slope_deg = 20.0\n"), u64::MAX);
     let at = arrivals(&log, 21 * 21);
     let up = at[10].expect("caught"); // row 1, upslope (toward row 1)

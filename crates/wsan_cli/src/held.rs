@@ -240,6 +240,9 @@ impl Held {
         if !caller && scn.needs_caller() {
             return Err(oneline(&format!("{what}: {}", Scenario::NEEDS_CALLER)));
         }
+        if let Some(why) = scn.deployment_blocker() {
+            return Err(oneline(&format!("{what}: {why}")));
+        }
         // As `wsan run` holds it (a caller may answer an external dispatcher).
         budget
             .check(&scn)

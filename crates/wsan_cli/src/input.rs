@@ -166,6 +166,9 @@ pub fn within_budget(budget: &Budget, scn: &Scenario, what: &str) -> Result<(), 
     if scn.needs_caller() {
         return Err(input(format_args!("{what}: {}", Scenario::NEEDS_CALLER)));
     }
+    if let Some(why) = scn.deployment_blocker() {
+        return Err(input(format_args!("{what}: {why}")));
+    }
     match budget.check(scn) {
         Ok(e) => {
             tracing::info!(target: "wsan_cli", estimate = %e, "{what} fits its budget");

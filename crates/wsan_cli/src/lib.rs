@@ -71,6 +71,9 @@ enum Command {
     /// Rothermel's surface fire for a standard fuel model, moisture, midflame wind and
     /// slope: rates of spread, shape, intensity and flame length, as BehavePlus gives them.
     FireBehaviour(cmd::fire::Args),
+    /// Where a scenario's sensors stand and how well their sensing discs cover the domain,
+    /// without running it: covered shares, uncovered area a cell, holes, sensors cut off.
+    Coverage(cmd::coverage::Args),
     /// Print shell completions (bash, zsh, fish).
     Completions(cmd::shell::CompletionsArgs),
     /// Print the manual page (roff): `wsan man > wsan.1; man ./wsan.1`.
@@ -172,6 +175,7 @@ where
             Command::Plot(a) => cmd::plot::run(a, &mut ctx),
             Command::Schema(a) => cmd::schema::run(a, &mut ctx),
             Command::FireBehaviour(a) => cmd::fire::run(a, &mut ctx),
+            Command::Coverage(a) => cmd::coverage::run(a, &mut ctx),
             Command::Completions(a) => cmd::shell::completions(a, &mut ctx),
             Command::Man(a) => cmd::shell::man(a, &mut ctx),
         }

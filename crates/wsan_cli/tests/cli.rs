@@ -1021,6 +1021,7 @@ fn completions_and_the_manual_page_cover_every_command() {
         "plot",
         "schema",
         "fire-behaviour",
+        "coverage",
         "completions",
         "man",
     ];

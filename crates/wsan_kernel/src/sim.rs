@@ -24,6 +24,9 @@ pub enum RunError {
     /// `[dispatch] policy = "external"` in a run nobody steps.
     #[error("{}", Scenario::NEEDS_CALLER)]
     External,
+    /// A deployment runs cannot model yet (`Scenario::deployment_blocker`).
+    #[error("{0}")]
+    Deployment(String),
 }
 
 /// Why a step is refused.
@@ -130,6 +133,9 @@ impl<'s, O: Observer> Sim<'s, O> {
 
     /// [`Sim::new`] for a run that owns its scenario (and can outlive the caller's).
     pub fn from_cow(scn: Cow<'s, Scenario>, obs: O, opts: RunOptions) -> Result<Self, RunError> {
+        if let Some(why) = scn.deployment_blocker() {
+            return Err(RunError::Deployment(why));
+        }
         let layout = Layout {
             rows: scn.grid.rows(),
             cols: scn.grid.cols(),

@@ -39,10 +39,10 @@ pub use cell::{Cell, Grid, MAX_CELLS};
 pub use error::ConfigError;
 pub use scenario::{
     crossing_ns, to_aj, to_j, ActorConfig, AlarmPolicy, AlexandridisConfig, Attojoules,
-    AutomatonConfig, CornerConfig, DispatchConfig, DispatchPolicy, Ellipse, EnergyConfig,
-    EnergyModel, FireConfig, FireModel, FireSpec, Fuel, GridChange, Ignition, Knowledge, KnownMap,
-    Landscape, MapSource, Neighbourhood, NoFire, PlannerKind, RadialConfig, RadioConfig,
-    RothermelConfig, RothermelFuel, RunConfig, Scenario, SensorConfig, StopWhen, TraceConfig,
-    TraceDetail, Wind,
+    AutomatonConfig, CornerConfig, Deployment, DeploymentConfig, DispatchConfig, DispatchPolicy,
+    Ellipse, EnergyConfig, EnergyModel, FireConfig, FireModel, FireSpec, Fuel, GridChange,
+    Ignition, Knowledge, KnownMap, Landscape, MapSource, Neighbourhood, NoFire, PlannerKind,
+    RadialConfig, RadioConfig, RothermelConfig, RothermelFuel, RunConfig, Scenario, SensorConfig,
+    StopWhen, TraceConfig, TraceDetail, Wind,
 };
 pub use time::SimTime;

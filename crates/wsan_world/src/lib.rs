@@ -9,6 +9,7 @@
 //!   a sensor's death) changes and schedules next; each fire model a type behind one trait
 //!   (`fire/model.rs`), in a file of its own.
 //! - [`fuel`]: which cells can burn.
+//! - [`coverage`]: where the sensors stand and how well their sensing discs cover the domain.
 //!
 //! ```
 //! use wsan_model::Scenario;
@@ -23,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod cell;
+pub mod coverage;
 pub mod energy;
 pub mod fire;
 pub mod rng;

@@ -26,6 +26,7 @@ use rand_chacha::{ChaCha20Rng, ChaCha8Rng};
 /// | 10 | status report jitter, per hop | the kernel's radio |
 /// | 11 | actor → actor link losses (auction bids, hand-ons) | the kernel's dispatch |
 /// | 12 | generated grid changes: cells and times | sweeps (`wsan_batch`) |
+/// | 13 | sensor positions (`uniform`, `poisson` deployments) | [`crate::coverage::positions`] |
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Purpose(u8);
 

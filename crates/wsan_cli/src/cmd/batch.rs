@@ -183,6 +183,8 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             .map_err(input)?;
         let checked = if scn.needs_caller() {
             Err(wsan_model::Scenario::NEEDS_CALLER.to_string())
+        } else if let Some(why) = scn.deployment_blocker() {
+            Err(why)
         } else {
             per_run.check(&scn).map(|_| ()).map_err(|e| e.to_string())
         };

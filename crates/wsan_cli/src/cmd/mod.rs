@@ -1,6 +1,7 @@
 //! One module per command, each a thin wrapper over library calls.
 
 pub mod batch;
+pub mod coverage;
 pub mod fire;
 pub mod plan;
 pub mod plot;

@@ -5,11 +5,13 @@
 
 mod actors;
 mod alexandridis;
+mod deployment;
 mod energy;
 mod fire;
 mod grid;
 mod rothermel;
 pub use alexandridis::{AlexandridisConfig, Vegetation};
+pub use deployment::{Deployment, DeploymentConfig};
 pub use fire::{FireSpec, NoFire, RadialConfig};
 pub use rothermel::{crossing_ns, Ellipse, Landscape, RothermelConfig, RothermelFuel};
 /// The constants of Alexandridis et al. (2008).
@@ -45,6 +47,8 @@ pub struct Scenario {
     pub fire: FireConfig,
     /// Sensing and the alarm policy.
     pub sensors: SensorConfig,
+    /// Where the sensors stand and how far each senses.
+    pub deployment: DeploymentConfig,
     /// The sensor radio.
     pub radio: RadioConfig,
     /// The corner nodes' long links to the actors.
@@ -596,6 +600,25 @@ impl Scenario {
     ) -> Result<Scenario, ConfigError> {
         let raw: raw::RawScenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
         validate::Validator { text, file }.scenario(raw, load)
+    }
+
+    /// Why a run cannot deploy its sensors as it says, if it cannot: runs put one sensor at
+    /// every cell centre sensing its own cell (`wsan coverage` reads any deployment).
+    pub fn deployment_blocker(&self) -> Option<String> {
+        let d = &self.deployment;
+        if d.deployment != Deployment::GridCentre {
+            return Some(format!(
+                "sensors.deployment = \"{}\": runs deploy \"grid-centre\" (one sensor a cell) so far; `wsan coverage` reads this deployment",
+                d.deployment.name()
+            ));
+        }
+        if (d.sensing_range_m - self.cell_size_m / 2.0).abs() > 1e-9 * self.cell_size_m {
+            return Some(format!(
+                "sensors.sensing_range_m = {}: runs sense each sensor's own cell (the default, half the cell side) so far; `wsan coverage` reads this range",
+                d.sensing_range_m
+            ));
+        }
+        None
     }
 
     /// Whether a run of it waits for a caller to decide (`[dispatch] policy = "external"`

@@ -318,6 +318,33 @@ pub(crate) struct RawSensors {
     /// Seconds between a live sensor's status reports to its nearest corner node, routed hop
     /// by hop; absent (the default): no reports.
     pub report_period_s: Option<f64>,
+    /// Where the sensors stand: `grid-centre` (default, one per cell centre), `grid-corners`,
+    /// `triangular` (`spacing_m`), `uniform` (`count`), `poisson` (`density_per_km2`) or
+    /// `file` (`positions`). Runs deploy `grid-centre` only so far; `wsan coverage` reads any.
+    pub deployment: Option<RawDeployment>,
+    /// `triangular`: the distance between neighbouring sensors, metres.
+    pub spacing_m: Option<f64>,
+    /// `uniform`: how many sensors, drawn uniformly over the domain from the seed.
+    pub count: Option<i64>,
+    /// `poisson`: the mean number of sensors per square kilometre.
+    pub density_per_km2: Option<f64>,
+    /// `file`: a CSV of `x_m,y_m` lines (an optional `x_m,y_m` header), metres from the
+    /// domain's top-left corner.
+    pub positions: Option<String>,
+    /// The radius of each sensor's sensing disc, metres (default half the cell side).
+    pub sensing_range_m: Option<f64>,
+}
+
+/// Where the sensors stand.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawDeployment {
+    GridCentre,
+    GridCorners,
+    Triangular,
+    Uniform,
+    Poisson,
+    File,
 }
 
 /// The sensor radio.

@@ -134,7 +134,9 @@ impl Validator<'_> {
         let raw_changes = raw_grid.changes.take();
         let (grid, cell_size_m, map) = self.grid(raw_grid, load)?;
         let fire = self.fire(raw.fire.unwrap_or_default(), &grid, cell_size_m, load)?;
-        let sensors = self.sensors(raw.sensors.unwrap_or_default())?;
+        let raw_sensors = raw.sensors.unwrap_or_default();
+        let deployment = self.deployment(&raw_sensors, &grid, cell_size_m, load)?;
+        let sensors = self.sensors(raw_sensors)?;
         let radio = self.radio(raw.radio.unwrap_or_default(), cell_size_m)?;
         let corners = self.corners(raw.corners.unwrap_or_default())?;
         let actors = self.actors(raw.actors, &grid, cell_size_m)?;
@@ -194,6 +196,7 @@ impl Validator<'_> {
             map,
             fire,
             sensors,
+            deployment,
             radio,
             corners,
             actors,

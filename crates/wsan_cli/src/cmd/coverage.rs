@@ -1,0 +1,86 @@
+//! `wsan coverage`: where a scenario's sensors stand and how well they cover the domain,
+//! without running it (the paper's section 3.1).
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use serde_json::json;
+use wsan_world::coverage::{coverage, positions, STRIPS_PER_R};
+
+use crate::input::{input, load_scenario, write_file, CliError};
+use crate::Ctx;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scenario: its grid, `[sensors] deployment` and `sensing_range_m`, and
+    /// `radio.range_m`.
+    scenario: PathBuf,
+    /// Print one JSON object instead of lines.
+    #[arg(long)]
+    json: bool,
+    /// Write the deployed positions to this CSV (`x_m,y_m`, metres from the top-left
+    /// corner), one line a sensor.
+    #[arg(long, value_name = "FILE")]
+    positions: Option<PathBuf>,
+}
+
+pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
+    let (scn, _) = load_scenario(&a.scenario, &ctx.budget)?;
+    let pts = positions(&scn);
+    let c = coverage(&scn, &pts);
+    if let Some(p) = &a.positions {
+        let mut csv = String::with_capacity(pts.len() * 24 + 8);
+        csv.push_str("x_m,y_m\n");
+        for (x, y) in &pts {
+            let _ = writeln!(csv, "{x},{y}");
+        }
+        write_file(p, csv.as_bytes())?;
+    }
+    let d = &scn.deployment;
+    let text = if a.json {
+        json!({
+            "deployment": d.deployment.name(),
+            "sensors": c.sensors,
+            "sensing_range_m": d.sensing_range_m,
+            "covered": c.covered_k[0],
+            "covered_k": c.covered_k,
+            "uncovered_per_cell_m2": c.uncovered_per_cell_m2,
+            "uncovered_per_cell_r2": c.uncovered_per_cell_r2,
+            "holes": c.holes,
+            "largest_hole_m2": c.largest_hole_m2,
+            "disconnected_sensors": c.disconnected_sensors,
+        })
+        .to_string()
+            + "\n"
+    } else {
+        let pct = |f: f64| format!("{:.3}%", 100.0 * f);
+        format!(
+            "{} sensors ({}), sensing range {} m, radio range {} m, on {} x {} cells of {} m\n\
+             covered by >= 1, 2, 3  {}, {}, {}\n\
+             uncovered per cell     {:.4} m² ({:.4} r²)\n\
+             holes                  {} (the largest {:.4} m²)\n\
+             no radio path          {} sensors reach no corner node\n\
+             (scan lines r/{} apart: areas within 0.03% of the domain)\n",
+            c.sensors,
+            d.deployment.name(),
+            d.sensing_range_m,
+            scn.radio.range_m,
+            scn.grid.rows(),
+            scn.grid.cols(),
+            scn.cell_size_m,
+            pct(c.covered_k[0]),
+            pct(c.covered_k[1]),
+            pct(c.covered_k[2]),
+            c.uncovered_per_cell_m2,
+            c.uncovered_per_cell_r2,
+            c.holes,
+            c.largest_hole_m2,
+            c.disconnected_sensors,
+            STRIPS_PER_R,
+        )
+    };
+    ctx.out
+        .write_all(text.as_bytes())
+        .map_err(|e| input(format_args!("cannot print the coverage: {e}")))?;
+    Ok(0)
+}

@@ -1,0 +1,236 @@
+//! Coverage against closed forms: the paper's (4 − π) r² a cell, the triangular lattice,
+//! Poisson and uniform deployments, and the radio graph against brute force.
+
+use super::*;
+use std::f64::consts::PI;
+use wsan_model::stats::stat;
+
+fn scenario(rows: u32, cols: u32, l: f64, sensors: &str, seed: u64) -> Scenario {
+    let text = format!(
+        "seed = {seed}\nactors = []\n[grid]\nrows = {rows}\ncols = {cols}\ncell_size_m = {l}\n[sensors]\n{sensors}"
+    );
+    Scenario::from_toml_str(&text, "t.toml").expect("valid")
+}
+
+#[test]
+fn a_disc_s_area_comes_out_within_three_ten_thousandths() {
+    let scn = scenario(10, 10, 10.0, "deployment = \"grid-centre\"\n", 0);
+    for r in [1.0, 5.0, 7.3] {
+        let c = covered_in(&[(50.0, 50.0)], r, (0.0, 0.0, 100.0, 100.0));
+        let want = PI * r * r / 1e4;
+        assert!(
+            (c[0] - want).abs() < 3e-4 * want,
+            "{r}: {} against {want}",
+            c[0]
+        );
+        assert_eq!(c[1], 0.0);
+    }
+    let _ = scn;
+}
+
+/// The paper's claim (§3.1): sensors at the cell centres sensing r = L/2 leave
+/// (4 − π) r² = 0.8584 r² of each cell uncovered; the holes are the regions around the
+/// grid's corner points, one a point, the largest (4 − π) r².
+#[test]
+fn grid_centre_leaves_4_minus_pi_r2_a_cell() {
+    let scn = scenario(20, 30, 10.0, "", 0);
+    let pts = positions(&scn);
+    assert_eq!(pts.len(), 600);
+    let c = coverage(&scn, &pts);
+    let want = 4.0 - PI;
+    assert!(
+        (c.uncovered_per_cell_r2 - want).abs() < 1e-3 * want,
+        "{}",
+        c.uncovered_per_cell_r2
+    );
+    assert!((c.uncovered_per_cell_m2 - want * 25.0).abs() < 1e-3 * want * 25.0);
+    assert_eq!(c.holes, 21 * 31, "one around each corner point");
+    assert!(
+        (c.largest_hole_m2 - want * 25.0).abs() < 5e-3 * want * 25.0,
+        "{}",
+        c.largest_hole_m2
+    );
+    assert_eq!(c.covered_k[1], 0.0, "the discs only touch");
+    assert_eq!(c.disconnected_sensors, 0);
+}
+
+/// The lens two discs of radius r, d apart, share.
+fn lens(r: f64, d: f64) -> f64 {
+    if d >= 2.0 * r {
+        0.0
+    } else {
+        2.0 * r * r * (d / (2.0 * r)).acos() - d / 2.0 * (4.0 * r * r - d * d).sqrt()
+    }
+}
+
+/// A triangular lattice at spacing √3 · r covers everything; wider, each triangle of side s
+/// keeps three sixths of a disc less half of each lens two neighbours share, so the
+/// covered share is (π r²/2 − 3/2 · lens(s)) / (√3/4 · s²).
+#[test]
+fn a_triangular_lattice_covers_as_its_closed_form_says() {
+    let r = 5.0;
+    for s in [3f64.sqrt() * r * 0.999, 1.9 * r, 2.5 * r] {
+        let scn = scenario(
+            40,
+            40,
+            10.0,
+            &format!("deployment = \"triangular\"\nspacing_m = {s}\nsensing_range_m = {r}\n"),
+            0,
+        );
+        let pts = positions(&scn);
+        // Away from the edges, where the lattice is whole, over whole periods (s across,
+        // two rows down).
+        let period = 3f64.sqrt() * s;
+        let (x1, y1) = (
+            50.0 + (300.0 / s).floor() * s,
+            50.0 + (300.0 / period).floor() * period,
+        );
+        let c = covered_in(&pts, r, (50.0, 50.0, x1, y1));
+        let want = ((PI * r * r / 2.0 - 1.5 * lens(r, s)) / (3f64.sqrt() / 4.0 * s * s)).min(1.0);
+        assert!(
+            (c[0] - want).abs() < 3e-4,
+            "spacing {s}: {} against {want}",
+            c[0]
+        );
+    }
+}
+
+/// Poisson deployments of intensity λ: away from the edges a point is covered by at least
+/// k sensors with the Poisson tail of m = λπr², within 3 standard errors over seeds.
+#[test]
+fn poisson_coverage_follows_the_poisson_tail() {
+    let r = 6.0;
+    let density = 4000.0; // per km²: m = 0.45
+    let m = density / 1e6 * PI * r * r;
+    let want = [
+        1.0 - (-m).exp(),
+        1.0 - (-m).exp() * (1.0 + m),
+        1.0 - (-m).exp() * (1.0 + m + m * m / 2.0),
+    ];
+    let mut got: [Vec<f64>; 3] = Default::default();
+    let mut counts = Vec::new();
+    for seed in 0..40 {
+        let scn = scenario(
+            30,
+            30,
+            10.0,
+            &format!(
+                "deployment = \"poisson\"\ndensity_per_km2 = {density}\nsensing_range_m = {r}\n"
+            ),
+            seed,
+        );
+        let pts = positions(&scn);
+        counts.push(pts.len() as f64);
+        assert!(pts
+            .iter()
+            .all(|p| (0.0..=300.0).contains(&p.0) && (0.0..=300.0).contains(&p.1)));
+        let c = covered_in(
+            &pts,
+            r,
+            (2.0 * r, 2.0 * r, 300.0 - 2.0 * r, 300.0 - 2.0 * r),
+        );
+        for k in 0..3 {
+            got[k].push(c[k]);
+        }
+    }
+    for k in 0..3 {
+        let s = stat(&got[k]).expect("seeds");
+        let se = s.sd.expect("several") / (s.count as f64).sqrt();
+        assert!(
+            (s.mean - want[k]).abs() <= 3.0 * se,
+            "k >= {}: {} against {} (se {se})",
+            k + 1,
+            s.mean,
+            want[k]
+        );
+    }
+    // The count itself is Poisson with mean λ · A = 360.
+    let n = stat(&counts).expect("seeds");
+    assert!(
+        (n.mean - 360.0).abs() <= 3.0 * (360.0f64 / 40.0).sqrt(),
+        "{}",
+        n.mean
+    );
+    let scn = scenario(
+        30,
+        30,
+        10.0,
+        &format!("deployment = \"poisson\"\ndensity_per_km2 = {density}\n"),
+        7,
+    );
+    assert_eq!(
+        positions(&scn),
+        positions(&scn),
+        "a seed draws the same sensors"
+    );
+}
+
+/// Uniform deployments: exactly `count` sensors; a point away from the edges is covered
+/// with probability 1 − (1 − πr²/A)ⁿ.
+#[test]
+fn uniform_coverage_follows_the_binomial() {
+    let r = 6.0;
+    let n = 300;
+    let want = 1.0 - (1.0 - PI * r * r / 90_000.0).powi(n);
+    let got: Vec<f64> = (0..40)
+        .map(|seed| {
+            let scn = scenario(
+                30,
+                30,
+                10.0,
+                &format!("deployment = \"uniform\"\ncount = {n}\nsensing_range_m = {r}\n"),
+                seed,
+            );
+            let pts = positions(&scn);
+            assert_eq!(pts.len(), n as usize);
+            covered_in(
+                &pts,
+                r,
+                (2.0 * r, 2.0 * r, 300.0 - 2.0 * r, 300.0 - 2.0 * r),
+            )[0]
+        })
+        .collect();
+    let s = stat(&got).expect("seeds");
+    let se = s.sd.expect("several") / (s.count as f64).sqrt();
+    assert!(
+        (s.mean - want).abs() <= 3.0 * se,
+        "{} against {want}",
+        s.mean
+    );
+}
+
+/// The sensors no radio path joins to a corner, against a brute-force search.
+#[test]
+fn disconnected_sensors_match_a_brute_force_search() {
+    for (seed, count, range) in [(1, 150, 25.0), (2, 60, 30.0), (3, 400, 12.0)] {
+        let text = format!("deployment = \"uniform\"\ncount = {count}\n");
+        let mut scn = scenario(30, 30, 10.0, &text, seed);
+        scn.radio.range_m = range;
+        let pts = positions(&scn);
+        let c = coverage(&scn, &pts);
+        let close = |a: (f64, f64), b: (f64, f64)| {
+            (a.0 - b.0).powi(2) + (a.1 - b.1).powi(2) <= range * range
+        };
+        let mut reached: Vec<bool> = pts
+            .iter()
+            .map(|&p| {
+                [(0.0, 0.0), (300.0, 0.0), (0.0, 300.0), (300.0, 300.0)]
+                    .iter()
+                    .any(|&q| close(p, q))
+            })
+            .collect();
+        loop {
+            let before = reached.iter().filter(|r| **r).count();
+            for i in 0..pts.len() {
+                if !reached[i] && (0..pts.len()).any(|j| reached[j] && close(pts[i], pts[j])) {
+                    reached[i] = true;
+                }
+            }
+            if reached.iter().filter(|r| **r).count() == before {
+                break;
+            }
+        }
+        let want = reached.iter().filter(|r| !**r).count() as u64;
+        assert_eq!(c.disconnected_sensors, want, "seed {seed}");
+    }
+}

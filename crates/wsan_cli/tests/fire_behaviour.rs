@@ -140,6 +140,20 @@ fn the_shipped_rothermel_fires_run_and_spread() {
     }
 }
 
+/// Each scenario text, written in `dir` and run, is refused in one line with exit 2 naming
+/// what its case wants.
+fn runs_refuse(dir: &std::path::Path, cases: &[(String, &str)]) {
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let p = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&p, text).expect("write");
+        let o = wsan(&["run", p.to_str().expect("utf-8")]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert_eq!(err.lines().count(), 1, "{text}: {err}");
+        assert!(err.contains(want), "{text}: {err} lacks {want}");
+    }
+}
+
 #[test]
 fn a_bad_rothermel_scenario_is_exit_2_naming_the_key() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -160,15 +174,7 @@ fn a_bad_rothermel_scenario_is_exit_2_naming_the_key() {
         (format!("{base}{m}fuel_model = \"GR2\"\nslope_deg = 90.0\n"), "fire.slope_deg"),
         (format!("{base}{m}fuel_model = \"GR2\"\nspread_s = 10.0\n"), "'fire.spread_s' does not apply to model = \"rothermel\""),
     ];
-    for (i, (text, want)) in cases.iter().enumerate() {
-        let p = dir.path().join(format!("bad{i}.toml"));
-        std::fs::write(&p, text).expect("write");
-        let o = wsan(&["run", p.to_str().expect("utf-8")]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
-        assert_eq!(err.lines().count(), 1, "{text}: {err}");
-        assert!(err.contains(want), "{text}: {err} lacks {want}");
-    }
+    runs_refuse(dir.path(), &cases);
 }
 
 /// Raster and Alexandridis mistakes are one line, exit 2, naming the file, line or key.
@@ -240,15 +246,7 @@ fn a_bad_raster_or_alexandridis_scenario_is_exit_2_in_one_line() {
             "'fire.step_s' does not apply to model = \"rothermel\"",
         ),
     ];
-    for (i, (text, want)) in cases.iter().enumerate() {
-        let p = dir.path().join(format!("bad{i}.toml"));
-        std::fs::write(&p, text).expect("write");
-        let o = wsan(&["run", p.to_str().expect("utf-8")]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
-        assert_eq!(err.lines().count(), 1, "{text}: {err}");
-        assert!(err.contains(want), "{text}: {err} lacks {want}");
-    }
+    runs_refuse(dir.path(), &cases);
 }
 
 /// A trace of a run on rasters holds them: it verifies from the trace alone, moved away

@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use crate::scenario::{AlarmPolicy, Scenario};
+use crate::scenario::{AlarmPolicy, Reach, Scenario};
 
 /// What a run may use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -498,50 +498,15 @@ fn fleet_bytes(scn: &Scenario, alarms: u64) -> u64 {
     memo.saturating_add(auctions.saturating_mul(actors).saturating_mul(PER_BID))
 }
 
-/// What a fire model's bound on the cells it can reach starts from.
-#[derive(Clone, Copy, Debug)]
-pub struct Reach {
-    /// Cells that are not obstacles.
-    pub free: u64,
-    /// The scenario's ignitions.
-    pub ignitions: u64,
-    /// The end of the clock (`run.until_s`), if any.
-    pub until_s: Option<f64>,
-    /// The grid's longer side, cells.
-    side: f64,
-}
-
-impl Reach {
-    /// Cells within `steps` (Chebyshev) of some ignition, at most (all free cells for an
-    /// infinite `steps`).
-    pub fn within(&self, steps: f64) -> u64 {
-        if !steps.is_finite() {
-            return self.free;
-        }
-        let side = (2.0 * steps + 1.0).min(self.side);
-        let box_ = (side * side).min(self.free as f64) as u64;
-        box_.saturating_mul(self.ignitions.max(1)).min(self.free)
-    }
-
-    /// A fire that takes `step_s` seconds a cell, at most `fuelled` cells of fuel: the
-    /// cells within that many steps of an ignition by the end of the clock.
-    pub fn stepping(&self, step_s: f64, fuelled: u64) -> u64 {
-        let steps = self.until_s.map_or(f64::INFINITY, |u| (u / step_s).ceil());
-        self.within(steps)
-            .min(fuelled.max(self.ignitions))
-            .max(self.ignitions.min(fuelled))
-    }
-}
-
 /// How many cells the fire can reach: its model's bound (`FireSpec::reach`).
 fn burnable(scn: &Scenario) -> u64 {
     let g = &scn.grid;
-    let reach = Reach {
-        free: (g.len() - g.obstacle_count()) as u64,
-        ignitions: scn.fire.ignitions.len() as u64,
-        until_s: scn.run.until_ns.map(|u| u as f64 / 1e9),
-        side: f64::from(g.rows().max(g.cols())),
-    };
+    let reach = Reach::new(
+        (g.len() - g.obstacle_count()) as u64,
+        scn.fire.ignitions.len() as u64,
+        scn.run.until_ns.map(|u| u as f64 / 1e9),
+        f64::from(g.rows().max(g.cols())),
+    );
     scn.fire.model.spec().reach(scn, &reach)
 }
 

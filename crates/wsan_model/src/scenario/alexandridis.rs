@@ -110,7 +110,7 @@ impl super::FireSpec for AlexandridisConfig {
     }
     /// The cells with vegetation within one cell a step of an ignition by the end of the
     /// clock.
-    fn reach(&self, scn: &super::Scenario, r: &crate::budget::Reach) -> u64 {
+    fn reach(&self, scn: &super::Scenario, r: &super::Reach) -> u64 {
         let fuelled = (0..scn.grid.len())
             .filter(|&i| self.vegetation(i) > 0.0)
             .count() as u64;

@@ -9,8 +9,53 @@ use super::{
     AutomatonConfig, FireConfig, FireModel, Fuel, Ignition, LoadFile, MapSource, Neighbourhood,
     Scenario, Wind,
 };
-use crate::budget::Reach;
 use crate::time::SimTime;
+
+/// What a fire model's bound on the cells it can reach starts from.
+#[derive(Clone, Copy, Debug)]
+pub struct Reach {
+    /// Cells that are not obstacles.
+    pub free: u64,
+    /// The scenario's ignitions.
+    pub ignitions: u64,
+    /// The end of the clock (`run.until_s`), if any.
+    pub until_s: Option<f64>,
+    /// The grid's longer side, cells.
+    side: f64,
+}
+
+impl Reach {
+    /// The bound's start: `free` cells that are not obstacles, `ignitions`, the clock's end
+    /// `until_s`, the grid's longer `side` in cells.
+    pub fn new(free: u64, ignitions: u64, until_s: Option<f64>, side: f64) -> Reach {
+        Reach {
+            free,
+            ignitions,
+            until_s,
+            side,
+        }
+    }
+
+    /// Cells within `steps` (Chebyshev) of some ignition, at most (all free cells for an
+    /// infinite `steps`).
+    pub fn within(&self, steps: f64) -> u64 {
+        if !steps.is_finite() {
+            return self.free;
+        }
+        let side = (2.0 * steps + 1.0).min(self.side);
+        let box_ = (side * side).min(self.free as f64) as u64;
+        box_.saturating_mul(self.ignitions.max(1)).min(self.free)
+    }
+
+    /// A fire that takes `step_s` seconds a cell, at most `fuelled` cells of fuel: the
+    /// cells within that many steps of an ignition by the end of the clock.
+    pub fn stepping(&self, step_s: f64, fuelled: u64) -> u64 {
+        let steps = self.until_s.map_or(f64::INFINITY, |u| (u / step_s).ceil());
+        self.within(steps)
+            .min(fuelled.max(self.ignitions))
+            .max(self.ignitions.min(fuelled))
+    }
+}
 
 /// What the rest of the model needs of a fire model's configuration, one implementation a
 /// model (the world's side of a model is `wsan_world`'s `Model`).

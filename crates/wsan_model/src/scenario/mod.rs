@@ -12,7 +12,7 @@ mod grid;
 mod rothermel;
 pub use alexandridis::{AlexandridisConfig, Vegetation};
 pub use deployment::{Deployment, DeploymentConfig};
-pub use fire::{FireSpec, NoFire, RadialConfig};
+pub use fire::{FireSpec, NoFire, RadialConfig, Reach};
 pub use rothermel::{crossing_ns, Ellipse, Landscape, RothermelConfig, RothermelFuel};
 /// The constants of Alexandridis et al. (2008).
 pub mod alexandridis_constants {

@@ -166,7 +166,7 @@ impl super::FireSpec for RothermelConfig {
         "rothermel"
     }
     /// The cells whose fuel burns within the fastest head's reach by the end of the clock.
-    fn reach(&self, scn: &super::Scenario, r: &crate::budget::Reach) -> u64 {
+    fn reach(&self, scn: &super::Scenario, r: &super::Reach) -> u64 {
         let fuelled = match &self.landscape {
             Landscape::Uniform(e) => {
                 if e.is_some() {

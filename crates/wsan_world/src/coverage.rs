@@ -131,6 +131,8 @@ fn scan(
     by_y.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
     let mut first = 0;
     let mut ends: Vec<(f64, i32)> = Vec::new();
+    let mut count = vec![0usize; (((x1 - x0) / r).ceil() as usize).max(1) + 1];
+    let mut sorted: Vec<(f64, i32)> = Vec::new();
     let mut covered = [0.0; 3];
     let mut gaps = Vec::new();
     for j in 0..lines {
@@ -148,8 +150,11 @@ fn scan(
                 ends.push((b, -1));
             }
         }
-        // At one x, openings before closings: a point where two discs meet is covered.
-        ends.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
+        // By x; a lattice's lines often come sorted already (the order of ends at one x
+        // changes nothing: no length lies between them).
+        if !ends.windows(2).all(|w| w[0].0 <= w[1].0) {
+            sort_ends(&mut ends, &mut sorted, &mut count, x0, r);
+        }
         let mut depth = 0i32;
         let mut at = x0;
         gaps.clear();
@@ -177,6 +182,43 @@ fn scan(
         covered,
         area: (x1 - x0) * (y1 - y0),
     }
+}
+
+/// Sorts a line's `ends` by x: a counting sort into
+/// buckets `r` wide from `x0` (`count` has one more slot than buckets), then each bucket
+/// alone (a few ends each): linear in the ends.
+fn sort_ends(
+    ends: &mut Vec<(f64, i32)>,
+    sorted: &mut Vec<(f64, i32)>,
+    count: &mut [usize],
+    x0: f64,
+    r: f64,
+) {
+    let buckets = count.len() - 1;
+    let bucket_of = |x: f64| (((x - x0) / r) as usize).min(buckets - 1);
+    count.iter_mut().for_each(|c| *c = 0);
+    for e in ends.iter() {
+        count[bucket_of(e.0) + 1] += 1;
+    }
+    for k in 0..buckets {
+        count[k + 1] += count[k];
+    }
+    sorted.clear();
+    sorted.resize(ends.len(), (0.0, 0));
+    for e in ends.iter() {
+        let k = bucket_of(e.0);
+        sorted[count[k]] = *e;
+        count[k] += 1;
+    }
+    // `count[k]` now ends bucket k.
+    let mut from = 0;
+    for &to in &count[..buckets] {
+        if to - from > 1 {
+            sorted[from..to].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        from = to;
+    }
+    std::mem::swap(ends, sorted);
 }
 
 /// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1, 2 and 3 of `pts`.

@@ -11,9 +11,9 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde_json::json;
-use wsan_kernel::{
-    Decision, DecisionReason, Order, RunOptions, Sim, StepError, Summary, SummaryObserver,
-};
+/// A decision as a turn gives it (its parts, for callers that read it natively).
+pub use wsan_kernel::{Decision, DecisionActor, DecisionReason, PendingFire};
+use wsan_kernel::{Order, RunOptions, Sim, StepError, Summary, SummaryObserver};
 use wsan_model::budget::Budget;
 use wsan_model::text::oneline;
 use wsan_model::{Cell, Scenario, SimTime};
@@ -148,8 +148,8 @@ pub struct Turn {
     pub invalid: u32,
     /// The state now.
     pub observation: Observation,
-    /// The pending decision as JSON text, if one waits.
-    pub decision: Option<String>,
+    /// The pending decision, if one waits (as [`Held::pending_decision_json`] gives it).
+    pub decision: Option<Decision>,
     /// The decision's costs, actor by actor, fire by fire (its first fires, in its `fires`
     /// order): `None` where the actor is out of action or has no way there.
     pub costs: Vec<Option<u64>>,
@@ -157,8 +157,6 @@ pub struct Turn {
     pub fire: FireTally,
     /// The clock (ns).
     pub now_ns: u64,
-    /// The decision's fires, in its order: row, column, when first heard (ns).
-    pub fires: Vec<(u32, u32, u64)>,
 }
 
 /// One run, held.
@@ -441,20 +439,13 @@ impl Held {
                 }
             }
         }
-        let fires = decision.as_ref().map_or_else(Vec::new, |d| {
-            d.fires
-                .iter()
-                .map(|f| (f.cell.row, f.cell.col, f.heard_at_ns))
-                .collect()
-        });
         Ok(Some(Turn {
             invalid,
             now_ns: self.sim.now(),
-            fires,
             observation: self.observe(),
-            decision: decision.as_ref().map(|d| decision_json(d).to_string()),
             costs,
             fire: self.fire_tally(),
+            decision,
         }))
     }
 

@@ -6,8 +6,10 @@ use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::intern;
 use pyo3::prelude::*;
-use wsan_cli::held::{Answer, Held, Observation, Turn};
+use pyo3::types::{PyDict, PyList, PyTuple};
+use wsan_cli::held::{Answer, Decision, DecisionReason, Held, Observation, PendingFire, Turn};
 
 use crate::{ScenarioError, POLL};
 
@@ -337,17 +339,19 @@ impl Sim {
 
     /// One turn: answers the pending decision with `orders` (if given), dropping what
     /// cannot be carried out, then runs on to the next decision or the end, weighing each
-    /// actor's way to the first `cost_fires` pending fires.
-    #[pyo3(signature = (orders=None, cost_fires=usize::MAX))]
+    /// actor's way to the first `cost_fires` pending fires; the environment's arrays show
+    /// the first `shown` (default `cost_fires`, at most 4096).
+    #[pyo3(signature = (orders=None, cost_fires=usize::MAX, shown=None))]
     fn turn<'py>(
         &self,
         py: Python<'py>,
         orders: Option<PyOrders>,
         cost_fires: usize,
+        shown: Option<usize>,
     ) -> PyResult<PyTurn<'py>> {
         let a = orders.map(answers).transpose()?;
         match self.call(py, Cmd::Turn(a, cost_fires))? {
-            Reply::Turn(t) => Ok(py_turn(py, *t, shown(cost_fires))),
+            Reply::Turn(t) => py_turn(py, *t, shown_of(cost_fires, shown)),
             _ => Err(unexpected()),
         }
     }
@@ -355,8 +359,13 @@ impl Sim {
     /// [`turn`] in two halves, so that many Sims can run their turns at once while the
     /// caller goes on: sends the turn and returns at once. Until `turn_wait` collects it,
     /// other calls are told the Sim is busy.
-    #[pyo3(signature = (orders=None, cost_fires=usize::MAX))]
-    fn turn_send(&self, orders: Option<PyOrders>, cost_fires: usize) -> PyResult<()> {
+    #[pyo3(signature = (orders=None, cost_fires=usize::MAX, shown=None))]
+    fn turn_send(
+        &self,
+        orders: Option<PyOrders>,
+        cost_fires: usize,
+        shown: Option<usize>,
+    ) -> PyResult<()> {
         let mut slot = self
             .in_flight
             .lock()
@@ -368,7 +377,7 @@ impl Sim {
         }
         let a = orders.map(answers).transpose()?;
         let (seq, rx) = self.send(Cmd::Turn(a, cost_fires))?;
-        *slot = Some((seq, rx, cost_fires));
+        *slot = Some((seq, rx, shown_of(cost_fires, shown)));
         Ok(())
     }
 
@@ -379,13 +388,13 @@ impl Sim {
             .lock()
             .map_err(|_| PyValueError::new_err("the Sim failed"))?
             .take();
-        let Some((seq, rx, cost_fires)) = sent else {
+        let Some((seq, rx, shown)) = sent else {
             return Err(PyValueError::new_err(
                 "no turn was sent (call turn_send first)",
             ));
         };
         match self.finish(py, seq, rx)? {
-            Reply::Turn(t) => Ok(py_turn(py, *t, shown(cost_fires))),
+            Reply::Turn(t) => py_turn(py, *t, shown),
             _ => Err(unexpected()),
         }
     }
@@ -433,12 +442,15 @@ impl Sim {
     }
 }
 
-/// A turn as Python takes it: `(invalid, observation, decision_json, costs, ignited,
-/// burning, burning_cell_s)`.
+/// A turn as Python takes it: `(invalid, rows, cols, cells, decision, costs, ignited,
+/// burning, burning_cell_s, env)`: the cells as bytes (row-major), the decision as
+/// `pending_decision()`'s JSON reads in Python (cells as `(row, col)` tuples) or None.
 type PyTurn<'py> = (
     u32,
-    PyObservation<'py>,
-    Option<String>,
+    u32,
+    u32,
+    Bound<'py, pyo3::types::PyBytes>,
+    Option<Bound<'py, PyDict>>,
     Bound<'py, pyo3::types::PyBytes>,
     u64,
     u64,
@@ -469,24 +481,90 @@ fn py_observation<'py>(py: Python<'py>, o: Observation) -> PyObservation<'py> {
     )
 }
 
-fn py_turn<'py>(py: Python<'py>, t: Turn, shown: usize) -> PyTurn<'py> {
+fn py_turn<'py>(py: Python<'py>, t: Turn, shown: usize) -> PyResult<PyTurn<'py>> {
     let env = env_arrays(py, &t, shown);
-    (
+    let decision = t
+        .decision
+        .as_ref()
+        .map(|d| py_decision(py, d))
+        .transpose()?;
+    Ok((
         t.invalid,
-        py_observation(py, t.observation),
-        t.decision,
+        t.observation.rows,
+        t.observation.cols,
+        pyo3::types::PyBytes::new(py, &t.observation.cells),
+        decision,
         cost_bytes(py, &t.costs),
         t.fire.ignited,
         t.fire.burning,
         t.fire.burning_cell_s(),
         env,
-    )
+    ))
 }
 
-/// How many fires a turn's environment arrays show: `cost_fires`, up to the environment's
-/// largest `max_fires`.
-fn shown(cost_fires: usize) -> usize {
-    cost_fires.min(4096)
+fn py_cell<'py>(py: Python<'py>, row: u32, col: u32) -> PyResult<Bound<'py, PyTuple>> {
+    PyTuple::new(py, [row, col])
+}
+
+/// A decision as Python objects, the same as `pending_decision()`'s JSON read with its
+/// cells made tuples (keys in the same order), built here rather than written and parsed.
+fn py_decision<'py>(py: Python<'py>, d: &Decision) -> PyResult<Bound<'py, PyDict>> {
+    let kind = intern!(py, "kind");
+    let cell = intern!(py, "cell");
+    let actor = intern!(py, "actor");
+    let reasons = PyList::empty(py);
+    for r in &d.reasons {
+        let x = PyDict::new(py);
+        match *r {
+            DecisionReason::Alarm { cell: c } => {
+                x.set_item(cell, py_cell(py, c.row, c.col)?)?;
+                x.set_item(kind, intern!(py, "alarm"))?;
+            }
+            DecisionReason::Free { actor: a } => {
+                x.set_item(actor, a)?;
+                x.set_item(kind, intern!(py, "free"))?;
+            }
+            DecisionReason::HandedBack { actor: a, cell: c } => {
+                x.set_item(actor, a)?;
+                x.set_item(cell, py_cell(py, c.row, c.col)?)?;
+                x.set_item(kind, intern!(py, "handed-back"))?;
+            }
+        }
+        reasons.append(x)?;
+    }
+    let actors = PyList::empty(py);
+    for a in &d.actors {
+        let x = PyDict::new(py);
+        x.set_item(intern!(py, "available"), a.available)?;
+        x.set_item(intern!(py, "busy"), a.busy)?;
+        x.set_item(cell, py_cell(py, a.cell.row, a.cell.col)?)?;
+        x.set_item(intern!(py, "index"), a.index)?;
+        x.set_item(intern!(py, "out"), a.out)?;
+        x.set_item(
+            intern!(py, "task"),
+            a.task.map(|c| py_cell(py, c.row, c.col)).transpose()?,
+        )?;
+        actors.append(x)?;
+    }
+    let fires = PyList::empty(py);
+    for f in &d.fires {
+        let x = PyDict::new(py);
+        x.set_item(cell, py_cell(py, f.cell.row, f.cell.col)?)?;
+        x.set_item(intern!(py, "heard_at_ns"), f.heard_at_ns)?;
+        fires.append(x)?;
+    }
+    let out = PyDict::new(py);
+    out.set_item(intern!(py, "actors"), actors)?;
+    out.set_item(intern!(py, "at_ns"), d.at_ns)?;
+    out.set_item(intern!(py, "fires"), fires)?;
+    out.set_item(intern!(py, "reasons"), reasons)?;
+    Ok(out)
+}
+
+/// How many fires a turn's environment arrays show: `shown`, else `cost_fires`, up to the
+/// environment's largest `max_fires`.
+fn shown_of(cost_fires: usize, shown: Option<usize>) -> usize {
+    shown.unwrap_or(cost_fires).min(4096)
 }
 
 /// A turn as the learning environment shows it (`wsan.env`), built here rather than from
@@ -519,11 +597,13 @@ fn env_arrays<'py>(py: Python<'py>, t: &Turn, shown: usize) -> EnvArrays<'py> {
             actors.extend_from_slice(&x.to_le_bytes());
         }
     }
-    let k = shown.min(t.fires.len());
+    let pending: &[PendingFire] = t.decision.as_ref().map_or(&[], |d| &d.fires);
+    let k = shown.min(pending.len());
     let mut fires = vec![0u8; shown * 12];
     let mut mask = vec![0u8; shown];
-    for (i, &(r, c, heard)) in t.fires.iter().take(k).enumerate() {
-        let since = t.now_ns.saturating_sub(heard) as f64 * 1e-9;
+    for (i, f) in pending.iter().take(k).enumerate() {
+        let since = t.now_ns.saturating_sub(f.heard_at_ns) as f64 * 1e-9;
+        let (r, c) = (f.cell.row, f.cell.col);
         for (j, x) in [r as f32, c as f32, since as f32].into_iter().enumerate() {
             fires[i * 12 + j * 4..i * 12 + j * 4 + 4].copy_from_slice(&x.to_le_bytes());
         }
@@ -543,12 +623,12 @@ fn env_arrays<'py>(py: Python<'py>, t: &Turn, shown: usize) -> EnvArrays<'py> {
             costs.extend_from_slice(&x.to_le_bytes());
         }
     }
-    let mut all = Vec::with_capacity(t.fires.len() * 24);
-    for &(r, c, heard) in &t.fires {
+    let mut all = Vec::with_capacity(pending.len() * 24);
+    for f in pending {
         for x in [
-            i64::from(r),
-            i64::from(c),
-            i64::try_from(heard).unwrap_or(i64::MAX),
+            i64::from(f.cell.row),
+            i64::from(f.cell.col),
+            i64::try_from(f.heard_at_ns).unwrap_or(i64::MAX),
         ] {
             all.extend_from_slice(&x.to_le_bytes());
         }

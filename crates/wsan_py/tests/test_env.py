@@ -1,5 +1,6 @@
 """wsan.env: the Gymnasium and PettingZoo environments over wsan.Sim."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +10,7 @@ gymnasium = pytest.importorskip("gymnasium", reason='wsan.env needs the [env] ex
 pytest.importorskip("pettingzoo", reason='wsan.env needs the [env] extra')
 
 import wsan  # noqa: E402
+from wsan.sim import _decision_from_json  # noqa: E402
 from wsan.env import FireDispatchEnv, parallel_env, policies, vector_env  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -169,10 +171,12 @@ def test_a_turn_on_its_way_keeps_the_sim_busy_until_it_is_collected():
     with pytest.raises(ValueError, match="busy"):
         native.pending_decision()
     turn = native.turn_wait()
-    assert len(turn) == 8
+    assert len(turn) == 10
     with pytest.raises(ValueError, match="no turn was sent"):
         native.turn_wait()
-    native.pending_decision()  # usable again
+    # Usable again; the turn's decision, built natively, is pending_decision()'s JSON read.
+    assert turn[4] == _decision_from_json(native.pending_decision())
+    assert list(turn[4]) == list(json.loads(native.pending_decision()))
 
 
 def test_non_integral_or_misshapen_actions_are_refused():

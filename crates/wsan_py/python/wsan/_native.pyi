@@ -66,13 +66,21 @@ class Sim:
     @property
     def external(self) -> bool: ...
     def turn(
-        self, orders: Optional[List[Tuple[int, str, int, int]]] = None, cost_fires: int = ...
+        self,
+        orders: Optional[List[Tuple[int, str, int, int]]] = None,
+        cost_fires: int = ...,
+        shown: Optional[int] = None,
     ) -> tuple:
-        """(invalid, observation as observe() gives it, decision JSON or None, costs
-        (actor by actor, fire by fire, in cells, as little-endian float64 bytes, inf for no
-        way), ignited, burning, burning cell-seconds)."""
+        """(invalid, rows, cols, cells as bytes, the decision as pending_decision()'s JSON
+        reads with its cells as tuples or None, costs (actor by actor, each of the first
+        cost_fires fires, in cells, as little-endian float64 bytes, inf for no way), ignited,
+        burning, burning cell-seconds, the environment's arrays for the first `shown` fires
+        (default cost_fires))."""
     def turn_send(
-        self, orders: Optional[List[Tuple[int, str, int, int]]] = None, cost_fires: int = ...
+        self,
+        orders: Optional[List[Tuple[int, str, int, int]]] = None,
+        cost_fires: int = ...,
+        shown: Optional[int] = None,
     ) -> None:
         """turn()'s first half: sends the turn and returns at once."""
     def turn_wait(self) -> tuple:

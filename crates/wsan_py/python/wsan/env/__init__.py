@@ -47,6 +47,7 @@ plan cost to each shown fire in cells, ``inf`` where it has no way or is out),
 
 from __future__ import annotations
 
+import math
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
@@ -60,7 +61,7 @@ except ImportError:  # pragma: no cover - says what to install
     ) from None
 
 from .. import _native
-from ..sim import ScenarioError, Sim, _decision_from_json
+from ..sim import ScenarioError, Sim
 
 __all__ = ["FireDispatchEnv", "parallel_env", "vector_env", "REWARDS"]
 
@@ -91,13 +92,11 @@ class _Episode:
 
     def take(self, turn) -> Tuple[Dict[str, np.ndarray], Dict[str, Any], float, float]:
         """Reads one turn: the observation, the info and the two rewards since the last."""
-        invalid, (rows, cols, cells, _, actors, _), decision, costs, ignited, burning, cell_s, env = turn
-        d = None if decision is None else _decision_from_json(decision)
-        n, mf = len(actors), self.max_fires
+        invalid, rows, cols, cells, d, costs, ignited, burning, cell_s, env = turn
         env_actors, env_fires, env_mask, env_costs, env_all = env
+        n, mf = len(env_actors) // 24, self.max_fires
         self.raw = {
             "cells": np.frombuffer(cells, dtype=np.uint8).reshape(rows, cols).copy(),
-            "actors": np.array(actors, dtype=np.int64).reshape(n, 5),
             "decision": d,
             "costs": _cost_matrix(costs, n),
             "now_ns": self.sim.now_ns,
@@ -152,8 +151,7 @@ class _Episode:
         mf = self.max_fires
         given_actors = {o[0] for o in self.given if o[1] == "fire"}
         obs_actors = raw["obs_actors"].copy()
-        for j in given_actors:
-            obs_actors[j, 5] = 0
+        obs_actors[sorted(given_actors), 5] = 0
         n = len(obs_actors)
         obs_fires = np.zeros((mf, 3), dtype=np.float32)
         mask = np.zeros(mf, dtype=np.int8)
@@ -162,19 +160,18 @@ class _Episode:
         keep = [i for i, f in enumerate(fires[:mf + len(given_cells)]) if f["cell"] not in given_cells][:mf]
         k = len(keep)
         if k:
-            idx = np.array(keep, dtype=np.intp)
-            shown = raw["all_fires"][idx]
+            shown = raw["all_fires"][keep]
             obs_fires[:k, :2] = shown[:, :2]
             obs_fires[:k, 2] = (raw["now_ns"] - shown[:, 2]) * 1e-9
             mask[:k] = 1
             if keep[-1] >= raw["costs"].shape[1]:
                 self._weigh_to(keep[-1] + 1)
-            cost[:, :k] = raw["costs"][:, idx]
+            cost[:, :k] = raw["costs"][:, keep]
         view = {
+            "actors": [dict(a, busy=True) if a["index"] in given_actors else a for a in d["actors"]],
             "at_ns": d["at_ns"],
-            "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
-            "actors": [dict(a, busy=a["busy"] or a["index"] in given_actors) for a in d["actors"]],
             "fires": [fires[i] for i in keep],
+            "reasons": [r for r in d["reasons"] if r.get("cell") not in given_cells],
         }
         obs = {"cells": raw["cells"], "actors": obs_actors, "fires": obs_fires, "fire_mask": mask}
         return obs, view, cost
@@ -197,15 +194,17 @@ class _Episode:
 
     def orders(self, action) -> Tuple[List[Tuple[int, str, int, int]], int]:
         """An action as orders, and how many of its entries named a masked row."""
-        obs, d = self.last
+        obs, view = self.last
         mf = self.max_fires
+        # The shown fires are the view's, row by row (the mask is theirs).
+        shown = [] if view is None else view["fires"]
         orders: List[Tuple[int, str, int, int]] = []
         invalid = 0
-        for actor, a in enumerate(np.asarray(action).reshape(-1)):
+        for actor, a in enumerate(np.asarray(action).reshape(-1).tolist()):
             a = int(a)
             if a < mf:
-                if obs["fire_mask"][a]:
-                    row, col = int(obs["fires"][a][0]), int(obs["fires"][a][1])
+                if a < len(shown):
+                    row, col = shown[a]["cell"]
                     orders.append((actor, "fire", row, col))
                 else:
                     invalid += 1
@@ -243,16 +242,15 @@ def _valid_action(action: np.ndarray, actors: int, max_fires: int) -> bool:
     space contains, checked without building a space's sample)."""
     if action.shape != (actors,) or action.dtype.kind not in "iuf":
         return False
-    if actors == 0:
-        return True
-    if action.dtype.kind == "f" and not (np.isfinite(action).all() and (action == np.floor(action)).all()):
+    values = action.tolist()
+    if action.dtype.kind == "f" and not all(math.isfinite(v) and v == math.floor(v) for v in values):
         return False
-    return 0 <= action.min() and action.max() <= max_fires + 1
+    return all(0 <= v <= max_fires + 1 for v in values)
 
 
 def _cost_matrix(costs: bytes, actors: int) -> np.ndarray:
     """The native costs (actor by actor, fire by fire, float64 cells, inf for no way)."""
-    m = np.frombuffer(costs, dtype="<f8").astype(np.float64)
+    m = np.frombuffer(costs, dtype="<f8")
     return m.reshape(actors, -1) if actors else m.reshape(0, 0)
 
 
@@ -308,6 +306,9 @@ class FireDispatchEnv(gymnasium.Env):
         o = probe.sim.observe()
         rows, cols = o["cells"].shape
         self.num_actors = len(o["actors"])
+        # Each turn weighs the actors' ways to the shown fires and as many again as there
+        # are actors: the fires an open decision shows once some are given.
+        self._weigh = (max_fires + self.num_actors, max_fires)
         self.observation_space, self.action_space = _spaces(rows, cols, self.num_actors, max_fires)
         self._episode: Optional[_Episode] = None
 
@@ -325,7 +326,7 @@ class FireDispatchEnv(gymnasium.Env):
             run_seed = int(self.np_random.integers(0, 2**63))
         self._episodes += 1
         self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array")
-        obs, info, _, _ = self._episode.take(self._episode.sim._native.turn(None, self.max_fires))
+        obs, info, _, _ = self._episode.take(self._episode.sim._native.turn(None, *self._weigh))
         info["seed"] = run_seed
         self._finish_info(info)
         return obs, info
@@ -334,7 +335,7 @@ class FireDispatchEnv(gymnasium.Env):
         done, answer, invalid = self._begin(action)
         if done is not None:
             return done
-        turn = None if answer is None else self._episode.sim._native.turn(answer, self.max_fires)
+        turn = None if answer is None else self._episode.sim._native.turn(answer, *self._weigh)
         return self._end(turn, invalid)
 
     def _begin(self, action):

@@ -38,38 +38,42 @@ def random(obs: Dict[str, np.ndarray], info: Optional[Dict[str, Any]] = None, rn
     return np.array([choices[int(rng.integers(len(choices)))] for _ in range(actors)], dtype=np.int64)
 
 
-def _rows(obs: Dict[str, np.ndarray]) -> Dict[tuple, int]:
-    """Each shown fire's (row, col) to its row of ``fires``."""
-    shown = np.flatnonzero(obs["fire_mask"])
-    cells = obs["fires"][shown, :2].astype(np.int64).tolist()
-    return {(r, c): i for (r, c), i in zip(cells, shown.tolist())}
+def _rows(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> Dict[tuple, int]:
+    """Each shown fire's (row, col) to its row of ``fires``: the decision's fires, shown in
+    its order (``info["decision"]["fires"]`` are the shown rows, one by one)."""
+    d = info.get("decision")
+    shown = d["fires"] if d is not None else []
+    mask = obs["fire_mask"].tolist()
+    return {f["cell"]: i for i, f in enumerate(shown[:len(mask)]) if mask[i]}
 
 
 def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
     """The ``nearest`` rule (see the module's documentation)."""
     actors, mf = _sizes(obs)
-    action = np.full(actors, mf, dtype=np.int64)
+    action = [mf] * actors
     d = info.get("decision")
     if d is None:
-        return action
+        return np.array(action, dtype=np.int64)
     busy = [a["busy"] for a in d["actors"]]
     out = [a["out"] for a in d["actors"]]
-    costs = info["costs"]
-    rows = _rows(obs)
+    costs = info["costs"].tolist()
+    rows = _rows(obs, info)
+    inf = float("inf")
     for r in d["reasons"]:
         if r["kind"] == "free":
             continue
-        row = rows.get(tuple(r["cell"]))
+        row = rows.get(r["cell"])
         if row is None:
             continue
+        gave_back = r["actor"] if r["kind"] == "handed-back" else -1
         best = None
         for j in range(actors):
-            if out[j] or (r["kind"] == "handed-back" and j == r["actor"]):
+            if out[j] or j == gave_back:
                 continue
             c = costs[j][row]
-            if not np.isfinite(c):
+            if c == inf or c != c:
                 continue
-            key = (busy[j], float(c), j)
+            key = (busy[j], c, j)
             if best is None or key < best:
                 best = key
         if best is not None:
@@ -77,7 +81,7 @@ def nearest(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:
             busy[j] = True
             if action[j] == mf:
                 action[j] = row
-    return action
+    return np.array(action, dtype=np.int64)
 
 
 def hungarian(obs: Dict[str, np.ndarray], info: Dict[str, Any]) -> np.ndarray:

@@ -99,7 +99,6 @@ class FireDispatchVectorEnv(VectorEnv):
         results: List[Any] = [None] * n
         waiting: List[int] = []
         invalid = [0] * n
-        mf = self.envs[0].max_fires
         # Each env's turn is sent as soon as its action is read, so its Sim runs while the
         # next actions are read and the earlier turns are taken in.
         for i, env in enumerate(self.envs):
@@ -113,7 +112,7 @@ class FireDispatchVectorEnv(VectorEnv):
             elif answer is None:
                 results[i] = env._end(None, bad)
             else:
-                env._episode.sim._native.turn_send(answer, mf)
+                env._episode.sim._native.turn_send(answer, *env._weigh)
                 waiting.append(i)
                 invalid[i] = bad
         for i in waiting:

@@ -151,22 +151,30 @@ class _Episode:
         mf = self.max_fires
         given_actors = {o[0] for o in self.given if o[1] == "fire"}
         obs_actors = raw["obs_actors"].copy()
-        obs_actors[sorted(given_actors), 5] = 0
+        for j in given_actors:
+            obs_actors[j, 5] = 0
         n = len(obs_actors)
         obs_fires = np.zeros((mf, 3), dtype=np.float32)
         mask = np.zeros(mf, dtype=np.int8)
-        cost = np.full((n, mf), np.inf, dtype=np.float64)
+        cost = np.empty((n, mf), dtype=np.float64)
+        cost.fill(np.inf)
         fires = d["fires"]
         keep = [i for i, f in enumerate(fires[:mf + len(given_cells)]) if f["cell"] not in given_cells][:mf]
         k = len(keep)
         if k:
-            shown = raw["all_fires"][keep]
-            obs_fires[:k, :2] = shown[:, :2]
-            obs_fires[:k, 2] = (raw["now_ns"] - shown[:, 2]) * 1e-9
+            if "all_shown" not in raw:
+                # Every fire of the decision as a row of `fires` (row, col, seconds since).
+                all_fires = raw["all_fires"]
+                shown = np.empty((len(all_fires), 3), dtype=np.float32)
+                shown[:, :2] = all_fires[:, :2]
+                shown[:, 2] = (np.int64(raw["now_ns"]) - all_fires[:, 2]) * 1e-9
+                raw["all_shown"] = shown
+            idx = np.array(keep, dtype=np.intp)
+            obs_fires[:k] = raw["all_shown"].take(idx, axis=0)
             mask[:k] = 1
             if keep[-1] >= raw["costs"].shape[1]:
                 self._weigh_to(keep[-1] + 1)
-            cost[:, :k] = raw["costs"][:, keep]
+            cost[:, :k] = raw["costs"].take(idx, axis=1)
         view = {
             "actors": [dict(a, busy=True) if a["index"] in given_actors else a for a in d["actors"]],
             "at_ns": d["at_ns"],
@@ -313,6 +321,11 @@ class FireDispatchEnv(gymnasium.Env):
         self._episode: Optional[_Episode] = None
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        self._open(seed)
+        return self._opened(self._episode.sim._native.turn(None, *self._weigh))
+
+    def _open(self, seed: Optional[int]) -> None:
+        """The first half of a reset: the next episode's Sim, before its first turn."""
         first = self._episodes == 0
         # The constructor's seed is the first episode's, as reset(seed=...) would be.
         if seed is None and first:
@@ -325,9 +338,13 @@ class FireDispatchEnv(gymnasium.Env):
         else:
             run_seed = int(self.np_random.integers(0, 2**63))
         self._episodes += 1
+        self._run_seed = run_seed
         self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array")
-        obs, info, _, _ = self._episode.take(self._episode.sim._native.turn(None, *self._weigh))
-        info["seed"] = run_seed
+
+    def _opened(self, turn):
+        """The second half: the first turn taken in, as reset returns it."""
+        obs, info, _, _ = self._episode.take(turn)
+        info["seed"] = self._run_seed
         self._finish_info(info)
         return obs, info
 

@@ -11,7 +11,7 @@ action is ignored, its reward 0). ``seeds`` gives each env's first seed (default
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
@@ -52,19 +52,34 @@ class FireDispatchVectorEnv(VectorEnv):
         envs (numbers and arrays stacked, anything else an object array) and ``_key`` the
         mask of the envs that have it. Built in one pass a key, not an env at a time."""
         n = self.num_envs
-        keys: Dict[str, None] = {}
+        keys: Dict[str, None] = dict.fromkeys(per_env[0])
         for info in per_env:
-            keys.update(dict.fromkeys(info))
+            if info.keys() != keys.keys():
+                keys.update(dict.fromkeys(info))
+        everyone_has = np.ones(n, dtype=bool)
         infos: Dict[str, Any] = {}
         for key in keys:
-            have = np.fromiter((key in info for info in per_env), dtype=bool, count=n)
-            present = [info[key] for info in per_env if key in info]
+            everyone = all(key in info for info in per_env)
+            if everyone:
+                have = everyone_has.copy()
+                present = [info[key] for info in per_env]
+            else:
+                have = np.fromiter((key in info for info in per_env), dtype=bool, count=n)
+                present = [info[key] for info in per_env if key in info]
             first = present[0]
             kind = type(first)
             same = all(type(v) is kind for v in present)
             if same and kind is np.ndarray and all(v.shape == first.shape and v.dtype == first.dtype for v in present):
+                if everyone:
+                    infos[key] = np.stack(present)
+                    infos["_" + key] = have
+                    continue
                 whole = np.zeros((n, *first.shape), dtype=first.dtype)
             elif same and key not in self._WHOLE and (kind in (int, float, bool) or issubclass(kind, np.number)):
+                if everyone:
+                    infos[key] = np.array(present, dtype=kind)
+                    infos["_" + key] = have
+                    continue
                 whole = np.zeros(n, dtype=kind)
             else:
                 whole = np.empty(n, dtype=object)
@@ -76,7 +91,13 @@ class FireDispatchVectorEnv(VectorEnv):
         return infos
 
     def _stack(self, items: List[Dict[str, np.ndarray]]) -> Dict[str, np.ndarray]:
-        return {key: np.stack([o[key] for o in items]) for key in self.single_observation_space.spaces}
+        out = {}
+        for key, space in self.single_observation_space.spaces.items():
+            whole = np.empty((len(items), *space.shape), dtype=space.dtype)
+            for i, o in enumerate(items):
+                whole[i] = o[key]
+            out[key] = whole
+        return out
 
     def reset(self, *, seed=None, options: Optional[dict] = None):
         if seed is None:
@@ -97,26 +118,41 @@ class FireDispatchVectorEnv(VectorEnv):
         actions = np.asarray(actions)
         n = self.num_envs
         results: List[Any] = [None] * n
-        waiting: List[int] = []
+        # (env, whether a turn was sent): the envs whose step is taken in after the sends.
+        waiting: List[Tuple[int, bool]] = []
         invalid = [0] * n
         # Each env's turn is sent as soon as its action is read, so its Sim runs while the
-        # next actions are read and the earlier turns are taken in.
+        # next actions are read and the earlier turns are taken in; then the envs that
+        # ended open their next episodes and send their first turns.
         for i, env in enumerate(self.envs):
             if self._ended[i]:
-                o, info = env.reset()
-                results[i] = (o, 0.0, False, False, info)
                 continue
             done, answer, bad = env._begin(actions[i])
+            invalid[i] = bad
             if done is not None:
                 results[i] = done
             elif answer is None:
-                results[i] = env._end(None, bad)
+                # The decision stays open: taken in once the turns are on their way.
+                waiting.append((i, False))
             else:
                 env._episode.sim._native.turn_send(answer, *env._weigh)
-                waiting.append(i)
-                invalid[i] = bad
-        for i in waiting:
-            results[i] = self.envs[i]._end(self.envs[i]._episode.sim._native.turn_wait(), invalid[i])
+                waiting.append((i, True))
+        for i in np.flatnonzero(self._ended).tolist():
+            env = self.envs[i]
+            env._open(None)
+            env._episode.sim._native.turn_send(None, *env._weigh)
+            waiting.append((i, True))
+        for i, sent in waiting:
+            env = self.envs[i]
+            if not sent:
+                results[i] = env._end(None, invalid[i])
+                continue
+            turn = env._episode.sim._native.turn_wait()
+            if self._ended[i]:
+                o, info = env._opened(turn)
+                results[i] = (o, 0.0, False, False, info)
+            else:
+                results[i] = env._end(turn, invalid[i])
         obs, per_env = [], []
         rewards = np.zeros(n, dtype=np.float64)
         terminations = np.zeros(n, dtype=bool)

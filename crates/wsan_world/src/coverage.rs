@@ -129,96 +129,135 @@ fn scan(
     let h = (y1 - y0) / lines as f64;
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     by_y.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
-    let mut first = 0;
-    let mut ends: Vec<(f64, i32)> = Vec::new();
-    let mut count = vec![0usize; (((x1 - x0) / r).ceil() as usize).max(1) + 1];
-    let mut sorted: Vec<(f64, i32)> = Vec::new();
-    let mut covered = [0.0; 3];
+    // The discs crossing the line, as their chords' ends in x order. From one line to the
+    // next the ends move a little and keep their order but where two chords' ends cross,
+    // so the last line's order, mended by insertion, is the next one's: linear in the ends
+    // (a sort of every line would cost its logarithm, and most of the time).
+    let mut ends: Vec<End> = Vec::new();
+    let mut entering: Vec<End> = Vec::new();
+    let mut merged: Vec<End> = Vec::new();
+    // The discs crossing the line are `by_y[first..next]`; `chords` their intervals on it.
+    let (mut first, mut next) = (0, 0);
+    let mut chords: Vec<[f64; 2]> = Vec::new();
+    // Length covered by exactly 0, 1, 2 and 3 or more discs.
+    let mut by_depth = [0.0f64; 4];
     let mut gaps = Vec::new();
     for j in 0..lines {
         let y = y0 + (j as f64 + 0.5) * h;
         while first < by_y.len() && by_y[first].1 <= y - r {
             first += 1;
         }
-        ends.clear();
-        for &(px, py) in by_y[first..].iter().take_while(|p| p.1 < y + r) {
+        let was = next.max(first);
+        next = was;
+        while next < by_y.len() && by_y[next].1 < y + r {
+            next += 1;
+        }
+        chords.clear();
+        chords.extend(by_y[first..next].iter().map(|&(px, py)| {
             let dy = y - py;
             let half = (r * r - dy * dy).max(0.0).sqrt();
-            let (a, b) = ((px - half).max(x0), (px + half).min(x1));
-            if a < b {
-                ends.push((a, 1));
-                ends.push((b, -1));
-            }
+            let a = (px - half).max(x0);
+            [a, (px + half).min(x1).max(a)]
+        }));
+        // Discs the line has left go; the others' ends move to this line.
+        ends.retain_mut(|e| {
+            let Some(k) = (e.disc as usize).checked_sub(first) else {
+                return false;
+            };
+            e.x = chords[k][usize::from(!e.start)];
+            true
+        });
+        mend(&mut ends);
+        entering.clear();
+        for k in was..next {
+            let [a, b] = chords[k - first];
+            entering.push(End::new(a, k as u32, true));
+            entering.push(End::new(b, k as u32, false));
         }
-        // By x; a lattice's lines often come sorted already (the order of ends at one x
-        // changes nothing: no length lies between them).
-        if !ends.windows(2).all(|w| w[0].0 <= w[1].0) {
-            sort_ends(&mut ends, &mut sorted, &mut count, x0, r);
+        if !entering.is_empty() {
+            entering.sort_unstable_by(|p, q| p.x.total_cmp(&q.x).then(q.start.cmp(&p.start)));
+            merge(&ends, &entering, &mut merged);
+            std::mem::swap(&mut ends, &mut merged);
         }
         let mut depth = 0i32;
         let mut at = x0;
         gaps.clear();
-        for &(x, d) in &ends {
-            let len = x - at;
+        for e in &ends {
+            let len = e.x - at;
             if len > 0.0 {
-                for (k, c) in covered.iter_mut().enumerate() {
-                    if depth > k as i32 {
-                        *c += len * h;
-                    }
-                }
+                by_depth[depth.clamp(0, 3) as usize] += len;
                 if depth == 0 && len > h {
-                    gaps.push((at, x));
+                    gaps.push((at, e.x));
                 }
             }
-            depth += d;
-            at = x;
+            depth += if e.start { 1 } else { -1 };
+            at = e.x;
         }
         if x1 - at > h {
             gaps.push((at, x1));
         }
         on_line(&gaps, h);
     }
+    let [_, one, two, three] = by_depth.map(|l| l * h);
     Scan {
-        covered,
+        covered: [one + two + three, two + three, three],
         area: (x1 - x0) * (y1 - y0),
     }
 }
 
-/// Sorts a line's `ends` by x: a counting sort into
-/// buckets `r` wide from `x0` (`count` has one more slot than buckets), then each bucket
-/// alone (a few ends each): linear in the ends.
-fn sort_ends(
-    ends: &mut Vec<(f64, i32)>,
-    sorted: &mut Vec<(f64, i32)>,
-    count: &mut [usize],
-    x0: f64,
-    r: f64,
-) {
-    let buckets = count.len() - 1;
-    let bucket_of = |x: f64| (((x - x0) / r) as usize).min(buckets - 1);
-    count.iter_mut().for_each(|c| *c = 0);
-    for e in ends.iter() {
-        count[bucket_of(e.0) + 1] += 1;
+/// One end of a disc's chord on a scan line: where it is, the disc (its place in y order),
+/// and whether the chord starts there.
+#[derive(Clone, Copy, Debug)]
+struct End {
+    x: f64,
+    disc: u32,
+    start: bool,
+}
+
+impl End {
+    fn new(x: f64, disc: u32, start: bool) -> Self {
+        Self { x, disc, start }
     }
-    for k in 0..buckets {
-        count[k + 1] += count[k];
+
+    /// The order of the sweep: by x, a chord's start before an end at the same x (a
+    /// touching pair then leaves no gap between them).
+    fn before(&self, other: &End) -> bool {
+        self.x < other.x || (self.x == other.x && self.start && !other.start)
     }
-    sorted.clear();
-    sorted.resize(ends.len(), (0.0, 0));
-    for e in ends.iter() {
-        let k = bucket_of(e.0);
-        sorted[count[k]] = *e;
-        count[k] += 1;
-    }
-    // `count[k]` now ends bucket k.
-    let mut from = 0;
-    for &to in &count[..buckets] {
-        if to - from > 1 {
-            sorted[from..to].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+}
+
+/// Puts nearly sorted `ends` in order by insertion: linear in the ends and the pairs out
+/// of order.
+fn mend(ends: &mut [End]) {
+    for i in 1..ends.len() {
+        if ends[i].before(&ends[i - 1]) {
+            let e = ends[i];
+            let mut k = i;
+            while k > 0 && e.before(&ends[k - 1]) {
+                ends[k] = ends[k - 1];
+                k -= 1;
+            }
+            ends[k] = e;
         }
-        from = to;
     }
-    std::mem::swap(ends, sorted);
+}
+
+/// `a` and `b`, both in order, merged into `out` in order.
+fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
+    out.clear();
+    out.reserve(a.len() + b.len());
+    let (mut i, mut k) = (0, 0);
+    while i < a.len() && k < b.len() {
+        if b[k].before(&a[i]) {
+            out.push(b[k]);
+            k += 1;
+        } else {
+            out.push(a[i]);
+            i += 1;
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[k..]);
 }
 
 /// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1, 2 and 3 of `pts`.

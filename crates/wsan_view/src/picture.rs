@@ -16,6 +16,10 @@ use crate::font;
 use crate::story::Snapshot;
 use crate::ViewError;
 
+mod legend;
+pub use legend::{band_ns, BANDS};
+use legend::{Key, UNREACHED};
+
 /// Default width of a PNG or SVG, pixels.
 pub const DEFAULT_SIZE: u32 = 800;
 /// Smallest width a picture may have, pixels.
@@ -35,54 +39,6 @@ const INK: &str = "#0b3d2e";
 const PATH_EDGE: &str = "#0b5563";
 const CORNER: &str = "#1f3a93";
 
-/// What a legend entry shows.
-#[derive(Clone, Copy, Debug)]
-enum Key {
-    Fill([u8; 4]),
-    Actor,
-    Path,
-    Planned,
-    Dead,
-    Corner,
-    /// Actor `i`'s path colour, when there are several.
-    ActorPath(usize),
-    /// Text only: how many actors the legend leaves out.
-    More,
-    /// A battery level's colour on the energy layer.
-    Level(u8),
-    /// An arrival band's colour on the arrival layer.
-    Band(u8),
-}
-
-/// With several actors the legend names this many paths' colours, then how many more.
-const LEGEND_ACTORS: usize = 8;
-
-const LEGEND: [(Key, &str); 11] = [
-    (Key::Fill(colour::FUEL), "fuel"),
-    (Key::Fill(colour::BARE), "no fuel"),
-    (Key::Fill(colour::BURNING), "burning"),
-    (Key::Fill(colour::BURNED), "burned out"),
-    (Key::Fill(colour::EXTINGUISHED), "put out"),
-    (Key::Fill(colour::OBSTACLE), "obstacle"),
-    (Key::Actor, "actor"),
-    (Key::Path, "path so far"),
-    (Key::Planned, "planned"),
-    (Key::Dead, "dead sensor"),
-    (Key::Corner, "corner node"),
-];
-
-const ENERGY_LEGEND: [(Key, &str); 9] = [
-    (Key::Fill(colour::OBSTACLE), "battery:"),
-    (Key::Level(0), "empty"),
-    (Key::Level(128), "half"),
-    (Key::Level(255), "full"),
-    (Key::Fill(colour::ENERGY_DEAD), "dead sensor"),
-    (Key::Actor, "actor"),
-    (Key::Path, "path so far"),
-    (Key::Planned, "planned"),
-    (Key::Corner, "corner node"),
-];
-
 /// What the cells show.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Layer {
@@ -94,52 +50,6 @@ pub enum Layer {
     /// When the fire reached each cell, in bands of equal time (isochrones): the cells
     /// lit in the same band share a colour, dark early, light late.
     Arrival,
-}
-
-/// The arrival layer's bands, early to late (viridis).
-pub const BANDS: [[u8; 4]; 10] = [
-    [0x44, 0x01, 0x54, 255],
-    [0x48, 0x28, 0x78, 255],
-    [0x3e, 0x49, 0x89, 255],
-    [0x31, 0x68, 0x8e, 255],
-    [0x26, 0x82, 0x8e, 255],
-    [0x1f, 0x9e, 0x89, 255],
-    [0x35, 0xb7, 0x79, 255],
-    [0x6e, 0xce, 0x58, 255],
-    [0xb5, 0xde, 0x2b, 255],
-    [0xfd, 0xe7, 0x25, 255],
-];
-
-/// Fuel the fire has not reached, on the arrival layer.
-const UNREACHED: [u8; 4] = [0xee, 0xee, 0xee, 255];
-
-/// The width of an arrival band for a run that ends at `end_ns`: the least of 1, 2, 5, 10,
-/// 15 and 30 s, 1, 2, 5, 10, 15 and 30 min, 1, 2, 3, 6 and 12 h, then whole days, that
-/// fits the run in [`BANDS`]`.len()` bands.
-pub fn band_ns(end_ns: u64) -> u64 {
-    const S: u64 = 1_000_000_000;
-    let steps = [
-        1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600, 7200, 10800, 21600, 43200,
-    ];
-    let n = BANDS.len() as u64;
-    for s in steps {
-        if (s * S).saturating_mul(n) > end_ns {
-            return s * S;
-        }
-    }
-    let day = 86_400 * S;
-    (end_ns / n / day + 1).saturating_mul(day)
-}
-
-/// A band's start as a legend writes it: `0`, `30 s`, `15 min`, `2 h`.
-fn band_label(ns: u64) -> String {
-    let s = ns / 1_000_000_000;
-    match s {
-        0 => "0".to_string(),
-        s if s % 3600 == 0 => format!("{} h", s / 3600),
-        s if s % 60 == 0 => format!("{} min", s / 60),
-        s => format!("{s} s"),
-    }
 }
 
 /// Where everything goes in a picture `width` pixels wide.
@@ -227,59 +137,11 @@ impl Geometry {
         let mut legend = Vec::new();
         let (mut x, mut y) = (margin, legend_y + line);
         let band_ns = if layer == Layer::Arrival {
-            band_ns(end_ns)
+            legend::band_ns(end_ns)
         } else {
             0
         };
-        let keys: &[(Key, &str)] = match layer {
-            Layer::Fire => &LEGEND,
-            // The first entry is a heading, drawn as text only.
-            Layer::Energy => &ENERGY_LEGEND,
-            Layer::Arrival => &[],
-        };
-        let mut entries: Vec<(Key, String)> =
-            keys.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
-        if layer == Layer::Energy {
-            entries[0].0 = Key::More;
-        }
-        if layer == Layer::Arrival {
-            entries.push((Key::More, "fire arrived from:".to_string()));
-            let bands = end_ns / band_ns + 1;
-            for b in 0..bands.min(BANDS.len() as u64) {
-                entries.push((Key::Band(b as u8), band_label(b * band_ns)));
-            }
-            for (k, l) in [
-                (Key::Fill(UNREACHED), "not reached"),
-                (Key::Fill(colour::BARE), "no fuel"),
-                (Key::Fill(colour::OBSTACLE), "obstacle"),
-                (Key::Actor, "actor"),
-                (Key::Corner, "corner node"),
-            ] {
-                if matches!(k, Key::Actor) && actors == 0 {
-                    continue;
-                }
-                entries.push((k, l.to_string()));
-            }
-        }
-        if changes && layer == Layer::Fire {
-            let at = entries.len().min(6);
-            entries.insert(at, (Key::Fill(colour::FALLEN), "fallen tree".to_string()));
-            entries.insert(at + 1, (Key::Fill(colour::CLEARED), "cleared".to_string()));
-        }
-        if actors > 1 {
-            // A fleet's actors each wear their own colour: each is shown as drawn, and the
-            // paper's one green actor is not.
-            entries.retain(|(k, _)| !matches!(k, Key::Actor));
-            entries.extend(
-                (0..actors.min(LEGEND_ACTORS)).map(|a| (Key::ActorPath(a), format!("actor {a}"))),
-            );
-            if actors > LEGEND_ACTORS {
-                entries.push((
-                    Key::More,
-                    format!("+{} more actors", actors - LEGEND_ACTORS),
-                ));
-            }
-        }
+        let entries = legend::entries(layer, actors, changes, end_ns, band_ns);
         for (key, label) in entries {
             let label: String = label;
             let item = 1.4 * font + text_width(&label, font) + 1.2 * font;
@@ -507,18 +369,6 @@ fn simplify(points: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// The SVG path of a legend swatch's line: across the swatch at `(sx, sy)` of side `s`,
-/// through its middle.
-fn legend_stroke(sx: f64, sy: f64, s: f64) -> String {
-    format!(
-        "M{} {}L{} {}",
-        num(sx),
-        num(sy + s / 2.0),
-        num(sx + s),
-        num(sy + s / 2.0)
-    )
-}
-
 fn path_line(out: &mut String, line: &Line, width: f64, dashed: bool, colour: [u8; 4]) {
     let d = &line.d;
     if d.is_empty() {
@@ -717,118 +567,8 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             );
         }
     }
-    legend(&mut out, geo, snap.time_ns, caption);
+    legend::draw(&mut out, geo, snap.time_ns, caption);
     out
-}
-
-fn legend(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str) {
-    let f = geo.font;
-    let family = font::SVG_FAMILY;
-    // The time and caption on one line: a smaller font if they do not fit, and the caption
-    // cut short (with an ellipsis) if even that is not enough.
-    let time = format!("t = {:.3} s", time_ns as f64 / 1e9);
-    let room = f64::from(geo.width) - 2.0 * geo.margin;
-    let chars = |c: &str| time.chars().count() + 3 + c.chars().count();
-    let size = (room / (chars(caption) as f64 * 0.62)).clamp(7.0, f);
-    let fits = ((room / (size * 0.62)) as usize).saturating_sub(time.chars().count() + 3);
-    let caption: String = if caption.chars().count() > fits {
-        let mut c: String = caption.chars().take(fits.saturating_sub(1)).collect();
-        c.push('…');
-        c
-    } else {
-        caption.to_string()
-    };
-    let _ = write!(
-        out,
-        "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#111111\"><tspan font-weight=\"bold\">{time}</tspan> · {}</text>",
-        num(geo.margin),
-        num(geo.legend_y + f),
-        num(size),
-        escape(&caption)
-    );
-    for (key, label, x, y) in &geo.legend {
-        let (sx, sy, s) = (*x, *y + 0.15 * f, f);
-        match key {
-            Key::Fill(c) => square(
-                out,
-                sx + s / 2.0,
-                sy + s / 2.0,
-                s,
-                &hex(*c),
-                " stroke=\"#444444\" stroke-width=\"0.8\"",
-            ),
-            Key::Actor => actor_oval(
-                out,
-                sx + s / 2.0,
-                sy + s / 2.0,
-                s * 0.5,
-                s * 0.36,
-                colour::ACTOR,
-            ),
-            Key::Path | Key::Planned => {
-                let d = Line {
-                    d: legend_stroke(sx, sy, s),
-                    length: s,
-                };
-                let w = (s * 0.22).max(2.0);
-                match key {
-                    Key::Path => path_line(out, &d, w, false, colour::PATH),
-                    _ => path_line(out, &d, w * 0.75, true, colour::PATH),
-                }
-            }
-            Key::ActorPath(a) => {
-                // The actor as the grid draws it: an oval of its colour on its path's line.
-                let d = Line {
-                    d: legend_stroke(sx, sy, s),
-                    length: s,
-                };
-                path_line(out, &d, (s * 0.22).max(2.0), false, colour::path(*a));
-                actor_oval(
-                    out,
-                    sx + s / 2.0,
-                    sy + s / 2.0,
-                    s * 0.42,
-                    s * 0.3,
-                    colour::path(*a),
-                );
-            }
-            Key::Dead => {
-                let mut d = String::new();
-                cross(&mut d, sx + s / 2.0, sy + s / 2.0, s * 0.35);
-                let _ = write!(
-                    out,
-                    "<path d=\"{d}\" stroke=\"#111111\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
-                    num((s * 0.12).max(1.0))
-                );
-            }
-            Key::Corner => corner_square(out, sx + s / 2.0, sy + s / 2.0, s * 0.8),
-            Key::Level(l) => square(
-                out,
-                sx + s / 2.0,
-                sy + s / 2.0,
-                s,
-                &hex(colour::energy(*l)),
-                " stroke=\"#444444\" stroke-width=\"0.8\"",
-            ),
-            Key::Band(b) => square(
-                out,
-                sx + s / 2.0,
-                sy + s / 2.0,
-                s,
-                &hex(BANDS[usize::from(*b)]),
-                " stroke=\"#444444\" stroke-width=\"0.8\"",
-            ),
-            Key::More => {}
-        }
-        let _ = write!(
-            out,
-            "<text x=\"{}\" y=\"{}\" font-family=\"{family}\" font-size=\"{}\" fill=\"#222222\">{}</text>",
-            num(sx + 1.4 * f),
-            num(*y + f),
-            num(f * 0.9),
-            escape(label)
-        );
-    }
 }
 
 fn document(geo: &Geometry, body: &str) -> String {

@@ -226,3 +226,24 @@ impl Validator<'_> {
         })
     }
 }
+
+impl super::Scenario {
+    /// Why a run cannot deploy its sensors as it says, if it cannot: runs put one sensor at
+    /// every cell centre sensing its own cell (`wsan coverage` reads any deployment).
+    pub fn deployment_blocker(&self) -> Option<String> {
+        let d = &self.deployment;
+        if d.deployment != Deployment::GridCentre {
+            return Some(format!(
+                "sensors.deployment = \"{}\": runs deploy \"grid-centre\" (one sensor a cell) so far; `wsan coverage` reads this deployment",
+                d.deployment.name()
+            ));
+        }
+        if (d.sensing_range_m - self.cell_size_m / 2.0).abs() > 1e-9 * self.cell_size_m {
+            return Some(format!(
+                "sensors.sensing_range_m = {}: runs sense each sensor's own cell (the default, half the cell side) so far; `wsan coverage` reads this range",
+                d.sensing_range_m
+            ));
+        }
+        None
+    }
+}

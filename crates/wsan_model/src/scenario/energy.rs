@@ -6,13 +6,128 @@ use crate::path;
 
 use super::raw::{RawEnergy, RawEnergyModel, RawStopWhen};
 use super::validate::{Validator, R};
-use super::{to_aj, Attojoules, EnergyConfig, EnergyModel, StopWhen};
+use super::StopWhen;
 
 /// The largest battery a node may have, joules: far below what an attojoule count holds, and
 /// beyond any battery that exists (a car battery holds about 2·10⁶ J).
 pub const MAX_BATTERY_J: f64 = 1e12;
 /// The largest power any key may give, milliwatts (a kilowatt radio would be a transmitter).
 pub const MAX_POWER_MW: f64 = 1e9;
+
+/// Energy in attojoules (10⁻¹⁸ J): every cost is rounded to one once, when the scenario is
+/// read, and every sum after that is exact.
+pub type Attojoules = u128;
+
+/// Attojoules per joule.
+pub const AJ_PER_J: f64 = 1e18;
+
+/// How the radio spends energy (`[energy] model`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EnergyModel {
+    /// Nothing is counted.
+    None,
+    /// The first-order radio model: sending k bits over d metres costs `E_elec·k + ε_amp·k·d²`,
+    /// receiving them `E_elec·k`.
+    FirstOrder {
+        /// `E_elec`, nJ per bit.
+        e_elec_nj_per_bit: f64,
+        /// `ε_amp`, pJ per bit per m².
+        eps_amp_pj_per_bit_m2: f64,
+    },
+    /// Power-state costs: a packet costs power × bits / bit rate.
+    Cc2420 {
+        /// Transmit power, mW.
+        tx_mw: f64,
+        /// Receive power, mW.
+        rx_mw: f64,
+        /// Bit rate, bits per second.
+        bit_rate_bps: f64,
+    },
+}
+
+impl EnergyModel {
+    /// The name configs and summaries use.
+    pub fn name(self) -> &'static str {
+        match self {
+            EnergyModel::None => "none",
+            EnergyModel::FirstOrder { .. } => "first-order",
+            EnergyModel::Cc2420 { .. } => "cc2420",
+        }
+    }
+}
+
+/// The batteries (`[energy]`). With the model `none` nothing else here is used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnergyConfig {
+    /// The radio's costs.
+    pub model: EnergyModel,
+    /// Bits in every packet.
+    pub packet_bits: u32,
+    /// Every sensor's battery at the start, unless overridden.
+    pub battery_aj: Attojoules,
+    /// Cost of one temperature sample (one every `sensors.sample_period_s`, from 0).
+    pub sample_aj: Attojoules,
+    /// Constant drain of every battery-powered node, nanowatts (one nW for one ns is one aJ).
+    pub idle_nw: u64,
+    /// The corner nodes' battery; `None`: mains-powered.
+    pub corners_battery_aj: Option<Attojoules>,
+    /// Sensors with their own battery: row-major index and battery, sorted by index, each
+    /// index once (the last override naming a cell wins).
+    pub overrides: Vec<(u32, Attojoules)>,
+}
+
+impl EnergyConfig {
+    /// Whether energy is counted at all.
+    pub fn on(&self) -> bool {
+        !matches!(self.model, EnergyModel::None)
+    }
+
+    /// The cost of sending one packet over `d_m` metres, rounded to the attojoule.
+    pub fn tx_aj(&self, d_m: f64) -> Attojoules {
+        let k = f64::from(self.packet_bits);
+        let j = match self.model {
+            EnergyModel::None => 0.0,
+            EnergyModel::FirstOrder {
+                e_elec_nj_per_bit,
+                eps_amp_pj_per_bit_m2,
+            } => e_elec_nj_per_bit * 1e-9 * k + eps_amp_pj_per_bit_m2 * 1e-12 * k * d_m * d_m,
+            EnergyModel::Cc2420 {
+                tx_mw,
+                bit_rate_bps,
+                ..
+            } => tx_mw * 1e-3 * k / bit_rate_bps,
+        };
+        to_aj(j)
+    }
+
+    /// The cost of receiving one packet, rounded to the attojoule.
+    pub fn rx_aj(&self) -> Attojoules {
+        let k = f64::from(self.packet_bits);
+        let j = match self.model {
+            EnergyModel::None => 0.0,
+            EnergyModel::FirstOrder {
+                e_elec_nj_per_bit, ..
+            } => e_elec_nj_per_bit * 1e-9 * k,
+            EnergyModel::Cc2420 {
+                rx_mw,
+                bit_rate_bps,
+                ..
+            } => rx_mw * 1e-3 * k / bit_rate_bps,
+        };
+        to_aj(j)
+    }
+}
+
+/// Joules to attojoules, rounded to the nearest (the validator keeps joules finite, ≥ 0 and
+/// far below the 3.4·10²⁰ J an attojoule count can hold).
+pub fn to_aj(j: f64) -> Attojoules {
+    (j * AJ_PER_J).round().max(0.0) as Attojoules
+}
+
+/// Attojoules to joules, for reports.
+pub fn to_j(aj: Attojoules) -> f64 {
+    aj as f64 / AJ_PER_J
+}
 
 impl Validator<'_> {
     pub(super) fn energy(&self, e: RawEnergy, grid: &Grid) -> R<EnergyConfig> {

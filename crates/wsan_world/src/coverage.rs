@@ -10,7 +10,9 @@
 //! wider than `h`, joined from one line to the next where they overlap: a passage narrower
 //! than a strip does not join two holes, so two that touch only where two discs are
 //! tangent count apart (their hair-thin tips, under `h` wide, count in the uncovered area
-//! but in no hole, so a hole's area may come out up to 0.5% short).
+//! but in no hole, so a hole's area may come out up to 0.5% short). The lines go in a fixed
+//! number of bands, scanned on as many threads as there are cores and summed in order, so
+//! the result does not depend on the machine.
 
 use wsan_model::{Deployment, Scenario};
 
@@ -111,24 +113,102 @@ pub struct Coverage {
 }
 
 /// Within `[x0, x1] × [y0, y1]`: the area covered by at least 1, 2, 3 of the discs of radius
-/// `r` at `pts`, by scan lines; `on_line` gets each line's uncovered stretches wider than
-/// the strip (for holes) and the strip's height.
+/// `r` at `pts`, by scan lines, and the holes the lines meet.
 struct Scan {
     covered: [f64; 3],
     area: f64,
+    holes: Holes,
 }
 
-fn scan(
+/// The scan lines go in this many bands of consecutive lines, scanned on as many threads as
+/// the machine has and put together in order: the same sums whatever the threads.
+const BANDS: usize = 16;
+
+fn scan(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> Scan {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    scan_on(pts, r, window, threads, BANDS)
+}
+
+/// [`scan`] on `threads` threads, the lines in `bands` bands.
+fn scan_on(
     pts: &[(f64, f64)],
     r: f64,
-    (x0, y0, x1, y1): (f64, f64, f64, f64),
-    mut on_line: impl FnMut(&[(f64, f64)], f64),
+    window: (f64, f64, f64, f64),
+    threads: usize,
+    bands: usize,
 ) -> Scan {
+    let (x0, y0, x1, y1) = window;
     let h0 = r / STRIPS_PER_R;
     let lines = ((y1 - y0) / h0).ceil().max(1.0) as usize;
     let h = (y1 - y0) / lines as f64;
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     by_y.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
+    let bands = bands.clamp(1, lines);
+    let range = |b: usize| b * lines / bands..(b + 1) * lines / bands;
+    let threads = threads.min(bands);
+    let mut done: Vec<Option<Band>> = (0..bands).map(|_| None).collect();
+    if threads <= 1 {
+        for (b, slot) in done.iter_mut().enumerate() {
+            *slot = Some(band(&by_y, r, window, h, range(b)));
+        }
+    } else {
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let parts: Vec<Vec<(usize, Band)>> = std::thread::scope(|sc| {
+            let workers: Vec<_> = (0..threads)
+                .map(|_| {
+                    sc.spawn(|| {
+                        let mut mine = Vec::new();
+                        loop {
+                            let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            if b >= bands {
+                                return mine;
+                            }
+                            mine.push((b, band(&by_y, r, window, h, range(b))));
+                        }
+                    })
+                })
+                .collect();
+            workers
+                .into_iter()
+                .map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        for (b, got) in parts.into_iter().flatten() {
+            done[b] = Some(got);
+        }
+    }
+    let mut by_depth = [0.0f64; 4];
+    let mut holes = Holes::default();
+    for got in done.into_iter().flatten() {
+        for (sum, part) in by_depth.iter_mut().zip(got.by_depth) {
+            *sum += part;
+        }
+        holes.append(got.holes, &got.first);
+    }
+    let [_, one, two, three] = by_depth.map(|l| l * h);
+    Scan {
+        covered: [one + two + three, two + three, three],
+        area: (x1 - x0) * (y1 - y0),
+        holes,
+    }
+}
+
+/// What a band of scan lines found: the length covered by exactly 0, 1, 2 and 3 or more
+/// discs, its holes, and its first line's stretches with their labels.
+struct Band {
+    by_depth: [f64; 4],
+    holes: Holes,
+    first: Vec<(f64, f64, usize)>,
+}
+
+/// Scans `lines` (`by_y` the discs by y, the lines `h` apart from the window's top).
+fn band(
+    by_y: &[(f64, f64)],
+    r: f64,
+    (x0, y0, x1, _): (f64, f64, f64, f64),
+    h: f64,
+    lines: std::ops::Range<usize>,
+) -> Band {
     // The discs crossing the line, as their chords' ends in x order. From one line to the
     // next the ends move a little and keep their order but where two chords' ends cross,
     // so the last line's order, mended by insertion, is the next one's: linear in the ends
@@ -137,12 +217,16 @@ fn scan(
     let mut entering: Vec<End> = Vec::new();
     let mut merged: Vec<End> = Vec::new();
     // The discs crossing the line are `by_y[first..next]`; `chords` their intervals on it.
-    let (mut first, mut next) = (0, 0);
+    let top = y0 + (lines.start as f64 + 0.5) * h;
+    let mut first = by_y.partition_point(|p| p.1 <= top - r);
+    let mut next = first;
     let mut chords: Vec<[f64; 2]> = Vec::new();
-    // Length covered by exactly 0, 1, 2 and 3 or more discs.
     let mut by_depth = [0.0f64; 4];
     let mut gaps = Vec::new();
-    for j in 0..lines {
+    let mut holes = Holes::default();
+    let mut first_line = Vec::new();
+    let start = lines.start;
+    for j in lines {
         let y = y0 + (j as f64 + 0.5) * h;
         while first < by_y.len() && by_y[first].1 <= y - r {
             first += 1;
@@ -196,12 +280,15 @@ fn scan(
         if x1 - at > h {
             gaps.push((at, x1));
         }
-        on_line(&gaps, h);
+        holes.line(&gaps, h);
+        if j == start {
+            first_line = holes.prev.clone();
+        }
     }
-    let [_, one, two, three] = by_depth.map(|l| l * h);
-    Scan {
-        covered: [one + two + three, two + three, three],
-        area: (x1 - x0) * (y1 - y0),
+    Band {
+        by_depth,
+        holes,
+        first: first_line,
     }
 }
 
@@ -262,7 +349,7 @@ fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
 
 /// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1, 2 and 3 of `pts`.
 pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [f64; 3] {
-    let s = scan(pts, r, window, |_, _| {});
+    let s = scan(pts, r, window);
     s.covered.map(|c| c / s.area)
 }
 
@@ -317,6 +404,38 @@ impl Holes {
         }
         std::mem::swap(&mut self.prev, &mut self.cur);
     }
+
+    /// Puts the holes of the band below after these: `first` is its first line's stretches
+    /// with its labels, joined to this band's last line where they overlap.
+    fn append(&mut self, below: Holes, first: &[(f64, f64, usize)]) {
+        let offset = self.parent.len();
+        self.parent.extend(below.parent.iter().map(|&p| p + offset));
+        self.area.extend_from_slice(&below.area);
+        let mut a = 0;
+        for &(lo, hi, l) in first {
+            while a < self.prev.len() && self.prev[a].1 <= lo {
+                a += 1;
+            }
+            let mut b = a;
+            while b < self.prev.len() && self.prev[b].0 < hi {
+                let (x, y) = (
+                    find(&mut self.parent, self.prev[b].2),
+                    find(&mut self.parent, l + offset),
+                );
+                if x != y {
+                    self.parent[y] = x;
+                    self.area[x] += self.area[y];
+                    self.area[y] = 0.0;
+                }
+                b += 1;
+            }
+        }
+        self.prev = below
+            .prev
+            .iter()
+            .map(|&(lo, hi, l)| (lo, hi, l + offset))
+            .collect();
+    }
 }
 
 /// Coverage of the domain by the sensors of `scn` at `pts`, with their radio graph
@@ -324,8 +443,8 @@ impl Holes {
 pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
     let (w, h) = domain(scn);
     let r = scn.deployment.sensing_range_m;
-    let mut holes = Holes::default();
-    let s = scan(pts, r, (0.0, 0.0, w, h), |g, h| holes.line(g, h));
+    let s = scan(pts, r, (0.0, 0.0, w, h));
+    let holes = &s.holes;
     let roots: Vec<f64> = (0..holes.parent.len())
         .filter(|&i| holes.parent[i] == i)
         .map(|i| holes.area[i])

@@ -234,3 +234,47 @@ fn disconnected_sensors_match_a_brute_force_search() {
         assert_eq!(c.disconnected_sensors, want, "seed {seed}");
     }
 }
+
+/// The bands of scan lines are put together in order: one thread or several give the same
+/// bits; and holes are joined across the bands' seams as within a band.
+#[test]
+fn threads_and_bands_change_nothing() {
+    let scn = scenario(30, 40, 10.0, "deployment = \"uniform\"\ncount = 900\n", 7);
+    let pts = positions(&scn);
+    let window = (0.0, 0.0, 400.0, 300.0);
+    let one = scan_on(&pts, 5.0, window, 1, BANDS);
+    for threads in [2, 3, 16] {
+        let more = scan_on(&pts, 5.0, window, threads, BANDS);
+        assert_eq!(
+            one.covered.map(f64::to_bits),
+            more.covered.map(f64::to_bits)
+        );
+        assert_eq!(one.holes.parent, more.holes.parent, "{threads} threads");
+        let bits = |s: &Scan| s.holes.area.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&one), bits(&more));
+    }
+    let holes = |s: &Scan| {
+        let mut a: Vec<f64> = (0..s.holes.parent.len())
+            .filter(|&i| s.holes.parent[i] == i)
+            .map(|i| s.holes.area[i])
+            .collect();
+        a.sort_by(f64::total_cmp);
+        a
+    };
+    let whole = scan_on(&pts, 5.0, window, 1, 1);
+    assert!(holes(&whole).len() > 20, "{} holes", holes(&whole).len());
+    for bands in [2, 16, 999] {
+        let banded = scan_on(&pts, 5.0, window, 2, bands);
+        let (a, b) = (holes(&whole), holes(&banded));
+        assert_eq!(a.len(), b.len(), "{bands} bands");
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                (x - y).abs() <= 1e-9 * x.max(1.0),
+                "{bands} bands: {x} against {y}"
+            );
+        }
+        for k in 0..3 {
+            assert!((whole.covered[k] - banded.covered[k]).abs() <= 1e-9 * whole.area);
+        }
+    }
+}

@@ -117,6 +117,18 @@ pub struct Metrics {
     /// Cells that caught fire whose alarm no actor heard (`fleet.unheard_cells`).
     #[serde(default)]
     pub unheard_cells: u64,
+    /// The share of the domain within range of a sensor at the start (`coverage.start`).
+    #[serde(default)]
+    pub coverage_start: Option<f64>,
+    /// The same at the end (`coverage.end`).
+    #[serde(default)]
+    pub coverage_end: Option<f64>,
+    /// When coverage first fell below 90%, seconds (`coverage.below_90_ns`).
+    #[serde(default)]
+    pub coverage_below_90_s: Option<f64>,
+    /// When coverage first fell below 50%, seconds (`coverage.below_50_ns`).
+    #[serde(default)]
+    pub coverage_below_50_s: Option<f64>,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -156,7 +168,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 49] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 53] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -431,10 +443,34 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 49] = [
         Some("cells"),
         "cells that caught fire whose alarm no actor heard (fleet.unheard_cells)",
     ),
+    (
+        "coverage_start",
+        Kind::Float,
+        None,
+        "share of the domain within range of a sensor at the start (runs that name sensors.deployment or sensing_range_m)",
+    ),
+    (
+        "coverage_end",
+        Kind::Float,
+        None,
+        "share of the domain within range of a live sensor at the end (the same runs)",
+    ),
+    (
+        "coverage_below_90_s",
+        Kind::Float,
+        Some("s"),
+        "when coverage first fell below 90%, 0 if it started below (the same runs)",
+    ),
+    (
+        "coverage_below_50_s",
+        Kind::Float,
+        Some("s"),
+        "when coverage first fell below 50%, 0 if it started below (the same runs)",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 49] {
+pub fn values(m: &Metrics) -> [Option<f64>; 53] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -486,6 +522,10 @@ pub fn values(m: &Metrics) -> [Option<f64>; 49] {
         u(m.blocked_steps),
         u(m.unserved),
         u(m.unheard_cells),
+        m.coverage_start,
+        m.coverage_end,
+        m.coverage_below_90_s,
+        m.coverage_below_50_s,
     ]
 }
 
@@ -610,6 +650,10 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         blocked_steps: s.actors.iter().map(|a| a.blocked_steps).sum(),
         unserved: s.fleet.unserved.len() as u64,
         unheard_cells: s.fleet.unheard_cells,
+        coverage_start: s.coverage.as_ref().map(|c| c.start),
+        coverage_end: s.coverage.as_ref().map(|c| c.end),
+        coverage_below_90_s: s.coverage.as_ref().and_then(|c| c.below_90_ns).map(secs),
+        coverage_below_50_s: s.coverage.as_ref().and_then(|c| c.below_50_ns).map(secs),
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -258,6 +258,9 @@ pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
     if let Some(e) = &s.energy {
         energy_text(&mut o, e);
     }
+    if let Some(c) = &s.coverage {
+        coverage_text(&mut o, c);
+    }
     // A fleet (or one actor with water or a breakdown) gets its dispatch in words too.
     let fleet = s.actors.len() > 1
         || s.fleet.policy != "nearest-start"
@@ -436,6 +439,25 @@ pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
         }
     );
     oneline_lines(&o)
+}
+
+/// Coverage over the run in words.
+fn coverage_text(o: &mut String, c: &wsan_kernel::CoverageSummary) {
+    let when = |t: Option<u64>| match t {
+        Some(0) => "from the start".to_string(),
+        Some(t) => format!("at {}", secs(t)),
+        None => "never".to_string(),
+    };
+    let _ = writeln!(
+        o,
+        "coverage:  {} with r = {} m: {:.2}% of the domain at the start, {:.2}% at the end; below 90% {}, below 50% {}",
+        c.deployment,
+        c.sensing_range_m,
+        100.0 * c.start,
+        100.0 * c.end,
+        when(c.below_90_ns),
+        when(c.below_50_ns)
+    );
 }
 
 /// The energy account in words: what was spent, what is left, the milestones, the reports.

@@ -139,3 +139,49 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
         );
     }
 }
+
+/// A run that names its deployment reports coverage as its sensors burn: on the paper's
+/// grid every death takes a whole disc, so the share at the end is the start's times the
+/// sensors left, and the times it fell below 90% and 50% agree with it. The same scenario
+/// without the key gives the same summary without `coverage`.
+#[test]
+fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let base = "seed = 3\nactors = []\n[grid]\nrows = 24\ncols = 24\ncell_size_m = 10.0\n\
+                [fire]\nmodel = \"automaton\"\nfuel_density = 1.0\nspread_s = 60.0\n\
+                spread_probability = 0.6\nburn_s = 600.0\n\
+                ignitions = [{ cell = [12, 12], at_s = 0.0 }]\n\
+                [sensors]\nsurvive_burning_s = 30.0\n[run]\nuntil_s = 7200.0\n";
+    let named = base.replace("[sensors]\n", "[sensors]\ndeployment = \"grid-centre\"\n");
+    let run = |text: &str, name: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).expect("write");
+        let o = wsan(&["run", path.to_str().expect("utf-8"), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        serde_json::from_str::<serde_json::Value>(stdout(&o).trim()).expect("JSON")
+    };
+    let mut with = run(&named, "named.toml");
+    let without = run(base, "plain.toml");
+    let c = with["coverage"].clone();
+    assert_eq!(c["deployment"], "grid-centre");
+    assert_eq!(c["sensing_range_m"], 5.0);
+    let (start, end) = (
+        c["start"].as_f64().expect("start"),
+        c["end"].as_f64().expect("end"),
+    );
+    assert!((start - std::f64::consts::PI / 4.0).abs() < 3e-4, "{start}");
+    let dead = with["sensors_dead"].as_u64().expect("dead");
+    assert!(dead > 288, "more than half the sensors burn: {dead}");
+    let left = (576 - dead) as f64 / 576.0;
+    assert!(
+        (end - start * left).abs() < 1e-9,
+        "{end} against {}",
+        start * left
+    );
+    assert_eq!(c["below_90_ns"], 0, "the paper's grid starts at 78.5%");
+    let below_50 = c["below_50_ns"].as_u64().expect("it fell below 50%");
+    assert!(below_50 > 0 && below_50 <= with["end_ns"].as_u64().expect("end"));
+    with.as_object_mut().expect("object").remove("coverage");
+    assert_eq!(with, without);
+    assert!(without.get("coverage").is_none());
+}

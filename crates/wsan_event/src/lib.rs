@@ -30,6 +30,6 @@ pub use event::{
     Observer, Reason, SensedCell, Tee, Unserved,
 };
 pub use message::{MessageError, Msg};
-pub use summary::{Summary, SummaryObserver, UnservedFire};
+pub use summary::{CoverageSummary, Summary, SummaryObserver, UnservedFire};
 pub use topic::{Topic, TraceMessage};
 pub use wsan_model::SimTime;

@@ -243,12 +243,35 @@ pub struct Summary {
     /// The energy account; absent without an energy model and status reports.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub energy: Option<EnergySummary>,
+    /// Coverage over the run; present when the scenario names its deployment or sensing
+    /// range (`sensors.deployment`, `sensors.sensing_range_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<CoverageSummary>,
+}
+
+/// How much of the domain live sensors covered over the run (`coverage` in the summary).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct CoverageSummary {
+    /// `sensors.deployment`.
+    pub deployment: String,
+    /// `sensors.sensing_range_m`.
+    pub sensing_range_m: f64,
+    /// The share of the domain within range of a sensor at the start.
+    pub start: f64,
+    /// The same, of the sensors still alive at the end.
+    pub end: f64,
+    /// When the share first fell below 90% (0: it started below), or null.
+    pub below_90_ns: Option<SimTime>,
+    /// When it first fell below 50% (0: it started below), or null.
+    pub below_50_ns: Option<SimTime>,
 }
 
 /// Builds a [`Summary`] from the event stream.
 #[derive(Debug)]
 pub struct SummaryObserver {
     s: Summary,
+    /// Coverage as sensors die, when the summary reports it.
+    coverage: Option<Coverage>,
     layout: Option<Layout>,
     configured: Vec<(Cell, SimTime)>,
     // Every cell's fire state, as the world keeps it, with the summary's own marks.
@@ -258,6 +281,44 @@ pub struct SummaryObserver {
     cell_size_m: f64,
     /// When a cell last stopped burning.
     last_out: SimTime,
+}
+
+/// Coverage over a run: the share now, and the summary's record of it.
+#[derive(Debug)]
+struct Coverage {
+    decay: wsan_world::coverage::Decay,
+    summary: CoverageSummary,
+}
+
+impl Coverage {
+    fn new(scenario: &Scenario, decay: wsan_world::coverage::Decay) -> Self {
+        let start = decay.covered();
+        let below = |share: f64| (start < share).then_some(0);
+        Self {
+            summary: CoverageSummary {
+                deployment: scenario.deployment.deployment.name().to_string(),
+                sensing_range_m: scenario.deployment.sensing_range_m,
+                start,
+                end: start,
+                below_90_ns: below(0.9),
+                below_50_ns: below(0.5),
+            },
+            decay,
+        }
+    }
+
+    /// Sensor `i` died at `t`.
+    fn die(&mut self, t: SimTime, i: usize) {
+        let now = self.decay.die(i);
+        let s = &mut self.summary;
+        s.end = now;
+        if now < 0.9 && s.below_90_ns.is_none() {
+            s.below_90_ns = Some(t);
+        }
+        if now < 0.5 && s.below_50_ns.is_none() {
+            s.below_50_ns = Some(t);
+        }
+    }
 }
 
 /// A cell's alarm was raised.
@@ -337,7 +398,12 @@ impl SummaryObserver {
                 cut_short: false,
                 stopped_by: None,
                 energy: None,
+                coverage: None,
             },
+            coverage: scenario.deployment.named.then(|| {
+                let pts = wsan_world::coverage::positions(scenario);
+                Coverage::new(scenario, wsan_world::coverage::Decay::new(scenario, &pts))
+            }),
             layout: None,
             configured: scenario
                 .fire
@@ -387,6 +453,7 @@ impl SummaryObserver {
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;
+        s.coverage = self.coverage.take().map(|c| c.summary);
         s.fire.burning_at_end = self.cells.iter().filter(|f| f.is_burning()).count() as u64;
         let cols = self.cols as usize;
         s.alarms.undelivered = self
@@ -478,9 +545,14 @@ impl Observer for SummaryObserver {
                 self.s.fire.burned_out_cells += 1;
                 self.last_out = t;
             }
-            Event::SensorDied { cause, .. } => {
+            Event::SensorDied { cell, cause } => {
                 if *cause == Cause::Fire {
                     self.s.sensors_dead += 1;
+                }
+                // Runs deploy one sensor a cell, in cell order (`Scenario::deployment_blocker`).
+                let i = self.idx(*cell);
+                if let Some(c) = &mut self.coverage {
+                    c.die(t, i);
                 }
             }
             Event::CornerDied { .. } | Event::EnergyFrame { .. } => {}

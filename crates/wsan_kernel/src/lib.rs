@@ -79,8 +79,8 @@ pub use sim::{
     cell_code, run, run_with, ActorView, RunError, RunOptions, RunStats, Sim, StepError, WakeOrder,
 };
 pub use wsan_event::{
-    Cause, Corner, Deliveries, EnergySummary, Event, FleetEnd, Goal, Layout, Node, NodeId,
-    NullObserver, Observer, Reason, SensedCell, Summary, SummaryObserver, Tee, Unserved,
+    Cause, Corner, CoverageSummary, Deliveries, EnergySummary, Event, FleetEnd, Goal, Layout, Node,
+    NodeId, NullObserver, Observer, Reason, SensedCell, Summary, SummaryObserver, Tee, Unserved,
     UnservedFire,
 };
 pub use wsan_model::SimTime;

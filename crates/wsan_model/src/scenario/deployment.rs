@@ -61,6 +61,10 @@ pub struct DeploymentConfig {
     pub deployment: Deployment,
     /// The radius of each sensor's sensing disc, metres.
     pub sensing_range_m: f64,
+    /// The scenario names its deployment or sensing range (`sensors.deployment` or
+    /// `sensors.sensing_range_m`): its runs measure coverage over time (the summary's
+    /// `coverage`); a scenario that names neither runs as it always has.
+    pub named: bool,
 }
 
 impl Validator<'_> {
@@ -223,6 +227,7 @@ impl Validator<'_> {
         Ok(DeploymentConfig {
             deployment,
             sensing_range_m,
+            named: s.deployment.is_some() || s.sensing_range_m.is_some(),
         })
     }
 }

@@ -278,3 +278,43 @@ fn threads_and_bands_change_nothing() {
         }
     }
 }
+
+/// Coverage as sensors die is what a scan of the survivors gives, death after death: on
+/// the paper's grid (discs that only touch, each death taking a whole disc) and on a
+/// uniform deployment (overlapping discs, clipped at the edges).
+#[test]
+fn decay_is_a_scan_of_the_survivors() {
+    for sensors in [
+        "deployment = \"grid-centre\"\n",
+        "deployment = \"uniform\"\ncount = 250\n",
+    ] {
+        let scn = scenario(10, 12, 10.0, sensors, 3);
+        let pts = positions(&scn);
+        let r = scn.deployment.sensing_range_m;
+        let mut decay = Decay::new(&scn, &pts);
+        let whole = covered_in(&pts, r, (0.0, 0.0, 120.0, 100.0))[0];
+        assert!((decay.covered() - whole).abs() < 1e-12, "{sensors}");
+        // Sensors die in a scrambled order; some twice (the second changes nothing).
+        let mut alive: Vec<bool> = vec![true; pts.len()];
+        for step in 0..pts.len() {
+            let i = (step * 37 + 11) % pts.len();
+            let got = decay.die(i);
+            assert_eq!(decay.die(i), got, "a second death changes nothing");
+            alive[i] = false;
+            if step % 7 == 0 || step + 1 == pts.len() {
+                let left: Vec<(f64, f64)> = pts
+                    .iter()
+                    .zip(&alive)
+                    .filter(|(_, a)| **a)
+                    .map(|(p, _)| *p)
+                    .collect();
+                let want = covered_in(&left, r, (0.0, 0.0, 120.0, 100.0))[0];
+                assert!(
+                    (got - want).abs() < 1e-9,
+                    "{sensors} step {step}: {got} against {want}"
+                );
+            }
+        }
+        assert!(decay.covered() < 1e-9, "{sensors}: nobody left");
+    }
+}

@@ -238,12 +238,7 @@ fn band(
             next += 1;
         }
         chords.clear();
-        chords.extend(by_y[first..next].iter().map(|&(px, py)| {
-            let dy = y - py;
-            let half = (r * r - dy * dy).max(0.0).sqrt();
-            let a = (px - half).max(x0);
-            [a, (px + half).min(x1).max(a)]
-        }));
+        chords.extend(by_y[first..next].iter().map(|&p| chord(y, p, r, x0, x1)));
         // Discs the line has left go; the others' ends move to this line.
         ends.retain_mut(|e| {
             let Some(k) = (e.disc as usize).checked_sub(first) else {
@@ -291,6 +286,16 @@ fn band(
         holes,
         first: first_line,
     }
+}
+
+/// The interval the disc of radius `r` at `(px, py)` covers on the line at `y`, within
+/// `[x0, x1]` (empty, both ends at one x, where it does not reach).
+#[inline]
+fn chord(y: f64, (px, py): (f64, f64), r: f64, x0: f64, x1: f64) -> [f64; 2] {
+    let dy = y - py;
+    let half = (r * r - dy * dy).max(0.0).sqrt();
+    let a = (px - half).max(x0);
+    [a, (px + half).min(x1).max(a)]
 }
 
 /// One end of a disc's chord on a scan line: where it is, the disc (its place in y order),
@@ -569,12 +574,6 @@ impl Decay {
                 }
             }
         }
-        let chord = |y: f64, (cx, cy): (f64, f64)| {
-            let dy = y - cy;
-            let half = (r * r - dy * dy).max(0.0).sqrt();
-            let a = (cx - half).max(x0);
-            (a, (cx + half).min(x1).max(a))
-        };
         // The lines whose y is within r of the disc's centre, as the scan takes them.
         let first = (((py - r - y0) / self.h - 0.5).floor().max(0.0)) as usize;
         let mut lost = 0.0;
@@ -586,11 +585,11 @@ impl Decay {
             if py <= y - r {
                 break;
             }
-            let (a, b) = chord(y, (px, py));
+            let [a, b] = chord(y, (px, py), r, x0, x1);
             self.chords.clear();
             for &q in &near {
                 if (q.1 - y).abs() < r {
-                    let (c, d) = chord(y, q);
+                    let [c, d] = chord(y, q, r, x0, x1);
                     if c < b && d > a {
                         self.chords.push((c.max(a), d.min(b)));
                     }

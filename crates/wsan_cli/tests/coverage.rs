@@ -162,6 +162,20 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
     };
     let mut with = run(&named, "named.toml");
     let without = run(base, "plain.toml");
+    // The trace alone gives the same coverage back (replay rebuilds the summary from it).
+    let trace = dir.path().join("named.mcap");
+    let named_path = dir.path().join("named.toml");
+    let o = wsan(&[
+        "run",
+        named_path.to_str().expect("utf-8"),
+        "--trace",
+        trace.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = wsan(&["replay", trace.to_str().expect("utf-8"), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let replayed: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("JSON");
+    assert_eq!(replayed["coverage"], with["coverage"]);
     let c = with["coverage"].clone();
     assert_eq!(c["deployment"], "grid-centre");
     assert_eq!(c["sensing_range_m"], 5.0);

@@ -153,25 +153,23 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
                 ignitions = [{ cell = [12, 12], at_s = 0.0 }]\n\
                 [sensors]\nsurvive_burning_s = 30.0\n[run]\nuntil_s = 7200.0\n";
     let named = base.replace("[sensors]\n", "[sensors]\ndeployment = \"grid-centre\"\n");
-    let run = |text: &str, name: &str| {
+    let trace = dir.path().join("named.mcap");
+    let run = |text: &str, name: &str, extra: &[&str]| {
         let path = dir.path().join(name);
         std::fs::write(&path, text).expect("write");
-        let o = wsan(&["run", path.to_str().expect("utf-8"), "--json"]);
+        let mut args = vec!["run", path.to_str().expect("utf-8"), "--json"];
+        args.extend_from_slice(extra);
+        let o = wsan(&args);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         serde_json::from_str::<serde_json::Value>(stdout(&o).trim()).expect("JSON")
     };
-    let mut with = run(&named, "named.toml");
-    let without = run(base, "plain.toml");
+    let mut with = run(
+        &named,
+        "named.toml",
+        &["--trace", trace.to_str().expect("utf-8")],
+    );
+    let without = run(base, "plain.toml", &[]);
     // The trace alone gives the same coverage back (replay rebuilds the summary from it).
-    let trace = dir.path().join("named.mcap");
-    let named_path = dir.path().join("named.toml");
-    let o = wsan(&[
-        "run",
-        named_path.to_str().expect("utf-8"),
-        "--trace",
-        trace.to_str().expect("utf-8"),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = wsan(&["replay", trace.to_str().expect("utf-8"), "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let replayed: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("JSON");

@@ -402,7 +402,7 @@ impl SummaryObserver {
             },
             coverage: scenario.deployment.named.then(|| {
                 let pts = wsan_world::coverage::positions(scenario);
-                Coverage::new(scenario, wsan_world::coverage::Decay::new(scenario, &pts))
+                Coverage::new(scenario, wsan_world::coverage::Decay::new(scenario, pts))
             }),
             layout: None,
             configured: scenario

@@ -24,6 +24,13 @@ pub const DEPLOY: Purpose = Purpose::numbered(13);
 /// Strips per sensing radius.
 pub const STRIPS_PER_R: f64 = 64.0;
 
+/// How many scan lines cross a window `height` high for discs of radius `r`, and their
+/// spacing: the scan and the losses of [`Decay`] take the same lines.
+fn scan_lines(height: f64, r: f64) -> (usize, f64) {
+    let lines = (height / (r / STRIPS_PER_R)).ceil().max(1.0) as usize;
+    (lines, height / lines as f64)
+}
+
 /// The domain's width and height, metres.
 pub fn domain(scn: &Scenario) -> (f64, f64) {
     (
@@ -138,9 +145,7 @@ fn scan_on(
     bands: usize,
 ) -> Scan {
     let (x0, y0, x1, y1) = window;
-    let h0 = r / STRIPS_PER_R;
-    let lines = ((y1 - y0) / h0).ceil().max(1.0) as usize;
-    let h = (y1 - y0) / lines as f64;
+    let (lines, h) = scan_lines(y1 - y0, r);
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     // Equal points are interchangeable, so an unstable sort gives the same order.
     by_y.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
@@ -490,18 +495,19 @@ pub struct Decay {
     rows: usize,
     covered: f64,
     area: f64,
-    /// Neighbours' chords on a line, reused.
+    /// Neighbours' chords on a line, and a dying sensor's live neighbours, reused.
     chords: Vec<(f64, f64)>,
+    near: Vec<(f64, f64)>,
 }
 
 impl Decay {
     /// Every sensor of `scn` at `pts` alive.
-    pub fn new(scn: &Scenario, pts: &[(f64, f64)]) -> Self {
+    pub fn new(scn: &Scenario, pts: Vec<(f64, f64)>) -> Self {
         let (w, h) = domain(scn);
         let r = scn.deployment.sensing_range_m;
         let window = (0.0, 0.0, w, h);
-        let s = scan(pts, r, window);
-        let lines = (h / (r / STRIPS_PER_R)).ceil().max(1.0) as usize;
+        let s = scan(&pts, r, window);
+        let (lines, spacing) = scan_lines(h, r);
         let side = 2.0 * r;
         let columns = ((w / side).ceil() as usize).max(1);
         let rows = ((h / side).ceil() as usize).max(1);
@@ -511,7 +517,7 @@ impl Decay {
             r * columns + c
         };
         let mut start = vec![0u32; columns * rows + 1];
-        for &p in pts {
+        for &p in &pts {
             start[bucket(p) + 1] += 1;
         }
         for b in 0..columns * rows {
@@ -525,11 +531,11 @@ impl Decay {
             fill[b] += 1;
         }
         Self {
-            pts: pts.to_vec(),
             live: vec![true; pts.len()],
+            pts,
             r,
             window,
-            h: h / lines as f64,
+            h: spacing,
             lines,
             order,
             start,
@@ -538,6 +544,7 @@ impl Decay {
             covered: s.covered[0],
             area: s.area,
             chords: Vec::new(),
+            near: Vec::new(),
         }
     }
 
@@ -560,7 +567,7 @@ impl Decay {
             ((py / side).max(0.0) as usize).min(self.rows - 1),
         );
         // Live sensors within 2r: the only discs that can cover any of this one's.
-        let mut near: Vec<(f64, f64)> = Vec::new();
+        self.near.clear();
         for yy in br.saturating_sub(1)..=(br + 1).min(self.rows - 1) {
             for xx in bc.saturating_sub(1)..=(bc + 1).min(self.columns - 1) {
                 let b = yy * self.columns + xx;
@@ -569,7 +576,7 @@ impl Decay {
                     if self.live[j as usize]
                         && (q.0 - px).powi(2) + (q.1 - py).powi(2) < side * side
                     {
-                        near.push(q);
+                        self.near.push(q);
                     }
                 }
             }
@@ -587,7 +594,7 @@ impl Decay {
             }
             let [a, b] = chord(y, (px, py), r, x0, x1);
             self.chords.clear();
-            for &q in &near {
+            for &q in &self.near {
                 if (q.1 - y).abs() < r {
                     let [c, d] = chord(y, q, r, x0, x1);
                     if c < b && d > a {

@@ -291,7 +291,7 @@ fn decay_is_a_scan_of_the_survivors() {
         let scn = scenario(10, 12, 10.0, sensors, 3);
         let pts = positions(&scn);
         let r = scn.deployment.sensing_range_m;
-        let mut decay = Decay::new(&scn, &pts);
+        let mut decay = Decay::new(&scn, pts.clone());
         let whole = covered_in(&pts, r, (0.0, 0.0, 120.0, 100.0))[0];
         assert!((decay.covered() - whole).abs() < 1e-12, "{sensors}");
         // Sensors die in a scrambled order; some twice (the second changes nothing).

@@ -570,6 +570,10 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             max / (*actors).max(1)
         ),
         E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
+        E::NoSensing => "--layer coverage: the trace's scenario gives no sensors (expected a trace of a wsan run)".into(),
+        E::SensorsNotCells { sensors, cells } => format!(
+            "--layer coverage: the scenario deploys {sensors} sensors, not the trace's one per cell ({cells}) (expected a grid-centre deployment, the one runs use)"
+        ),
         E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),
         E::FrameTooShort { delay_ms, speedup } => format!(
             "each frame would show for {delay_ms:.1} ms at --speedup {speedup} (expected at least 20 ms, the shortest delay GIF viewers honour); lower --speedup or raise --every"

@@ -788,3 +788,78 @@ fn the_arrival_layer_paints_each_cell_by_its_ignition_time() {
     }
     assert!(bands.len() >= 6, "{bands:?}");
 }
+
+/// `--layer coverage` shades the ground no live sensor senses: the corners of every cell
+/// (the paper's 2r = L leaves them), and the whole cell of a sensor that died; inside a
+/// live sensor's disc the forest shows as the fire layer draws it. The README's picture is
+/// what it draws of the golden dense-forest trace, and a GIF of the layer animates.
+#[test]
+fn the_coverage_layer_shades_what_no_live_sensor_senses() {
+    use wsan_view::picture::Layer;
+    let golden = root().join("traces/dense-forest__seed2011.mcap");
+    let drawn = readme_picture(
+        &golden,
+        &["--layer", "coverage"],
+        "dense-forest-coverage.png",
+    );
+    let p = Pixmap::decode_png(&drawn).expect("a PNG");
+    let dir = tempfile::tempdir().expect("tmp");
+    let fire = dir.path().join("fire.png");
+    ok(&["render", s(&golden), "--out", s(&fire)]);
+    let f = png(&fire);
+    let tr = trace(&golden);
+    let mut dead = std::collections::BTreeSet::new();
+    for m in tr.messages.iter().filter(|m| m.topic == Topic::SensorDied) {
+        let e: wsan_trace::topics::SensorDied = wsan_trace::topics::parse(m).expect("death");
+        dead.insert(e.cell);
+    }
+    assert!(dead.len() > 50, "{} sensors died", dead.len());
+    let geo = Geometry::for_layer(25, 25, 800, 2, Layer::Coverage, false);
+    let c = geo.cell;
+    // Only points the fire layer paints with a cell's own colour count: paths, actors and
+    // marks drawn over a point are drawn over it on both layers.
+    let fills = [
+        colour::FUEL,
+        colour::BARE,
+        colour::BURNING,
+        colour::BURNED,
+        colour::EXTINGUISHED,
+        colour::OBSTACLE,
+    ]
+    .map(rgb);
+    let (mut looked, mut dead_seen) = (0, 0);
+    for r in 2..25 {
+        for col in 2..25 {
+            let cell = Cell::new(r, col);
+            let (x, y) = geo.centre(cell);
+            let corner = (x + 0.44 * c, y + 0.44 * c);
+            let side = (x + 0.3 * c, y);
+            // Within the disc, clear of the sensor's dot.
+            let inside = (x - 0.25 * c, y + 0.1 * c);
+            let dead = dead.contains(&cell);
+            for (at, shaded) in [(corner, true), (side, dead), (inside, dead)] {
+                if fills.contains(&px(&f, at)) {
+                    looked += 1;
+                    dead_seen += usize::from(dead && at == side);
+                    assert_eq!(px(&p, at) != px(&f, at), shaded, "{cell} at {at:?}");
+                }
+            }
+        }
+    }
+    assert!(
+        looked > 1000 && dead_seen > 50,
+        "{looked} points, {dead_seen} dead cells"
+    );
+    let gif = dir.path().join("coverage.gif");
+    ok(&[
+        "render",
+        s(&golden),
+        "--layer",
+        "coverage",
+        "--out",
+        s(&gif),
+        "--every",
+        "300",
+    ]);
+    assert!(std::fs::read(&gif).expect("gif").starts_with(b"GIF89a"));
+}

@@ -36,6 +36,8 @@ pub struct Animation {
     pub size: u32,
     /// What the cells show.
     pub layer: crate::picture::Layer,
+    /// Where the sensors stand, for the coverage layer.
+    pub sensing: Option<std::sync::Arc<crate::picture::Sensing>>,
     /// Whether the run's grid changed (the legend then names fallen trees).
     pub changes: bool,
 }
@@ -129,7 +131,8 @@ pub fn gif(
         anim.layer,
         anim.changes,
         end,
-    );
+    )
+    .with_sensing(anim.sensing.clone());
     let (w, h) = (geo.width as u16, geo.height as u16);
     let mut out = Vec::new();
     {
@@ -259,6 +262,7 @@ mod tests {
         Animation {
             changes: false,
             layer: Default::default(),
+            sensing: None,
             every_ns: every_s.map(|s| (s * 1e9) as u64),
             speedup,
             max_frames: DEFAULT_MAX_FRAMES,

@@ -110,6 +110,17 @@ pub enum ViewError {
         /// The run's end, ns.
         at_ns: u64,
     },
+    /// The coverage layer asked without the sensors' positions.
+    #[error("the coverage layer needs where the sensors stand (expected the trace's scenario to give them)")]
+    NoSensing,
+    /// The coverage layer's sensors are not the trace's one per cell.
+    #[error("the coverage layer's {sensors} sensors are not the trace's one per cell ({cells}) (expected a grid-centre deployment)")]
+    SensorsNotCells {
+        /// Sensors given.
+        sensors: usize,
+        /// Cells of the trace's grid.
+        cells: usize,
+    },
     /// A frame interval of zero.
     #[error("every 0 (expected a frame interval above 0 seconds)")]
     NoInterval,
@@ -244,6 +255,8 @@ pub struct RenderOptions {
     pub max_frames: Option<u64>,
     /// What the cells show.
     pub layer: picture::Layer,
+    /// Where the sensors stand: what the coverage layer needs.
+    pub sensing: Option<std::sync::Arc<picture::Sensing>>,
 }
 
 /// A finished picture.
@@ -339,6 +352,19 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     {
         return Err(ViewError::NoEnergy { at_ns: end });
     }
+    if opts.layer == picture::Layer::Coverage {
+        let cells = rows as usize * cols as usize;
+        match &opts.sensing {
+            None => return Err(ViewError::NoSensing),
+            Some(s) if s.positions.len() != cells => {
+                return Err(ViewError::SensorsNotCells {
+                    sensors: s.positions.len(),
+                    cells,
+                })
+            }
+            Some(_) => {}
+        }
+    }
     let changes = trace
         .messages
         .iter()
@@ -351,6 +377,7 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
             max_frames: opts.max_frames.unwrap_or(anim::DEFAULT_MAX_FRAMES),
             size: size(opts, anim::DEFAULT_SIZE, anim::MAX_SIZE)?,
             layer: opts.layer,
+            sensing: opts.sensing.clone(),
         };
         let geo =
             picture::Geometry::for_run_to(rows, cols, anim.size, actors, opts.layer, changes, end);
@@ -378,7 +405,8 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
         opts.layer,
         changes,
         at,
-    );
+    )
+    .with_sensing(opts.sensing.clone());
     let snap = story.advance_to(at)?;
     let bytes = match format {
         Format::Svg => picture::svg(snap, &geo, &caption).into_bytes(),

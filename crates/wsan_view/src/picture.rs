@@ -7,6 +7,7 @@
 //! cells cost no SVG parsing) and renders the other layer over them with `resvg`.
 
 use std::fmt::Write as _;
+use std::sync::Arc;
 
 use resvg::tiny_skia;
 use wsan_model::Cell;
@@ -16,7 +17,9 @@ use crate::font;
 use crate::story::Snapshot;
 use crate::ViewError;
 
+mod coverage;
 mod legend;
+pub use coverage::Sensing;
 pub use legend::{band_ns, BANDS};
 use legend::{Key, UNREACHED};
 
@@ -50,6 +53,9 @@ pub enum Layer {
     /// When the fire reached each cell, in bands of equal time (isochrones): the cells
     /// lit in the same band share a colour, dark early, light late.
     Arrival,
+    /// The forest, with the ground no live sensor senses shaded and each sensor drawn where
+    /// it stands with its sensing disc ([`Geometry::with_sensing`] says where they are).
+    Coverage,
 }
 
 /// Where everything goes in a picture `width` pixels wide.
@@ -78,6 +84,8 @@ pub struct Geometry {
     pub layer: Layer,
     /// The arrival layer's band width, ns (0 on the other layers).
     pub band_ns: u64,
+    /// Where the sensors stand, for the coverage layer.
+    pub sensing: Option<Arc<Sensing>>,
 }
 
 /// A rough width of `text` at `font` pixels (DejaVu Sans averages about 0.6 em a letter).
@@ -167,7 +175,14 @@ impl Geometry {
             legend,
             layer,
             band_ns,
+            sensing: None,
         }
+    }
+
+    /// The same geometry, with the sensors the coverage layer draws.
+    pub fn with_sensing(mut self, sensing: Option<Arc<Sensing>>) -> Self {
+        self.sensing = sensing;
+        self
     }
 
     /// Pixel position of the centre of the cell with row-major index `i`.
@@ -509,6 +524,9 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             }
         }
     }
+    if let (Layer::Coverage, Some(s)) = (geo.layer, &geo.sensing) {
+        coverage::marks(&mut out, snap, geo, s);
+    }
     let lw = geo.line_width();
     // The arrival layer's isochrones are what it shows: no paths over them.
     let trails = if geo.layer == Layer::Arrival {
@@ -598,6 +616,9 @@ pub fn svg(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
         );
     }
     body.push_str("</g>");
+    if let (Layer::Coverage, Some(s)) = (geo.layer, &geo.sensing) {
+        coverage::svg_shade(&mut body, snap, geo, s);
+    }
     body.push_str(&overlay(snap, geo, caption));
     document(geo, &body)
 }
@@ -626,6 +647,9 @@ pub fn raster(
         if let Some(rect) = tiny_skia::Rect::from_xywh(x as f32, y as f32, w as f32, h as f32) {
             pixmap.fill_rect(rect, &paint, tiny_skia::Transform::identity(), None);
         }
+    }
+    if let (Layer::Coverage, Some(s)) = (geo.layer, &geo.sensing) {
+        coverage::paint(&mut pixmap, snap, geo, s);
     }
     let tree = font::parse_svg(&document(geo, &overlay(snap, geo, caption)))
         .map_err(|e| ViewError::Render(format!("the picture's own SVG does not parse: {e}")))?;

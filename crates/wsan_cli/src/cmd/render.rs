@@ -1,7 +1,9 @@
 //! `wsan render`: a trace as the paper's figure (PNG, SVG) or an animated GIF.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
+use wsan_view::picture::Sensing;
 use wsan_view::{render, Format, RenderOptions};
 
 use crate::input::{input, load_trace_topics_parallel, seconds, shown, write_file, CliError};
@@ -29,8 +31,10 @@ pub struct Args {
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     speedup: Option<f64>,
     /// What the cells show: `fire` (the forest, the paper's figure), `energy` (each
-    /// sensor's remaining battery, for traces of runs with an energy model) or `arrival`
-    /// (when the fire reached each cell, in bands of equal time: its isochrones).
+    /// sensor's remaining battery, for traces of runs with an energy model), `arrival`
+    /// (when the fire reached each cell, in bands of equal time: its isochrones) or
+    /// `coverage` (the forest with the ground no live sensor senses shaded, each sensor
+    /// where it stands with its sensing disc).
     #[arg(long, value_enum, default_value_t = LayerArg::Fire)]
     layer: LayerArg,
     /// GIF: refuse to write more frames than this.
@@ -43,6 +47,7 @@ enum LayerArg {
     Fire,
     Energy,
     Arrival,
+    Coverage,
 }
 
 pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
@@ -70,7 +75,7 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             )));
         }
     }
-    let opts = RenderOptions {
+    let mut opts = RenderOptions {
         at_ns: seconds("--at", a.at)?,
         size: a.size,
         every_ns: seconds("--every", a.every)?,
@@ -80,10 +85,24 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             LayerArg::Fire => wsan_view::picture::Layer::Fire,
             LayerArg::Energy => wsan_view::picture::Layer::Energy,
             LayerArg::Arrival => wsan_view::picture::Layer::Arrival,
+            LayerArg::Coverage => wsan_view::picture::Layer::Coverage,
         },
+        sensing: None,
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
     let trace = load_trace_topics_parallel(&a.trace, wsan_view::story::needs)?;
+    if matches!(a.layer, LayerArg::Coverage) {
+        // Where the sensors stood and how far they sensed, from the run's own scenario.
+        let scn = trace
+            .meta
+            .scenario()
+            .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;
+        opts.sensing = Some(Arc::new(Sensing {
+            positions: wsan_world::coverage::positions(&scn),
+            range_m: scn.deployment.sensing_range_m,
+            cell_m: scn.cell_size_m,
+        }));
+    }
     let pic = render(&trace, format, &opts).map_err(|e| {
         input(format_args!(
             "{} (rendering trace '{}')",

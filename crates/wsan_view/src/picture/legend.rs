@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use wsan_trace::view::colour;
 
 use super::{
-    actor_oval, corner_square, cross, escape, hex, num, path_line, square, Geometry, Layer, Line,
+    actor_oval, corner_square, coverage, cross, escape, hex, num, path_line, square, Geometry,
+    Layer, Line,
 };
 use crate::font;
 
@@ -27,6 +28,12 @@ pub(super) enum Key {
     Level(u8),
     /// An arrival band's colour on the arrival layer.
     Band(u8),
+    /// Ground no live sensor senses, on the coverage layer.
+    Uncovered,
+    /// A sensing disc's outline.
+    Disc,
+    /// A live sensor where it stands.
+    Sensor,
 }
 
 /// With several actors the legend names this many paths' colours, then how many more.
@@ -57,6 +64,16 @@ const ENERGY_LEGEND: [(Key, &str); 9] = [
     (Key::Planned, "planned"),
     (Key::Corner, "corner node"),
 ];
+
+/// The coverage layer's entries after the fire layer's fills (its other entries follow).
+const COVERAGE_LEGEND: [(Key, &str); 3] = [
+    (Key::Uncovered, "not sensed"),
+    (Key::Sensor, "sensor"),
+    (Key::Disc, "sensing range"),
+];
+
+/// How many of [`LEGEND`]'s entries are the cells' fills.
+const FILLS: usize = 6;
 
 /// The arrival layer's bands, early to late (viridis).
 pub const BANDS: [[u8; 4]; 10] = [
@@ -115,6 +132,7 @@ pub(super) fn entries(
 ) -> Vec<(Key, String)> {
     let keys: &[(Key, &str)] = match layer {
         Layer::Fire => &LEGEND,
+        Layer::Coverage => &LEGEND,
         // The first entry is a heading, drawn as text only.
         Layer::Energy => &ENERGY_LEGEND,
         Layer::Arrival => &[],
@@ -123,6 +141,10 @@ pub(super) fn entries(
         keys.iter().map(|(k, l)| (*k, (*l).to_string())).collect();
     if layer == Layer::Energy {
         entries[0].0 = Key::More;
+    }
+    if layer == Layer::Coverage {
+        let extra = COVERAGE_LEGEND.iter().map(|(k, l)| (*k, (*l).to_string()));
+        entries.splice(FILLS..FILLS, extra);
     }
     if layer == Layer::Arrival {
         entries.push((Key::More, "fire arrived from:".to_string()));
@@ -143,7 +165,7 @@ pub(super) fn entries(
             entries.push((k, l.to_string()));
         }
     }
-    if changes && layer == Layer::Fire {
+    if changes && matches!(layer, Layer::Fire | Layer::Coverage) {
         let at = entries.len().min(6);
         entries.insert(at, (Key::Fill(colour::FALLEN), "fallen tree".to_string()));
         entries.insert(at + 1, (Key::Fill(colour::CLEARED), "cleared".to_string()));
@@ -255,6 +277,28 @@ pub(super) fn draw(out: &mut String, geo: &Geometry, time_ns: u64, caption: &str
                 );
             }
             Key::Corner => corner_square(out, sx + s / 2.0, sy + s / 2.0, s * 0.8),
+            Key::Uncovered => square_of(out, sx, sy, s, coverage::shade(colour::FUEL)),
+            Key::Disc => {
+                let _ = write!(
+                    out,
+                    "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"/>",
+                    num(sx + s / 2.0),
+                    num(sy + s / 2.0),
+                    num(s * 0.45),
+                    coverage::DISC,
+                    num((s * 0.08).max(1.0))
+                );
+            }
+            Key::Sensor => {
+                let _ = write!(
+                    out,
+                    "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\"/>",
+                    num(sx + s / 2.0),
+                    num(sy + s / 2.0),
+                    num(s * 0.18),
+                    coverage::SENSOR
+                );
+            }
             Key::More => {}
         }
         let _ = write!(

@@ -145,3 +145,144 @@ fn numbers_are_short_and_stable() {
         "no control character reaches XML"
     );
 }
+
+/// One sensor at each cell centre of an `n x n` grid of 10 m cells, sensing `r` metres.
+fn grid_centre(n: u32, r: f64) -> Arc<Sensing> {
+    let positions = (0..n)
+        .flat_map(|row| {
+            (0..n).map(move |c| ((f64::from(c) + 0.5) * 10.0, (f64::from(row) + 0.5) * 10.0))
+        })
+        .collect();
+    Arc::new(Sensing {
+        positions,
+        range_m: r,
+        cell_m: 10.0,
+    })
+}
+
+/// The fraction of the grid's pixels the coverage layer shades, on a white ground.
+fn shaded_fraction(snap: &Snapshot, geo: &Geometry) -> f64 {
+    let mut p = tiny_skia::Pixmap::new(geo.width, geo.height).expect("pixmap");
+    p.fill(tiny_skia::Color::WHITE);
+    coverage::paint(&mut p, snap, geo, geo.sensing.as_ref().expect("sensing"));
+    let (mut inside, mut shaded) = (0u64, 0u64);
+    let (x1, y1) = (
+        geo.gx + geo.cell * f64::from(geo.cols),
+        geo.gy + geo.cell * f64::from(geo.rows),
+    );
+    for y in 0..geo.height {
+        for x in 0..geo.width {
+            let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+            if cx > geo.gx && cx < x1 && cy > geo.gy && cy < y1 {
+                inside += 1;
+                let c = p.pixel(x, y).expect("inside");
+                shaded += u64::from(c.red() != 255);
+            }
+        }
+    }
+    shaded as f64 / inside as f64
+}
+
+#[test]
+fn the_coverage_layer_shades_the_ground_no_live_disc_holds() {
+    // The paper's grid, r = L/2: each cell leaves its four corners, 1 - pi/4 of it, unsensed.
+    let n = 4;
+    let mut snap = one_fire(n, Cell::new(1, 1));
+    let geo = Geometry::for_layer(n, n, 800, 0, Layer::Coverage, false)
+        .with_sensing(Some(grid_centre(n, 5.0)));
+    let lost = 1.0 - std::f64::consts::PI / 4.0;
+    let f = shaded_fraction(&snap, &geo);
+    assert!((f - lost).abs() < 0.005, "{f} against {lost}");
+    // A dead sensor's cell is sensed by nobody (its neighbours' discs stay in their cells).
+    snap.view
+        .apply(&wsan_trace::topics::Msg::SensorDied(
+            wsan_trace::topics::SensorDied {
+                cell: Cell::new(2, 3),
+                cause: "fire".into(),
+            },
+        ))
+        .expect("a death");
+    let f = shaded_fraction(&snap, &geo);
+    let want = (15.0 * lost + 1.0) / 16.0;
+    assert!((f - want).abs() < 0.005, "{f} against {want}");
+    // Discs that reach the cells' corners leave nothing unsensed but the dead sensor's
+    // cell's middle, and nothing at all with every sensor alive.
+    let wide = geo
+        .clone()
+        .with_sensing(Some(grid_centre(n, 10.0 / 2f64.sqrt() * 1.001)));
+    assert!(shaded_fraction(&snap, &wide) > 0.0);
+    let fresh = one_fire(n, Cell::new(1, 1));
+    assert_eq!(shaded_fraction(&fresh, &wide), 0.0);
+    // No other layer shades anything.
+    let fire = Geometry::for_layer(n, n, 800, 0, Layer::Fire, false)
+        .with_sensing(Some(grid_centre(n, 5.0)));
+    let plain = raster(&fresh, &fire, "t").expect("raster");
+    let drawn = raster(&fresh, &geo, "t").expect("raster");
+    let (cx, cy) = geo.centre(Cell::new(3, 3));
+    let corner = ((cx + 0.45 * geo.cell) as u32, (cy + 0.45 * geo.cell) as u32);
+    let bare = plain.pixel(corner.0, corner.1).expect("inside");
+    let shade = coverage::shade([bare.red(), bare.green(), bare.blue(), 255]);
+    let got = drawn.pixel(corner.0, corner.1).expect("inside");
+    assert_eq!(
+        (got.red(), got.green(), got.blue()),
+        (shade[0], shade[1], shade[2])
+    );
+}
+
+#[test]
+fn the_coverage_layer_as_svg_shades_what_the_raster_shades() {
+    let n = 5;
+    let mut snap = one_fire(n, Cell::new(1, 1));
+    snap.view
+        .apply(&wsan_trace::topics::Msg::SensorDied(
+            wsan_trace::topics::SensorDied {
+                cell: Cell::new(3, 3),
+                cause: "battery".into(),
+            },
+        ))
+        .expect("a death");
+    let geo = Geometry::for_layer(n, n, 600, 0, Layer::Coverage, false)
+        .with_sensing(Some(grid_centre(n, 5.0)));
+    let from_svg = {
+        let tree = font::parse_svg(&svg(&snap, &geo, "t")).expect("the svg parses");
+        let mut p = tiny_skia::Pixmap::new(geo.width, geo.height).expect("pixmap");
+        resvg::render(&tree, tiny_skia::Transform::identity(), &mut p.as_mut());
+        p
+    };
+    let from_raster = raster(&snap, &geo, "t").expect("raster");
+    // Points well inside or well outside every disc, clear of the marks: the corners of a
+    // live cell, the dead cell's ring, and a live disc's inside.
+    let (cx, cy) = geo.centre(Cell::new(2, 2));
+    let (dx, dy) = geo.centre(Cell::new(3, 3));
+    let c = geo.cell;
+    for (x, y, shaded) in [
+        (cx + 0.45 * c, cy - 0.45 * c, true),
+        (dx + 0.3 * c, dy, true),
+        (cx + 0.3 * c, cy, false),
+    ] {
+        let (a, b) = (
+            from_svg.pixel(x as u32, y as u32).expect("inside"),
+            from_raster.pixel(x as u32, y as u32).expect("inside"),
+        );
+        for (p, q) in [
+            (a.red(), b.red()),
+            (a.green(), b.green()),
+            (a.blue(), b.blue()),
+        ] {
+            assert!(p.abs_diff(q) <= 3, "({x}, {y}): svg {a:?}, raster {b:?}");
+        }
+        let white_ground = one_fire(n, Cell::new(1, 1));
+        let plain = raster(
+            &white_ground,
+            &Geometry::for_layer(n, n, 600, 0, Layer::Fire, false),
+            "t",
+        )
+        .expect("raster");
+        let base = plain.pixel(x as u32, y as u32).expect("inside");
+        assert_eq!(
+            (b.red(), b.green(), b.blue()) != (base.red(), base.green(), base.blue()),
+            shaded,
+            "({x}, {y})"
+        );
+    }
+}

@@ -193,7 +193,44 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
     assert_eq!(c["below_90_ns"], 0, "the paper's grid starts at 78.5%");
     let below_50 = c["below_50_ns"].as_u64().expect("it fell below 50%");
     assert!(below_50 > 0 && below_50 <= with["end_ns"].as_u64().expect("end"));
+    // `/sensors/coverage`: the share at the start, then after every death, each time one
+    // sensor fewer, never more covered, ending at the summary's end.
+    let tr = wsan_trace::read(&std::fs::read(&trace).expect("trace")).expect("valid");
+    let mut shares = Vec::new();
+    let mut deaths = Vec::new();
+    for m in &tr.messages {
+        match m.topic {
+            wsan_trace::Topic::Coverage => {
+                let c: wsan_trace::topics::CoverageMsg =
+                    wsan_trace::topics::parse(m).expect("coverage");
+                shares.push((m.time_ns, c.covered, c.sensors_alive));
+            }
+            wsan_trace::Topic::SensorDied => deaths.push(m.time_ns),
+            _ => {}
+        }
+    }
+    assert_eq!(shares.len() as u64, dead + 1);
+    assert_eq!(shares[0], (0, start, 576));
+    assert_eq!(shares.last().map(|s| s.1), Some(end));
+    for (k, w) in shares.windows(2).enumerate() {
+        assert_eq!(w[1].0, deaths[k], "each follows its death");
+        assert!(w[1].1 <= w[0].1 && w[1].2 + 1 == w[0].2, "{w:?}");
+    }
+    let o = wsan(&["verify", trace.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     with.as_object_mut().expect("object").remove("coverage");
     assert_eq!(with, without);
     assert!(without.get("coverage").is_none());
+    // A run that names no deployment measures no coverage: its trace has none.
+    let plain = dir.path().join("plain.mcap");
+    run(
+        base,
+        "plain.toml",
+        &["--trace", plain.to_str().expect("utf-8")],
+    );
+    let tr = wsan_trace::read(&std::fs::read(&plain).expect("trace")).expect("valid");
+    assert!(tr
+        .messages
+        .iter()
+        .all(|m| m.topic != wsan_trace::Topic::Coverage));
 }

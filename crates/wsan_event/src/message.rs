@@ -56,6 +56,7 @@ impl Topic {
             Topic::Refill => gen(schemars::schema_for!(Refill)),
             Topic::WorldChange => gen(schemars::schema_for!(WorldChange)),
             Topic::Sensed => gen(schemars::schema_for!(Sensed)),
+            Topic::Coverage => gen(schemars::schema_for!(CoverageMsg)),
             Topic::Finished => gen(schemars::schema_for!(Finished)),
             Topic::Summary => gen(schemars::schema_for!(Summary)),
             Topic::ViewGrid | Topic::ViewEnergy => include_bytes!("../schemas/Grid.json").to_vec(),
@@ -114,6 +115,18 @@ pub struct SensorDied {
     /// `fire` (its cell burned too long) or `battery` (it could not pay for what it had to
     /// do next).
     pub cause: String,
+}
+
+/// The share of the domain within sensing range of a live sensor: at the start of a run
+/// whose scenario names its deployment, and after each sensor's death.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CoverageMsg {
+    /// The share covered by at least one live sensor, 0 to 1 (as the summary's
+    /// `coverage.start` and `coverage.end` measure it).
+    pub covered: f64,
+    /// The sensors alive.
+    pub sensors_alive: u64,
 }
 
 /// A corner node's death (its battery ran out).
@@ -429,6 +442,8 @@ pub enum Msg {
     WorldChange(WorldChange),
     /// `/actors/sensed`.
     Sensed(Sensed),
+    /// `/sensors/coverage`.
+    Coverage(CoverageMsg),
     /// `/run/finished`.
     Finished(Finished),
     /// `/run/summary`.
@@ -605,6 +620,7 @@ impl Msg {
             Msg::BrokeDown(_) => Topic::BrokeDown,
             Msg::WorldChange(_) => Topic::WorldChange,
             Msg::Sensed(_) => Topic::Sensed,
+            Msg::Coverage(_) => Topic::Coverage,
             Msg::Finished(_) => Topic::Finished,
             Msg::Summary(_) => Topic::Summary,
         }
@@ -645,6 +661,7 @@ impl Msg {
             Msg::Refill(m) => json(buf, m),
             Msg::WorldChange(m) => json(buf, m),
             Msg::Sensed(m) => json(buf, m),
+            Msg::Coverage(m) => json(buf, m),
             Msg::Finished(m) => json(buf, m),
             Msg::Summary(m) => json(buf, m.as_ref()),
         }
@@ -740,6 +757,17 @@ impl Msg {
             Topic::BrokeDown => Msg::BrokeDown(p(m)?),
             Topic::WorldChange => Msg::WorldChange(p(m)?),
             Topic::Sensed => Msg::Sensed(p(m)?),
+            Topic::Coverage => {
+                let c: CoverageMsg = p(m)?;
+                if !(0.0..=1.0).contains(&c.covered) {
+                    return Err(MessageError {
+                        topic: m.topic.name(),
+                        time_ns: m.time_ns,
+                        reason: format!("covered {} is not a share from 0 to 1", c.covered),
+                    });
+                }
+                Msg::Coverage(c)
+            }
             Topic::Finished => Msg::Finished(p(m)?),
             Topic::Summary => Msg::Summary(Box::new(p(m)?)),
             Topic::ViewGrid | Topic::ViewScene | Topic::ViewEnergy => return Ok(None),
@@ -1028,7 +1056,9 @@ mod tests {
                 seen.insert(with_event(e, |ev| Msg::of(ev).topic()));
             }
         }
-        let run_topics = Topic::ALL.len() - 5; // not start, summary and the three views
+        // Not start, summary, the three views and coverage (the recorder's measure, not an
+        // event).
+        let run_topics = Topic::ALL.len() - 6;
         assert_eq!(seen.len(), run_topics, "{seen:?}");
     }
 

@@ -64,11 +64,14 @@ pub enum Topic {
     WorldChange,
     /// A `sensed` actor learned cells.
     Sensed,
+    /// The share of the domain live sensors cover, at the start and after each death (runs
+    /// of scenarios that name their deployment).
+    Coverage,
 }
 
 impl Topic {
     /// All topics in channel order.
-    pub const ALL: [Topic; 29] = [
+    pub const ALL: [Topic; 30] = [
         Topic::Start,
         Topic::Ignition,
         Topic::BurnOut,
@@ -98,6 +101,7 @@ impl Topic {
         Topic::BrokeDown,
         Topic::WorldChange,
         Topic::Sensed,
+        Topic::Coverage,
     ];
 
     /// The topic name.
@@ -132,6 +136,7 @@ impl Topic {
             Topic::BrokeDown => "/actors/breakdown",
             Topic::WorldChange => "/world/change",
             Topic::Sensed => "/actors/sensed",
+            Topic::Coverage => "/sensors/coverage",
         }
     }
 
@@ -163,6 +168,7 @@ impl Topic {
             Topic::Refill => "wsan.Refill",
             Topic::WorldChange => "wsan.WorldChange",
             Topic::Sensed => "wsan.Sensed",
+            Topic::Coverage => "wsan.Coverage",
             Topic::Finished => "wsan.Finished",
             Topic::Summary => "wsan.Summary",
             Topic::ViewGrid => "foxglove.Grid",

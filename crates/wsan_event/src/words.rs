@@ -36,6 +36,11 @@ impl Msg {
                 "battery" => format!("sensor {} dies: its battery is empty", e.cell),
                 _ => format!("sensor {} dies in the fire", e.cell),
             },
+            Msg::Coverage(c) => format!(
+                "coverage {:.2}% ({} sensors alive)",
+                100.0 * c.covered,
+                c.sensors_alive
+            ),
             Msg::CornerDied(c) => format!(
                 "corner {} dies: its battery is empty",
                 CORNERS.get(c.corner as usize).unwrap_or(&"?")

@@ -8,9 +8,10 @@ use std::thread::JoinHandle;
 use base64::Engine as _;
 use wsan_event::{Event, Layout, Observer, Summary};
 use wsan_model::{Cell, Scenario, SimTime, TraceDetail};
+use wsan_world::coverage::Decay;
 
 use crate::format::{RunMeta, Topic, CHUNK_SIZE, LOG_TIME_OFFSET_NS, PROFILE, RUN_METADATA};
-use crate::topics::{ActorStart, Msg, RunStart};
+use crate::topics::{ActorStart, CoverageMsg, Msg, RunStart};
 use crate::view::{grid_message, scene_message, ViewState};
 use crate::TraceError;
 
@@ -224,6 +225,9 @@ pub struct Recorder<S: Sink> {
     stopped: bool,
     fault: Option<TraceError>,
     messages: u64,
+    /// For a scenario that names its deployment: the coverage as sensors die, and the
+    /// grid's width (a death names its sensor by its cell).
+    coverage: Option<(Decay, u32)>,
 }
 
 impl<S: Sink> Recorder<S> {
@@ -250,6 +254,21 @@ impl<S: Sink> Recorder<S> {
             stopped: false,
             fault: None,
             messages: 0,
+            coverage: scn.deployment.named.then(|| {
+                let pts = wsan_world::coverage::positions(scn);
+                (Decay::new(scn, pts), g.cols())
+            }),
+        }
+    }
+
+    /// The coverage message, when the run measures coverage.
+    fn coverage_message(&mut self, t: SimTime) {
+        if let Some((decay, _)) = &self.coverage {
+            let msg = Msg::Coverage(CoverageMsg {
+                covered: decay.covered(),
+                sensors_alive: decay.alive() as u64,
+            });
+            self.message(t, &msg);
         }
     }
 
@@ -401,6 +420,7 @@ impl<S: Sink> Observer for Recorder<S> {
                 self.write(Topic::ViewScene, 0, &msg);
             }
         }
+        self.coverage_message(0);
     }
 
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
@@ -413,6 +433,15 @@ impl<S: Sink> Observer for Recorder<S> {
         let msg = Msg::of(ev);
         if msg.topic().recorded(self.detail) {
             self.message(t, &msg);
+        }
+        if let (Event::SensorDied { cell, .. }, Some((decay, cols))) = (ev, &mut self.coverage) {
+            // Runs deploy one sensor a cell, in cell order (`Scenario::deployment_blocker`).
+            let i = (cell.row as usize - 1) * *cols as usize + (cell.col as usize - 1);
+            let before = decay.alive();
+            decay.die(i);
+            if decay.alive() < before {
+                self.coverage_message(t);
+            }
         }
         let changed = match self.view.as_mut().map(|v| v.apply(&msg)) {
             Some(Ok(c)) => c,

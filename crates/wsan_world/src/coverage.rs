@@ -483,6 +483,7 @@ pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
 pub struct Decay {
     pts: Vec<(f64, f64)>,
     live: Vec<bool>,
+    alive: usize,
     r: f64,
     window: (f64, f64, f64, f64),
     /// The scan lines' spacing and count.
@@ -532,6 +533,7 @@ impl Decay {
         }
         Self {
             live: vec![true; pts.len()],
+            alive: pts.len(),
             pts,
             r,
             window,
@@ -553,12 +555,18 @@ impl Decay {
         self.covered / self.area
     }
 
+    /// The sensors alive.
+    pub fn alive(&self) -> usize {
+        self.alive
+    }
+
     /// Sensor `i` dies (a dead one stays dead): the share covered after it.
     pub fn die(&mut self, i: usize) -> f64 {
         if !self.live.get(i).copied().unwrap_or(false) {
             return self.covered();
         }
         self.live[i] = false;
+        self.alive -= 1;
         let (px, py) = self.pts[i];
         let (r, (x0, y0, x1, _)) = (self.r, self.window);
         let side = 2.0 * r;

@@ -216,6 +216,31 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
         assert_eq!(w[1].0, deaths[k], "each follows its death");
         assert!(w[1].1 <= w[0].1 && w[1].2 + 1 == w[0].2, "{w:?}");
     }
+    // The scene shows the live sensors where they stand: all at the start, the survivors at
+    // the end (the scene's y runs up from the bottom row).
+    let sensors: Vec<(u64, Vec<serde_json::Value>)> = tr
+        .messages
+        .iter()
+        .filter(|m| m.topic == wsan_trace::Topic::ViewScene)
+        .filter_map(|m| {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).expect("json");
+            let e = v["entities"]
+                .as_array()?
+                .iter()
+                .find(|e| e["id"] == "sensors")?;
+            Some((m.time_ns, e["spheres"].as_array()?.clone()))
+        })
+        .collect();
+    assert_eq!(sensors[0].0, 0);
+    assert_eq!(sensors[0].1.len(), 576);
+    let p = &sensors[0].1[0]["pose"]["position"];
+    assert_eq!(
+        (p["x"].as_f64(), p["y"].as_f64()),
+        (Some(5.0), Some(235.0)),
+        "(1, 1)'s centre"
+    );
+    assert_eq!(sensors.last().map(|s| s.1.len() as u64), Some(576 - dead));
+    assert!(sensors.windows(2).all(|w| w[1].1.len() < w[0].1.len()));
     let o = wsan(&["verify", trace.to_str().expect("utf-8")]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     with.as_object_mut().expect("object").remove("coverage");

@@ -205,6 +205,11 @@ impl<W: Write + Seek + Send + 'static> Sink for McapSink<W> {
     }
 }
 
+/// The most sensors the scene draws one by one (beyond, the grid's dead sensors show them).
+const SCENE_SENSORS: usize = 20_000;
+/// A live sensor in the scene.
+const SENSOR_COLOUR: [u8; 4] = [0x0b, 0x25, 0x45, 255];
+
 /// Turns a run's events into its trace's messages, for a [`Sink`]. Use it as an observer,
 /// then call [`Recorder::finish`].
 pub struct Recorder<S: Sink> {
@@ -217,10 +222,13 @@ pub struct Recorder<S: Sink> {
     starts: Vec<Cell>,
     planners: Vec<String>,
     cell_size_m: f64,
+    rows: u32,
     /// The grid changed at this time and its frame is not written yet.
     dirty_since: Option<SimTime>,
     /// The same for the scene (actors and their plans).
     scene_since: Option<SimTime>,
+    /// The same for the sensors' places in the scene (a death since the last).
+    sensors_since: Option<SimTime>,
     last_t: SimTime,
     stopped: bool,
     fault: Option<TraceError>,
@@ -248,8 +256,10 @@ impl<S: Sink> Recorder<S> {
                 .map(|a| a.planner.name().to_string())
                 .collect(),
             cell_size_m: scn.cell_size_m,
+            rows: g.rows(),
             dirty_since: None,
             scene_since: None,
+            sensors_since: None,
             last_t: 0,
             stopped: false,
             fault: None,
@@ -298,34 +308,57 @@ impl<S: Sink> Recorder<S> {
         self.scene_since = None;
     }
 
+    /// The sensors where they stand, as the scene's `sensors` entity: a sphere for each
+    /// live one (runs that measure coverage, up to [`SCENE_SENSORS`] sensors).
+    fn sensors_frame(&mut self, t: SimTime) {
+        self.sensors_since = None;
+        let Some((decay, _)) = &self.coverage else {
+            return;
+        };
+        let pts = decay.positions();
+        if pts.len() > SCENE_SENSORS {
+            return;
+        }
+        let l = self.cell_size_m;
+        let height = l * f64::from(self.rows);
+        let spheres: Vec<serde_json::Value> = pts
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| decay.is_alive(*i))
+            .map(|(_, &(x, y))| {
+                serde_json::json!({"pose": crate::view::pose(x, height - y, 0.05 * l),
+                    "size": {"x": 0.2 * l, "y": 0.2 * l, "z": 0.1 * l},
+                    "color": crate::view::rgba(SENSOR_COLOUR)})
+            })
+            .collect();
+        let mut e = crate::view::entity(t, "sensors".into());
+        e.insert("spheres".into(), serde_json::Value::Array(spheres));
+        let msg = serde_json::to_vec(&serde_json::json!({"deletions": [], "entities": [e]}))
+            .unwrap_or_default();
+        self.write(Topic::ViewScene, t, &msg);
+    }
+
     /// The frame boundary at or after `since`.
     fn boundary(&self, since: SimTime) -> SimTime {
         since.div_ceil(self.frame_ns).saturating_mul(self.frame_ns)
     }
 
-    /// Writes the grid and scene frames whose boundary comes before `t`, in time order (the
-    /// grid first at one instant): each shows the state after every event up to it.
+    /// Writes the grid, scene and sensors frames whose boundary comes before `t`, in time
+    /// order (grid, scene, sensors at one instant): each shows the state after every event
+    /// up to it.
     fn frames_before(&mut self, t: SimTime) {
-        let grid = self
-            .dirty_since
-            .map(|s| self.boundary(s))
-            .filter(|b| *b < t);
-        let scene = self
-            .scene_since
-            .map(|s| self.boundary(s))
-            .filter(|b| *b < t);
-        match (grid, scene) {
-            (Some(g), Some(s)) if s < g => {
-                self.scene_frame(s);
-                self.frame(g);
-            }
-            (g, s) => {
-                if let Some(g) = g {
-                    self.frame(g);
-                }
-                if let Some(s) = s {
-                    self.scene_frame(s);
-                }
+        let due = |since: Option<SimTime>| since.map(|s| self.boundary(s)).filter(|b| *b < t);
+        let mut frames = [
+            due(self.dirty_since).map(|b| (b, 0)),
+            due(self.scene_since).map(|b| (b, 1)),
+            due(self.sensors_since).map(|b| (b, 2)),
+        ];
+        frames.sort_unstable_by_key(|f| f.map_or((SimTime::MAX, 3), |f| f));
+        for (b, kind) in frames.into_iter().flatten() {
+            match kind {
+                0 => self.frame(b),
+                1 => self.scene_frame(b),
+                _ => self.sensors_frame(b),
             }
         }
     }
@@ -357,6 +390,9 @@ impl<S: Sink> Recorder<S> {
         }
         if self.scene_since.is_some() {
             self.scene_frame(t);
+        }
+        if self.sensors_since.is_some() {
+            self.sensors_frame(t);
         }
         self.message(t, &Msg::Summary(Box::new(summary.clone())));
         Ok((self.sink, self.messages))
@@ -421,12 +457,16 @@ impl<S: Sink> Observer for Recorder<S> {
             }
         }
         self.coverage_message(0);
+        if self.coverage.is_some() {
+            self.sensors_frame(0);
+        }
     }
 
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         // A frame shows the forest (or the scene) after every event up to its boundary:
         // emit it once the first later event arrives.
-        if self.dirty_since.is_some() || self.scene_since.is_some() {
+        if self.dirty_since.is_some() || self.scene_since.is_some() || self.sensors_since.is_some()
+        {
             self.frames_before(t);
         }
         self.last_t = t;
@@ -441,6 +481,7 @@ impl<S: Sink> Observer for Recorder<S> {
             decay.die(i);
             if decay.alive() < before {
                 self.coverage_message(t);
+                self.sensors_since.get_or_insert(t);
             }
         }
         let changed = match self.view.as_mut().map(|v| v.apply(&msg)) {

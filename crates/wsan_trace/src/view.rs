@@ -499,7 +499,7 @@ fn timestamp(t: SimTime) -> Value {
     json!({"sec": t / 1_000_000_000, "nsec": t % 1_000_000_000})
 }
 
-fn pose(x: f64, y: f64, z: f64) -> Value {
+pub(crate) fn pose(x: f64, y: f64, z: f64) -> Value {
     json!({"position": {"x": x, "y": y, "z": z}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}})
 }
 
@@ -573,7 +573,7 @@ fn grid_json(v: &ViewState, t: SimTime, data: &[u8]) -> Vec<u8> {
     serde_json::to_vec(&msg).unwrap_or_default()
 }
 
-fn entity(t: SimTime, id: String) -> serde_json::Map<String, Value> {
+pub(crate) fn entity(t: SimTime, id: String) -> serde_json::Map<String, Value> {
     let mut e = serde_json::Map::new();
     e.insert("timestamp".into(), timestamp(t));
     e.insert("frame_id".into(), json!("forest"));
@@ -596,7 +596,7 @@ fn entity(t: SimTime, id: String) -> serde_json::Map<String, Value> {
     e
 }
 
-fn rgba(c: [u8; 4]) -> Value {
+pub(crate) fn rgba(c: [u8; 4]) -> Value {
     json!({"r": f64::from(c[0]) / 255.0, "g": f64::from(c[1]) / 255.0, "b": f64::from(c[2]) / 255.0, "a": f64::from(c[3]) / 255.0})
 }
 

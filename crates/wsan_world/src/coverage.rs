@@ -550,6 +550,16 @@ impl Decay {
         }
     }
 
+    /// Where the sensors stand (metres from the domain's top-left corner).
+    pub fn positions(&self) -> &[(f64, f64)] {
+        &self.pts
+    }
+
+    /// Whether sensor `i` is alive.
+    pub fn is_alive(&self, i: usize) -> bool {
+        self.live.get(i).copied().unwrap_or(false)
+    }
+
     /// The share of the domain within range of a live sensor.
     pub fn covered(&self) -> f64 {
         self.covered / self.area

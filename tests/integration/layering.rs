@@ -295,7 +295,8 @@ fn only_the_executor_keeps_thread_locals() {
 /// The top-level module of `crate::` paths named in `src` (comments and tests left out):
 /// `crate::a::b` and `crate::{a, b::c}` name `a` (and `b`).
 fn crate_modules(src: &str) -> BTreeSet<String> {
-    let src = src.split("#[cfg(test)]").next().unwrap_or(src);
+    // The tests at the end; a test-only item before them (counted) does not hide the rest.
+    let src = src.split("#[cfg(test)]\nmod tests").next().unwrap_or(src);
     let src: String = src
         .lines()
         .filter(|l| !l.trim_start().starts_with("//"))
@@ -387,8 +388,9 @@ fn no_crate_has_an_import_circle() {
 #[test]
 fn the_circle_check_finds_a_circle() {
     assert_eq!(
-        crate_modules("use crate::{reader::Trace, view};\nuse crate::TraceError;\n/// [`crate::doc`]\nfn f() { crate::x::y(); }\n#[cfg(test)]\nuse crate::later;"),
-        BTreeSet::from(["reader".to_string(), "view".to_string(), "x".to_string()])
+        crate_modules("use crate::{reader::Trace, view};\nuse crate::TraceError;\n/// [`crate::doc`]\nfn f() { crate::x::y(); }\n#[cfg(test)]\nfn g() { crate::early::z(); }\nfn h() { crate::more::z(); }\n#[cfg(test)]\nmod tests {\n    use crate::later;\n}"),
+        // A test-only item before the tests does not hide what follows it.
+        BTreeSet::from(["early", "more", "reader", "view", "x"].map(String::from))
     );
 }
 

@@ -26,6 +26,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod check;
 pub mod digest;
 pub mod format;
 pub mod reader;

@@ -281,7 +281,7 @@ fn only_the_executor_keeps_thread_locals() {
     let dir = wsan_tests::root().join("crates/wsan_kernel/src");
     for p in sources(&dir) {
         let src = std::fs::read_to_string(&p).expect("source");
-        let src = src.split("#[cfg(test)]").next().unwrap_or(&src);
+        let src = src.split("#[cfg(test)]\nmod tests").next().unwrap_or(&src);
         if p.file_name().is_some_and(|n| n != "executor.rs") {
             assert!(
                 !src.contains("thread_local!"),
@@ -446,7 +446,7 @@ fn the_python_extension_builds_with_the_roots_release_profile_in_its_target_fold
 /// Each function in `src` (tests left out) that runs longer than `limit` lines, as
 /// `(name, lines)`: from its `fn` line to the `}` at the same indent.
 fn long_functions(src: &str, limit: usize) -> Vec<(String, usize)> {
-    let src = src.split("#[cfg(test)]").next().unwrap_or(src);
+    let src = src.split("#[cfg(test)]\nmod tests").next().unwrap_or(src);
     let lines: Vec<&str> = src.lines().collect();
     let mut out = Vec::new();
     for (i, line) in lines.iter().enumerate() {
@@ -480,7 +480,7 @@ fn the_kernel_has_no_file_over_700_lines_and_no_function_over_120() {
     let dir = wsan_tests::root().join("crates/wsan_kernel/src");
     for p in sources(&dir) {
         let src = std::fs::read_to_string(&p).expect("source");
-        let code = src.split("#[cfg(test)]").next().unwrap_or(&src);
+        let code = src.split("#[cfg(test)]\nmod tests").next().unwrap_or(&src);
         let n = code.lines().count();
         assert!(n <= 700, "{} has {n} lines before its tests", p.display());
         let long = long_functions(&src, 120);

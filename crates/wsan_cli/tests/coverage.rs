@@ -259,3 +259,126 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
         .iter()
         .all(|m| m.topic != wsan_trace::Topic::Coverage));
 }
+
+/// `--out` draws the deployment: in a PNG of a random deployment the share of the forest's
+/// pixels shaded is the share `wsan coverage` finds uncovered; an SVG of every shipped one
+/// cuts one disc a sensor out of its shading; a picture it cannot write is one line and
+/// exit 2.
+#[test]
+fn the_deployment_picture_shades_what_the_numbers_call_uncovered() {
+    use wsan_trace::view::colour;
+    let dir = tempfile::tempdir().expect("tmp");
+    for name in ["paper-grid", "triangular", "uniform", "poisson"] {
+        let config = root().join(format!("configs/deployment/{name}.toml"));
+        let config = config.to_str().expect("utf-8");
+        let png = dir.path().join(format!("{name}.png"));
+        // The random ones large enough that the discs' outlines (at most 1.5 px) take few
+        // of the pixels.
+        let random = matches!(name, "uniform" | "poisson");
+        let size: u32 = if random { 4000 } else { 800 };
+        let o = wsan(&[
+            "coverage",
+            config,
+            "--json",
+            "--out",
+            png.to_str().expect("utf-8"),
+            "--size",
+            &size.to_string(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("JSON");
+        let uncovered = 1.0 - v["covered"].as_f64().expect("covered");
+        let p = resvg::tiny_skia::Pixmap::decode_png(&std::fs::read(&png).expect("png"))
+            .expect("a PNG");
+        assert_eq!(p.width(), size);
+        let geo = wsan_view::picture::Geometry::new(20, 20, size);
+        // Inside the grid, fuel is drawn plain where sensed and in one other colour where
+        // not; outlines, dots and grid lines are neither and are left out.
+        let fuel = [colour::FUEL[0], colour::FUEL[1], colour::FUEL[2]];
+        let mut counts = std::collections::BTreeMap::new();
+        let side = geo.cell * 20.0;
+        for y in (geo.gy as u32 + 1)..((geo.gy + side) as u32) {
+            for x in (geo.gx as u32 + 1)..((geo.gx + side) as u32) {
+                let c = p.pixel(x, y).expect("inside");
+                *counts.entry([c.red(), c.green(), c.blue()]).or_insert(0u64) += 1;
+            }
+        }
+        let plain = counts.get(&fuel).copied().unwrap_or(0);
+        let shaded = counts
+            .iter()
+            .filter(|(c, _)| **c != fuel)
+            .map(|(_, n)| *n)
+            .max()
+            .unwrap_or(0);
+        let share = shaded as f64 / (shaded + plain) as f64;
+        // The grid lines run through the paper's grid's holes (and near the lattice's): a
+        // pixel under a line is left out, so only the random deployments, whose holes fall
+        // anywhere, compare shares.
+        if !random {
+            assert!(shaded > 0 && plain > 0, "{name}");
+        } else {
+            assert!(
+                (share - uncovered).abs() < 0.02,
+                "{name}: {share} shaded, {uncovered} uncovered"
+            );
+        }
+        let svg = dir.path().join(format!("{name}.svg"));
+        let o = wsan(&[
+            "coverage",
+            config,
+            "--out",
+            svg.to_str().expect("utf-8"),
+            "--size",
+            "300",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let text = std::fs::read_to_string(&svg).expect("svg");
+        let mask = text
+            .split("<mask id=\"uncovered\"")
+            .nth(1)
+            .and_then(|m| m.split("</mask>").next())
+            .expect("a mask");
+        assert_eq!(
+            mask.matches("<circle").count() as u64,
+            v["sensors"].as_u64().expect("sensors")
+        );
+    }
+    let config = root().join("configs/deployment/uniform.toml");
+    let gif = dir.path().join("x.gif");
+    let o = wsan(&[
+        "coverage",
+        config.to_str().expect("utf-8"),
+        "--out",
+        gif.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("expected .png or .svg"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+    assert!(!gif.exists());
+    let png = dir.path().join("small.png");
+    let csv = dir.path().join("small.csv");
+    let o = wsan(&[
+        "coverage",
+        config.to_str().expect("utf-8"),
+        "--positions",
+        csv.to_str().expect("utf-8"),
+        "--out",
+        png.to_str().expect("utf-8"),
+        "--size",
+        "50",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--size 50 (expected 120 to 8192 pixels)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        !png.exists() && !csv.exists(),
+        "nothing written before the flags are checked"
+    );
+}

@@ -182,6 +182,18 @@ impl ViewState {
         }
     }
 
+    /// A forest of `rows` x `cols` cells with fuel wherever there is no obstacle, no actors
+    /// and nothing burning: the ground a deployment's picture is drawn on.
+    pub fn bare(rows: u32, cols: u32, cell_size_m: f64, obstacles: &[bool]) -> Self {
+        let fuel: Vec<bool> = obstacles.iter().map(|o| !o).collect();
+        let layout = Layout {
+            rows,
+            cols,
+            actors: 0,
+        };
+        Self::new(&layout, cell_size_m, &fuel, obstacles, &[])
+    }
+
     /// The state before the first event, from a trace's `/run/start` message; every cell
     /// and count in it is checked against the grid.
     pub fn from_start(s: &RunStart) -> Result<Self, TraceError> {

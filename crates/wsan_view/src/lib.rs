@@ -337,6 +337,37 @@ pub fn pixels(
     Ok((geo.width, geo.height, rgb))
 }
 
+/// A deployment drawn without a run, as the coverage layer draws it at a run's start: the
+/// `rows` x `cols` forest (fuel but where `obstacles`, row-major), the ground no sensor
+/// senses shaded, each sensor where it stands with its disc. PNG or SVG, `size` pixels
+/// wide (default 800).
+pub fn deployment(
+    rows: u32,
+    cols: u32,
+    obstacles: &[bool],
+    sensing: std::sync::Arc<picture::Sensing>,
+    format: Format,
+    size: Option<u32>,
+    caption: &str,
+) -> Result<Rendered, ViewError> {
+    let opts = RenderOptions {
+        size,
+        ..RenderOptions::default()
+    };
+    let width = self::size(&opts, picture::DEFAULT_SIZE, picture::MAX_SIZE)?;
+    let view = wsan_trace::view::ViewState::bare(rows, cols, sensing.cell_m, obstacles);
+    let snap = story::Snapshot {
+        time_ns: 0,
+        view,
+        trails: Vec::new(),
+        progress: Vec::new(),
+        arrival_ns: vec![u64::MAX; obstacles.len()],
+    };
+    let geo = picture::Geometry::for_layer(rows, cols, width, 0, picture::Layer::Coverage, false)
+        .with_sensing(Some(sensing));
+    still(&snap, &geo, caption, format)
+}
+
 /// Draws `trace` as `format`.
 pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Rendered, ViewError> {
     let mut story = story::Story::new(trace)?;
@@ -408,9 +439,19 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     )
     .with_sensing(opts.sensing.clone());
     let snap = story.advance_to(at)?;
+    still(snap, &geo, &caption, format)
+}
+
+/// One instant as an SVG document or a PNG.
+fn still(
+    snap: &story::Snapshot,
+    geo: &picture::Geometry,
+    caption: &str,
+    format: Format,
+) -> Result<Rendered, ViewError> {
     let bytes = match format {
-        Format::Svg => picture::svg(snap, &geo, &caption).into_bytes(),
-        _ => picture::raster(snap, &geo, &caption)?
+        Format::Svg => picture::svg(snap, geo, caption).into_bytes(),
+        _ => picture::raster(snap, geo, caption)?
             .encode_png()
             .map_err(|e| ViewError::Render(format!("png encoder: {e}")))?,
     };
@@ -419,6 +460,6 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
         width: geo.width,
         height: geo.height,
         frames: 1,
-        time_ns: at,
+        time_ns: snap.time_ns,
     })
 }

@@ -7,7 +7,13 @@ use std::path::PathBuf;
 use serde_json::json;
 use wsan_world::coverage::{coverage, positions, STRIPS_PER_R};
 
-use crate::input::{input, load_scenario, write_file, CliError};
+use std::sync::Arc;
+
+use wsan_view::picture::Sensing;
+use wsan_view::Format;
+
+use crate::input::{input, load_scenario, shown, write_file, CliError};
+use crate::report::view_error;
 use crate::Ctx;
 
 #[derive(clap::Args, Debug)]
@@ -22,9 +28,36 @@ pub struct Args {
     /// corner), one line a sensor.
     #[arg(long, value_name = "FILE")]
     positions: Option<PathBuf>,
+    /// Draw the deployment: .png or .svg, as `wsan render --layer coverage` draws a run's
+    /// start (the ground no sensor senses shaded, each sensor with its disc).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// The picture's width in pixels (default 800).
+    #[arg(long, value_name = "PX", requires = "out")]
+    size: Option<u32>,
 }
 
 pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
+    let format = a
+        .out
+        .as_ref()
+        .map(|out| {
+            Format::from_path(out, &[Format::Png, Format::Svg]).map_err(|_| {
+                input(format_args!(
+                    "--out '{}' has no picture extension coverage writes (expected .png or .svg)",
+                    shown(out)
+                ))
+            })
+        })
+        .transpose()?;
+    if let Some(px) = a.size {
+        use wsan_view::picture::{MAX_SIZE, MIN_SIZE};
+        if !(MIN_SIZE..=MAX_SIZE).contains(&px) {
+            return Err(input(format_args!(
+                "--size {px} (expected {MIN_SIZE} to {MAX_SIZE} pixels)"
+            )));
+        }
+    }
     let (scn, _) = load_scenario(&a.scenario, &ctx.budget)?;
     let pts = positions(&scn);
     let c = coverage(&scn, &pts);
@@ -35,6 +68,42 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             let _ = writeln!(csv, "{x},{y}");
         }
         write_file(p, csv.as_bytes())?;
+    }
+    if let (Some(out), Some(format)) = (&a.out, format) {
+        let g = &scn.grid;
+        let obstacles: Vec<bool> = (0..g.len()).map(|i| g.is_blocked(g.cell(i))).collect();
+        let name = a
+            .scenario
+            .file_name()
+            .map_or_else(|| shown(&a.scenario), |n| n.to_string_lossy().into_owned());
+        let caption = format!(
+            "{name}, seed {}, {} sensors, r = {} m",
+            scn.seed,
+            pts.len(),
+            scn.deployment.sensing_range_m
+        );
+        let sensing = Arc::new(Sensing {
+            positions: pts.clone(),
+            range_m: scn.deployment.sensing_range_m,
+            cell_m: scn.cell_size_m,
+        });
+        let pic = wsan_view::deployment(
+            g.rows(),
+            g.cols(),
+            &obstacles,
+            sensing,
+            format,
+            a.size,
+            &caption,
+        )
+        .map_err(|e| {
+            input(format_args!(
+                "{} (drawing '{}')",
+                view_error(&e),
+                shown(out)
+            ))
+        })?;
+        write_file(out, &pic.bytes)?;
     }
     let d = &scn.deployment;
     let text = if a.json {

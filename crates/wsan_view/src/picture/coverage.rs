@@ -217,9 +217,19 @@ pub(super) fn marks(out: &mut String, snap: &Snapshot, geo: &Geometry, s: &Sensi
             }
         }
         if !d.is_empty() {
+            // Discs that reach past the grid are cut at its edge.
+            let (gw, gh) = (
+                geo.cell * f64::from(geo.cols),
+                geo.cell * f64::from(geo.rows),
+            );
             let _ = write!(
                 out,
-                "<path d=\"{d}\" fill=\"none\" stroke=\"{DISC}\" stroke-opacity=\"0.7\" stroke-width=\"{}\"/>",
+                "<clipPath id=\"grid-edge\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath>\
+                 <path d=\"{d}\" fill=\"none\" stroke=\"{DISC}\" stroke-opacity=\"0.7\" stroke-width=\"{}\" clip-path=\"url(#grid-edge)\"/>",
+                num(geo.gx),
+                num(geo.gy),
+                num(gw),
+                num(gh),
                 num((0.03 * geo.cell).clamp(0.5, 1.5))
             );
         }

@@ -382,3 +382,37 @@ fn the_deployment_picture_shades_what_the_numbers_call_uncovered() {
         "nothing written before the flags are checked"
     );
 }
+
+/// The README's deployment pictures are what `wsan coverage --out` draws of the shipped
+/// deployments, byte for byte; `WSAN_BLESS=1` redraws them.
+#[test]
+fn the_readme_s_deployment_pictures_are_what_coverage_draws() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README");
+    for name in ["paper-grid", "triangular", "uniform", "poisson"] {
+        let config = root().join(format!("configs/deployment/{name}.toml"));
+        let out = dir.path().join(format!("{name}.png"));
+        let o = wsan(&[
+            "coverage",
+            config.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+            "--size",
+            "400",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let drawn = std::fs::read(&out).expect("drawn");
+        let committed = root().join(format!("docs/deployment-{name}.png"));
+        if std::env::var_os("WSAN_BLESS").is_some() {
+            std::fs::write(&committed, &drawn).expect("bless");
+        }
+        assert!(
+            readme.contains(&format!("docs/deployment-{name}.png")),
+            "the README shows it"
+        );
+        assert!(
+            std::fs::read(&committed).ok().as_deref() == Some(&drawn[..]),
+            "docs/deployment-{name}.png is stale: rerun with WSAN_BLESS=1"
+        );
+    }
+}

@@ -145,6 +145,11 @@ pub(super) fn entries(
     if layer == Layer::Coverage {
         let extra = COVERAGE_LEGEND.iter().map(|(k, l)| (*k, (*l).to_string()));
         entries.splice(FILLS..FILLS, extra);
+        if actors == 0 {
+            // No actor walks here (a deployment drawn without a run, or a run without
+            // actors): nothing to say of actors and their paths.
+            entries.retain(|(k, _)| !matches!(k, Key::Actor | Key::Path | Key::Planned));
+        }
     }
     if layer == Layer::Arrival {
         entries.push((Key::More, "fire arrived from:".to_string()));

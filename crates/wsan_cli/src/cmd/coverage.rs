@@ -50,17 +50,14 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             })
         })
         .transpose()?;
-    if let Some(px) = a.size {
-        use wsan_view::picture::{MAX_SIZE, MIN_SIZE};
-        if !(MIN_SIZE..=MAX_SIZE).contains(&px) {
-            return Err(input(format_args!(
-                "--size {px} (expected {MIN_SIZE} to {MAX_SIZE} pixels)"
-            )));
-        }
-    }
     let (scn, _) = load_scenario(&a.scenario, &ctx.budget)?;
     let pts = positions(&scn);
     let c = coverage(&scn, &pts);
+    // The picture is drawn before anything is written: a size it cannot draw leaves no file.
+    let picture = match (&a.out, format) {
+        (Some(out), Some(format)) => Some((out, draw(&a, &scn, &pts, format, out)?)),
+        _ => None,
+    };
     if let Some(p) = &a.positions {
         let mut csv = String::with_capacity(pts.len() * 24 + 8);
         csv.push_str("x_m,y_m\n");
@@ -69,42 +66,68 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
         }
         write_file(p, csv.as_bytes())?;
     }
-    if let (Some(out), Some(format)) = (&a.out, format) {
-        let g = &scn.grid;
-        let obstacles: Vec<bool> = (0..g.len()).map(|i| g.is_blocked(g.cell(i))).collect();
-        let name = a
-            .scenario
-            .file_name()
-            .map_or_else(|| shown(&a.scenario), |n| n.to_string_lossy().into_owned());
-        let caption = format!(
-            "{name}, seed {}, {} sensors, r = {} m",
-            scn.seed,
-            pts.len(),
-            scn.deployment.sensing_range_m
-        );
-        let sensing = Arc::new(Sensing {
-            positions: pts.clone(),
-            range_m: scn.deployment.sensing_range_m,
-            cell_m: scn.cell_size_m,
-        });
-        let pic = wsan_view::deployment(
-            g.rows(),
-            g.cols(),
-            &obstacles,
-            sensing,
-            format,
-            a.size,
-            &caption,
-        )
-        .map_err(|e| {
-            input(format_args!(
-                "{} (drawing '{}')",
-                view_error(&e),
-                shown(out)
-            ))
-        })?;
-        write_file(out, &pic.bytes)?;
+    if let Some((out, bytes)) = picture {
+        write_file(out, &bytes)?;
     }
+    print(&a, &scn, &c, ctx)
+}
+
+/// Where `pts` stand and how far each senses, as the coverage layer draws them.
+pub(crate) fn sensing(scn: &wsan_model::Scenario, pts: Vec<(f64, f64)>) -> Arc<Sensing> {
+    Arc::new(Sensing {
+        positions: pts,
+        range_m: scn.deployment.sensing_range_m,
+        cell_m: scn.cell_size_m,
+    })
+}
+
+/// The deployment's picture, `--out`'s bytes.
+fn draw(
+    a: &Args,
+    scn: &wsan_model::Scenario,
+    pts: &[(f64, f64)],
+    format: Format,
+    out: &std::path::Path,
+) -> Result<Vec<u8>, CliError> {
+    let g = &scn.grid;
+    let obstacles: Vec<bool> = (0..g.len()).map(|i| g.is_blocked(g.cell(i))).collect();
+    let name = a
+        .scenario
+        .file_name()
+        .map_or_else(|| shown(&a.scenario), |n| n.to_string_lossy().into_owned());
+    let caption = format!(
+        "{name}, seed {}, {} sensors, r = {} m",
+        scn.seed,
+        pts.len(),
+        scn.deployment.sensing_range_m
+    );
+    let sensing = sensing(scn, pts.to_vec());
+    let pic = wsan_view::deployment(
+        g.rows(),
+        g.cols(),
+        &obstacles,
+        sensing,
+        format,
+        a.size,
+        &caption,
+    )
+    .map_err(|e| {
+        input(format_args!(
+            "{} (drawing '{}')",
+            view_error(&e),
+            shown(out)
+        ))
+    })?;
+    Ok(pic.bytes)
+}
+
+/// The coverage as lines or one JSON object.
+fn print(
+    a: &Args,
+    scn: &wsan_model::Scenario,
+    c: &wsan_world::coverage::Coverage,
+    ctx: &mut Ctx<'_>,
+) -> Result<u8, CliError> {
     let d = &scn.deployment;
     let text = if a.json {
         json!({

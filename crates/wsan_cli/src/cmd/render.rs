@@ -1,9 +1,7 @@
 //! `wsan render`: a trace as the paper's figure (PNG, SVG) or an animated GIF.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
-use wsan_view::picture::Sensing;
 use wsan_view::{render, Format, RenderOptions};
 
 use crate::input::{input, load_trace_topics_parallel, seconds, shown, write_file, CliError};
@@ -97,11 +95,8 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             .meta
             .scenario()
             .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;
-        opts.sensing = Some(Arc::new(Sensing {
-            positions: wsan_world::coverage::positions(&scn),
-            range_m: scn.deployment.sensing_range_m,
-            cell_m: scn.cell_size_m,
-        }));
+        let pts = wsan_world::coverage::positions(&scn);
+        opts.sensing = Some(super::coverage::sensing(&scn, pts));
     }
     let pic = render(&trace, format, &opts).map_err(|e| {
         input(format_args!(

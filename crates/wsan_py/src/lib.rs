@@ -6,8 +6,8 @@
 //!   `wsan.run`, `wsan.batch` and `wsan.plan` print exactly what the command line prints;
 //! - [`run_text`] runs scenario text as `wsan run --json` runs a file;
 //! - [`TraceReader`] streams a trace's messages, chunk by chunk, in bounded memory;
-//! - [`Sim`] holds one run on a thread of its own, stepped, looked at and answered between
-//!   steps.
+//! - [`Sim`] holds one run on a host thread (its own, or a [`host::Host`] it shares with
+//!   other Sims), stepped, looked at and answered between steps.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -258,6 +258,7 @@ fn topic_schema(name: &str) -> PyResult<String> {
     Ok(String::from_utf8_lossy(&topic(name)?.schema()).into_owned())
 }
 
+mod host;
 mod sim;
 
 use sim::Sim;
@@ -270,6 +271,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
     m.add_class::<TraceReader>()?;
     m.add_class::<Sim>()?;
+    m.add_class::<host::Host>()?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("TraceError", m.py().get_type::<TraceError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

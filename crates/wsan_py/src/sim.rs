@@ -1,95 +1,36 @@
-//! `wsan.Sim`'s native half: one run held on a thread of its own, answering commands.
+//! `wsan.Sim`'s native half: a run held on a host thread (`host.rs`), each call a command
+//! sent to it and its answer awaited with the interpreter released.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use wsan_cli::held::{Answer, Decision, DecisionReason, Held, Observation, PendingFire, Turn};
+use wsan_cli::held::{Answer, Decision, DecisionReason, Observation, PendingFire, Turn};
 
+use crate::host::{spawn_host, Answered, Cmd, Host, HostMsg, Opening, Reply, Stop, NEXT_RUN};
 use crate::{ScenarioError, POLL};
 
-/// What a held run's thread is asked to do.
-enum Cmd {
-    Step,
-    RunUntil(u64),
-    RunToEnd,
-    Observe,
-    Pending,
-    Decide(Vec<Answer>),
-    Cost(u32, u32, u32),
-    Costs(u32, Vec<(u32, u32)>),
-    Summary,
-    Frame(Option<u32>),
-    Turn(Option<Vec<Answer>>, usize),
-}
-
-/// Its answer; every answer says where the run stands after it.
-enum Reply {
-    Bool(bool),
-    Unit,
-    Observation(Observation),
-    Text(String),
-    Cost(Option<u64>),
-    Costs(Vec<Option<u64>>),
-    Frame(u32, u32, Vec<u8>),
-    Turn(Box<Turn>),
-    /// Ctrl-C came while it ran: it stopped between two instants.
-    Interrupted,
-}
-
-/// A reply, the command it answers, and the clock and whether the run is over after it.
-type Answered = (u64, Result<Reply, String>, u64, bool);
-
-/// One run, held on a thread of its own (the run's tasks cannot leave the thread that made
-/// them); each call sends the thread a command and waits for its answer with the
-/// interpreter released.
+/// One run, held on a host thread (the run's tasks cannot leave the thread that made them);
+/// each call sends the thread a command and waits for its answer with the interpreter
+/// released.
 #[pyclass(module = "wsan._native")]
 pub(crate) struct Sim {
-    tx: Mutex<mpsc::Sender<(u64, Cmd)>>,
+    tx: Mutex<Sender<HostMsg>>,
+    /// The run's number on its host.
+    id: u64,
     rx: Mutex<Option<Receiver<Answered>>>,
-    stop: Arc<AtomicBool>,
+    stop: Arc<Stop>,
     /// The number of the last command sent, the clock and whether the run is over.
     state: Mutex<(u64, u64, bool)>,
     /// Its dispatcher is the caller.
     external: bool,
     /// A turn sent by `turn_send` that `turn_wait` has not collected.
     in_flight: Mutex<Option<(u64, Receiver<Answered>, usize)>>,
-}
-
-fn carry_out(held: &mut Held, cmd: Cmd, stop: &AtomicBool) -> Result<Reply, String> {
-    Ok(match cmd {
-        Cmd::Step => Reply::Bool(held.step()?),
-        Cmd::RunUntil(t) => match held.run_until(t, stop)? {
-            Some(on) => Reply::Bool(on),
-            None => Reply::Interrupted,
-        },
-        Cmd::RunToEnd => match held.run_to_end(stop)? {
-            true => Reply::Unit,
-            false => Reply::Interrupted,
-        },
-        Cmd::Observe => Reply::Observation(held.observe()),
-        Cmd::Pending => Reply::Text(held.pending_decision_json()),
-        Cmd::Decide(a) => {
-            held.decide(&a)?;
-            Reply::Unit
-        }
-        Cmd::Cost(a, r, c) => Reply::Cost(held.cost(a, r, c)?),
-        Cmd::Costs(a, cells) => Reply::Costs(held.costs(a, &cells)?),
-        Cmd::Summary => Reply::Text(held.summary_json()?),
-        Cmd::Turn(answers, fires) => match held.turn(answers.as_deref(), fires, stop)? {
-            Some(t) => Reply::Turn(Box::new(t)),
-            None => Reply::Interrupted,
-        },
-        Cmd::Frame(size) => {
-            let (w, h, px) = held.frame(size)?;
-            Reply::Frame(w, h, px)
-        }
-    })
 }
 
 impl Sim {
@@ -125,8 +66,12 @@ impl Sim {
             .lock()
             .map_err(|_| PyValueError::new_err("the Sim failed"))
             .and_then(|tx| {
-                tx.send((seq, cmd))
-                    .map_err(|_| PyValueError::new_err("the Sim's thread has ended"))
+                tx.send(HostMsg::Cmd {
+                    id: self.id,
+                    seq,
+                    cmd,
+                })
+                .map_err(|_| PyValueError::new_err("the Sim's thread has ended"))
             });
         if let Err(e) = sent {
             self.put_back(rx);
@@ -182,7 +127,7 @@ impl Sim {
             }
             if let Err(interrupt) = py.check_signals() {
                 // The run stops at its next instant; its answer, when it comes, is dropped.
-                self.stop.store(true, Ordering::Relaxed);
+                self.stop.cut(seq);
                 return (Err(interrupt), rx);
             }
         }
@@ -195,13 +140,22 @@ impl Sim {
     }
 }
 
+impl Drop for Sim {
+    /// The run is dropped on its host's thread.
+    fn drop(&mut self) {
+        if let Ok(tx) = self.tx.lock() {
+            let _ = tx.send(HostMsg::Close { id: self.id });
+        }
+    }
+}
+
 #[pymethods]
 impl Sim {
     /// Opens a run of the scenario file `path`, or of scenario `text` (`name` in messages,
     /// its files read relative to `dir`). `frames` keeps what pictures need; `caller`
     /// says someone will answer an external dispatcher.
     #[new]
-    #[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None, frames=true, caller=true))]
+    #[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None, frames=true, caller=true, host=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -212,43 +166,38 @@ impl Sim {
         seed: Option<u64>,
         frames: bool,
         caller: bool,
+        host: Option<PyRef<'_, Host>>,
     ) -> PyResult<Sim> {
-        let (tx, cmds) = mpsc::channel::<(u64, Cmd)>();
+        let tx = match host {
+            Some(h) => {
+                h.tx.lock()
+                    .map_err(|_| PyValueError::new_err("the Sim's host failed"))?
+                    .clone()
+            }
+            None => spawn_host()?,
+        };
         let (answers, rx) = mpsc::channel::<Answered>();
         let (ready_tx, ready) = mpsc::sync_channel::<Result<bool, String>>(1);
-        let stop = Arc::new(AtomicBool::new(false));
-        let flag = stop.clone();
-        std::thread::Builder::new()
-            .name("wsan-sim".into())
-            .spawn(move || {
-                let opened = match (&path, &text) {
-                    (Some(p), _) => Held::open_file(p, seed, frames, caller),
-                    (None, Some(t)) => Held::open_text(t, &name, &dir, seed, frames, caller),
-                    (None, None) => Err("a Sim needs a scenario".to_string()),
-                };
-                let mut held = match opened {
-                    Ok(h) => {
-                        let _ = ready_tx.send(Ok(h.external()));
-                        h
-                    }
-                    Err(e) => {
-                        let _ = ready_tx.send(Err(e));
-                        return;
-                    }
-                };
-                // Ends when the Sim is dropped; the run is dropped here, on its thread.
-                while let Ok((seq, cmd)) = cmds.recv() {
-                    flag.store(false, Ordering::Relaxed);
-                    let result = carry_out(&mut held, cmd, &flag);
-                    if answers
-                        .send((seq, result, held.now_ns(), held.done()))
-                        .is_err()
-                    {
-                        return;
-                    }
-                }
-            })
-            .map_err(|e| PyValueError::new_err(format!("cannot start a thread: {e}")))?;
+        let stop = Arc::new(Stop::default());
+        let id = NEXT_RUN.fetch_add(1, Ordering::Relaxed);
+        let how = Box::new(Opening {
+            path,
+            text,
+            name,
+            dir,
+            seed,
+            frames,
+            caller,
+        });
+        let ended = || PyValueError::new_err("the Sim's thread has ended");
+        tx.send(HostMsg::Open {
+            id,
+            how,
+            ready: ready_tx,
+            answers,
+            stop: stop.clone(),
+        })
+        .map_err(|_| ended())?;
         let mut ready = ready;
         let external = loop {
             let (got, back) = py.detach(move || (ready.recv_timeout(POLL), ready));
@@ -259,12 +208,18 @@ impl Sim {
                 Err(RecvTimeoutError::Disconnected) => {
                     return Err(PyValueError::new_err("the Sim's thread ended at its start"))
                 }
-                // Ctrl-C: the thread drops the run once it is made, nobody waiting for it.
-                Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+                // Ctrl-C: the host drops the run once it is made, nobody waiting for it.
+                Err(RecvTimeoutError::Timeout) => {
+                    if let Err(interrupt) = py.check_signals() {
+                        let _ = tx.send(HostMsg::Close { id });
+                        return Err(interrupt);
+                    }
+                }
             }
         };
         Ok(Sim {
             tx: Mutex::new(tx),
+            id,
             rx: Mutex::new(Some(rx)),
             stop,
             external,

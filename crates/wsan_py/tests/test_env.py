@@ -1,6 +1,8 @@
 """wsan.env: the Gymnasium and PettingZoo environments over wsan.Sim."""
 
 import json
+import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -135,6 +137,27 @@ def test_the_vector_env_is_the_single_env_env_by_env_through_autoresets():
                 ended[i] = True
             state[i] = (so, sinfo)
     assert resets >= 2, "autoresets were exercised"
+
+
+def _threads() -> int:
+    return len(os.listdir("/proc/self/task"))
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads in /proc")
+def test_the_vector_envs_sims_share_a_thread_a_core():
+    cores = len(os.sched_getaffinity(0))
+    before = _threads()
+    v = vector_env(FLEET_3, 16, max_fires=8)
+    v.reset(seed=0)
+    for _ in range(20):
+        v.step(np.zeros((16, v.envs[0].num_actors), dtype=np.int64))
+    # The envs' probes' threads end once their Sims are dropped.
+    deadline = time.monotonic() + 10
+    while _threads() > before + cores and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert _threads() <= before + cores
+    assert len({id(e._host) for e in v.envs}) == min(16, cores)
+    v.close()
 
 
 def test_random_actions_end_every_episode_with_a_sound_summary():

@@ -207,6 +207,37 @@ def test_two_sims_stepped_in_turn_each_give_what_they_give_alone():
     assert a.summary() == cli_json(PAPER) and b.summary() == cli_json(FLEET)
 
 
+def test_sims_sharing_a_host_thread_each_give_what_they_give_alone():
+    host = wsan._native.Host()
+    a, b = wsan.Sim(PAPER, frames=False, _host=host), wsan.Sim(FLEET, frames=False, _host=host)
+    dropped = wsan.Sim(PAPER, frames=False, _host=host)
+    dropped.step()
+    del dropped
+    on = [True, True]
+    while any(on):
+        on = [on[0] and a.step(), on[1] and b.step()]
+    assert a.summary() == cli_json(PAPER) and b.summary() == cli_json(FLEET)
+
+
+def test_ctrl_c_cuts_short_a_call_waiting_its_turn_on_a_shared_host():
+    flood = ROOT / "configs" / "bench" / "flood-1000.toml"
+    host = wsan._native.Host()
+    long, short = wsan.Sim(flood, frames=False, _host=host), wsan.Sim(PAPER, frames=False, _host=host)
+    other = threading.Thread(target=long.run_to_end)
+    other.start()
+    time.sleep(0.05)
+    # The short run's call waits behind the long one's and is cut short before its turn.
+    threading.Timer(0.1, _thread.interrupt_main).start()
+    with pytest.raises(KeyboardInterrupt):
+        short.run_to_end()
+    other.join()
+    assert long.done
+    # Its cut call was never begun: the next step is the run's first instant, not its end.
+    assert short.step() and not short.done
+    short.run_to_end()
+    assert short.summary() == cli_json(PAPER)
+
+
 def test_bad_arguments_fail_in_pythons_words():
     with pytest.raises(TypeError):
         wsan.Sim(42)

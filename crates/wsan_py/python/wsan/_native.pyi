@@ -34,8 +34,14 @@ class TraceReader(Iterator[Tuple[str, int, str]]):
     def close(self) -> None:
         """Stops reading."""
 
+class Host:
+    """A thread that holds runs: the Sims opened on it take their commands in turn."""
+
+    def __init__(self) -> None: ...
+
 class Sim:
-    """One run held on a thread of its own (``wsan.Sim`` is the public face)."""
+    """One run held on a host thread, its own unless ``host`` is given (``wsan.Sim`` is the
+    public face)."""
 
     def __init__(
         self,
@@ -46,6 +52,7 @@ class Sim:
         seed: Optional[int] = None,
         frames: bool = True,
         caller: bool = True,
+        host: Optional[Host] = None,
     ) -> None: ...
     @property
     def now_ns(self) -> int: ...

@@ -78,8 +78,8 @@ _BIG = float(np.finfo(np.float32).max)
 class _Episode:
     """One Sim in the environment's terms: turns in, observations, rewards and infos out."""
 
-    def __init__(self, scenario, seed: Optional[int], max_fires: int, frames: bool) -> None:
-        self.sim = Sim(scenario, seed=seed, frames=frames)
+    def __init__(self, scenario, seed: Optional[int], max_fires: int, frames: bool, host=None) -> None:
+        self.sim = Sim(scenario, seed=seed, frames=frames, _host=host)
         if not self.sim._native.external:
             raise ScenarioError(
                 'an environment needs the caller to dispatch: set [dispatch] policy = "external"'
@@ -319,6 +319,9 @@ class FireDispatchEnv(gymnasium.Env):
         self._weigh = (max_fires + self.num_actors, max_fires)
         self.observation_space, self.action_space = _spaces(rows, cols, self.num_actors, max_fires)
         self._episode: Optional[_Episode] = None
+        # The thread the episodes' Sims run on (None: one of their own); a vector env's envs
+        # share a few.
+        self._host = None
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         self._open(seed)
@@ -339,7 +342,7 @@ class FireDispatchEnv(gymnasium.Env):
             run_seed = int(self.np_random.integers(0, 2**63))
         self._episodes += 1
         self._run_seed = run_seed
-        self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array")
+        self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array", self._host)
 
     def _opened(self, turn):
         """The second half: the first turn taken in, as reset returns it."""

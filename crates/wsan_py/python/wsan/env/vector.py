@@ -1,9 +1,9 @@
 """``num_envs`` ``FireDispatchEnv``s as one ``gymnasium.vector.VectorEnv``.
 
-Each env's Sim runs on its own thread; ``step`` hands each env's answer over as soon as it
-is read (``Sim.turn_send``) and takes the turns in as they come (``Sim.turn_wait``), so the
-Sims run on to their next decisions at the same time, and alongside the Python work of the
-step. Env by env it gives what a single ``FireDispatchEnv`` gives for the same seeds and
+The envs' Sims run on as many host threads as the process has cores, env ``i``'s on host
+``i`` mod their number; ``step`` hands each env's answer over as soon as it is read
+(``Sim.turn_send``) and takes the turns in as they come (``Sim.turn_wait``), so the Sims run
+on to their next decisions at the same time, and alongside the Python work of the step. Env by env it gives what a single ``FireDispatchEnv`` gives for the same seeds and
 actions. Autoreset is ``NEXT_STEP``: the step after an env's episode ends resets it (its
 action is ignored, its reward 0). ``seeds`` gives each env's first seed (default: 0, 1, …,
 ``num_envs - 1``); ``reset(seed=s)`` seeds env ``i`` with ``s + i``.
@@ -11,6 +11,7 @@ action is ignored, its reward 0). ``seeds`` gives each env's first seed (default
 
 from __future__ import annotations
 
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -19,6 +20,14 @@ from gymnasium.vector.utils import batch_space
 
 from .. import _native
 from . import FireDispatchEnv
+
+
+def _cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
 
 
 class FireDispatchVectorEnv(VectorEnv):
@@ -34,6 +43,11 @@ class FireDispatchVectorEnv(VectorEnv):
         self.envs: List[FireDispatchEnv] = [
             FireDispatchEnv(scenario, seed=seeds[i], **kwargs) for i in range(num_envs)
         ]
+        # As many host threads as cores, env i's Sims on host i mod their number: a step
+        # wakes a thread a core, each taking its envs' turns one after another.
+        self._hosts = [_native.Host() for _ in range(min(num_envs, _cores()))]
+        for i, env in enumerate(self.envs):
+            env._host = self._hosts[i % len(self._hosts)]
         first = self.envs[0]
         self.single_observation_space = first.observation_space
         self.single_action_space = first.action_space

@@ -173,8 +173,13 @@ impl Observer for Events {
             }),
             Event::CornerDied { corner } => Owned::Plain(Event::CornerDied { corner: *corner }),
             Event::EnergyFrame { levels } => Owned::EnergyFrame(levels.to_vec()),
-            Event::Detection { cell, raised } => Owned::Plain(Event::Detection {
+            Event::Detection {
+                cell,
+                sensor,
+                raised,
+            } => Owned::Plain(Event::Detection {
                 cell: *cell,
+                sensor: *sensor,
                 raised: *raised,
             }),
             Event::Transmit { from, to, alarm } => Owned::Plain(Event::Transmit {

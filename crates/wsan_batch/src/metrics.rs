@@ -129,6 +129,9 @@ pub struct Metrics {
     /// When coverage first fell below 50%, seconds (`coverage.below_50_ns`).
     #[serde(default)]
     pub coverage_below_50_s: Option<f64>,
+    /// Cells that caught fire that no sensor detected (`coverage.undetected_cells`).
+    #[serde(default)]
+    pub undetected_cells: Option<u64>,
     /// Every fire out and every plan reached its goal.
     pub success: bool,
     /// Why not: a planner failure (`livelock`, `no-free-neighbour`, `unreachable`),
@@ -168,7 +171,7 @@ pub struct Column {
 }
 
 /// The numeric metric columns, in order: name, kind, unit, meaning.
-pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 53] = [
+pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 54] = [
     (
         "detection_latency_s",
         Kind::Float,
@@ -467,10 +470,16 @@ pub const NUMERIC: [(&str, Kind, Option<&str>, &str); 53] = [
         Some("s"),
         "when coverage first fell below 50%, 0 if it started below (the same runs)",
     ),
+    (
+        "undetected_cells",
+        Kind::Int,
+        Some("cells"),
+        "cells that caught fire that no sensor detected (the same runs)",
+    ),
 ];
 
 /// A run's numeric metrics, in [`NUMERIC`] order (`None`: not defined for that run).
-pub fn values(m: &Metrics) -> [Option<f64>; 53] {
+pub fn values(m: &Metrics) -> [Option<f64>; 54] {
     let u = |x: u64| Some(x as f64);
     [
         m.detection_latency_s,
@@ -526,6 +535,7 @@ pub fn values(m: &Metrics) -> [Option<f64>; 53] {
         m.coverage_end,
         m.coverage_below_90_s,
         m.coverage_below_50_s,
+        m.undetected_cells.map(|x| x as f64),
     ]
 }
 
@@ -654,6 +664,7 @@ pub fn metrics(scn: &Scenario, s: &Summary) -> Metrics {
         coverage_end: s.coverage.as_ref().map(|c| c.end),
         coverage_below_90_s: s.coverage.as_ref().and_then(|c| c.below_90_ns).map(secs),
         coverage_below_50_s: s.coverage.as_ref().and_then(|c| c.below_50_ns).map(secs),
+        undetected_cells: s.coverage.as_ref().map(|c| c.undetected_cells),
         success: failure.is_none(),
         failure,
         failure_goal,

@@ -121,7 +121,10 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
             "deployment = \"uniform\"\ncount = 50\n",
             "sensors.deployment = \"uniform\": runs deploy \"grid-centre\"",
         ),
-        ("sensing_range_m = 7.0\n", "sensors.sensing_range_m = 7"),
+        (
+            "sensing_range_m = 330.0\n",
+            "sensors.sensing_range_m = 330: runs sense at most 32 cell sides (320 m)",
+        ),
     ] {
         let p = dir.path().join("run.toml");
         std::fs::write(&p, format!("{base}{keys}")).expect("write");

@@ -167,10 +167,13 @@ pub enum Event<'a> {
         /// One level per sensor, 0 (empty) to 255 (full).
         levels: &'a [u8],
     },
-    /// A sensor detected fire in its cell.
+    /// A sensor detected fire in a cell within its sensing range.
     Detection {
-        /// Its cell.
+        /// The burning cell (the alarm's, if it raised one).
         cell: Cell,
+        /// The sensor (its index), when it is not the cell's own: its range reaches past
+        /// its cell.
+        sensor: Option<u32>,
         /// Whether the detection raised a new alarm (the alarm policy decides).
         raised: bool,
     },

@@ -9,8 +9,8 @@ pub type NodeId = u32;
 pub enum MailKind {
     /// An alarm copy; the payload is the row-major index of the cell it reports.
     Alarm(u32),
-    /// The node's own sensor detected fire in its cell.
-    Detected,
+    /// The sensor detected fire in the cell (row-major index) it names.
+    Detected(u32),
     /// A timer the node set has expired (for a sensor: its next status report is due).
     Timer,
     /// A status report on its way to a corner node.

@@ -149,7 +149,15 @@ impl Msg {
                     levels: base64::engine::general_purpose::STANDARD.encode(levels),
                 })
             }
-            Event::Detection { cell, raised } => Msg::Detection(Detection { cell, raised }),
+            Event::Detection {
+                cell,
+                sensor,
+                raised,
+            } => Msg::Detection(Detection {
+                cell,
+                sensor,
+                raised,
+            }),
             Event::Transmit { from, to, alarm } => Msg::Transmit(Transmit { from, to, alarm }),
             Event::Delivery {
                 from,

@@ -264,6 +264,9 @@ pub struct CoverageSummary {
     pub below_90_ns: Option<SimTime>,
     /// When it first fell below 50% (0: it started below), or null.
     pub below_50_ns: Option<SimTime>,
+    /// Cells that caught fire and that no sensor detected (none in range was alive to
+    /// sample it while it burned, or it was put out first).
+    pub undetected_cells: u64,
 }
 
 /// Builds a [`Summary`] from the event stream.
@@ -288,6 +291,8 @@ pub struct SummaryObserver {
 struct Coverage {
     decay: wsan_world::coverage::Decay,
     summary: CoverageSummary,
+    /// Which cells some sensor detected, row-major.
+    detected: Vec<bool>,
 }
 
 impl Coverage {
@@ -302,8 +307,10 @@ impl Coverage {
                 end: start,
                 below_90_ns: below(0.9),
                 below_50_ns: below(0.5),
+                undetected_cells: 0,
             },
             decay,
+            detected: vec![false; scenario.grid.len()],
         }
     }
 
@@ -453,7 +460,15 @@ impl SummaryObserver {
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;
-        s.coverage = self.coverage.take().map(|c| c.summary);
+        s.coverage = self.coverage.take().map(|mut c| {
+            c.summary.undetected_cells = self
+                .cells
+                .iter()
+                .zip(&c.detected)
+                .filter(|(f, seen)| f.has_burned() && !**seen)
+                .count() as u64;
+            c.summary
+        });
         s.fire.burning_at_end = self.cells.iter().filter(|f| f.is_burning()).count() as u64;
         let cols = self.cols as usize;
         s.alarms.undelivered = self
@@ -556,8 +571,12 @@ impl Observer for SummaryObserver {
                 }
             }
             Event::CornerDied { .. } | Event::EnergyFrame { .. } => {}
-            Event::Detection { cell, raised } => {
+            Event::Detection { cell, raised, .. } => {
                 self.s.alarms.detections += 1;
+                let i = self.idx(*cell);
+                if let Some(c) = &mut self.coverage {
+                    c.detected[i] = true;
+                }
                 if self.s.first_detection.is_none() {
                     self.s.first_detection = Some(CellTime {
                         cell: *cell,

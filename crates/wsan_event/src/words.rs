@@ -57,8 +57,11 @@ impl Msg {
                 )
             }
             Msg::Detection(d) => format!(
-                "sensor {} detects fire{}",
-                d.cell,
+                "{}{}",
+                match d.sensor {
+                    None => format!("sensor {} detects fire", d.cell),
+                    Some(s) => format!("{} detects fire in {}", node(layout, s), d.cell),
+                },
                 if d.raised {
                     " and raises an alarm"
                 } else {

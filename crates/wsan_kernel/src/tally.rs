@@ -164,13 +164,13 @@ impl Effects for Fx<'_, '_> {
         self.obs.event(self.now, &ev);
     }
 
-    fn detected(&mut self, at: SimTime, sensor: u32) {
+    fn detected(&mut self, at: SimTime, sensor: u32, cell: u32) {
         self.queue.push_mail(
             at,
             Mail {
                 dst: sensor,
                 from: sensor,
-                kind: MailKind::Detected,
+                kind: MailKind::Detected(cell),
             },
         );
     }

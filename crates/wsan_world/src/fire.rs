@@ -7,10 +7,11 @@
 //! tries each neighbour after `spread_s`, with a seeded chance biased by the wind),
 //! `rothermel` (the front crosses from a cell's centre to each of its 8 neighbours' in the
 //! time Rothermel's ellipse takes along that ray) and `alexandridis` (each step a burning
-//! cell tries its 8 neighbours with Alexandridis et al.'s seeded chance). A burning
-//! cell's sensor samples at the next multiple of `sample_period_s` and detects after
-//! `detection_delay_s`; it dies if its cell still burns `survive_burning_s` after it caught
-//! fire.
+//! cell tries its 8 neighbours with Alexandridis et al.'s seeded chance). Every live sensor
+//! whose sensing disc (`sensing_range_m` round its cell's centre) meets a burning cell's
+//! square samples at the next multiple of `sample_period_s` and detects that cell after
+//! `detection_delay_s`; a sensor dies if its own cell still burns `survive_burning_s` after
+//! it caught fire.
 
 use wsan_model::time::after;
 use wsan_model::{Grid, GridChange, Scenario, SensorConfig, SimTime};
@@ -41,8 +42,13 @@ pub enum WorldEvent {
         /// The neighbour's place in the neighbourhood's list.
         dir: u8,
     },
-    /// A cell's sensor samples its temperature.
-    Sample(u32),
+    /// A sensor samples its temperature, `cell` burning within its range.
+    Sample {
+        /// The sensor.
+        sensor: u32,
+        /// The cell it may see burning.
+        cell: u32,
+    },
     /// A burning cell's sensor reaches the end of its survival.
     SensorDeath(u32),
     /// A battery-powered node's drain may have emptied it (node index: sensors, then corners).
@@ -122,8 +128,8 @@ pub trait Effects {
     fn schedule(&mut self, at: SimTime, ev: WorldEvent);
     /// Something happened now.
     fn happened(&mut self, what: Happened);
-    /// A sensor's detection reaches the sensor at `at`.
-    fn detected(&mut self, at: SimTime, sensor: u32);
+    /// A sensor's detection of fire in `cell` reaches the sensor at `at`.
+    fn detected(&mut self, at: SimTime, sensor: u32, cell: u32);
 }
 
 /// The four orthogonal neighbours, in the order their draws are addressed by.
@@ -158,6 +164,9 @@ pub struct World {
     offsets: &'static [(i32, i32)],
     cell_size_m: f64,
     sensors: SensorConfig,
+    /// The cells a sensor senses, as offsets `(dr, dc)` from its own (first), in the order
+    /// their samples are scheduled: those whose square meets its sensing disc.
+    watch: Vec<(i32, i32)>,
     streams: Streams,
     /// Where actors may go now: the scenario's obstacles, changed by its grid changes (kept
     /// only in a run whose actors plan on what they believe of the map).
@@ -195,6 +204,7 @@ impl World {
             model,
             cell_size_m: scn.cell_size_m,
             sensors: scn.sensors,
+            watch: watched(scn.deployment.sensing_range_m / scn.cell_size_m),
             streams: Streams::new(scn.seed),
             track: scn.is_dynamic().then(|| scn.grid.clone()),
             changes: scn.changes.clone(),
@@ -387,10 +397,10 @@ impl World {
                     self.ignite(t, to, fx);
                 }
             }
-            WorldEvent::Sample(i) => {
-                if self.cells[i as usize].is_burning() && self.alive[i as usize] {
+            WorldEvent::Sample { sensor, cell } => {
+                if self.cells[cell as usize].is_burning() && self.alive[sensor as usize] {
                     if let Some(at) = after(t, self.sensors.detection_delay_ns) {
-                        fx.detected(at, i);
+                        fx.detected(at, sensor, cell);
                     }
                 }
             }
@@ -425,6 +435,21 @@ impl World {
         out
     }
 
+    /// Schedules at `at` the samples of cell `i` by every sensor whose disc meets it.
+    #[inline(never)]
+    fn sample_round(&self, at: SimTime, i: u32, fx: &mut impl Effects) {
+        let (r, c) = (i64::from(i / self.cols), i64::from(i % self.cols));
+        for &(dr, dc) in &self.watch {
+            // The sensor that sees this cell at offset (dr, dc) from its own.
+            let (sr, sc) = (r - i64::from(dr), c - i64::from(dc));
+            if sr >= 0 && sc >= 0 && sr < i64::from(self.rows) && sc < i64::from(self.cols) {
+                let sensor = (sr * i64::from(self.cols) + sc) as u32;
+                fx.schedule(at, WorldEvent::Sample { sensor, cell: i });
+            }
+        }
+    }
+
+    #[inline]
     fn ignite(&mut self, t: SimTime, i: u32, fx: &mut impl Effects) {
         if !self.cells[i as usize].ignite() {
             return;
@@ -438,7 +463,12 @@ impl World {
             p => t.div_ceil(p).checked_mul(p),
         };
         if let Some(at) = sample_at {
-            fx.schedule(at, WorldEvent::Sample(i));
+            if self.watch.len() == 1 {
+                // The cell's own sensor only (the default range).
+                fx.schedule(at, WorldEvent::Sample { sensor: i, cell: i });
+            } else {
+                self.sample_round(at, i, fx);
+            }
         }
         if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
             fx.schedule(at, WorldEvent::SensorDeath(i));
@@ -448,6 +478,25 @@ impl World {
             fx.schedule(at, WorldEvent::BurnOut(i));
         }
     }
+}
+
+/// The offsets `(dr, dc)` of the cells whose square meets the open disc of radius `r` cells
+/// round a cell's centre: its own first, then row by row. A disc that only touches a square
+/// (the default range, half a cell, touches its four neighbours' sides) does not meet it.
+pub fn watched(r: f64) -> Vec<(i32, i32)> {
+    let k = (r + 0.5).ceil().min(1e4) as i32;
+    let mut out = vec![(0, 0)];
+    for dr in -k..=k {
+        for dc in -k..=k {
+            // The square's nearest point to the centre, in cells along each axis.
+            let gap = |d: i32| (f64::from(d.abs()) - 0.5).max(0.0);
+            let d2 = gap(dr).powi(2) + gap(dc).powi(2);
+            if (dr, dc) != (0, 0) && d2 < r * r * (1.0 - 1e-12) {
+                out.push((dr, dc));
+            }
+        }
+    }
+    out
 }
 
 /// Which cells hold fuel under `model`, row-major; obstacles never do.

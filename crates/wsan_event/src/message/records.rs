@@ -102,8 +102,12 @@ impl EnergyFrame {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Detection {
-    /// The sensor's cell.
+    /// The burning cell (the alarm's, if it raised one).
     pub cell: Cell,
+    /// The sensor that saw it, by index (row-major), when it is not the cell's own: its
+    /// sensing range reaches past its cell. Absent for the cell's own sensor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<u32>,
     /// Whether it raised a new alarm.
     pub raised: bool,
 }

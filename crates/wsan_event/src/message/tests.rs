@@ -99,6 +99,7 @@ fn with_event<R>(
         },
         3 => Event::Detection {
             cell: c,
+            sensor: (a % 3 == 0).then_some(b),
             raised: flag,
         },
         4 => Event::Transmit {

@@ -33,7 +33,7 @@ pub(crate) fn handle(
                 }
             }
             MailKind::Report { .. } => out.push(Output::ReportArrived),
-            MailKind::Detected | MailKind::Timer => {}
+            MailKind::Detected(_) | MailKind::Timer => {}
             // Actors' mail.
             MailKind::Actor { .. } => {}
         }

@@ -246,7 +246,7 @@ mod tests {
     impl Effects for Quiet {
         fn schedule(&mut self, _: SimTime, _: WorldEvent) {}
         fn happened(&mut self, _: Happened) {}
-        fn detected(&mut self, _: SimTime, _: u32) {}
+        fn detected(&mut self, _: SimTime, _: u32, _: u32) {}
     }
 
     fn scn(actor: &str) -> Scenario {

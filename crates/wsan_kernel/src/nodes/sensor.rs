@@ -1,5 +1,6 @@
-//! A sensor: detects fire in its cell, raises alarms per the alarm policy, and relays the
-//! first copy of every alarm it hears (first-message deduplication).
+//! A sensor: detects fire in the cells within its sensing range, raises an alarm naming the
+//! cell per the alarm policy, and relays the first copy of every alarm it hears
+//! (first-message deduplication).
 
 use wsan_model::AlarmPolicy;
 
@@ -41,23 +42,24 @@ pub(crate) fn handle(
                     out.push(Output::Broadcast { alarm: a });
                 }
             }
-            MailKind::Detected => {
+            MailKind::Detected(cell) => {
                 let cols = ctx.layout.cols;
                 let raise = match ctx.policy {
                     AlarmPolicy::EveryCell => true,
                     AlarmPolicy::FirstOnly => seen.is_empty(),
                     AlarmPolicy::NewArea { radius_cells } => !seen.any(|a| {
                         let (ar, ac) = (a / cols, a % cols);
-                        let (mr, mc) = (me / cols, me % cols);
-                        ar.abs_diff(mr).max(ac.abs_diff(mc)) <= radius_cells
+                        let (cr, cc) = (cell / cols, cell % cols);
+                        ar.abs_diff(cr).max(ac.abs_diff(cc)) <= radius_cells
                     }),
-                } && seen.insert(me);
+                } && seen.insert(cell);
                 out.push(Output::Event(Event::Detection {
-                    cell: ctx.layout.cell(me),
+                    cell: ctx.layout.cell(cell),
+                    sensor: (me != cell).then_some(me),
                     raised: raise,
                 }));
                 if raise {
-                    out.push(Output::Broadcast { alarm: me });
+                    out.push(Output::Broadcast { alarm: cell });
                 }
             }
             // The sensor's report timer: its next status report is due.
@@ -147,7 +149,7 @@ mod tests {
         let detected = Mail {
             dst: 12,
             from: 12,
-            kind: MailKind::Detected,
+            kind: MailKind::Detected(12),
         };
         let (out, _) = round(12, &mut inboxes, &[detected], &c);
         assert!(matches!(

@@ -232,9 +232,14 @@ impl Validator<'_> {
     }
 }
 
+/// The widest sensing range a run models, in cell sides: a burning cell schedules a sample
+/// for every sensor whose disc meets it (about 3 300 at this range).
+pub const MAX_SENSING_CELLS: f64 = 32.0;
+
 impl super::Scenario {
     /// Why a run cannot deploy its sensors as it says, if it cannot: runs put one sensor at
-    /// every cell centre sensing its own cell (`wsan coverage` reads any deployment).
+    /// every cell centre, sensing up to [`MAX_SENSING_CELLS`] cell sides round it (`wsan
+    /// coverage` reads any deployment and range).
     pub fn deployment_blocker(&self) -> Option<String> {
         let d = &self.deployment;
         if d.deployment != Deployment::GridCentre {
@@ -243,10 +248,11 @@ impl super::Scenario {
                 d.deployment.name()
             ));
         }
-        if (d.sensing_range_m - self.cell_size_m / 2.0).abs() > 1e-9 * self.cell_size_m {
+        if d.sensing_range_m > MAX_SENSING_CELLS * self.cell_size_m {
             return Some(format!(
-                "sensors.sensing_range_m = {}: runs sense each sensor's own cell (the default, half the cell side) so far; `wsan coverage` reads this range",
-                d.sensing_range_m
+                "sensors.sensing_range_m = {}: runs sense at most {MAX_SENSING_CELLS} cell sides ({} m) round a sensor; `wsan coverage` reads this range",
+                d.sensing_range_m,
+                MAX_SENSING_CELLS * self.cell_size_m
             ));
         }
         None

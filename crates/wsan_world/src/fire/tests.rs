@@ -11,7 +11,8 @@ use wsan_model::FireModel;
 struct Log {
     queue: std::collections::BTreeMap<SimTime, Vec<WorldEvent>>,
     happened: Vec<(SimTime, Happened)>,
-    detected: Vec<(SimTime, u32)>,
+    /// When, which sensor, which cell.
+    detected: Vec<(SimTime, u32, u32)>,
     now: SimTime,
 }
 
@@ -22,8 +23,8 @@ impl Effects for Log {
     fn happened(&mut self, what: Happened) {
         self.happened.push((self.now, what));
     }
-    fn detected(&mut self, at: SimTime, sensor: u32) {
-        self.detected.push((at, sensor));
+    fn detected(&mut self, at: SimTime, sensor: u32, cell: u32) {
+        self.detected.push((at, sensor, cell));
     }
 }
 
@@ -92,7 +93,7 @@ fn a_sensor_dies_only_if_its_cell_still_burns() {
     assert!(log
         .happened
         .contains(&(20_000_000_000, Happened::BurnOut(4))));
-    assert_eq!(log.detected[0], (0, 4));
+    assert_eq!(log.detected[0], (0, 4, 4));
     let (w, _) = run(
         &text.replace("survive_burning_s = 30", "survive_burning_s = 10"),
         1_000_000_000_000,
@@ -255,4 +256,63 @@ fn a_rothermel_cell_put_out_in_time_stops_the_front() {
         .filter(|(_, h)| matches!(h, Happened::Ignition(_)))
         .count();
     assert_eq!(lit, 1, "{:?}", log.happened);
+}
+
+#[test]
+fn a_sensor_senses_the_cells_its_disc_meets() {
+    // Half a cell (the default) meets the sensor's own cell only: the disc touches the
+    // neighbours' sides and no more.
+    assert_eq!(watched(0.5), vec![(0, 0)]);
+    assert_eq!(watched(0.2), vec![(0, 0)]);
+    // Just over half a cell reaches the four sides' neighbours; one cell, the diagonal ones
+    // too (their nearest corner is sqrt(0.5) away); sqrt(0.5) itself does not reach them.
+    assert_eq!(watched(0.5001).len(), 5);
+    assert_eq!(watched(0.5_f64.sqrt()).len(), 5);
+    assert_eq!(watched(1.0).len(), 9);
+    assert_eq!(watched(1.5).len(), 9);
+    assert_eq!(watched(1.6).len(), 9 + 4 + 8);
+    // Every offset is within range, none twice, and none left out (brute force).
+    for r in [0.7, 1.3, 2.0, 3.7] {
+        let w = watched(r);
+        let mut sorted = w.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        assert_eq!(sorted.len(), w.len(), "r = {r}");
+        let k = 6;
+        let near = |dr: i32, dc: i32| {
+            // The square's nearest point, sampled finely, against the open disc.
+            (0..=40).any(|a| {
+                (0..=40).any(|b| {
+                    let (y, x) = (
+                        f64::from(dr) - 0.5 + f64::from(a) / 40.0,
+                        f64::from(dc) - 0.5 + f64::from(b) / 40.0,
+                    );
+                    x * x + y * y < r * r - 1e-9
+                })
+            })
+        };
+        for dr in -k..=k {
+            for dc in -k..=k {
+                assert_eq!(w.contains(&(dr, dc)), near(dr, dc), "r = {r}, ({dr}, {dc})");
+            }
+        }
+    }
+}
+
+#[test]
+fn each_sensor_in_range_samples_a_burning_cell_and_detects_it() {
+    // One cell on fire in the middle of 5 x 5 cells of 10 m, sensing range 10 m: the nine
+    // sensors round it detect it, each at the first sample, none farther.
+    let text = "actors = []\n[grid]\nrows = 5\ncols = 5\n[fire]\nignitions = [{ cell = [3, 3], at_s = 3 }]\n[sensors]\nsample_period_s = 2\ndetection_delay_s = 1\nsensing_range_m = 10\n";
+    let (_, log) = run(text, 100_000_000_000);
+    let mut seen: Vec<u32> = log.detected.iter().map(|&(_, s, _)| s).collect();
+    seen.sort_unstable();
+    assert_eq!(seen, vec![6, 7, 8, 11, 12, 13, 16, 17, 18]);
+    assert!(log
+        .detected
+        .iter()
+        .all(|&(t, _, c)| t == 5_000_000_000 && c == 12));
+    // The default range: its own sensor only.
+    let (_, log) = run(&text.replace("sensing_range_m = 10\n", ""), 100_000_000_000);
+    assert_eq!(log.detected, vec![(5_000_000_000, 12, 12)]);
 }

@@ -444,7 +444,7 @@ fn read_mail(a: &mut ActorState, io: &mut ActorIo<'_, '_>, policy: DispatchPolic
                 continue;
             }
             MailKind::Actor { what, arg } => (what, arg),
-            MailKind::Detected | MailKind::Timer | MailKind::Report { .. } => continue,
+            MailKind::Detected(_) | MailKind::Timer | MailKind::Report { .. } => continue,
         };
         match what {
             ActorMail::Tick => mail.tick |= arg == a.timer,

@@ -185,6 +185,37 @@ mod tests {
     }
 
     #[test]
+    fn the_lattice_is_the_radio_graph_of_the_cell_centres() {
+        // The lattice's offsets are what a geometric graph of sensors at the cell centres
+        // gives: a run whose sensors stand anywhere routes over the same rule.
+        let (rows, cols, l) = (7, 9, 10.0);
+        let g = Grid::new(rows, cols);
+        let pts: Vec<(f64, f64)> = (0..rows * cols)
+            .map(|i| {
+                let (x, y) = centre(cols, i);
+                (x * l, y * l)
+            })
+            .collect();
+        let dom = (f64::from(cols) * l, f64::from(rows) * l);
+        for range in [10.0, 14.2, 15.0, 25.0, 40.0] {
+            let t = Topology::new(&g, l, range);
+            let graph = wsan_world::RadioGraph::new(&pts, range, dom);
+            for i in 0..rows * cols {
+                let mut lattice: Vec<u32> = t.neighbours(i).flatten().collect();
+                lattice.sort_unstable();
+                assert_eq!(lattice, graph.neighbours(i), "sensor {i}, range {range}");
+            }
+            for k in 0..4 {
+                assert_eq!(
+                    t.corner_cells(k),
+                    graph.corner_sensors(k),
+                    "corner {k}, range {range}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn range_exactly_one_cell_reaches_four() {
         let t = Topology::new(&Grid::new(5, 5), 10.0, 10.0);
         assert_eq!(t.offsets(), &[(-1, 0), (0, -1), (0, 1), (1, 0)]);

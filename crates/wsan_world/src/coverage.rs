@@ -474,74 +474,31 @@ pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
 }
 
 /// Sensors with no radio path (hops of at most `radio.range_m`) to a corner node at the
-/// domain's corners: a breadth-first search over a spatial hash of `range_m` buckets.
+/// domain's corners: a search over the radio graph's spatial hash, each sensor's neighbours
+/// found as it is reached (the graph itself is not kept: [`crate::RadioGraph::cut_off`]
+/// gives the same from a kept one).
 fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
     if !scn.radio.enabled {
         return pts.len() as u64;
     }
-    let range = scn.radio.range_m;
-    let (bw, bh) = (
-        ((w / range).ceil() as usize).max(1) + 1,
-        ((h / range).ceil() as usize).max(1) + 1,
-    );
-    let bucket = |(x, y): (f64, f64)| {
-        (
-            ((x / range) as usize).min(bw - 1),
-            ((y / range) as usize).min(bh - 1),
-        )
-    };
-    // Sensors sorted by bucket, with each bucket's start.
-    let mut order: Vec<usize> = (0..pts.len()).collect();
-    let key = |i: usize| {
-        let (bx, by) = bucket(pts[i]);
-        by * bw + bx
-    };
-    order.sort_unstable_by_key(|&i| (key(i), i));
-    let mut start = vec![0usize; bw * bh + 1];
-    for &i in &order {
-        start[key(i) + 1] += 1;
-    }
-    for k in 0..bw * bh {
-        start[k + 1] += start[k];
-    }
-    let near = |p: (f64, f64), out: &mut Vec<usize>| {
-        let (bx, by) = bucket(p);
-        for yy in by.saturating_sub(1)..=(by + 1).min(bh - 1) {
-            for xx in bx.saturating_sub(1)..=(bx + 1).min(bw - 1) {
-                let k = yy * bw + xx;
-                for &j in &order[start[k]..start[k + 1]] {
-                    let q = pts[j];
-                    if (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2) <= range * range {
-                        out.push(j);
-                    }
-                }
+    let near = crate::radio_graph::Near::new(pts, scn.radio.range_m, (w, h));
+    let mut cut = vec![true; pts.len()];
+    let mut stack: Vec<u32> = Vec::new();
+    for q in [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)] {
+        near.each(q, |j| {
+            if std::mem::take(&mut cut[j as usize]) {
+                stack.push(j);
             }
-        }
-    };
-    let mut seen = vec![false; pts.len()];
-    let mut queue = std::collections::VecDeque::new();
-    let mut found = Vec::new();
-    for corner in [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)] {
-        found.clear();
-        near(corner, &mut found);
-        for &j in &found {
-            if !seen[j] {
-                seen[j] = true;
-                queue.push_back(j);
-            }
-        }
+        });
     }
-    while let Some(i) = queue.pop_front() {
-        found.clear();
-        near(pts[i], &mut found);
-        for &j in &found {
-            if !seen[j] {
-                seen[j] = true;
-                queue.push_back(j);
+    while let Some(i) = stack.pop() {
+        near.each(pts[i as usize], |j| {
+            if std::mem::take(&mut cut[j as usize]) {
+                stack.push(j);
             }
-        }
+        });
     }
-    seen.iter().filter(|s| !**s).count() as u64
+    cut.iter().filter(|c| **c).count() as u64
 }
 
 mod decay;

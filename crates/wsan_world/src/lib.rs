@@ -10,6 +10,7 @@
 //!   (`fire/model.rs`), in a file of its own.
 //! - [`fuel`]: which cells can burn.
 //! - [`coverage`]: where the sensors stand and how well their sensing discs cover the domain.
+//! - [`radio_graph`]: who hears whom among sensors that stand anywhere.
 //!
 //! ```
 //! use wsan_model::Scenario;
@@ -27,11 +28,13 @@ pub mod cell;
 pub mod coverage;
 pub mod energy;
 pub mod fire;
+pub mod radio_graph;
 pub mod rng;
 
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
 pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
+pub use radio_graph::RadioGraph;
 
 use wsan_model::Scenario;
 

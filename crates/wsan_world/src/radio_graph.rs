@@ -1,0 +1,289 @@
+//! The radio graph of sensors that stand anywhere: who is within radio range of whom (a
+//! geometric graph) and which sensors each corner node hears, built over a spatial hash of
+//! range-sized buckets, so in time linear in the sensors for a bounded density.
+
+/// Sensors within `range_m` of each other (and of the four corner nodes at the domain's
+/// corners), as adjacency lists in increasing sensor order.
+#[derive(Clone, Debug)]
+pub struct RadioGraph {
+    /// Where sensor `i`'s neighbours start in `adj` (`n + 1` entries).
+    start: Vec<u32>,
+    adj: Vec<u32>,
+    /// The sensors each corner hears, in increasing order: top-left (0, 0), top-right
+    /// (w, 0), bottom-left (0, h), bottom-right (w, h).
+    corners: [Vec<u32>; 4],
+}
+
+/// Within range: at most `range` apart, with a billionth of a billionth of slack so that a
+/// neighbour exactly at the range (as on a lattice) is in it.
+#[inline]
+fn within(a: (f64, f64), b: (f64, f64), r2: f64) -> bool {
+    (a.0 - b.0).powi(2) + (a.1 - b.1).powi(2) <= r2
+}
+
+/// A spatial hash: the sensors sorted by the bucket of side `side` they stand in.
+struct Buckets {
+    side: f64,
+    cols: usize,
+    rows: usize,
+    /// Where each bucket's sensors start in `order` (`cols · rows + 1` entries).
+    start: Vec<u32>,
+    order: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(pts: &[(f64, f64)], side: f64, (w, h): (f64, f64)) -> Self {
+        // A bucket at least as wide as the range, and not so many that the empty ones cost
+        // more than the sensors.
+        let most = (pts.len() * 4).max(16) as f64;
+        let side = side.max((w * h / most).sqrt()).max(f64::MIN_POSITIVE);
+        let cols = ((w / side).ceil() as usize).max(1);
+        let rows = ((h / side).ceil() as usize).max(1);
+        let mut b = Buckets {
+            side,
+            cols,
+            rows,
+            start: vec![0; cols * rows + 1],
+            order: vec![0; pts.len()],
+        };
+        for &p in pts {
+            let k = b.key(p);
+            b.start[k + 1] += 1;
+        }
+        for k in 0..cols * rows {
+            b.start[k + 1] += b.start[k];
+        }
+        let mut at = b.start.clone();
+        for (i, &p) in pts.iter().enumerate() {
+            let k = b.key(p);
+            b.order[at[k] as usize] = i as u32;
+            at[k] += 1;
+        }
+        b
+    }
+
+    fn cell(&self, (x, y): (f64, f64)) -> (usize, usize) {
+        let c = ((x / self.side).max(0.0) as usize).min(self.cols - 1);
+        let r = ((y / self.side).max(0.0) as usize).min(self.rows - 1);
+        (c, r)
+    }
+
+    fn key(&self, p: (f64, f64)) -> usize {
+        let (c, r) = self.cell(p);
+        r * self.cols + c
+    }
+
+    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket.
+    fn near(&self, p: (f64, f64), reach: usize) -> impl Iterator<Item = u32> + '_ {
+        let (c, r) = self.cell(p);
+        let rows = r.saturating_sub(reach)..=(r + reach).min(self.rows - 1);
+        rows.flat_map(move |rr| {
+            let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
+            let (a, b) = (rr * self.cols + c0, rr * self.cols + c1 + 1);
+            self.order[self.start[a] as usize..self.start[b] as usize]
+                .iter()
+                .copied()
+        })
+    }
+}
+
+/// The sensors within range of a point, found over the spatial hash.
+pub(crate) struct Near<'a> {
+    pts: &'a [(f64, f64)],
+    buckets: Buckets,
+    reach: usize,
+    r2: f64,
+}
+
+impl<'a> Near<'a> {
+    pub(crate) fn new(pts: &'a [(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
+        let buckets = Buckets::new(pts, range_m, dom);
+        Near {
+            pts,
+            reach: (range_m / buckets.side).ceil() as usize,
+            buckets,
+            r2: range_m * range_m * (1.0 + 1e-12),
+        }
+    }
+
+    /// Calls `f` with every sensor within range of `p` (`p`'s own among them if it is one),
+    /// bucket by bucket.
+    #[inline]
+    pub(crate) fn each(&self, p: (f64, f64), mut f: impl FnMut(u32)) {
+        for j in self.buckets.near(p, self.reach) {
+            if within(p, self.pts[j as usize], self.r2) {
+                f(j);
+            }
+        }
+    }
+}
+
+impl RadioGraph {
+    /// The graph of sensors at `pts` (metres, from the domain's top-left corner) in a domain
+    /// `w` × `h` metres, with radio range `range_m`.
+    pub fn new(pts: &[(f64, f64)], range_m: f64, (w, h): (f64, f64)) -> Self {
+        assert!(
+            pts.len() < u32::MAX as usize,
+            "sensors are numbered in 32 bits"
+        );
+        let near = Near::new(pts, range_m, (w, h));
+        let mut start = Vec::with_capacity(pts.len() + 1);
+        start.push(0u32);
+        let mut adj = Vec::new();
+        let mut found = Vec::new();
+        for (i, &p) in pts.iter().enumerate() {
+            found.clear();
+            near.each(p, |j| {
+                if j as usize != i {
+                    found.push(j);
+                }
+            });
+            found.sort_unstable();
+            adj.extend_from_slice(&found);
+            assert!(
+                adj.len() < u32::MAX as usize,
+                "radio links are numbered in 32 bits"
+            );
+            start.push(adj.len() as u32);
+        }
+        let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
+            let mut heard = Vec::new();
+            near.each(q, |j| heard.push(j));
+            heard.sort_unstable();
+            heard
+        });
+        RadioGraph {
+            start,
+            adj,
+            corners,
+        }
+    }
+
+    /// How many sensors.
+    pub fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The sensors sensor `i` hears (and that hear it), in increasing order.
+    #[inline]
+    pub fn neighbours(&self, i: u32) -> &[u32] {
+        let (a, b) = (self.start[i as usize], self.start[i as usize + 1]);
+        &self.adj[a as usize..b as usize]
+    }
+
+    /// How many links (each pair once).
+    pub fn links(&self) -> usize {
+        self.adj.len() / 2
+    }
+
+    /// The sensors corner `k` hears, in increasing order.
+    pub fn corner_sensors(&self, k: u8) -> &[u32] {
+        &self.corners[k as usize]
+    }
+
+    /// Which sensors reach no corner: `out[i]` is true if no path of live sensors (`alive`,
+    /// all when `None`) joins sensor `i` to a sensor a corner hears.
+    pub fn cut_off(&self, alive: Option<&[bool]>) -> Vec<bool> {
+        let lives = |i: u32| alive.is_none_or(|a| a[i as usize]);
+        let mut cut = vec![true; self.len()];
+        let mut stack: Vec<u32> = Vec::new();
+        for k in 0..4 {
+            for &i in self.corner_sensors(k) {
+                if lives(i) && cut[i as usize] {
+                    cut[i as usize] = false;
+                    stack.push(i);
+                }
+            }
+        }
+        while let Some(i) = stack.pop() {
+            for &j in self.neighbours(i) {
+                if lives(j) && cut[j as usize] {
+                    cut[j as usize] = false;
+                    stack.push(j);
+                }
+            }
+        }
+        cut
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Purpose, Streams};
+
+    /// Every pair within range, by brute force.
+    fn brute(pts: &[(f64, f64)], range: f64) -> Vec<Vec<u32>> {
+        let r2 = range * range * (1.0 + 1e-12);
+        (0..pts.len())
+            .map(|i| {
+                (0..pts.len() as u32)
+                    .filter(|&j| j as usize != i && within(pts[i], pts[j as usize], r2))
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn random(n: usize, (w, h): (f64, f64), seed: u64) -> Vec<(f64, f64)> {
+        let mut d = Streams::new(seed).stream(Purpose::RADIO_LOSS, 0, 0);
+        (0..n).map(|_| (d.unit() * w, d.unit() * h)).collect()
+    }
+
+    #[test]
+    fn the_graph_is_every_pair_within_range() {
+        for (n, range, seed) in [(300, 15.0, 1), (500, 4.0, 2), (50, 300.0, 3), (1, 5.0, 4)] {
+            let dom = (200.0, 120.0);
+            let pts = random(n, dom, seed);
+            let g = RadioGraph::new(&pts, range, dom);
+            let want = brute(&pts, range);
+            for (i, w) in want.iter().enumerate() {
+                assert_eq!(g.neighbours(i as u32), w.as_slice(), "sensor {i} of {n}");
+            }
+            assert_eq!(g.links() * 2, want.iter().map(Vec::len).sum::<usize>());
+            for (k, q) in [(0.0, 0.0), (dom.0, 0.0), (0.0, dom.1), dom]
+                .into_iter()
+                .enumerate()
+            {
+                let heard: Vec<u32> = (0..n as u32)
+                    .filter(|&j| within(q, pts[j as usize], range * range * (1.0 + 1e-12)))
+                    .collect();
+                assert_eq!(g.corner_sensors(k as u8), heard.as_slice(), "corner {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_lattice_at_exactly_the_range_links_its_neighbours() {
+        // Sensors 10 m apart with a range of 10 m: four neighbours each inside, none across.
+        let pts: Vec<(f64, f64)> = (0..25)
+            .map(|i| (f64::from(i % 5) * 10.0 + 5.0, f64::from(i / 5) * 10.0 + 5.0))
+            .collect();
+        let g = RadioGraph::new(&pts, 10.0, (50.0, 50.0));
+        assert_eq!(g.neighbours(12), &[7, 11, 13, 17]);
+        assert_eq!(g.neighbours(0), &[1, 5]);
+        assert_eq!(g.links(), 40);
+        // The corners stand sqrt(50) = 7.07 m from the corner sensors.
+        assert_eq!(g.corner_sensors(3), &[24]);
+    }
+
+    #[test]
+    fn cut_off_sensors_are_those_no_path_joins_to_a_corner() {
+        // A line of sensors 10 m apart from the top-left corner, a gap, and two more.
+        let pts = vec![
+            (5.0, 0.0),
+            (15.0, 0.0),
+            (25.0, 0.0),
+            (60.0, 0.0),
+            (70.0, 0.0),
+        ];
+        let g = RadioGraph::new(&pts, 10.0, (1000.0, 1000.0));
+        assert_eq!(g.cut_off(None), vec![false, false, false, true, true]);
+        let alive = [true, false, true, true, true];
+        assert_eq!(g.cut_off(Some(&alive)), vec![false, true, true, true, true]);
+    }
+}

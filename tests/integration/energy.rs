@@ -14,7 +14,7 @@ fn run(scn: &Scenario) -> (Summary, Vec<(SimTime, Cell, Cause)>) {
     struct Deaths(Vec<(SimTime, Cell, Cause)>);
     impl Observer for Deaths {
         fn event(&mut self, t: SimTime, ev: &Event<'_>) {
-            if let Event::SensorDied { cell, cause } = ev {
+            if let Event::SensorDied { cell, cause, .. } = ev {
                 self.0.push((t, *cell, *cause));
             }
         }

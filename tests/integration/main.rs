@@ -11,6 +11,7 @@ mod golden;
 mod layering;
 mod movingai;
 mod paper_scenario;
+mod placed;
 mod planners;
 mod radio_flood;
 mod reference;

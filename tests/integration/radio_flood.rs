@@ -31,6 +31,7 @@ fn worked_example_for_several_sizes_sources_and_latencies() {
             rows: n,
             cols: n,
             actors: 1,
+            placed: None,
         };
         let n64 = u64::from(n);
         let sensor_deliveries = 2 * (2 * n64 * (n64 - 1) + 2 * (n64 - 1) * (n64 - 1));
@@ -43,7 +44,7 @@ fn worked_example_for_several_sizes_sources_and_latencies() {
                     Some(Node::Sensor(_)) => to_sensors += 1,
                     Some(Node::Corner(c)) => to_corners[c as usize] += 1,
                     Some(Node::Actor(_)) => to_actor.push(*t),
-                    None => panic!("delivery to unknown node {to}"),
+                    Some(Node::Placed(_)) | None => panic!("delivery to unknown node {to}"),
                 }
             }
         }
@@ -98,6 +99,7 @@ fn every_node_kind_deduplicates() {
         rows: 12,
         cols: 12,
         actors: 1,
+        placed: None,
     };
     let mut transmits = vec![0u32; 144 + 5];
     let mut forwards = [0; 4];
@@ -186,6 +188,7 @@ fn detour_around_a_dead_wall_takes_the_long_way_to_the_far_corner() {
         rows: 10,
         cols: 10,
         actors: 0,
+        placed: None,
     };
     let src = Cell::new(3, 3);
     let t0 = 10_000_000_000u64;

@@ -167,8 +167,13 @@ impl Observer for Events {
             }),
             Event::Ignition { cell } => Owned::Plain(Event::Ignition { cell: *cell }),
             Event::BurnOut { cell } => Owned::Plain(Event::BurnOut { cell: *cell }),
-            Event::SensorDied { cell, cause } => Owned::Plain(Event::SensorDied {
+            Event::SensorDied {
+                cell,
+                sensor,
+                cause,
+            } => Owned::Plain(Event::SensorDied {
                 cell: *cell,
+                sensor: *sensor,
                 cause: *cause,
             }),
             Event::CornerDied { corner } => Owned::Plain(Event::CornerDied { corner: *corner }),

@@ -572,7 +572,7 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
         E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
         E::NoSensing => "--layer coverage: the trace's scenario gives no sensors (expected a trace of a wsan run)".into(),
         E::SensorsNotCells { sensors, cells } => format!(
-            "--layer coverage: the scenario deploys {sensors} sensors, not the trace's one per cell ({cells}) (expected a grid-centre deployment, the one runs use)"
+            "--layer coverage: the scenario deploys {sensors} sensors, not the trace's {cells} (expected the trace's own scenario)"
         ),
         E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),
         E::FrameTooShort { delay_ms, speedup } => format!(

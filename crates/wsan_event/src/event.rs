@@ -149,8 +149,10 @@ pub enum Event<'a> {
     },
     /// A sensor died: its burning cell, or its battery.
     SensorDied {
-        /// Its cell.
+        /// Its cell (where it stands).
         cell: Cell,
+        /// The sensor, by index, when sensors stand anywhere (`None`: the cell's own).
+        sensor: Option<u32>,
         /// Why.
         cause: Cause,
     },
@@ -494,6 +496,9 @@ pub struct Layout {
     pub cols: u32,
     /// Number of actors.
     pub actors: u32,
+    /// How many sensors stand anywhere (`sensors.deployment` other than `grid-centre`);
+    /// `None`: one at every cell centre, sensor `i` cell `i`'s (row-major).
+    pub placed: Option<u32>,
 }
 
 /// What a node id names.
@@ -501,6 +506,8 @@ pub struct Layout {
 pub enum Node {
     /// The sensor of a cell.
     Sensor(Cell),
+    /// A sensor that stands anywhere, by index.
+    Placed(u32),
     /// A corner node.
     Corner(Corner),
     /// An actor.
@@ -508,9 +515,10 @@ pub enum Node {
 }
 
 impl Layout {
-    /// Number of sensors (cells).
+    /// Number of sensors (the cells', unless they stand anywhere).
+    #[inline]
     pub fn sensors(&self) -> u32 {
-        self.rows * self.cols
+        self.placed.unwrap_or(self.rows * self.cols)
     }
 
     /// The id of corner `k`.
@@ -523,12 +531,12 @@ impl Layout {
         self.sensors() + 4 + i
     }
 
-    /// The sensor id of a cell.
+    /// The row-major index of a cell (the id of its sensor, where sensors are the cells').
     pub fn sensor_id(&self, c: Cell) -> NodeId {
         (c.row - 1) * self.cols + (c.col - 1)
     }
 
-    /// The cell of a sensor index.
+    /// The cell of a row-major index (of sensor `i`, where sensors are the cells').
     pub fn cell(&self, i: u32) -> Cell {
         Cell::new(i / self.cols + 1, i % self.cols + 1)
     }
@@ -536,6 +544,7 @@ impl Layout {
     /// What an id names, if anything.
     pub fn node(&self, id: NodeId) -> Option<Node> {
         Some(match self.kind(id)? {
+            Kind::Sensor(i) if self.placed.is_some() => Node::Placed(i),
             Kind::Sensor(i) => Node::Sensor(self.cell(i)),
             Kind::Corner(k) => Node::Corner(k),
             Kind::Actor(a) => Node::Actor(a),

@@ -138,8 +138,13 @@ impl Msg {
         match *ev {
             Event::Ignition { cell } => Msg::Ignition(CellEvent { cell }),
             Event::BurnOut { cell } => Msg::BurnOut(CellEvent { cell }),
-            Event::SensorDied { cell, cause } => Msg::SensorDied(SensorDied {
+            Event::SensorDied {
                 cell,
+                sensor,
+                cause,
+            } => Msg::SensorDied(SensorDied {
+                cell,
+                sensor,
                 cause: cause.name().into(),
             }),
             Event::CornerDied { corner } => Msg::CornerDied(CornerDied { corner }),

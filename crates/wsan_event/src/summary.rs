@@ -560,12 +560,16 @@ impl Observer for SummaryObserver {
                 self.s.fire.burned_out_cells += 1;
                 self.last_out = t;
             }
-            Event::SensorDied { cell, cause } => {
+            Event::SensorDied {
+                cell,
+                sensor,
+                cause,
+            } => {
                 if *cause == Cause::Fire {
                     self.s.sensors_dead += 1;
                 }
-                // Runs deploy one sensor a cell, in cell order (`Scenario::deployment_blocker`).
-                let i = self.idx(*cell);
+                // The sensor by index where sensors stand anywhere, else its cell's.
+                let i = sensor.map_or_else(|| self.idx(*cell), |s| s as usize);
                 if let Some(c) = &mut self.coverage {
                     c.die(t, i);
                 }

@@ -11,6 +11,7 @@ pub const CORNERS: [&str; 4] = ["top-left", "top-right", "bottom-left", "bottom-
 fn node(layout: &Layout, id: u32) -> String {
     match layout.node(id) {
         Some(Node::Sensor(c)) => format!("sensor {c}"),
+        Some(Node::Placed(i)) => format!("sensor #{i}"),
         Some(Node::Corner(k)) => format!("corner {}", CORNERS[k as usize]),
         Some(Node::Actor(a)) => format!("actor {a}"),
         None => format!("node {id}"),

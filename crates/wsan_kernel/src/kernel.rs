@@ -124,13 +124,21 @@ pub(crate) struct Kernel<'s> {
 }
 
 impl<'s> Kernel<'s> {
+    /// The kernel of a run of `scn` over `world` (the scenario's, before anything happens).
     pub fn new(
         scn: Cow<'s, Scenario>,
+        world: World,
         layout: Layout,
         opts: RunOptions,
         tasks: Tasks,
         bufs: Buffers,
     ) -> Self {
+        let topo = Topology::new(
+            &scn.grid,
+            scn.cell_size_m,
+            scn.radio.range_m,
+            world.positions(),
+        );
         let ctx = RunCtx {
             layout,
             policy: scn.sensors.alarm,
@@ -145,11 +153,11 @@ impl<'s> Kernel<'s> {
             round: bufs.round,
             out: bufs.out,
             nodes: Nodes::new(&ctx),
-            world: World::new(&scn),
+            world,
             ctx,
         });
         Self {
-            topo: Topology::new(&scn.grid, scn.cell_size_m, scn.radio.range_m),
+            topo,
             streams: Streams::new(scn.seed),
             costs: Costs::of(&scn, &layout),
             life: Life::new(

@@ -99,7 +99,7 @@ impl Kernel<'_> {
             nodes, world, ctx, ..
         } = s;
         let mut out = Vec::new();
-        for i in 0..self.layout.sensors() as usize {
+        for i in 0..(self.layout.rows * self.layout.cols) as usize {
             if !tally.heard.has(i) || tally.given.has(i) {
                 continue;
             }

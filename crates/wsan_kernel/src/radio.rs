@@ -1,6 +1,9 @@
-//! Who hears whom: lattice offsets within radio range, and which sensors each corner hears.
+//! Who hears whom: for one sensor at every cell centre, lattice offsets within radio range;
+//! for sensors that stand anywhere, the geometric graph ([`wsan_world::RadioGraph`]); and
+//! which sensors each corner hears.
 
 use wsan_model::Grid;
+use wsan_world::RadioGraph;
 
 /// The four corner nodes' points in cell units, `(x, y)` = (column, row) from the grid's
 /// top-left corner: (0, 0), (cols, 0), (0, rows), (cols, rows).
@@ -19,9 +22,28 @@ pub fn dist2((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
     (ax - bx).powi(2) + (ay - by).powi(2)
 }
 
-/// The radio neighbourhood of the grid.
+/// The radio neighbourhood of the sensors.
 #[derive(Clone, Debug)]
-pub struct Topology {
+pub enum Topology {
+    /// One sensor at every cell centre.
+    Lattice(Lattice),
+    /// Sensors that stand anywhere.
+    Graph(Graph),
+}
+
+/// Sensors that stand anywhere: their graph, where they stand (in cell units, as
+/// [`corner_points`]) and which corners hear each.
+#[derive(Clone, Debug)]
+pub struct Graph {
+    graph: RadioGraph,
+    points: Vec<(f64, f64)>,
+    /// Bit `k` set: corner `k` hears the sensor.
+    corners: Vec<u8>,
+}
+
+/// The radio neighbourhood of the grid's cell-centre sensors.
+#[derive(Clone, Debug)]
+pub struct Lattice {
     rows: u32,
     cols: u32,
     /// `(dr, dc)` of every other sensor within range, row-major.
@@ -37,7 +59,160 @@ pub struct Topology {
     reach: u32,
 }
 
+/// Every sensor offset from a lattice sensor, in offset order: `Some(id)` inside the grid.
+pub struct LatticeNeighbours<'a> {
+    offsets: std::slice::Iter<'a, (i32, i32)>,
+    r: i64,
+    c: i64,
+    rows: i64,
+    cols: i64,
+}
+
+impl Iterator for LatticeNeighbours<'_> {
+    type Item = Option<u32>;
+
+    #[inline]
+    fn next(&mut self) -> Option<Option<u32>> {
+        let &(dr, dc) = self.offsets.next()?;
+        let (rr, cc) = (self.r + i64::from(dr), self.c + i64::from(dc));
+        let inside = rr >= 0 && cc >= 0 && rr < self.rows && cc < self.cols;
+        Some(inside.then(|| (rr * self.cols + cc) as u32))
+    }
+}
+
+/// A sensor's neighbours, each `Some(id)` (a lattice's offsets past the grid's edge `None`).
+pub enum Neighbours<'a> {
+    Lattice(LatticeNeighbours<'a>),
+    Graph(std::slice::Iter<'a, u32>),
+}
+
+impl Iterator for Neighbours<'_> {
+    type Item = Option<u32>;
+
+    #[inline]
+    fn next(&mut self) -> Option<Option<u32>> {
+        match self {
+            Neighbours::Lattice(n) => n.next(),
+            Neighbours::Graph(n) => n.next().map(|&j| Some(j)),
+        }
+    }
+}
+
+/// A sensor's neighbours when none is past the grid's edge.
+pub enum Inner<'a> {
+    Lattice(std::slice::Iter<'a, i64>, i64),
+    Graph(std::slice::Iter<'a, u32>),
+}
+
+impl Iterator for Inner<'_> {
+    type Item = u32;
+
+    #[inline]
+    fn next(&mut self) -> Option<u32> {
+        match self {
+            Inner::Lattice(steps, i) => steps.next().map(|&d| (*i + d) as u32),
+            Inner::Graph(n) => n.next().copied(),
+        }
+    }
+}
+
+/// The corners that hear a sensor, in increasing order.
+pub struct Corners(u8);
+
+impl Iterator for Corners {
+    type Item = u8;
+
+    #[inline]
+    fn next(&mut self) -> Option<u8> {
+        (self.0 != 0).then(|| {
+            let k = self.0.trailing_zeros() as u8;
+            self.0 &= self.0 - 1;
+            k
+        })
+    }
+}
+
 impl Topology {
+    /// The topology of `grid` with cells of side `l` metres and radio range `range_m`: of
+    /// one sensor at every cell centre, or of sensors at `positions` (metres).
+    pub fn new(grid: &Grid, l: f64, range_m: f64, positions: Option<&[(f64, f64)]>) -> Self {
+        let Some(pts) = positions else {
+            return Topology::Lattice(Lattice::new(grid, l, range_m));
+        };
+        let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
+        let graph = RadioGraph::new(pts, range_m, dom);
+        let mut corners = vec![0u8; pts.len()];
+        for k in 0..4u8 {
+            for &i in graph.corner_sensors(k) {
+                corners[i as usize] |= 1 << k;
+            }
+        }
+        let points = pts.iter().map(|&(x, y)| (x / l, y / l)).collect();
+        Topology::Graph(Graph {
+            graph,
+            points,
+            corners,
+        })
+    }
+
+    /// Every sensor sensor `i` reaches: on a lattice in offset order, `None` for an offset
+    /// past the grid's edge; in a graph in increasing order.
+    #[inline]
+    pub fn neighbours(&self, i: u32) -> Neighbours<'_> {
+        match self {
+            Topology::Lattice(t) => Neighbours::Lattice(t.neighbours(i)),
+            Topology::Graph(g) => Neighbours::Graph(g.graph.neighbours(i).iter()),
+        }
+    }
+
+    /// Every sensor sensor `i` reaches when none is past the grid's edge (a lattice's all
+    /// but a rim of sensors, a graph's all); `None` otherwise.
+    #[inline]
+    pub fn inner_neighbours(&self, i: u32) -> Option<Inner<'_>> {
+        match self {
+            Topology::Lattice(t) => t.inner_neighbours(i),
+            Topology::Graph(g) => Some(Inner::Graph(g.graph.neighbours(i).iter())),
+        }
+    }
+
+    /// The corners sensor `i` reaches.
+    #[inline]
+    pub fn corners_of(&self, i: u32) -> Corners {
+        match self {
+            Topology::Lattice(t) => t.corners_of(i),
+            Topology::Graph(g) => Corners(g.corners[i as usize]),
+        }
+    }
+
+    /// Whether the network of live sensors is sure to be connected while none has died: a
+    /// lattice whose range reaches the four orthogonal neighbours (a graph is searched).
+    pub fn reaches_orthogonal(&self) -> bool {
+        match self {
+            Topology::Lattice(t) => t.reaches_orthogonal(),
+            Topology::Graph(_) => false,
+        }
+    }
+
+    /// The sensors corner `k` hears.
+    pub fn corner_cells(&self, k: u8) -> &[u32] {
+        match self {
+            Topology::Lattice(t) => t.corner_cells(k),
+            Topology::Graph(g) => g.graph.corner_sensors(k),
+        }
+    }
+
+    /// Where sensor `i` stands, in cell units `(x, y)` as [`corner_points`] (a lattice
+    /// sensor at its cell's centre).
+    #[inline]
+    pub fn point(&self, i: u32) -> (f64, f64) {
+        match self {
+            Topology::Lattice(t) => centre(t.cols, i),
+            Topology::Graph(g) => g.points[i as usize],
+        }
+    }
+}
+
+impl Lattice {
     /// The topology of `grid` with cells of side `l` metres and radio range `range_m`.
     pub fn new(grid: &Grid, l: f64, range_m: f64) -> Self {
         let (rows, cols) = (grid.rows(), grid.cols());
@@ -103,31 +278,36 @@ impl Topology {
 
     /// Every sensor offset from sensor `i`, in offset order: `Some(id)` inside the grid.
     #[inline]
-    pub fn neighbours(&self, i: u32) -> impl Iterator<Item = Option<u32>> + '_ {
-        let (r, c) = (i64::from(i / self.cols), i64::from(i % self.cols));
-        let (rows, cols) = (i64::from(self.rows), i64::from(self.cols));
-        self.offsets.iter().map(move |&(dr, dc)| {
-            let (rr, cc) = (r + i64::from(dr), c + i64::from(dc));
-            (rr >= 0 && cc >= 0 && rr < rows && cc < cols).then(|| (rr * cols + cc) as u32)
-        })
+    pub fn neighbours(&self, i: u32) -> LatticeNeighbours<'_> {
+        LatticeNeighbours {
+            offsets: self.offsets.iter(),
+            r: i64::from(i / self.cols),
+            c: i64::from(i % self.cols),
+            rows: i64::from(self.rows),
+            cols: i64::from(self.cols),
+        }
     }
 
     /// Every sensor sensor `i` reaches, in offset order, when its whole range lies inside
     /// the grid (as for all but a rim of sensors); `None` otherwise.
     #[inline]
-    pub fn inner_neighbours(&self, i: u32) -> Option<impl Iterator<Item = u32> + '_> {
+    pub fn inner_neighbours(&self, i: u32) -> Option<Inner<'_>> {
         let (r, c) = (i / self.cols, i % self.cols);
         let inside = r >= self.k && c >= self.k && r + self.k < self.rows && c + self.k < self.cols;
-        inside.then(|| self.steps.iter().map(move |&d| (i64::from(i) + d) as u32))
+        inside.then(|| Inner::Lattice(self.steps.iter(), i64::from(i)))
     }
 
     /// The corners sensor `i` reaches.
     #[inline]
-    pub fn corners_of(&self, i: u32) -> impl Iterator<Item = u8> + '_ {
+    pub fn corners_of(&self, i: u32) -> Corners {
         let (r, c) = (i / self.cols + 1, i % self.cols + 1);
         let near = (r <= self.reach || r + self.reach > self.rows)
             && (c <= self.reach || c + self.reach > self.cols);
-        (0..4u8).filter(move |k| near && self.corner_cells[*k as usize].binary_search(&i).is_ok())
+        if !near {
+            return Corners(0);
+        }
+        let heard = (0..4u8).filter(|k| self.corner_cells[*k as usize].binary_search(&i).is_ok());
+        Corners(heard.fold(0, |m, k| m | 1 << k))
     }
 
     /// Whether every sensor reaches its four orthogonal neighbours (the range is at least
@@ -149,7 +329,7 @@ mod tests {
     #[test]
     fn default_range_reaches_eight_neighbours_and_one_corner_cell() {
         let g = Grid::new(20, 20);
-        let t = Topology::new(&g, 10.0, 15.0);
+        let t = Lattice::new(&g, 10.0, 15.0);
         assert_eq!(t.offsets().len(), 8);
         for k in 0..4 {
             assert_eq!(t.corner_cells(k).len(), 1, "corner {k}");
@@ -166,7 +346,7 @@ mod tests {
     fn inner_neighbours_are_the_neighbours_inside_the_grid() {
         let g = Grid::new(7, 9);
         for range in [10.0, 15.0, 25.0] {
-            let t = Topology::new(&g, 10.0, range);
+            let t = Lattice::new(&g, 10.0, range);
             let mut inner = 0;
             for i in 0..g.len() as u32 {
                 let all: Vec<Option<u32>> = t.neighbours(i).collect();
@@ -198,7 +378,7 @@ mod tests {
             .collect();
         let dom = (f64::from(cols) * l, f64::from(rows) * l);
         for range in [10.0, 14.2, 15.0, 25.0, 40.0] {
-            let t = Topology::new(&g, l, range);
+            let t = Lattice::new(&g, l, range);
             let graph = wsan_world::RadioGraph::new(&pts, range, dom);
             for i in 0..rows * cols {
                 let mut lattice: Vec<u32> = t.neighbours(i).flatten().collect();
@@ -216,8 +396,41 @@ mod tests {
     }
 
     #[test]
+    fn sensors_that_stand_anywhere_hear_their_graph_s_neighbours_and_corners() {
+        let g = Grid::new(4, 6);
+        let pts = [
+            (1.0, 1.0),
+            (12.0, 3.0),
+            (25.0, 14.0),
+            (59.0, 39.5),
+            (50.0, 33.0),
+        ];
+        let t = Topology::new(&g, 10.0, 12.0, Some(&pts));
+        let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
+        for i in 0..pts.len() as u32 {
+            let n: Vec<u32> = t.neighbours(i).flatten().collect();
+            assert_eq!(n, graph.neighbours(i));
+            let inner: Vec<u32> = t.inner_neighbours(i).expect("no edge in a graph").collect();
+            assert_eq!(inner, n);
+            let heard: Vec<u8> = (0..4)
+                .filter(|&k| graph.corner_sensors(k).contains(&i))
+                .collect();
+            assert_eq!(t.corners_of(i).collect::<Vec<_>>(), heard, "sensor {i}");
+            let (x, y) = pts[i as usize];
+            assert_eq!(t.point(i), (x / 10.0, y / 10.0));
+        }
+        assert_eq!(t.corners_of(0).collect::<Vec<_>>(), vec![0]);
+        assert_eq!(t.corners_of(3).collect::<Vec<_>>(), vec![3]);
+        assert!(!t.reaches_orthogonal());
+        // Cell centres: the lattice's own answers.
+        let lattice = Topology::new(&g, 10.0, 15.0, None);
+        assert_eq!(lattice.point(7), (1.5, 1.5));
+        assert!(lattice.reaches_orthogonal());
+    }
+
+    #[test]
     fn range_exactly_one_cell_reaches_four() {
-        let t = Topology::new(&Grid::new(5, 5), 10.0, 10.0);
+        let t = Lattice::new(&Grid::new(5, 5), 10.0, 10.0);
         assert_eq!(t.offsets(), &[(-1, 0), (0, -1), (0, 1), (1, 0)]);
         // Corner points are √0.5·L from the corner cell's centre, out of reach of nobody else.
         assert_eq!(t.corner_cells(3), &[24]);
@@ -225,7 +438,7 @@ mod tests {
 
     #[test]
     fn one_cell_grid_hears_all_corners() {
-        let t = Topology::new(&Grid::new(1, 1), 10.0, 15.0);
+        let t = Lattice::new(&Grid::new(1, 1), 10.0, 15.0);
         assert_eq!(t.corners_of(0).collect::<Vec<_>>(), vec![0, 1, 2, 3]);
     }
 }

@@ -7,7 +7,7 @@ use std::borrow::Cow;
 
 use wsan_event::event::{Layout, Observer};
 use wsan_model::{Cell, Scenario, SimTime};
-use wsan_world::Phase;
+use wsan_world::{Phase, World};
 
 use crate::dispatch::external::{DecideError, Decision, Order, PendingFire};
 use crate::executor::{self, Tasks};
@@ -136,15 +136,17 @@ impl<'s, O: Observer> Sim<'s, O> {
         if let Some(why) = scn.deployment_blocker() {
             return Err(RunError::Deployment(why));
         }
+        let world = World::new(&scn);
         let layout = Layout {
             rows: scn.grid.rows(),
             cols: scn.grid.cols(),
             actors: scn.actors.len() as u32,
+            placed: world.positions().map(|p| p.len() as u32),
         };
         executor::runtime()?;
         let bufs: Buffers = executor::take_kept();
         let (local, tasks) = executor::take_pool(layout);
-        let kernel = Kernel::new(scn, layout, opts, tasks, bufs);
+        let kernel = Kernel::new(scn, world, layout, opts, tasks, bufs);
         let mut sim = Sim {
             engine: Engine {
                 kernel,
@@ -342,13 +344,21 @@ impl<'s, O: Observer> Sim<'s, O> {
             .collect()
     }
 
-    /// Whether each cell's sensor lives, row-major.
+    /// Whether each cell's sensor lives, row-major (sensors that stand anywhere: whether a
+    /// live one stands in the cell).
     pub fn sensors_alive(&self) -> Vec<bool> {
         let st = self.engine.kernel.tasks.shared.state.borrow();
+        let layout = self.engine.kernel.layout;
         st.as_ref().map_or_else(Vec::new, |s| {
-            (0..self.engine.kernel.layout.sensors())
-                .map(|i| s.world.alive(i))
-                .collect()
+            let w = &s.world;
+            if layout.placed.is_none() {
+                return (0..layout.sensors()).map(|i| w.alive(i)).collect();
+            }
+            let mut out = vec![false; (layout.rows * layout.cols) as usize];
+            for i in (0..layout.sensors()).filter(|&i| w.alive(i)) {
+                out[w.sensor_cell(i) as usize] = true;
+            }
+            out
         })
     }
 

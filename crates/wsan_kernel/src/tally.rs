@@ -63,7 +63,7 @@ impl Tally {
     /// The tally of a run of `layout`: the fleet's tables only when it has actors.
     pub fn new(layout: &Layout) -> Self {
         let cells = if layout.actors > 0 {
-            layout.sensors() as usize
+            (layout.rows * layout.cols) as usize
         } else {
             0
         };
@@ -151,8 +151,13 @@ impl Effects for Fx<'_, '_> {
             Happened::BurnOut(i) => Event::BurnOut {
                 cell: self.layout.cell(i),
             },
-            Happened::SensorDied(i, cause) => Event::SensorDied {
-                cell: self.layout.cell(i),
+            Happened::SensorDied {
+                sensor,
+                cell,
+                cause,
+            } => Event::SensorDied {
+                cell: self.layout.cell(cell),
+                sensor: self.layout.placed.map(|_| sensor),
                 cause,
             },
             Happened::CornerDied(corner) => Event::CornerDied { corner },

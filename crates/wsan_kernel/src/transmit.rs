@@ -14,7 +14,7 @@ use crate::dispatch::auction::actors_link;
 use crate::fleet::Bid;
 use crate::kernel::Kernel;
 use crate::link::{Link, Verdict};
-use crate::radio::{centre, corner_points, dist2};
+use crate::radio::{corner_points, dist2, Inner};
 use crate::tally::{Fx, Stamped};
 
 impl Kernel<'_> {
@@ -85,10 +85,17 @@ impl Kernel<'_> {
                 let kind = MailKind::Alarm(alarm);
                 let layout = self.layout;
                 let corners = self.topo.corners_of(from).map(|k| layout.corner_id(k));
-                self.queue.extend_mail_from(
-                    at,
-                    sensors.chain(corners).map(|dst| Mail { dst, from, kind }),
-                );
+                let mail = |dst| Mail { dst, from, kind };
+                // Each kind of neighbourhood its own loop, the match taken once.
+                match sensors {
+                    Inner::Lattice(steps, i) => self.queue.extend_mail_from(
+                        at,
+                        steps.map(|&d| (i + d) as u32).chain(corners).map(mail),
+                    ),
+                    Inner::Graph(n) => self
+                        .queue
+                        .extend_mail_from(at, n.copied().chain(corners).map(mail)),
+                }
                 return;
             }
         }
@@ -263,7 +270,7 @@ impl Kernel<'_> {
             let Some(world) = st.as_ref().map(|s| &s.world) else {
                 return;
             };
-            let from = centre(self.layout.cols, origin);
+            let from = self.topo.point(origin);
             let target = (0..4u8)
                 .filter(|&k| world.corner_alive(k))
                 .min_by(|&a, &b| {
@@ -273,7 +280,7 @@ impl Kernel<'_> {
                 });
             target.and_then(|k| {
                 let goal = points[k as usize];
-                let here = centre(self.layout.cols, holder);
+                let here = self.topo.point(holder);
                 let d_here = dist2(here, goal);
                 if self.topo.corners_of(holder).any(|c| c == k) {
                     return Some((self.layout.corner_id(k), d_here));
@@ -283,12 +290,12 @@ impl Kernel<'_> {
                     if !world.alive(j) {
                         continue;
                     }
-                    let d = dist2(centre(self.layout.cols, j), goal);
+                    let d = dist2(self.topo.point(j), goal);
                     if d < d_here && best.is_none_or(|(bd, bj)| d < bd || (d == bd && j < bj)) {
                         best = Some((d, j));
                     }
                 }
-                best.map(|(_, j)| (j, dist2(here, centre(self.layout.cols, j))))
+                best.map(|(_, j)| (j, dist2(here, self.topo.point(j))))
             })
         };
         let Some((dst, hop2)) = next else {

@@ -238,6 +238,22 @@ def test_ctrl_c_cuts_short_a_call_waiting_its_turn_on_a_shared_host():
     assert short.summary() == cli_json(PAPER)
 
 
+def test_sensors_that_stand_anywhere_run_as_the_command_line_runs_them(tmp_path):
+    text = PAPER.read_text().replace(
+        "[sensors]\n", '[sensors]\ndeployment = "uniform"\ncount = 500\nsensing_range_m = 7.0\n', 1
+    )
+    sim = wsan.Sim(text, frames=False)
+    o = sim.observe()
+    # Per cell: whether a live sensor stands in it (some cells have none).
+    assert o["sensors_alive"].shape == (20, 20)
+    assert 0 < o["sensors_alive"].sum() < 400
+    sim.run_to_end()
+    path = tmp_path / "uniform.toml"
+    path.write_text(text)
+    assert sim.summary() == cli_json(path)
+    assert sim.summary()["coverage"]["deployment"] == "uniform"
+
+
 def test_bad_arguments_fail_in_pythons_words():
     with pytest.raises(TypeError):
         wsan.Sim(42)

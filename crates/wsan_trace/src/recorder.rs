@@ -440,6 +440,7 @@ impl<S: Sink> Observer for Recorder<S> {
             }
             .into(),
             frame_interval_ns: self.frame_ns,
+            sensors: layout.placed,
         };
         self.message(0, &Msg::Start(start));
         self.view = Some(ViewState::new(
@@ -474,9 +475,14 @@ impl<S: Sink> Observer for Recorder<S> {
         if msg.topic().recorded(self.detail) {
             self.message(t, &msg);
         }
-        if let (Event::SensorDied { cell, .. }, Some((decay, cols))) = (ev, &mut self.coverage) {
-            // Runs deploy one sensor a cell, in cell order (`Scenario::deployment_blocker`).
-            let i = (cell.row as usize - 1) * *cols as usize + (cell.col as usize - 1);
+        if let (Event::SensorDied { cell, sensor, .. }, Some((decay, cols))) =
+            (ev, &mut self.coverage)
+        {
+            // The sensor by index where sensors stand anywhere, else its cell's.
+            let i = sensor.map_or_else(
+                || (cell.row as usize - 1) * *cols as usize + (cell.col as usize - 1),
+                |s| s as usize,
+            );
             let before = decay.alive();
             decay.die(i);
             if decay.alive() < before {

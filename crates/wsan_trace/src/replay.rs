@@ -146,6 +146,7 @@ pub fn layout_of(start: &TraceMessage) -> Result<Layout, TraceError> {
         rows: s.rows,
         cols: s.cols,
         actors: s.actors.len() as u32,
+        placed: s.sensors,
     })
 }
 

@@ -114,6 +114,12 @@ pub enum ViewError {
         /// Sensors.
         want: usize,
     },
+    /// A sensor's death naming a sensor the run does not have.
+    #[error("sensor #{sensor} died (the trace has no such sensor)")]
+    NoSuchSensor {
+        /// The sensor named.
+        sensor: u32,
+    },
     /// A fire event the cell's state does not allow.
     #[error("cell {cell} cannot {what}")]
     Impossible {
@@ -152,6 +158,9 @@ pub struct ViewState {
     /// The cells each `sensed` actor has learned are impassable (blocked or burning), as it
     /// last learned them.
     pub known: Vec<std::collections::BTreeSet<Cell>>,
+    /// Which sensors died, by index, when sensors stand anywhere (empty otherwise: a dead
+    /// sensor is its cell's mark).
+    pub placed_dead: Vec<bool>,
 }
 
 impl ViewState {
@@ -177,6 +186,7 @@ impl ViewState {
             energy: None,
             put_out_by: Vec::new(),
             broken: vec![false; starts.len()],
+            placed_dead: vec![false; layout.placed.unwrap_or(0) as usize],
             track: vec![None; fuel.len()],
             known: vec![std::collections::BTreeSet::new(); starts.len()],
         }
@@ -190,6 +200,7 @@ impl ViewState {
             rows,
             cols,
             actors: 0,
+            placed: None,
         };
         Self::new(&layout, cell_size_m, &fuel, obstacles, &[])
     }
@@ -233,6 +244,7 @@ impl ViewState {
             rows: s.rows,
             cols: s.cols,
             actors: s.actors.len() as u32,
+            placed: s.sensors,
         };
         let inside = |c: Cell| (1..=s.rows).contains(&c.row) && (1..=s.cols).contains(&c.col);
         let mut obstacles = vec![false; n];
@@ -305,6 +317,12 @@ impl ViewState {
             Msg::SensorDied(e) => {
                 let i = self.index(e.cell)?;
                 self.cells[i].mark(DEAD);
+                if let Some(s) = e.sensor {
+                    let Some(d) = self.placed_dead.get_mut(s as usize) else {
+                        return Err(ViewError::NoSuchSensor { sensor: s });
+                    };
+                    *d = true;
+                }
                 GRID
             }
             Msg::EnergyFrame(f) => {
@@ -439,7 +457,17 @@ impl ViewState {
         self.cells[i].phase()
     }
 
-    /// Whether cell `i`'s sensor died.
+    /// Whether sensor `i` died: the sensor at cell `i`'s centre, or the `i`-th of sensors
+    /// that stand anywhere.
+    pub fn sensor_dead(&self, i: usize) -> bool {
+        if self.placed_dead.is_empty() {
+            i < self.cells.len() && self.dead(i)
+        } else {
+            self.placed_dead.get(i).copied().unwrap_or(false)
+        }
+    }
+
+    /// Whether cell `i`'s sensor died (a sensor standing in it, where they stand anywhere).
     pub fn dead(&self, i: usize) -> bool {
         self.cells[i].marked(DEAD)
     }

@@ -113,12 +113,12 @@ pub enum ViewError {
     /// The coverage layer asked without the sensors' positions.
     #[error("the coverage layer needs where the sensors stand (expected the trace's scenario to give them)")]
     NoSensing,
-    /// The coverage layer's sensors are not the trace's one per cell.
-    #[error("the coverage layer's {sensors} sensors are not the trace's one per cell ({cells}) (expected a grid-centre deployment)")]
+    /// The coverage layer's sensors are not the trace's.
+    #[error("the coverage layer's {sensors} sensors are not the trace's {cells} (expected the trace's own scenario)")]
     SensorsNotCells {
         /// Sensors given.
         sensors: usize,
-        /// Cells of the trace's grid.
+        /// Sensors of the trace's run.
         cells: usize,
     },
     /// A frame interval of zero.
@@ -384,7 +384,11 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
         return Err(ViewError::NoEnergy { at_ns: end });
     }
     if opts.layer == picture::Layer::Coverage {
-        let cells = rows as usize * cols as usize;
+        // One sensor a cell, unless they stand anywhere.
+        let cells = story
+            .layout()
+            .sensors
+            .map_or(rows as usize * cols as usize, |n| n as usize);
         match &opts.sensing {
             None => return Err(ViewError::NoSensing),
             Some(s) if s.positions.len() != cells => {

@@ -19,6 +19,8 @@ use wsan_model::{Grid, GridChange, Scenario, SensorConfig, SimTime};
 use crate::cell::CellFire;
 use crate::energy::{Batteries, Spend};
 use crate::rng::Streams;
+pub use crate::sensing::watched;
+use crate::sensing::Sensing;
 
 mod alexandridis;
 mod automaton;
@@ -49,7 +51,7 @@ pub enum WorldEvent {
         /// The cell it may see burning.
         cell: u32,
     },
-    /// A burning cell's sensor reaches the end of its survival.
+    /// A sensor whose cell burns reaches the end of its survival.
     SensorDeath(u32),
     /// A battery-powered node's drain may have emptied it (node index: sensors, then corners).
     Drained(u32),
@@ -115,7 +117,14 @@ pub enum Happened {
     /// A cell burned out by itself.
     BurnOut(u32),
     /// A cell's sensor died.
-    SensorDied(u32, Cause),
+    SensorDied {
+        /// The sensor.
+        sensor: u32,
+        /// The cell it stands in.
+        cell: u32,
+        /// Why.
+        cause: Cause,
+    },
     /// A corner node's battery ran out.
     CornerDied(u8),
     /// A cell became blocked (`true`) or free for the actors.
@@ -164,9 +173,8 @@ pub struct World {
     offsets: &'static [(i32, i32)],
     cell_size_m: f64,
     sensors: SensorConfig,
-    /// The cells a sensor senses, as offsets `(dr, dc)` from its own (first), in the order
-    /// their samples are scheduled: those whose square meets its sensing disc.
-    watch: Vec<(i32, i32)>,
+    /// Where the sensors stand and which cells each senses.
+    sensing: Sensing,
     streams: Streams,
     /// Where actors may go now: the scenario's obstacles, changed by its grid changes (kept
     /// only in a run whose actors plan on what they believe of the map).
@@ -181,6 +189,8 @@ impl World {
     /// The world of `scn` before anything happens: fuel drawn from its seed.
     pub fn new(scn: &Scenario) -> World {
         let g = &scn.grid;
+        let sensing = Sensing::new(scn);
+        let sensors = sensing.count(g.len());
         let model = model::for_scenario(scn);
         let cells = fuel_of(&*model, scn, scn.seed)
             .into_iter()
@@ -191,7 +201,7 @@ impl World {
             rows: g.rows(),
             cols: g.cols(),
             cells,
-            alive: vec![true; g.len()],
+            alive: vec![true; sensors],
             deaths: 0,
             dead: Vec::new(),
             battery_deaths: 0,
@@ -199,12 +209,12 @@ impl World {
             energy: scn
                 .energy
                 .on()
-                .then(|| Batteries::new(&scn.energy, g.len() as u32, scn.sensors.sample_period_ns)),
+                .then(|| Batteries::new(&scn.energy, sensors as u32, scn.sensors.sample_period_ns)),
             offsets: model.offsets(),
             model,
             cell_size_m: scn.cell_size_m,
             sensors: scn.sensors,
-            watch: watched(scn.deployment.sensing_range_m / scn.cell_size_m),
+            sensing,
             streams: Streams::new(scn.seed),
             track: scn.is_dynamic().then(|| scn.grid.clone()),
             changes: scn.changes.clone(),
@@ -236,6 +246,29 @@ impl World {
     /// Every cell's fire, row-major.
     pub fn cells(&self) -> &[CellFire] {
         &self.cells
+    }
+
+    /// How many sensors.
+    pub fn sensors(&self) -> u32 {
+        self.alive.len() as u32
+    }
+
+    /// The cell sensor `i` stands in, row-major.
+    #[inline]
+    pub fn sensor_cell(&self, i: u32) -> u32 {
+        match &self.sensing {
+            Sensing::Grid { .. } => i,
+            Sensing::Placed(p) => p.own[i as usize],
+        }
+    }
+
+    /// Where the sensors stand, metres from the domain's top-left corner, when they stand
+    /// anywhere; `None` for one at every cell centre.
+    pub fn positions(&self) -> Option<&[(f64, f64)]> {
+        match &self.sensing {
+            Sensing::Grid { .. } => None,
+            Sensing::Placed(p) => Some(&p.positions),
+        }
     }
 
     /// Whether sensor `i` lives.
@@ -286,10 +319,10 @@ impl World {
     pub fn corner_alive(&self, k: u8) -> bool {
         self.energy
             .as_ref()
-            .is_none_or(|b| b.lives(self.rows * self.cols + u32::from(k)))
+            .is_none_or(|b| b.lives(self.alive.len() as u32 + u32::from(k)))
     }
 
-    /// Node `node` (a sensor index, or `rows·cols + k` for corner `k`) pays `cost` at `t`
+    /// Node `node` (a sensor index, or `sensors + k` for corner `k`) pays `cost` at `t`
     /// for sending or receiving a packet: true if it could, false if its battery could not
     /// and it died (reported through `fx`). Without an energy model every packet is free.
     pub fn charge(
@@ -314,14 +347,18 @@ impl World {
 
     /// A battery-powered node died of its battery: mark and report it.
     fn died(&mut self, node: u32, fx: &mut impl Effects) {
-        let n = self.rows * self.cols;
+        let n = self.alive.len() as u32;
         if node < n {
             if self.alive[node as usize] {
                 self.alive[node as usize] = false;
                 self.deaths += 1;
                 self.dead.push(node);
                 self.battery_deaths += 1;
-                fx.happened(Happened::SensorDied(node, Cause::Battery));
+                fx.happened(Happened::SensorDied {
+                    sensor: node,
+                    cell: self.sensor_cell(node),
+                    cause: Cause::Battery,
+                });
             }
         } else {
             self.corner_deaths += 1;
@@ -408,14 +445,19 @@ impl World {
                 // Only a sensor whose cell still burns dies: a cell put out (or burned out)
                 // before then cancels the death. A cell burns once, so still burning means
                 // burning since the ignition that scheduled this.
-                if self.cells[i as usize].is_burning() && self.alive[i as usize] {
+                let cell = self.sensor_cell(i);
+                if self.cells[cell as usize].is_burning() && self.alive[i as usize] {
                     self.alive[i as usize] = false;
                     self.deaths += 1;
                     self.dead.push(i);
                     if let Some(b) = self.energy.as_mut() {
                         b.kill(i, t);
                     }
-                    fx.happened(Happened::SensorDied(i, Cause::Fire));
+                    fx.happened(Happened::SensorDied {
+                        sensor: i,
+                        cell,
+                        cause: Cause::Fire,
+                    });
                 }
             }
             WorldEvent::Drained(i) => {
@@ -438,8 +480,17 @@ impl World {
     /// Schedules at `at` the samples of cell `i` by every sensor whose disc meets it.
     #[inline(never)]
     fn sample_round(&self, at: SimTime, i: u32, fx: &mut impl Effects) {
+        let watch = match &self.sensing {
+            Sensing::Grid { watch } => watch,
+            Sensing::Placed(p) => {
+                for &sensor in p.watchers.of_cell(i) {
+                    fx.schedule(at, WorldEvent::Sample { sensor, cell: i });
+                }
+                return;
+            }
+        };
         let (r, c) = (i64::from(i / self.cols), i64::from(i % self.cols));
-        for &(dr, dc) in &self.watch {
+        for &(dr, dc) in watch {
             // The sensor that sees this cell at offset (dr, dc) from its own.
             let (sr, sc) = (r - i64::from(dr), c - i64::from(dc));
             if sr >= 0 && sc >= 0 && sr < i64::from(self.rows) && sc < i64::from(self.cols) {
@@ -463,7 +514,7 @@ impl World {
             p => t.div_ceil(p).checked_mul(p),
         };
         if let Some(at) = sample_at {
-            if self.watch.len() == 1 {
+            if matches!(&self.sensing, Sensing::Grid { watch } if watch.len() == 1) {
                 // The cell's own sensor only (the default range).
                 fx.schedule(at, WorldEvent::Sample { sensor: i, cell: i });
             } else {
@@ -471,32 +522,20 @@ impl World {
             }
         }
         if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
-            fx.schedule(at, WorldEvent::SensorDeath(i));
+            match &self.sensing {
+                Sensing::Grid { .. } => fx.schedule(at, WorldEvent::SensorDeath(i)),
+                Sensing::Placed(p) => {
+                    for &sensor in p.in_cell.of_cell(i) {
+                        fx.schedule(at, WorldEvent::SensorDeath(sensor));
+                    }
+                }
+            }
         }
         let burn = self.model.ignited(&self.land(), t, i, fx);
         if let Some(at) = burn.and_then(|b| after(t, b)) {
             fx.schedule(at, WorldEvent::BurnOut(i));
         }
     }
-}
-
-/// The offsets `(dr, dc)` of the cells whose square meets the open disc of radius `r` cells
-/// round a cell's centre: its own first, then row by row. A disc that only touches a square
-/// (the default range, half a cell, touches its four neighbours' sides) does not meet it.
-pub fn watched(r: f64) -> Vec<(i32, i32)> {
-    let k = (r + 0.5).ceil().min(1e4) as i32;
-    let mut out = vec![(0, 0)];
-    for dr in -k..=k {
-        for dc in -k..=k {
-            // The square's nearest point to the centre, in cells along each axis.
-            let gap = |d: i32| (f64::from(d.abs()) - 0.5).max(0.0);
-            let d2 = gap(dr).powi(2) + gap(dc).powi(2);
-            if (dr, dc) != (0, 0) && d2 < r * r * (1.0 - 1e-12) {
-                out.push((dr, dc));
-            }
-        }
-    }
-    out
 }
 
 /// Which cells hold fuel under `model`, row-major; obstacles never do.

@@ -30,6 +30,7 @@ pub mod energy;
 pub mod fire;
 pub mod radio_graph;
 pub mod rng;
+mod sensing;
 
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};

@@ -28,6 +28,10 @@ pub struct RunStart {
     pub detail: String,
     /// `[trace] frame_interval_s` in ns.
     pub frame_interval_ns: u64,
+    /// How many sensors, when they stand anywhere (numbered from 0, node ids `0..sensors`,
+    /// then the corners and the actors); absent when there is one at every cell centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<u32>,
 }
 
 /// One actor at the start.
@@ -52,8 +56,11 @@ pub struct CellEvent {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SensorDied {
-    /// The sensor's cell.
+    /// The sensor's cell (where it stands).
     pub cell: Cell,
+    /// The sensor, by index, when sensors stand anywhere; absent when it is the cell's own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<u32>,
     /// `fire` (its cell burned too long) or `battery` (it could not pay for what it had to
     /// do next).
     pub cause: String,

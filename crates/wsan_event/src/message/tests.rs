@@ -91,6 +91,7 @@ fn with_event<R>(
         1 => Event::BurnOut { cell: c },
         2 => Event::SensorDied {
             cell: c,
+            sensor: (a % 2 == 0).then_some(a),
             cause: if flag {
                 crate::Cause::Battery
             } else {

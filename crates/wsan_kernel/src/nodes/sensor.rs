@@ -55,7 +55,9 @@ pub(crate) fn handle(
                 } && seen.insert(cell);
                 out.push(Output::Event(Event::Detection {
                     cell: ctx.layout.cell(cell),
-                    sensor: (me != cell).then_some(me),
+                    // The cell's own sensor goes without saying; one that stands anywhere
+                    // is named.
+                    sensor: (me != cell || ctx.layout.placed.is_some()).then_some(me),
                     raised: raise,
                 }));
                 if raise {
@@ -90,6 +92,7 @@ mod tests {
                 rows: 5,
                 cols: 5,
                 actors: 0,
+                placed: None,
             },
             policy,
             grid: wsan_model::Grid::new(5, 5),

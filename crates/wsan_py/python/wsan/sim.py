@@ -188,7 +188,8 @@ class Sim:
 
         - ``cells``: rows × cols uint8, each cell's code (``CELL_CODES``: 0 no fuel, 1 fuel,
           2 burning, 3 burned out, 4 put out, 5 obstacle, 6 fallen tree);
-        - ``sensors_alive``: rows × cols bool;
+        - ``sensors_alive``: rows × cols bool (sensors that stand anywhere: whether a live one
+          stands in the cell);
         - ``actors``: int64, one row per actor: row, col, what it is doing
           (``ACTOR_DOING``: 0 idle, 1 going to a fire, 2 putting one out, 3 going to
           refill, 4 refilling, 5 going home, 6 failed, 7 broken down), cells of water left

@@ -9,6 +9,7 @@ fn forest() -> ViewState {
         rows: 2,
         cols: 2,
         actors: 1,
+        placed: None,
     };
     ViewState::new(
         &layout,
@@ -46,6 +47,7 @@ fn the_view_follows_the_world_and_refuses_what_it_cannot_do() {
     assert_eq!(
         v.apply(&Msg::SensorDied(crate::topics::SensorDied {
             cell: Cell::new(1, 1),
+            sensor: None,
             cause: "fire".into()
         })),
         Ok(grid)

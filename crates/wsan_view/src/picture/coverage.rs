@@ -51,9 +51,9 @@ pub(super) fn shade(c: [u8; 4]) -> [u8; 4] {
     ]
 }
 
-/// Whether sensor `i` is alive in `snap` (its death is named by its cell).
+/// Whether sensor `i` is alive in `snap`.
 fn alive(snap: &Snapshot, i: usize) -> bool {
-    i >= snap.view.cells.len() || !snap.view.dead(i)
+    !snap.view.sensor_dead(i)
 }
 
 /// Pixels per metre.

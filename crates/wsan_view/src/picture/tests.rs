@@ -82,6 +82,7 @@ fn one_fire(n: u32, fire: Cell) -> Snapshot {
         actors: Vec::new(),
         detail: "full".into(),
         frame_interval_ns: 1,
+        sensors: None,
     };
     let mut view = wsan_trace::view::ViewState::from_start(&start).expect("layout");
     let i = ((fire.row - 1) * n + fire.col - 1) as usize;
@@ -198,6 +199,7 @@ fn the_coverage_layer_shades_the_ground_no_live_disc_holds() {
         .apply(&wsan_trace::topics::Msg::SensorDied(
             wsan_trace::topics::SensorDied {
                 cell: Cell::new(2, 3),
+                sensor: None,
                 cause: "fire".into(),
             },
         ))
@@ -237,6 +239,7 @@ fn the_coverage_layer_as_svg_shades_what_the_raster_shades() {
         .apply(&wsan_trace::topics::Msg::SensorDied(
             wsan_trace::topics::SensorDied {
                 cell: Cell::new(3, 3),
+                sensor: None,
                 cause: "battery".into(),
             },
         ))

@@ -1,0 +1,176 @@
+//! Where a run's sensors stand and which cells each one senses: one at every cell centre
+//! (the paper's, sensor `i` cell `i`'s), or anywhere the deployment puts them. A sensor
+//! senses every cell whose square meets its open sensing disc, and dies of fire in the cell
+//! it stands in.
+
+use wsan_model::{Deployment, Scenario};
+
+/// The sensors of a run.
+#[derive(Debug)]
+pub(crate) enum Sensing {
+    /// One at every cell centre: `watch` the offsets `(dr, dc)` of the cells a sensor's disc
+    /// meets, its own first ([`watched`]).
+    Grid { watch: Vec<(i32, i32)> },
+    /// Sensors standing anywhere.
+    Placed(Placed),
+}
+
+/// Sensors standing anywhere: where, and the cells each stands in and senses.
+#[derive(Debug)]
+pub(crate) struct Placed {
+    /// Where each stands, metres from the domain's top-left corner (x along the columns).
+    pub positions: Vec<(f64, f64)>,
+    /// The cell each stands in, row-major (a sensor on the domain's right or bottom edge
+    /// stands in the last column's or row's cell).
+    pub own: Vec<u32>,
+    /// The sensors standing in each cell.
+    pub in_cell: Lists,
+    /// The sensors whose disc meets each cell.
+    pub watchers: Lists,
+}
+
+/// A list of sensors per cell, in increasing order, in one table.
+#[derive(Debug, Default)]
+pub(crate) struct Lists {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Lists {
+    /// The lists of `pairs` (cell, sensor), in sensor order within each cell: `pairs` must
+    /// come in increasing sensor order.
+    fn of(cells: usize, pairs: &[(u32, u32)]) -> Lists {
+        let mut start = vec![0u32; cells + 1];
+        for &(c, _) in pairs {
+            start[c as usize + 1] += 1;
+        }
+        for k in 0..cells {
+            start[k + 1] += start[k];
+        }
+        let mut at = start.clone();
+        let mut items = vec![0u32; pairs.len()];
+        for &(c, s) in pairs {
+            items[at[c as usize] as usize] = s;
+            at[c as usize] += 1;
+        }
+        Lists { start, items }
+    }
+
+    /// Cell `c`'s list.
+    #[inline]
+    pub fn of_cell(&self, c: u32) -> &[u32] {
+        let (a, b) = (self.start[c as usize], self.start[c as usize + 1]);
+        &self.items[a as usize..b as usize]
+    }
+}
+
+impl Sensing {
+    /// The sensors `scn` deploys.
+    pub fn new(scn: &Scenario) -> Sensing {
+        let l = scn.cell_size_m;
+        let r = scn.deployment.sensing_range_m;
+        if scn.deployment.deployment == Deployment::GridCentre {
+            return Sensing::Grid {
+                watch: watched(r / l),
+            };
+        }
+        let positions = crate::coverage::positions(scn);
+        let (rows, cols) = (scn.grid.rows(), scn.grid.cols());
+        let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1);
+        let own: Vec<u32> = positions
+            .iter()
+            .map(|&(x, y)| at(y, rows) * cols + at(x, cols))
+            .collect();
+        let standing: Vec<(u32, u32)> = own
+            .iter()
+            .enumerate()
+            .map(|(s, &c)| (c, s as u32))
+            .collect();
+        let mut seeing = Vec::new();
+        for (s, &(x, y)) in positions.iter().enumerate() {
+            let (c0, c1) = (at(x - r, cols), at(x + r, cols));
+            let (r0, r1) = (at(y - r, rows), at(y + r, rows));
+            for row in r0..=r1 {
+                for col in c0..=c1 {
+                    if meets((x / l, y / l), r / l, row, col) {
+                        seeing.push((row * cols + col, s as u32));
+                    }
+                }
+            }
+        }
+        let cells = scn.grid.len();
+        Sensing::Placed(Placed {
+            in_cell: Lists::of(cells, &standing),
+            watchers: Lists::of(cells, &seeing),
+            positions,
+            own,
+        })
+    }
+
+    /// How many sensors, of a grid of `cells`.
+    pub fn count(&self, cells: usize) -> usize {
+        match self {
+            Sensing::Grid { .. } => cells,
+            Sensing::Placed(p) => p.own.len(),
+        }
+    }
+}
+
+/// Whether the open disc of radius `r` round `(x, y)` (in cell units) meets cell
+/// (`row`, `col`)'s square: the square's nearest point is nearer than `r`.
+fn meets((x, y): (f64, f64), r: f64, row: u32, col: u32) -> bool {
+    let gap = |v: f64, lo: f64| (lo - v).max(v - (lo + 1.0)).max(0.0);
+    let d2 = gap(x, f64::from(col)).powi(2) + gap(y, f64::from(row)).powi(2);
+    d2 < r * r * (1.0 - 1e-12)
+}
+
+/// The offsets `(dr, dc)` of the cells whose square meets the open disc of radius `r` cells
+/// round a cell's centre: its own first, then row by row. A disc that only touches a square
+/// (the default range, half a cell, touches its four neighbours' sides) does not meet it.
+pub fn watched(r: f64) -> Vec<(i32, i32)> {
+    let k = (r + 0.5).ceil().min(1e4) as i32;
+    let mut out = vec![(0, 0)];
+    for dr in -k..=k {
+        for dc in -k..=k {
+            // The square's nearest point to the centre, in cells along each axis.
+            let gap = |d: i32| (f64::from(d.abs()) - 0.5).max(0.0);
+            let d2 = gap(dr).powi(2) + gap(dc).powi(2);
+            if (dr, dc) != (0, 0) && d2 < r * r * (1.0 - 1e-12) {
+                out.push((dr, dc));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_placed_sensor_senses_the_cells_its_disc_meets_and_stands_in_one() {
+        let scn = Scenario::from_toml_str(
+            "actors = []\n[grid]\nrows = 4\ncols = 4\ncell_size_m = 10.0\n[sensors]\ndeployment = \"grid-corners\"\nsensing_range_m = 5.0\n",
+            "t.toml",
+        )
+        .expect("valid");
+        let Sensing::Placed(p) = Sensing::new(&scn) else {
+            panic!("placed")
+        };
+        // 5 x 5 corner points; (0, 0) stands in cell 0, (40, 40) in the last cell.
+        assert_eq!(p.own.len(), 25);
+        assert_eq!((p.own[0], p.own[24]), (0, 15));
+        // The sensor at (10, 10) m is a corner of cells 0, 1, 4 and 5 and senses them.
+        let s = 6;
+        assert_eq!(p.positions[s], (10.0, 10.0));
+        for c in 0..16u32 {
+            let sees = p.watchers.of_cell(c).contains(&(s as u32));
+            assert_eq!(sees, [0, 1, 4, 5].contains(&c), "cell {c}");
+        }
+        // Cell 5's four corners' sensors are 6, 7, 11, 12; 6, on its top-left corner,
+        // stands in it.
+        assert_eq!(p.watchers.of_cell(5), &[6, 7, 11, 12]);
+        assert_eq!(p.in_cell.of_cell(5), &[6]);
+        assert_eq!(Sensing::new(&scn).count(16), 25);
+    }
+}

@@ -119,7 +119,10 @@ fn every_sweep_key_and_generated_axis_is_documented_and_accepted() {
     let generated: Vec<&str> = wsan_batch::sweep::GENERATED
         .iter()
         .copied()
-        .chain([wsan_batch::sweep::FLEET_SIZE])
+        .chain([
+            wsan_batch::sweep::FLEET_SIZE,
+            wsan_batch::sweep::SENSOR_DENSITY,
+        ])
         .collect();
     for k in &top {
         assert!(

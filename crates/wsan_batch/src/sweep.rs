@@ -31,8 +31,8 @@ use wsan_world::rng::{Purpose, Streams};
 mod generate;
 mod keys;
 pub(crate) use keys::apply;
-pub use keys::FLEET_SIZE;
 use keys::{cartesian, range, seeds};
+pub use keys::{FLEET_SIZE, SENSOR_DENSITY};
 
 /// Keys that are not scenario keys but generated per run from its seed.
 pub const GENERATED: [&str; 5] = [
@@ -327,7 +327,7 @@ impl Sweep {
                     "items": {"enum": KEEPS}
                 },
                 "axes": {
-                    "description": "Each key a dotted scenario key (radio.loss, actors.0.planner), a generated one drawn per seed (obstacles.count, obstacles.density, fire.random_ignition, changes.count, changes.window_s) or fleet.size (keep the first N actors); each value a non-empty list of values or a range { from, to, step }. See docs/sweep.md.",
+                    "description": "Each key a dotted scenario key (radio.loss, actors.0.planner), a generated one drawn per seed (obstacles.count, obstacles.density, fire.random_ignition, changes.count, changes.window_s), fleet.size (keep the first N actors) or sensors.per_km2 (the deployment's density); each value a non-empty list of values or a range { from, to, step }. See docs/sweep.md.",
                     "type": "object",
                     "additionalProperties": {
                         "oneOf": [
@@ -434,10 +434,21 @@ impl Sweep {
         let values = &self.points[point];
         let mut doc = Value::Table(self.base.clone());
         for (key, v) in values {
-            if GENERATED.contains(&key.as_str()) {
+            if GENERATED.contains(&key.as_str()) || key == SENSOR_DENSITY {
                 continue;
             }
             apply(&mut doc, key, v.clone()).map_err(|m| self.axis_err(key, Some(v), m))?;
+        }
+        // The density last, on the deployment and grid the other axes left.
+        if let Some((key, v)) = values.iter().find(|(k, _)| k == SENSOR_DENSITY) {
+            let (bare, name) = keys::without_deployment(&doc);
+            let text =
+                toml::to_string(&bare).map_err(|e| self.axis_err("", None, e.to_string()))?;
+            let grid = Scenario::from_toml_str_with(&text, &self.scenario_path, load)
+                .map_err(|e| self.point_error(values, e, load))?;
+            let dims = (grid.grid.rows(), grid.grid.cols(), grid.cell_size_m);
+            keys::set_density(&mut doc, &name, v, dims)
+                .map_err(|m| self.axis_err(key, Some(v), m))?;
         }
         // An axis that sets an actor `fleet.size` drops would change nothing.
         if let Some(n) = values
@@ -483,7 +494,7 @@ impl Sweep {
             // A key that is no scenario key may be a generated one mistyped.
             let generated: Vec<String> = GENERATED
                 .iter()
-                .chain(std::iter::once(&FLEET_SIZE))
+                .chain([&FLEET_SIZE, &SENSOR_DENSITY])
                 .map(|k| k.to_string())
                 .collect();
             let near_generated = e

@@ -99,6 +99,101 @@ pub(super) fn range(t: &toml::Table) -> Result<Vec<Value>, String> {
 /// keeps the first N of the scenario's `[[actors]]`.
 pub const FLEET_SIZE: &str = "fleet.size";
 
+/// An axis key that is not a scenario key but sets the deployment's density, sensors per
+/// km²: a `uniform` deployment's `count`, a `poisson` one's `density_per_km2`, a
+/// `triangular` one's `spacing_m`; the grid's deployments take only their own.
+pub const SENSOR_DENSITY: &str = "sensors.per_km2";
+
+/// The deployment keys [`SENSOR_DENSITY`] stands for, left out to read the grid alone.
+const DEPLOYMENT_KEYS: [&str; 5] = [
+    "deployment",
+    "count",
+    "density_per_km2",
+    "spacing_m",
+    "positions",
+];
+
+/// A copy of `doc` without its deployment keys (so the grid parses on its own), and the
+/// deployment `doc` names (`grid-centre` if none).
+pub(crate) fn without_deployment(doc: &Value) -> (Value, String) {
+    let mut bare = doc.clone();
+    let mut name = "grid-centre".to_string();
+    if let Some(Value::Table(s)) = bare.get_mut("sensors") {
+        if let Some(Value::String(d)) = s.get("deployment") {
+            name = d.clone();
+        }
+        for k in DEPLOYMENT_KEYS {
+            s.remove(k);
+        }
+    }
+    (bare, name)
+}
+
+/// Sets [`SENSOR_DENSITY`] = `v` on `doc`, whose deployment is `name`, on a grid of `cells`
+/// cells of side `l` metres, `rows` x `cols`.
+pub(crate) fn set_density(
+    doc: &mut Value,
+    name: &str,
+    v: &Value,
+    (rows, cols, l): (u32, u32, f64),
+) -> Result<(), String> {
+    let rho = match v {
+        Value::Integer(i) => *i as f64,
+        Value::Float(f) => *f,
+        _ => f64::NAN,
+    };
+    if !(rho.is_finite() && rho > 0.0) {
+        return Err(format!(
+            "{} is not a density above 0 sensors per km²",
+            shown(v)
+        ));
+    }
+    let km2 = f64::from(rows) * f64::from(cols) * l * l / 1e6;
+    let own = |n: f64, what: &str| {
+        let d = n / km2;
+        if (rho - d).abs() <= 1e-9 * d {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} per km² for a {name} deployment, which has {what}, {} per km² on this grid (sweep other densities with uniform, poisson or triangular)",
+                shown(v),
+                (d * 1e6).round() / 1e6
+            ))
+        }
+    };
+    match name {
+        "uniform" => {
+            let n = (rho * km2).round();
+            if n < 1.0 {
+                return Err(format!(
+                    "{} per km² puts no sensor on the grid's {km2} km²",
+                    shown(v)
+                ));
+            }
+            set(doc, "sensors.count", Value::Integer(n as i64))
+        }
+        "poisson" => set(doc, "sensors.density_per_km2", Value::Float(rho)),
+        "triangular" => {
+            // A triangular lattice at spacing s holds 2 / (√3 s²) sensors per m².
+            let s = (2e6 / (3f64.sqrt() * rho)).sqrt();
+            set(
+                doc,
+                "sensors.spacing_m",
+                Value::Float((s * 1e9).round() / 1e9),
+            )
+        }
+        "grid-centre" => own(f64::from(rows) * f64::from(cols), "one sensor a cell"),
+        "grid-corners" => own(
+            f64::from(rows + 1) * f64::from(cols + 1),
+            "one sensor at every corner point",
+        ),
+        _ => Err(format!(
+            "{} per km² for a {name} deployment, whose sensors stand where its file says",
+            shown(v)
+        )),
+    }
+}
+
 /// Applies one axis value to a scenario document: [`FLEET_SIZE`] cuts its actors, any other
 /// key is [`set`].
 pub(crate) fn apply(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
@@ -179,4 +274,57 @@ fn set(doc: &mut Value, key: &str, v: Value) -> Result<(), String> {
         };
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(text: &str) -> Value {
+        Value::Table(toml::from_str(text).expect("toml"))
+    }
+
+    #[test]
+    fn a_density_sets_each_deployment_s_own_key() {
+        // 20 x 20 cells of 10 m: 0.04 km².
+        let dims = (20, 20, 10.0);
+        let cases = [
+            ("uniform", 5000.0, "count", Value::Integer(200)),
+            ("poisson", 5000.0, "density_per_km2", Value::Float(5000.0)),
+            // 2 / (√3 s²) = 0.01 per m² at s = 10.746 m.
+            (
+                "triangular",
+                10000.0,
+                "spacing_m",
+                Value::Float(10.745699318),
+            ),
+        ];
+        for (name, rho, key, want) in cases {
+            let mut d = doc(&format!("[sensors]\ndeployment = \"{name}\"\n"));
+            set_density(&mut d, name, &Value::Float(rho), dims).expect("sets");
+            assert_eq!(d["sensors"][key], want, "{name}");
+        }
+        // The grid's deployments take their own density only.
+        let mut d = doc("");
+        assert!(set_density(&mut d, "grid-centre", &Value::Integer(10000), dims).is_ok());
+        let e = set_density(&mut d, "grid-centre", &Value::Float(5000.0), dims).expect_err("no");
+        assert!(e.contains("one sensor a cell, 10000 per km²"), "{e}");
+        assert!(set_density(&mut d, "grid-corners", &Value::Float(11025.0), dims).is_ok());
+        assert!(set_density(&mut d, "file", &Value::Float(1.0), dims).is_err());
+        assert!(set_density(&mut d, "uniform", &Value::Float(-1.0), dims).is_err());
+        assert!(
+            set_density(&mut d, "uniform", &Value::Float(1.0), dims).is_err(),
+            "no sensor"
+        );
+    }
+
+    #[test]
+    fn the_grid_is_read_without_the_deployment_keys() {
+        let d = doc("[grid]\nrows = 3\n[sensors]\ndeployment = \"uniform\"\ncount = 7\nalarm = \"first-only\"\n");
+        let (bare, name) = without_deployment(&d);
+        assert_eq!(name, "uniform");
+        assert_eq!(bare["sensors"].as_table().map(|t| t.len()), Some(1));
+        assert_eq!(bare["grid"]["rows"], Value::Integer(3));
+        assert_eq!(without_deployment(&doc("")).1, "grid-centre");
+    }
 }

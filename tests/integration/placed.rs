@@ -120,3 +120,72 @@ fn a_flood_over_a_random_deployment_reaches_each_sensor_at_its_hop_distance() {
         );
     }
 }
+
+/// Whether the open disc of radius `r` round `p` meets the square of cell `(row, col)`
+/// (0-based) of side `l`.
+fn meets(p: (f64, f64), r: f64, row: u32, col: u32, l: f64) -> bool {
+    let gap = |v: f64, lo: f64| (lo - v).max(v - (lo + l)).max(0.0);
+    let d2 = gap(p.0, f64::from(col) * l).powi(2) + gap(p.1, f64::from(row) * l).powi(2);
+    d2 < r * r
+}
+
+#[test]
+fn a_radial_fire_lit_in_a_hole_is_noticed_when_it_reaches_a_cell_a_disc_meets() {
+    // Three sensors far from the fire: it is lit where none senses and noticed by each
+    // when the front reaches the centre of the first cell its disc meets (closed form: the
+    // nearest such centre's distance over the speed), and the cells no disc meets burn
+    // unnoticed.
+    let positions = "20,20\n180,40\n95,170\n";
+    let text = "actors = []\n[grid]\nrows = 20\ncols = 20\ncell_size_m = 10.0\n\
+         [fire]\nmodel = \"radial\"\nspeed_mps = 0.5\nignitions = [{ cell = [10, 10] }]\n\
+         [run]\nuntil_s = 400\n\
+         [sensors]\ndeployment = \"file\"\npositions = \"sensors.csv\"\nsensing_range_m = 8.0\n\
+         sample_period_s = 0\ndetection_delay_s = 0\nalarm = \"every-cell\"\n";
+    let mut load = |p: &str| {
+        (p == "sensors.csv")
+            .then(|| positions.to_string())
+            .ok_or_else(|| format!("no file {p}"))
+    };
+    let scn = wsan_model::Scenario::from_toml_str_with(text, "hole.toml", &mut load)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (s, events) = run_events(&scn, 1);
+    let pts = [(20.0, 20.0), (180.0, 40.0), (95.0, 170.0)];
+    let (l, r, v) = (10.0, 8.0, 0.5);
+    let fire = (95.0, 95.0);
+    let reach = |row: u32, col: u32| {
+        let c = ((f64::from(col) + 0.5) * l, (f64::from(row) + 0.5) * l);
+        ((c.0 - fire.0).powi(2) + (c.1 - fire.1).powi(2)).sqrt() / v
+    };
+    for (i, &p) in pts.iter().enumerate() {
+        let want = (0..20)
+            .flat_map(|row| (0..20).map(move |col| (row, col)))
+            .filter(|&(row, col)| meets(p, r, row, col, l))
+            .map(|(row, col)| reach(row, col))
+            .fold(f64::INFINITY, f64::min);
+        assert!(want > 0.0, "the fire starts in a hole");
+        let first = events.iter().find_map(|(t, e)| match e {
+            Owned::Plain(Event::Detection {
+                sensor: Some(k), ..
+            }) if *k as usize == i => Some(*t),
+            _ => None,
+        });
+        let want_ns = (want * 1e9).ceil();
+        let got = first.unwrap_or_else(|| panic!("sensor {i} noticed the fire")) as f64;
+        assert!(
+            (got - want_ns).abs() <= 1.0,
+            "sensor {i}: {got} ns, closed form {want_ns}"
+        );
+    }
+    // Every cell that caught fire and that no disc meets went unnoticed.
+    let unseen = events
+        .iter()
+        .filter_map(|(_, e)| match e {
+            Owned::Plain(Event::Ignition { cell }) => Some(*cell),
+            _ => None,
+        })
+        .filter(|c| !pts.iter().any(|&p| meets(p, r, c.row - 1, c.col - 1, l)))
+        .count() as u64;
+    let c = s.coverage.expect("a named deployment");
+    assert_eq!(c.undetected_cells, unseen);
+    assert!(unseen > 300, "{unseen} cells burned unnoticed");
+}

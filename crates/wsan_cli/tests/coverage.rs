@@ -118,8 +118,8 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
     }
     for (keys, want) in [
         (
-            "deployment = \"uniform\"\ncount = 50\nreport_period_s = 10\n[run]\nuntil_s = 100\n",
-            "sensors.deployment = \"uniform\" with status reports (sensors.report_period_s): runs model them on the \"grid-centre\" deployment only so far",
+            "deployment = \"uniform\"\ncount = 50\n[energy]\nmodel = \"first-order\"\n",
+            "sensors.deployment = \"uniform\" with an [energy] model: runs model batteries on the \"grid-centre\" deployment only so far",
         ),
         (
             "sensing_range_m = 330.0\n",

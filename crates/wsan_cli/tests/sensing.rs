@@ -123,3 +123,34 @@ fn a_cell_no_live_sensor_samples_while_it_burns_is_undetected() {
         assert_eq!(s["alarms"]["detections"], want, "r = {r}");
     }
 }
+
+#[test]
+fn sensors_that_stand_anywhere_report_toward_the_nearest_corner_by_position() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let text = paper_with_range(None).replacen(
+        "[sensors]\n",
+        "[run]\nuntil_s = 300\n[sensors]\ndeployment = \"uniform\"\ncount = 600\nsensing_range_m = 7.0\nreport_period_s = 30\n",
+        1,
+    );
+    let s = run(dir.path(), "reports.toml", &text, Some("reports.mcap"));
+    let r = &s["energy"]["reports"];
+    let n = |k: &str| r[k].as_u64().unwrap_or_else(|| panic!("{k} in {r}"));
+    // One report a live sensor a period, every one accounted for.
+    assert_eq!(n("sent"), 600 * 10);
+    assert_eq!(
+        n("delivered") + n("lost") + n("unreachable") + n("in_flight"),
+        n("sent")
+    );
+    assert!(n("delivered") > 0);
+    let trace = dir.path().join("reports.mcap");
+    let o = wsan(&["verify", trace.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // Batteries stay on the paper's grid: refused in one line.
+    let p = dir.path().join("energy.toml");
+    std::fs::write(&p, format!("{text}[energy]\nmodel = \"first-order\"\n")).expect("write");
+    let o = wsan(&["run", p.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("with an [energy] model"), "{err}");
+}

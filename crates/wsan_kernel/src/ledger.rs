@@ -115,7 +115,7 @@ pub(crate) fn energy_summary(
         first_dead: world.map_or(Vec::new(), |w| {
             w.dead()[..life.first_dead.min(w.dead().len())]
                 .iter()
-                .map(|&i| layout.cell(i))
+                .map(|&i| layout.cell(w.sensor_cell(i)))
                 .collect()
         }),
         half_dead_ns: life.half_dead,

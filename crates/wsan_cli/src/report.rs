@@ -190,10 +190,20 @@ pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
         );
     }
     match s.first_detection {
-        Some(d) => {
+        // The cell's own sensor, unless the scenario names its deployment or range (then
+        // the first may be another's, or one that stands anywhere).
+        Some(d) if s.coverage.is_none() => {
             let _ = writeln!(
                 o,
                 "detection: first by the sensor of {} at {}",
+                d.cell,
+                secs(d.time_ns)
+            );
+        }
+        Some(d) => {
+            let _ = writeln!(
+                o,
+                "detection: first of {} burning, at {}",
                 d.cell,
                 secs(d.time_ns)
             );
@@ -233,7 +243,7 @@ pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
             .collect();
         let _ = writeln!(
             o,
-            "           isolated corners (every sensor in range dead): {}",
+            "           isolated corners (no live sensor in range): {}",
             v.join(", ")
         );
     }

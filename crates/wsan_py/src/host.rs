@@ -59,18 +59,10 @@ pub(crate) struct Opening {
 
 impl Opening {
     fn open(&self) -> Result<Held, String> {
-        let Opening {
-            path,
-            text,
-            name,
-            dir,
-            seed,
-            frames,
-            caller,
-        } = self;
-        match (path, text) {
-            (Some(p), _) => Held::open_file(p, *seed, *frames, *caller),
-            (None, Some(t)) => Held::open_text(t, name, dir, *seed, *frames, *caller),
+        let (seed, frames, caller) = (self.seed, self.frames, self.caller);
+        match (&self.path, &self.text) {
+            (Some(p), _) => Held::open_file(p, seed, frames, caller),
+            (None, Some(t)) => Held::open_text(t, &self.name, &self.dir, seed, frames, caller),
             (None, None) => Err("a Sim needs a scenario".to_string()),
         }
     }

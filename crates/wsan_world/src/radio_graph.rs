@@ -29,6 +29,8 @@ struct Buckets {
     /// Where each bucket's sensors start in `order` (`cols · rows + 1` entries).
     start: Vec<u32>,
     order: Vec<u32>,
+    /// Where the sensors of `order` stand, in its order: a bucket's are side by side.
+    at: Vec<(f64, f64)>,
 }
 
 impl Buckets {
@@ -45,6 +47,7 @@ impl Buckets {
             rows,
             start: vec![0; cols * rows + 1],
             order: vec![0; pts.len()],
+            at: vec![(0.0, 0.0); pts.len()],
         };
         for &p in pts {
             let k = b.key(p);
@@ -57,6 +60,7 @@ impl Buckets {
         for (i, &p) in pts.iter().enumerate() {
             let k = b.key(p);
             b.order[at[k] as usize] = i as u32;
+            b.at[at[k] as usize] = p;
             at[k] += 1;
         }
         b
@@ -73,33 +77,34 @@ impl Buckets {
         r * self.cols + c
     }
 
-    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket.
-    fn near(&self, p: (f64, f64), reach: usize) -> impl Iterator<Item = u32> + '_ {
+    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket,
+    /// with where it stands.
+    fn near(&self, p: (f64, f64), reach: usize) -> impl Iterator<Item = (u32, (f64, f64))> + '_ {
         let (c, r) = self.cell(p);
         let rows = r.saturating_sub(reach)..=(r + reach).min(self.rows - 1);
         rows.flat_map(move |rr| {
             let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
             let (a, b) = (rr * self.cols + c0, rr * self.cols + c1 + 1);
-            self.order[self.start[a] as usize..self.start[b] as usize]
+            let span = self.start[a] as usize..self.start[b] as usize;
+            self.order[span.clone()]
                 .iter()
                 .copied()
+                .zip(self.at[span].iter().copied())
         })
     }
 }
 
 /// The sensors within range of a point, found over the spatial hash.
-pub(crate) struct Near<'a> {
-    pts: &'a [(f64, f64)],
+pub(crate) struct Near {
     buckets: Buckets,
     reach: usize,
     r2: f64,
 }
 
-impl<'a> Near<'a> {
-    pub(crate) fn new(pts: &'a [(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
+impl Near {
+    pub(crate) fn new(pts: &[(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
         let buckets = Buckets::new(pts, range_m, dom);
         Near {
-            pts,
             reach: (range_m / buckets.side).ceil() as usize,
             buckets,
             r2: range_m * range_m * (1.0 + 1e-12),
@@ -110,8 +115,8 @@ impl<'a> Near<'a> {
     /// bucket by bucket.
     #[inline]
     pub(crate) fn each(&self, p: (f64, f64), mut f: impl FnMut(u32)) {
-        for j in self.buckets.near(p, self.reach) {
-            if within(p, self.pts[j as usize], self.r2) {
+        for (j, q) in self.buckets.near(p, self.reach) {
+            if within(p, q, self.r2) {
                 f(j);
             }
         }

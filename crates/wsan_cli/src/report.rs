@@ -579,6 +579,7 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             frames * actors,
             max / (*actors).max(1)
         ),
+        E::EnergyPlaced => "--layer energy: the trace's sensors stand anywhere and the energy layer colours one sensor a cell (expected a grid-centre run; --layer coverage draws where they stand)".into(),
         E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
         E::NoSensing => "--layer coverage: the trace's scenario gives no sensors (expected a trace of a wsan run)".into(),
         E::SensorsNotCells { sensors, cells } => format!(

@@ -116,31 +116,25 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
         assert_eq!(err.lines().count(), 1, "{keys}: {err}");
         assert!(err.contains(want), "{keys}: {err} lacks {want}");
     }
-    for (keys, want) in [
-        (
-            "deployment = \"uniform\"\ncount = 50\n[energy]\nmodel = \"first-order\"\n",
-            "sensors.deployment = \"uniform\" with an [energy] model: runs model batteries on the \"grid-centre\" deployment only so far",
-        ),
-        (
-            "sensing_range_m = 330.0\n",
-            "sensors.sensing_range_m = 330: runs sense at most 32 cell sides (320 m)",
-        ),
-    ] {
-        let p = dir.path().join("run.toml");
-        std::fs::write(&p, format!("{base}{keys}")).expect("write");
-        let o = wsan(&["run", p.to_str().expect("utf-8")]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{keys}: {err}");
-        assert_eq!(err.lines().count(), 1, "{keys}: {err}");
-        assert!(err.contains(want), "{keys}: {err} lacks {want}");
-        let o = wsan(&["coverage", p.to_str().expect("utf-8")]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "coverage reads it: {}",
-            stderr(&o)
-        );
-    }
+    // A range a run does not model: refused by runs, read by `wsan coverage`.
+    let (keys, want) = (
+        "sensing_range_m = 330.0\n",
+        "sensors.sensing_range_m = 330: runs sense at most 32 cell sides (320 m)",
+    );
+    let p = dir.path().join("run.toml");
+    std::fs::write(&p, format!("{base}{keys}")).expect("write");
+    let o = wsan(&["run", p.to_str().expect("utf-8")]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{keys}: {err}");
+    assert_eq!(err.lines().count(), 1, "{keys}: {err}");
+    assert!(err.contains(want), "{keys}: {err} lacks {want}");
+    let o = wsan(&["coverage", p.to_str().expect("utf-8")]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "coverage reads it: {}",
+        stderr(&o)
+    );
 }
 
 /// A run that names its deployment reports coverage as its sensors burn: on the paper's

@@ -145,12 +145,60 @@ fn sensors_that_stand_anywhere_report_toward_the_nearest_corner_by_position() {
     let trace = dir.path().join("reports.mcap");
     let o = wsan(&["verify", trace.to_str().expect("utf-8")]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    // Batteries stay on the paper's grid: refused in one line.
-    let p = dir.path().join("energy.toml");
-    std::fs::write(&p, format!("{text}[energy]\nmodel = \"first-order\"\n")).expect("write");
-    let o = wsan(&["run", p.to_str().expect("utf-8")]);
+}
+
+#[test]
+fn sensors_that_stand_anywhere_run_flat_and_coverage_decays_with_them() {
+    let dir = tempfile::tempdir().expect("tmp");
+    // The energy-hole scenario's batteries and reports, its 400 sensors dropped at random.
+    let text = std::fs::read_to_string(root().join("configs/energy-hole.toml")).expect("config");
+    assert!(text.contains("[sensors]\n"));
+    let text = text.replacen(
+        "[sensors]\n",
+        "[sensors]\ndeployment = \"uniform\"\ncount = 400\nsensing_range_m = 7.0\n",
+        1,
+    );
+    let s = run(dir.path(), "flat.toml", &text, Some("flat.mcap"));
+    let e = &s["energy"];
+    assert!(e["dead"]["battery"].as_u64().expect("deaths") > 0, "{e}");
+    let c = &s["coverage"];
+    let (start, end) = (
+        c["start"].as_f64().expect("start"),
+        c["end"].as_f64().expect("end"),
+    );
+    assert!(
+        end < start,
+        "coverage decays as batteries run flat: {start} -> {end}"
+    );
+    // The first dead are named by the cells they stood in.
+    assert!(!e["first_dead"].as_array().expect("cells").is_empty());
+    let trace = dir.path().join("flat.mcap");
+    let t = trace.to_str().expect("utf-8");
+    let o = wsan(&["verify", t]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let png = dir.path().join("flat.png");
+    let o = wsan(&[
+        "render",
+        t,
+        "--layer",
+        "coverage",
+        "--out",
+        png.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // The energy layer colours one sensor a cell: refused in one line, nothing written.
+    let energy = dir.path().join("energy.png");
+    let o = wsan(&[
+        "render",
+        t,
+        "--layer",
+        "energy",
+        "--out",
+        energy.to_str().expect("utf-8"),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("with an [energy] model"), "{err}");
+    assert!(err.contains("stand anywhere"), "{err}");
+    assert!(!energy.exists());
 }

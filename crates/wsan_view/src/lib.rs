@@ -104,6 +104,10 @@ pub enum ViewError {
         /// The run's end, ns.
         end_ns: u64,
     },
+    /// The energy layer of a run whose sensors stand anywhere (it colours each cell by its
+    /// sensor's battery).
+    #[error("the energy layer colours one sensor a cell; the trace's sensors stand anywhere")]
+    EnergyPlaced,
     /// The energy layer asked of a trace without energy frames.
     #[error("the trace has no energy frames (expected a trace of a run with an [energy] model)")]
     NoEnergy {
@@ -375,6 +379,9 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     let actors = story.layout().actors.len();
     let caption = caption(trace, rows, cols);
     let end = story.end_ns();
+    if opts.layer == picture::Layer::Energy && story.layout().sensors.is_some() {
+        return Err(ViewError::EnergyPlaced);
+    }
     if opts.layer == picture::Layer::Energy
         && !trace
             .messages

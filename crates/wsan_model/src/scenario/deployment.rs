@@ -238,16 +238,9 @@ pub const MAX_SENSING_CELLS: f64 = 32.0;
 
 impl super::Scenario {
     /// Why a run cannot deploy its sensors as it says, if it cannot: a sensing range over
-    /// 32 cell sides (`MAX_SENSING_CELLS`), or sensors that stand anywhere with an energy model
-    /// (`wsan coverage` reads any deployment and range).
+    /// 32 cell sides (`MAX_SENSING_CELLS`) (`wsan coverage` reads any deployment and range).
     pub fn deployment_blocker(&self) -> Option<String> {
         let d = &self.deployment;
-        if d.deployment != Deployment::GridCentre && self.energy.on() {
-            return Some(format!(
-                "sensors.deployment = \"{}\" with an [energy] model: runs model batteries on the \"grid-centre\" deployment only so far",
-                d.deployment.name()
-            ));
-        }
         if d.sensing_range_m > MAX_SENSING_CELLS * self.cell_size_m {
             return Some(format!(
                 "sensors.sensing_range_m = {}: runs sense at most {MAX_SENSING_CELLS} cell sides ({} m) round a sensor; `wsan coverage` reads this range",

@@ -501,6 +501,15 @@ pub struct Layout {
     pub placed: Option<u32>,
 }
 
+/// The sensor a death or detection names, by index: its `sensor` where sensors stand
+/// anywhere, else the sensor of `cell` on a grid of `cols` columns.
+pub fn sensor_named(cols: u32, cell: Cell, sensor: Option<u32>) -> usize {
+    sensor.map_or_else(
+        || ((cell.row - 1) * cols + (cell.col - 1)) as usize,
+        |s| s as usize,
+    )
+}
+
 /// What a node id names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Node {

@@ -6,7 +6,11 @@ use wsan_plan::path_length;
 use wsan_world::CellFire;
 
 pub use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
-use crate::event::{Cause, Deliveries, Event, Layout, Node, NodeId, Observer};
+use crate::event::{sensor_named, Cause, Deliveries, Event, Layout, Node, NodeId, Observer};
+
+mod coverage;
+use coverage::Coverage;
+pub use coverage::CoverageSummary;
 
 /// Rows and columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -249,26 +253,6 @@ pub struct Summary {
     pub coverage: Option<CoverageSummary>,
 }
 
-/// How much of the domain live sensors covered over the run (`coverage` in the summary).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-pub struct CoverageSummary {
-    /// `sensors.deployment`.
-    pub deployment: String,
-    /// `sensors.sensing_range_m`.
-    pub sensing_range_m: f64,
-    /// The share of the domain within range of a sensor at the start.
-    pub start: f64,
-    /// The same, of the sensors still alive at the end.
-    pub end: f64,
-    /// When the share first fell below 90% (0: it started below), or null.
-    pub below_90_ns: Option<SimTime>,
-    /// When it first fell below 50% (0: it started below), or null.
-    pub below_50_ns: Option<SimTime>,
-    /// Cells that caught fire and that no sensor detected (none in range was alive to
-    /// sample it while it burned, or it was put out first).
-    pub undetected_cells: u64,
-}
-
 /// Builds a [`Summary`] from the event stream.
 #[derive(Debug)]
 pub struct SummaryObserver {
@@ -284,48 +268,6 @@ pub struct SummaryObserver {
     cell_size_m: f64,
     /// When a cell last stopped burning.
     last_out: SimTime,
-}
-
-/// Coverage over a run: the share now, and the summary's record of it.
-#[derive(Debug)]
-struct Coverage {
-    decay: wsan_world::coverage::Decay,
-    summary: CoverageSummary,
-    /// Which cells some sensor detected, row-major.
-    detected: Vec<bool>,
-}
-
-impl Coverage {
-    fn new(scenario: &Scenario, decay: wsan_world::coverage::Decay) -> Self {
-        let start = decay.covered();
-        let below = |share: f64| (start < share).then_some(0);
-        Self {
-            summary: CoverageSummary {
-                deployment: scenario.deployment.deployment.name().to_string(),
-                sensing_range_m: scenario.deployment.sensing_range_m,
-                start,
-                end: start,
-                below_90_ns: below(0.9),
-                below_50_ns: below(0.5),
-                undetected_cells: 0,
-            },
-            decay,
-            detected: vec![false; scenario.grid.len()],
-        }
-    }
-
-    /// Sensor `i` died at `t`.
-    fn die(&mut self, t: SimTime, i: usize) {
-        let now = self.decay.die(i);
-        let s = &mut self.summary;
-        s.end = now;
-        if now < 0.9 && s.below_90_ns.is_none() {
-            s.below_90_ns = Some(t);
-        }
-        if now < 0.5 && s.below_50_ns.is_none() {
-            s.below_50_ns = Some(t);
-        }
-    }
 }
 
 /// A cell's alarm was raised.
@@ -407,10 +349,7 @@ impl SummaryObserver {
                 energy: None,
                 coverage: None,
             },
-            coverage: scenario.deployment.named.then(|| {
-                let pts = wsan_world::coverage::positions(scenario);
-                Coverage::new(scenario, wsan_world::coverage::Decay::new(scenario, pts))
-            }),
+            coverage: scenario.deployment.named.then(|| Coverage::new(scenario)),
             layout: None,
             configured: scenario
                 .fire
@@ -460,15 +399,7 @@ impl SummaryObserver {
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;
-        s.coverage = self.coverage.take().map(|mut c| {
-            c.summary.undetected_cells = self
-                .cells
-                .iter()
-                .zip(&c.detected)
-                .filter(|(f, seen)| f.has_burned() && !**seen)
-                .count() as u64;
-            c.summary
-        });
+        s.coverage = self.coverage.take().map(|c| c.finish(&self.cells));
         s.fire.burning_at_end = self.cells.iter().filter(|f| f.is_burning()).count() as u64;
         let cols = self.cols as usize;
         s.alarms.undelivered = self
@@ -568,10 +499,8 @@ impl Observer for SummaryObserver {
                 if *cause == Cause::Fire {
                     self.s.sensors_dead += 1;
                 }
-                // The sensor by index where sensors stand anywhere, else its cell's.
-                let i = sensor.map_or_else(|| self.idx(*cell), |s| s as usize);
                 if let Some(c) = &mut self.coverage {
-                    c.die(t, i);
+                    c.die(t, sensor_named(self.cols, *cell, *sensor));
                 }
             }
             Event::CornerDied { .. } | Event::EnergyFrame { .. } => {}
@@ -579,7 +508,7 @@ impl Observer for SummaryObserver {
                 self.s.alarms.detections += 1;
                 let i = self.idx(*cell);
                 if let Some(c) = &mut self.coverage {
-                    c.detected[i] = true;
+                    c.detected(i);
                 }
                 if self.s.first_detection.is_none() {
                     self.s.first_detection = Some(CellTime {

@@ -478,11 +478,7 @@ impl<S: Sink> Observer for Recorder<S> {
         if let (Event::SensorDied { cell, sensor, .. }, Some((decay, cols))) =
             (ev, &mut self.coverage)
         {
-            // The sensor by index where sensors stand anywhere, else its cell's.
-            let i = sensor.map_or_else(
-                || (cell.row as usize - 1) * *cols as usize + (cell.col as usize - 1),
-                |s| s as usize,
-            );
+            let i = wsan_event::event::sensor_named(*cols, *cell, *sensor);
             let before = decay.alive();
             decay.die(i);
             if decay.alive() < before {

@@ -475,8 +475,7 @@ pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
 
 /// Sensors with no radio path (hops of at most `radio.range_m`) to a corner node at the
 /// domain's corners: a search over the radio graph's spatial hash, each sensor's neighbours
-/// found as it is reached (the graph itself is not kept: [`crate::RadioGraph::cut_off`]
-/// gives the same from a kept one).
+/// found as it is reached (the graph itself, [`crate::RadioGraph`], is not kept).
 fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
     if !scn.radio.enabled {
         return pts.len() as u64;

@@ -164,16 +164,6 @@ impl RadioGraph {
         }
     }
 
-    /// How many sensors.
-    pub fn len(&self) -> usize {
-        self.start.len() - 1
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// The sensors sensor `i` hears (and that hear it), in increasing order.
     #[inline]
     pub fn neighbours(&self, i: u32) -> &[u32] {
@@ -189,31 +179,6 @@ impl RadioGraph {
     /// The sensors corner `k` hears, in increasing order.
     pub fn corner_sensors(&self, k: u8) -> &[u32] {
         &self.corners[k as usize]
-    }
-
-    /// Which sensors reach no corner: `out[i]` is true if no path of live sensors (`alive`,
-    /// all when `None`) joins sensor `i` to a sensor a corner hears.
-    pub fn cut_off(&self, alive: Option<&[bool]>) -> Vec<bool> {
-        let lives = |i: u32| alive.is_none_or(|a| a[i as usize]);
-        let mut cut = vec![true; self.len()];
-        let mut stack: Vec<u32> = Vec::new();
-        for k in 0..4 {
-            for &i in self.corner_sensors(k) {
-                if lives(i) && cut[i as usize] {
-                    cut[i as usize] = false;
-                    stack.push(i);
-                }
-            }
-        }
-        while let Some(i) = stack.pop() {
-            for &j in self.neighbours(i) {
-                if lives(j) && cut[j as usize] {
-                    cut[j as usize] = false;
-                    stack.push(j);
-                }
-            }
-        }
-        cut
     }
 }
 
@@ -274,21 +239,5 @@ mod tests {
         assert_eq!(g.links(), 40);
         // The corners stand sqrt(50) = 7.07 m from the corner sensors.
         assert_eq!(g.corner_sensors(3), &[24]);
-    }
-
-    #[test]
-    fn cut_off_sensors_are_those_no_path_joins_to_a_corner() {
-        // A line of sensors 10 m apart from the top-left corner, a gap, and two more.
-        let pts = vec![
-            (5.0, 0.0),
-            (15.0, 0.0),
-            (25.0, 0.0),
-            (60.0, 0.0),
-            (70.0, 0.0),
-        ];
-        let g = RadioGraph::new(&pts, 10.0, (1000.0, 1000.0));
-        assert_eq!(g.cut_off(None), vec![false, false, false, true, true]);
-        let alive = [true, false, true, true, true];
-        assert_eq!(g.cut_off(Some(&alive)), vec![false, true, true, true, true]);
     }
 }

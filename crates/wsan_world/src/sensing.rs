@@ -129,13 +129,12 @@ fn meets((x, y): (f64, f64), r: f64, row: u32, col: u32) -> bool {
 /// (the default range, half a cell, touches its four neighbours' sides) does not meet it.
 pub fn watched(r: f64) -> Vec<(i32, i32)> {
     let k = (r + 0.5).ceil().min(1e4) as i32;
+    // The sensor at the centre of cell (k, k) of a (2k + 1)-cell square, offsets from it.
+    let centre = (f64::from(k) + 0.5, f64::from(k) + 0.5);
     let mut out = vec![(0, 0)];
     for dr in -k..=k {
         for dc in -k..=k {
-            // The square's nearest point to the centre, in cells along each axis.
-            let gap = |d: i32| (f64::from(d.abs()) - 0.5).max(0.0);
-            let d2 = gap(dr).powi(2) + gap(dc).powi(2);
-            if (dr, dc) != (0, 0) && d2 < r * r * (1.0 - 1e-12) {
+            if (dr, dc) != (0, 0) && meets(centre, r, (k + dr) as u32, (k + dc) as u32) {
                 out.push((dr, dc));
             }
         }

@@ -25,12 +25,12 @@ fn the_paper_s_grid_leaves_4_minus_pi_r2_a_cell_and_every_key_is_there() {
     }
     let per_r2 = v["uncovered_per_cell_r2"].as_f64().expect("a number");
     let want = 4.0 - std::f64::consts::PI;
-    assert!((per_r2 - want).abs() < 1e-3 * want, "{per_r2}");
+    assert!((per_r2 - want).abs() < 1e-12, "{per_r2}: exact");
     assert_eq!(v["holes"], 21 * 21);
     assert_eq!(v["disconnected_sensors"], 0);
     assert_eq!(v["covered_k"][1], 0.0);
     let o = wsan(&["coverage", config.to_str().expect("utf-8")]);
-    assert!(stdout(&o).contains("(0.8577 r²)"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("(0.8584 r²)"), "{}", stdout(&o));
 }
 
 /// The positions written are the deployment's; a `file` deployment of them measures the

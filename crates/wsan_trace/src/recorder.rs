@@ -315,17 +315,15 @@ impl<S: Sink> Recorder<S> {
         let Some((decay, _)) = &self.coverage else {
             return;
         };
-        let pts = decay.positions();
-        if pts.len() > SCENE_SENSORS {
+        if decay.len() > SCENE_SENSORS {
             return;
         }
         let l = self.cell_size_m;
         let height = l * f64::from(self.rows);
-        let spheres: Vec<serde_json::Value> = pts
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| decay.is_alive(*i))
-            .map(|(_, &(x, y))| {
+        let spheres: Vec<serde_json::Value> = (0..decay.len())
+            .filter(|&i| decay.is_alive(i))
+            .map(|i| {
+                let (x, y) = decay.position(i);
                 serde_json::json!({"pose": crate::view::pose(x, height - y, 0.05 * l),
                     "size": {"x": 0.2 * l, "y": 0.2 * l, "z": 0.1 * l},
                     "color": crate::view::rgba(SENSOR_COLOUR)})

@@ -1,18 +1,26 @@
 //! Where a scenario's sensors stand ([`positions`]) and how well their sensing discs cover
 //! the domain ([`coverage`]): the paper's section 3.1.
 //!
-//! Coverage is measured by scan lines: the domain is cut into horizontal strips `h = r / 64`
-//! high (r the sensing range) and, on each strip's middle line, every disc that crosses it
-//! covers an exact interval; a sweep over the intervals' ends gives the length covered by at
-//! least 1, 2 and 3 discs and the uncovered stretches. Areas are those lengths times `h`
-//! (the midpoint rule across the strips): a disc's area comes out within 0.03% (a test),
-//! so the covered fraction is within 0.03% of the domain. Holes are the uncovered stretches
-//! wider than `h`, joined from one line to the next where they overlap: a passage narrower
-//! than a strip does not join two holes, so two that touch only where two discs are
-//! tangent count apart (their hair-thin tips, under `h` wide, count in the uncovered area
-//! but in no hole, so a hole's area may come out up to 0.5% short). The lines go in a fixed
-//! number of bands, scanned on as many threads as there are cores and summed in order, so
-//! the result does not depend on the machine.
+//! The share covered at least once is exact ([`Decay`]): each point of the union of the
+//! discs is covered by its nearest sensor's disc (they are all of radius r), so the union is
+//! the discs each cut to its sensor's Voronoi cell, and a disc's part is found from its
+//! neighbours within 2r alone, in closed form.
+//!
+//! The shares covered at least twice and three times, and the holes, are measured by scan
+//! lines: the domain is cut into horizontal strips `h = r / 32` high and, on each strip's
+//! middle line, every disc that crosses it covers an exact interval; a sweep over the
+//! intervals' ends gives the stretches covered by 0, 1, 2 and 3 or more discs. Each end
+//! stands for its disc's circle across the whole strip (a disc's caps above its first line
+//! and below its last go with those lines), so a stretch's area is the exact integral of
+//! its width while its ends stay on their circles: the scan is exact for discs that do not
+//! cross, and where they do the errors stay within 0.1% of the domain (a test: at most
+//! 0.06% on lattices, where they line up worst; a few millionths on random deployments).
+//! Holes are the uncovered stretches wider than `h/4`, joined from one line to the next
+//! where they overlap: a passage narrower than that does not join two holes, so two that
+//! touch only where two discs are tangent count apart (their hair-thin tips count in the
+//! uncovered area but in no hole, so a hole's area may come out up to 0.2% short). The
+//! lines go in a fixed number of bands, scanned on as many threads as there are cores and
+//! summed in order, so the result does not depend on the machine.
 
 use wsan_model::{Deployment, Scenario};
 
@@ -22,12 +30,12 @@ use crate::rng::{Purpose, Streams};
 pub const DEPLOY: Purpose = Purpose::numbered(13);
 
 /// Strips per sensing radius.
-pub const STRIPS_PER_R: f64 = 64.0;
+pub const STRIPS_PER_R: f64 = 32.0;
 
-/// How many scan lines cross a window `height` high for discs of radius `r`, and their
-/// spacing: the scan and the losses of [`Decay`] take the same lines.
-fn scan_lines(height: f64, r: f64) -> (usize, f64) {
-    let lines = (height / (r / STRIPS_PER_R)).ceil().max(1.0) as usize;
+/// How many scan lines cross a window `height` high for discs of radius `r`, `strips` to a
+/// radius, and their spacing.
+fn lines_of(height: f64, r: f64, strips: f64) -> (usize, f64) {
+    let lines = (height / (r / strips)).ceil().max(1.0) as usize;
     (lines, height / lines as f64)
 }
 
@@ -144,8 +152,19 @@ fn scan_on(
     threads: usize,
     bands: usize,
 ) -> Scan {
+    scan_strips(pts, r, window, threads, bands, STRIPS_PER_R)
+}
+
+fn scan_strips(
+    pts: &[(f64, f64)],
+    r: f64,
+    window: (f64, f64, f64, f64),
+    threads: usize,
+    bands: usize,
+    strips: f64,
+) -> Scan {
     let (x0, y0, x1, y1) = window;
-    let (lines, h) = scan_lines(y1 - y0, r);
+    let (lines, h) = lines_of(y1 - y0, r, strips);
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     // Equal points are interchangeable, so an unstable sort gives the same order.
     by_y.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
@@ -155,7 +174,7 @@ fn scan_on(
     let mut done: Vec<Option<Band>> = (0..bands).map(|_| None).collect();
     if threads <= 1 {
         for (b, slot) in done.iter_mut().enumerate() {
-            *slot = Some(band(&by_y, r, window, h, range(b)));
+            *slot = Some(band(&by_y, r, window, (h, lines), range(b)));
         }
     } else {
         let next = std::sync::atomic::AtomicUsize::new(0);
@@ -169,7 +188,7 @@ fn scan_on(
                             if b >= bands {
                                 return mine;
                             }
-                            mine.push((b, band(&by_y, r, window, h, range(b))));
+                            mine.push((b, band(&by_y, r, window, (h, lines), range(b))));
                         }
                     })
                 })
@@ -191,7 +210,7 @@ fn scan_on(
         }
         holes.append(got.holes, &got.first);
     }
-    let [_, one, two, three] = by_depth.map(|l| l * h);
+    let [_, one, two, three] = by_depth;
     Scan {
         covered: [one + two + three, two + three, three],
         area: (x1 - x0) * (y1 - y0),
@@ -199,7 +218,7 @@ fn scan_on(
     }
 }
 
-/// What a band of scan lines found: the length covered by exactly 0, 1, 2 and 3 or more
+/// What a band of scan lines found: the area covered by exactly 0, 1, 2 and 3 or more
 /// discs, its holes, and its first line's stretches with their labels.
 struct Band {
     by_depth: [f64; 4],
@@ -211,10 +230,12 @@ struct Band {
 fn band(
     by_y: &[(f64, f64)],
     r: f64,
-    (x0, y0, x1, _): (f64, f64, f64, f64),
-    h: f64,
+    window: (f64, f64, f64, f64),
+    (h, count): (f64, usize),
     lines: std::ops::Range<usize>,
 ) -> Band {
+    let (x0, y0, x1, _) = window;
+    let last = count - 1;
     // The discs crossing the line, as their chords' ends in x order. From one line to the
     // next the ends move a little and keep their order but where two chords' ends cross,
     // so the last line's order, mended by insertion, is the next one's: linear in the ends
@@ -222,34 +243,65 @@ fn band(
     let mut ends: Vec<End> = Vec::new();
     let mut entering: Vec<End> = Vec::new();
     let mut merged: Vec<End> = Vec::new();
-    // The discs crossing the line are `by_y[first..next]`; `chords` their intervals on it.
-    let top = y0 + (lines.start as f64 + 0.5) * h;
-    let mut first = by_y.partition_point(|p| p.1 <= top - r);
+    // The discs crossing the line are `by_y[first..next]`; `chords` their ends on it.
+    let y = |j: usize| middle(y0, h, j);
+    let mut first = by_y.partition_point(|p| p.1 <= y(lines.start) - r);
     let mut next = first;
-    let mut chords: Vec<[f64; 2]> = Vec::new();
+    let mut chords: Vec<[(f64, f64); 2]> = Vec::new();
+    // The primitive at the strip's top for `by_y[base..base + tops.len()]`: what the line
+    // before left at the boundary they share.
+    let mut tops: Vec<f64> = Vec::new();
+    let mut base = first;
     let mut by_depth = [0.0f64; 4];
     let mut gaps = Vec::new();
     let mut holes = Holes::default();
     let mut first_line = Vec::new();
+    // Stretches narrower than this are in no hole (a quarter of a strip: the passage where
+    // two discs are tangent is far narrower on the lines round it).
+    let narrow = h / 4.0;
     let start = lines.start;
     for j in lines {
-        let y = y0 + (j as f64 + 0.5) * h;
-        while first < by_y.len() && by_y[first].1 <= y - r {
+        let here = y(j);
+        while first < by_y.len() && by_y[first].1 <= here - r {
             first += 1;
         }
         let was = next.max(first);
         next = was;
-        while next < by_y.len() && by_y[next].1 < y + r {
+        while next < by_y.len() && by_y[next].1 < here + r {
             next += 1;
         }
+        // Forget the discs gone (in bulk, so each is moved once or twice).
+        let gone = first.saturating_sub(base).min(tops.len());
+        if gone == tops.len() {
+            tops.clear();
+            base = was;
+        } else if 2 * gone >= tops.len() {
+            tops.drain(..gone);
+            base += gone;
+        }
+        let strip = Strip::new(window, h, j, last);
         chords.clear();
-        chords.extend(by_y[first..next].iter().map(|&p| chord(y, p, r, x0, x1)));
+        for k in first..next {
+            let p = by_y[k];
+            let top = if k < was {
+                tops[k - base]
+            } else {
+                strip.top(p.1, r)
+            };
+            let bottom = strip.bottom(p.1, r);
+            if k < was {
+                tops[k - base] = bottom;
+            } else {
+                tops.push(bottom);
+            }
+            chords.push(strip.ends(p, r, bottom - top, x0, x1));
+        }
         // Discs the line has left go; the others' ends move to this line.
         ends.retain_mut(|e| {
             let Some(k) = (e.disc as usize).checked_sub(first) else {
                 return false;
             };
-            e.x = chords[k][usize::from(!e.start)];
+            (e.x, e.area) = chords[k][usize::from(!e.start)];
             true
         });
         mend(&mut ends);
@@ -265,23 +317,22 @@ fn band(
             std::mem::swap(&mut ends, &mut merged);
         }
         let mut depth = 0i32;
-        let mut at = x0;
+        let (mut at, mut area) = (x0, (strip.hi - strip.lo) * x0);
         gaps.clear();
         for e in &ends {
-            let len = e.x - at;
-            if len > 0.0 {
-                by_depth[depth.clamp(0, 3) as usize] += len;
-                if depth == 0 && len > h {
-                    gaps.push((at, e.x));
-                }
+            by_depth[depth.clamp(0, 3) as usize] += e.area - area;
+            if depth == 0 && e.x - at > narrow {
+                gaps.push((at, e.x, e.area - area));
             }
             depth += if e.start { 1 } else { -1 };
-            at = e.x;
+            (at, area) = (e.x, e.area);
         }
-        if x1 - at > h {
-            gaps.push((at, x1));
+        let end = (strip.hi - strip.lo) * x1;
+        by_depth[0] += end - area;
+        if x1 - at > narrow {
+            gaps.push((at, x1, end - area));
         }
-        holes.line(&gaps, h);
+        holes.line(&gaps);
         if j == start {
             first_line = holes.prev.clone();
         }
@@ -293,14 +344,101 @@ fn band(
     }
 }
 
-/// The interval the disc of radius `r` at `(px, py)` covers on the line at `y`, within
-/// `[x0, x1]` (empty, both ends at one x, where it does not reach).
+/// The middle line of strip `j` (the line its chords are taken on).
 #[inline]
-fn chord(y: f64, (px, py): (f64, f64), r: f64, x0: f64, x1: f64) -> [f64; 2] {
-    let dy = y - py;
-    let half = (r * r - dy * dy).max(0.0).sqrt();
-    let a = (px - half).max(x0);
-    [a, (px + half).min(x1).max(a)]
+fn middle(y0: f64, h: f64, j: usize) -> f64 {
+    y0 + (j as f64 + 0.5) * h
+}
+
+/// Whether the disc of radius `r` centred at height `py` crosses the line at `y`.
+#[inline]
+fn crosses(py: f64, r: f64, y: f64) -> bool {
+    py > y - r && py < y + r
+}
+
+/// ∫ √(r² − v²) dv from −r to `u` less π r²/4 (`u` clamped to [−r, r]): half a disc's
+/// area above the height `u` from its centre, less a quarter of the disc.
+#[inline]
+fn prim(u: f64, r: f64) -> f64 {
+    let u = u.clamp(-r, r);
+    0.5 * (u * (r * r - u * u).max(0.0).sqrt() + r * r * (u / r).asin())
+}
+
+/// Strip `j` of a scan: from `lo` to `hi`, its chords taken on the middle line `y`. A disc
+/// belongs to the strips whose middle lines it crosses, and its caps above the first and
+/// below the last of them go with those: every disc's area is counted whole, on lines its
+/// chords cross.
+struct Strip {
+    lo: f64,
+    hi: f64,
+    y: f64,
+    /// The middle lines above and below (none at the window's edges).
+    above: Option<f64>,
+    below: Option<f64>,
+}
+
+impl Strip {
+    fn new((_, y0, _, y1): (f64, f64, f64, f64), h: f64, j: usize, last: usize) -> Self {
+        Strip {
+            lo: y0 + j as f64 * h,
+            hi: if j == last {
+                y1
+            } else {
+                y0 + (j + 1) as f64 * h
+            },
+            y: middle(y0, h, j),
+            above: (j > 0).then(|| middle(y0, h, j - 1)),
+            below: (j < last).then(|| middle(y0, h, j + 1)),
+        }
+    }
+
+    /// [`prim`] where a disc at height `py` that crosses this strip's line starts counting
+    /// on it: the strip's top, or the disc's own top where the line above misses it.
+    #[inline]
+    fn top(&self, py: f64, r: f64) -> f64 {
+        match self.above {
+            Some(y) if !crosses(py, r, y) => prim(-r, r),
+            _ => prim(self.lo - py, r),
+        }
+    }
+
+    /// Where it stops: the strip's bottom, or its own bottom where the line below misses it.
+    #[inline]
+    fn bottom(&self, py: f64, r: f64) -> f64 {
+        match self.below {
+            Some(y) if !crosses(py, r, y) => prim(r, r),
+            _ => prim(self.hi - py, r),
+        }
+    }
+
+    /// The two ends of the chord across the middle line of the disc at `(px, py)` within
+    /// `[x0, x1]`, each with the area it bounds: ∫ x over the strip along the disc's circle
+    /// (`s` the disc's half-width integrated over its part of the strip), or along the
+    /// window's side where the chord is cut by it. A stretch between two ends covers the
+    /// difference of their areas: exact while the ends stay on their circles across the
+    /// strip.
+    #[inline]
+    fn ends(&self, (px, py): (f64, f64), r: f64, s: f64, x0: f64, x1: f64) -> [(f64, f64); 2] {
+        let dy = self.y - py;
+        let half = (r * r - dy * dy).max(0.0).sqrt();
+        let h = self.hi - self.lo;
+        let (left, right) = (px - half, px + half);
+        let a = if left < x0 {
+            (x0, h * x0)
+        } else if left > x1 {
+            (x1, h * x1)
+        } else {
+            (left, h * px - s)
+        };
+        let b = if right > x1 {
+            (x1, h * x1)
+        } else if right < a.0 {
+            a
+        } else {
+            (right, h * px + s)
+        };
+        [a, b]
+    }
 }
 
 /// One end of a disc's chord on a scan line: where it is, the disc (its place in y order),
@@ -308,13 +446,20 @@ fn chord(y: f64, (px, py): (f64, f64), r: f64, x0: f64, x1: f64) -> [f64; 2] {
 #[derive(Clone, Copy, Debug)]
 struct End {
     x: f64,
+    /// The area the end bounds on its strip ([`Strip::ends`]).
+    area: f64,
     disc: u32,
     start: bool,
 }
 
 impl End {
-    fn new(x: f64, disc: u32, start: bool) -> Self {
-        Self { x, disc, start }
+    fn new((x, area): (f64, f64), disc: u32, start: bool) -> Self {
+        Self {
+            x,
+            area,
+            disc,
+            start,
+        }
     }
 
     /// The order of the sweep: by x, a chord's start before an end at the same x (a
@@ -358,10 +503,17 @@ fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
     out.extend_from_slice(&b[k..]);
 }
 
-/// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1, 2 and 3 of `pts`.
+/// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1 (exactly, as
+/// [`Decay`] has it), 2 and 3 (by the scan) of `pts`.
 pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [f64; 3] {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let one = Decay::within(pts.to_vec(), r, window, threads).covered();
     let s = scan(pts, r, window);
-    s.covered.map(|c| c / s.area)
+    [
+        one,
+        (s.covered[1] / s.area).min(one),
+        (s.covered[2] / s.area).min(one),
+    ]
 }
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -383,10 +535,12 @@ struct Holes {
 }
 
 impl Holes {
-    fn line(&mut self, gaps: &[(f64, f64)], h: f64) {
+    /// The next line's uncovered stretches wider than a strip, each with the area it
+    /// stands for on its strip.
+    fn line(&mut self, gaps: &[(f64, f64, f64)]) {
         self.cur.clear();
         let mut a = 0;
-        for &(lo, hi) in gaps {
+        for &(lo, hi, area) in gaps {
             while a < self.prev.len() && self.prev[a].1 <= lo {
                 a += 1;
             }
@@ -410,7 +564,7 @@ impl Holes {
                 self.area.push(0.0);
                 self.parent.len() - 1
             });
-            self.area[l] += (hi - lo) * h;
+            self.area[l] += area;
             self.cur.push((lo, hi, l));
         }
         std::mem::swap(&mut self.prev, &mut self.cur);
@@ -455,16 +609,22 @@ pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
     let (w, h) = domain(scn);
     let r = scn.deployment.sensing_range_m;
     let s = scan(pts, r, (0.0, 0.0, w, h));
+    let exact = Decay::new(scn, pts.to_vec());
     let holes = &s.holes;
     let roots: Vec<f64> = (0..holes.parent.len())
         .filter(|&i| holes.parent[i] == i)
         .map(|i| holes.area[i])
         .collect();
     let cells = f64::from(scn.grid.rows()) * f64::from(scn.grid.cols());
-    let uncovered = s.area - s.covered[0];
+    let uncovered = (s.area - exact.covered_m2()).max(0.0);
+    let one = exact.covered();
     Coverage {
         sensors: pts.len() as u64,
-        covered_k: s.covered.map(|c| c / s.area),
+        covered_k: [
+            one,
+            (s.covered[1] / s.area).min(one),
+            (s.covered[2] / s.area).min(one),
+        ],
         uncovered_per_cell_m2: uncovered / cells,
         uncovered_per_cell_r2: uncovered / cells / (r * r),
         holes: roots.len() as u64,
@@ -481,19 +641,20 @@ fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
         return pts.len() as u64;
     }
     let near = crate::radio_graph::Near::new(pts, scn.radio.range_m, (w, h));
-    let mut cut = vec![true; pts.len()];
-    let mut stack: Vec<u32> = Vec::new();
+    // By place in the hash's bucket order, so the search reads neighbouring buckets.
+    let mut cut = vec![true; near.len()];
+    let mut stack: Vec<usize> = Vec::new();
     for q in [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)] {
-        near.each(q, |j| {
-            if std::mem::take(&mut cut[j as usize]) {
-                stack.push(j);
+        near.each(q, |m| {
+            if std::mem::take(&mut cut[m]) {
+                stack.push(m);
             }
         });
     }
-    while let Some(i) = stack.pop() {
-        near.each(pts[i as usize], |j| {
-            if std::mem::take(&mut cut[j as usize]) {
-                stack.push(j);
+    while let Some(m) = stack.pop() {
+        near.each(near.at(m), |k| {
+            if std::mem::take(&mut cut[k]) {
+                stack.push(k);
             }
         });
     }

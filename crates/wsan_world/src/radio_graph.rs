@@ -77,20 +77,19 @@ impl Buckets {
         r * self.cols + c
     }
 
-    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket,
-    /// with where it stands.
-    fn near(&self, p: (f64, f64), reach: usize) -> impl Iterator<Item = (u32, (f64, f64))> + '_ {
+    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket:
+    /// its place in bucket order and where it stands.
+    #[inline]
+    fn near(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, (f64, f64))) {
         let (c, r) = self.cell(p);
-        let rows = r.saturating_sub(reach)..=(r + reach).min(self.rows - 1);
-        rows.flat_map(move |rr| {
-            let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
-            let (a, b) = (rr * self.cols + c0, rr * self.cols + c1 + 1);
-            let span = self.start[a] as usize..self.start[b] as usize;
-            self.order[span.clone()]
-                .iter()
-                .copied()
-                .zip(self.at[span].iter().copied())
-        })
+        let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
+        for rr in r.saturating_sub(reach)..=(r + reach).min(self.rows - 1) {
+            let a = self.start[rr * self.cols + c0] as usize;
+            let b = self.start[rr * self.cols + c1 + 1] as usize;
+            for (m, &q) in self.at[a..b].iter().enumerate() {
+                f(a + m, q);
+            }
+        }
     }
 }
 
@@ -111,15 +110,32 @@ impl Near {
         }
     }
 
-    /// Calls `f` with every sensor within range of `p` (`p`'s own among them if it is one),
-    /// bucket by bucket.
+    /// Calls `f` with the place in bucket order of every sensor within range of `p` (`p`'s
+    /// own among them if it is one), bucket by bucket.
     #[inline]
-    pub(crate) fn each(&self, p: (f64, f64), mut f: impl FnMut(u32)) {
-        for (j, q) in self.buckets.near(p, self.reach) {
+    pub(crate) fn each(&self, p: (f64, f64), mut f: impl FnMut(usize)) {
+        self.buckets.near(p, self.reach, |m, q| {
             if within(p, q, self.r2) {
-                f(j);
+                f(m);
             }
-        }
+        });
+    }
+
+    /// How many sensors.
+    pub(crate) fn len(&self) -> usize {
+        self.buckets.order.len()
+    }
+
+    /// Where the sensor `m`-th in bucket order stands.
+    #[inline]
+    pub(crate) fn at(&self, m: usize) -> (f64, f64) {
+        self.buckets.at[m]
+    }
+
+    /// The sensor `m`-th in bucket order.
+    #[inline]
+    pub(crate) fn sensor(&self, m: usize) -> u32 {
+        self.buckets.order[m]
     }
 }
 
@@ -132,28 +148,39 @@ impl RadioGraph {
             "sensors are numbered in 32 bits"
         );
         let near = Near::new(pts, range_m, (w, h));
-        let mut start = Vec::with_capacity(pts.len() + 1);
-        start.push(0u32);
-        let mut adj = Vec::new();
-        let mut found = Vec::new();
-        for (i, &p) in pts.iter().enumerate() {
-            found.clear();
-            near.each(p, |j| {
-                if j as usize != i {
-                    found.push(j);
-                }
-            });
-            found.sort_unstable();
-            adj.extend_from_slice(&found);
+        // Two passes in bucket order, so that the search reads each bucket's positions side
+        // by side: the degrees, then the lists, each sorted where it lands.
+        let n = pts.len();
+        let mut start = vec![0u32; n + 1];
+        for m in 0..n {
+            let mut degree = 0u32;
+            near.each(near.at(m), |k| degree += u32::from(k != m));
+            start[near.sensor(m) as usize + 1] = degree;
+        }
+        let mut links = 0u64;
+        for i in 0..n {
+            links += u64::from(start[i + 1]);
             assert!(
-                adj.len() < u32::MAX as usize,
+                links < u64::from(u32::MAX),
                 "radio links are numbered in 32 bits"
             );
-            start.push(adj.len() as u32);
+            start[i + 1] = links as u32;
+        }
+        let mut adj = vec![0u32; links as usize];
+        for m in 0..n {
+            let i = near.sensor(m) as usize;
+            let mut at = start[i] as usize;
+            near.each(near.at(m), |k| {
+                if k != m {
+                    adj[at] = near.sensor(k);
+                    at += 1;
+                }
+            });
+            adj[start[i] as usize..at].sort_unstable();
         }
         let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
             let mut heard = Vec::new();
-            near.each(q, |j| heard.push(j));
+            near.each(q, |m| heard.push(near.sensor(m)));
             heard.sort_unstable();
             heard
         });

@@ -152,7 +152,7 @@ fn print(
              uncovered per cell     {:.4} m² ({:.4} r²)\n\
              holes                  {} (the largest {:.4} m²)\n\
              no radio path          {} sensors reach no corner node\n\
-             (scan lines r/{} apart: areas within 0.03% of the domain)\n",
+             (covered once: exact; twice, three times and holes: scan lines r/{} apart, within 0.1% of the domain)\n",
             c.sensors,
             d.deployment.name(),
             d.sensing_range_m,

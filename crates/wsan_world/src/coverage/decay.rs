@@ -1,97 +1,218 @@
-//! Coverage as sensors die, one death at a time, on the scan's own lines.
+//! The ground live sensors cover, exactly, kept up to date one death at a time.
+//!
+//! The discs are all of radius r, so a point any disc covers is covered by its nearest
+//! sensor's: the union of the discs is the union of each disc cut to its sensor's Voronoi
+//! cell, and those parts do not overlap. A sensor's part is its disc within the convex
+//! polygon its own square, the window and the bisectors with its neighbours within 2r leave
+//! (a sensor farther off cannot be nearer than r to any point of the disc), and its area is
+//! a sum over the polygon's edges of the disc's share of the triangle each edge makes with
+//! the centre: exact up to rounding, whatever the deployment. When a sensor dies only the
+//! parts of its neighbours within 2r change.
 
 use super::*;
 
-/// Coverage as sensors die: the share of the domain within range of a live sensor, kept up
-/// to date one death at a time. It starts from the scan of every sensor ([`coverage`]'s
-/// `covered`); a death takes away the ground only the dying sensor covered, measured on the
-/// same scan lines across its disc against its live neighbours' discs (a spatial hash of
-/// `2r` buckets finds them), so the share stays what a scan of the survivors would give, up
-/// to rounding.
+/// The sensors of a deployment, alive or not, and the part of the domain each live one is
+/// the nearest to within its range: their sum is the ground covered.
 #[derive(Clone, Debug)]
 pub struct Decay {
-    pts: Vec<(f64, f64)>,
+    /// Each sensor's place in bucket order.
+    place: Vec<u32>,
+    /// By bucket order from here on: where the sensors stand (a bucket's side by side),
+    /// whether they live, and each one's part, m² (0 once dead).
+    at: Vec<(f64, f64)>,
     live: Vec<bool>,
     alive: usize,
     r: f64,
     window: (f64, f64, f64, f64),
-    /// The scan lines' spacing and count.
-    h: f64,
-    lines: usize,
-    /// Sensors by bucket (`2r` square buckets, row-major), with each bucket's start.
-    order: Vec<u32>,
+    /// Where each bucket (square, at least `2r` wide, row-major) starts in bucket order.
     start: Vec<u32>,
+    side: f64,
     columns: usize,
     rows: usize,
+    part: Vec<f64>,
     covered: f64,
     area: f64,
-    /// Neighbours' chords on a line, and a dying sensor's live neighbours, reused.
-    chords: Vec<(f64, f64)>,
-    near: Vec<(f64, f64)>,
+    /// A polygon being cut, and live neighbours, reused.
+    cut: Clip,
+    near: Vec<Near>,
+    around: Vec<Near>,
 }
+
+/// A live neighbour: its place in bucket order and where it stands.
+#[derive(Clone, Copy, Debug)]
+struct Near {
+    k: u32,
+    at: (f64, f64),
+}
+
+/// The parts are found in this many runs of sensors consecutive in bucket order, on as
+/// many threads as the machine has, and added in order: the same sum whatever the threads.
+const RUNS: usize = 64;
 
 impl Decay {
     /// Every sensor of `scn` at `pts` alive.
     pub fn new(scn: &Scenario, pts: Vec<(f64, f64)>) -> Self {
         let (w, h) = domain(scn);
-        let r = scn.deployment.sensing_range_m;
-        let window = (0.0, 0.0, w, h);
-        let s = scan(&pts, r, window);
-        let (lines, spacing) = scan_lines(h, r);
-        let side = 2.0 * r;
-        let columns = ((w / side).ceil() as usize).max(1);
-        let rows = ((h / side).ceil() as usize).max(1);
-        let bucket = |(x, y): (f64, f64)| {
-            let c = ((x / side).max(0.0) as usize).min(columns - 1);
-            let r = ((y / side).max(0.0) as usize).min(rows - 1);
-            r * columns + c
-        };
-        let mut start = vec![0u32; columns * rows + 1];
-        for &p in &pts {
-            start[bucket(p) + 1] += 1;
-        }
-        for b in 0..columns * rows {
-            start[b + 1] += start[b];
-        }
-        let mut fill = start.clone();
-        let mut order = vec![0u32; pts.len()];
-        for (i, &p) in pts.iter().enumerate() {
-            let b = bucket(p);
-            order[fill[b] as usize] = i as u32;
-            fill[b] += 1;
-        }
-        Self {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self::within(
+            pts,
+            scn.deployment.sensing_range_m,
+            (0.0, 0.0, w, h),
+            threads,
+        )
+    }
+
+    /// The discs of radius `r` at `pts` within `window`, their parts found on `threads`.
+    pub(super) fn within(
+        pts: Vec<(f64, f64)>,
+        r: f64,
+        window: (f64, f64, f64, f64),
+        threads: usize,
+    ) -> Self {
+        let (x0, y0, x1, y1) = window;
+        // Buckets at least 2r wide, and not so many that the empty ones cost more than the
+        // sensors.
+        let most = (pts.len() * 4).max(16) as f64;
+        let side = (2.0 * r)
+            .max(((x1 - x0) * (y1 - y0) / most).sqrt())
+            .max(f64::MIN_POSITIVE);
+        let columns = (((x1 - x0) / side).ceil() as usize).max(1);
+        let rows = (((y1 - y0) / side).ceil() as usize).max(1);
+        let mut d = Decay {
+            place: vec![0; pts.len()],
+            at: vec![(0.0, 0.0); pts.len()],
             live: vec![true; pts.len()],
             alive: pts.len(),
-            pts,
             r,
             window,
-            h: spacing,
-            lines,
-            order,
-            start,
+            start: vec![0; columns * rows + 1],
+            side,
             columns,
             rows,
-            covered: s.covered[0],
-            area: s.area,
-            chords: Vec::new(),
+            part: Vec::new(),
+            covered: 0.0,
+            area: (x1 - x0) * (y1 - y0),
+            cut: Clip::default(),
+            near: Vec::new(),
+            around: Vec::new(),
+        };
+        for &p in &pts {
+            let b = d.bucket(p);
+            d.start[b + 1] += 1;
+        }
+        for b in 0..columns * rows {
+            d.start[b + 1] += d.start[b];
+        }
+        let mut fill = d.start.clone();
+        for (i, &p) in pts.iter().enumerate() {
+            let b = d.bucket(p);
+            let k = fill[b] as usize;
+            (d.at[k], d.place[i]) = (p, k as u32);
+            fill[b] += 1;
+        }
+        drop(pts);
+        let n = d.at.len();
+        // The runs' parts, each worker filling every `threads`-th run in place.
+        let mut part = vec![0.0f64; n];
+        let threads = if n < 4096 { 1 } else { threads.clamp(1, RUNS) };
+        let mut shares: Vec<Vec<(usize, &mut [f64])>> = (0..threads).map(|_| Vec::new()).collect();
+        let mut rest: &mut [f64] = &mut part;
+        for k in 0..RUNS {
+            let (run, after) = rest.split_at_mut((k + 1) * n / RUNS - k * n / RUNS);
+            shares[k % threads].push((k * n / RUNS, run));
+            rest = after;
+        }
+        let fill = |share: Vec<(usize, &mut [f64])>| {
+            let mut me = d.helper();
+            for (from, run) in share {
+                for (m, out) in run.iter_mut().enumerate() {
+                    *out = me.part(&d, from + m);
+                }
+            }
+        };
+        if threads == 1 {
+            shares.into_iter().for_each(fill);
+        } else {
+            std::thread::scope(|sc| {
+                let workers: Vec<_> = shares.into_iter().map(|sh| sc.spawn(|| fill(sh))).collect();
+                for w in workers {
+                    w.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+                }
+            });
+        }
+        d.covered = part.iter().sum();
+        d.part = part;
+        d
+    }
+
+    /// Scratch space for finding parts off this decay's own.
+    fn helper(&self) -> Helper {
+        Helper {
+            cut: Clip::default(),
             near: Vec::new(),
         }
     }
 
-    /// Where the sensors stand (metres from the domain's top-left corner).
-    pub fn positions(&self) -> &[(f64, f64)] {
-        &self.pts
+    fn bucket(&self, (x, y): (f64, f64)) -> usize {
+        let (c, r) = self.cell((x, y));
+        r * self.columns + c
+    }
+
+    fn cell(&self, (x, y): (f64, f64)) -> (usize, usize) {
+        let side = self.side;
+        let (x0, y0, _, _) = self.window;
+        let c = (((x - x0) / side).max(0.0) as usize).min(self.columns - 1);
+        let r = (((y - y0) / side).max(0.0) as usize).min(self.rows - 1);
+        (c, r)
+    }
+
+    /// The live sensors other than the one `k`-th in bucket order within 2r of it, into
+    /// `near`.
+    fn neighbours(&self, k: usize, near: &mut Vec<Near>) {
+        near.clear();
+        let p = self.at[k];
+        let (bc, br) = self.cell(p);
+        let side2 = 4.0 * self.r * self.r;
+        for yy in br.saturating_sub(1)..=(br + 1).min(self.rows - 1) {
+            let a = self.start[yy * self.columns + bc.saturating_sub(1)] as usize;
+            let b = self.start[yy * self.columns + (bc + 1).min(self.columns - 1) + 1] as usize;
+            for (m, &q) in self.at[a..b].iter().enumerate() {
+                let m = a + m;
+                if m != k && self.live[m] && (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2) < side2 {
+                    near.push(Near { k: m as u32, at: q });
+                }
+            }
+        }
+    }
+
+    /// Where sensor `i` stands (metres from the domain's top-left corner).
+    pub fn position(&self, i: usize) -> (f64, f64) {
+        self.at[self.place[i] as usize]
+    }
+
+    /// How many sensors, alive or dead.
+    pub fn len(&self) -> usize {
+        self.place.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.place.is_empty()
     }
 
     /// Whether sensor `i` is alive.
     pub fn is_alive(&self, i: usize) -> bool {
-        self.live.get(i).copied().unwrap_or(false)
+        self.place.get(i).is_some_and(|&k| self.live[k as usize])
     }
 
     /// The share of the domain within range of a live sensor.
     pub fn covered(&self) -> f64 {
-        self.covered / self.area
+        (self.covered / self.area).clamp(0.0, 1.0)
+    }
+
+    /// The ground within range of a live sensor, m².
+    pub(super) fn covered_m2(&self) -> f64 {
+        self.covered
     }
 
     /// The sensors alive.
@@ -101,68 +222,142 @@ impl Decay {
 
     /// Sensor `i` dies (a dead one stays dead): the share covered after it.
     pub fn die(&mut self, i: usize) -> f64 {
-        if !self.live.get(i).copied().unwrap_or(false) {
+        if !self.is_alive(i) {
             return self.covered();
         }
-        self.live[i] = false;
+        let k = self.place[i] as usize;
+        self.live[k] = false;
         self.alive -= 1;
-        let (px, py) = self.pts[i];
-        let (r, (x0, y0, x1, _)) = (self.r, self.window);
-        let side = 2.0 * r;
-        let (bc, br) = (
-            ((px / side).max(0.0) as usize).min(self.columns - 1),
-            ((py / side).max(0.0) as usize).min(self.rows - 1),
-        );
-        // Live sensors within 2r: the only discs that can cover any of this one's.
-        self.near.clear();
-        for yy in br.saturating_sub(1)..=(br + 1).min(self.rows - 1) {
-            for xx in bc.saturating_sub(1)..=(bc + 1).min(self.columns - 1) {
-                let b = yy * self.columns + xx;
-                for &j in &self.order[self.start[b] as usize..self.start[b + 1] as usize] {
-                    let q = self.pts[j as usize];
-                    if self.live[j as usize]
-                        && (q.0 - px).powi(2) + (q.1 - py).powi(2) < side * side
-                    {
-                        self.near.push(q);
-                    }
-                }
-            }
+        self.covered -= std::mem::take(&mut self.part[k]);
+        // Its neighbours' cells grow into the ground it was nearest to.
+        let mut near = std::mem::take(&mut self.near);
+        let mut around = std::mem::take(&mut self.around);
+        self.neighbours(k, &mut around);
+        for n in &around {
+            self.neighbours(n.k as usize, &mut near);
+            let now = self.cut.part(n.k, n.at, &near, self.r, self.window);
+            self.covered += now - self.part[n.k as usize];
+            self.part[n.k as usize] = now;
         }
-        // The lines whose y is within r of the disc's centre, as the scan takes them.
-        let first = (((py - r - y0) / self.h - 0.5).floor().max(0.0)) as usize;
-        let mut lost = 0.0;
-        for j in first..self.lines {
-            let y = y0 + (j as f64 + 0.5) * self.h;
-            if py >= y + r {
-                continue;
-            }
-            if py <= y - r {
-                break;
-            }
-            let [a, b] = chord(y, (px, py), r, x0, x1);
-            self.chords.clear();
-            for &q in &self.near {
-                if (q.1 - y).abs() < r {
-                    let [c, d] = chord(y, q, r, x0, x1);
-                    if c < b && d > a {
-                        self.chords.push((c.max(a), d.min(b)));
-                    }
-                }
-            }
-            self.chords.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
-            // What of [a, b] no other chord covers.
-            let mut alone = 0.0;
-            let mut at = a;
-            for &(c, d) in &self.chords {
-                if c > at {
-                    alone += c - at;
-                }
-                at = at.max(d);
-            }
-            alone += (b - at).max(0.0);
-            lost += alone;
-        }
-        self.covered = (self.covered - lost * self.h).max(0.0);
+        self.near = near;
+        self.around = around;
         self.covered()
     }
+}
+
+/// A worker's scratch space.
+struct Helper {
+    cut: Clip,
+    near: Vec<Near>,
+}
+
+impl Helper {
+    /// The part of the sensor `k`-th in bucket order, all alive.
+    fn part(&mut self, d: &Decay, k: usize) -> f64 {
+        d.neighbours(k, &mut self.near);
+        self.cut.part(k as u32, d.at[k], &self.near, d.r, d.window)
+    }
+}
+
+/// A convex polygon cut by half-planes, in coordinates about a disc's centre.
+#[derive(Clone, Debug, Default)]
+struct Clip {
+    poly: Vec<(f64, f64)>,
+    next: Vec<(f64, f64)>,
+}
+
+impl Clip {
+    /// The part of the disc of radius `r` at `p` (`k`-th in bucket order) nearer to it than
+    /// to any of `near` and within `window`. Of two sensors at one point the one first in
+    /// bucket order (the lower-numbered: a bucket keeps its sensors in order) has it all.
+    fn part(
+        &mut self,
+        k: u32,
+        p: (f64, f64),
+        near: &[Near],
+        r: f64,
+        (x0, y0, x1, y1): (f64, f64, f64, f64),
+    ) -> f64 {
+        // The disc's square within the window, about the centre, counter-clockwise (in x
+        // right, y down: the order does not matter, the area's sign is dropped).
+        let (a, b) = ((x0 - p.0).max(-r), (x1 - p.0).min(r));
+        let (c, d) = ((y0 - p.1).max(-r), (y1 - p.1).min(r));
+        if a >= b || c >= d {
+            return 0.0;
+        }
+        self.poly.clear();
+        self.poly.extend([(a, c), (b, c), (b, d), (a, d)]);
+        for n in near {
+            let (dx, dy) = (n.at.0 - p.0, n.at.1 - p.1);
+            if dx == 0.0 && dy == 0.0 {
+                if n.k < k {
+                    return 0.0;
+                }
+                continue;
+            }
+            // Nearer to the centre than to q: v · (dx, dy) <= |(dx, dy)|² / 2.
+            self.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
+            if self.poly.len() < 3 {
+                return 0.0;
+            }
+        }
+        let n = self.poly.len();
+        let mut sum = 0.0;
+        for k in 0..n {
+            sum += wedge(self.poly[k], self.poly[(k + 1) % n], r);
+        }
+        sum.abs()
+    }
+
+    /// Keeps the polygon's part where `v · (nx, ny) <= c`.
+    fn keep_below(&mut self, nx: f64, ny: f64, c: f64) {
+        self.next.clear();
+        let n = self.poly.len();
+        for k in 0..n {
+            let (p, q) = (self.poly[k], self.poly[(k + 1) % n]);
+            let (fp, fq) = (p.0 * nx + p.1 * ny - c, q.0 * nx + q.1 * ny - c);
+            if fp <= 0.0 {
+                self.next.push(p);
+            }
+            if (fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0) {
+                let t = fp / (fp - fq);
+                self.next
+                    .push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
+            }
+        }
+        std::mem::swap(&mut self.poly, &mut self.next);
+    }
+}
+
+/// The signed area of the disc of radius `r` about the origin within the triangle of the
+/// origin, `a` and `b`: the triangle's own where the edge is inside, a sector where it is
+/// outside, both where it crosses the circle.
+fn wedge(a: (f64, f64), b: (f64, f64), r: f64) -> f64 {
+    let cross = |u: (f64, f64), v: (f64, f64)| u.0 * v.1 - u.1 * v.0;
+    let sector =
+        |u: (f64, f64), v: (f64, f64)| 0.5 * r * r * cross(u, v).atan2(u.0 * v.0 + u.1 * v.1);
+    let d = (b.0 - a.0, b.1 - a.1);
+    let dd = d.0 * d.0 + d.1 * d.1;
+    if dd == 0.0 {
+        return 0.0;
+    }
+    let (aa, bb) = (a.0 * a.0 + a.1 * a.1, b.0 * b.0 + b.1 * b.1);
+    let r2 = r * r;
+    if aa <= r2 && bb <= r2 {
+        return 0.5 * cross(a, b);
+    }
+    // Where the edge a + t d meets the circle: t² dd + 2 t (a · d) + aa − r² = 0.
+    let half_b = a.0 * d.0 + a.1 * d.1;
+    let disc = half_b * half_b - dd * (aa - r2);
+    if disc <= 0.0 {
+        return sector(a, b);
+    }
+    let s = disc.sqrt();
+    let (t0, t1) = (((-half_b - s) / dd).max(0.0), ((-half_b + s) / dd).min(1.0));
+    if t0 >= t1 {
+        return sector(a, b);
+    }
+    let at = |t: f64| (a.0 + t * d.0, a.1 + t * d.1);
+    let (p, q) = (at(t0), at(t1));
+    sector(a, p) + 0.5 * cross(p, q) + sector(q, b)
 }

@@ -13,19 +13,32 @@ fn scenario(rows: u32, cols: u32, l: f64, sensors: &str, seed: u64) -> Scenario 
 }
 
 #[test]
-fn a_disc_s_area_comes_out_within_three_ten_thousandths() {
-    let scn = scenario(10, 10, 10.0, "deployment = \"grid-centre\"\n", 0);
+fn a_disc_s_area_comes_out_exact_and_the_scan_s_within_its_bound() {
     for r in [1.0, 5.0, 7.3] {
-        let c = covered_in(&[(50.0, 50.0)], r, (0.0, 0.0, 100.0, 100.0));
-        let want = PI * r * r / 1e4;
-        assert!(
-            (c[0] - want).abs() < 3e-4 * want,
-            "{r}: {} against {want}",
-            c[0]
-        );
-        assert_eq!(c[1], 0.0);
+        for at in [(50.0, 50.0), (50.3, 49.91), (0.7, 50.0), (50.0, 99.0)] {
+            let c = covered_in(&[at], r, (0.0, 0.0, 100.0, 100.0));
+            // Cut by the window's side where it crosses one: a segment off.
+            let cut = |d: f64| {
+                if d >= r {
+                    0.0
+                } else {
+                    r * r * (d / r).acos() - d * (r * r - d * d).sqrt()
+                }
+            };
+            let want = (PI * r * r - cut(at.0) - cut(100.0 - at.1)) / 1e4;
+            assert!(
+                (c[0] - want).abs() < 1e-12,
+                "{r} at {at:?}: {} against {want}",
+                c[0]
+            );
+            assert_eq!(c[1], 0.0);
+            let s = scan(&[at], r, (0.0, 0.0, 100.0, 100.0));
+            assert!(
+                (s.covered[0] / s.area - want).abs() < 1e-3 * want,
+                "the scan: {r} at {at:?}"
+            );
+        }
     }
-    let _ = scn;
 }
 
 /// The paper's claim (§3.1): sensors at the cell centres sensing r = L/2 leave
@@ -39,14 +52,14 @@ fn grid_centre_leaves_4_minus_pi_r2_a_cell() {
     let c = coverage(&scn, &pts);
     let want = 4.0 - PI;
     assert!(
-        (c.uncovered_per_cell_r2 - want).abs() < 1e-3 * want,
+        (c.uncovered_per_cell_r2 - want).abs() < 1e-12,
         "{}",
         c.uncovered_per_cell_r2
     );
-    assert!((c.uncovered_per_cell_m2 - want * 25.0).abs() < 1e-3 * want * 25.0);
+    assert!((c.uncovered_per_cell_m2 - want * 25.0).abs() < 1e-10);
     assert_eq!(c.holes, 21 * 31, "one around each corner point");
     assert!(
-        (c.largest_hole_m2 - want * 25.0).abs() < 5e-3 * want * 25.0,
+        (c.largest_hole_m2 - want * 25.0).abs() < 2e-3 * want * 25.0,
         "{}",
         c.largest_hole_m2
     );
@@ -86,9 +99,13 @@ fn a_triangular_lattice_covers_as_its_closed_form_says() {
             50.0 + (300.0 / period).floor() * period,
         );
         let c = covered_in(&pts, r, (50.0, 50.0, x1, y1));
-        let want = ((PI * r * r / 2.0 - 1.5 * lens(r, s)) / (3f64.sqrt() / 4.0 * s * s)).min(1.0);
+        let want = if s <= 3f64.sqrt() * r {
+            1.0
+        } else {
+            (PI * r * r / 2.0 - 1.5 * lens(r, s)) / (3f64.sqrt() / 4.0 * s * s)
+        };
         assert!(
-            (c[0] - want).abs() < 3e-4,
+            (c[0] - want).abs() < 1e-12,
             "spacing {s}: {} against {want}",
             c[0]
         );
@@ -279,11 +296,11 @@ fn threads_and_bands_change_nothing() {
     }
 }
 
-/// Coverage as sensors die is what a scan of the survivors gives, death after death: on
-/// the paper's grid (discs that only touch, each death taking a whole disc) and on a
-/// uniform deployment (overlapping discs, clipped at the edges).
+/// Coverage as sensors die is the exact share of the survivors, death after death: on the
+/// paper's grid (discs that only touch, each death taking a whole disc) and on a uniform
+/// deployment (overlapping discs, clipped at the edges).
 #[test]
-fn decay_is_a_scan_of_the_survivors() {
+fn decay_is_the_exact_share_of_the_survivors() {
     for sensors in [
         "deployment = \"grid-centre\"\n",
         "deployment = \"uniform\"\ncount = 250\n",
@@ -316,5 +333,74 @@ fn decay_is_a_scan_of_the_survivors() {
             }
         }
         assert!(decay.covered() < 1e-9, "{sensors}: nobody left");
+    }
+}
+
+/// The scan's share covered at least once is within 0.1% of the domain of the exact one,
+/// on lattices (where the errors at the discs' crossings line up worst: the triangular one
+/// from spacing √3 r to 2r, the square one from r = L/2 to L/√2) and on random deployments
+/// (where they cancel, to a few millionths).
+#[test]
+fn the_scan_keeps_within_its_bound_of_the_exact_share() {
+    let mut worst: f64 = 0.0;
+    let mut check = |pts: &[(f64, f64)], r: f64, window, bound: f64| {
+        let exact = covered_in(pts, r, window)[0];
+        let s = scan(pts, r, window);
+        let off = (s.covered[0] / s.area - exact).abs();
+        assert!(off < bound, "{} sensors, r = {r}: {off}", pts.len());
+        worst = worst.max(off);
+    };
+    let r = 5.0;
+    for i in 0..20 {
+        let s = 3f64.sqrt() * r + (2.0 * r - 3f64.sqrt() * r) * (i as f64 + 0.5) / 20.0;
+        let scn = scenario(
+            30,
+            30,
+            10.0,
+            &format!("deployment = \"triangular\"\nspacing_m = {s}\nsensing_range_m = {r}\n"),
+            0,
+        );
+        check(&positions(&scn), r, (0.0, 0.0, 300.0, 300.0), 1e-3);
+        let rr = 5.0 + (50f64.sqrt() - 5.0) * (i as f64 + 0.5) / 20.0;
+        let scn = scenario(30, 30, 10.0, &format!("sensing_range_m = {rr}\n"), 0);
+        check(&positions(&scn), rr, (0.0, 0.0, 300.0, 300.0), 1e-3);
+    }
+    for density in [3000.0, 10000.0, 30000.0, 100000.0] {
+        for seed in 0..3 {
+            let scn = scenario(
+                30,
+                30,
+                10.0,
+                &format!("deployment = \"poisson\"\ndensity_per_km2 = {density}\n"),
+                seed,
+            );
+            check(&positions(&scn), r, (0.0, 0.0, 300.0, 300.0), 1e-4);
+        }
+    }
+    assert!(worst > 0.0, "the scan is not the exact share");
+}
+
+/// The exact share's parts are found on several threads and added in one order: the same
+/// bits on 1, 2 and 3 threads, death after death.
+#[test]
+fn the_exact_share_is_the_same_on_any_threads() {
+    let scn = scenario(60, 60, 10.0, "deployment = \"uniform\"\ncount = 9000\n", 5);
+    let pts = positions(&scn);
+    let window = (0.0, 0.0, 600.0, 600.0);
+    let whole = Decay::within(pts.clone(), 5.0, window, 1);
+    for threads in [2, 3] {
+        let (mut one, mut more) = (
+            whole.clone(),
+            Decay::within(pts.clone(), 5.0, window, threads),
+        );
+        assert_eq!(
+            one.covered().to_bits(),
+            more.covered().to_bits(),
+            "{threads}"
+        );
+        for i in (0..pts.len()).step_by(97) {
+            assert_eq!(one.die(i).to_bits(), more.die(i).to_bits());
+        }
+        assert!(one.covered() < whole.covered());
     }
 }

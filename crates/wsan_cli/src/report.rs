@@ -579,11 +579,10 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             frames * actors,
             max / (*actors).max(1)
         ),
-        E::EnergyPlaced => "--layer energy: the trace's sensors stand anywhere and the energy layer colours one sensor a cell (expected a grid-centre run; --layer coverage draws where they stand)".into(),
         E::NoEnergy { .. } => "--layer energy: the trace has no energy frames (expected a trace of a run with an [energy] model)".into(),
-        E::NoSensing => "--layer coverage: the trace's scenario gives no sensors (expected a trace of a wsan run)".into(),
+        E::NoSensing => "--layer: the trace's scenario gives no sensors to draw where they stand (expected a trace of a wsan run)".into(),
         E::SensorsNotCells { sensors, cells } => format!(
-            "--layer coverage: the scenario deploys {sensors} sensors, not the trace's {cells} (expected the trace's own scenario)"
+            "--layer: the scenario deploys {sensors} sensors, not the trace's {cells} (expected the trace's own scenario)"
         ),
         E::Speedup(x) => format!("--speedup {x} (expected a number above 0)"),
         E::FrameTooShort { delay_ms, speedup } => format!(

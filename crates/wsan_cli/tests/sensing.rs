@@ -186,8 +186,9 @@ fn sensors_that_stand_anywhere_run_flat_and_coverage_decays_with_them() {
         png.to_str().expect("utf-8"),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    // The energy layer colours one sensor a cell: refused in one line, nothing written.
-    let energy = dir.path().join("energy.png");
+    // The energy layer draws each sensor where it stands in its battery's colour (a dot
+    // for each live one) over the cells coloured by the sensors standing in them.
+    let energy = dir.path().join("energy.svg");
     let o = wsan(&[
         "render",
         t,
@@ -196,9 +197,33 @@ fn sensors_that_stand_anywhere_run_flat_and_coverage_decays_with_them() {
         "--out",
         energy.to_str().expect("utf-8"),
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    let err = stderr(&o);
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("stand anywhere"), "{err}");
-    assert!(!energy.exists());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&energy).expect("svg");
+    let dead =
+        e["dead"]["battery"].as_u64().expect("battery") + e["dead"]["fire"].as_u64().expect("fire");
+    let group = svg
+        .split("<g id=\"sensors\"")
+        .nth(1)
+        .expect("the sensors' group");
+    let dots = group
+        .split("</g>")
+        .next()
+        .expect("closed")
+        .matches("<path ")
+        .count();
+    assert_eq!(dots as u64, 400 - dead, "a dot for each live sensor");
+    assert!(
+        svg.contains(">no sensor<"),
+        "the legend names the cells no sensor stands in"
+    );
+    let png = dir.path().join("energy.png");
+    let o = wsan(&[
+        "render",
+        t,
+        "--layer",
+        "energy",
+        "--out",
+        png.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }

@@ -162,7 +162,8 @@ pub enum Event<'a> {
         corner: Corner,
     },
     /// Every sensor's remaining battery, as a fraction of its own at the start in 255ths
-    /// (row-major), at a view frame's instant. Sent only to observers that ask for frames
+    /// (row-major, or in deployment order where sensors stand anywhere), at a view frame's
+    /// instant. Sent only to observers that ask for frames
     /// ([`Observer::energy_frames`]); it does not count as an event of the run (the run's end
     /// is its last other event).
     EnergyFrame {

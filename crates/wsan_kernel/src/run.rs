@@ -61,12 +61,11 @@ impl Kernel<'_> {
                 );
             }
         }
-        // Energy frames colour the sensors' cells: sensors that stand anywhere have none.
         self.clock.frames = self
             .costs
             .as_ref()
             .and(obs.energy_frames())
-            .filter(|f| *f > 0 && self.layout.placed.is_none());
+            .filter(|f| *f > 0);
         if self.milestones(0) {
             self.clock.stopped = self.scn.run.stop_when;
         }

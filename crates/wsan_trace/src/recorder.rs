@@ -441,13 +441,19 @@ impl<S: Sink> Observer for Recorder<S> {
             sensors: layout.placed,
         };
         self.message(0, &Msg::Start(start));
-        self.view = Some(ViewState::new(
+        let mut view = ViewState::new(
             layout,
             self.cell_size_m,
             fuel,
             &self.obstacles,
             &self.starts,
-        ));
+        );
+        if let (Some(_), Some((decay, _))) = (layout.placed, &self.coverage) {
+            // The energy grid colours each cell by the sensors standing in it.
+            let at: Vec<(f64, f64)> = (0..decay.len()).map(|i| decay.position(i)).collect();
+            view.place_sensors(&at);
+        }
+        self.view = Some(view);
         self.frame(0);
         if !self.starts.is_empty() {
             if let Some(v) = &self.view {

@@ -59,6 +59,9 @@ pub mod colour {
     /// A dead sensor on the energy layer.
     pub const ENERGY_DEAD: [u8; 4] = [40, 40, 40, 255];
 
+    /// A cell no sensor stands in, on the energy layer of sensors that stand anywhere.
+    pub const NO_SENSOR: [u8; 4] = [0xdd, 0xdd, 0xdd, 255];
+
     /// The energy layer's colour of a remaining battery of `level`/255: a ramp through
     /// the viridis colours, dark violet for empty to yellow for full, which reads in grey
     /// and to a colour-blind eye alike.
@@ -161,6 +164,9 @@ pub struct ViewState {
     /// Which sensors died, by index, when sensors stand anywhere (empty otherwise: a dead
     /// sensor is its cell's mark).
     pub placed_dead: Vec<bool>,
+    /// The sensors standing in each cell, when they stand anywhere and whoever draws the
+    /// state said where ([`ViewState::place_sensors`]).
+    standing: Option<placed::Standing>,
 }
 
 impl ViewState {
@@ -187,6 +193,7 @@ impl ViewState {
             put_out_by: Vec::new(),
             broken: vec![false; starts.len()],
             placed_dead: vec![false; layout.placed.unwrap_or(0) as usize],
+            standing: None,
             track: vec![None; fuel.len()],
             known: vec![std::collections::BTreeSet::new(); starts.len()],
         }
@@ -326,7 +333,12 @@ impl ViewState {
                 GRID
             }
             Msg::EnergyFrame(f) => {
-                let want = self.cells.len();
+                // One level a sensor: a cell's own, or each of those that stand anywhere.
+                let want = if self.placed_dead.is_empty() {
+                    self.cells.len()
+                } else {
+                    self.placed_dead.len()
+                };
                 match f.decode() {
                     Some(l) if l.len() == want => self.energy = Some(l),
                     other => {
@@ -515,8 +527,13 @@ impl ViewState {
         }
     }
 
-    /// The energy layer's colour of cell `i` (row-major index), if a frame has come.
+    /// The energy layer's colour of cell `i` (row-major index), if a frame has come: its
+    /// sensor's battery, or where sensors stand anywhere the mean of those alive in it
+    /// ([`ViewState::placed_energy_colour`]).
     pub fn energy_colour(&self, i: usize) -> Option<[u8; 4]> {
+        if !self.placed_dead.is_empty() {
+            return self.placed_energy_colour(i);
+        }
         let level = *self.energy.as_ref()?.get(i)?;
         Some(if self.dead(i) {
             colour::ENERGY_DEAD
@@ -692,6 +709,8 @@ pub fn scene_message(v: &ViewState, t: SimTime) -> Vec<u8> {
     }
     serde_json::to_vec(&json!({"deletions": [], "entities": entities})).unwrap_or_default()
 }
+
+mod placed;
 
 #[cfg(test)]
 mod tests;

@@ -104,10 +104,6 @@ pub enum ViewError {
         /// The run's end, ns.
         end_ns: u64,
     },
-    /// The energy layer of a run whose sensors stand anywhere (it colours each cell by its
-    /// sensor's battery).
-    #[error("the energy layer colours one sensor a cell; the trace's sensors stand anywhere")]
-    EnergyPlaced,
     /// The energy layer asked of a trace without energy frames.
     #[error("the trace has no energy frames (expected a trace of a run with an [energy] model)")]
     NoEnergy {
@@ -379,9 +375,6 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     let actors = story.layout().actors.len();
     let caption = caption(trace, rows, cols);
     let end = story.end_ns();
-    if opts.layer == picture::Layer::Energy && story.layout().sensors.is_some() {
-        return Err(ViewError::EnergyPlaced);
-    }
     if opts.layer == picture::Layer::Energy
         && !trace
             .messages
@@ -390,12 +383,18 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
     {
         return Err(ViewError::NoEnergy { at_ns: end });
     }
-    if opts.layer == picture::Layer::Coverage {
+    let placed = story.layout().sensors;
+    // The coverage layer draws every sensor where it stands; the energy layer those that
+    // stand anywhere (one a cell colours its cell).
+    let mut opts = std::borrow::Cow::Borrowed(opts);
+    if opts.layer == picture::Layer::Energy && placed.is_none() {
+        opts.to_mut().sensing = None;
+    }
+    if opts.layer == picture::Layer::Coverage
+        || opts.layer == picture::Layer::Energy && placed.is_some()
+    {
         // One sensor a cell, unless they stand anywhere.
-        let cells = story
-            .layout()
-            .sensors
-            .map_or(rows as usize * cols as usize, |n| n as usize);
+        let cells = placed.map_or(rows as usize * cols as usize, |n| n as usize);
         match &opts.sensing {
             None => return Err(ViewError::NoSensing),
             Some(s) if s.positions.len() != cells => {
@@ -404,9 +403,14 @@ pub fn render(trace: &Trace, format: Format, opts: &RenderOptions) -> Result<Ren
                     cells,
                 })
             }
-            Some(_) => {}
+            Some(s) => {
+                if placed.is_some() {
+                    story.place_sensors(&s.positions);
+                }
+            }
         }
     }
+    let opts = &*opts;
     let changes = trace
         .messages
         .iter()

@@ -84,7 +84,8 @@ pub struct Geometry {
     pub layer: Layer,
     /// The arrival layer's band width, ns (0 on the other layers).
     pub band_ns: u64,
-    /// Where the sensors stand, for the coverage layer.
+    /// Where the sensors stand, for the coverage layer (and the energy layer of sensors
+    /// that stand anywhere).
     pub sensing: Option<Arc<Sensing>>,
 }
 
@@ -139,31 +140,16 @@ impl Geometry {
         let gx = margin + (span - gw) / 2.0;
         let gy = margin;
         let font = (w / 50.0).round().clamp(9.0, 20.0);
-        let line = 1.7 * font;
         let legend_y = gy + gh + margin;
-        // The first legend line holds the time; entries flow below it.
-        let mut legend = Vec::new();
-        let (mut x, mut y) = (margin, legend_y + line);
         let band_ns = if layer == Layer::Arrival {
             legend::band_ns(end_ns)
         } else {
             0
         };
         let entries = legend::entries(layer, actors, changes, end_ns, band_ns);
-        for (key, label) in entries {
-            let label: String = label;
-            let item = 1.4 * font + text_width(&label, font) + 1.2 * font;
-            if x + item > w - margin && x > margin {
-                x = margin;
-                y += line;
-            }
-            legend.push((key, label, x, y));
-            x += item;
-        }
-        let height = (y + line + margin * 0.5).ceil() as u32;
-        Self {
+        let mut geo = Self {
             width,
-            height,
+            height: 0,
             rows,
             cols,
             cell,
@@ -172,15 +158,48 @@ impl Geometry {
             margin,
             font,
             legend_y,
-            legend,
+            legend: Vec::new(),
             layer,
             band_ns,
             sensing: None,
-        }
+        };
+        geo.flow(entries);
+        geo
     }
 
-    /// The same geometry, with the sensors the coverage layer draws.
+    /// Lays the legend's `entries` out in lines under the grid, and the picture's height
+    /// after them.
+    fn flow(&mut self, entries: Vec<(Key, String)>) {
+        let (w, margin, font) = (f64::from(self.width), self.margin, self.font);
+        let line = 1.7 * font;
+        // The first legend line holds the time; entries flow below it.
+        let (mut x, mut y) = (margin, self.legend_y + line);
+        self.legend.clear();
+        for (key, label) in entries {
+            let item = 1.4 * font + text_width(&label, font) + 1.2 * font;
+            if x + item > w - margin && x > margin {
+                x = margin;
+                y += line;
+            }
+            self.legend.push((key, label, x, y));
+            x += item;
+        }
+        self.height = (y + line + margin * 0.5).ceil() as u32;
+    }
+
+    /// The same geometry, with the sensors the coverage layer draws (and, on the energy
+    /// layer, those that stand anywhere: the legend then names the cells none stands in).
     pub fn with_sensing(mut self, sensing: Option<Arc<Sensing>>) -> Self {
+        if self.layer == Layer::Energy && sensing.is_some() && self.sensing.is_none() {
+            let mut entries: Vec<(Key, String)> =
+                self.legend.drain(..).map(|(k, l, _, _)| (k, l)).collect();
+            let at = entries
+                .iter()
+                .position(|(k, _)| matches!(k, Key::Fill(c) if *c == colour::ENERGY_DEAD))
+                .map_or(entries.len(), |i| i + 1);
+            entries.insert(at, (Key::Fill(colour::NO_SENSOR), "no sensor".to_string()));
+            self.flow(entries);
+        }
         self.sensing = sensing;
         self
     }
@@ -524,8 +543,10 @@ fn overlay(snap: &Snapshot, geo: &Geometry, caption: &str) -> String {
             }
         }
     }
-    if let (Layer::Coverage, Some(s)) = (geo.layer, &geo.sensing) {
-        coverage::marks(&mut out, snap, geo, s);
+    match (geo.layer, &geo.sensing) {
+        (Layer::Coverage, Some(s)) => coverage::marks(&mut out, snap, geo, s),
+        (Layer::Energy, Some(s)) => coverage::energy_marks(&mut out, snap, geo, s),
+        _ => {}
     }
     let lw = geo.line_width();
     // The arrival layer's isochrones are what it shows: no paths over them.

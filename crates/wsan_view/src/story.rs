@@ -74,6 +74,12 @@ impl<'a> Story<'a> {
         })
     }
 
+    /// Says where the trace's sensors that stand anywhere stand, for the energy layer's
+    /// cells ([`ViewState::place_sensors`]).
+    pub fn place_sensors(&mut self, positions: &[(f64, f64)]) -> bool {
+        self.snap.view.place_sensors(positions)
+    }
+
     /// The layout the trace starts with.
     pub fn layout(&self) -> &RunStart {
         &self.start

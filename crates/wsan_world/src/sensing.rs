@@ -79,7 +79,7 @@ impl Sensing {
         let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1);
         let own: Vec<u32> = positions
             .iter()
-            .map(|&(x, y)| at(y, rows) * cols + at(x, cols))
+            .map(|&p| stands_in(p, l, rows, cols))
             .collect();
         let standing: Vec<(u32, u32)> = own
             .iter()
@@ -114,6 +114,14 @@ impl Sensing {
             Sensing::Placed(p) => p.own.len(),
         }
     }
+}
+
+/// The cell (row-major) a sensor at `(x, y)` metres stands in, on `rows` × `cols` cells of
+/// side `l`: the one whose square holds it, a sensor on a shared side in the cell below or
+/// to the right, one on the domain's bottom or right edge in the cell along it.
+pub fn stands_in((x, y): (f64, f64), l: f64, rows: u32, cols: u32) -> u32 {
+    let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1);
+    at(y, rows) * cols + at(x, cols)
 }
 
 /// Whether the open disc of radius `r` round `(x, y)` (in cell units) meets cell

@@ -89,12 +89,21 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     };
     // The radio copies and view frames are most of a big trace and no part of a picture.
     let trace = load_trace_topics_parallel(&a.trace, wsan_view::story::needs)?;
-    if matches!(a.layer, LayerArg::Coverage) {
-        // Where the sensors stood and how far they sensed, from the run's own scenario.
-        let scn = trace
+    // Where the sensors stood and how far they sensed, from the run's own scenario: the
+    // coverage layer draws every deployment's, the energy layer those that stand anywhere
+    // (one a cell colours its cell, and needs no scenario).
+    let scenario = || {
+        trace
             .meta
             .scenario()
-            .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))?;
+            .map_err(|e| input(format_args!("{e} (stored in trace '{}')", shown(&a.trace))))
+    };
+    let scn = match a.layer {
+        LayerArg::Coverage => Some(scenario()?),
+        LayerArg::Energy if trace_is_placed(&trace) => Some(scenario()?),
+        _ => None,
+    };
+    if let Some(scn) = scn {
         let pts = wsan_world::coverage::positions(&scn);
         opts.sensing = Some(super::coverage::sensing(&scn, pts));
     }
@@ -108,4 +117,17 @@ pub fn run(a: Args, _ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
     write_file(&a.out, &pic.bytes)?;
     tracing::info!(target: "wsan_cli", width = pic.width, height = pic.height, frames = pic.frames, out = %a.out.display(), "picture written");
     Ok(0)
+}
+
+/// Whether the trace's run had sensors that stand anywhere (its `/run/start` says how many).
+fn trace_is_placed(trace: &wsan_trace::Trace) -> bool {
+    trace
+        .messages
+        .iter()
+        .find(|m| m.topic == wsan_trace::Topic::Start)
+        .and_then(|m| match wsan_trace::Msg::parse(m) {
+            Ok(Some(wsan_trace::Msg::Start(s))) => s.sensors,
+            _ => None,
+        })
+        .is_some()
 }

@@ -90,8 +90,9 @@ pub struct CornerDied {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnergyFrame {
-    /// One byte per sensor, row-major, base64-encoded: its remaining battery in 255ths of
-    /// its own at the start (255 full, 0 empty).
+    /// One byte per sensor, base64-encoded: its remaining battery in 255ths of its own at
+    /// the start (255 full, 0 empty); the sensors row-major, one a cell, or in the order
+    /// the deployment gives them where they stand anywhere.
     pub levels: String,
 }
 

@@ -1,5 +1,7 @@
 //! The coverage layer: the forest as the fire layer draws it, the ground no live sensor
-//! senses shaded, and each sensor drawn where it stands with its sensing disc.
+//! senses shaded, and each sensor drawn where it stands with its sensing disc; and the
+//! energy layer's sensors that stand anywhere, each drawn where it stands in its battery's
+//! colour.
 //!
 //! A point is covered when it lies within the sensing range of a live sensor (the paper's
 //! §3.1 disc). A raster tests every pixel's centre against the live sensors near it; an SVG
@@ -247,6 +249,47 @@ pub(super) fn marks(out: &mut String, snap: &Snapshot, geo: &Geometry, s: &Sensi
     if !dots.is_empty() {
         let _ = write!(out, "<path d=\"{dots}\" fill=\"{SENSOR}\"/>");
     }
+    if !dead.is_empty() {
+        let _ = write!(
+            out,
+            "<path d=\"{dead}\" stroke=\"#111111\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
+            num((0.6 * dot).max(1.0))
+        );
+    }
+}
+
+/// On the energy layer, sensors that stand anywhere where they stand: a dot in its battery's
+/// colour for each live one (outlined, to stand out of the cell it sits on), a cross for
+/// each dead one (when there are few enough to draw one by one).
+pub(super) fn energy_marks(out: &mut String, snap: &Snapshot, geo: &Geometry, s: &Sensing) {
+    if s.positions.len() > MAX_MARKS {
+        return;
+    }
+    let per_m = scale(geo, s);
+    let dot = (0.12 * geo.cell).clamp(1.5, 5.0);
+    let mut dead = String::new();
+    out.push_str("<g id=\"sensors\" stroke=\"#111111\">");
+    for (i, &p) in s.positions.iter().enumerate() {
+        let (x, y) = (geo.gx + p.0 * per_m, geo.gy + p.1 * per_m);
+        if !alive(snap, i) {
+            cross(&mut dead, x, y, 1.6 * dot);
+            continue;
+        }
+        let Some(c) = snap.view.sensor_energy_colour(i) else {
+            continue;
+        };
+        let mut d = String::new();
+        circle(&mut d, (x, y), dot);
+        let _ = write!(
+            out,
+            "<path d=\"{d}\" fill=\"#{:02x}{:02x}{:02x}\" stroke-width=\"{}\"/>",
+            c[0],
+            c[1],
+            c[2],
+            num((0.25 * dot).clamp(0.5, 1.0))
+        );
+    }
+    out.push_str("</g>");
     if !dead.is_empty() {
         let _ = write!(
             out,

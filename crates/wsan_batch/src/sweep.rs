@@ -28,6 +28,7 @@ use wsan_model::text::{excerpt, oneline};
 use wsan_model::{Cell, ConfigError, Ignition, Scenario};
 use wsan_world::rng::{Purpose, Streams};
 
+mod exclude;
 mod generate;
 mod keys;
 pub(crate) use keys::apply;
@@ -64,6 +65,7 @@ struct RawSweep {
     seeds: Option<Value>,
     axes: Option<toml::Table>,
     keep: Option<Vec<String>>,
+    exclude: Option<Vec<toml::Table>>,
 }
 
 /// What a generated axis may keep of the base scenario (`keep = [...]`): by default drawn
@@ -251,7 +253,21 @@ impl Sweep {
                 )),
             ));
         }
-        let n_points = product as usize;
+        let exclude = exclude::Exclude::parse(raw.exclude.unwrap_or_default(), &axes, file, text)?;
+        let points: Vec<Point> = cartesian(&axes)
+            .into_iter()
+            .filter(|p| !exclude.leaves_out(p))
+            .collect();
+        if points.is_empty() {
+            return Err(err(
+                file,
+                text,
+                &path!["exclude"],
+                "exclude leaves out every point of the axes".to_string(),
+                Some("entries that leave some point to run".to_string()),
+            ));
+        }
+        let n_points = points.len();
         if n_points.saturating_mul(seeds.len()) > MAX_RUNS {
             return Err(err(
                 file,
@@ -280,7 +296,7 @@ impl Sweep {
             scenario_path: raw.scenario,
             scenario_text,
             files: BTreeMap::new(),
-            points: cartesian(&axes),
+            points,
             axes,
             seeds,
             base,
@@ -304,7 +320,7 @@ impl Sweep {
         serde_json::json!({
             "$schema": "https://json-schema.org/draft/2020-12/schema",
             "title": "wsan sweep",
-            "description": "A base scenario, axes over its keys by dotted path, and seeds: their cartesian product is the run list (axes in key order, the first slowest, seeds innermost).",
+            "description": "A base scenario, axes over its keys by dotted path, and seeds: their cartesian product, less the points excluded, is the run list (axes in key order, the first slowest, seeds innermost).",
             "type": "object",
             "additionalProperties": false,
             "required": ["scenario"],
@@ -325,6 +341,20 @@ impl Sweep {
                     "type": "array",
                     "uniqueItems": true,
                     "items": {"enum": KEEPS}
+                },
+                "exclude": {
+                    "description": "Points left out of the axes' product: each entry a table of axis keys, each with one of the axis's values or a list of them; a point with one of an entry's values on every key it names is not run.",
+                    "type": "array",
+                    "items": {
+                        "type": "object",
+                        "minProperties": 1,
+                        "additionalProperties": {
+                            "oneOf": [
+                                {"type": "array", "minItems": 1},
+                                {"type": ["string", "number", "boolean"]}
+                            ]
+                        }
+                    }
                 },
                 "axes": {
                     "description": "Each key a dotted scenario key (radio.loss, actors.0.planner), a generated one drawn per seed (obstacles.count, obstacles.density, fire.random_ignition, changes.count, changes.window_s), fleet.size (keep the first N actors) or sensors.per_km2 (the deployment's density); each value a non-empty list of values or a range { from, to, step }. See docs/sweep.md.",

@@ -88,7 +88,7 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
         }
         Deployment::Uniform { count } => {
             let mut d = Streams::new(scn.seed).stream(DEPLOY, 0, 0);
-            (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect()
+            by_cell(scn, (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect())
         }
         Deployment::Poisson { density_per_km2 } => {
             // The count of a Poisson process: rate-1 exponential gaps until they pass the
@@ -102,10 +102,32 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
                 t -= (1.0 - d.unit()).ln();
             }
             let mut p = Streams::new(scn.seed).stream(DEPLOY, 2, 0);
-            (0..n).map(|_| (p.unit() * w, p.unit() * h)).collect()
+            by_cell(scn, (0..n).map(|_| (p.unit() * w, p.unit() * h)).collect())
         }
         Deployment::File { positions, .. } => positions.clone(),
     }
+}
+
+/// Sensors dropped at random, numbered by the cell they stand in (row-major) and in the
+/// order they were drawn within a cell: neighbours get nearby numbers, so what a run keeps
+/// a sensor is near its neighbours' in memory.
+fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
+    let cell = |p: (f64, f64)| crate::stands_in(p, l, rows, cols) as usize;
+    let mut start = vec![0usize; scn.grid.len() + 1];
+    for &p in &drawn {
+        start[cell(p) + 1] += 1;
+    }
+    for c in 0..scn.grid.len() {
+        start[c + 1] += start[c];
+    }
+    let mut out = vec![(0.0, 0.0); drawn.len()];
+    for p in drawn {
+        let c = cell(p);
+        out[start[c]] = p;
+        start[c] += 1;
+    }
+    out
 }
 
 /// How well a deployment covers the domain.

@@ -88,7 +88,10 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
         }
         Deployment::Uniform { count } => {
             let mut d = Streams::new(scn.seed).stream(DEPLOY, 0, 0);
-            by_cell(scn, (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect())
+            by_cell(
+                scn,
+                (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect(),
+            )
         }
         Deployment::Poisson { density_per_km2 } => {
             // The count of a Poisson process: rate-1 exponential gaps until they pass the
@@ -162,7 +165,7 @@ struct Scan {
 const BANDS: usize = 16;
 
 fn scan(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> Scan {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = crate::par::threads();
     scan_on(pts, r, window, threads, BANDS)
 }
 
@@ -528,7 +531,7 @@ fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
 /// The share of the window `[x0, x1] × [y0, y1]` within `r` of at least 1 (exactly, as
 /// [`Decay`] has it), 2 and 3 (by the scan) of `pts`.
 pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [f64; 3] {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = crate::par::threads();
     let one = Decay::within(pts.to_vec(), r, window, threads).covered();
     let s = scan(pts, r, window);
     [

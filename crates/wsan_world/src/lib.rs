@@ -28,6 +28,7 @@ pub mod cell;
 pub mod coverage;
 pub mod energy;
 pub mod fire;
+mod par;
 pub mod radio_graph;
 pub mod rng;
 mod sensing;

@@ -53,7 +53,7 @@ impl Decay {
     /// Every sensor of `scn` at `pts` alive.
     pub fn new(scn: &Scenario, pts: Vec<(f64, f64)>) -> Self {
         let (w, h) = domain(scn);
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let threads = crate::par::threads();
         Self::within(
             pts,
             scn.deployment.sensing_range_m,
@@ -112,34 +112,16 @@ impl Decay {
         }
         drop(pts);
         let n = d.at.len();
-        // The runs' parts, each worker filling every `threads`-th run in place.
+        // The parts, in runs that each fill their own part of the output.
         let mut part = vec![0.0f64; n];
-        let threads = if n < 4096 { 1 } else { threads.clamp(1, RUNS) };
-        let mut shares: Vec<Vec<(usize, &mut [f64])>> = (0..threads).map(|_| Vec::new()).collect();
-        let mut rest: &mut [f64] = &mut part;
-        for k in 0..RUNS {
-            let (run, after) = rest.split_at_mut((k + 1) * n / RUNS - k * n / RUNS);
-            shares[k % threads].push((k * n / RUNS, run));
-            rest = after;
-        }
-        let fill = |share: Vec<(usize, &mut [f64])>| {
+        let runs = if n < 4096 { 1 } else { RUNS };
+        let cuts: Vec<usize> = (0..=runs).map(|k| k * n / runs).collect();
+        crate::par::fill(&mut part, &cuts, threads, |k, run| {
             let mut me = d.helper();
-            for (from, run) in share {
-                for (m, out) in run.iter_mut().enumerate() {
-                    *out = me.part(&d, from + m);
-                }
+            for (out, m) in run.iter_mut().zip(cuts[k]..) {
+                *out = me.part(&d, m);
             }
-        };
-        if threads == 1 {
-            shares.into_iter().for_each(fill);
-        } else {
-            std::thread::scope(|sc| {
-                let workers: Vec<_> = shares.into_iter().map(|sh| sc.spawn(|| fill(sh))).collect();
-                for w in workers {
-                    w.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
-                }
-            });
-        }
+        });
         d.covered = part.iter().sum();
         d.part = part;
         d

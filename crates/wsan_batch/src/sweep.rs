@@ -351,7 +351,9 @@ impl Sweep {
                         "additionalProperties": {
                             "oneOf": [
                                 {"type": "array", "minItems": 1},
-                                {"type": ["string", "number", "boolean"]}
+                                {"type": "string"},
+                                {"type": "number"},
+                                {"type": "boolean"}
                             ]
                         }
                     }

@@ -29,31 +29,80 @@ pub struct CoverageSummary {
 /// Coverage over a run: the share now, and the summary's record of it.
 #[derive(Debug)]
 pub(super) struct Coverage {
-    decay: Decay,
+    decay: Later,
     summary: CoverageSummary,
     /// Which cells some sensor detected, row-major.
     detected: Vec<bool>,
 }
 
+/// The coverage at the start, found on a thread of its own while the run sets up its world
+/// and kernel (it needs nothing of them), and waited for when first asked: what it finds
+/// does not depend on when.
+#[derive(Debug)]
+enum Later {
+    Finding(Option<std::thread::JoinHandle<Decay>>),
+    Found(Box<Decay>),
+}
+
+impl Later {
+    fn get(&mut self) -> &mut Decay {
+        if let Later::Finding(h) = self {
+            let decay = match h.take().map(|h| h.join()) {
+                Some(Ok(d)) => d,
+                Some(Err(e)) => std::panic::resume_unwind(e),
+                None => unreachable!("a coverage being found has its thread"),
+            };
+            *self = Later::Found(Box::new(decay));
+        }
+        match self {
+            Later::Found(d) => d,
+            Later::Finding(_) => unreachable!("found above"),
+        }
+    }
+}
+
 impl Coverage {
-    /// Coverage of `scenario`'s deployment at the start.
+    /// Coverage of `scenario`'s deployment at the start (found while the run sets up).
     pub fn new(scenario: &Scenario) -> Self {
-        let decay = Decay::new(scenario, wsan_world::coverage::positions(scenario));
-        let start = decay.covered();
-        let below = |share: f64| (start < share).then_some(0);
+        let scn = scenario.clone();
+        let found = std::thread::Builder::new()
+            .name("wsan-coverage".into())
+            .spawn(move || Decay::new(&scn, wsan_world::coverage::positions(&scn)));
+        let decay = match found {
+            Ok(h) => Later::Finding(Some(h)),
+            // No thread to be had: found here and now.
+            Err(_) => Later::Found(Box::new(Decay::new(
+                scenario,
+                wsan_world::coverage::positions(scenario),
+            ))),
+        };
         Self {
             summary: CoverageSummary {
                 deployment: scenario.deployment.deployment.name().to_string(),
                 sensing_range_m: scenario.deployment.sensing_range_m,
-                start,
-                end: start,
-                below_90_ns: below(0.9),
-                below_50_ns: below(0.5),
+                start: f64::NAN,
+                end: f64::NAN,
+                below_90_ns: None,
+                below_50_ns: None,
                 undetected_cells: 0,
             },
             decay,
             detected: vec![false; scenario.grid.len()],
         }
+    }
+
+    /// The decay, the record's start filled in once it is found.
+    fn decay(&mut self) -> &mut Decay {
+        let fresh = matches!(self.decay, Later::Finding(_));
+        let d = self.decay.get();
+        if fresh {
+            let start = d.covered();
+            let s = &mut self.summary;
+            (s.start, s.end) = (start, start);
+            s.below_90_ns = (start < 0.9).then_some(0);
+            s.below_50_ns = (start < 0.5).then_some(0);
+        }
+        d
     }
 
     /// Some sensor detected cell `i` (row-major).
@@ -63,6 +112,7 @@ impl Coverage {
 
     /// The summary's record, `cells` the fire at the end.
     pub fn finish(mut self, cells: &[CellFire]) -> CoverageSummary {
+        self.decay();
         self.summary.undetected_cells = cells
             .iter()
             .zip(&self.detected)
@@ -73,7 +123,7 @@ impl Coverage {
 
     /// Sensor `i` died at `t`.
     pub fn die(&mut self, t: SimTime, i: usize) {
-        let now = self.decay.die(i);
+        let now = self.decay().die(i);
         let s = &mut self.summary;
         s.end = now;
         if now < 0.9 && s.below_90_ns.is_none() {

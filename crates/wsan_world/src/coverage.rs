@@ -116,21 +116,16 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
 /// a sensor is near its neighbours' in memory.
 fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
-    let cell = |p: (f64, f64)| crate::stands_in(p, l, rows, cols) as usize;
-    let mut start = vec![0usize; scn.grid.len() + 1];
-    for &p in &drawn {
-        start[cell(p) + 1] += 1;
-    }
-    for c in 0..scn.grid.len() {
-        start[c + 1] += start[c];
-    }
-    let mut out = vec![(0.0, 0.0); drawn.len()];
-    for p in drawn {
-        let c = cell(p);
-        out[start[c]] = p;
-        start[c] += 1;
-    }
-    out
+    let standing: Vec<(u32, u32)> = drawn
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (crate::stands_in(p, l, rows, cols), i as u32))
+        .collect();
+    let order = crate::Lists::of(scn.grid.len(), &standing);
+    (0..scn.grid.len() as u32)
+        .flat_map(|c| order.of_cell(c))
+        .map(|&i| drawn[i as usize])
+        .collect()
 }
 
 /// How well a deployment covers the domain.

@@ -37,7 +37,7 @@ pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
 pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
 pub use radio_graph::RadioGraph;
-pub use sensing::stands_in;
+pub use sensing::{stands_in, Lists};
 
 use wsan_model::Scenario;
 

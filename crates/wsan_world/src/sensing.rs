@@ -29,9 +29,9 @@ pub(crate) struct Placed {
     pub watchers: Lists,
 }
 
-/// A list of sensors per cell, in increasing order, in one table.
-#[derive(Debug, Default)]
-pub(crate) struct Lists {
+/// A list of items (sensors) per cell, each in the order given, in one table.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lists {
     start: Vec<u32>,
     items: Vec<u32>,
 }
@@ -39,7 +39,7 @@ pub(crate) struct Lists {
 impl Lists {
     /// The lists of `pairs` (cell, sensor), in sensor order within each cell: `pairs` must
     /// come in increasing sensor order.
-    fn of(cells: usize, pairs: &[(u32, u32)]) -> Lists {
+    pub fn of(cells: usize, pairs: &[(u32, u32)]) -> Lists {
         let mut start = vec![0u32; cells + 1];
         for &(c, _) in pairs {
             start[c as usize + 1] += 1;

@@ -4,13 +4,8 @@
 
 use super::{colour, ViewState};
 
-/// The sensors standing in each cell: where cell `c`'s start in `sensors` (one more entry
-/// than cells).
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct Standing {
-    start: Vec<u32>,
-    sensors: Vec<u32>,
-}
+/// The sensors standing in each cell.
+pub(super) type Standing = wsan_world::Lists;
 
 impl ViewState {
     /// Says where sensors that stand anywhere stand (`positions[i]` sensor `i`'s, metres
@@ -23,24 +18,15 @@ impl ViewState {
         if positions.len() != self.placed_dead.len() {
             return false;
         }
-        let cells: Vec<u32> = positions
+        let standing: Vec<(u32, u32)> = positions
             .iter()
-            .map(|&p| wsan_world::stands_in(p, self.cell_size_m, self.rows, self.cols))
+            .enumerate()
+            .map(|(i, &p)| {
+                let c = wsan_world::stands_in(p, self.cell_size_m, self.rows, self.cols);
+                (c, i as u32)
+            })
             .collect();
-        let mut start = vec![0u32; n + 1];
-        for &c in &cells {
-            start[c as usize + 1] += 1;
-        }
-        for c in 0..n {
-            start[c + 1] += start[c];
-        }
-        let mut fill = start.clone();
-        let mut sensors = vec![0u32; cells.len()];
-        for (i, &c) in cells.iter().enumerate() {
-            sensors[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
-        }
-        self.standing = Some(Standing { start, sensors });
+        self.standing = Some(Standing::of(n, &standing));
         true
     }
 
@@ -61,12 +47,16 @@ impl ViewState {
     pub fn placed_energy_colour(&self, i: usize) -> Option<[u8; 4]> {
         let levels = self.energy.as_ref()?;
         let s = self.standing.as_ref()?;
-        let (a, b) = (*s.start.get(i)? as usize, *s.start.get(i + 1)? as usize);
-        if a == b {
+        let here = s.of_cell(
+            u32::try_from(i)
+                .ok()
+                .filter(|&c| (c as usize) < self.cells.len())?,
+        );
+        if here.is_empty() {
             return Some(colour::NO_SENSOR);
         }
         let (mut sum, mut live) = (0u32, 0u32);
-        for &k in &s.sensors[a..b] {
+        for &k in here {
             if !self.placed_dead[k as usize] {
                 sum += u32::from(levels[k as usize]);
                 live += 1;

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::intern;
@@ -27,8 +27,10 @@ pub(crate) struct Sim {
     stop: Arc<Stop>,
     /// The number of the last command sent, the clock and whether the run is over.
     state: Mutex<(u64, u64, bool)>,
-    /// Its dispatcher is the caller.
-    external: bool,
+    /// Its dispatcher is the caller, once the host has opened it (or why it could not).
+    external: OnceLock<Result<bool, String>>,
+    /// The host's word on the opening, until it is taken in ([`Sim::settle`]).
+    opening: Mutex<Option<Receiver<Result<bool, String>>>>,
     /// A turn sent by `turn_send` that `turn_wait` has not collected.
     in_flight: Mutex<Option<(u64, Receiver<Answered>, usize)>>,
 }
@@ -38,6 +40,7 @@ impl Sim {
     /// is raised at once and the run stops at its next instant (the Sim stays usable; the
     /// next call waits for it).
     fn call(&self, py: Python<'_>, cmd: Cmd) -> PyResult<Reply> {
+        self.settle(py)?;
         let (seq, rx) = self.send(cmd)?;
         self.finish(py, seq, rx)
     }
@@ -133,6 +136,49 @@ impl Sim {
         }
     }
 
+    /// Waits for the host's word on the opening, once: whether the caller dispatches, or
+    /// the scenario's error (every later call gives it again). Commands sent before it is
+    /// taken in wait on the host behind the opening; a run that failed to open drops them.
+    fn settle(&self, py: Python<'_>) -> PyResult<bool> {
+        if let Some(done) = self.external.get() {
+            return done.clone().map_err(ScenarioError::new_err);
+        }
+        let taken = self
+            .opening
+            .lock()
+            .map_err(|_| PyValueError::new_err("the Sim failed"))?
+            .take();
+        let Some(mut ready) = taken else {
+            return Err(PyValueError::new_err(
+                "the Sim is busy with a call from another thread",
+            ));
+        };
+        loop {
+            let (got, back) = py.detach(move || (ready.recv_timeout(POLL), ready));
+            ready = back;
+            match got {
+                Ok(word) => {
+                    let done = self.external.get_or_init(|| word);
+                    return done.clone().map_err(ScenarioError::new_err);
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    let e = "the Sim's thread ended at its start".to_string();
+                    let done = self.external.get_or_init(|| Err(e));
+                    return done.clone().map_err(PyValueError::new_err);
+                }
+                // Ctrl-C: the opening goes on; the next call waits for it again.
+                Err(RecvTimeoutError::Timeout) => {
+                    if let Err(interrupt) = py.check_signals() {
+                        if let Ok(mut slot) = self.opening.lock() {
+                            *slot = Some(ready);
+                        }
+                        return Err(interrupt);
+                    }
+                }
+            }
+        }
+    }
+
     fn lock_state(&self) -> PyResult<std::sync::MutexGuard<'_, (u64, u64, bool)>> {
         self.state
             .lock()
@@ -153,9 +199,11 @@ impl Drop for Sim {
 impl Sim {
     /// Opens a run of the scenario file `path`, or of scenario `text` (`name` in messages,
     /// its files read relative to `dir`). `frames` keeps what pictures need; `caller`
-    /// says someone will answer an external dispatcher.
+    /// says someone will answer an external dispatcher. `wait = false` returns once the
+    /// host is asked, its word (a scenario's error among it) taken in by the first call
+    /// that needs the run: commands sent meanwhile queue behind the opening.
     #[new]
-    #[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None, frames=true, caller=true, host=None))]
+    #[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None, frames=true, caller=true, host=None, wait=true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -167,6 +215,7 @@ impl Sim {
         frames: bool,
         caller: bool,
         host: Option<PyRef<'_, Host>>,
+        wait: bool,
     ) -> PyResult<Sim> {
         let tx = match host {
             Some(h) => {
@@ -198,34 +247,24 @@ impl Sim {
             stop: stop.clone(),
         })
         .map_err(|_| ended())?;
-        let mut ready = ready;
-        let external = loop {
-            let (got, back) = py.detach(move || (ready.recv_timeout(POLL), ready));
-            ready = back;
-            match got {
-                Ok(Ok(external)) => break external,
-                Ok(Err(e)) => return Err(ScenarioError::new_err(e)),
-                Err(RecvTimeoutError::Disconnected) => {
-                    return Err(PyValueError::new_err("the Sim's thread ended at its start"))
-                }
-                // Ctrl-C: the host drops the run once it is made, nobody waiting for it.
-                Err(RecvTimeoutError::Timeout) => {
-                    if let Err(interrupt) = py.check_signals() {
-                        let _ = tx.send(HostMsg::Close { id });
-                        return Err(interrupt);
-                    }
-                }
-            }
-        };
-        Ok(Sim {
+        let sim = Sim {
             tx: Mutex::new(tx),
             id,
             rx: Mutex::new(Some(rx)),
             stop,
-            external,
+            external: OnceLock::new(),
+            opening: Mutex::new(Some(ready)),
             state: Mutex::new((0, 0, false)),
             in_flight: Mutex::new(None),
-        })
+        };
+        if wait {
+            if let Err(e) = sim.settle(py) {
+                // Ctrl-C or a failed opening: the host drops the run once it is made.
+                drop(sim);
+                return Err(e);
+            }
+        }
+        Ok(sim)
     }
 
     /// Carries out the next instant; false once the run is over.
@@ -257,8 +296,8 @@ impl Sim {
 
     /// Whether its dispatcher is the caller (`[dispatch] policy = "external"`).
     #[getter]
-    fn external(&self) -> bool {
-        self.external
+    fn external(&self, py: Python<'_>) -> PyResult<bool> {
+        self.settle(py)
     }
 
     /// Whether the run is over.
@@ -348,6 +387,13 @@ impl Sim {
                 "no turn was sent (call turn_send first)",
             ));
         };
+        if let Err(e) = self.settle(py) {
+            // The turn stays on its way (after a Ctrl-C) or is gone with the run.
+            if let Ok(mut slot) = self.in_flight.lock() {
+                *slot = Some((seq, rx, shown));
+            }
+            return Err(e);
+        }
         match self.finish(py, seq, rx)? {
             Reply::Turn(t) => py_turn(py, *t, shown),
             _ => Err(unexpected()),

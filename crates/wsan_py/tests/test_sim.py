@@ -219,6 +219,27 @@ def test_sims_sharing_a_host_thread_each_give_what_they_give_alone():
     assert a.summary() == cli_json(PAPER) and b.summary() == cli_json(FLEET)
 
 
+def test_a_sim_opened_without_waiting_gives_its_run_or_its_error_at_the_first_call():
+    host = wsan._native.Host()
+    busy = wsan.Sim(FLEET, frames=False, _host=host)
+    busy._native.turn_send()
+    # Asked of the host behind the busy run's turn, not waited for; then stepped as usual.
+    later = wsan.Sim(PAPER, frames=False, _host=host, _wait=False)
+    busy._native.turn_wait()
+    assert later._native.external is False
+    later.run_to_end()
+    assert later.summary() == cli_json(PAPER)
+    # A scenario that cannot open: its error comes with the first call, and every one after.
+    bad = PAPER.read_text().replace("rows = 20", "rows = 0", 1)
+    failed = wsan.Sim(bad, frames=False, _host=host, _wait=False)
+    failed._native.turn_send()
+    for call in (failed._native.turn_wait, failed.step, lambda: failed._native.external):
+        with pytest.raises(wsan.ScenarioError, match="rows"):
+            call()
+    # The host goes on with the others.
+    assert wsan.Sim(PAPER, frames=False, _host=host).run_to_end().summary() == cli_json(PAPER)
+
+
 def test_ctrl_c_cuts_short_a_call_waiting_its_turn_on_a_shared_host():
     flood = ROOT / "configs" / "bench" / "flood-1000.toml"
     host = wsan._native.Host()

@@ -53,6 +53,7 @@ class Sim:
         frames: bool = True,
         caller: bool = True,
         host: Optional[Host] = None,
+        wait: bool = True,
     ) -> None: ...
     @property
     def now_ns(self) -> int: ...

@@ -121,12 +121,13 @@ class Sim:
         frames: bool = True,
         _caller: bool = True,
         _host: Optional["_native.Host"] = None,
+        _wait: bool = True,
     ) -> None:
         if seed is not None:
             seed = _whole("seed", seed, 0)
         if not isinstance(frames, bool):
             raise TypeError(f"frames must be a bool, not {type(frames).__name__}")
-        kw: Dict[str, Any] = {"seed": seed, "frames": frames, "caller": _caller, "host": _host}
+        kw: Dict[str, Any] = {"seed": seed, "frames": frames, "caller": _caller, "host": _host, "wait": _wait}
         if isinstance(scenario, Mapping):
             text = _native.toml_from_json(json.dumps(scenario))
             self._native = _native.Sim(text=text, name="<dict>", dir=os.getcwd(), **kw)

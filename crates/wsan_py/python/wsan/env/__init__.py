@@ -78,9 +78,11 @@ _BIG = float(np.finfo(np.float32).max)
 class _Episode:
     """One Sim in the environment's terms: turns in, observations, rewards and infos out."""
 
-    def __init__(self, scenario, seed: Optional[int], max_fires: int, frames: bool, host=None) -> None:
-        self.sim = Sim(scenario, seed=seed, frames=frames, _host=host)
-        if not self.sim._native.external:
+    def __init__(self, scenario, seed: Optional[int], max_fires: int, frames: bool, host=None, wait: bool = True) -> None:
+        # Not waiting for the host (a vector env's autoreset): the opening is taken in with
+        # the first turn, and the scenario is the one the env's first episode opened.
+        self.sim = Sim(scenario, seed=seed, frames=frames, _host=host, _wait=wait)
+        if wait and not self.sim._native.external:
             raise ScenarioError(
                 'an environment needs the caller to dispatch: set [dispatch] policy = "external"'
             )
@@ -327,8 +329,9 @@ class FireDispatchEnv(gymnasium.Env):
         self._open(seed)
         return self._opened(self._episode.sim._native.turn(None, *self._weigh))
 
-    def _open(self, seed: Optional[int]) -> None:
-        """The first half of a reset: the next episode's Sim, before its first turn."""
+    def _open(self, seed: Optional[int], wait: bool = True) -> None:
+        """The first half of a reset: the next episode's Sim, before its first turn (with
+        ``wait=False``, asked of the host and not waited for)."""
         first = self._episodes == 0
         # The constructor's seed is the first episode's, as reset(seed=...) would be.
         if seed is None and first:
@@ -342,7 +345,7 @@ class FireDispatchEnv(gymnasium.Env):
             run_seed = int(self.np_random.integers(0, 2**63))
         self._episodes += 1
         self._run_seed = run_seed
-        self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array", self._host)
+        self._episode = _Episode(self.scenario, run_seed, self.max_fires, self.render_mode == "rgb_array", self._host, wait)
 
     def _opened(self, turn):
         """The second half: the first turn taken in, as reset returns it."""

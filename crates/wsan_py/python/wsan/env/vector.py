@@ -153,7 +153,7 @@ class FireDispatchVectorEnv(VectorEnv):
                 waiting.append((i, True))
         for i in np.flatnonzero(self._ended).tolist():
             env = self.envs[i]
-            env._open(None)
+            env._open(None, wait=False)
             env._episode.sim._native.turn_send(None, *env._weigh)
             waiting.append((i, True))
         for i, sent in waiting:

@@ -137,7 +137,7 @@ impl<'s> Kernel<'s> {
             &scn.grid,
             scn.cell_size_m,
             scn.radio.range_m,
-            world.positions(),
+            world.shared_positions(),
         );
         let ctx = RunCtx {
             layout,

@@ -31,12 +31,14 @@ pub enum Topology {
     Graph(Graph),
 }
 
-/// Sensors that stand anywhere: their graph, where they stand (in cell units, as
-/// [`corner_points`]) and which corners hear each.
+/// Sensors that stand anywhere: their graph, where they stand (metres, the world's own
+/// table, and the cell side that makes them cell units as [`corner_points`]) and which
+/// corners hear each.
 #[derive(Clone, Debug)]
 pub struct Graph {
     graph: RadioGraph,
-    points: Vec<(f64, f64)>,
+    at: std::sync::Arc<[(f64, f64)]>,
+    l: f64,
     /// Bit `k` set: corner `k` hears the sensor.
     corners: Vec<u8>,
 }
@@ -135,22 +137,27 @@ impl Iterator for Corners {
 impl Topology {
     /// The topology of `grid` with cells of side `l` metres and radio range `range_m`: of
     /// one sensor at every cell centre, or of sensors at `positions` (metres).
-    pub fn new(grid: &Grid, l: f64, range_m: f64, positions: Option<&[(f64, f64)]>) -> Self {
+    pub fn new(
+        grid: &Grid,
+        l: f64,
+        range_m: f64,
+        positions: Option<std::sync::Arc<[(f64, f64)]>>,
+    ) -> Self {
         let Some(pts) = positions else {
             return Topology::Lattice(Lattice::new(grid, l, range_m));
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
-        let graph = RadioGraph::new(pts, range_m, dom);
+        let graph = RadioGraph::new(&pts, range_m, dom);
         let mut corners = vec![0u8; pts.len()];
         for k in 0..4u8 {
             for &i in graph.corner_sensors(k) {
                 corners[i as usize] |= 1 << k;
             }
         }
-        let points = pts.iter().map(|&(x, y)| (x / l, y / l)).collect();
         Topology::Graph(Graph {
             graph,
-            points,
+            at: pts,
+            l,
             corners,
         })
     }
@@ -207,7 +214,10 @@ impl Topology {
     pub fn point(&self, i: u32) -> (f64, f64) {
         match self {
             Topology::Lattice(t) => centre(t.cols, i),
-            Topology::Graph(g) => g.points[i as usize],
+            Topology::Graph(g) => {
+                let (x, y) = g.at[i as usize];
+                (x / g.l, y / g.l)
+            }
         }
     }
 }
@@ -405,7 +415,7 @@ mod tests {
             (59.0, 39.5),
             (50.0, 33.0),
         ];
-        let t = Topology::new(&g, 10.0, 12.0, Some(&pts));
+        let t = Topology::new(&g, 10.0, 12.0, Some(pts.clone().into()));
         let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
         for i in 0..pts.len() as u32 {
             let n: Vec<u32> = t.neighbours(i).flatten().collect();

@@ -271,6 +271,14 @@ impl World {
         }
     }
 
+    /// [`World::positions`], shared.
+    pub fn shared_positions(&self) -> Option<std::sync::Arc<[(f64, f64)]>> {
+        match &self.sensing {
+            Sensing::Grid { .. } => None,
+            Sensing::Placed(p) => Some(p.positions.clone()),
+        }
+    }
+
     /// Whether sensor `i` lives.
     #[inline]
     pub fn alive(&self, i: u32) -> bool {
@@ -479,11 +487,11 @@ impl World {
 
     /// Schedules at `at` the samples of cell `i` by every sensor whose disc meets it.
     #[inline(never)]
-    fn sample_round(&self, at: SimTime, i: u32, fx: &mut impl Effects) {
-        let watch = match &self.sensing {
-            Sensing::Grid { watch } => watch,
+    fn sample_round(&mut self, at: SimTime, i: u32, fx: &mut impl Effects) {
+        let watch = match &mut self.sensing {
+            Sensing::Grid { watch } => &*watch,
             Sensing::Placed(p) => {
-                for &sensor in p.watchers.of_cell(i) {
+                for &sensor in p.watchers(i) {
                     fx.schedule(at, WorldEvent::Sample { sensor, cell: i });
                 }
                 return;
@@ -508,8 +516,8 @@ impl World {
         self.fire_news(i, true);
         fx.happened(Happened::Ignition(i));
         // Every time below is checked: one past the end of the clock never comes.
-        let s = &self.sensors;
-        let sample_at = match s.sample_period_ns {
+        let (period, survive) = (self.sensors.sample_period_ns, self.sensors.survive_burning_ns);
+        let sample_at = match period {
             0 => Some(t),
             p => t.div_ceil(p).checked_mul(p),
         };
@@ -521,7 +529,7 @@ impl World {
                 self.sample_round(at, i, fx);
             }
         }
-        if let Some(at) = s.survive_burning_ns.and_then(|d| after(t, d)) {
+        if let Some(at) = survive.and_then(|d| after(t, d)) {
             match &self.sensing {
                 Sensing::Grid { .. } => fx.schedule(at, WorldEvent::SensorDeath(i)),
                 Sensing::Placed(p) => {

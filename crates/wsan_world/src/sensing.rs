@@ -18,15 +18,46 @@ pub(crate) enum Sensing {
 /// Sensors standing anywhere: where, and the cells each stands in and senses.
 #[derive(Debug)]
 pub(crate) struct Placed {
-    /// Where each stands, metres from the domain's top-left corner (x along the columns).
-    pub positions: Vec<(f64, f64)>,
+    /// Where each stands, metres from the domain's top-left corner (x along the columns):
+    /// shared with the kernel's routing.
+    pub positions: std::sync::Arc<[(f64, f64)]>,
     /// The cell each stands in, row-major (a sensor on the domain's right or bottom edge
     /// stands in the last column's or row's cell).
     pub own: Vec<u32>,
     /// The sensors standing in each cell.
     pub in_cell: Lists,
-    /// The sensors whose disc meets each cell.
-    pub watchers: Lists,
+    /// The cell side L, the sensing radius in cells, and how many cells from its own a
+    /// sensor's disc may meet one: ⌈r / L⌉ (a sensor stands within its cell's square).
+    l: f64,
+    radius: f64,
+    reach: u32,
+    rows: u32,
+    cols: u32,
+    /// The last [`Placed::watchers`].
+    seen: Vec<u32>,
+}
+
+impl Placed {
+    /// The sensors whose disc meets cell `c` (row-major), in increasing order: found among
+    /// those standing within [`Placed`]'s reach of it, when it catches fire, rather than
+    /// kept for every cell (a table four times the sensors).
+    pub fn watchers(&mut self, c: u32) -> &[u32] {
+        let (row, col) = (c / self.cols, c % self.cols);
+        let k = self.reach;
+        self.seen.clear();
+        for sr in row.saturating_sub(k)..=(row + k).min(self.rows - 1) {
+            for sc in col.saturating_sub(k)..=(col + k).min(self.cols - 1) {
+                for &s in self.in_cell.of_cell(sr * self.cols + sc) {
+                    let (x, y) = self.positions[s as usize];
+                    if meets((x / self.l, y / self.l), self.radius, row, col) {
+                        self.seen.push(s);
+                    }
+                }
+            }
+        }
+        self.seen.sort_unstable();
+        &self.seen
+    }
 }
 
 /// A list of items (sensors) per cell, each in the order given, in one table.
@@ -76,7 +107,6 @@ impl Sensing {
         }
         let positions = crate::coverage::positions(scn);
         let (rows, cols) = (scn.grid.rows(), scn.grid.cols());
-        let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1);
         let own: Vec<u32> = positions
             .iter()
             .map(|&p| stands_in(p, l, rows, cols))
@@ -86,24 +116,16 @@ impl Sensing {
             .enumerate()
             .map(|(s, &c)| (c, s as u32))
             .collect();
-        let mut seeing = Vec::new();
-        for (s, &(x, y)) in positions.iter().enumerate() {
-            let (c0, c1) = (at(x - r, cols), at(x + r, cols));
-            let (r0, r1) = (at(y - r, rows), at(y + r, rows));
-            for row in r0..=r1 {
-                for col in c0..=c1 {
-                    if meets((x / l, y / l), r / l, row, col) {
-                        seeing.push((row * cols + col, s as u32));
-                    }
-                }
-            }
-        }
-        let cells = scn.grid.len();
         Sensing::Placed(Placed {
-            in_cell: Lists::of(cells, &standing),
-            watchers: Lists::of(cells, &seeing),
-            positions,
+            in_cell: Lists::of(scn.grid.len(), &standing),
+            positions: positions.into(),
             own,
+            l,
+            radius: r / l,
+            reach: (r / l).ceil().min(f64::from(rows.max(cols))) as u32,
+            rows,
+            cols,
+            seen: Vec::new(),
         })
     }
 
@@ -161,7 +183,7 @@ mod tests {
             "t.toml",
         )
         .expect("valid");
-        let Sensing::Placed(p) = Sensing::new(&scn) else {
+        let Sensing::Placed(mut p) = Sensing::new(&scn) else {
             panic!("placed")
         };
         // 5 x 5 corner points; (0, 0) stands in cell 0, (40, 40) in the last cell.
@@ -171,12 +193,12 @@ mod tests {
         let s = 6;
         assert_eq!(p.positions[s], (10.0, 10.0));
         for c in 0..16u32 {
-            let sees = p.watchers.of_cell(c).contains(&(s as u32));
+            let sees = p.watchers(c).contains(&(s as u32));
             assert_eq!(sees, [0, 1, 4, 5].contains(&c), "cell {c}");
         }
         // Cell 5's four corners' sensors are 6, 7, 11, 12; 6, on its top-left corner,
         // stands in it.
-        assert_eq!(p.watchers.of_cell(5), &[6, 7, 11, 12]);
+        assert_eq!(p.watchers(5), &[6, 7, 11, 12]);
         assert_eq!(p.in_cell.of_cell(5), &[6]);
         assert_eq!(Sensing::new(&scn).count(16), 25);
     }

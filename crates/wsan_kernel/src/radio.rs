@@ -37,7 +37,7 @@ pub enum Topology {
 #[derive(Clone, Debug)]
 pub struct Graph {
     graph: RadioGraph,
-    at: std::sync::Arc<[(f64, f64)]>,
+    at: std::sync::Arc<Vec<(f64, f64)>>,
     l: f64,
     /// Bit `k` set: corner `k` hears the sensor.
     corners: Vec<u8>,
@@ -141,13 +141,13 @@ impl Topology {
         grid: &Grid,
         l: f64,
         range_m: f64,
-        positions: Option<std::sync::Arc<[(f64, f64)]>>,
+        positions: Option<std::sync::Arc<Vec<(f64, f64)>>>,
     ) -> Self {
         let Some(pts) = positions else {
             return Topology::Lattice(Lattice::new(grid, l, range_m));
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
-        let graph = RadioGraph::new(&pts, range_m, dom);
+        let graph = RadioGraph::over(&pts, range_m, dom, Some(l));
         let mut corners = vec![0u8; pts.len()];
         for k in 0..4u8 {
             for &i in graph.corner_sensors(k) {
@@ -415,7 +415,7 @@ mod tests {
             (59.0, 39.5),
             (50.0, 33.0),
         ];
-        let t = Topology::new(&g, 10.0, 12.0, Some(pts.clone().into()));
+        let t = Topology::new(&g, 10.0, 12.0, Some(std::sync::Arc::new(pts.to_vec())));
         let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
         for i in 0..pts.len() as u32 {
             let n: Vec<u32> = t.neighbours(i).flatten().collect();

@@ -116,16 +116,22 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
 /// a sensor is near its neighbours' in memory.
 fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
-    let standing: Vec<(u32, u32)> = drawn
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| (crate::stands_in(p, l, rows, cols), i as u32))
-        .collect();
-    let order = crate::Lists::of(scn.grid.len(), &standing);
-    (0..scn.grid.len() as u32)
-        .flat_map(|c| order.of_cell(c))
-        .map(|&i| drawn[i as usize])
-        .collect()
+    let cell = |p| crate::stands_in(p, l, rows, cols) as usize;
+    // A counting sort: each cell's first place, then each sensor to its cell's next.
+    let mut next = vec![0u32; scn.grid.len() + 1];
+    for &p in &drawn {
+        next[cell(p) + 1] += 1;
+    }
+    for k in 1..next.len() {
+        next[k] += next[k - 1];
+    }
+    let mut out = vec![(0.0, 0.0); drawn.len()];
+    for &p in &drawn {
+        let at = &mut next[cell(p)];
+        out[*at as usize] = p;
+        *at += 1;
+    }
+    out
 }
 
 /// How well a deployment covers the domain.
@@ -660,7 +666,7 @@ fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
     if !scn.radio.enabled {
         return pts.len() as u64;
     }
-    let near = crate::radio_graph::Near::new(pts, scn.radio.range_m, (w, h));
+    let near = crate::radio_graph::Near::new(pts, scn.radio.range_m, (w, h), Some(scn.cell_size_m));
     // By place in the hash's bucket order, so the search reads neighbouring buckets.
     let mut cut = vec![true; near.len()];
     let mut stack: Vec<usize> = Vec::new();

@@ -272,7 +272,7 @@ impl World {
     }
 
     /// [`World::positions`], shared.
-    pub fn shared_positions(&self) -> Option<std::sync::Arc<[(f64, f64)]>> {
+    pub fn shared_positions(&self) -> Option<std::sync::Arc<Vec<(f64, f64)>>> {
         match &self.sensing {
             Sensing::Grid { .. } => None,
             Sensing::Placed(p) => Some(p.positions.clone()),
@@ -516,7 +516,10 @@ impl World {
         self.fire_news(i, true);
         fx.happened(Happened::Ignition(i));
         // Every time below is checked: one past the end of the clock never comes.
-        let (period, survive) = (self.sensors.sample_period_ns, self.sensors.survive_burning_ns);
+        let (period, survive) = (
+            self.sensors.sample_period_ns,
+            self.sensors.survive_burning_ns,
+        );
         let sample_at = match period {
             0 => Some(t),
             p => t.div_ceil(p).checked_mul(p),

@@ -11,6 +11,7 @@
 //! - [`fuel`]: which cells can burn.
 //! - [`coverage`]: where the sensors stand and how well their sensing discs cover the domain.
 //! - [`radio_graph`]: who hears whom among sensors that stand anywhere.
+//! - [`par`]: work split over threads without changing its result.
 //!
 //! ```
 //! use wsan_model::Scenario;
@@ -28,7 +29,7 @@ pub mod cell;
 pub mod coverage;
 pub mod energy;
 pub mod fire;
-mod par;
+pub mod par;
 pub mod radio_graph;
 pub mod rng;
 mod sensing;

@@ -2,7 +2,7 @@
 //! places, each part filled by one worker, whatever the threads.
 
 /// The threads to use: as many as the machine has.
-pub(crate) fn threads() -> usize {
+pub fn threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 

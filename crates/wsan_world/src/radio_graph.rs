@@ -2,6 +2,8 @@
 //! geometric graph) and which sensors each corner node hears, built over a spatial hash of
 //! range-sized buckets, so in time linear in the sensors for a bounded density.
 
+use std::borrow::Cow;
+
 /// Sensors within `range_m` of each other (and of the four corner nodes at the domain's
 /// corners), as adjacency lists in increasing sensor order.
 #[derive(Clone, Debug)]
@@ -22,48 +24,80 @@ fn within(a: (f64, f64), b: (f64, f64), r2: f64) -> bool {
 }
 
 /// A spatial hash: the sensors sorted by the bucket of side `side` they stand in.
-struct Buckets {
+struct Buckets<'a> {
     side: f64,
     cols: usize,
     rows: usize,
-    /// Where each bucket's sensors start in `order` (`cols · rows + 1` entries).
+    /// Where each bucket's sensors start in `at` (`cols · rows + 1` entries).
     start: Vec<u32>,
-    order: Vec<u32>,
-    /// Where the sensors of `order` stand, in its order: a bucket's are side by side.
-    at: Vec<(f64, f64)>,
+    /// The sensors in bucket order; `None` when they came in it.
+    order: Option<Vec<u32>>,
+    /// Where the sensors stand, in bucket order: a bucket's are side by side.
+    at: Cow<'a, [(f64, f64)]>,
 }
 
-impl Buckets {
-    fn new(pts: &[(f64, f64)], side: f64, (w, h): (f64, f64)) -> Self {
+impl<'a> Buckets<'a> {
+    /// Buckets at least `reach`-wide over a domain `w` × `h`; of side `cells` (the grid's
+    /// cell side) when the sensors come in the grid's cell order and a search over them
+    /// reads not much more than over the others: then they are taken as they come.
+    fn new(pts: &'a [(f64, f64)], reach: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
         // A bucket at least as wide as the range, and not so many that the empty ones cost
         // more than the sensors.
         let most = (pts.len() * 4).max(16) as f64;
-        let side = side.max((w * h / most).sqrt()).max(f64::MIN_POSITIVE);
+        let side = reach.max((w * h / most).sqrt()).max(f64::MIN_POSITIVE);
+        if let Some(l) = cells.filter(|&l| l > 0.0 && l.is_finite()) {
+            // The square searched: 3 buckets of `side` a way, or 2k + 1 cells of `l`.
+            let k = (reach / l).ceil();
+            let square = |a: f64| a * a;
+            let cheap = square((2.0 * k + 1.0) * l) <= 1.25 * square(3.0 * side);
+            let b = Buckets::empty(l, (w, h), Cow::Borrowed(pts));
+            if cheap && b.cols * b.rows <= most as usize && b.sorted() {
+                return b.counted();
+            }
+        }
+        let mut b = Buckets::empty(side, (w, h), Cow::Borrowed(pts)).counted();
+        let mut at = b.start.clone();
+        let mut order = vec![0u32; pts.len()];
+        let mut placed = vec![(0.0, 0.0); pts.len()];
+        for (i, &p) in pts.iter().enumerate() {
+            let k = b.key(p);
+            order[at[k] as usize] = i as u32;
+            placed[at[k] as usize] = p;
+            at[k] += 1;
+        }
+        b.order = Some(order);
+        b.at = Cow::Owned(placed);
+        b
+    }
+
+    fn empty(side: f64, (w, h): (f64, f64), at: Cow<'a, [(f64, f64)]>) -> Self {
         let cols = ((w / side).ceil() as usize).max(1);
         let rows = ((h / side).ceil() as usize).max(1);
-        let mut b = Buckets {
+        Buckets {
             side,
             cols,
             rows,
             start: vec![0; cols * rows + 1],
-            order: vec![0; pts.len()],
-            at: vec![(0.0, 0.0); pts.len()],
-        };
-        for &p in pts {
-            let k = b.key(p);
-            b.start[k + 1] += 1;
+            order: None,
+            at,
         }
-        for k in 0..cols * rows {
-            b.start[k + 1] += b.start[k];
+    }
+
+    /// Whether `at` is in bucket order already.
+    fn sorted(&self) -> bool {
+        self.at.windows(2).all(|w| self.key(w[0]) <= self.key(w[1]))
+    }
+
+    /// With each bucket's start in `at` once in bucket order.
+    fn counted(mut self) -> Self {
+        for &p in self.at.iter() {
+            let k = self.key(p);
+            self.start[k + 1] += 1;
         }
-        let mut at = b.start.clone();
-        for (i, &p) in pts.iter().enumerate() {
-            let k = b.key(p);
-            b.order[at[k] as usize] = i as u32;
-            b.at[at[k] as usize] = p;
-            at[k] += 1;
+        for k in 0..self.cols * self.rows {
+            self.start[k + 1] += self.start[k];
         }
-        b
+        self
     }
 
     fn cell(&self, (x, y): (f64, f64)) -> (usize, usize) {
@@ -94,15 +128,22 @@ impl Buckets {
 }
 
 /// The sensors within range of a point, found over the spatial hash.
-pub(crate) struct Near {
-    buckets: Buckets,
+pub(crate) struct Near<'a> {
+    buckets: Buckets<'a>,
     reach: usize,
     r2: f64,
 }
 
-impl Near {
-    pub(crate) fn new(pts: &[(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
-        let buckets = Buckets::new(pts, range_m, dom);
+impl<'a> Near<'a> {
+    /// The search over `pts` in a domain `dom` (metres); `cells` the grid's cell side, if
+    /// the sensors may come in its cell order.
+    pub(crate) fn new(
+        pts: &'a [(f64, f64)],
+        range_m: f64,
+        dom: (f64, f64),
+        cells: Option<f64>,
+    ) -> Self {
+        let buckets = Buckets::new(pts, range_m, dom, cells);
         Near {
             reach: (range_m / buckets.side).ceil() as usize,
             buckets,
@@ -123,7 +164,12 @@ impl Near {
 
     /// How many sensors.
     pub(crate) fn len(&self) -> usize {
-        self.buckets.order.len()
+        self.buckets.at.len()
+    }
+
+    /// Whether bucket order is the sensors' own.
+    pub(crate) fn in_order(&self) -> bool {
+        self.buckets.order.is_none()
     }
 
     /// Where the sensor `m`-th in bucket order stands.
@@ -135,23 +181,62 @@ impl Near {
     /// The sensor `m`-th in bucket order.
     #[inline]
     pub(crate) fn sensor(&self, m: usize) -> u32 {
-        self.buckets.order[m]
+        match &self.buckets.order {
+            Some(order) => order[m],
+            None => m as u32,
+        }
     }
 }
 
 impl RadioGraph {
     /// The graph of sensors at `pts` (metres, from the domain's top-left corner) in a domain
     /// `w` × `h` metres, with radio range `range_m`.
-    pub fn new(pts: &[(f64, f64)], range_m: f64, (w, h): (f64, f64)) -> Self {
+    pub fn new(pts: &[(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
+        Self::over(pts, range_m, dom, None)
+    }
+
+    /// [`RadioGraph::new`] of sensors that may come in the order of the cells of side
+    /// `cells` they stand in (row-major, as random deployments number them): then the grid's
+    /// cells are the search's buckets, and the sensors are read as they come. The same
+    /// graph either way.
+    pub fn over(pts: &[(f64, f64)], range_m: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
         assert!(
             pts.len() < u32::MAX as usize,
             "sensors are numbered in 32 bits"
         );
-        let near = Near::new(pts, range_m, (w, h));
-        // Two passes in bucket order, so that the search reads each bucket's positions side
-        // by side: the degrees, then the lists, each sorted where it lands.
+        let near = Near::new(pts, range_m, (w, h), cells);
         let n = pts.len();
         let mut start = vec![0u32; n + 1];
+        let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
+            let mut heard = Vec::new();
+            near.each(q, |m| heard.push(near.sensor(m)));
+            heard.sort_unstable();
+            heard
+        });
+        if near.in_order() {
+            // One pass: a sensor's neighbours come bucket by bucket, row by row of buckets,
+            // so in increasing order.
+            let mut adj = Vec::with_capacity(n * 8);
+            for m in 0..n {
+                near.each(near.at(m), |k| {
+                    if k != m {
+                        adj.push(k as u32);
+                    }
+                });
+                assert!(
+                    adj.len() < u32::MAX as usize,
+                    "radio links are numbered in 32 bits"
+                );
+                start[m + 1] = adj.len() as u32;
+            }
+            return RadioGraph {
+                start,
+                adj,
+                corners,
+            };
+        }
+        // Two passes in bucket order, so that the search reads each bucket's positions side
+        // by side: the degrees, then the lists, each sorted where it lands.
         for m in 0..n {
             let mut degree = 0u32;
             near.each(near.at(m), |k| degree += u32::from(k != m));
@@ -178,12 +263,6 @@ impl RadioGraph {
             });
             adj[start[i] as usize..at].sort_unstable();
         }
-        let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
-            let mut heard = Vec::new();
-            near.each(q, |m| heard.push(near.sensor(m)));
-            heard.sort_unstable();
-            heard
-        });
         RadioGraph {
             start,
             adj,
@@ -231,27 +310,66 @@ mod tests {
         (0..n).map(|_| (d.unit() * w, d.unit() * h)).collect()
     }
 
+    /// `g` is the brute-force graph of `pts`, corners and all.
+    fn is_brute(g: &RadioGraph, pts: &[(f64, f64)], range: f64, dom: (f64, f64)) {
+        let want = brute(pts, range);
+        for (i, w) in want.iter().enumerate() {
+            assert_eq!(g.neighbours(i as u32), w.as_slice(), "sensor {i}");
+        }
+        assert_eq!(g.links() * 2, want.iter().map(Vec::len).sum::<usize>());
+        for (k, q) in [(0.0, 0.0), (dom.0, 0.0), (0.0, dom.1), dom]
+            .into_iter()
+            .enumerate()
+        {
+            let heard: Vec<u32> = (0..pts.len() as u32)
+                .filter(|&j| within(q, pts[j as usize], range * range * (1.0 + 1e-12)))
+                .collect();
+            assert_eq!(g.corner_sensors(k as u8), heard.as_slice(), "corner {k}");
+        }
+    }
+
     #[test]
     fn the_graph_is_every_pair_within_range() {
         for (n, range, seed) in [(300, 15.0, 1), (500, 4.0, 2), (50, 300.0, 3), (1, 5.0, 4)] {
             let dom = (200.0, 120.0);
             let pts = random(n, dom, seed);
-            let g = RadioGraph::new(&pts, range, dom);
-            let want = brute(&pts, range);
-            for (i, w) in want.iter().enumerate() {
-                assert_eq!(g.neighbours(i as u32), w.as_slice(), "sensor {i} of {n}");
-            }
-            assert_eq!(g.links() * 2, want.iter().map(Vec::len).sum::<usize>());
-            for (k, q) in [(0.0, 0.0), (dom.0, 0.0), (0.0, dom.1), dom]
-                .into_iter()
-                .enumerate()
-            {
-                let heard: Vec<u32> = (0..n as u32)
-                    .filter(|&j| within(q, pts[j as usize], range * range * (1.0 + 1e-12)))
-                    .collect();
-                assert_eq!(g.corner_sensors(k as u8), heard.as_slice(), "corner {k}");
-            }
+            is_brute(&RadioGraph::new(&pts, range, dom), &pts, range, dom);
+            // Not in cell order: searched over buckets of their own, the same graph.
+            assert!(!Near::new(&pts, range, dom, Some(10.0)).in_order() || n == 1);
+            is_brute(
+                &RadioGraph::over(&pts, range, dom, Some(10.0)),
+                &pts,
+                range,
+                dom,
+            );
         }
+    }
+
+    #[test]
+    fn sensors_in_cell_order_are_searched_over_the_cells_for_the_same_graph() {
+        let dom = (200.0, 120.0);
+        for (n, range, seed) in [(240, 15.0, 5), (2000, 16.0, 6), (400, 10.0, 7)] {
+            // Numbered by the 10 m cell they stand in, row-major, as random drops are.
+            let mut pts = random(n, dom, seed);
+            pts.sort_by_key(|&p| crate::stands_in(p, 10.0, 12, 20));
+            assert!(Near::new(&pts, range, dom, Some(10.0)).in_order());
+            is_brute(
+                &RadioGraph::over(&pts, range, dom, Some(10.0)),
+                &pts,
+                range,
+                dom,
+            );
+        }
+        // Cells much wider than the range read too many: buckets of their own.
+        let mut pts = random(3000, dom, 8);
+        pts.sort_by_key(|&p| crate::stands_in(p, 40.0, 3, 5));
+        assert!(!Near::new(&pts, 5.0, dom, Some(40.0)).in_order());
+        is_brute(
+            &RadioGraph::over(&pts, 5.0, dom, Some(40.0)),
+            &pts,
+            5.0,
+            dom,
+        );
     }
 
     #[test]

@@ -20,7 +20,7 @@ pub(crate) enum Sensing {
 pub(crate) struct Placed {
     /// Where each stands, metres from the domain's top-left corner (x along the columns):
     /// shared with the kernel's routing.
-    pub positions: std::sync::Arc<[(f64, f64)]>,
+    pub positions: std::sync::Arc<Vec<(f64, f64)>>,
     /// The cell each stands in, row-major (a sensor on the domain's right or bottom edge
     /// stands in the last column's or row's cell).
     pub own: Vec<u32>,
@@ -68,22 +68,25 @@ pub struct Lists {
 }
 
 impl Lists {
-    /// The lists of `pairs` (cell, sensor), in sensor order within each cell: `pairs` must
-    /// come in increasing sensor order.
-    pub fn of(cells: usize, pairs: &[(u32, u32)]) -> Lists {
-        let mut start = vec![0u32; cells + 1];
-        for &(c, _) in pairs {
+    /// The lists of the items 0, 1, … by their cells, `cells[i]` item `i`'s, each list in
+    /// increasing order.
+    pub fn of(lists: usize, cells: &[u32]) -> Lists {
+        let mut start = vec![0u32; lists + 1];
+        for &c in cells {
             start[c as usize + 1] += 1;
         }
-        for k in 0..cells {
+        for k in 0..lists {
             start[k + 1] += start[k];
         }
-        let mut at = start.clone();
-        let mut items = vec![0u32; pairs.len()];
-        for &(c, s) in pairs {
-            items[at[c as usize] as usize] = s;
-            at[c as usize] += 1;
+        let mut items = vec![0u32; cells.len()];
+        // Each list filled from its start, which then holds its end: shifted back after.
+        for (i, &c) in cells.iter().enumerate() {
+            let at = &mut start[c as usize];
+            items[*at as usize] = i as u32;
+            *at += 1;
         }
+        start.copy_within(0..lists, 1);
+        start[0] = 0;
         Lists { start, items }
     }
 
@@ -111,14 +114,9 @@ impl Sensing {
             .iter()
             .map(|&p| stands_in(p, l, rows, cols))
             .collect();
-        let standing: Vec<(u32, u32)> = own
-            .iter()
-            .enumerate()
-            .map(|(s, &c)| (c, s as u32))
-            .collect();
         Sensing::Placed(Placed {
-            in_cell: Lists::of(scn.grid.len(), &standing),
-            positions: positions.into(),
+            in_cell: Lists::of(scn.grid.len(), &own),
+            positions: std::sync::Arc::new(positions),
             own,
             l,
             radius: r / l,

@@ -67,7 +67,11 @@ impl Coverage {
         let scn = scenario.clone();
         let found = std::thread::Builder::new()
             .name("wsan-coverage".into())
-            .spawn(move || Decay::new(&scn, wsan_world::coverage::positions(&scn)));
+            // One core fewer than the machine's: the run sets up on the one left.
+            .spawn(move || {
+                let threads = wsan_world::par::threads().saturating_sub(1);
+                Decay::on(&scn, wsan_world::coverage::positions(&scn), threads)
+            });
         let decay = match found {
             Ok(h) => Later::Finding(Some(h)),
             // No thread to be had: found here and now.

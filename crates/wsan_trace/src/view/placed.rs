@@ -18,13 +18,9 @@ impl ViewState {
         if positions.len() != self.placed_dead.len() {
             return false;
         }
-        let standing: Vec<(u32, u32)> = positions
+        let standing: Vec<u32> = positions
             .iter()
-            .enumerate()
-            .map(|(i, &p)| {
-                let c = wsan_world::stands_in(p, self.cell_size_m, self.rows, self.cols);
-                (c, i as u32)
-            })
+            .map(|&p| wsan_world::stands_in(p, self.cell_size_m, self.rows, self.cols))
             .collect();
         self.standing = Some(Standing::of(n, &standing));
         true

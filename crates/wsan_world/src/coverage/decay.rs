@@ -50,10 +50,15 @@ struct Near {
 const RUNS: usize = 64;
 
 impl Decay {
-    /// Every sensor of `scn` at `pts` alive.
+    /// Every sensor of `scn` at `pts` alive, the parts found on every core.
     pub fn new(scn: &Scenario, pts: Vec<(f64, f64)>) -> Self {
+        Self::on(scn, pts, crate::par::threads())
+    }
+
+    /// [`Decay::new`] on `threads` threads (at least one): the same decay on any number.
+    pub fn on(scn: &Scenario, pts: Vec<(f64, f64)>, threads: usize) -> Self {
         let (w, h) = domain(scn);
-        let threads = crate::par::threads();
+        let threads = threads.max(1);
         Self::within(
             pts,
             scn.deployment.sensing_range_m,

@@ -265,7 +265,7 @@ impl<S: Sink> Recorder<S> {
             fault: None,
             messages: 0,
             coverage: scn.deployment.named.then(|| {
-                let pts = wsan_world::coverage::positions(scn);
+                let pts = wsan_world::coverage::shared_positions(scn);
                 (Decay::new(scn, pts), g.cols())
             }),
         }

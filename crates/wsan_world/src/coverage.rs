@@ -22,9 +22,9 @@
 //! lines go in a fixed number of bands, scanned on as many threads as there are cores and
 //! summed in order, so the result does not depend on the machine.
 
-use wsan_model::{Deployment, Scenario};
+use wsan_model::Scenario;
 
-use crate::rng::{Purpose, Streams};
+use crate::rng::Purpose;
 
 /// Sensor positions drawn per seed (`uniform`, `poisson`).
 pub const DEPLOY: Purpose = Purpose::numbered(13);
@@ -45,93 +45,6 @@ pub fn domain(scn: &Scenario) -> (f64, f64) {
         f64::from(scn.grid.cols()) * scn.cell_size_m,
         f64::from(scn.grid.rows()) * scn.cell_size_m,
     )
-}
-
-/// Where the sensors of `scn` stand (metres from the top-left corner, x along the columns),
-/// drawn from its seed where the deployment is random.
-pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
-    let (w, h) = domain(scn);
-    let l = scn.cell_size_m;
-    let (rows, cols) = (scn.grid.rows(), scn.grid.cols());
-    match &scn.deployment.deployment {
-        Deployment::GridCentre => (0..rows)
-            .flat_map(|r| {
-                (0..cols).map(move |c| ((f64::from(c) + 0.5) * l, (f64::from(r) + 0.5) * l))
-            })
-            .collect(),
-        Deployment::GridCorners => (0..=rows)
-            .flat_map(|r| (0..=cols).map(move |c| (f64::from(c) * l, f64::from(r) * l)))
-            .collect(),
-        Deployment::Triangular { spacing_m: s } => {
-            // Rows s·√3/2 apart, every other one shifted by s/2, the first half a row in.
-            let dy = s * 0.75f64.sqrt();
-            let mut out = Vec::new();
-            let mut j = 0u64;
-            loop {
-                let y = dy / 2.0 + j as f64 * dy;
-                if y > h {
-                    break;
-                }
-                let shift = if j.is_multiple_of(2) { s / 2.0 } else { 0.0 };
-                let mut i = 0u64;
-                loop {
-                    let x = shift + i as f64 * s;
-                    if x > w {
-                        break;
-                    }
-                    out.push((x, y));
-                    i += 1;
-                }
-                j += 1;
-            }
-            out
-        }
-        Deployment::Uniform { count } => {
-            let mut d = Streams::new(scn.seed).stream(DEPLOY, 0, 0);
-            by_cell(
-                scn,
-                (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect(),
-            )
-        }
-        Deployment::Poisson { density_per_km2 } => {
-            // The count of a Poisson process: rate-1 exponential gaps until they pass the
-            // mean (exact, in as many draws as sensors).
-            let mean = density_per_km2 * w * h / 1e6;
-            let mut d = Streams::new(scn.seed).stream(DEPLOY, 1, 0);
-            let mut n = 0u64;
-            let mut t = -(1.0 - d.unit()).ln();
-            while t < mean {
-                n += 1;
-                t -= (1.0 - d.unit()).ln();
-            }
-            let mut p = Streams::new(scn.seed).stream(DEPLOY, 2, 0);
-            by_cell(scn, (0..n).map(|_| (p.unit() * w, p.unit() * h)).collect())
-        }
-        Deployment::File { positions, .. } => positions.clone(),
-    }
-}
-
-/// Sensors dropped at random, numbered by the cell they stand in (row-major) and in the
-/// order they were drawn within a cell: neighbours get nearby numbers, so what a run keeps
-/// a sensor is near its neighbours' in memory.
-fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
-    let cell = |p| crate::stands_in(p, l, rows, cols) as usize;
-    // A counting sort: each cell's first place, then each sensor to its cell's next.
-    let mut next = vec![0u32; scn.grid.len() + 1];
-    for &p in &drawn {
-        next[cell(p) + 1] += 1;
-    }
-    for k in 1..next.len() {
-        next[k] += next[k - 1];
-    }
-    let mut out = vec![(0.0, 0.0); drawn.len()];
-    for &p in &drawn {
-        let at = &mut next[cell(p)];
-        out[*at as usize] = p;
-        *at += 1;
-    }
-    out
 }
 
 /// How well a deployment covers the domain.
@@ -533,7 +446,7 @@ fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
 /// [`Decay`] has it), 2 and 3 (by the scan) of `pts`.
 pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [f64; 3] {
     let threads = crate::par::threads();
-    let one = Decay::within(pts.to_vec(), r, window, threads).covered();
+    let one = Decay::within(std::sync::Arc::new(pts.to_vec()), r, window, threads).covered();
     let s = scan(pts, r, window);
     [
         one,
@@ -688,7 +601,9 @@ fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
 }
 
 mod decay;
+mod deploy;
 pub use decay::Decay;
+pub use deploy::{positions, shared_positions};
 
 #[cfg(test)]
 mod tests;

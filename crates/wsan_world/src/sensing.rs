@@ -108,7 +108,7 @@ impl Sensing {
                 watch: watched(r / l),
             };
         }
-        let positions = crate::coverage::positions(scn);
+        let positions = crate::coverage::shared_positions(scn);
         let (rows, cols) = (scn.grid.rows(), scn.grid.cols());
         let own: Vec<u32> = positions
             .iter()
@@ -116,7 +116,7 @@ impl Sensing {
             .collect();
         Sensing::Placed(Placed {
             in_cell: Lists::of(scn.grid.len(), &own),
-            positions: std::sync::Arc::new(positions),
+            positions,
             own,
             l,
             radius: r / l,

@@ -30,6 +30,9 @@ pub struct CoverageSummary {
 #[derive(Debug)]
 pub(super) struct Coverage {
     decay: Later,
+    /// The positions drawn, held for the run: its world is handed the same table
+    /// ([`wsan_world::coverage::shared_positions`]).
+    _drawn: std::sync::Arc<Vec<(f64, f64)>>,
     summary: CoverageSummary,
     /// Which cells some sensor detected, row-major.
     detected: Vec<bool>,
@@ -65,20 +68,20 @@ impl Coverage {
     /// Coverage of `scenario`'s deployment at the start (found while the run sets up).
     pub fn new(scenario: &Scenario) -> Self {
         let scn = scenario.clone();
+        // Drawn here, so that the run's world, drawing the same, is handed these.
+        let pts = wsan_world::coverage::shared_positions(scenario);
+        let mine = pts.clone();
         let found = std::thread::Builder::new()
             .name("wsan-coverage".into())
             // One core fewer than the machine's: the run sets up on the one left.
             .spawn(move || {
                 let threads = wsan_world::par::threads().saturating_sub(1);
-                Decay::on(&scn, wsan_world::coverage::positions(&scn), threads)
+                Decay::on(&scn, mine, threads)
             });
         let decay = match found {
             Ok(h) => Later::Finding(Some(h)),
             // No thread to be had: found here and now.
-            Err(_) => Later::Found(Box::new(Decay::new(
-                scenario,
-                wsan_world::coverage::positions(scenario),
-            ))),
+            Err(_) => Later::Found(Box::new(Decay::new(scenario, pts.clone()))),
         };
         Self {
             summary: CoverageSummary {
@@ -91,6 +94,7 @@ impl Coverage {
                 undetected_cells: 0,
             },
             decay,
+            _drawn: pts,
             detected: vec![false; scenario.grid.len()],
         }
     }

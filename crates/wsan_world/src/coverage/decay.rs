@@ -9,17 +9,21 @@
 //! the centre: exact up to rounding, whatever the deployment. When a sensor dies only the
 //! parts of its neighbours within 2r change.
 
+use std::sync::Arc;
+
 use super::*;
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
 /// the nearest to within its range: their sum is the ground covered.
 #[derive(Clone, Debug)]
 pub struct Decay {
-    /// Each sensor's place in bucket order.
-    place: Vec<u32>,
-    /// By bucket order from here on: where the sensors stand (a bucket's side by side),
-    /// whether they live, and each one's part, m² (0 once dead).
-    at: Vec<(f64, f64)>,
+    /// Each sensor's place in bucket order; `None` when the sensors came in it (as those
+    /// dropped at random, numbered by cell, do when the cells are 2r wide).
+    place: Option<Vec<u32>>,
+    /// By bucket order from here on: where the sensors stand (a bucket's side by side;
+    /// the deployment's own table when they came in it), whether they live, and each
+    /// one's part, m² (0 once dead).
+    at: Arc<Vec<(f64, f64)>>,
     live: Vec<bool>,
     alive: usize,
     r: f64,
@@ -51,16 +55,16 @@ const RUNS: usize = 64;
 
 impl Decay {
     /// Every sensor of `scn` at `pts` alive, the parts found on every core.
-    pub fn new(scn: &Scenario, pts: Vec<(f64, f64)>) -> Self {
+    pub fn new(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>) -> Self {
         Self::on(scn, pts, crate::par::threads())
     }
 
     /// [`Decay::new`] on `threads` threads (at least one): the same decay on any number.
-    pub fn on(scn: &Scenario, pts: Vec<(f64, f64)>, threads: usize) -> Self {
+    pub fn on(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>, threads: usize) -> Self {
         let (w, h) = domain(scn);
         let threads = threads.max(1);
         Self::within(
-            pts,
+            pts.into(),
             scn.deployment.sensing_range_m,
             (0.0, 0.0, w, h),
             threads,
@@ -69,7 +73,7 @@ impl Decay {
 
     /// The discs of radius `r` at `pts` within `window`, their parts found on `threads`.
     pub(super) fn within(
-        pts: Vec<(f64, f64)>,
+        pts: Arc<Vec<(f64, f64)>>,
         r: f64,
         window: (f64, f64, f64, f64),
         threads: usize,
@@ -84,8 +88,8 @@ impl Decay {
         let columns = (((x1 - x0) / side).ceil() as usize).max(1);
         let rows = (((y1 - y0) / side).ceil() as usize).max(1);
         let mut d = Decay {
-            place: vec![0; pts.len()],
-            at: vec![(0.0, 0.0); pts.len()],
+            place: None,
+            at: Arc::new(Vec::new()),
             live: vec![true; pts.len()],
             alive: pts.len(),
             r,
@@ -101,21 +105,28 @@ impl Decay {
             near: Vec::new(),
             around: Vec::new(),
         };
-        for &p in &pts {
+        for &p in pts.iter() {
             let b = d.bucket(p);
             d.start[b + 1] += 1;
         }
         for b in 0..columns * rows {
             d.start[b + 1] += d.start[b];
         }
-        let mut fill = d.start.clone();
-        for (i, &p) in pts.iter().enumerate() {
-            let b = d.bucket(p);
-            let k = fill[b] as usize;
-            (d.at[k], d.place[i]) = (p, k as u32);
-            fill[b] += 1;
+        if pts.windows(2).all(|w| d.bucket(w[0]) <= d.bucket(w[1])) {
+            // In bucket order already: taken as they came.
+            d.at = pts;
+        } else {
+            let mut fill = d.start.clone();
+            let mut at = vec![(0.0, 0.0); pts.len()];
+            let mut place = vec![0u32; pts.len()];
+            for (i, &p) in pts.iter().enumerate() {
+                let b = d.bucket(p);
+                let k = fill[b] as usize;
+                (at[k], place[i]) = (p, k as u32);
+                fill[b] += 1;
+            }
+            (d.at, d.place) = (Arc::new(at), Some(place));
         }
-        drop(pts);
         let n = d.at.len();
         // The parts, in runs that each fill their own part of the output.
         let mut part = vec![0.0f64; n];
@@ -174,22 +185,37 @@ impl Decay {
 
     /// Where sensor `i` stands (metres from the domain's top-left corner).
     pub fn position(&self, i: usize) -> (f64, f64) {
-        self.at[self.place[i] as usize]
+        self.at[self.place_of(i)]
+    }
+
+    /// Whether the sensors came in bucket order (and were taken as they came).
+    #[cfg(test)]
+    pub(super) fn taken_as_they_came(&self) -> bool {
+        self.place.is_none()
+    }
+
+    /// Sensor `i`'s place in bucket order.
+    #[inline]
+    fn place_of(&self, i: usize) -> usize {
+        match &self.place {
+            Some(place) => place[i] as usize,
+            None => i,
+        }
     }
 
     /// How many sensors, alive or dead.
     pub fn len(&self) -> usize {
-        self.place.len()
+        self.at.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.place.is_empty()
+        self.at.is_empty()
     }
 
     /// Whether sensor `i` is alive.
     pub fn is_alive(&self, i: usize) -> bool {
-        self.place.get(i).is_some_and(|&k| self.live[k as usize])
+        i < self.at.len() && self.live[self.place_of(i)]
     }
 
     /// The share of the domain within range of a live sensor.
@@ -212,7 +238,7 @@ impl Decay {
         if !self.is_alive(i) {
             return self.covered();
         }
-        let k = self.place[i] as usize;
+        let k = self.place_of(i);
         self.live[k] = false;
         self.alive -= 1;
         self.covered -= std::mem::take(&mut self.part[k]);

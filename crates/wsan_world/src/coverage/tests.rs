@@ -3,6 +3,7 @@
 
 use super::*;
 use std::f64::consts::PI;
+use std::sync::Arc;
 use wsan_model::stats::stat;
 
 fn scenario(rows: u32, cols: u32, l: f64, sensors: &str, seed: u64) -> Scenario {
@@ -387,11 +388,11 @@ fn the_exact_share_is_the_same_on_any_threads() {
     let scn = scenario(60, 60, 10.0, "deployment = \"uniform\"\ncount = 9000\n", 5);
     let pts = positions(&scn);
     let window = (0.0, 0.0, 600.0, 600.0);
-    let whole = Decay::within(pts.clone(), 5.0, window, 1);
+    let whole = Decay::within(pts.clone().into(), 5.0, window, 1);
     for threads in [2, 3] {
         let (mut one, mut more) = (
             whole.clone(),
-            Decay::within(pts.clone(), 5.0, window, threads),
+            Decay::within(pts.clone().into(), 5.0, window, threads),
         );
         assert_eq!(
             one.covered().to_bits(),
@@ -403,4 +404,54 @@ fn the_exact_share_is_the_same_on_any_threads() {
         }
         assert!(one.covered() < whole.covered());
     }
+}
+
+/// Sensors that come in bucket order (dropped at random, numbered by cell, the cells 2r
+/// wide) are taken as they come, others sorted into it: the same decay bit for bit when the
+/// sorting gives the same order, death after death.
+#[test]
+fn sensors_in_bucket_order_or_sorted_into_it_decay_alike() {
+    let scn = scenario(30, 30, 10.0, "deployment = \"uniform\"\ncount = 2000\n", 9);
+    let pts = positions(&scn);
+    let n = pts.len();
+    // The first and the last swapped: two buckets apart, sorted back where they were.
+    let mut swapped = pts.clone();
+    swapped.swap(0, n - 1);
+    let window = (0.0, 0.0, 300.0, 300.0);
+    let mut taken = Decay::within(pts.clone().into(), 5.0, window, 2);
+    let mut sorted = Decay::within(swapped.into(), 5.0, window, 2);
+    assert!(taken.taken_as_they_came() && !sorted.taken_as_they_came());
+    assert_eq!(taken.covered().to_bits(), sorted.covered().to_bits());
+    for i in (0..n).step_by(13).chain([n - 1]) {
+        let j = match i {
+            0 => n - 1,
+            i if i == n - 1 => 0,
+            i => i,
+        };
+        assert_eq!(taken.position(i), sorted.position(j));
+        assert_eq!(
+            taken.die(i).to_bits(),
+            sorted.die(j).to_bits(),
+            "sensor {i}"
+        );
+    }
+    assert!(taken.alive() < n);
+}
+
+/// A deployment drawn once is handed again while someone holds it, and drawn afresh (the
+/// same) once nobody does; another seed or grid is another deployment.
+#[test]
+fn the_same_deployment_is_shared_while_held() {
+    let scn = scenario(20, 30, 10.0, "deployment = \"uniform\"\ncount = 700\n", 21);
+    let held = shared_positions(&scn);
+    assert!(Arc::ptr_eq(&held, &shared_positions(&scn)));
+    assert_eq!(*held, positions(&scn));
+    let other = scenario(20, 30, 10.0, "deployment = \"uniform\"\ncount = 700\n", 22);
+    let theirs = shared_positions(&other);
+    assert!(!Arc::ptr_eq(&held, &theirs) && *theirs != *held);
+    let wider = scenario(20, 31, 10.0, "deployment = \"uniform\"\ncount = 700\n", 21);
+    assert_eq!(*shared_positions(&wider), positions(&wider));
+    let kept = (*held).clone();
+    drop(held);
+    assert_eq!(*shared_positions(&scn), kept);
 }

@@ -258,7 +258,7 @@ impl World {
     pub fn sensor_cell(&self, i: u32) -> u32 {
         match &self.sensing {
             Sensing::Grid { .. } => i,
-            Sensing::Placed(p) => p.own[i as usize],
+            Sensing::Placed(p) => p.standing.cell(i),
         }
     }
 
@@ -536,7 +536,7 @@ impl World {
             match &self.sensing {
                 Sensing::Grid { .. } => fx.schedule(at, WorldEvent::SensorDeath(i)),
                 Sensing::Placed(p) => {
-                    for &sensor in p.in_cell.of_cell(i) {
+                    for sensor in p.standing.sensors(i) {
                         fx.schedule(at, WorldEvent::SensorDeath(sensor));
                     }
                 }

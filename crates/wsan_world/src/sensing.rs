@@ -22,10 +22,8 @@ pub(crate) struct Placed {
     /// shared with the kernel's routing.
     pub positions: std::sync::Arc<Vec<(f64, f64)>>,
     /// The cell each stands in, row-major (a sensor on the domain's right or bottom edge
-    /// stands in the last column's or row's cell).
-    pub own: Vec<u32>,
-    /// The sensors standing in each cell.
-    pub in_cell: Lists,
+    /// stands in the last column's or row's cell), and the sensors standing in each.
+    pub standing: Standing,
     /// The cell side L, the sensing radius in cells, and how many cells from its own a
     /// sensor's disc may meet one: ⌈r / L⌉ (a sensor stands within its cell's square).
     l: f64,
@@ -47,7 +45,7 @@ impl Placed {
         self.seen.clear();
         for sr in row.saturating_sub(k)..=(row + k).min(self.rows - 1) {
             for sc in col.saturating_sub(k)..=(col + k).min(self.cols - 1) {
-                for &s in self.in_cell.of_cell(sr * self.cols + sc) {
+                for s in self.standing.sensors(sr * self.cols + sc) {
                     let (x, y) = self.positions[s as usize];
                     if meets((x / self.l, y / self.l), self.radius, row, col) {
                         self.seen.push(s);
@@ -57,6 +55,85 @@ impl Placed {
         }
         self.seen.sort_unstable();
         &self.seen
+    }
+}
+
+/// Which cell each sensor stands in, and which sensors stand in each cell.
+#[derive(Debug)]
+pub(crate) enum Standing {
+    /// Numbered by the cell they stand in (row-major), as sensors dropped at random are:
+    /// cell `c`'s are `start[c]..start[c + 1]`.
+    InOrder { start: Vec<u32> },
+    /// In any order: each one's cell, and each cell's list.
+    Listed { own: Vec<u32>, in_cell: Lists },
+}
+
+/// The sensors standing in a cell, in increasing order.
+pub(crate) enum Sensors<'a> {
+    Run(std::ops::Range<u32>),
+    Listed(std::iter::Copied<std::slice::Iter<'a, u32>>),
+}
+
+impl Iterator for Sensors<'_> {
+    type Item = u32;
+
+    #[inline]
+    fn next(&mut self) -> Option<u32> {
+        match self {
+            Sensors::Run(r) => r.next(),
+            Sensors::Listed(l) => l.next(),
+        }
+    }
+}
+
+impl Standing {
+    /// Where the sensors at `positions` stand on `rows` × `cols` cells of side `l`: a
+    /// table of a cell's first sensor when they come in cell order, else both tables.
+    fn new(positions: &[(f64, f64)], l: f64, rows: u32, cols: u32) -> Standing {
+        let cell = |&p: &(f64, f64)| stands_in(p, l, rows, cols);
+        let cells = rows as usize * cols as usize;
+        if positions.windows(2).all(|w| cell(&w[0]) <= cell(&w[1])) {
+            let mut start = vec![0u32; cells + 1];
+            for p in positions {
+                start[cell(p) as usize + 1] += 1;
+            }
+            for k in 0..cells {
+                start[k + 1] += start[k];
+            }
+            return Standing::InOrder { start };
+        }
+        let own: Vec<u32> = positions.iter().map(cell).collect();
+        Standing::Listed {
+            in_cell: Lists::of(cells, &own),
+            own,
+        }
+    }
+
+    /// The cell sensor `i` stands in.
+    #[inline]
+    pub fn cell(&self, i: u32) -> u32 {
+        match self {
+            // The last cell whose first sensor is at most i.
+            Standing::InOrder { start } => (start.partition_point(|&s| s <= i) - 1) as u32,
+            Standing::Listed { own, .. } => own[i as usize],
+        }
+    }
+
+    /// The sensors standing in cell `c`.
+    #[inline]
+    pub fn sensors(&self, c: u32) -> Sensors<'_> {
+        match self {
+            Standing::InOrder { start } => Sensors::Run(start[c as usize]..start[c as usize + 1]),
+            Standing::Listed { in_cell, .. } => Sensors::Listed(in_cell.of_cell(c).iter().copied()),
+        }
+    }
+
+    /// How many sensors.
+    pub fn len(&self) -> usize {
+        match self {
+            Standing::InOrder { start } => start.last().map_or(0, |&n| n as usize),
+            Standing::Listed { own, .. } => own.len(),
+        }
     }
 }
 
@@ -110,14 +187,9 @@ impl Sensing {
         }
         let positions = crate::coverage::shared_positions(scn);
         let (rows, cols) = (scn.grid.rows(), scn.grid.cols());
-        let own: Vec<u32> = positions
-            .iter()
-            .map(|&p| stands_in(p, l, rows, cols))
-            .collect();
         Sensing::Placed(Placed {
-            in_cell: Lists::of(scn.grid.len(), &own),
+            standing: Standing::new(&positions, l, rows, cols),
             positions,
-            own,
             l,
             radius: r / l,
             reach: (r / l).ceil().min(f64::from(rows.max(cols))) as u32,
@@ -131,7 +203,7 @@ impl Sensing {
     pub fn count(&self, cells: usize) -> usize {
         match self {
             Sensing::Grid { .. } => cells,
-            Sensing::Placed(p) => p.own.len(),
+            Sensing::Placed(p) => p.standing.len(),
         }
     }
 }
@@ -185,8 +257,8 @@ mod tests {
             panic!("placed")
         };
         // 5 x 5 corner points; (0, 0) stands in cell 0, (40, 40) in the last cell.
-        assert_eq!(p.own.len(), 25);
-        assert_eq!((p.own[0], p.own[24]), (0, 15));
+        assert_eq!(p.standing.len(), 25);
+        assert_eq!((p.standing.cell(0), p.standing.cell(24)), (0, 15));
         // The sensor at (10, 10) m is a corner of cells 0, 1, 4 and 5 and senses them.
         let s = 6;
         assert_eq!(p.positions[s], (10.0, 10.0));
@@ -197,7 +269,35 @@ mod tests {
         // Cell 5's four corners' sensors are 6, 7, 11, 12; 6, on its top-left corner,
         // stands in it.
         assert_eq!(p.watchers(5), &[6, 7, 11, 12]);
-        assert_eq!(p.in_cell.of_cell(5), &[6]);
+        assert_eq!(p.standing.sensors(5).collect::<Vec<_>>(), [6]);
         assert_eq!(Sensing::new(&scn).count(16), 25);
+    }
+
+    #[test]
+    fn where_sensors_stand_is_known_both_ways_in_cell_order_or_not() {
+        // 3 x 4 cells of 10 m; positions in cell order, then the same reversed.
+        let sorted: Vec<(f64, f64)> = [
+            (1.0, 1.0),
+            (2.0, 3.0),
+            (35.0, 5.0),
+            (40.0, 0.0),
+            (15.0, 25.0),
+            (40.0, 30.0),
+        ]
+        .to_vec();
+        let mut reversed = sorted.clone();
+        reversed.reverse();
+        for (pts, in_order) in [(sorted, true), (reversed, false)] {
+            let st = Standing::new(&pts, 10.0, 3, 4);
+            assert_eq!(matches!(st, Standing::InOrder { .. }), in_order);
+            assert_eq!(st.len(), pts.len());
+            for (i, &p) in pts.iter().enumerate() {
+                assert_eq!(st.cell(i as u32), stands_in(p, 10.0, 3, 4), "sensor {i}");
+            }
+            for c in 0..12u32 {
+                let want: Vec<u32> = (0..pts.len() as u32).filter(|&i| st.cell(i) == c).collect();
+                assert_eq!(st.sensors(c).collect::<Vec<_>>(), want, "cell {c}");
+            }
+        }
     }
 }

@@ -111,19 +111,28 @@ impl<'a> Buckets<'a> {
         r * self.cols + c
     }
 
-    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket:
-    /// its place in bucket order and where it stands.
+    /// The runs of sensors, in bucket order, in the buckets within `reach` of `p`'s: one
+    /// run a row of buckets (side by side in bucket order).
     #[inline]
-    fn near(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, (f64, f64))) {
+    fn runs(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, usize)) {
         let (c, r) = self.cell(p);
         let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
         for rr in r.saturating_sub(reach)..=(r + reach).min(self.rows - 1) {
             let a = self.start[rr * self.cols + c0] as usize;
             let b = self.start[rr * self.cols + c1 + 1] as usize;
+            f(a, b);
+        }
+    }
+
+    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket:
+    /// its place in bucket order and where it stands.
+    #[inline]
+    fn near(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, (f64, f64))) {
+        self.runs(p, reach, |a, b| {
             for (m, &q) in self.at[a..b].iter().enumerate() {
                 f(a + m, q);
             }
-        }
+        });
     }
 }
 
@@ -215,13 +224,21 @@ impl RadioGraph {
         });
         if near.in_order() {
             // One pass: a sensor's neighbours come bucket by bucket, row by row of buckets,
-            // so in increasing order.
-            let mut adj = Vec::with_capacity(n * 8);
+            // so in increasing order. Each candidate is written in turn and kept by whether
+            // it is in range, with no branch to guess (which one in three are).
+            let (b, r2) = (&near.buckets, near.r2);
+            let mut adj: Vec<u32> = Vec::with_capacity(n * 8);
             for m in 0..n {
-                near.each(near.at(m), |k| {
-                    if k != m {
-                        adj.push(k as u32);
+                let p = b.at[m];
+                b.runs(p, near.reach, |lo, hi| {
+                    let base = adj.len();
+                    adj.resize(base + (hi - lo), 0);
+                    let mut kept = base;
+                    for (k, &q) in (lo..hi).zip(&b.at[lo..hi]) {
+                        adj[kept] = k as u32;
+                        kept += usize::from(within(p, q, r2) & (k != m));
                     }
+                    adj.truncate(kept);
                 });
                 assert!(
                     adj.len() < u32::MAX as usize,

@@ -174,12 +174,23 @@ impl Decay {
         for yy in br.saturating_sub(1)..=(br + 1).min(self.rows - 1) {
             let a = self.start[yy * self.columns + bc.saturating_sub(1)] as usize;
             let b = self.start[yy * self.columns + (bc + 1).min(self.columns - 1) + 1] as usize;
-            for (m, &q) in self.at[a..b].iter().enumerate() {
-                let m = a + m;
-                if m != k && self.live[m] && (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2) < side2 {
-                    near.push(Near { k: m as u32, at: q });
-                }
+            // Each candidate written in turn and kept by whether it is a live neighbour,
+            // with no branch to mispredict.
+            let base = near.len();
+            near.resize(
+                base + (b - a),
+                Near {
+                    k: 0,
+                    at: (0.0, 0.0),
+                },
+            );
+            let mut kept = base;
+            for (m, &q) in (a..b).zip(&self.at[a..b]) {
+                near[kept] = Near { k: m as u32, at: q };
+                let close = (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2) < side2;
+                kept += usize::from((m != k) & self.live[m] & close);
             }
+            near.truncate(kept);
         }
     }
 

@@ -277,4 +277,37 @@ fn main() {
             tk.as_secs_f64() / th.as_secs_f64()
         );
     }
+    placed_against_grid(&root);
+}
+
+/// The flood over 10⁶ sensors dropped uniformly (`flood-1000-uniform.toml`: radio range
+/// 16 m, mean degree 8.04) against the grid's `flood-1000.toml`, in this process, each run on
+/// a fresh thread and taken in turn with the other, medians of five: the kernel's and the
+/// deployment's own work, the memory the process already holds reused from run to run
+/// (a whole process pays for every page it touches afresh besides).
+fn placed_against_grid(root: &std::path::Path) {
+    let load = |name: &str| {
+        let path = root.join(name);
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Scenario::from_toml_str(&text, &path.display().to_string()).expect("valid bench scenario")
+    };
+    let (grid, placed) = (load("flood-1000.toml"), load("flood-1000-uniform.toml"));
+    let (mut tg, mut tp) = (Vec::new(), Vec::new());
+    let mut counts = None;
+    for _ in 0..5 {
+        let t = Instant::now();
+        std::hint::black_box(kernel(&grid));
+        tg.push(t.elapsed());
+        let t = Instant::now();
+        counts = Some(kernel(&placed));
+        tp.push(t.elapsed());
+    }
+    let c = counts.expect("five runs");
+    let (g, p) = (median(tg).as_secs_f64(), median(tp).as_secs_f64());
+    println!(
+        "10^6 sensors dropped uniformly: {} deliveries in {p:.3} s against the grid's {g:.3} s: {:.2}x",
+        c.delivered,
+        p / g
+    );
 }

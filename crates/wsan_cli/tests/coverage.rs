@@ -6,6 +6,15 @@ mod common;
 
 use common::{root, stderr, stdout, wsan};
 
+/// The shipped deployments, `configs/deployment/NAME.toml`, each drawn in the README.
+const DEPLOYMENTS: [&str; 5] = [
+    "paper-grid",
+    "triangular",
+    "triangular-cover",
+    "uniform",
+    "poisson",
+];
+
 #[test]
 fn the_paper_s_grid_leaves_4_minus_pi_r2_a_cell_and_every_key_is_there() {
     let config = root().join("configs/deployment/paper-grid.toml");
@@ -265,13 +274,7 @@ fn a_named_deployment_s_run_reports_coverage_as_sensors_die() {
 fn the_deployment_picture_shades_what_the_numbers_call_uncovered() {
     use wsan_trace::view::colour;
     let dir = tempfile::tempdir().expect("tmp");
-    for name in [
-        "paper-grid",
-        "triangular",
-        "triangular-cover",
-        "uniform",
-        "poisson",
-    ] {
+    for name in DEPLOYMENTS {
         let config = root().join(format!("configs/deployment/{name}.toml"));
         let config = config.to_str().expect("utf-8");
         let png = dir.path().join(format!("{name}.png"));
@@ -392,13 +395,7 @@ fn the_deployment_picture_shades_what_the_numbers_call_uncovered() {
 fn the_readme_s_deployment_pictures_are_what_coverage_draws() {
     let dir = tempfile::tempdir().expect("tmp");
     let readme = std::fs::read_to_string(root().join("README.md")).expect("README");
-    for name in [
-        "paper-grid",
-        "triangular",
-        "triangular-cover",
-        "uniform",
-        "poisson",
-    ] {
+    for name in DEPLOYMENTS {
         let config = root().join(format!("configs/deployment/{name}.toml"));
         let out = dir.path().join(format!("{name}.png"));
         let o = wsan(&[

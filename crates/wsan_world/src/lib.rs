@@ -29,6 +29,7 @@ pub mod cell;
 pub mod coverage;
 pub mod energy;
 pub mod fire;
+mod lists;
 pub mod par;
 pub mod radio_graph;
 pub mod rng;
@@ -37,8 +38,9 @@ mod sensing;
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
 pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
+pub use lists::Lists;
 pub use radio_graph::RadioGraph;
-pub use sensing::{stands_in, Lists};
+pub use sensing::stands_in;
 
 use wsan_model::Scenario;
 

@@ -77,7 +77,7 @@ impl<'a> Buckets<'a> {
             side,
             cols,
             rows,
-            start: vec![0; cols * rows + 1],
+            start: Vec::new(),
             order: None,
             at,
         }
@@ -90,13 +90,8 @@ impl<'a> Buckets<'a> {
 
     /// With each bucket's start in `at` once in bucket order.
     fn counted(mut self) -> Self {
-        for &p in self.at.iter() {
-            let k = self.key(p);
-            self.start[k + 1] += 1;
-        }
-        for k in 0..self.cols * self.rows {
-            self.start[k + 1] += self.start[k];
-        }
+        self.start =
+            crate::lists::starts(self.cols * self.rows, self.at.iter().map(|&p| self.key(p)));
         self
     }
 

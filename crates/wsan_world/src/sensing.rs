@@ -5,6 +5,8 @@
 
 use wsan_model::{Deployment, Scenario};
 
+use crate::lists::{starts, Lists};
+
 /// The sensors of a run.
 #[derive(Debug)]
 pub(crate) enum Sensing {
@@ -93,13 +95,7 @@ impl Standing {
         let cell = |&p: &(f64, f64)| stands_in(p, l, rows, cols);
         let cells = rows as usize * cols as usize;
         if positions.windows(2).all(|w| cell(&w[0]) <= cell(&w[1])) {
-            let mut start = vec![0u32; cells + 1];
-            for p in positions {
-                start[cell(p) as usize + 1] += 1;
-            }
-            for k in 0..cells {
-                start[k + 1] += start[k];
-            }
+            let start = starts(cells, positions.iter().map(|p| cell(p) as usize));
             return Standing::InOrder { start };
         }
         let own: Vec<u32> = positions.iter().map(cell).collect();
@@ -134,44 +130,6 @@ impl Standing {
             Standing::InOrder { start } => start.last().map_or(0, |&n| n as usize),
             Standing::Listed { own, .. } => own.len(),
         }
-    }
-}
-
-/// A list of items (sensors) per cell, each in the order given, in one table.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Lists {
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Lists {
-    /// The lists of the items 0, 1, … by their cells, `cells[i]` item `i`'s, each list in
-    /// increasing order.
-    pub fn of(lists: usize, cells: &[u32]) -> Lists {
-        let mut start = vec![0u32; lists + 1];
-        for &c in cells {
-            start[c as usize + 1] += 1;
-        }
-        for k in 0..lists {
-            start[k + 1] += start[k];
-        }
-        let mut items = vec![0u32; cells.len()];
-        // Each list filled from its start, which then holds its end: shifted back after.
-        for (i, &c) in cells.iter().enumerate() {
-            let at = &mut start[c as usize];
-            items[*at as usize] = i as u32;
-            *at += 1;
-        }
-        start.copy_within(0..lists, 1);
-        start[0] = 0;
-        Lists { start, items }
-    }
-
-    /// Cell `c`'s list.
-    #[inline]
-    pub fn of_cell(&self, c: u32) -> &[u32] {
-        let (a, b) = (self.start[c as usize], self.start[c as usize + 1]);
-        &self.items[a as usize..b as usize]
     }
 }
 

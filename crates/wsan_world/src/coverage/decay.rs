@@ -94,7 +94,7 @@ impl Decay {
             alive: pts.len(),
             r,
             window,
-            start: vec![0; columns * rows + 1],
+            start: Vec::new(),
             side,
             columns,
             rows,
@@ -105,13 +105,7 @@ impl Decay {
             near: Vec::new(),
             around: Vec::new(),
         };
-        for &p in pts.iter() {
-            let b = d.bucket(p);
-            d.start[b + 1] += 1;
-        }
-        for b in 0..columns * rows {
-            d.start[b + 1] += d.start[b];
-        }
+        d.start = crate::lists::starts(columns * rows, pts.iter().map(|&p| d.bucket(p)));
         if pts.windows(2).all(|w| d.bucket(w[0]) <= d.bucket(w[1])) {
             // In bucket order already: taken as they came.
             d.at = pts;

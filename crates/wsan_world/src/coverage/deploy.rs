@@ -79,13 +79,7 @@ fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
     let cell = |p| crate::stands_in(p, l, rows, cols) as usize;
     // A counting sort: each cell's first place, then each sensor to its cell's next.
-    let mut next = vec![0u32; scn.grid.len() + 1];
-    for &p in &drawn {
-        next[cell(p) + 1] += 1;
-    }
-    for k in 1..next.len() {
-        next[k] += next[k - 1];
-    }
+    let mut next = crate::lists::starts(scn.grid.len(), drawn.iter().map(|&p| cell(p)));
     let mut out = vec![(0.0, 0.0); drawn.len()];
     for &p in &drawn {
         let at = &mut next[cell(p)];

@@ -3,7 +3,8 @@
 //! over a bucket queue), and wsan's kernel (a tokio task per node). All three must give the
 //! same counts; then each is timed, median of several runs.
 //!
-//! `cargo bench -p wsan_kernel --bench flood [-- SIZES…]` (default sizes 100 300 1000).
+//! `cargo bench -p wsan_kernel --bench flood [-- SIZES…]` (default sizes 100 300 1000);
+//! `-- placed` times only the 10⁶ uniform deployment against the grid.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -229,6 +230,10 @@ fn runs_per_second(scn: &Scenario, seconds: f64) -> f64 {
 
 fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+    if std::env::args().any(|a| a == "placed") {
+        placed_against_grid(&root.join("bench"));
+        return;
+    }
     let paper = root.join("paper-20x20.toml");
     let text = std::fs::read_to_string(&paper).expect("paper scenario");
     let scn = Scenario::from_toml_str(&text, "paper-20x20.toml").expect("valid");

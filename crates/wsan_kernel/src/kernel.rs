@@ -114,6 +114,8 @@ pub(crate) struct Kernel<'s> {
     pub round_mail: Vec<Mail>,
     pub sort_room: SortRoom,
     pub scratch: Vec<Mail>,
+    /// Where a radio graph that finds neighbours when asked writes them.
+    pub room: Vec<u32>,
     /// Packet costs, when an energy model is on.
     pub costs: Option<Costs>,
     pub reports: Reports,
@@ -133,11 +135,19 @@ impl<'s> Kernel<'s> {
         tasks: Tasks,
         bufs: Buffers,
     ) -> Self {
+        // Sensors that stand anywhere search for their neighbours when they broadcast, unless
+        // they will broadcast more than twice each (alarm floods, by the budget's estimate)
+        // or route status reports: then their lists are kept.
+        let lists = world.shared_positions().is_some() && {
+            let e = wsan_model::budget::Estimate::of(&scn);
+            e.floods > 2 || e.report_deliveries > 0
+        };
         let topo = Topology::new(
             &scn.grid,
             scn.cell_size_m,
             scn.radio.range_m,
             world.shared_positions(),
+            lists,
         );
         let ctx = RunCtx {
             layout,
@@ -177,6 +187,7 @@ impl<'s> Kernel<'s> {
             round_mail: bufs.round_mail,
             sort_room: bufs.sort_room,
             scratch: bufs.scratch,
+            room: Vec::new(),
             reports: Reports::default(),
             clock: Clock::default(),
         }

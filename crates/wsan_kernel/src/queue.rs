@@ -78,12 +78,14 @@ impl<W, M> EventQueue<W, M> {
         self.bucket(at).mail.extend_from_slice(m);
     }
 
-    /// Schedules the mail `m` yields for one instant, straight into its bucket.
+    /// Schedules the mail `f` appends to the instant's mail (only appends), straight into
+    /// its bucket.
     #[inline]
-    pub fn extend_mail_from(&mut self, at: SimTime, m: impl IntoIterator<Item = M>) {
+    pub fn with_mail(&mut self, at: SimTime, f: impl FnOnce(&mut Vec<M>)) {
         let mail = &mut self.bucket(at).mail;
         let before = mail.len();
-        mail.extend(m);
+        f(mail);
+        debug_assert!(mail.len() >= before, "mail is only appended");
         self.len += mail.len() - before;
     }
 

@@ -3,6 +3,7 @@
 //! which sensors each corner hears.
 
 use wsan_model::Grid;
+use wsan_world::radio_graph::Neighbours as GraphNeighbours;
 use wsan_world::RadioGraph;
 
 /// The four corner nodes' points in cell units, `(x, y)` = (column, row) from the grid's
@@ -39,8 +40,10 @@ pub struct Graph {
     graph: RadioGraph,
     at: std::sync::Arc<Vec<(f64, f64)>>,
     l: f64,
-    /// Bit `k` set: corner `k` hears the sensor.
-    corners: Vec<u8>,
+    /// The domain, metres, and a distance surely beyond the range: a sensor farther than
+    /// it from both sides along x (or y) hears no corner.
+    dom: (f64, f64),
+    beyond: f64,
 }
 
 /// The radio neighbourhood of the grid's cell-centre sensors.
@@ -85,7 +88,7 @@ impl Iterator for LatticeNeighbours<'_> {
 /// A sensor's neighbours, each `Some(id)` (a lattice's offsets past the grid's edge `None`).
 pub enum Neighbours<'a> {
     Lattice(LatticeNeighbours<'a>),
-    Graph(std::slice::Iter<'a, u32>),
+    Graph(GraphNeighbours<'a>),
 }
 
 impl Iterator for Neighbours<'_> {
@@ -95,25 +98,26 @@ impl Iterator for Neighbours<'_> {
     fn next(&mut self) -> Option<Option<u32>> {
         match self {
             Neighbours::Lattice(n) => n.next(),
-            Neighbours::Graph(n) => n.next().map(|&j| Some(j)),
+            Neighbours::Graph(n) => n.next().map(Some),
         }
     }
 }
 
-/// A sensor's neighbours when none is past the grid's edge.
+/// A sensor's neighbours when none is past the grid's edge: a lattice's steps from sensor
+/// `i`, or the graph and the sensor.
 pub enum Inner<'a> {
     Lattice(std::slice::Iter<'a, i64>, i64),
-    Graph(std::slice::Iter<'a, u32>),
+    Graph(&'a RadioGraph, u32),
 }
 
-impl Iterator for Inner<'_> {
-    type Item = u32;
-
+impl Inner<'_> {
+    /// Appends `f` of each neighbour to `out`, in the order [`Topology::neighbours`] gives
+    /// them; `room` is a graph's to search in, kept between calls.
     #[inline]
-    fn next(&mut self) -> Option<u32> {
+    pub fn extend<T>(self, out: &mut Vec<T>, room: &mut Vec<u32>, f: impl Fn(u32) -> T) {
         match self {
-            Inner::Lattice(steps, i) => steps.next().map(|&d| (*i + d) as u32),
-            Inner::Graph(n) => n.next().copied(),
+            Inner::Lattice(steps, i) => out.extend(steps.map(|&d| f((i + d) as u32))),
+            Inner::Graph(g, i) => out.extend(g.neighbours_in(i, room).iter().map(|&j| f(j))),
         }
     }
 }
@@ -136,29 +140,27 @@ impl Iterator for Corners {
 
 impl Topology {
     /// The topology of `grid` with cells of side `l` metres and radio range `range_m`: of
-    /// one sensor at every cell centre, or of sensors at `positions` (metres).
+    /// one sensor at every cell centre, or of sensors at `positions` (metres). With
+    /// `lists`, a graph keeps each sensor's neighbours listed, rather than searching for
+    /// them when asked (the same neighbours either way).
     pub fn new(
         grid: &Grid,
         l: f64,
         range_m: f64,
         positions: Option<std::sync::Arc<Vec<(f64, f64)>>>,
+        lists: bool,
     ) -> Self {
         let Some(pts) = positions else {
             return Topology::Lattice(Lattice::new(grid, l, range_m));
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
-        let graph = RadioGraph::over(&pts, range_m, dom, Some(l));
-        let mut corners = vec![0u8; pts.len()];
-        for k in 0..4u8 {
-            for &i in graph.corner_sensors(k) {
-                corners[i as usize] |= 1 << k;
-            }
-        }
+        let graph = RadioGraph::shared(std::sync::Arc::clone(&pts), range_m, dom, Some(l), lists);
         Topology::Graph(Graph {
             graph,
             at: pts,
             l,
-            corners,
+            dom,
+            beyond: range_m * (1.0 + 1e-9) + 1e-9 * dom.0.max(dom.1),
         })
     }
 
@@ -168,7 +170,7 @@ impl Topology {
     pub fn neighbours(&self, i: u32) -> Neighbours<'_> {
         match self {
             Topology::Lattice(t) => Neighbours::Lattice(t.neighbours(i)),
-            Topology::Graph(g) => Neighbours::Graph(g.graph.neighbours(i).iter()),
+            Topology::Graph(g) => Neighbours::Graph(g.graph.neighbours(i)),
         }
     }
 
@@ -178,7 +180,7 @@ impl Topology {
     pub fn inner_neighbours(&self, i: u32) -> Option<Inner<'_>> {
         match self {
             Topology::Lattice(t) => t.inner_neighbours(i),
-            Topology::Graph(g) => Some(Inner::Graph(g.graph.neighbours(i).iter())),
+            Topology::Graph(g) => Some(Inner::Graph(&g.graph, i)),
         }
     }
 
@@ -187,7 +189,7 @@ impl Topology {
     pub fn corners_of(&self, i: u32) -> Corners {
         match self {
             Topology::Lattice(t) => t.corners_of(i),
-            Topology::Graph(g) => Corners(g.corners[i as usize]),
+            Topology::Graph(g) => g.corners_of(i),
         }
     }
 
@@ -219,6 +221,21 @@ impl Topology {
                 (x / g.l, y / g.l)
             }
         }
+    }
+}
+
+impl Graph {
+    /// The corners sensor `i` reaches: none for all but the few near the domain's corners
+    /// (a look at where it stands), found in the corners' lists for those.
+    #[inline]
+    fn corners_of(&self, i: u32) -> Corners {
+        let (x, y) = self.at[i as usize];
+        let ((w, h), d) = (self.dom, self.beyond);
+        if (x > d && x < w - d) || (y > d && y < h - d) {
+            return Corners(0);
+        }
+        let heard = (0..4u8).filter(|&k| self.graph.corner_sensors(k).binary_search(&i).is_ok());
+        Corners(heard.fold(0, |m, k| m | 1 << k))
     }
 }
 
@@ -362,7 +379,9 @@ mod tests {
                 let all: Vec<Option<u32>> = t.neighbours(i).collect();
                 if let Some(n) = t.inner_neighbours(i) {
                     inner += 1;
-                    let n: Vec<Option<u32>> = n.map(Some).collect();
+                    let mut v: Vec<Option<u32>> = Vec::new();
+                    n.extend(&mut v, &mut Vec::new(), Some);
+                    let n = v;
                     assert_eq!(n, all, "sensor {i} at range {range}");
                 } else {
                     let (k, (r, c)) = (t.k, (i / 9, i % 9));
@@ -393,7 +412,8 @@ mod tests {
             for i in 0..rows * cols {
                 let mut lattice: Vec<u32> = t.neighbours(i).flatten().collect();
                 lattice.sort_unstable();
-                assert_eq!(lattice, graph.neighbours(i), "sensor {i}, range {range}");
+                let graph: Vec<u32> = graph.neighbours(i).collect();
+                assert_eq!(lattice, graph, "sensor {i}, range {range}");
             }
             for k in 0..4 {
                 assert_eq!(
@@ -415,12 +435,23 @@ mod tests {
             (59.0, 39.5),
             (50.0, 33.0),
         ];
-        let t = Topology::new(&g, 10.0, 12.0, Some(std::sync::Arc::new(pts.to_vec())));
+        let t = Topology::new(
+            &g,
+            10.0,
+            12.0,
+            Some(std::sync::Arc::new(pts.to_vec())),
+            false,
+        );
         let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
         for i in 0..pts.len() as u32 {
             let n: Vec<u32> = t.neighbours(i).flatten().collect();
-            assert_eq!(n, graph.neighbours(i));
-            let inner: Vec<u32> = t.inner_neighbours(i).expect("no edge in a graph").collect();
+            assert_eq!(n, graph.neighbours(i).collect::<Vec<_>>());
+            let mut inner = Vec::new();
+            t.inner_neighbours(i).expect("no edge in a graph").extend(
+                &mut inner,
+                &mut Vec::new(),
+                |j| j,
+            );
             assert_eq!(inner, n);
             let heard: Vec<u8> = (0..4)
                 .filter(|&k| graph.corner_sensors(k).contains(&i))
@@ -433,9 +464,50 @@ mod tests {
         assert_eq!(t.corners_of(3).collect::<Vec<_>>(), vec![3]);
         assert!(!t.reaches_orthogonal());
         // Cell centres: the lattice's own answers.
-        let lattice = Topology::new(&g, 10.0, 15.0, None);
+        let lattice = Topology::new(&g, 10.0, 15.0, None, false);
         assert_eq!(lattice.point(7), (1.5, 1.5));
         assert!(lattice.reaches_orthogonal());
+    }
+
+    #[test]
+    fn sensors_dropped_at_random_hear_the_graph_s_neighbours_and_corners() {
+        // Numbered by cell, as random drops are: neighbours searched for over the cells.
+        let (g, l, range) = (Grid::new(12, 20), 10.0, 16.0);
+        let mut d =
+            wsan_world::rng::Streams::new(3).stream(wsan_world::rng::Purpose::RADIO_LOSS, 0, 0);
+        let mut pts: Vec<(f64, f64)> = (0..2400)
+            .map(|_| (d.unit() * 200.0, d.unit() * 120.0))
+            .collect();
+        pts.push((0.0, 0.0));
+        pts.push((200.0, 120.0));
+        pts.sort_by_key(|&p| wsan_world::stands_in(p, l, 12, 20));
+        let listed = RadioGraph::new(&pts, range, (200.0, 120.0));
+        let mut room = Vec::new();
+        let mut near_corners = 0;
+        let shared = std::sync::Arc::new(pts.clone());
+        for (t, i) in [false, true]
+            .map(|lists| Topology::new(&g, l, range, Some(shared.clone()), lists))
+            .iter()
+            .flat_map(|t| (0..pts.len() as u32).map(move |i| (t, i)))
+        {
+            let want: Vec<u32> = listed.neighbours(i).collect();
+            let n: Vec<u32> = t.neighbours(i).flatten().collect();
+            assert_eq!(n, want, "sensor {i}");
+            let mut inner = Vec::new();
+            t.inner_neighbours(i)
+                .expect("no edge in a graph")
+                .extend(&mut inner, &mut room, |j| j);
+            assert_eq!(inner, want, "sensor {i}, searched into a room");
+            let heard: Vec<u8> = (0..4)
+                .filter(|&k| listed.corner_sensors(k).contains(&i))
+                .collect();
+            near_corners += heard.len();
+            assert_eq!(t.corners_of(i).collect::<Vec<_>>(), heard, "sensor {i}");
+        }
+        assert!(
+            near_corners >= 4,
+            "the sensors at two corners hear them, both ways"
+        );
     }
 
     #[test]

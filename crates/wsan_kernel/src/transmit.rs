@@ -14,7 +14,7 @@ use crate::dispatch::auction::actors_link;
 use crate::fleet::Bid;
 use crate::kernel::Kernel;
 use crate::link::{Link, Verdict};
-use crate::radio::{corner_points, dist2, Inner};
+use crate::radio::{corner_points, dist2};
 use crate::tally::{Fx, Stamped};
 
 impl Kernel<'_> {
@@ -86,16 +86,11 @@ impl Kernel<'_> {
                 let layout = self.layout;
                 let corners = self.topo.corners_of(from).map(|k| layout.corner_id(k));
                 let mail = |dst| Mail { dst, from, kind };
-                // Each kind of neighbourhood its own loop, the match taken once.
-                match sensors {
-                    Inner::Lattice(steps, i) => self.queue.extend_mail_from(
-                        at,
-                        steps.map(|&d| (i + d) as u32).chain(corners).map(mail),
-                    ),
-                    Inner::Graph(n) => self
-                        .queue
-                        .extend_mail_from(at, n.copied().chain(corners).map(mail)),
-                }
+                let room = &mut self.room;
+                self.queue.with_mail(at, |out| {
+                    sensors.extend(out, room, mail);
+                    out.extend(corners.map(mail));
+                });
                 return;
             }
         }

@@ -1,19 +1,50 @@
 //! The radio graph of sensors that stand anywhere: who is within radio range of whom (a
 //! geometric graph) and which sensors each corner node hears, built over a spatial hash of
-//! range-sized buckets, so in time linear in the sensors for a bounded density.
+//! range-sized buckets, so in time linear in the sensors for a bounded density. Sensors
+//! numbered by the grid's cells they stand in (as random drops are) keep no lists: each
+//! one's neighbours are found over the cells when asked, the same ones in the same order.
 
-use std::borrow::Cow;
+use std::ops::{Deref, Range};
+use std::sync::Arc;
 
 /// Sensors within `range_m` of each other (and of the four corner nodes at the domain's
-/// corners), as adjacency lists in increasing sensor order.
+/// corners), each one's neighbours in increasing sensor order.
 #[derive(Clone, Debug)]
 pub struct RadioGraph {
-    /// Where sensor `i`'s neighbours start in `adj` (`n + 1` entries).
-    start: Vec<u32>,
-    adj: Vec<u32>,
+    links: Links,
     /// The sensors each corner hears, in increasing order: top-left (0, 0), top-right
     /// (w, 0), bottom-left (0, h), bottom-right (w, h).
     corners: [Vec<u32>; 4],
+}
+
+/// How a graph keeps its links.
+#[derive(Clone, Debug)]
+enum Links {
+    /// Adjacency lists: where sensor `i`'s neighbours start in `adj` (`n + 1` entries).
+    Listed { start: Vec<u32>, adj: Vec<u32> },
+    /// Sensors in the cells' order, searched over the cells when asked.
+    Cells(Near<'static>),
+}
+
+/// Where the sensors stand: lent by the caller, shared, or a table of the search's own.
+#[derive(Clone, Debug)]
+enum Pts<'a> {
+    Lent(&'a [(f64, f64)]),
+    Shared(Arc<Vec<(f64, f64)>>),
+    Own(Vec<(f64, f64)>),
+}
+
+impl Deref for Pts<'_> {
+    type Target = [(f64, f64)];
+
+    #[inline]
+    fn deref(&self) -> &[(f64, f64)] {
+        match self {
+            Pts::Lent(p) => p,
+            Pts::Shared(p) => p,
+            Pts::Own(p) => p,
+        }
+    }
 }
 
 /// Within range: at most `range` apart, with a billionth of a billionth of slack so that a
@@ -24,6 +55,7 @@ fn within(a: (f64, f64), b: (f64, f64), r2: f64) -> bool {
 }
 
 /// A spatial hash: the sensors sorted by the bucket of side `side` they stand in.
+#[derive(Clone, Debug)]
 struct Buckets<'a> {
     side: f64,
     cols: usize,
@@ -33,14 +65,14 @@ struct Buckets<'a> {
     /// The sensors in bucket order; `None` when they came in it.
     order: Option<Vec<u32>>,
     /// Where the sensors stand, in bucket order: a bucket's are side by side.
-    at: Cow<'a, [(f64, f64)]>,
+    at: Pts<'a>,
 }
 
 impl<'a> Buckets<'a> {
     /// Buckets at least `reach`-wide over a domain `w` × `h`; of side `cells` (the grid's
     /// cell side) when the sensors come in the grid's cell order and a search over them
     /// reads not much more than over the others: then they are taken as they come.
-    fn new(pts: &'a [(f64, f64)], reach: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
+    fn new(pts: Pts<'a>, reach: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
         // A bucket at least as wide as the range, and not so many that the empty ones cost
         // more than the sensors.
         let most = (pts.len() * 4).max(16) as f64;
@@ -50,12 +82,12 @@ impl<'a> Buckets<'a> {
             let k = (reach / l).ceil();
             let square = |a: f64| a * a;
             let cheap = square((2.0 * k + 1.0) * l) <= 1.25 * square(3.0 * side);
-            let b = Buckets::empty(l, (w, h), Cow::Borrowed(pts));
+            let b = Buckets::empty(l, (w, h), pts.clone());
             if cheap && b.cols * b.rows <= most as usize && b.sorted() {
                 return b.counted();
             }
         }
-        let mut b = Buckets::empty(side, (w, h), Cow::Borrowed(pts)).counted();
+        let mut b = Buckets::empty(side, (w, h), pts.clone()).counted();
         let mut at = b.start.clone();
         let mut order = vec![0u32; pts.len()];
         let mut placed = vec![(0.0, 0.0); pts.len()];
@@ -66,11 +98,11 @@ impl<'a> Buckets<'a> {
             at[k] += 1;
         }
         b.order = Some(order);
-        b.at = Cow::Owned(placed);
+        b.at = Pts::Own(placed);
         b
     }
 
-    fn empty(side: f64, (w, h): (f64, f64), at: Cow<'a, [(f64, f64)]>) -> Self {
+    fn empty(side: f64, (w, h): (f64, f64), at: Pts<'a>) -> Self {
         let cols = ((w / side).ceil() as usize).max(1);
         let rows = ((h / side).ceil() as usize).max(1);
         Buckets {
@@ -106,13 +138,23 @@ impl<'a> Buckets<'a> {
         r * self.cols + c
     }
 
+    /// The columns (first and last) and rows of the buckets within `reach` of `p`'s.
+    #[inline]
+    fn window(&self, p: (f64, f64), reach: usize) -> ((usize, usize), Range<usize>) {
+        let (c, r) = self.cell(p);
+        let cols = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
+        (
+            cols,
+            r.saturating_sub(reach)..(r + reach).min(self.rows - 1) + 1,
+        )
+    }
+
     /// The runs of sensors, in bucket order, in the buckets within `reach` of `p`'s: one
     /// run a row of buckets (side by side in bucket order).
     #[inline]
     fn runs(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, usize)) {
-        let (c, r) = self.cell(p);
-        let (c0, c1) = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
-        for rr in r.saturating_sub(reach)..=(r + reach).min(self.rows - 1) {
+        let ((c0, c1), rows) = self.window(p, reach);
+        for rr in rows {
             let a = self.start[rr * self.cols + c0] as usize;
             let b = self.start[rr * self.cols + c1 + 1] as usize;
             f(a, b);
@@ -132,10 +174,13 @@ impl<'a> Buckets<'a> {
 }
 
 /// The sensors within range of a point, found over the spatial hash.
+#[derive(Clone, Debug)]
 pub(crate) struct Near<'a> {
     buckets: Buckets<'a>,
     reach: usize,
     r2: f64,
+    /// The square of a distance surely out of range.
+    beyond: f64,
 }
 
 impl<'a> Near<'a> {
@@ -147,11 +192,19 @@ impl<'a> Near<'a> {
         dom: (f64, f64),
         cells: Option<f64>,
     ) -> Self {
+        Self::of(Pts::Lent(pts), range_m, dom, cells)
+    }
+
+    fn of(pts: Pts<'a>, range_m: f64, dom: (f64, f64), cells: Option<f64>) -> Self {
         let buckets = Buckets::new(pts, range_m, dom, cells);
+        let r2 = range_m * range_m * (1.0 + 1e-12);
+        // With a margin far wider than the rounding of where a row of buckets starts.
+        let extent = buckets.side * buckets.cols.max(buckets.rows) as f64;
         Near {
             reach: (range_m / buckets.side).ceil() as usize,
             buckets,
-            r2: range_m * range_m * (1.0 + 1e-12),
+            r2,
+            beyond: (r2.sqrt() * (1.0 + 1e-9) + 1e-9 * extent).powi(2),
         }
     }
 
@@ -194,61 +247,70 @@ impl<'a> Near<'a> {
 
 impl RadioGraph {
     /// The graph of sensors at `pts` (metres, from the domain's top-left corner) in a domain
-    /// `w` × `h` metres, with radio range `range_m`.
+    /// `w` × `h` metres, with radio range `range_m`, as adjacency lists.
     pub fn new(pts: &[(f64, f64)], range_m: f64, dom: (f64, f64)) -> Self {
-        Self::over(pts, range_m, dom, None)
+        Self::listed(&Near::new(pts, range_m, dom, None), dom)
     }
 
     /// [`RadioGraph::new`] of sensors that may come in the order of the cells of side
-    /// `cells` they stand in (row-major, as random deployments number them): then the grid's
-    /// cells are the search's buckets, and the sensors are read as they come. The same
-    /// graph either way.
-    pub fn over(pts: &[(f64, f64)], range_m: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
-        assert!(
-            pts.len() < u32::MAX as usize,
-            "sensors are numbered in 32 bits"
-        );
-        let near = Near::new(pts, range_m, (w, h), cells);
-        let n = pts.len();
-        let mut start = vec![0u32; n + 1];
-        let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
-            let mut heard = Vec::new();
-            near.each(q, |m| heard.push(near.sensor(m)));
-            heard.sort_unstable();
-            heard
-        });
-        if near.in_order() {
-            // One pass: a sensor's neighbours come bucket by bucket, row by row of buckets,
-            // so in increasing order. Each candidate is written in turn and kept by whether
-            // it is in range, with no branch to guess (which one in three are).
-            let (b, r2) = (&near.buckets, near.r2);
-            let mut adj: Vec<u32> = Vec::with_capacity(n * 8);
-            for m in 0..n {
-                let p = b.at[m];
-                b.runs(p, near.reach, |lo, hi| {
-                    let base = adj.len();
-                    adj.resize(base + (hi - lo), 0);
-                    let mut kept = base;
-                    for (k, &q) in (lo..hi).zip(&b.at[lo..hi]) {
-                        adj[kept] = k as u32;
-                        kept += usize::from(within(p, q, r2) & (k != m));
-                    }
-                    adj.truncate(kept);
-                });
-                assert!(
-                    adj.len() < u32::MAX as usize,
-                    "radio links are numbered in 32 bits"
-                );
-                start[m + 1] = adj.len() as u32;
-            }
-            return RadioGraph {
-                start,
-                adj,
-                corners,
-            };
+    /// `cells` they stand in (row-major, as random deployments number them): then the
+    /// graph keeps no lists but the positions (shared, not copied) and the cells' starts,
+    /// and finds a sensor's neighbours over the cells when asked — the same neighbours in
+    /// the same order, for a search of about 2k + 1 runs of sensors (k = ⌈range / cell⌉)
+    /// instead of lists of every link built at the start.
+    ///
+    /// With `lists`, the lists are kept all the same, found by that search once for each
+    /// sensor: a run whose sensors each broadcast many times reads a list faster than it
+    /// searches.
+    pub fn shared(
+        pts: Arc<Vec<(f64, f64)>>,
+        range_m: f64,
+        dom: (f64, f64),
+        cells: Option<f64>,
+        lists: bool,
+    ) -> Self {
+        let near = Near::of(Pts::Shared(pts), range_m, dom, cells);
+        if !near.in_order() {
+            return Self::listed(&near, dom);
         }
-        // Two passes in bucket order, so that the search reads each bucket's positions side
-        // by side: the degrees, then the lists, each sorted where it lands.
+        let searched = RadioGraph {
+            corners: corners(&near, dom),
+            links: Links::Cells(near),
+        };
+        if !lists {
+            return searched;
+        }
+        let n = searched.sensors();
+        let (mut start, mut adj, mut room) = (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
+        start.push(0u32);
+        for i in 0..n as u32 {
+            adj.extend_from_slice(searched.neighbours_in(i, &mut room));
+            assert!(
+                adj.len() < u32::MAX as usize,
+                "radio links are numbered in 32 bits"
+            );
+            start.push(adj.len() as u32);
+        }
+        RadioGraph {
+            corners: searched.corners,
+            links: Links::Listed { start, adj },
+        }
+    }
+
+    /// How many sensors.
+    fn sensors(&self) -> usize {
+        match &self.links {
+            Links::Listed { start, .. } => start.len() - 1,
+            Links::Cells(near) => near.len(),
+        }
+    }
+
+    /// The lists, in two passes in bucket order, so that the search reads each bucket's
+    /// positions side by side: the degrees, then the lists, each sorted where it lands.
+    fn listed(near: &Near<'_>, dom: (f64, f64)) -> Self {
+        let n = near.len();
+        assert!(n < u32::MAX as usize, "sensors are numbered in 32 bits");
+        let mut start = vec![0u32; n + 1];
         for m in 0..n {
             let mut degree = 0u32;
             near.each(near.at(m), |k| degree += u32::from(k != m));
@@ -276,27 +338,161 @@ impl RadioGraph {
             adj[start[i] as usize..at].sort_unstable();
         }
         RadioGraph {
-            start,
-            adj,
-            corners,
+            corners: corners(near, dom),
+            links: Links::Listed { start, adj },
         }
     }
 
     /// The sensors sensor `i` hears (and that hear it), in increasing order.
     #[inline]
-    pub fn neighbours(&self, i: u32) -> &[u32] {
-        let (a, b) = (self.start[i as usize], self.start[i as usize + 1]);
-        &self.adj[a as usize..b as usize]
+    pub fn neighbours(&self, i: u32) -> Neighbours<'_> {
+        match &self.links {
+            Links::Listed { start, adj } => {
+                let (a, b) = (start[i as usize], start[i as usize + 1]);
+                Neighbours::Listed(adj[a as usize..b as usize].iter())
+            }
+            Links::Cells(near) => {
+                let b = &near.buckets;
+                let (m, p) = (i as usize, b.at[i as usize]);
+                let ((c0, c1), rows) = b.window(p, near.reach);
+                Neighbours::Cells(Around {
+                    b,
+                    me: m,
+                    p,
+                    r2: near.r2,
+                    rows,
+                    c0,
+                    c1,
+                    k: 0,
+                    hi: 0,
+                })
+            }
+        }
+    }
+
+    /// Sensor `i`'s neighbours, in increasing order, as [`RadioGraph::neighbours`] gives
+    /// them: its list, or, when they are searched for, written to `room` (kept between
+    /// calls, grown when it must) without a branch to guess: each candidate written in
+    /// turn and kept by whether it is in range.
+    #[inline]
+    pub fn neighbours_in<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
+        let near = match &self.links {
+            Links::Listed { start, adj } => {
+                let (a, b) = (start[i as usize], start[i as usize + 1]);
+                return &adj[a as usize..b as usize];
+            }
+            Links::Cells(near) => near,
+        };
+        let (b, r2, m) = (&near.buckets, near.r2, i as usize);
+        let p = b.at[m];
+        let ((c0, c1), rows) = b.window(p, near.reach);
+        let (beyond, mut kept) = (near.beyond, 0);
+        for rr in rows {
+            let top = rr as f64 * b.side;
+            let gap = (top - p.1).max(p.1 - (top + b.side)).max(0.0);
+            // A row of buckets wholly out of range has no neighbour.
+            if gap * gap > beyond {
+                continue;
+            }
+            let row = rr * b.cols;
+            let (lo, hi) = (b.start[row + c0] as usize, b.start[row + c1 + 1] as usize);
+            if room.len() < kept + (hi - lo) {
+                room.resize(kept + (hi - lo), 0);
+            }
+            let out = &mut room[kept..kept + (hi - lo)];
+            let mut n = 0;
+            for (k, &q) in (lo..hi).zip(&b.at[lo..hi]) {
+                out[n] = k as u32;
+                n += usize::from(within(p, q, r2) & (k != m));
+            }
+            kept += n;
+        }
+        &room[..kept]
     }
 
     /// How many links (each pair once).
     pub fn links(&self) -> usize {
-        self.adj.len() / 2
+        match &self.links {
+            Links::Listed { adj, .. } => adj.len() / 2,
+            Links::Cells(_) => {
+                let n = self.sensors() as u32;
+                (0..n).map(|i| self.neighbours(i).count()).sum::<usize>() / 2
+            }
+        }
     }
 
     /// The sensors corner `k` hears, in increasing order.
     pub fn corner_sensors(&self, k: u8) -> &[u32] {
         &self.corners[k as usize]
+    }
+}
+
+/// The sensors each corner hears, in increasing order.
+fn corners(near: &Near<'_>, (w, h): (f64, f64)) -> [Vec<u32>; 4] {
+    [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|q| {
+        let mut heard = Vec::new();
+        near.each(q, |m| heard.push(near.sensor(m)));
+        heard.sort_unstable();
+        heard
+    })
+}
+
+/// A sensor's neighbours, in increasing order.
+#[derive(Clone, Debug)]
+pub enum Neighbours<'a> {
+    /// From its list.
+    Listed(std::slice::Iter<'a, u32>),
+    /// Searched for over the cells.
+    Cells(Around<'a>),
+}
+
+impl Iterator for Neighbours<'_> {
+    type Item = u32;
+
+    #[inline]
+    fn next(&mut self) -> Option<u32> {
+        match self {
+            Neighbours::Listed(n) => n.next().copied(),
+            Neighbours::Cells(n) => n.next(),
+        }
+    }
+}
+
+/// The sensors within range of one, searched for over the cells: row by row of cells, each
+/// row's sensors side by side and in increasing order.
+#[derive(Clone, Debug)]
+pub struct Around<'a> {
+    b: &'a Buckets<'static>,
+    me: usize,
+    p: (f64, f64),
+    r2: f64,
+    /// The rows of cells still to read, and the columns read in each.
+    rows: Range<usize>,
+    c0: usize,
+    c1: usize,
+    /// The sensors of the row being read, from `k` to `hi`.
+    k: usize,
+    hi: usize,
+}
+
+impl Iterator for Around<'_> {
+    type Item = u32;
+
+    #[inline]
+    fn next(&mut self) -> Option<u32> {
+        loop {
+            while self.k < self.hi {
+                let k = self.k;
+                self.k += 1;
+                if k != self.me && within(self.p, self.b.at[k], self.r2) {
+                    return Some(k as u32);
+                }
+            }
+            let rr = self.rows.next()?;
+            let row = rr * self.b.cols;
+            self.k = self.b.start[row + self.c0] as usize;
+            self.hi = self.b.start[row + self.c1 + 1] as usize;
+        }
     }
 }
 
@@ -325,8 +521,16 @@ mod tests {
     /// `g` is the brute-force graph of `pts`, corners and all.
     fn is_brute(g: &RadioGraph, pts: &[(f64, f64)], range: f64, dom: (f64, f64)) {
         let want = brute(pts, range);
+        let mut room = vec![7; 3];
         for (i, w) in want.iter().enumerate() {
-            assert_eq!(g.neighbours(i as u32), w.as_slice(), "sensor {i}");
+            let i = i as u32;
+            assert_eq!(&g.neighbours(i).collect::<Vec<_>>(), w, "sensor {i}");
+            // Written to room kept from the sensor before, without a branch: the same.
+            assert_eq!(
+                g.neighbours_in(i, &mut room),
+                w.as_slice(),
+                "sensor {i}, in room"
+            );
         }
         assert_eq!(g.links() * 2, want.iter().map(Vec::len).sum::<usize>());
         for (k, q) in [(0.0, 0.0), (dom.0, 0.0), (0.0, dom.1), dom]
@@ -346,42 +550,45 @@ mod tests {
             let dom = (200.0, 120.0);
             let pts = random(n, dom, seed);
             is_brute(&RadioGraph::new(&pts, range, dom), &pts, range, dom);
-            // Not in cell order: searched over buckets of their own, the same graph.
+            // Not in cell order: listed over buckets of their own, the same graph.
             assert!(!Near::new(&pts, range, dom, Some(10.0)).in_order() || n == 1);
-            is_brute(
-                &RadioGraph::over(&pts, range, dom, Some(10.0)),
-                &pts,
-                range,
-                dom,
-            );
+            for lists in [false, true] {
+                let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), lists);
+                assert!(matches!(g.links, Links::Listed { .. }) || n == 1);
+                is_brute(&g, &pts, range, dom);
+            }
         }
     }
 
     #[test]
     fn sensors_in_cell_order_are_searched_over_the_cells_for_the_same_graph() {
         let dom = (200.0, 120.0);
-        for (n, range, seed) in [(240, 15.0, 5), (2000, 16.0, 6), (400, 10.0, 7)] {
+        for (n, range, seed) in [
+            (240, 15.0, 5),
+            (2000, 16.0, 6),
+            (400, 10.0, 7),
+            (900, 45.0, 9),
+        ] {
             // Numbered by the 10 m cell they stand in, row-major, as random drops are.
             let mut pts = random(n, dom, seed);
             pts.sort_by_key(|&p| crate::stands_in(p, 10.0, 12, 20));
-            assert!(Near::new(&pts, range, dom, Some(10.0)).in_order());
-            is_brute(
-                &RadioGraph::over(&pts, range, dom, Some(10.0)),
-                &pts,
-                range,
-                dom,
+            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), false);
+            assert!(
+                matches!(g.links, Links::Cells(_)),
+                "{n} sensors, range {range}"
             );
+            is_brute(&g, &pts, range, dom);
+            // Listed all the same, by the same search: the same graph.
+            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), true);
+            assert!(matches!(g.links, Links::Listed { .. }));
+            is_brute(&g, &pts, range, dom);
         }
-        // Cells much wider than the range read too many: buckets of their own.
+        // Cells much wider than the range read too many: listed over buckets of their own.
         let mut pts = random(3000, dom, 8);
         pts.sort_by_key(|&p| crate::stands_in(p, 40.0, 3, 5));
-        assert!(!Near::new(&pts, 5.0, dom, Some(40.0)).in_order());
-        is_brute(
-            &RadioGraph::over(&pts, 5.0, dom, Some(40.0)),
-            &pts,
-            5.0,
-            dom,
-        );
+        let g = RadioGraph::shared(Arc::new(pts.clone()), 5.0, dom, Some(40.0), false);
+        assert!(matches!(g.links, Links::Listed { .. }));
+        is_brute(&g, &pts, 5.0, dom);
     }
 
     #[test]
@@ -391,8 +598,8 @@ mod tests {
             .map(|i| (f64::from(i % 5) * 10.0 + 5.0, f64::from(i / 5) * 10.0 + 5.0))
             .collect();
         let g = RadioGraph::new(&pts, 10.0, (50.0, 50.0));
-        assert_eq!(g.neighbours(12), &[7, 11, 13, 17]);
-        assert_eq!(g.neighbours(0), &[1, 5]);
+        assert_eq!(g.neighbours(12).collect::<Vec<_>>(), [7, 11, 13, 17]);
+        assert_eq!(g.neighbours(0).collect::<Vec<_>>(), [1, 5]);
         assert_eq!(g.links(), 40);
         // The corners stand sqrt(50) = 7.07 m from the corner sensors.
         assert_eq!(g.corner_sensors(3), &[24]);

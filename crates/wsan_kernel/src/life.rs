@@ -57,6 +57,8 @@ struct Search {
     epoch: u32,
     mark: Vec<u32>,
     wave_of: Vec<u32>,
+    /// Where a radio graph that searches for neighbours writes them.
+    room: Vec<u32>,
     /// Search steps taken (for tests and logs).
     steps: u64,
 }
@@ -143,7 +145,7 @@ impl Search {
         }
         while let Some(i) = stack.pop() {
             s.steps += 1;
-            for j in topo.neighbours(i).flatten() {
+            for j in topo.neighbours(i, &mut s.room).flatten() {
                 if alive[j as usize] && s.mark[j as usize] != e {
                     s.mark[j as usize] = e;
                     reached += 1;
@@ -171,7 +173,7 @@ impl Search {
         // The live neighbours of the dead, each the start of a wave.
         let mut starts: Vec<u32> = Vec::new();
         for &d in newly {
-            for j in topo.neighbours(d).flatten() {
+            for j in topo.neighbours(d, &mut s.room).flatten() {
                 if alive[j as usize] && s.mark[j as usize] != e {
                     s.mark[j as usize] = e;
                     s.wave_of[j as usize] = starts.len() as u32;
@@ -208,7 +210,7 @@ impl Search {
                 };
                 active = true;
                 s.steps += 1;
-                for j in topo.neighbours(i).flatten() {
+                for j in topo.neighbours(i, &mut s.room).flatten() {
                     if !alive[j as usize] {
                         continue;
                     }

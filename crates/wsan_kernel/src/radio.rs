@@ -3,7 +3,6 @@
 //! which sensors each corner hears.
 
 use wsan_model::Grid;
-use wsan_world::radio_graph::Neighbours as GraphNeighbours;
 use wsan_world::RadioGraph;
 
 /// The four corner nodes' points in cell units, `(x, y)` = (column, row) from the grid's
@@ -88,7 +87,7 @@ impl Iterator for LatticeNeighbours<'_> {
 /// A sensor's neighbours, each `Some(id)` (a lattice's offsets past the grid's edge `None`).
 pub enum Neighbours<'a> {
     Lattice(LatticeNeighbours<'a>),
-    Graph(GraphNeighbours<'a>),
+    Graph(std::slice::Iter<'a, u32>),
 }
 
 impl Iterator for Neighbours<'_> {
@@ -98,26 +97,26 @@ impl Iterator for Neighbours<'_> {
     fn next(&mut self) -> Option<Option<u32>> {
         match self {
             Neighbours::Lattice(n) => n.next(),
-            Neighbours::Graph(n) => n.next().map(Some),
+            Neighbours::Graph(n) => n.next().map(|&j| Some(j)),
         }
     }
 }
 
 /// A sensor's neighbours when none is past the grid's edge: a lattice's steps from sensor
-/// `i`, or the graph and the sensor.
+/// `i`, or the graph's neighbours.
 pub enum Inner<'a> {
     Lattice(std::slice::Iter<'a, i64>, i64),
-    Graph(&'a RadioGraph, u32),
+    Graph(std::slice::Iter<'a, u32>),
 }
 
 impl Inner<'_> {
     /// Appends `f` of each neighbour to `out`, in the order [`Topology::neighbours`] gives
-    /// them; `room` is a graph's to search in, kept between calls.
+    /// them: each kind of neighbourhood its own loop, the match taken once.
     #[inline]
-    pub fn extend<T>(self, out: &mut Vec<T>, room: &mut Vec<u32>, f: impl Fn(u32) -> T) {
+    pub fn extend<T>(self, out: &mut Vec<T>, f: impl Fn(u32) -> T) {
         match self {
             Inner::Lattice(steps, i) => out.extend(steps.map(|&d| f((i + d) as u32))),
-            Inner::Graph(g, i) => out.extend(g.neighbours_in(i, room).iter().map(|&j| f(j))),
+            Inner::Graph(n) => out.extend(n.map(|&j| f(j))),
         }
     }
 }
@@ -165,22 +164,24 @@ impl Topology {
     }
 
     /// Every sensor sensor `i` reaches: on a lattice in offset order, `None` for an offset
-    /// past the grid's edge; in a graph in increasing order.
+    /// past the grid's edge; in a graph in increasing order (`room` is where a graph that
+    /// searches for them writes them, kept between calls).
     #[inline]
-    pub fn neighbours(&self, i: u32) -> Neighbours<'_> {
+    pub fn neighbours<'a>(&'a self, i: u32, room: &'a mut Vec<u32>) -> Neighbours<'a> {
         match self {
             Topology::Lattice(t) => Neighbours::Lattice(t.neighbours(i)),
-            Topology::Graph(g) => Neighbours::Graph(g.graph.neighbours(i)),
+            Topology::Graph(g) => Neighbours::Graph(g.graph.neighbours(i, room).iter()),
         }
     }
 
     /// Every sensor sensor `i` reaches when none is past the grid's edge (a lattice's all
-    /// but a rim of sensors, a graph's all); `None` otherwise.
+    /// but a rim of sensors, a graph's all); `None` otherwise. `room` as for
+    /// [`Topology::neighbours`].
     #[inline]
-    pub fn inner_neighbours(&self, i: u32) -> Option<Inner<'_>> {
+    pub fn inner_neighbours<'a>(&'a self, i: u32, room: &'a mut Vec<u32>) -> Option<Inner<'a>> {
         match self {
             Topology::Lattice(t) => t.inner_neighbours(i),
-            Topology::Graph(g) => Some(Inner::Graph(&g.graph, i)),
+            Topology::Graph(g) => Some(Inner::Graph(g.graph.neighbours(i, room).iter())),
         }
     }
 
@@ -380,9 +381,8 @@ mod tests {
                 if let Some(n) = t.inner_neighbours(i) {
                     inner += 1;
                     let mut v: Vec<Option<u32>> = Vec::new();
-                    n.extend(&mut v, &mut Vec::new(), Some);
-                    let n = v;
-                    assert_eq!(n, all, "sensor {i} at range {range}");
+                    n.extend(&mut v, Some);
+                    assert_eq!(v, all, "sensor {i} at range {range}");
                 } else {
                     let (k, (r, c)) = (t.k, (i / 9, i % 9));
                     assert!(r < k || c < k || r + k >= 7 || c + k >= 9, "sensor {i}");
@@ -409,11 +409,15 @@ mod tests {
         for range in [10.0, 14.2, 15.0, 25.0, 40.0] {
             let t = Lattice::new(&g, l, range);
             let graph = wsan_world::RadioGraph::new(&pts, range, dom);
+            let mut room = Vec::new();
             for i in 0..rows * cols {
                 let mut lattice: Vec<u32> = t.neighbours(i).flatten().collect();
                 lattice.sort_unstable();
-                let graph: Vec<u32> = graph.neighbours(i).collect();
-                assert_eq!(lattice, graph, "sensor {i}, range {range}");
+                assert_eq!(
+                    lattice,
+                    graph.neighbours(i, &mut room),
+                    "sensor {i}, range {range}"
+                );
             }
             for k in 0..4 {
                 assert_eq!(
@@ -443,15 +447,14 @@ mod tests {
             false,
         );
         let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
+        let (mut room, mut theirs) = (Vec::new(), Vec::new());
         for i in 0..pts.len() as u32 {
-            let n: Vec<u32> = t.neighbours(i).flatten().collect();
-            assert_eq!(n, graph.neighbours(i).collect::<Vec<_>>());
+            let n: Vec<u32> = t.neighbours(i, &mut room).flatten().collect();
+            assert_eq!(n, graph.neighbours(i, &mut theirs));
             let mut inner = Vec::new();
-            t.inner_neighbours(i).expect("no edge in a graph").extend(
-                &mut inner,
-                &mut Vec::new(),
-                |j| j,
-            );
+            t.inner_neighbours(i, &mut room)
+                .expect("no edge in a graph")
+                .extend(&mut inner, |j| j);
             assert_eq!(inner, n);
             let heard: Vec<u8> = (0..4)
                 .filter(|&k| graph.corner_sensors(k).contains(&i))
@@ -482,7 +485,7 @@ mod tests {
         pts.push((200.0, 120.0));
         pts.sort_by_key(|&p| wsan_world::stands_in(p, l, 12, 20));
         let listed = RadioGraph::new(&pts, range, (200.0, 120.0));
-        let mut room = Vec::new();
+        let (mut room, mut theirs) = (Vec::new(), Vec::new());
         let mut near_corners = 0;
         let shared = std::sync::Arc::new(pts.clone());
         for (t, i) in [false, true]
@@ -490,13 +493,13 @@ mod tests {
             .iter()
             .flat_map(|t| (0..pts.len() as u32).map(move |i| (t, i)))
         {
-            let want: Vec<u32> = listed.neighbours(i).collect();
-            let n: Vec<u32> = t.neighbours(i).flatten().collect();
+            let want = listed.neighbours(i, &mut theirs).to_vec();
+            let n: Vec<u32> = t.neighbours(i, &mut room).flatten().collect();
             assert_eq!(n, want, "sensor {i}");
             let mut inner = Vec::new();
-            t.inner_neighbours(i)
+            t.inner_neighbours(i, &mut room)
                 .expect("no edge in a graph")
-                .extend(&mut inner, &mut room, |j| j);
+                .extend(&mut inner, |j| j);
             assert_eq!(inner, want, "sensor {i}, searched into a room");
             let heard: Vec<u8> = (0..4)
                 .filter(|&k| listed.corner_sensors(k).contains(&i))

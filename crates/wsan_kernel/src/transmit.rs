@@ -81,14 +81,13 @@ impl Kernel<'_> {
         // The common case, every draw and check a no-op: no loss, no jitter, no sensor dead,
         // and the whole range inside the grid.
         if loss.is_none() && jitter.is_none() && !world.any_dead() && from < n {
-            if let Some(sensors) = self.topo.inner_neighbours(from) {
+            if let Some(sensors) = self.topo.inner_neighbours(from, &mut self.room) {
                 let kind = MailKind::Alarm(alarm);
                 let layout = self.layout;
                 let corners = self.topo.corners_of(from).map(|k| layout.corner_id(k));
                 let mail = |dst| Mail { dst, from, kind };
-                let room = &mut self.room;
                 self.queue.with_mail(at, |out| {
-                    sensors.extend(out, room, mail);
+                    sensors.extend(out, mail);
                     out.extend(corners.map(mail));
                 });
                 return;
@@ -96,7 +95,7 @@ impl Kernel<'_> {
         }
         let mut batch = std::mem::take(&mut self.scratch);
         batch.clear();
-        let sensors = self.topo.neighbours(from);
+        let sensors = self.topo.neighbours(from, &mut self.room);
         let corners = self
             .topo
             .corners_of(from)
@@ -281,7 +280,7 @@ impl Kernel<'_> {
                     return Some((self.layout.corner_id(k), d_here));
                 }
                 let mut best: Option<(f64, u32)> = None;
-                for j in self.topo.neighbours(holder).flatten() {
+                for j in self.topo.neighbours(holder, &mut self.room).flatten() {
                     if !world.alive(j) {
                         continue;
                     }

@@ -284,7 +284,7 @@ impl RadioGraph {
         let (mut start, mut adj, mut room) = (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
         start.push(0u32);
         for i in 0..n as u32 {
-            adj.extend_from_slice(searched.neighbours_in(i, &mut room));
+            adj.extend_from_slice(searched.neighbours(i, &mut room));
             assert!(
                 adj.len() < u32::MAX as usize,
                 "radio links are numbered in 32 bits"
@@ -343,39 +343,12 @@ impl RadioGraph {
         }
     }
 
-    /// The sensors sensor `i` hears (and that hear it), in increasing order.
+    /// The sensors sensor `i` hears (and that hear it), in increasing order: its list, or,
+    /// when they are searched for, written to `room` (kept between calls, grown when it
+    /// must) without a branch to guess: each candidate written in turn and kept by whether
+    /// it is in range.
     #[inline]
-    pub fn neighbours(&self, i: u32) -> Neighbours<'_> {
-        match &self.links {
-            Links::Listed { start, adj } => {
-                let (a, b) = (start[i as usize], start[i as usize + 1]);
-                Neighbours::Listed(adj[a as usize..b as usize].iter())
-            }
-            Links::Cells(near) => {
-                let b = &near.buckets;
-                let (m, p) = (i as usize, b.at[i as usize]);
-                let ((c0, c1), rows) = b.window(p, near.reach);
-                Neighbours::Cells(Around {
-                    b,
-                    me: m,
-                    p,
-                    r2: near.r2,
-                    rows,
-                    c0,
-                    c1,
-                    k: 0,
-                    hi: 0,
-                })
-            }
-        }
-    }
-
-    /// Sensor `i`'s neighbours, in increasing order, as [`RadioGraph::neighbours`] gives
-    /// them: its list, or, when they are searched for, written to `room` (kept between
-    /// calls, grown when it must) without a branch to guess: each candidate written in
-    /// turn and kept by whether it is in range.
-    #[inline]
-    pub fn neighbours_in<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
+    pub fn neighbours<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
         let near = match &self.links {
             Links::Listed { start, adj } => {
                 let (a, b) = (start[i as usize], start[i as usize + 1]);
@@ -415,8 +388,12 @@ impl RadioGraph {
         match &self.links {
             Links::Listed { adj, .. } => adj.len() / 2,
             Links::Cells(_) => {
+                let mut room = Vec::new();
                 let n = self.sensors() as u32;
-                (0..n).map(|i| self.neighbours(i).count()).sum::<usize>() / 2
+                (0..n)
+                    .map(|i| self.neighbours(i, &mut room).len())
+                    .sum::<usize>()
+                    / 2
             }
         }
     }
@@ -435,65 +412,6 @@ fn corners(near: &Near<'_>, (w, h): (f64, f64)) -> [Vec<u32>; 4] {
         heard.sort_unstable();
         heard
     })
-}
-
-/// A sensor's neighbours, in increasing order.
-#[derive(Clone, Debug)]
-pub enum Neighbours<'a> {
-    /// From its list.
-    Listed(std::slice::Iter<'a, u32>),
-    /// Searched for over the cells.
-    Cells(Around<'a>),
-}
-
-impl Iterator for Neighbours<'_> {
-    type Item = u32;
-
-    #[inline]
-    fn next(&mut self) -> Option<u32> {
-        match self {
-            Neighbours::Listed(n) => n.next().copied(),
-            Neighbours::Cells(n) => n.next(),
-        }
-    }
-}
-
-/// The sensors within range of one, searched for over the cells: row by row of cells, each
-/// row's sensors side by side and in increasing order.
-#[derive(Clone, Debug)]
-pub struct Around<'a> {
-    b: &'a Buckets<'static>,
-    me: usize,
-    p: (f64, f64),
-    r2: f64,
-    /// The rows of cells still to read, and the columns read in each.
-    rows: Range<usize>,
-    c0: usize,
-    c1: usize,
-    /// The sensors of the row being read, from `k` to `hi`.
-    k: usize,
-    hi: usize,
-}
-
-impl Iterator for Around<'_> {
-    type Item = u32;
-
-    #[inline]
-    fn next(&mut self) -> Option<u32> {
-        loop {
-            while self.k < self.hi {
-                let k = self.k;
-                self.k += 1;
-                if k != self.me && within(self.p, self.b.at[k], self.r2) {
-                    return Some(k as u32);
-                }
-            }
-            let rr = self.rows.next()?;
-            let row = rr * self.b.cols;
-            self.k = self.b.start[row + self.c0] as usize;
-            self.hi = self.b.start[row + self.c1 + 1] as usize;
-        }
-    }
 }
 
 #[cfg(test)]
@@ -521,16 +439,11 @@ mod tests {
     /// `g` is the brute-force graph of `pts`, corners and all.
     fn is_brute(g: &RadioGraph, pts: &[(f64, f64)], range: f64, dom: (f64, f64)) {
         let want = brute(pts, range);
+        // Written to a room kept from the sensor before (and not empty at first).
         let mut room = vec![7; 3];
         for (i, w) in want.iter().enumerate() {
             let i = i as u32;
-            assert_eq!(&g.neighbours(i).collect::<Vec<_>>(), w, "sensor {i}");
-            // Written to room kept from the sensor before, without a branch: the same.
-            assert_eq!(
-                g.neighbours_in(i, &mut room),
-                w.as_slice(),
-                "sensor {i}, in room"
-            );
+            assert_eq!(g.neighbours(i, &mut room), w.as_slice(), "sensor {i}");
         }
         assert_eq!(g.links() * 2, want.iter().map(Vec::len).sum::<usize>());
         for (k, q) in [(0.0, 0.0), (dom.0, 0.0), (0.0, dom.1), dom]
@@ -598,8 +511,9 @@ mod tests {
             .map(|i| (f64::from(i % 5) * 10.0 + 5.0, f64::from(i / 5) * 10.0 + 5.0))
             .collect();
         let g = RadioGraph::new(&pts, 10.0, (50.0, 50.0));
-        assert_eq!(g.neighbours(12).collect::<Vec<_>>(), [7, 11, 13, 17]);
-        assert_eq!(g.neighbours(0).collect::<Vec<_>>(), [1, 5]);
+        let mut room = Vec::new();
+        assert_eq!(g.neighbours(12, &mut room), [7, 11, 13, 17]);
+        assert_eq!(g.neighbours(0, &mut room), [1, 5]);
         assert_eq!(g.links(), 40);
         // The corners stand sqrt(50) = 7.07 m from the corner sensors.
         assert_eq!(g.corner_sensors(3), &[24]);

@@ -14,6 +14,27 @@ pub(crate) fn starts(lists: usize, keys: impl IntoIterator<Item = usize>) -> Vec
     start
 }
 
+/// [`starts`] when the keys come in increasing order (the items already sorted by list),
+/// in the one pass that checks it; `None` at the first key below the one before.
+pub(crate) fn starts_in_order(
+    lists: usize,
+    keys: impl IntoIterator<Item = usize>,
+) -> Option<Vec<u32>> {
+    let mut start = vec![0u32; lists + 1];
+    let mut last = 0;
+    for k in keys {
+        if k < last {
+            return None;
+        }
+        start[k + 1] += 1;
+        last = k;
+    }
+    for k in 0..lists {
+        start[k + 1] += start[k];
+    }
+    Some(start)
+}
+
 /// A list of items (sensors) per cell, each in the order given, in one table.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lists {
@@ -41,5 +62,19 @@ impl Lists {
     pub fn of_cell(&self, c: u32) -> &[u32] {
         let (a, b) = (self.start[c as usize], self.start[c as usize + 1]);
         &self.items[a as usize..b as usize]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_in_order_are_counted_in_the_pass_that_checks_them() {
+        let keys = [0, 0, 2, 2, 2, 3];
+        assert_eq!(starts_in_order(5, keys), Some(starts(5, keys)));
+        assert_eq!(starts(5, keys), [0, 2, 2, 5, 6, 6]);
+        assert_eq!(starts_in_order(5, [0, 2, 1, 3]), None);
+        assert_eq!(starts_in_order(2, []), Some(vec![0, 0, 0]));
     }
 }

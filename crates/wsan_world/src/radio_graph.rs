@@ -82,9 +82,13 @@ impl<'a> Buckets<'a> {
             let k = (reach / l).ceil();
             let square = |a: f64| a * a;
             let cheap = square((2.0 * k + 1.0) * l) <= 1.25 * square(3.0 * side);
-            let b = Buckets::empty(l, (w, h), pts.clone());
-            if cheap && b.cols * b.rows <= most as usize && b.sorted() {
-                return b.counted();
+            let mut b = Buckets::empty(l, (w, h), pts.clone());
+            if cheap && b.cols * b.rows <= most as usize {
+                let keys = b.at.iter().map(|&p| b.key(p));
+                if let Some(start) = crate::lists::starts_in_order(b.cols * b.rows, keys) {
+                    b.start = start;
+                    return b;
+                }
             }
         }
         let mut b = Buckets::empty(side, (w, h), pts.clone()).counted();
@@ -113,11 +117,6 @@ impl<'a> Buckets<'a> {
             order: None,
             at,
         }
-    }
-
-    /// Whether `at` is in bucket order already.
-    fn sorted(&self) -> bool {
-        self.at.windows(2).all(|w| self.key(w[0]) <= self.key(w[1]))
     }
 
     /// With each bucket's start in `at` once in bucket order.

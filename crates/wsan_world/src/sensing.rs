@@ -5,7 +5,7 @@
 
 use wsan_model::{Deployment, Scenario};
 
-use crate::lists::{starts, Lists};
+use crate::lists::{starts_in_order, Lists};
 
 /// The sensors of a run.
 #[derive(Debug)]
@@ -94,8 +94,7 @@ impl Standing {
     fn new(positions: &[(f64, f64)], l: f64, rows: u32, cols: u32) -> Standing {
         let cell = |&p: &(f64, f64)| stands_in(p, l, rows, cols);
         let cells = rows as usize * cols as usize;
-        if positions.windows(2).all(|w| cell(&w[0]) <= cell(&w[1])) {
-            let start = starts(cells, positions.iter().map(|p| cell(p) as usize));
+        if let Some(start) = starts_in_order(cells, positions.iter().map(|p| cell(p) as usize)) {
             return Standing::InOrder { start };
         }
         let own: Vec<u32> = positions.iter().map(cell).collect();

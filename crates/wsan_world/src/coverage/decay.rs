@@ -105,11 +105,13 @@ impl Decay {
             near: Vec::new(),
             around: Vec::new(),
         };
-        d.start = crate::lists::starts(columns * rows, pts.iter().map(|&p| d.bucket(p)));
-        if pts.windows(2).all(|w| d.bucket(w[0]) <= d.bucket(w[1])) {
+        let keys = || pts.iter().map(|&p| d.bucket(p));
+        if let Some(start) = crate::lists::starts_in_order(columns * rows, keys()) {
             // In bucket order already: taken as they came.
+            d.start = start;
             d.at = pts;
         } else {
+            d.start = crate::lists::starts(columns * rows, keys());
             let mut fill = d.start.clone();
             let mut at = vec![(0.0, 0.0); pts.len()];
             let mut place = vec![0u32; pts.len()];

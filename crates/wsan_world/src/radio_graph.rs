@@ -4,7 +4,7 @@
 //! numbered by the grid's cells they stand in (as random drops are) keep no lists: each
 //! one's neighbours are found over the cells when asked, the same ones in the same order.
 
-use std::ops::{Deref, Range};
+use std::ops::Deref;
 use std::sync::Arc;
 
 /// Sensors within `range_m` of each other (and of the four corner nodes at the domain's
@@ -47,6 +47,9 @@ impl Deref for Pts<'_> {
     }
 }
 
+/// A row of buckets with at most this many sensors is searched in this many steps.
+const SHORT: usize = 8;
+
 /// Within range: at most `range` apart, with a billionth of a billionth of slack so that a
 /// neighbour exactly at the range (as on a lattice) is in it.
 #[inline]
@@ -58,6 +61,8 @@ fn within(a: (f64, f64), b: (f64, f64), r2: f64) -> bool {
 #[derive(Clone, Debug)]
 struct Buckets<'a> {
     side: f64,
+    /// Buckets a metre: `1 / side`.
+    per: f64,
     cols: usize,
     rows: usize,
     /// Where each bucket's sensors start in `at` (`cols · rows + 1` entries).
@@ -78,10 +83,10 @@ impl<'a> Buckets<'a> {
         let most = (pts.len() * 4).max(16) as f64;
         let side = reach.max((w * h / most).sqrt()).max(f64::MIN_POSITIVE);
         if let Some(l) = cells.filter(|&l| l > 0.0 && l.is_finite()) {
-            // The square searched: 3 buckets of `side` a way, or 2k + 1 cells of `l`.
-            let k = (reach / l).ceil();
+            // The buckets searched meet a square of side 2·reach: on average a square of
+            // side 2·reach + `side` of buckets, or 2·reach + `l` of cells.
             let square = |a: f64| a * a;
-            let cheap = square((2.0 * k + 1.0) * l) <= 1.25 * square(3.0 * side);
+            let cheap = square(2.0 * reach + l) <= 1.25 * square(2.0 * reach + side);
             let mut b = Buckets::empty(l, (w, h), pts.clone());
             if cheap && b.cols * b.rows <= most as usize {
                 let keys = b.at.iter().map(|&p| b.key(p));
@@ -111,6 +116,7 @@ impl<'a> Buckets<'a> {
         let rows = ((h / side).ceil() as usize).max(1);
         Buckets {
             side,
+            per: 1.0 / side,
             cols,
             rows,
             start: Vec::new(),
@@ -137,38 +143,30 @@ impl<'a> Buckets<'a> {
         r * self.cols + c
     }
 
-    /// The columns (first and last) and rows of the buckets within `reach` of `p`'s.
+    /// The first and last columns and rows of the buckets that meet the square of side
+    /// `2 far` about `p`.
     #[inline]
-    fn window(&self, p: (f64, f64), reach: usize) -> ((usize, usize), Range<usize>) {
-        let (c, r) = self.cell(p);
-        let cols = (c.saturating_sub(reach), (c + reach).min(self.cols - 1));
-        (
-            cols,
-            r.saturating_sub(reach)..(r + reach).min(self.rows - 1) + 1,
-        )
+    fn spans(&self, p: (f64, f64), far: f64) -> ((usize, usize), (usize, usize)) {
+        let span = |v: f64, last: usize| {
+            let lo = ((v - far) * self.per).max(0.0) as usize;
+            let hi = ((v + far) * self.per).max(0.0) as usize;
+            (lo.min(last), hi.min(last))
+        };
+        (span(p.0, self.cols - 1), span(p.1, self.rows - 1))
     }
 
-    /// The runs of sensors, in bucket order, in the buckets within `reach` of `p`'s: one
-    /// run a row of buckets (side by side in bucket order).
+    /// Every sensor in the buckets that meet the square of side `2 far` about `p`, row of
+    /// buckets by row: its place in bucket order and where it stands.
     #[inline]
-    fn runs(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, usize)) {
-        let ((c0, c1), rows) = self.window(p, reach);
-        for rr in rows {
+    fn near(&self, p: (f64, f64), far: f64, mut f: impl FnMut(usize, (f64, f64))) {
+        let ((c0, c1), (r0, r1)) = self.spans(p, far);
+        for rr in r0..=r1 {
             let a = self.start[rr * self.cols + c0] as usize;
             let b = self.start[rr * self.cols + c1 + 1] as usize;
-            f(a, b);
-        }
-    }
-
-    /// Every sensor in the buckets within `reach` of `p`'s (by bucket), bucket by bucket:
-    /// its place in bucket order and where it stands.
-    #[inline]
-    fn near(&self, p: (f64, f64), reach: usize, mut f: impl FnMut(usize, (f64, f64))) {
-        self.runs(p, reach, |a, b| {
             for (m, &q) in self.at[a..b].iter().enumerate() {
                 f(a + m, q);
             }
-        });
+        }
     }
 }
 
@@ -176,10 +174,10 @@ impl<'a> Buckets<'a> {
 #[derive(Clone, Debug)]
 pub(crate) struct Near<'a> {
     buckets: Buckets<'a>,
-    reach: usize,
     r2: f64,
-    /// The square of a distance surely out of range.
-    beyond: f64,
+    /// A distance surely out of range: farther than it by a margin far wider than the
+    /// rounding of where a bucket starts.
+    far: f64,
 }
 
 impl<'a> Near<'a> {
@@ -197,13 +195,11 @@ impl<'a> Near<'a> {
     fn of(pts: Pts<'a>, range_m: f64, dom: (f64, f64), cells: Option<f64>) -> Self {
         let buckets = Buckets::new(pts, range_m, dom, cells);
         let r2 = range_m * range_m * (1.0 + 1e-12);
-        // With a margin far wider than the rounding of where a row of buckets starts.
         let extent = buckets.side * buckets.cols.max(buckets.rows) as f64;
         Near {
-            reach: (range_m / buckets.side).ceil() as usize,
+            far: r2.sqrt() * (1.0 + 1e-9) + 1e-9 * extent,
             buckets,
             r2,
-            beyond: (r2.sqrt() * (1.0 + 1e-9) + 1e-9 * extent).powi(2),
         }
     }
 
@@ -211,7 +207,7 @@ impl<'a> Near<'a> {
     /// own among them if it is one), bucket by bucket.
     #[inline]
     pub(crate) fn each(&self, p: (f64, f64), mut f: impl FnMut(usize)) {
-        self.buckets.near(p, self.reach, |m, q| {
+        self.buckets.near(p, self.far, |m, q| {
             if within(p, q, self.r2) {
                 f(m);
             }
@@ -255,8 +251,8 @@ impl RadioGraph {
     /// `cells` they stand in (row-major, as random deployments number them): then the
     /// graph keeps no lists but the positions (shared, not copied) and the cells' starts,
     /// and finds a sensor's neighbours over the cells when asked — the same neighbours in
-    /// the same order, for a search of about 2k + 1 runs of sensors (k = ⌈range / cell⌉)
-    /// instead of lists of every link built at the start.
+    /// the same order, for a search of the rows of cells that meet the square of side
+    /// 2 · range about it instead of lists of every link built at the start.
     ///
     /// With `lists`, the lists are kept all the same, found by that search once for each
     /// sensor: a run whose sensors each broadcast many times reads a list faster than it
@@ -356,26 +352,42 @@ impl RadioGraph {
             Links::Cells(near) => near,
         };
         let (b, r2, m) = (&near.buckets, near.r2, i as usize);
-        let p = b.at[m];
-        let ((c0, c1), rows) = b.window(p, near.reach);
-        let (beyond, mut kept) = (near.beyond, 0);
-        for rr in rows {
-            let top = rr as f64 * b.side;
-            let gap = (top - p.1).max(p.1 - (top + b.side)).max(0.0);
-            // A row of buckets wholly out of range has no neighbour.
-            if gap * gap > beyond {
+        let (at, start): (&[(f64, f64)], &[u32]) = (&b.at, &b.start);
+        let p = at[m];
+        // The buckets that meet the square of side 2 far about `p`: a few more than hold its
+        // neighbours, whose distances are tested below.
+        let ((c0, c1), (r0, r1)) = b.spans(p, near.far);
+        let mut kept = 0;
+        for rr in r0..=r1 {
+            let row = rr * b.cols;
+            let (lo, hi) = (start[row + c0] as usize, start[row + c1 + 1] as usize);
+            if lo == hi {
                 continue;
             }
-            let row = rr * b.cols;
-            let (lo, hi) = (b.start[row + c0] as usize, b.start[row + c1 + 1] as usize);
-            if room.len() < kept + (hi - lo) {
-                room.resize(kept + (hi - lo), 0);
+            let len = (hi - lo).max(SHORT);
+            if room.len() < kept + len {
+                room.resize(kept + len, 0);
             }
-            let out = &mut room[kept..kept + (hi - lo)];
             let mut n = 0;
-            for (k, &q) in (lo..hi).zip(&b.at[lo..hi]) {
-                out[n] = k as u32;
-                n += usize::from(within(p, q, r2) & (k != m));
+            match at.get(lo..lo + SHORT) {
+                Some(win) if hi - lo <= SHORT => {
+                    // A short row in a fixed number of steps, those past its end masked
+                    // off: no branch on where it ends.
+                    let out: &mut [u32] = &mut room[kept..kept + SHORT];
+                    for (j, &q) in win.iter().enumerate() {
+                        let k = lo + j;
+                        // n ≤ j < SHORT (a power of two): the mask keeps it as it is.
+                        out[n & (SHORT - 1)] = k as u32;
+                        n += usize::from(within(p, q, r2) & (k != m) & (k < hi));
+                    }
+                }
+                _ => {
+                    let out = &mut room[kept..kept + len];
+                    for (k, &q) in (lo..hi).zip(&at[lo..hi]) {
+                        out[n] = k as u32;
+                        n += usize::from(within(p, q, r2) & (k != m));
+                    }
+                }
             }
             kept += n;
         }

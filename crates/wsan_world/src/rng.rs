@@ -97,12 +97,20 @@ impl Streams {
 }
 
 /// Draws from one stream, with portable conversions (independent of `rand`'s algorithms).
+#[derive(Clone)]
 pub struct Draws(ChaCha8Rng);
 
 impl Draws {
     /// A uniform `f64` in `[0, 1)` from 53 random bits.
     pub fn unit(&mut self) -> f64 {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Passes over the next `k` draws of 64 bits (`k` calls of [`Draws::unit`]), as if
+    /// they had been drawn.
+    pub fn skip(&mut self, k: u64) {
+        let at = self.0.get_word_pos();
+        self.0.set_word_pos(at + 2 * u128::from(k));
     }
 
     /// `true` with probability `p`.
@@ -129,6 +137,26 @@ impl Draws {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_skip_passes_over_exactly_the_draws_it_names() {
+        let s = Streams::new(9);
+        let mut all = s.stream(Purpose::RADIO_LOSS, 2, 1);
+        let whole: Vec<f64> = (0..400).map(|_| all.unit()).collect();
+        for k in [0u64, 1, 7, 31, 32, 33, 129, 299] {
+            let mut d = s.stream(Purpose::RADIO_LOSS, 2, 1);
+            d.skip(k);
+            assert_eq!(d.unit(), whole[k as usize], "after skipping {k}");
+            let mut e = s.stream(Purpose::RADIO_LOSS, 2, 1);
+            e.unit();
+            e.skip(k);
+            assert_eq!(
+                e.unit(),
+                whole[k as usize + 1],
+                "after one and skipping {k}"
+            );
+        }
+    }
 
     #[test]
     fn streams_are_reproducible_and_separate() {

@@ -47,13 +47,7 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
             }
             out
         }
-        Deployment::Uniform { count } => {
-            let mut d = Streams::new(scn.seed).stream(DEPLOY, 0, 0);
-            by_cell(
-                scn,
-                (0..*count).map(|_| (d.unit() * w, d.unit() * h)).collect(),
-            )
-        }
+        Deployment::Uniform { count } => by_cell(scn, dropped(scn, 0, *count, (w, h))),
         Deployment::Poisson { density_per_km2 } => {
             // The count of a Poisson process: rate-1 exponential gaps until they pass the
             // mean (exact, in as many draws as sensors).
@@ -65,28 +59,93 @@ pub fn positions(scn: &Scenario) -> Vec<(f64, f64)> {
                 n += 1;
                 t -= (1.0 - d.unit()).ln();
             }
-            let mut p = Streams::new(scn.seed).stream(DEPLOY, 2, 0);
-            by_cell(scn, (0..n).map(|_| (p.unit() * w, p.unit() * h)).collect())
+            by_cell(scn, dropped(scn, 2, n, (w, h)))
         }
         Deployment::File { positions, .. } => positions.clone(),
+    }
+}
+
+/// `n` sensors dropped uniformly over `w` × `h` from the deployment's stream `id`: sensor
+/// `i` at (the stream's draw 2i · w, draw 2i + 1 · h). Drawn in parts, each from its own
+/// place in the stream (on as many threads as there are parts to go round), the same
+/// whatever the threads.
+fn dropped(scn: &Scenario, id: u64, n: u64, (w, h): (f64, f64)) -> Vec<(f64, f64)> {
+    let n = usize::try_from(n).expect("a deployment's count fits in memory");
+    let mut out = vec![(0.0, 0.0); n];
+    let parts = parts(n);
+    let cuts: Vec<usize> = (0..=parts).map(|k| k * n / parts).collect();
+    let start = Streams::new(scn.seed).stream(DEPLOY, id, 0);
+    crate::par::fill(&mut out, &cuts, crate::par::threads(), |k, part| {
+        let mut d = start.clone();
+        d.skip(2 * cuts[k] as u64);
+        for p in part {
+            *p = (d.unit() * w, d.unit() * h);
+        }
+    });
+    out
+}
+
+/// How many parts a task over `n` sensors is cut into: one for a few, so that a small
+/// deployment starts no thread.
+fn parts(n: usize) -> usize {
+    if n < 1 << 16 {
+        1
+    } else {
+        8
     }
 }
 
 /// Sensors dropped at random, numbered by the cell they stand in (row-major) and in the
 /// order they were drawn within a cell: neighbours get nearby numbers, so what a run keeps
 /// a sensor is near its neighbours' in memory.
-fn by_cell(scn: &Scenario, drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+///
+/// Two stable counting sorts over small tables rather than one over every cell: by row,
+/// then each row by column, the rows shared out over threads.
+fn by_cell(scn: &Scenario, mut drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
-    let cell = |p| crate::stands_in(p, l, rows, cols) as usize;
-    // A counting sort: each cell's first place, then each sensor to its cell's next.
-    let mut next = crate::lists::starts(scn.grid.len(), drawn.iter().map(|&p| cell(p)));
-    let mut out = vec![(0.0, 0.0); drawn.len()];
+    // Which row and column a sensor stands in, as `crate::stands_in` has it.
+    let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1) as usize;
+    let row_start = crate::lists::starts(rows as usize, drawn.iter().map(|p| at(p.1, rows)));
+    let mut next = row_start.clone();
+    let mut by_row = vec![(0.0, 0.0); drawn.len()];
     for &p in &drawn {
-        let at = &mut next[cell(p)];
-        out[*at as usize] = p;
-        *at += 1;
+        let slot = &mut next[at(p.1, rows)];
+        by_row[*slot as usize] = p;
+        *slot += 1;
     }
-    out
+    // Rows in parts of about equal sensors, each part a run of whole rows of the output.
+    let n = drawn.len();
+    let parts = parts(n);
+    let mut first_rows = vec![0usize];
+    for k in 1..parts {
+        let want = (k * n / parts) as u32;
+        let r = row_start.partition_point(|&s| s < want).min(rows as usize);
+        first_rows.push(r.max(*first_rows.last().unwrap_or(&0)));
+    }
+    first_rows.push(rows as usize);
+    let cuts: Vec<usize> = first_rows.iter().map(|&r| row_start[r] as usize).collect();
+    crate::par::fill(&mut drawn, &cuts, crate::par::threads(), |k, part| {
+        let mut count = vec![0u32; cols as usize + 1];
+        let base = cuts[k];
+        for r in first_rows[k]..first_rows[k + 1] {
+            let (a, b) = (row_start[r] as usize, row_start[r + 1] as usize);
+            let row = &by_row[a..b];
+            count.fill(0);
+            for p in row {
+                count[at(p.0, cols) + 1] += 1;
+            }
+            for c in 0..cols as usize {
+                count[c + 1] += count[c];
+            }
+            let out = &mut part[a - base..b - base];
+            for &p in row {
+                let slot = &mut count[at(p.0, cols)];
+                out[*slot as usize] = p;
+                *slot += 1;
+            }
+        }
+    });
+    drawn
 }
 
 /// [`positions`], shared: a deployment drawn once is handed again to whoever asks for the

@@ -455,3 +455,28 @@ fn the_same_deployment_is_shared_while_held() {
     drop(held);
     assert_eq!(*shared_positions(&scn), kept);
 }
+
+#[test]
+fn random_drops_are_the_stream_s_draws_in_cell_order() {
+    // Enough sensors to be drawn and sorted in parts; grids long, tall and small.
+    for (rows, cols, deployment) in [
+        (7, 13, "deployment = \"uniform\"\ncount = 100003"),
+        (1, 40, "deployment = \"uniform\"\ncount = 70000"),
+        (300, 1, "deployment = \"uniform\"\ncount = 70000"),
+        (20, 30, "deployment = \"poisson\"\ndensity_per_km2 = 2.5e7"),
+    ] {
+        let scn = scenario(rows, cols, 10.0, deployment, 11);
+        let (w, h) = domain(&scn);
+        let got = positions(&scn);
+        // The plain way: every draw in turn, then a stable sort by the cell each stands in.
+        let (id, n) = match scn.deployment.deployment {
+            wsan_model::Deployment::Uniform { count } => (0, count as usize),
+            _ => (2, got.len()),
+        };
+        let mut d = crate::rng::Streams::new(11).stream(DEPLOY, id, 0);
+        let mut want: Vec<(f64, f64)> = (0..n).map(|_| (d.unit() * w, d.unit() * h)).collect();
+        want.sort_by_key(|&p| crate::stands_in(p, 10.0, rows, cols));
+        assert!(n > 1 << 16, "{deployment}: {n} sensors are drawn in parts");
+        assert_eq!(got, want, "{rows} x {cols}, {deployment}");
+    }
+}

@@ -147,6 +147,7 @@ impl<'s> Kernel<'s> {
             scn.cell_size_m,
             scn.radio.range_m,
             world.shared_positions(),
+            world.cell_starts(),
             lists,
         );
         let ctx = RunCtx {

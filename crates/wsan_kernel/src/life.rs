@@ -329,7 +329,7 @@ mod tests {
             batch in 1usize..6,
         ) {
             let grid = Grid::new(rows, cols);
-            let topo = Topology::new(&grid, 10.0, range * 10.0, None, false);
+            let topo = Topology::new(&grid, 10.0, range * 10.0, None, None, false);
             let n = rows * cols;
             let mut alive = vec![true; n as usize];
             let corners = [true; 4];
@@ -360,7 +360,7 @@ mod tests {
     #[test]
     fn a_death_in_open_country_costs_a_few_steps() {
         let grid = Grid::new(300, 300);
-        let topo = Topology::new(&grid, 10.0, 15.0, None, false);
+        let topo = Topology::new(&grid, 10.0, 15.0, None, None, false);
         let mut alive = vec![true; 90_000];
         let mut s = Search::default();
         let mut newly = Vec::new();

@@ -139,7 +139,8 @@ impl Iterator for Corners {
 
 impl Topology {
     /// The topology of `grid` with cells of side `l` metres and radio range `range_m`: of
-    /// one sensor at every cell centre, or of sensors at `positions` (metres). With
+    /// one sensor at every cell centre, or of sensors at `positions` (metres), `known`
+    /// where each cell's start when they come numbered by cell (the world's table). With
     /// `lists`, a graph keeps each sensor's neighbours listed, rather than searching for
     /// them when asked (the same neighbours either way).
     pub fn new(
@@ -147,13 +148,14 @@ impl Topology {
         l: f64,
         range_m: f64,
         positions: Option<std::sync::Arc<Vec<(f64, f64)>>>,
+        known: Option<wsan_world::CellStarts>,
         lists: bool,
     ) -> Self {
         let Some(pts) = positions else {
             return Topology::Lattice(Lattice::new(grid, l, range_m));
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
-        let graph = RadioGraph::shared(std::sync::Arc::clone(&pts), range_m, dom, Some(l), lists);
+        let graph = RadioGraph::shared(pts.clone(), range_m, dom, Some(l), known, lists);
         Topology::Graph(Graph {
             graph,
             at: pts,
@@ -444,6 +446,7 @@ mod tests {
             10.0,
             12.0,
             Some(std::sync::Arc::new(pts.to_vec())),
+            None,
             false,
         );
         let graph = RadioGraph::new(&pts, 12.0, (60.0, 40.0));
@@ -467,7 +470,7 @@ mod tests {
         assert_eq!(t.corners_of(3).collect::<Vec<_>>(), vec![3]);
         assert!(!t.reaches_orthogonal());
         // Cell centres: the lattice's own answers.
-        let lattice = Topology::new(&g, 10.0, 15.0, None, false);
+        let lattice = Topology::new(&g, 10.0, 15.0, None, None, false);
         assert_eq!(lattice.point(7), (1.5, 1.5));
         assert!(lattice.reaches_orthogonal());
     }
@@ -488,8 +491,21 @@ mod tests {
         let (mut room, mut theirs) = (Vec::new(), Vec::new());
         let mut near_corners = 0;
         let shared = std::sync::Arc::new(pts.clone());
-        for (t, i) in [false, true]
-            .map(|lists| Topology::new(&g, l, range, Some(shared.clone()), lists))
+        // Where each cell's sensors start, as the world hands it over.
+        let mut start = vec![0u32; 12 * 20 + 1];
+        for &p in &pts {
+            start[wsan_world::stands_in(p, l, 12, 20) as usize + 1] += 1;
+        }
+        for c in 0..12 * 20 {
+            start[c + 1] += start[c];
+        }
+        let known = wsan_world::CellStarts {
+            rows: 12,
+            cols: 20,
+            start: std::sync::Arc::new(start),
+        };
+        for (t, i) in [(false, None), (true, None), (false, Some(known))]
+            .map(|(lists, known)| Topology::new(&g, l, range, Some(shared.clone()), known, lists))
             .iter()
             .flat_map(|t| (0..pts.len() as u32).map(move |i| (t, i)))
         {

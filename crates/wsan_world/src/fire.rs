@@ -279,6 +279,16 @@ impl World {
         }
     }
 
+    /// Where each cell's sensors start, when the sensors stand anywhere and come numbered
+    /// by the cell they stand in (as random drops do): the table the world looks them up
+    /// by, to be shared rather than counted again.
+    pub fn cell_starts(&self) -> Option<crate::CellStarts> {
+        match &self.sensing {
+            Sensing::Placed(p) => p.cell_starts(),
+            Sensing::Grid { .. } => None,
+        }
+    }
+
     /// Whether sensor `i` lives.
     #[inline]
     pub fn alive(&self, i: u32) -> bool {

@@ -38,7 +38,7 @@ mod sensing;
 pub use cell::{CellFire, Phase};
 pub use energy::{Batteries, Spend, Totals};
 pub use fire::{Cause, Effects, Happened, News, World, WorldEvent};
-pub use lists::Lists;
+pub use lists::{CellStarts, Lists};
 pub use radio_graph::RadioGraph;
 pub use sensing::stands_in;
 

@@ -35,6 +35,19 @@ pub(crate) fn starts_in_order(
     Some(start)
 }
 
+/// Where each cell's sensors start, of sensors numbered by the cell they stand in
+/// (row-major): cell `c`'s are `start[c]..start[c + 1]` (`rows · cols + 1` entries), one
+/// table shared by whoever looks sensors up by cell.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CellStarts {
+    /// The grid's rows.
+    pub rows: u32,
+    /// The grid's columns.
+    pub cols: u32,
+    /// Where each cell's sensors start, and after the last the sensors' count.
+    pub start: std::sync::Arc<Vec<u32>>,
+}
+
 /// A list of items (sensors) per cell, each in the order given, in one table.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lists {

@@ -7,6 +7,8 @@
 use std::ops::Deref;
 use std::sync::Arc;
 
+use crate::CellStarts;
+
 /// Sensors within `range_m` of each other (and of the four corner nodes at the domain's
 /// corners), each one's neighbours in increasing sensor order.
 #[derive(Clone, Debug)]
@@ -66,7 +68,7 @@ struct Buckets<'a> {
     cols: usize,
     rows: usize,
     /// Where each bucket's sensors start in `at` (`cols · rows + 1` entries).
-    start: Vec<u32>,
+    start: Arc<Vec<u32>>,
     /// The sensors in bucket order; `None` when they came in it.
     order: Option<Vec<u32>>,
     /// Where the sensors stand, in bucket order: a bucket's are side by side.
@@ -76,8 +78,15 @@ struct Buckets<'a> {
 impl<'a> Buckets<'a> {
     /// Buckets at least `reach`-wide over a domain `w` × `h`; of side `cells` (the grid's
     /// cell side) when the sensors come in the grid's cell order and a search over them
-    /// reads not much more than over the others: then they are taken as they come.
-    fn new(pts: Pts<'a>, reach: f64, (w, h): (f64, f64), cells: Option<f64>) -> Self {
+    /// reads not much more than over the others: then they are taken as they come, and
+    /// `known`, where each cell's start, read as it is when it is of these cells.
+    fn new(
+        pts: Pts<'a>,
+        reach: f64,
+        (w, h): (f64, f64),
+        cells: Option<f64>,
+        known: Option<CellStarts>,
+    ) -> Self {
         // A bucket at least as wide as the range, and not so many that the empty ones cost
         // more than the sensors.
         let most = (pts.len() * 4).max(16) as f64;
@@ -89,15 +98,25 @@ impl<'a> Buckets<'a> {
             let cheap = square(2.0 * reach + l) <= 1.25 * square(2.0 * reach + side);
             let mut b = Buckets::empty(l, (w, h), pts.clone());
             if cheap && b.cols * b.rows <= most as usize {
+                // The same cells (a bucket is found as `stands_in` finds a cell) and so the
+                // same table, if it is of these sensors.
+                let same = |k: &CellStarts| {
+                    (k.cols as usize, k.rows as usize) == (b.cols, b.rows)
+                        && k.start.last().map(|&n| n as usize) == Some(b.at.len())
+                };
+                if let Some(k) = known.filter(same) {
+                    b.start = k.start;
+                    return b;
+                }
                 let keys = b.at.iter().map(|&p| b.key(p));
                 if let Some(start) = crate::lists::starts_in_order(b.cols * b.rows, keys) {
-                    b.start = start;
+                    b.start = Arc::new(start);
                     return b;
                 }
             }
         }
         let mut b = Buckets::empty(side, (w, h), pts.clone()).counted();
-        let mut at = b.start.clone();
+        let mut at = Vec::clone(&b.start);
         let mut order = vec![0u32; pts.len()];
         let mut placed = vec![(0.0, 0.0); pts.len()];
         for (i, &p) in pts.iter().enumerate() {
@@ -119,7 +138,7 @@ impl<'a> Buckets<'a> {
             per: 1.0 / side,
             cols,
             rows,
-            start: Vec::new(),
+            start: Arc::new(Vec::new()),
             order: None,
             at,
         }
@@ -127,8 +146,10 @@ impl<'a> Buckets<'a> {
 
     /// With each bucket's start in `at` once in bucket order.
     fn counted(mut self) -> Self {
-        self.start =
-            crate::lists::starts(self.cols * self.rows, self.at.iter().map(|&p| self.key(p)));
+        self.start = Arc::new(crate::lists::starts(
+            self.cols * self.rows,
+            self.at.iter().map(|&p| self.key(p)),
+        ));
         self
     }
 
@@ -189,11 +210,17 @@ impl<'a> Near<'a> {
         dom: (f64, f64),
         cells: Option<f64>,
     ) -> Self {
-        Self::of(Pts::Lent(pts), range_m, dom, cells)
+        Self::of(Pts::Lent(pts), range_m, dom, cells, None)
     }
 
-    fn of(pts: Pts<'a>, range_m: f64, dom: (f64, f64), cells: Option<f64>) -> Self {
-        let buckets = Buckets::new(pts, range_m, dom, cells);
+    fn of(
+        pts: Pts<'a>,
+        range_m: f64,
+        dom: (f64, f64),
+        cells: Option<f64>,
+        known: Option<CellStarts>,
+    ) -> Self {
+        let buckets = Buckets::new(pts, range_m, dom, cells, known);
         let r2 = range_m * range_m * (1.0 + 1e-12);
         let extent = buckets.side * buckets.cols.max(buckets.rows) as f64;
         Near {
@@ -256,15 +283,17 @@ impl RadioGraph {
     ///
     /// With `lists`, the lists are kept all the same, found by that search once for each
     /// sensor: a run whose sensors each broadcast many times reads a list faster than it
-    /// searches.
+    /// searches. `known` is where each cell's sensors start, if the caller has it (the
+    /// world's, [`crate::World::cell_starts`]): shared instead of counted again.
     pub fn shared(
         pts: Arc<Vec<(f64, f64)>>,
         range_m: f64,
         dom: (f64, f64),
         cells: Option<f64>,
+        known: Option<CellStarts>,
         lists: bool,
     ) -> Self {
-        let near = Near::of(Pts::Shared(pts), range_m, dom, cells);
+        let near = Near::of(Pts::Shared(pts), range_m, dom, cells, known);
         if !near.in_order() {
             return Self::listed(&near, dom);
         }
@@ -477,7 +506,8 @@ mod tests {
             // Not in cell order: listed over buckets of their own, the same graph.
             assert!(!Near::new(&pts, range, dom, Some(10.0)).in_order() || n == 1);
             for lists in [false, true] {
-                let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), lists);
+                let g =
+                    RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), None, lists);
                 assert!(matches!(g.links, Links::Listed { .. }) || n == 1);
                 is_brute(&g, &pts, range, dom);
             }
@@ -496,21 +526,21 @@ mod tests {
             // Numbered by the 10 m cell they stand in, row-major, as random drops are.
             let mut pts = random(n, dom, seed);
             pts.sort_by_key(|&p| crate::stands_in(p, 10.0, 12, 20));
-            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), false);
+            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), None, false);
             assert!(
                 matches!(g.links, Links::Cells(_)),
                 "{n} sensors, range {range}"
             );
             is_brute(&g, &pts, range, dom);
             // Listed all the same, by the same search: the same graph.
-            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), true);
+            let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), None, true);
             assert!(matches!(g.links, Links::Listed { .. }));
             is_brute(&g, &pts, range, dom);
         }
         // Cells much wider than the range read too many: listed over buckets of their own.
         let mut pts = random(3000, dom, 8);
         pts.sort_by_key(|&p| crate::stands_in(p, 40.0, 3, 5));
-        let g = RadioGraph::shared(Arc::new(pts.clone()), 5.0, dom, Some(40.0), false);
+        let g = RadioGraph::shared(Arc::new(pts.clone()), 5.0, dom, Some(40.0), None, false);
         assert!(matches!(g.links, Links::Listed { .. }));
         is_brute(&g, &pts, 5.0, dom);
     }

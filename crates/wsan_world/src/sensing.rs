@@ -65,7 +65,7 @@ impl Placed {
 pub(crate) enum Standing {
     /// Numbered by the cell they stand in (row-major), as sensors dropped at random are:
     /// cell `c`'s are `start[c]..start[c + 1]`.
-    InOrder { start: Vec<u32> },
+    InOrder { start: std::sync::Arc<Vec<u32>> },
     /// In any order: each one's cell, and each cell's list.
     Listed { own: Vec<u32>, in_cell: Lists },
 }
@@ -95,7 +95,9 @@ impl Standing {
         let cell = |&p: &(f64, f64)| stands_in(p, l, rows, cols);
         let cells = rows as usize * cols as usize;
         if let Some(start) = starts_in_order(cells, positions.iter().map(|p| cell(p) as usize)) {
-            return Standing::InOrder { start };
+            return Standing::InOrder {
+                start: std::sync::Arc::new(start),
+            };
         }
         let own: Vec<u32> = positions.iter().map(cell).collect();
         Standing::Listed {
@@ -161,6 +163,20 @@ impl Sensing {
         match self {
             Sensing::Grid { .. } => cells,
             Sensing::Placed(p) => p.standing.len(),
+        }
+    }
+}
+
+impl Placed {
+    /// The cells' starts, when the sensors come in cell order.
+    pub fn cell_starts(&self) -> Option<crate::CellStarts> {
+        match &self.standing {
+            Standing::InOrder { start } => Some(crate::CellStarts {
+                rows: self.rows,
+                cols: self.cols,
+                start: start.clone(),
+            }),
+            Standing::Listed { .. } => None,
         }
     }
 }

@@ -1,6 +1,14 @@
 //! Lists of items by key in one table (a counting sort): the sensors standing in each cell,
 //! buckets of a spatial hash.
 
+/// Which of `n` strips of width `l` a coordinate `v` (metres) falls in: the one that holds
+/// it, one on a shared edge in the later strip, one past either end in the strip there. The
+/// rows and columns of [`crate::stands_in`], and the buckets of a spatial hash over cells.
+#[inline]
+pub(crate) fn along(v: f64, l: f64, n: usize) -> usize {
+    ((v / l).max(0.0) as usize).min(n - 1)
+}
+
 /// Where each of `lists` lists starts when the items, of the lists `keys` name in turn, are
 /// sorted by list: the counts, added up (one more entry than lists, the last the items').
 pub(crate) fn starts(lists: usize, keys: impl IntoIterator<Item = usize>) -> Vec<u32> {

@@ -98,8 +98,8 @@ impl<'a> Buckets<'a> {
             let cheap = square(2.0 * reach + l) <= 1.25 * square(2.0 * reach + side);
             let mut b = Buckets::empty(l, (w, h), pts.clone());
             if cheap && b.cols * b.rows <= most as usize {
-                // The same cells (a bucket is found as `stands_in` finds a cell) and so the
-                // same table, if it is of these sensors.
+                // The same cells (a bucket is found by `along`, as `stands_in` finds a
+                // cell) and so the same table, if it is of these sensors.
                 let same = |k: &CellStarts| {
                     (k.cols as usize, k.rows as usize) == (b.cols, b.rows)
                         && k.start.last().map(|&n| n as usize) == Some(b.at.len())
@@ -154,9 +154,11 @@ impl<'a> Buckets<'a> {
     }
 
     fn cell(&self, (x, y): (f64, f64)) -> (usize, usize) {
-        let c = ((x / self.side).max(0.0) as usize).min(self.cols - 1);
-        let r = ((y / self.side).max(0.0) as usize).min(self.rows - 1);
-        (c, r)
+        use crate::lists::along;
+        (
+            along(x, self.side, self.cols),
+            along(y, self.side, self.rows),
+        )
     }
 
     fn key(&self, p: (f64, f64)) -> usize {

@@ -5,7 +5,7 @@
 
 use wsan_model::{Deployment, Scenario};
 
-use crate::lists::{starts_in_order, Lists};
+use crate::lists::{along, starts_in_order, Lists};
 
 /// The sensors of a run.
 #[derive(Debug)]
@@ -57,6 +57,18 @@ impl Placed {
         }
         self.seen.sort_unstable();
         &self.seen
+    }
+
+    /// The cells' starts, when the sensors come in cell order.
+    pub fn cell_starts(&self) -> Option<crate::CellStarts> {
+        match &self.standing {
+            Standing::InOrder { start } => Some(crate::CellStarts {
+                rows: self.rows,
+                cols: self.cols,
+                start: start.clone(),
+            }),
+            Standing::Listed { .. } => None,
+        }
     }
 }
 
@@ -167,26 +179,11 @@ impl Sensing {
     }
 }
 
-impl Placed {
-    /// The cells' starts, when the sensors come in cell order.
-    pub fn cell_starts(&self) -> Option<crate::CellStarts> {
-        match &self.standing {
-            Standing::InOrder { start } => Some(crate::CellStarts {
-                rows: self.rows,
-                cols: self.cols,
-                start: start.clone(),
-            }),
-            Standing::Listed { .. } => None,
-        }
-    }
-}
-
 /// The cell (row-major) a sensor at `(x, y)` metres stands in, on `rows` × `cols` cells of
 /// side `l`: the one whose square holds it, a sensor on a shared side in the cell below or
 /// to the right, one on the domain's bottom or right edge in the cell along it.
 pub fn stands_in((x, y): (f64, f64), l: f64, rows: u32, cols: u32) -> u32 {
-    let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1);
-    at(y, rows) * cols + at(x, cols)
+    (along(y, l, rows as usize) * cols as usize + along(x, l, cols as usize)) as u32
 }
 
 /// Whether the open disc of radius `r` round `(x, y)` (in cell units) meets cell

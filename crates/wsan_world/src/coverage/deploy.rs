@@ -104,7 +104,7 @@ fn parts(n: usize) -> usize {
 fn by_cell(scn: &Scenario, mut drawn: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let (l, rows, cols) = (scn.cell_size_m, scn.grid.rows(), scn.grid.cols());
     // Which row and column a sensor stands in, as `crate::stands_in` has it.
-    let at = |v: f64, n: u32| ((v / l).max(0.0) as u32).min(n - 1) as usize;
+    let at = |v: f64, n: u32| crate::lists::along(v, l, n as usize);
     let row_start = crate::lists::starts(rows as usize, drawn.iter().map(|p| at(p.1, rows)));
     let mut next = row_start.clone();
     let mut by_row = vec![(0.0, 0.0); drawn.len()];

@@ -178,21 +178,7 @@ fn bucket_floor(f: &Flood) -> Counts {
 /// One fresh run: on a thread of its own, so no task parked by an earlier run of the layout
 /// is reused and the tasks' teardown (when the thread ends) is part of the time.
 fn kernel(scn: &Scenario) -> Counts {
-    let s = std::thread::scope(|t| {
-        t.spawn(|| {
-            let mut obs = SummaryObserver::new(scn);
-            wsan_kernel::run(scn, &mut obs).expect("runtime");
-            obs.finish()
-        })
-        .join()
-        .expect("the run's thread")
-    });
-    Counts {
-        sent: s.messages.sent,
-        delivered: s.messages.delivered,
-        duplicates: s.messages.duplicates,
-        alarm_at_actor_ns: s.alarm_at_actor_ns.unwrap_or(u64::MAX),
-    }
+    kernel_run_only(scn).0
 }
 
 fn median(mut v: Vec<Duration>) -> Duration {
@@ -287,9 +273,14 @@ fn main() {
 
 /// The flood over 10⁶ sensors dropped uniformly (`flood-1000-uniform.toml`: radio range
 /// 16 m, mean degree 8.04) against the grid's `flood-1000.toml`, in this process, each run on
-/// a fresh thread and taken in turn with the other, medians of five: the kernel's and the
+/// a fresh thread and taken in turn with the other, medians of seven: the kernel's and the
 /// deployment's own work, the memory the process already holds reused from run to run
 /// (a whole process pays for every page it touches afresh besides).
+///
+/// Each run is timed on its thread from the observer's making to the summary's: the
+/// thread's teardown of its million tasks afterwards (some 60 ms, the same for both) is
+/// left out — `wsan run` skips it and a batch parks the tasks for its next run — and the
+/// next run starts only once it is over, so that it never shares the machine with it.
 fn placed_against_grid(root: &std::path::Path) {
     let load = |name: &str| {
         let path = root.join(name);
@@ -300,19 +291,42 @@ fn placed_against_grid(root: &std::path::Path) {
     let (grid, placed) = (load("flood-1000.toml"), load("flood-1000-uniform.toml"));
     let (mut tg, mut tp) = (Vec::new(), Vec::new());
     let mut counts = None;
-    for _ in 0..5 {
-        let t = Instant::now();
-        std::hint::black_box(kernel(&grid));
-        tg.push(t.elapsed());
-        let t = Instant::now();
-        counts = Some(kernel(&placed));
-        tp.push(t.elapsed());
+    for _ in 0..7 {
+        tg.push(kernel_run_only(&grid).1);
+        let (c, t) = kernel_run_only(&placed);
+        counts = Some(c);
+        tp.push(t);
     }
-    let c = counts.expect("five runs");
+    let c = counts.expect("seven runs");
     let (g, p) = (median(tg).as_secs_f64(), median(tp).as_secs_f64());
     println!(
         "10^6 sensors dropped uniformly: {} deliveries in {p:.3} s against the grid's {g:.3} s: {:.2}x",
         c.delivered,
         p / g
     );
+}
+
+/// One run of `scn` on a fresh thread, timed from the observer's making to the summary's
+/// (the thread's teardown after is not timed, but is over when this returns).
+fn kernel_run_only(scn: &Scenario) -> (Counts, Duration) {
+    let (s, took) = std::thread::scope(|t| {
+        t.spawn(|| {
+            let start = Instant::now();
+            let mut obs = SummaryObserver::new(scn);
+            wsan_kernel::run(scn, &mut obs).expect("runtime");
+            let s = obs.finish();
+            (s, start.elapsed())
+        })
+        .join()
+        .expect("the run's thread")
+    });
+    (
+        Counts {
+            sent: s.messages.sent,
+            delivered: s.messages.delivered,
+            duplicates: s.messages.duplicates,
+            alarm_at_actor_ns: s.alarm_at_actor_ns.unwrap_or(u64::MAX),
+        },
+        took,
+    )
 }

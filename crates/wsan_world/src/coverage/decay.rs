@@ -599,6 +599,29 @@ mod tests {
                 PI * r * r - sliver
             );
         }
+        // A sensor on the window's side or at its corner: the polygon's side runs through
+        // the centre (half the disc, a quarter), alone and cut by neighbours too.
+        let mut c = Clip::default();
+        for (p, want) in [((0.0, 50.0), 0.5), ((100.0, 50.0), 0.5), ((0.0, 0.0), 0.25)] {
+            for near in [vec![], vec![(3.0, 1.0)], vec![(2.0, -6.0), (-1.0, 7.5)]] {
+                let near: Vec<Near> = near
+                    .iter()
+                    .map(|&(dx, dy)| Near {
+                        k: 1,
+                        at: (p.0 + dx, p.1 + dy),
+                    })
+                    .collect();
+                let part = c.part(0, p, &near, r, (0.0, 0.0, 100.0, 100.0));
+                let summed = edge_by_edge(&c.poly, r);
+                assert!((part - summed).abs() < 1e-12 * PI * r * r, "{p:?} {near:?}");
+                if near.is_empty() {
+                    assert!(
+                        (part - want * PI * r * r).abs() < 1e-12 * PI * r * r,
+                        "{p:?}"
+                    );
+                }
+            }
+        }
         // A polygon wholly inside the circle: its own area.
         let small = [(-1.0, -1.0), (2.0, -1.0), (2.0, 1.5), (-1.0, 1.5)];
         assert!((disc_within(&small, r) - 7.5).abs() < 1e-12);

@@ -364,33 +364,10 @@ fn disc_within(poly: &[(f64, f64)], r: f64) -> f64 {
     let n = poly.len();
     for k in 0..n {
         let (a, b) = (poly[k], poly[if k + 1 == n { 0 } else { k + 1 }]);
-        let d = (b.0 - a.0, b.1 - a.1);
-        let dd = d.0 * d.0 + d.1 * d.1;
-        if dd == 0.0 {
-            continue;
+        if let Some((p, q)) = inside_of(a, b, r2) {
+            walk.outside(p);
+            walk.inside(p, q);
         }
-        let (aa, bb) = (a.0 * a.0 + a.1 * a.1, b.0 * b.0 + b.1 * b.1);
-        if aa <= r2 && bb <= r2 {
-            walk.inside(a, b);
-            continue;
-        }
-        // Where the edge a + t d meets the circle: t² dd + 2 t (a · d) + aa − r² = 0.
-        let half_b = a.0 * d.0 + a.1 * d.1;
-        let disc = half_b * half_b - dd * (aa - r2);
-        if disc <= 0.0 {
-            walk.outside(b);
-            continue;
-        }
-        let s = disc.sqrt();
-        let (t0, t1) = (((-half_b - s) / dd).max(0.0), ((-half_b + s) / dd).min(1.0));
-        if t0 >= t1 {
-            walk.outside(b);
-            continue;
-        }
-        let at = |t: f64| (a.0 + t * d.0, a.1 + t * d.1);
-        let (p, q) = (at(t0), at(t1));
-        walk.outside(p);
-        walk.inside(p, q);
         walk.outside(b);
     }
     let Some((head, before)) = walk.first else {
@@ -401,6 +378,35 @@ fn disc_within(poly: &[(f64, f64)], r: f64) -> f64 {
     walk.quarters += before;
     walk.enter(head);
     (walk.triangles + 0.5 * r2 * walk.turned).abs()
+}
+
+/// Where the edge from `a` to `b` runs inside the circle of radius² `r2` about the origin:
+/// from `p` to `q` (an end of the edge where it is inside), or `None` where it does not
+/// (or is a point).
+#[inline]
+fn inside_of(a: (f64, f64), b: (f64, f64), r2: f64) -> Option<((f64, f64), (f64, f64))> {
+    let d = (b.0 - a.0, b.1 - a.1);
+    let dd = d.0 * d.0 + d.1 * d.1;
+    if dd == 0.0 {
+        return None;
+    }
+    let (aa, bb) = (a.0 * a.0 + a.1 * a.1, b.0 * b.0 + b.1 * b.1);
+    if aa <= r2 && bb <= r2 {
+        return Some((a, b));
+    }
+    // Where the edge a + t d meets the circle: t² dd + 2 t (a · d) + aa − r² = 0.
+    let half_b = a.0 * d.0 + a.1 * d.1;
+    let disc = half_b * half_b - dd * (aa - r2);
+    if disc <= 0.0 {
+        return None;
+    }
+    let s = disc.sqrt();
+    let (t0, t1) = (((-half_b - s) / dd).max(0.0), ((-half_b + s) / dd).min(1.0));
+    if t0 >= t1 {
+        return None;
+    }
+    let at = |t: f64| (a.0 + t * d.0, a.1 + t * d.1);
+    Some((at(t0), at(t1)))
 }
 
 /// A walk along a polygon's boundary about a circle.
@@ -486,34 +492,15 @@ mod tests {
     use std::f64::consts::PI;
 
     /// The sum this walk replaces: each edge's share of the disc on its own, a sector
-    /// (one `atan2`) for every piece outside the circle.
+    /// (one `atan2`) for every piece outside the circle (an edge wholly inside has two of
+    /// nothing).
     fn edge_by_edge(poly: &[(f64, f64)], r: f64) -> f64 {
         let cross = |u: (f64, f64), v: (f64, f64)| u.0 * v.1 - u.1 * v.0;
         let sector =
             |u: (f64, f64), v: (f64, f64)| 0.5 * r * r * cross(u, v).atan2(u.0 * v.0 + u.1 * v.1);
-        let wedge = |a: (f64, f64), b: (f64, f64)| {
-            let d = (b.0 - a.0, b.1 - a.1);
-            let dd = d.0 * d.0 + d.1 * d.1;
-            if dd == 0.0 {
-                return 0.0;
-            }
-            let (aa, bb, r2) = (a.0 * a.0 + a.1 * a.1, b.0 * b.0 + b.1 * b.1, r * r);
-            if aa <= r2 && bb <= r2 {
-                return 0.5 * cross(a, b);
-            }
-            let half_b = a.0 * d.0 + a.1 * d.1;
-            let disc = half_b * half_b - dd * (aa - r2);
-            if disc <= 0.0 {
-                return sector(a, b);
-            }
-            let s = disc.sqrt();
-            let (t0, t1) = (((-half_b - s) / dd).max(0.0), ((-half_b + s) / dd).min(1.0));
-            if t0 >= t1 {
-                return sector(a, b);
-            }
-            let at = |t: f64| (a.0 + t * d.0, a.1 + t * d.1);
-            let (p, q) = (at(t0), at(t1));
-            sector(a, p) + 0.5 * cross(p, q) + sector(q, b)
+        let wedge = |a: (f64, f64), b: (f64, f64)| match inside_of(a, b, r * r) {
+            Some((p, q)) => sector(a, p) + 0.5 * cross(p, q) + sector(q, b),
+            None => sector(a, b),
         };
         let n = poly.len();
         (0..n)

@@ -600,6 +600,7 @@ fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
     cut.iter().filter(|c| **c).count() as u64
 }
 
+mod clip;
 mod decay;
 mod deploy;
 pub use decay::Decay;

@@ -26,31 +26,62 @@ impl Clip {
         p: (f64, f64),
         near: &[Near],
         r: f64,
-        (x0, y0, x1, y1): (f64, f64, f64, f64),
+        window: (f64, f64, f64, f64),
     ) -> f64 {
-        // The disc's square within the window, about the centre, counter-clockwise (in x
-        // right, y down: the order does not matter, the area's sign is dropped).
-        let (a, b) = ((x0 - p.0).max(-r), (x1 - p.0).min(r));
-        let (c, d) = ((y0 - p.1).max(-r), (y1 - p.1).min(r));
-        if a >= b || c >= d {
+        if !self.begin(p, r, window) {
             return 0.0;
         }
-        self.poly.clear();
-        self.poly.extend([(a, c), (b, c), (b, d), (a, d)]);
         for n in near {
-            let (dx, dy) = (n.at.0 - p.0, n.at.1 - p.1);
-            if dx == 0.0 && dy == 0.0 {
-                if n.k < k {
-                    return 0.0;
-                }
-                continue;
-            }
-            // Nearer to the centre than to q: v · (dx, dy) <= |(dx, dy)|² / 2.
-            self.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
-            if self.poly.len() < 3 {
+            if !self.cut(k, p, n) {
                 return 0.0;
             }
         }
+        self.area(r)
+    }
+
+    /// Starts the part of the disc of radius `r` at `p`: its square within the window,
+    /// about the centre, counter-clockwise (in x right, y down: the order does not matter,
+    /// the area's sign is dropped). False when that is nothing.
+    pub(super) fn begin(
+        &mut self,
+        p: (f64, f64),
+        r: f64,
+        (x0, y0, x1, y1): (f64, f64, f64, f64),
+    ) -> bool {
+        let (a, b) = ((x0 - p.0).max(-r), (x1 - p.0).min(r));
+        let (c, d) = ((y0 - p.1).max(-r), (y1 - p.1).min(r));
+        if a >= b || c >= d {
+            return false;
+        }
+        self.poly.clear();
+        self.poly.extend([(a, c), (b, c), (b, d), (a, d)]);
+        true
+    }
+
+    /// Cuts the part begun at `p` (the sensor `k`-th in bucket order) to where it is nearer
+    /// to `p` than to `n`. False when nothing is left.
+    #[inline]
+    pub(super) fn cut(&mut self, k: u32, p: (f64, f64), n: &Near) -> bool {
+        let (dx, dy) = (n.at.0 - p.0, n.at.1 - p.1);
+        if dx == 0.0 && dy == 0.0 {
+            return n.k > k;
+        }
+        // Nearer to the centre than to q: v · (dx, dy) <= |(dx, dy)|² / 2.
+        self.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
+        self.poly.len() >= 3
+    }
+
+    /// The square of the distance from the centre to the polygon's farthest corner: a
+    /// neighbour at least twice that far off cannot cut it.
+    pub(super) fn farthest2(&self) -> f64 {
+        self.poly
+            .iter()
+            .map(|v| v.0 * v.0 + v.1 * v.1)
+            .fold(0.0, f64::max)
+    }
+
+    /// The area of the disc of radius `r` within the polygon.
+    pub(super) fn area(&self, r: f64) -> f64 {
         disc_within(&self.poly, r)
     }
 

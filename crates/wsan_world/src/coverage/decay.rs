@@ -8,12 +8,16 @@
 //! found by a walk along the polygon: the triangles its stretches inside the circle make
 //! with the centre, and the sectors its stretches outside span, each from one `atan2`:
 //! exact up to rounding, whatever the deployment. When a sensor dies only the parts of its
-//! neighbours within 2r change.
+//! neighbours within 2r change. Where the range is long beside the spacing, the parts are
+//! found nearest neighbour first ([`rings`]), in time that does not grow with the range.
 
 use std::sync::Arc;
 
 use super::clip::{Clip, Near};
 use super::*;
+
+mod rings;
+use rings::{Rings, CROWDED};
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
 /// the nearest to within its range: their sum is the ground covered.
@@ -30,7 +34,8 @@ pub struct Decay {
     alive: usize,
     r: f64,
     window: (f64, f64, f64, f64),
-    /// Where each bucket (square, at least `2r` wide, row-major) starts in bucket order.
+    /// Where each bucket (square, row-major) starts in bucket order: at least `2r` wide,
+    /// or, where that would hold many sensors, of a few each, searched ring by ring.
     start: Vec<u32>,
     side: f64,
     columns: usize,
@@ -38,10 +43,13 @@ pub struct Decay {
     part: Vec<f64>,
     covered: f64,
     area: f64,
+    /// How far each part reaches, where they are found ring by ring.
+    rings: Option<Rings>,
     /// A polygon being cut, and live neighbours, reused.
     cut: Clip,
     near: Vec<Near>,
     around: Vec<Near>,
+    ring: Vec<(f64, Near)>,
 }
 
 /// The parts are found in this many runs of sensors consecutive in bucket order, on as
@@ -73,13 +81,33 @@ impl Decay {
         window: (f64, f64, f64, f64),
         threads: usize,
     ) -> Self {
+        Self::found(pts, r, window, threads, None)
+    }
+
+    /// [`Decay::within`], the parts found ring by ring or not as `crowded` says (by how
+    /// many sensors a bucket 2r wide would hold, where it says nothing).
+    pub(super) fn found(
+        pts: Arc<Vec<(f64, f64)>>,
+        r: f64,
+        window: (f64, f64, f64, f64),
+        threads: usize,
+        crowded: Option<bool>,
+    ) -> Self {
         let (x0, y0, x1, y1) = window;
+        let area = (x1 - x0) * (y1 - y0);
+        // A disc as wide as the window's diagonal holds it all from anywhere in it.
+        let r = r.min((x1 - x0).hypot(y1 - y0));
+        let n = pts.len();
+        let crowded = crowded.unwrap_or(n as f64 * 4.0 * r * r > CROWDED * area) && n > 0;
         // Buckets at least 2r wide, and not so many that the empty ones cost more than the
-        // sensors.
-        let most = (pts.len() * 4).max(16) as f64;
-        let side = (2.0 * r)
-            .max(((x1 - x0) * (y1 - y0) / most).sqrt())
-            .max(f64::MIN_POSITIVE);
+        // sensors; or, crowded, of about two sensors each.
+        let most = (n * 4).max(16) as f64;
+        let side = if crowded {
+            (2.0 * area / n as f64).sqrt()
+        } else {
+            (2.0 * r).max((area / most).sqrt())
+        }
+        .max(f64::MIN_POSITIVE);
         let columns = (((x1 - x0) / side).ceil() as usize).max(1);
         let rows = (((y1 - y0) / side).ceil() as usize).max(1);
         let mut d = Decay {
@@ -95,10 +123,12 @@ impl Decay {
             rows,
             part: Vec::new(),
             covered: 0.0,
-            area: (x1 - x0) * (y1 - y0),
+            area,
+            rings: None,
             cut: Clip::default(),
             near: Vec::new(),
             around: Vec::new(),
+            ring: Vec::new(),
         };
         let keys = || pts.iter().map(|&p| d.bucket(p));
         if let Some(start) = crate::lists::starts_in_order(columns * rows, keys()) {
@@ -118,17 +148,34 @@ impl Decay {
             }
             (d.at, d.place) = (Arc::new(at), Some(place));
         }
-        let n = d.at.len();
-        // The parts, in runs that each fill their own part of the output.
-        let mut part = vec![0.0f64; n];
+        // The parts (and, crowded, their reach), in runs that each fill their own part of
+        // the output.
         let runs = if n < 4096 { 1 } else { RUNS };
         let cuts: Vec<usize> = (0..=runs).map(|k| k * n / runs).collect();
-        crate::par::fill(&mut part, &cuts, threads, |k, run| {
-            let mut me = d.helper();
-            for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                *out = me.part(&d, m);
-            }
-        });
+        let part = if crowded {
+            let mut both = vec![(0.0f64, 0.0f64); n];
+            crate::par::fill(&mut both, &cuts, threads, |k, run| {
+                let mut me = d.helper();
+                for (out, m) in run.iter_mut().zip(cuts[k]..) {
+                    *out = d.ringed(m, &mut me.cut, &mut me.ring);
+                }
+            });
+            let reach2: Vec<f64> = both.iter().map(|b| b.1).collect();
+            d.rings = Some(Rings {
+                widest2: reach2.iter().copied().fold(0.0, f64::max),
+                reach2,
+            });
+            both.iter().map(|b| b.0).collect()
+        } else {
+            let mut part = vec![0.0f64; n];
+            crate::par::fill(&mut part, &cuts, threads, |k, run| {
+                let mut me = d.helper();
+                for (out, m) in run.iter_mut().zip(cuts[k]..) {
+                    *out = me.part(&d, m);
+                }
+            });
+            part
+        };
         d.covered = part.iter().sum();
         d.part = part;
         d
@@ -139,6 +186,7 @@ impl Decay {
         Helper {
             cut: Clip::default(),
             near: Vec::new(),
+            ring: Vec::new(),
         }
     }
 
@@ -196,6 +244,12 @@ impl Decay {
         self.place.is_none()
     }
 
+    /// Whether the parts are found ring by ring.
+    #[cfg(test)]
+    pub(super) fn ring_by_ring(&self) -> bool {
+        self.rings.is_some()
+    }
+
     /// Sensor `i`'s place in bucket order.
     #[inline]
     fn place_of(&self, i: usize) -> usize {
@@ -244,6 +298,11 @@ impl Decay {
         self.live[k] = false;
         self.alive -= 1;
         self.covered -= std::mem::take(&mut self.part[k]);
+        if let Some(mut rings) = self.rings.take() {
+            self.die_ringed(k, &mut rings);
+            self.rings = Some(rings);
+            return self.covered();
+        }
         // Its neighbours' cells grow into the ground it was nearest to.
         let mut near = std::mem::take(&mut self.near);
         let mut around = std::mem::take(&mut self.around);
@@ -264,6 +323,7 @@ impl Decay {
 struct Helper {
     cut: Clip,
     near: Vec<Near>,
+    ring: Vec<(f64, Near)>,
 }
 
 impl Helper {

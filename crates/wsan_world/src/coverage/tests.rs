@@ -480,3 +480,74 @@ fn random_drops_are_the_stream_s_draws_in_cell_order() {
         assert_eq!(got, want, "{rows} x {cols}, {deployment}");
     }
 }
+
+/// Parts found ring by ring, nearest first, are those found from every live neighbour within
+/// 2r, death after death: on random drops with sensors standing two and three at a point,
+/// from a range short beside the spacing to one wider than the window.
+#[test]
+fn parts_found_ring_by_ring_are_those_from_every_neighbour_within_2r() {
+    for (seed, r) in [(1, 2.0), (2, 6.0), (3, 15.0), (4, 40.0), (5, 400.0)] {
+        let scn = scenario(
+            10,
+            12,
+            10.0,
+            "deployment = \"uniform\"\ncount = 300\n",
+            seed,
+        );
+        let mut pts = positions(&scn);
+        // Some stand where others do (one of them three at a point).
+        for k in [7, 50, 51, 120, 120] {
+            pts.push(pts[k]);
+        }
+        let window = (0.0, 0.0, 120.0, 100.0);
+        let pts = Arc::new(pts);
+        let mut rings = Decay::found(pts.clone(), r, window, 2, Some(true));
+        let mut every = Decay::found(pts.clone(), r, window, 1, Some(false));
+        assert!(rings.ring_by_ring() && !every.ring_by_ring());
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(close(rings.covered(), every.covered()), "r {r}");
+        for step in 0..pts.len() {
+            // The sensors standing together die first, then the rest scrambled.
+            let i = match step {
+                0 => 7,
+                1 => 120,
+                s => (s * 37 + 11) % pts.len(),
+            };
+            let (a, b) = (rings.die(i), every.die(i));
+            assert!((a - b).abs() < 1e-9, "r {r} step {step}: {a} against {b}");
+        }
+        // The two the scramble stood in for, and any it met twice.
+        for i in 0..pts.len() {
+            let (a, b) = (rings.die(i), every.die(i));
+            assert!((a - b).abs() < 1e-9, "r {r} sensor {i}: {a} against {b}");
+        }
+        assert!(rings.covered() < 1e-9 && every.covered() < 1e-9, "r {r}");
+    }
+}
+
+/// A range beyond the window's diagonal covers it all (a range whose square overflows
+/// included), whoever is left alive.
+#[test]
+fn a_range_wider_than_the_domain_covers_it_all() {
+    for r in ["500.0", "1e200", "1e300"] {
+        let scn = scenario(
+            10,
+            12,
+            10.0,
+            &format!("deployment = \"uniform\"\ncount = 40\nsensing_range_m = {r}\n"),
+            9,
+        );
+        let pts = positions(&scn);
+        let c = coverage(&scn, &pts);
+        for k in c.covered_k {
+            assert!((k - 1.0).abs() < 1e-12, "r {r}: {:?}", c.covered_k);
+        }
+        assert!(c.uncovered_per_cell_m2 < 1e-9, "r {r}");
+        assert_eq!(c.holes, 0, "r {r}");
+        let mut decay = Decay::new(&scn, pts.clone());
+        for i in 1..pts.len() {
+            let left = decay.die(i);
+            assert!((left - 1.0).abs() < 1e-12, "r {r}: {left} with {i} dead");
+        }
+    }
+}

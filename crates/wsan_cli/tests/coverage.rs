@@ -115,6 +115,10 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
         ),
         ("deployment = \"hexagonal\"\n", "sensors.deployment"),
         ("sensing_range_m = 0\n", "sensors.sensing_range_m"),
+        (
+            "sensing_range_m = 1e-300\n",
+            "invalid value 1e-300 for 'sensors.sensing_range_m' at ",
+        ),
     ];
     for (i, (keys, want)) in cases.iter().enumerate() {
         let p = dir.path().join(format!("bad{i}.toml"));
@@ -144,6 +148,32 @@ fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model
         "coverage reads it: {}",
         stderr(&o)
     );
+    // A cell side below a millimetre is refused; a range beyond the domain (its square
+    // overflowing) covers it all, and so does the shortest a scenario may give to nothing.
+    let p = dir.path().join("tiny.toml");
+    std::fs::write(&p, base.replace("cell_size_m = 10.0", "cell_size_m = 1e-4")).expect("write");
+    let o = wsan(&["coverage", p.to_str().expect("utf-8")]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("grid.cell_size_m") && err.contains("from 1e-3 to 1e12"),
+        "{err}"
+    );
+    for (range, want) in [("1e300", 1.0), ("1e-6", 0.0)] {
+        let p = dir.path().join("extreme.toml");
+        std::fs::write(&p, format!("{base}sensing_range_m = {range}\n")).expect("write");
+        let o = wsan(&["coverage", p.to_str().expect("utf-8"), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{range}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        for k in 0..3 {
+            let got = v["covered_k"][k].as_f64().expect("a number, not null");
+            assert!((got - want).abs() < 1e-9, "{range}: {v}");
+        }
+        assert!(
+            v["uncovered_per_cell_r2"].as_f64().is_some(),
+            "{range}: {v}"
+        );
+    }
 }
 
 /// A run that names its deployment reports coverage as its sensors burn: on the paper's

@@ -35,9 +35,15 @@ pub const STRIPS_PER_R: f64 = 32.0;
 /// How many scan lines cross a window `height` high for discs of radius `r`, `strips` to a
 /// radius, and their spacing.
 fn lines_of(height: f64, r: f64, strips: f64) -> (usize, f64) {
-    let lines = (height / (r / strips)).ceil().max(1.0) as usize;
+    let lines = (height / (r / strips)).ceil().clamp(1.0, MOST_LINES) as usize;
     (lines, height / lines as f64)
 }
+
+/// The most scan lines a window takes: 2⁴⁰, so that a range that is tiny beside the domain
+/// still counts lines in 64 bits (lines that meet no disc are passed in one step). Fewer
+/// than `strips` to a radius only where the discs are so small that those the lines miss
+/// are a few billionths of the domain at most.
+const MOST_LINES: f64 = 1_099_511_627_776.0;
 
 /// The domain's width and height, metres.
 pub fn domain(scn: &Scenario) -> (f64, f64) {
@@ -108,7 +114,8 @@ fn scan_strips(
     // Equal points are interchangeable, so an unstable sort gives the same order.
     by_y.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
     let bands = bands.clamp(1, lines);
-    let range = |b: usize| b * lines / bands..(b + 1) * lines / bands;
+    let cut = |b: usize| (b as u128 * lines as u128 / bands as u128) as usize;
+    let range = |b: usize| cut(b)..cut(b + 1);
     let threads = threads.min(bands);
     let mut done: Vec<Option<Band>> = (0..bands).map(|_| None).collect();
     if threads <= 1 {
@@ -199,7 +206,10 @@ fn band(
     // two discs are tangent is far narrower on the lines round it).
     let narrow = h / 4.0;
     let start = lines.start;
-    for j in lines {
+    // Whether the line before met no disc (its one stretch the window's width).
+    let mut bare = false;
+    let mut j = start;
+    while j < lines.end {
         let here = y(j);
         while first < by_y.len() && by_y[first].1 <= here - r {
             first += 1;
@@ -208,6 +218,26 @@ fn band(
         next = was;
         while next < by_y.len() && by_y[next].1 < here + r {
             next += 1;
+        }
+        if bare && first == next && j != last && x1 - x0 > narrow {
+            // This line meets no disc either, nor do those after it up to the next disc's
+            // (short of the window's last strip): one stretch across them all, which only
+            // adds to the hole the line before is in.
+            let enters = by_y.get(next).map_or(usize::MAX, |p| {
+                // The first line whose middle is below the disc's top.
+                (((p.1 - r - y0) / h - 0.5).floor().max(0.0) as usize).max(j)
+            });
+            let mut to = enters.min(lines.end).min(last).max(j + 1);
+            // Where rounding has the formula a line late, the line loop finds it.
+            while to > j + 1 && by_y.get(next).is_some_and(|p| p.1 < y(to - 1) + r) {
+                to -= 1;
+            }
+            let span = (y0 + to as f64 * h) - (y0 + j as f64 * h);
+            let area = span * x1 - span * x0;
+            by_depth[0] += area;
+            holes.widen(area);
+            j = to;
+            continue;
         }
         // Forget the discs gone (in bulk, so each is moved once or twice).
         let gone = first.saturating_sub(base).min(tops.len());
@@ -275,6 +305,8 @@ fn band(
         if j == start {
             first_line = holes.prev.clone();
         }
+        bare = ends.is_empty();
+        j += 1;
     }
     Band {
         by_depth,
@@ -507,6 +539,12 @@ impl Holes {
             self.cur.push((lo, hi, l));
         }
         std::mem::swap(&mut self.prev, &mut self.cur);
+    }
+
+    /// The last line's one stretch (the window's width) goes on, over `area` more.
+    fn widen(&mut self, area: f64) {
+        let l = find(&mut self.parent, self.prev[0].2);
+        self.area[l] += area;
     }
 
     /// Puts the holes of the band below after these: `first` is its first line's stretches

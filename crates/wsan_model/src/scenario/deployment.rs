@@ -221,7 +221,18 @@ impl Validator<'_> {
             }
         };
         let sensing_range_m = match s.sensing_range_m {
-            Some(v) => self.positive(&path!["sensors", "sensing_range_m"], v)?,
+            Some(v) => {
+                let at = path!["sensors", "sensing_range_m"];
+                let v = self.positive(&at, v)?;
+                if v < super::MIN_SENSING_RANGE_M {
+                    let want = format!(
+                        "a range in metres of at least {:e}",
+                        super::MIN_SENSING_RANGE_M
+                    );
+                    return Err(self.bad(&at, v, &want));
+                }
+                v
+            }
             None => cell_size_m / 2.0,
         };
         Ok(DeploymentConfig {

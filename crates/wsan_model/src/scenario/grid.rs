@@ -7,7 +7,7 @@ use crate::text::oneline;
 
 use super::raw::{Becomes, RawChange, RawGrid};
 use super::validate::{Validator, R};
-use super::{ActorConfig, GridChange, LoadFile, MapSource, MAX_CELL_SIZE_M};
+use super::{ActorConfig, GridChange, LoadFile, MapSource, MAX_CELL_SIZE_M, MIN_CELL_SIZE_M};
 
 /// The most `[[grid.changes]]` a scenario may list.
 pub const MAX_CHANGES: usize = 1_000_000;
@@ -51,11 +51,11 @@ impl Validator<'_> {
     ) -> R<(Grid, f64, Option<MapSource>)> {
         let size = g.cell_size_m.unwrap_or(10.0);
         let cell_size_m = self.positive(&path!["grid", "cell_size_m"], size)?;
-        if cell_size_m > MAX_CELL_SIZE_M {
+        if !(MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&cell_size_m) {
             return Err(self.bad(
                 &path!["grid", "cell_size_m"],
                 size,
-                &format!("a cell side in metres greater than 0, at most {MAX_CELL_SIZE_M:e}"),
+                &format!("a cell side in metres from {MIN_CELL_SIZE_M:e} to {MAX_CELL_SIZE_M:e}"),
             ));
         }
         let dim = |key: &'static str, v: i64| -> R<u32> {

@@ -462,6 +462,14 @@ pub const DEFAULT_ALARM_RADIUS_CELLS: u32 = 10;
 /// would no longer be finite numbers.
 pub const MAX_CELL_SIZE_M: f64 = 1e12;
 
+/// The smallest cell side a scenario may give, in metres: a millimetre, so that areas over
+/// the domain (a cell's square, the sensing discs within it) stay normal numbers.
+pub const MIN_CELL_SIZE_M: f64 = 1e-3;
+
+/// The shortest sensing range a scenario may give, in metres: a micrometre, so that the
+/// uncovered ground in units of r² stays a finite number.
+pub const MIN_SENSING_RANGE_M: f64 = 1e-6;
+
 /// Reads the text of a file a scenario names (a `.map`), given the name as written.
 /// The model does no I/O itself: the caller resolves the path (relative to the scenario).
 pub type LoadFile<'a> = dyn FnMut(&str) -> Result<String, String> + 'a;

@@ -37,9 +37,15 @@ impl Validator<'_> {
 
     /// "invalid value V for 'key'".
     pub fn bad(&self, path: &[Seg], value: impl std::fmt::Display, expected: &str) -> ConfigError {
+        // A number of many digits (1e300 written out) shown as mantissa and exponent.
+        let shown = value.to_string();
+        let shown = match shown.parse::<f64>() {
+            Ok(v) if shown.len() > 24 => format!("{v:e}"),
+            _ => shown,
+        };
         self.err(
             path,
-            format!("invalid value {value} for '{}'", dotted(path)),
+            format!("invalid value {shown} for '{}'", dotted(path)),
             expected.to_string(),
         )
     }

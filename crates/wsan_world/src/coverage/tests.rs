@@ -551,3 +551,34 @@ fn a_range_wider_than_the_domain_covers_it_all() {
         }
     }
 }
+
+/// Scan lines that meet no disc are passed in one step: discs far apart and a range so
+/// short beside the window that its lines are capped lose nothing the exact share has, and
+/// the ground between them is one hole.
+#[test]
+fn lines_that_meet_no_disc_are_passed_without_losing_ground() {
+    let window = (0.0, 0.0, 100.0, 100.0);
+    for r in [3.0, 1e-3, 1e-6] {
+        let pts = [(50.0, 10.0), (20.0, 60.0), (80.0, 60.5), (70.0, 95.0)];
+        let s = scan(&pts, r, window);
+        let exact = covered_in(&pts, r, window)[0] * s.area;
+        let want = 4.0 * PI * r * r;
+        assert!((exact - want).abs() < 1e-9 * want, "r {r}: {exact}");
+        let scanned = s.covered[0];
+        assert!(
+            (scanned - exact).abs() <= 1e-3 * s.area,
+            "r {r}: {scanned} against {exact}"
+        );
+        let roots: Vec<f64> = (0..s.holes.parent.len())
+            .filter(|&i| s.holes.parent[i] == i)
+            .map(|i| s.holes.area[i])
+            .filter(|&a| a > 0.0)
+            .collect();
+        assert_eq!(roots.len(), 1, "r {r}: {roots:?}");
+        let hole = s.area - exact;
+        assert!(
+            (roots[0] - hole).abs() <= 2e-3 * hole,
+            "r {r}: {roots:?} against {hole}"
+        );
+    }
+}

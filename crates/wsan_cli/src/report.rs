@@ -329,15 +329,7 @@ pub fn summary_text(scn: &Scenario, s: &Summary, detail: bool) -> String {
             "unheard:   {} of the {} that burned raised no alarm an actor heard ({}), so no actor learned of {}",
             count(s.fleet.unheard_cells, "cell", "cells"),
             count(s.fire.burned_cells, "cell", "cells"),
-            match scn.sensors.alarm {
-                wsan_model::AlarmPolicy::NewArea { radius_cells } => format!(
-                    "sensors.alarm = \"new-area\": a sensor that heard an alarm from within {radius_cells} cells raises none"
-                ),
-                wsan_model::AlarmPolicy::FirstOnly => {
-                    "sensors.alarm = \"first-only\": a sensor that heard any alarm raises none".to_string()
-                }
-                wsan_model::AlarmPolicy::EveryCell => "their alarms were lost or cut off".to_string(),
-            },
+            unheard_because(scn, s),
             if s.fleet.unheard_cells == 1 { "it" } else { "them" }
         );
     }
@@ -606,5 +598,33 @@ pub fn view_error(e: &wsan_view::ViewError) -> String {
             columns.join(", ")
         ),
         E::Trace(_) | E::Table(_) | E::Render(_) => e.to_string(),
+    }
+}
+
+/// Why burning cells raised no alarm an actor heard: no live sensor sensed them (as many as
+/// the deployment's coverage counts), and for the rest what the alarm policy holds back.
+fn unheard_because(scn: &Scenario, s: &Summary) -> String {
+    let policy = match scn.sensors.alarm {
+        wsan_model::AlarmPolicy::NewArea { radius_cells } => format!(
+            "sensors.alarm = \"new-area\": a sensor that heard an alarm from within {radius_cells} cells raises none"
+        ),
+        wsan_model::AlarmPolicy::FirstOnly => {
+            "sensors.alarm = \"first-only\": a sensor that heard any alarm raises none".to_string()
+        }
+        wsan_model::AlarmPolicy::EveryCell => "their alarms were lost or cut off".to_string(),
+    };
+    let unsensed = s.coverage.as_ref().map_or(0, |c| c.undetected_cells);
+    let them = if s.fleet.unheard_cells == 1 {
+        "it"
+    } else {
+        "them"
+    };
+    match unsensed {
+        0 => policy,
+        n if n >= s.fleet.unheard_cells => format!("no live sensor sensed {them}"),
+        n => format!(
+            "{} no live sensor sensed; for the rest, {policy}",
+            count(n, "cell", "cells")
+        ),
     }
 }

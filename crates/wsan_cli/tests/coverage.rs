@@ -452,3 +452,45 @@ fn the_readme_s_deployment_pictures_are_what_coverage_draws() {
         );
     }
 }
+
+/// A deployment that puts no sensor on the domain (a lattice wider than it) is measured and
+/// run: nothing covered (0, not −0), and the fire that burns unheard is put down to no
+/// sensor sensing it rather than to the alarm policy.
+#[test]
+fn a_deployment_of_no_sensor_covers_nothing_and_says_why_the_fire_went_unheard() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = dir.path().join("empty.toml");
+    std::fs::write(
+        &p,
+        "[grid]\nrows = 20\ncols = 20\ncell_size_m = 10.0\n[fire]\nmodel = \"none\"\nignitions = [{ cell = [5, 5] }]\n[sensors]\ndeployment = \"triangular\"\nspacing_m = 500.0\n",
+    )
+    .expect("write");
+    let p = p.to_str().expect("utf-8");
+    let o = wsan(&["coverage", p, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(!text.contains("-0"), "{text}");
+    let v: serde_json::Value = serde_json::from_str(text.trim()).expect("json");
+    assert_eq!(
+        (v["sensors"].as_u64(), v["covered"].as_f64()),
+        (Some(0), Some(0.0))
+    );
+    let o = wsan(&["run", p, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let v: serde_json::Value = serde_json::from_str(text.trim()).expect("json");
+    assert_eq!(
+        v["coverage"]["start"].to_string(),
+        "0.0",
+        "{}",
+        v["coverage"]
+    );
+    assert_eq!(v["coverage"]["undetected_cells"], 1, "{}", v["coverage"]);
+    let o = wsan(&["run", p]);
+    let text = stdout(&o);
+    assert!(!text.contains("-0.00%"), "{text}");
+    assert!(
+        text.contains("raised no alarm an actor heard (no live sensor sensed it)"),
+        "{text}"
+    );
+}

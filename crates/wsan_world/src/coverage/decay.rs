@@ -276,7 +276,8 @@ impl Decay {
 
     /// The share of the domain within range of a live sensor.
     pub fn covered(&self) -> f64 {
-        (self.covered / self.area).clamp(0.0, 1.0)
+        // Plus zero: no sensor at all covers 0, not the empty sum's −0.
+        (self.covered / self.area).clamp(0.0, 1.0) + 0.0
     }
 
     /// The ground within range of a live sensor, m².

@@ -494,3 +494,50 @@ fn a_deployment_of_no_sensor_covers_nothing_and_says_why_the_fire_went_unheard()
         "{text}"
     );
 }
+
+/// Files a scenario names read the same saved with the byte-order mark some editors put
+/// first (a positions file, a map), and a position written -0 stands at 0.
+#[test]
+fn files_saved_with_a_byte_order_mark_read_as_without() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path();
+    let map = std::fs::read_to_string(root().join("configs/maps/arena.map")).expect("map");
+    let arena = std::fs::read_to_string(root().join("configs/arena.toml")).expect("arena");
+    std::fs::create_dir(d.join("maps")).expect("mkdir");
+    let mut runs = Vec::new();
+    for (name, bom) in [("plain", ""), ("marked", "\u{feff}")] {
+        std::fs::write(d.join(format!("maps/{name}.map")), format!("{bom}{map}")).expect("write");
+        let p = d.join(format!("{name}.toml"));
+        std::fs::write(
+            &p,
+            arena.replace("maps/arena.map", &format!("maps/{name}.map")),
+        )
+        .expect("write");
+        let o = wsan(&["run", p.to_str().expect("utf-8"), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        runs.push(stdout(&o));
+    }
+    assert_eq!(runs[0], runs[1]);
+    let base = "actors = []\n[grid]\nrows = 10\ncols = 10\ncell_size_m = 10.0\n[sensors]\ndeployment = \"file\"\npositions = \"p.csv\"\n";
+    let mut read = Vec::new();
+    for (bom, zero) in [("", "0"), ("\u{feff}", "-0")] {
+        std::fs::write(d.join("p.csv"), format!("{bom}x_m,y_m\n1.5,2\n{zero},7\n")).expect("write");
+        let p = d.join("s.toml");
+        std::fs::write(&p, base).expect("write");
+        let out = d.join("out.csv");
+        let o = wsan(&[
+            "coverage",
+            p.to_str().expect("utf-8"),
+            "--json",
+            "--positions",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{bom:?}: {}", stderr(&o));
+        read.push((
+            stdout(&o),
+            std::fs::read_to_string(&out).expect("positions"),
+        ));
+    }
+    assert_eq!(read[0], read[1]);
+    assert_eq!(read[0].1, "x_m,y_m\n1.5,2\n0,7\n");
+}

@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use serde_json::json;
+use wsan_model::text::count;
 use wsan_world::coverage::{coverage, positions, STRIPS_PER_R};
 
 use std::sync::Arc;
@@ -147,13 +148,13 @@ fn print(
     } else {
         let pct = |f: f64| format!("{:.3}%", 100.0 * f);
         format!(
-            "{} sensors ({}), sensing range {} m, radio range {} m, on {} x {} cells of {} m\n\
+            "{} ({}), sensing range {} m, radio range {} m, on {} x {} cells of {} m\n\
              covered by >= 1, 2, 3  {}, {}, {}\n\
              uncovered per cell     {:.4} m² ({:.4} r²)\n\
              holes                  {} (the largest {:.4} m²)\n\
-             no radio path          {} sensors reach no corner node\n\
+             no radio path          {} no corner node\n\
              (covered once: exact; twice, three times and holes: scan lines r/{} apart, within 0.1% of the domain)\n",
-            c.sensors,
+            count(c.sensors, "sensor", "sensors"),
             d.deployment.name(),
             d.sensing_range_m,
             scn.radio.range_m,
@@ -167,7 +168,10 @@ fn print(
             c.uncovered_per_cell_r2,
             c.holes,
             c.largest_hole_m2,
-            c.disconnected_sensors,
+            match c.disconnected_sensors {
+                1 => "1 sensor reaches".to_string(),
+                n => format!("{n} sensors reach"),
+            },
             STRIPS_PER_R,
         )
     };

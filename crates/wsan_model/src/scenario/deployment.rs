@@ -206,7 +206,8 @@ impl Validator<'_> {
                             None,
                         ));
                     }
-                    positions.push((x, y));
+                    // Plus zero: a position written -0 stands at 0.
+                    positions.push((x + 0.0, y + 0.0));
                 }
                 if positions.is_empty() {
                     return Err(self.err(&at, format!("positions {shown} hold no sensor"), None));

@@ -491,7 +491,14 @@ impl Scenario {
         load: &mut LoadFile<'_>,
     ) -> Result<Scenario, ConfigError> {
         let raw: raw::RawScenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
-        validate::Validator { text, file }.scenario(raw, load)
+        // The files it names read without the byte-order mark some editors put first.
+        let mut load = |p: &str| {
+            load(p).map(|t| match t.strip_prefix('\u{feff}') {
+                Some(rest) => rest.to_string(),
+                None => t,
+            })
+        };
+        validate::Validator { text, file }.scenario(raw, &mut load)
     }
 
     /// Whether a run of it waits for a caller to decide (`[dispatch] policy = "external"`

@@ -17,7 +17,7 @@ use super::clip::{Clip, Near};
 use super::*;
 
 mod rings;
-use rings::{Rings, CROWDED};
+use rings::{Rings, CROWDED, SLACK};
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
 /// the nearest to within its range: their sum is the ground covered.
@@ -308,17 +308,59 @@ impl Decay {
         let mut near = std::mem::take(&mut self.near);
         let mut around = std::mem::take(&mut self.around);
         self.neighbours(k, &mut around);
+        let mut cut = std::mem::take(&mut self.cut);
         for n in &around {
-            self.neighbours(n.k as usize, &mut near);
-            let now = self.cut.part(n.k, n.at, &near, self.r, self.window);
+            let now = self.bucketed(n.k as usize, &mut cut, &mut near);
             self.covered += now - self.part[n.k as usize];
             self.part[n.k as usize] = now;
         }
-        self.near = near;
-        self.around = around;
+        (self.cut, self.near, self.around) = (cut, near, around);
         self.covered()
     }
+
+    /// The part of the sensor `k`-th in bucket order, cut by its live neighbours within 2r
+    /// in bucket order (where there are many, [`Decay::passing`]).
+    fn bucketed(&self, k: usize, cut: &mut Clip, near: &mut Vec<Near>) -> f64 {
+        self.neighbours(k, near);
+        if near.len() > MANY {
+            return self.passing(k, cut, near);
+        }
+        cut.part(k as u32, self.at[k], near, self.r, self.window)
+    }
+
+    /// [`Decay::bucketed`] of a sensor with many neighbours (sensors crowded where they
+    /// stand): cut first by those of its own bucket, which stand all round it, then by the
+    /// rest, a neighbour too far off to cut what is left (the part's farthest corner nearer
+    /// than half way to it) passed over instead of tried — trying it would keep every
+    /// corner as it was. The same part up to rounding, found sooner.
+    #[inline(never)]
+    fn passing(&self, k: usize, cut: &mut Clip, near: &[Near]) -> f64 {
+        let (p, r) = (self.at[k], self.r);
+        if !cut.begin(p, r, self.window) {
+            return 0.0;
+        }
+        let mut reach2 = cut.farthest2().min(r * r);
+        let b = self.bucket(p);
+        let own = self.start[b]..self.start[b + 1];
+        for pass in [true, false] {
+            for n in near.iter().filter(|n| own.contains(&n.k) == pass) {
+                let d2 = (n.at.0 - p.0).powi(2) + (n.at.1 - p.1).powi(2);
+                if d2 >= 4.0 * reach2 * (1.0 + SLACK) {
+                    continue;
+                }
+                if !cut.cut(k as u32, p, n) {
+                    return 0.0;
+                }
+                reach2 = cut.farthest2().min(r * r);
+            }
+        }
+        cut.area(r)
+    }
 }
+
+/// A part with more neighbours within 2r than this passes over those too far off to cut
+/// what is left of it ([`Decay::passing`]).
+const MANY: usize = 48;
 
 /// A worker's scratch space.
 struct Helper {
@@ -330,7 +372,6 @@ struct Helper {
 impl Helper {
     /// The part of the sensor `k`-th in bucket order, all alive.
     fn part(&mut self, d: &Decay, k: usize) -> f64 {
-        d.neighbours(k, &mut self.near);
-        self.cut.part(k as u32, d.at[k], &self.near, d.r, d.window)
+        d.bucketed(k, &mut self.cut, &mut self.near)
     }
 }

@@ -482,8 +482,9 @@ fn random_drops_are_the_stream_s_draws_in_cell_order() {
 }
 
 /// Parts found ring by ring, nearest first, are those found from every live neighbour within
-/// 2r, death after death: on random drops with sensors standing two and three at a point,
-/// from a range short beside the spacing to one wider than the window.
+/// 2r, death after death: on random drops with sensors standing two and three at a point
+/// and crowding into a corner of their own, from a range short beside the spacing to one
+/// wider than the window.
 #[test]
 fn parts_found_ring_by_ring_are_those_from_every_neighbour_within_2r() {
     for (seed, r) in [(1, 2.0), (2, 6.0), (3, 15.0), (4, 40.0), (5, 400.0)] {
@@ -495,9 +496,14 @@ fn parts_found_ring_by_ring_are_those_from_every_neighbour_within_2r() {
             seed,
         );
         let mut pts = positions(&scn);
-        // Some stand where others do (one of them three at a point).
+        // Some stand where others do (one of them three at a point), and 150 crowd into a
+        // square of 6 m, so that the parts there have many neighbours.
         for k in [7, 50, 51, 120, 120] {
             pts.push(pts[k]);
+        }
+        for k in 0..150 {
+            let (a, b) = ((k * 37 % 150) as f64 / 25.0, (k * 61 % 150) as f64 / 25.0);
+            pts.push((40.0 + a, 30.0 + b));
         }
         let window = (0.0, 0.0, 120.0, 100.0);
         let pts = Arc::new(pts);

@@ -16,7 +16,7 @@ pub(super) const CROWDED: f64 = 12.0;
 
 /// Slack on the tests of who can cut whose part: far wider than the rounding of a corner's
 /// distance, so that no sensor that can cut a part is passed over.
-const SLACK: f64 = 1e-9;
+pub(super) const SLACK: f64 = 1e-9;
 
 /// What the parts found ring by ring keep.
 #[derive(Clone, Debug)]

@@ -168,10 +168,7 @@ fn print(
             c.uncovered_per_cell_r2,
             c.holes,
             c.largest_hole_m2,
-            match c.disconnected_sensors {
-                1 => "1 sensor reaches".to_string(),
-                n => format!("{n} sensors reach"),
-            },
+            count(c.disconnected_sensors, "sensor reaches", "sensors reach"),
             STRIPS_PER_R,
         )
     };

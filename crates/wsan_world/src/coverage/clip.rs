@@ -9,6 +9,21 @@ pub(super) struct Near {
     pub(super) at: (f64, f64),
 }
 
+/// Slack on the tests of who can cut whose part: far wider than the rounding of a corner's
+/// distance, so that no sensor that can cut a part is passed over.
+pub(super) const SLACK: f64 = 1e-9;
+
+/// What [`Clip::cut_reaching`] did with a neighbour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Reach {
+    /// Passed over: too far off to cut the part (trying would keep every corner).
+    Passed,
+    /// Cut the part, something left.
+    Cut,
+    /// Left nothing of it.
+    Nothing,
+}
+
 /// A convex polygon cut by half-planes, in coordinates about a disc's centre.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Clip {
@@ -69,6 +84,29 @@ impl Clip {
         // Nearer to the centre than to q: v · (dx, dy) <= |(dx, dy)|² / 2.
         self.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
         self.poly.len() >= 3
+    }
+
+    /// Cuts the part begun at `p` (the sensor `k`-th in bucket order) by `n`, `d2` the
+    /// square of its distance, unless it is too far off to cut what is left: at least twice
+    /// as far as `reach2`'s root, the part's reach (its farthest corner, at most r: `r2` is
+    /// r²), which is kept up to date.
+    #[inline]
+    pub(super) fn cut_reaching(
+        &mut self,
+        k: u32,
+        p: (f64, f64),
+        (d2, n): (f64, &Near),
+        r2: f64,
+        reach2: &mut f64,
+    ) -> Reach {
+        if d2 >= 4.0 * *reach2 * (1.0 + SLACK) {
+            return Reach::Passed;
+        }
+        if !self.cut(k, p, n) {
+            return Reach::Nothing;
+        }
+        *reach2 = self.farthest2().min(r2);
+        Reach::Cut
     }
 
     /// The square of the distance from the centre to the polygon's farthest corner: a

@@ -13,11 +13,11 @@
 
 use std::sync::Arc;
 
-use super::clip::{Clip, Near};
+use super::clip::{Clip, Near, Reach};
 use super::*;
 
 mod rings;
-use rings::{Rings, CROWDED, SLACK};
+use rings::{Rings, CROWDED};
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
 /// the nearest to within its range: their sum is the ground covered.
@@ -196,11 +196,12 @@ impl Decay {
     }
 
     fn cell(&self, (x, y): (f64, f64)) -> (usize, usize) {
-        let side = self.side;
+        use crate::lists::along;
         let (x0, y0, _, _) = self.window;
-        let c = (((x - x0) / side).max(0.0) as usize).min(self.columns - 1);
-        let r = (((y - y0) / side).max(0.0) as usize).min(self.rows - 1);
-        (c, r)
+        (
+            along(x - x0, self.side, self.columns),
+            along(y - y0, self.side, self.rows),
+        )
     }
 
     /// The live sensors other than the one `k`-th in bucket order within 2r of it, into
@@ -345,13 +346,9 @@ impl Decay {
         for pass in [true, false] {
             for n in near.iter().filter(|n| own.contains(&n.k) == pass) {
                 let d2 = (n.at.0 - p.0).powi(2) + (n.at.1 - p.1).powi(2);
-                if d2 >= 4.0 * reach2 * (1.0 + SLACK) {
-                    continue;
-                }
-                if !cut.cut(k as u32, p, n) {
+                if cut.cut_reaching(k as u32, p, (d2, n), r * r, &mut reach2) == Reach::Nothing {
                     return 0.0;
                 }
-                reach2 = cut.farthest2().min(r * r);
             }
         }
         cut.area(r)

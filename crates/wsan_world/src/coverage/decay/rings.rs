@@ -6,6 +6,7 @@
 //! of it is farther than d / 2 from the centre. Each sensor keeps how far its part reaches,
 //! so that a death finds whose part it cut without looking at all within 2r.
 
+use super::super::clip::{Reach, SLACK};
 use super::{Clip, Decay, Near};
 
 /// Where a bucket 2r wide would hold more than this many sensors on average, the parts are
@@ -13,10 +14,6 @@ use super::{Clip, Decay, Near};
 /// on one core: 1.42 s ring by ring against 1.34 s at 10.2 a bucket, 1.69 s against 1.88 s
 /// at 16; and at 10 240, r = 320 m on 10 m cells, some 1 s against 199 s).
 pub(super) const CROWDED: f64 = 12.0;
-
-/// Slack on the tests of who can cut whose part: far wider than the rounding of a corner's
-/// distance, so that no sensor that can cut a part is passed over.
-pub(super) const SLACK: f64 = 1e-9;
 
 /// What the parts found ring by ring keep.
 #[derive(Clone, Debug)]
@@ -105,14 +102,12 @@ impl Decay {
             }
             near.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.k.cmp(&b.1.k)));
             for (d2, n) in near.iter() {
-                if *d2 >= 4.0 * reach2 * (1.0 + SLACK) {
+                match cut.cut_reaching(k as u32, p, (*d2, n), r2, &mut reach2) {
+                    Reach::Cut => {}
                     // This one and the rest of the ring are too far off to cut it.
-                    break;
+                    Reach::Passed => break,
+                    Reach::Nothing => return nothing,
                 }
-                if !cut.cut(k as u32, p, n) {
-                    return nothing;
-                }
-                reach2 = cut.farthest2().min(r2);
             }
         }
         (cut.area(r), reach2)

@@ -39,10 +39,9 @@ pub struct Graph {
     graph: RadioGraph,
     at: std::sync::Arc<Vec<(f64, f64)>>,
     l: f64,
-    /// The domain, metres, and a distance surely beyond the range: a sensor farther than
-    /// it from both sides along x (or y) hears no corner.
+    /// The domain, metres: a sensor farther than the graph's [`RadioGraph::beyond`] from
+    /// both sides along x (or y) hears no corner.
     dom: (f64, f64),
-    beyond: f64,
 }
 
 /// The radio neighbourhood of the grid's cell-centre sensors.
@@ -161,7 +160,6 @@ impl Topology {
             at: pts,
             l,
             dom,
-            beyond: range_m * (1.0 + 1e-9) + 1e-9 * dom.0.max(dom.1),
         })
     }
 
@@ -233,7 +231,7 @@ impl Graph {
     #[inline]
     fn corners_of(&self, i: u32) -> Corners {
         let (x, y) = self.at[i as usize];
-        let ((w, h), d) = (self.dom, self.beyond);
+        let ((w, h), d) = (self.dom, self.graph.beyond());
         if (x > d && x < w - d) || (y > d && y < h - d) {
             return Corners(0);
         }

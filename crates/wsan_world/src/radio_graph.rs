@@ -17,6 +17,8 @@ pub struct RadioGraph {
     /// The sensors each corner hears, in increasing order: top-left (0, 0), top-right
     /// (w, 0), bottom-left (0, h), bottom-right (w, h).
     corners: [Vec<u32>; 4],
+    /// A distance surely beyond the range (the search's own margin).
+    beyond: f64,
 }
 
 /// How a graph keeps its links.
@@ -301,6 +303,7 @@ impl RadioGraph {
         }
         let searched = RadioGraph {
             corners: corners(&near, dom),
+            beyond: near.far,
             links: Links::Cells(near),
         };
         if !lists {
@@ -319,6 +322,7 @@ impl RadioGraph {
         }
         RadioGraph {
             corners: searched.corners,
+            beyond: searched.beyond,
             links: Links::Listed { start, adj },
         }
     }
@@ -365,6 +369,7 @@ impl RadioGraph {
         }
         RadioGraph {
             corners: corners(near, dom),
+            beyond: near.far,
             links: Links::Listed { start, adj },
         }
     }
@@ -438,6 +443,13 @@ impl RadioGraph {
                     / 2
             }
         }
+    }
+
+    /// A distance surely beyond the radio range: farther than it by a margin far wider
+    /// than any rounding of where a sensor or a bucket stands. A sensor farther than it
+    /// along x (or y) from a point hears nothing there.
+    pub fn beyond(&self) -> f64 {
+        self.beyond
     }
 
     /// The sensors corner `k` hears, in increasing order.

@@ -31,6 +31,53 @@ pub fn run_json(
         .map_err(|e| oneline(&e.to_string()))
 }
 
+/// A scenario as a front end hands it over: a file, or text of its own.
+#[derive(Clone, Copy, Debug)]
+pub enum Source<'a> {
+    /// The scenario file at this path, read as the command line reads it.
+    File(&'a Path),
+    /// Scenario text: `name` is what messages call it, the files it names are read
+    /// relative to `dir`.
+    Text {
+        text: &'a str,
+        name: &'a str,
+        dir: &'a Path,
+    },
+}
+
+impl Source<'_> {
+    /// The scenario, validated, its seed overridden by `seed`.
+    fn scenario(self, seed: Option<u64>) -> Result<wsan_model::Scenario, String> {
+        let budget = input::budget(None, None, None).map_err(|e| oneline(&e.to_string()))?;
+        let mut scn = match self {
+            Source::File(path) => input::load_scenario(path, &budget).map(|(scn, _)| scn),
+            Source::Text { text, name, dir } => {
+                input::parse_scenario_named(text, name, dir, &budget)
+            }
+        }
+        .map_err(|e| oneline(&e.to_string()))?;
+        if let Some(seed) = seed {
+            scn.seed = seed;
+        }
+        Ok(scn)
+    }
+}
+
+/// What `wsan coverage --json` prints for the scenario, without its line's end.
+pub fn coverage_json(source: Source<'_>, seed: Option<u64>) -> Result<String, String> {
+    let scn = source.scenario(seed)?;
+    let pts = wsan_world::coverage::positions(&scn);
+    let c = wsan_world::coverage::coverage(&scn, &pts);
+    Ok(crate::cmd::coverage::json_text(&scn, &c))
+}
+
+/// Where the scenario's sensors stand, as `wsan coverage --positions` writes them: metres
+/// from the domain's top-left corner, x along the columns and y along the rows, in sensor
+/// order.
+pub fn positions(source: Source<'_>, seed: Option<u64>) -> Result<Vec<(f64, f64)>, String> {
+    Ok(wsan_world::coverage::positions(&source.scenario(seed)?))
+}
+
 /// A trace error about `path` in the command line's words.
 pub fn trace_error(path: &Path, e: wsan_trace::TraceError) -> String {
     oneline(&input::trace_error(path, e).to_string())

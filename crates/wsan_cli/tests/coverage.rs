@@ -81,6 +81,33 @@ fn positions_written_read_back_to_the_same_coverage() {
     }
 }
 
+/// `--seed` draws the deployment a run with that seed stands on: the coverage at a run's
+/// start is `wsan coverage --seed`'s, and another seed is another draw.
+#[test]
+fn a_seed_draws_the_deployment_a_run_of_it_stands_on() {
+    let config = root().join("configs/deployment/uniform.toml");
+    let config = config.to_str().expect("utf-8");
+    let covered = |seed: &str| {
+        let o = wsan(&["coverage", config, "--json", "--seed", seed]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("json");
+        v["covered"].as_f64().expect("a share")
+    };
+    for seed in ["3", "9"] {
+        let o = wsan(&["run", config, "--json", "--seed", seed]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let run: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("json");
+        let start = run["coverage"]["start"]
+            .as_f64()
+            .expect("the run's coverage");
+        assert_eq!(start, covered(seed), "seed {seed}");
+    }
+    assert_ne!(covered("3"), covered("9"), "another seed, another draw");
+    let o = wsan(&["coverage", config, "--seed", "many"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--seed"), "{}", stderr(&o));
+}
+
 #[test]
 fn bad_deployments_are_exit_2_in_one_line_and_runs_refuse_what_they_do_not_model() {
     let dir = tempfile::tempdir().expect("tmp");

@@ -5,6 +5,8 @@
 //! - [`cli`] runs a `wsan` command line in-process (output and errors captured), so
 //!   `wsan.run`, `wsan.batch` and `wsan.plan` print exactly what the command line prints;
 //! - [`run_text`] runs scenario text as `wsan run --json` runs a file;
+//! - [`coverage`] and [`positions`] measure a scenario's deployment as `wsan coverage`
+//!   does, without running it;
 //! - [`TraceReader`] streams a trace's messages, chunk by chunk, in bounded memory;
 //! - [`Sim`] holds one run on a host thread (its own, or a [`host::Host`] it shares with
 //!   other Sims), stepped, looked at and answered between steps.
@@ -116,6 +118,91 @@ fn run_text(
         wsan_cli::api::run_json(&text, &name, &dir, seed, trace.as_deref())
     })?;
     result.map_err(ScenarioError::new_err)
+}
+
+/// The scenario file `path`, or scenario `text` (`name` in messages, its files read
+/// relative to `dir`), owned, for a call on a thread of its own.
+struct Scenario {
+    path: Option<PathBuf>,
+    text: Option<String>,
+    name: String,
+    dir: PathBuf,
+}
+
+impl Scenario {
+    fn source(&self) -> Result<wsan_cli::api::Source<'_>, String> {
+        use wsan_cli::api::Source;
+        match (&self.path, &self.text) {
+            (Some(p), _) => Ok(Source::File(p)),
+            (None, Some(text)) => Ok(Source::Text {
+                text,
+                name: &self.name,
+                dir: &self.dir,
+            }),
+            (None, None) => Err("a scenario is needed: a path or text".to_string()),
+        }
+    }
+
+    /// `measure` of the scenario, on a thread of its own with the interpreter released; its
+    /// error a `ScenarioError`.
+    fn measured<T: Send + 'static>(
+        self,
+        py: Python<'_>,
+        measure: impl FnOnce(wsan_cli::api::Source<'_>) -> Result<T, String> + Send + 'static,
+    ) -> PyResult<T> {
+        let stop = Arc::new(AtomicBool::new(false));
+        on_thread(py, stop, false, move || measure(self.source()?))?.map_err(ScenarioError::new_err)
+    }
+}
+
+/// What `wsan coverage --json` prints for the scenario (a file at `path`, or `text`), its
+/// seed overridden by `seed`: the JSON text.
+#[pyfunction]
+#[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None))]
+fn coverage(
+    py: Python<'_>,
+    path: Option<PathBuf>,
+    text: Option<String>,
+    name: String,
+    dir: PathBuf,
+    seed: Option<u64>,
+) -> PyResult<String> {
+    let scn = Scenario {
+        path,
+        text,
+        name,
+        dir,
+    };
+    scn.measured(py, move |s| wsan_cli::api::coverage_json(s, seed))
+}
+
+/// Where the scenario's sensors stand (as [`coverage`] takes it): each sensor's x then y
+/// in metres, as little-endian 64-bit floats, in sensor order.
+#[pyfunction]
+#[pyo3(signature = (path=None, text=None, name=String::new(), dir=PathBuf::new(), seed=None))]
+fn positions<'py>(
+    py: Python<'py>,
+    path: Option<PathBuf>,
+    text: Option<String>,
+    name: String,
+    dir: PathBuf,
+    seed: Option<u64>,
+) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+    let scn = Scenario {
+        path,
+        text,
+        name,
+        dir,
+    };
+    let bytes = scn.measured(py, move |s| {
+        let pts = wsan_cli::api::positions(s, seed)?;
+        Ok(pts
+            .iter()
+            .flat_map(|&(x, y)| [x.to_le_bytes(), y.to_le_bytes()])
+            .flatten()
+            .collect::<Vec<u8>>())
+    })?;
+    Ok(pyo3::types::PyBytes::new(py, &bytes))
 }
 
 /// Converts a JSON object (a scenario given as a Python dict) to TOML text.
@@ -269,6 +356,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     m.add_function(wrap_pyfunction!(run_text, m)?)?;
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(coverage, m)?)?;
+    m.add_function(wrap_pyfunction!(positions, m)?)?;
     m.add_class::<TraceReader>()?;
     m.add_class::<Sim>()?;
     m.add_class::<host::Host>()?;

@@ -256,3 +256,51 @@ def test_the_example_says_what_it_needs_before_it_works():
     assert "no_such_module_for_wsan" in str(e.value) and "[pandas,plot]" in str(e.value)
     assert "pandas" not in str(e.value).split("needs")[1].split(":")[0]
     example.needs("json")  # present: nothing happens
+
+
+DEPLOYMENTS = sorted((ROOT / "configs" / "deployment").glob("*.toml"))
+
+
+@pytest.mark.parametrize("config", DEPLOYMENTS, ids=lambda p: p.name)
+def test_coverage_and_positions_are_the_clis(config, tmp_path):
+    csv = tmp_path / "positions.csv"
+    theirs = json.loads(cli("coverage", config, "--json", "--positions", csv).stdout)
+    assert wsan.coverage(config) == theirs
+    pts = wsan.positions(config)
+    assert pts.shape == (theirs["sensors"], 2) and pts.dtype.name == "float64"
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "x_m,y_m"
+    # The command line writes each float as its shortest round trip: the same numbers.
+    assert [tuple(map(float, l.split(","))) for l in lines[1:]] == [tuple(p) for p in pts.tolist()]
+
+
+def test_coverage_takes_a_seed_text_and_a_dict_as_the_cli_does():
+    uniform = ROOT / "configs" / "deployment" / "uniform.toml"
+    seeded = json.loads(cli("coverage", uniform, "--json", "--seed", 9).stdout)
+    assert wsan.coverage(uniform, seed=9) == seeded
+    assert wsan.coverage(uniform, seed=9) != wsan.coverage(uniform), "another draw"
+    assert (wsan.positions(uniform, seed=9) != wsan.positions(uniform)).any()
+    assert wsan.coverage(uniform.read_text(), seed=9) == seeded
+    # The paper's grid by its keys: (4 − π) r² uncovered per cell, r = L/2.
+    grid = {"grid": {"rows": 4, "cols": 5, "cell_size_m": 10.0}, "sensors": {"deployment": "grid-centre"}}
+    c = wsan.coverage(grid)
+    assert c["sensors"] == 20 and c["sensing_range_m"] == 5.0
+    assert abs(c["uncovered_per_cell_r2"] - (4 - 3.141592653589793)) < 1e-9
+    pts = wsan.positions(grid)
+    assert pts[0].tolist() == [5.0, 5.0] and pts[-1].tolist() == [45.0, 35.0]
+
+
+def test_coverage_errors_are_the_clis(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[grid]\nrows = 4\ncols = 4\n[sensors]\ndeployment = "uniform"\ncount = 0\n')
+    line = cli_error("coverage", bad)
+    for call in (wsan.coverage, wsan.positions):
+        with pytest.raises(wsan.ScenarioError) as e:
+            call(bad)
+        assert str(e.value) == line
+    with pytest.raises(wsan.ScenarioError, match="no such file"):
+        wsan.coverage(tmp_path / "missing.toml")
+    with pytest.raises(TypeError):
+        wsan.coverage(3.5)
+    with pytest.raises(ValueError):
+        wsan.coverage(bad, seed=-1)

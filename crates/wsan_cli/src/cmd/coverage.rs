@@ -22,6 +22,9 @@ pub struct Args {
     /// The scenario: its grid, `[sensors] deployment` and `sensing_range_m`, and
     /// `radio.range_m`.
     scenario: PathBuf,
+    /// Override the scenario's seed (what a random deployment is drawn from).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Print one JSON object instead of lines.
     #[arg(long)]
     json: bool,
@@ -51,7 +54,10 @@ pub fn run(a: Args, ctx: &mut Ctx<'_>) -> Result<u8, CliError> {
             })
         })
         .transpose()?;
-    let (scn, _) = load_scenario(&a.scenario, &ctx.budget)?;
+    let (mut scn, _) = load_scenario(&a.scenario, &ctx.budget)?;
+    if let Some(seed) = a.seed {
+        scn.seed = seed;
+    }
     let pts = positions(&scn);
     let c = coverage(&scn, &pts);
     // The picture is drawn before anything is written: a size it cannot draw leaves no file.
@@ -122,6 +128,24 @@ fn draw(
     Ok(pic.bytes)
 }
 
+/// The coverage as the one JSON object `--json` prints (without its line's end).
+pub(crate) fn json_text(scn: &wsan_model::Scenario, c: &wsan_world::coverage::Coverage) -> String {
+    let d = &scn.deployment;
+    json!({
+        "deployment": d.deployment.name(),
+        "sensors": c.sensors,
+        "sensing_range_m": d.sensing_range_m,
+        "covered": c.covered_k[0],
+        "covered_k": c.covered_k,
+        "uncovered_per_cell_m2": c.uncovered_per_cell_m2,
+        "uncovered_per_cell_r2": c.uncovered_per_cell_r2,
+        "holes": c.holes,
+        "largest_hole_m2": c.largest_hole_m2,
+        "disconnected_sensors": c.disconnected_sensors,
+    })
+    .to_string()
+}
+
 /// The coverage as lines or one JSON object.
 fn print(
     a: &Args,
@@ -131,20 +155,7 @@ fn print(
 ) -> Result<u8, CliError> {
     let d = &scn.deployment;
     let text = if a.json {
-        json!({
-            "deployment": d.deployment.name(),
-            "sensors": c.sensors,
-            "sensing_range_m": d.sensing_range_m,
-            "covered": c.covered_k[0],
-            "covered_k": c.covered_k,
-            "uncovered_per_cell_m2": c.uncovered_per_cell_m2,
-            "uncovered_per_cell_r2": c.uncovered_per_cell_r2,
-            "holes": c.holes,
-            "largest_hole_m2": c.largest_hole_m2,
-            "disconnected_sensors": c.disconnected_sensors,
-        })
-        .to_string()
-            + "\n"
+        json_text(scn, c) + "\n"
     } else {
         let pct = |f: f64| format!("{:.3}%", 100.0 * f);
         format!(

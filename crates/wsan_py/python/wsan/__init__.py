@@ -1,4 +1,5 @@
-"""wsan for Python: run scenarios and sweeps, read traces and plan paths.
+"""wsan for Python: run scenarios and sweeps, measure deployments, read traces and plan
+paths.
 
 Every call does what the ``wsan`` command line does, in-process: ``run`` returns exactly the
 object ``wsan run --json`` prints, ``batch`` writes the folder ``wsan batch`` writes, and a
@@ -21,7 +22,7 @@ from typing import Any, Dict, Iterable, Iterator, Mapping, Optional, Sequence, T
 
 from ._native import ScenarioError, TraceError, TraceReader, __version__
 from . import _native
-from .sim import ACTOR_DOING, CELL_CODES, Sim, _looks_like_toml, _whole
+from .sim import ACTOR_DOING, CELL_CODES, Sim, _looks_like_toml, _source, _whole
 
 __all__ = [
     "ScenarioError",
@@ -36,6 +37,8 @@ __all__ = [
     "read_trace",
     "trace_frame",
     "plan",
+    "coverage",
+    "positions",
     "__version__",
 ]
 
@@ -274,3 +277,32 @@ def plan(
     if corner_cutting:
         args.append("--corner-cutting")
     return json.loads(_cli(args))
+
+
+def coverage(scenario: Union[PathLike, str, Mapping[str, Any]], seed: Optional[int] = None) -> Dict[str, Any]:
+    """How well a scenario's sensors cover its domain, without running it: exactly the
+    object ``wsan coverage --json`` prints (``covered``, ``covered_k``,
+    ``uncovered_per_cell_m2``, ``uncovered_per_cell_r2``, ``holes``, ``largest_hole_m2``,
+    ``disconnected_sensors``, with ``deployment``, ``sensors`` and ``sensing_range_m``).
+
+    ``scenario`` is a path, TOML text or a dict, as for ``run``; ``seed`` overrides the
+    scenario's (a random deployment is drawn from it). Raises ``ScenarioError`` for a
+    scenario wsan refuses.
+    """
+    if seed is not None:
+        seed = _whole("seed", seed, 0)
+    return json.loads(_native.coverage(**_source(scenario), seed=seed))
+
+
+def positions(scenario: Union[PathLike, str, Mapping[str, Any]], seed: Optional[int] = None):
+    """Where a scenario's sensors stand, as ``wsan coverage --positions`` writes them: a
+    float64 NumPy array of shape ``(sensors, 2)``, each row a sensor's ``x_m, y_m`` (metres
+    from the domain's top-left corner, x along the columns, y along the rows), in sensor
+    order. ``scenario`` and ``seed`` as for ``coverage``.
+    """
+    import numpy as np
+
+    if seed is not None:
+        seed = _whole("seed", seed, 0)
+    raw = _native.positions(**_source(scenario), seed=seed)
+    return np.frombuffer(raw, dtype="<f8").reshape(-1, 2).copy()

@@ -25,6 +25,24 @@ def topic_schema(topic: str) -> str:
 def toml_from_json(json: str) -> str:
     """A JSON object (a scenario given as a dict) as TOML text."""
 
+def coverage(
+    path: Optional[str] = None,
+    text: Optional[str] = None,
+    name: str = "",
+    dir: str = "",
+    seed: Optional[int] = None,
+) -> str:
+    """What ``wsan coverage --json`` prints for a scenario file or text: the JSON text."""
+
+def positions(
+    path: Optional[str] = None,
+    text: Optional[str] = None,
+    name: str = "",
+    dir: str = "",
+    seed: Optional[int] = None,
+) -> bytes:
+    """Each sensor's x then y in metres, little-endian float64, in sensor order."""
+
 class TraceReader(Iterator[Tuple[str, int, str]]):
     """The messages of a trace as (topic, time_ns, JSON text), read as a stream."""
 

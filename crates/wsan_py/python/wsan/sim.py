@@ -87,6 +87,23 @@ def _numpy():
     return numpy
 
 
+def _source(scenario: Any) -> Dict[str, Any]:
+    """The native calls' words for a scenario given as a path, TOML text or a dict: its
+    ``path``, or its ``text`` with the ``name`` messages call it and the ``dir`` the files it
+    names are read from (the current folder)."""
+    if isinstance(scenario, Mapping):
+        text = _native.toml_from_json(json.dumps(scenario))
+        return {"text": text, "name": "<dict>", "dir": os.getcwd()}
+    if isinstance(scenario, str) and _looks_like_toml(scenario) and not Path(scenario).is_file():
+        return {"text": scenario, "name": "<string>", "dir": os.getcwd()}
+    try:
+        return {"path": os.fspath(scenario)}
+    except TypeError:
+        raise TypeError(
+            f"scenario must be a path, TOML text or a dict, not {type(scenario).__name__}"
+        ) from None
+
+
 def _cell(name: str, value: Any) -> Tuple[int, int]:
     try:
         row, col = value
@@ -128,20 +145,7 @@ class Sim:
         if not isinstance(frames, bool):
             raise TypeError(f"frames must be a bool, not {type(frames).__name__}")
         kw: Dict[str, Any] = {"seed": seed, "frames": frames, "caller": _caller, "host": _host, "wait": _wait}
-        if isinstance(scenario, Mapping):
-            text = _native.toml_from_json(json.dumps(scenario))
-            self._native = _native.Sim(text=text, name="<dict>", dir=os.getcwd(), **kw)
-        elif isinstance(scenario, str) and _looks_like_toml(scenario) and not Path(scenario).is_file():
-            self._native = _native.Sim(text=scenario, name="<string>", dir=os.getcwd(), **kw)
-        else:
-            try:
-                path = os.fspath(scenario)
-            except TypeError:
-                raise TypeError(
-                    "scenario must be a path, TOML text or a dict, not "
-                    f"{type(scenario).__name__}"
-                ) from None
-            self._native = _native.Sim(path=path, **kw)
+        self._native = _native.Sim(**_source(scenario), **kw)
 
     # The clock.
 

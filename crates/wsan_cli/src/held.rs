@@ -122,8 +122,14 @@ pub struct Observation {
     pub cols: u32,
     /// Every cell's code (`wsan_kernel::cell_code`).
     pub cells: Vec<u8>,
-    /// Whether each cell's sensor lives.
+    /// Whether each cell's sensor lives (sensors that stand anywhere: whether a live one
+    /// stands in the cell).
     pub sensors_alive: Vec<bool>,
+    /// Whether each sensor lives, in sensor order.
+    pub sensors: Vec<bool>,
+    /// The share of the domain the live sensors cover, for a scenario that names its
+    /// deployment (the summary's `coverage`); `None` otherwise.
+    pub coverage: Option<f64>,
     /// Per actor: row, column, what it is doing (`ActorView::doing`), water left (−1:
     /// unlimited), broken down (0 or 1).
     pub actors: Vec<[i64; 5]>,
@@ -309,6 +315,20 @@ impl Held {
         }
     }
 
+    /// The share of the domain the live sensors cover now (`None` for a scenario that
+    /// names no deployment): the summary's once the run is over and summed up.
+    fn coverage_now(&mut self) -> Option<f64> {
+        match &self.summary {
+            Some(s) => s.coverage.as_ref().map(|c| c.end),
+            None => self
+                .sim
+                .observer_mut()
+                .summary
+                .as_mut()
+                .and_then(SummaryObserver::coverage_now),
+        }
+    }
+
     /// Whether its dispatcher is the caller (`[dispatch] policy = "external"`).
     pub fn external(&self) -> bool {
         self.external
@@ -353,6 +373,8 @@ impl Held {
             cols,
             cells: self.sim.cells(),
             sensors_alive: self.sim.sensors_alive(),
+            sensors: self.sim.each_sensor_alive(),
+            coverage: self.coverage_now(),
             actors,
             fires,
         }

@@ -396,6 +396,12 @@ impl SummaryObserver {
         }
     }
 
+    /// The share of the domain the live sensors cover now, for a scenario that names its
+    /// deployment (as the summary's `coverage` is kept); `None` otherwise.
+    pub fn coverage_now(&mut self) -> Option<f64> {
+        self.coverage.as_mut().map(Coverage::now)
+    }
+
     /// The summary after the last event.
     pub fn finish(mut self) -> Summary {
         let s = &mut self.s;

@@ -347,19 +347,28 @@ impl<'s, O: Observer> Sim<'s, O> {
     /// Whether each cell's sensor lives, row-major (sensors that stand anywhere: whether a
     /// live one stands in the cell).
     pub fn sensors_alive(&self) -> Vec<bool> {
-        let st = self.engine.kernel.tasks.shared.state.borrow();
         let layout = self.engine.kernel.layout;
+        if layout.placed.is_none() {
+            return self.each_sensor_alive();
+        }
+        let st = self.engine.kernel.tasks.shared.state.borrow();
         st.as_ref().map_or_else(Vec::new, |s| {
             let w = &s.world;
-            if layout.placed.is_none() {
-                return (0..layout.sensors()).map(|i| w.alive(i)).collect();
-            }
             let mut out = vec![false; (layout.rows * layout.cols) as usize];
             for i in (0..layout.sensors()).filter(|&i| w.alive(i)) {
                 out[w.sensor_cell(i) as usize] = true;
             }
             out
         })
+    }
+
+    /// Whether each sensor lives, in sensor order (node ids `0 … n−1`): on the grid the
+    /// cells' [`Sim::sensors_alive`], elsewhere one a sensor where it stands.
+    pub fn each_sensor_alive(&self) -> Vec<bool> {
+        let st = self.engine.kernel.tasks.shared.state.borrow();
+        let n = self.engine.kernel.layout.sensors();
+        st.as_ref()
+            .map_or_else(Vec::new, |s| (0..n).map(|i| s.world.alive(i)).collect())
     }
 
     /// Every actor, by index.

@@ -306,9 +306,10 @@ impl Sim {
         Ok(self.lock_state()?.2)
     }
 
-    /// `(rows, cols, cells, sensors_alive, actors, fires)`: the two grids as bytes
-    /// (row-major), actors as (row, col, doing, water, broken) and fires as
-    /// (row, col, heard_at_ns).
+    /// `(rows, cols, cells, sensors_alive, actors, fires, sensors, coverage)`: the two
+    /// grids as bytes (row-major), actors as (row, col, doing, water, broken), fires as
+    /// (row, col, heard_at_ns), each sensor's life as bytes in sensor order, and the share
+    /// covered (`None` for a scenario that names no deployment).
     fn observe<'py>(&self, py: Python<'py>) -> PyResult<PyObservation<'py>> {
         match self.call(py, Cmd::Observe)? {
             Reply::Observation(o) => Ok(py_observation(py, o)),
@@ -468,17 +469,24 @@ type PyObservation<'py> = (
     Bound<'py, pyo3::types::PyBytes>,
     Vec<[i64; 5]>,
     Vec<[i64; 3]>,
+    Bound<'py, pyo3::types::PyBytes>,
+    Option<f64>,
 );
 
 fn py_observation<'py>(py: Python<'py>, o: Observation) -> PyObservation<'py> {
-    let alive: Vec<u8> = o.sensors_alive.iter().map(|&b| u8::from(b)).collect();
+    let bytes = |v: &[bool]| {
+        let v: Vec<u8> = v.iter().map(|&b| u8::from(b)).collect();
+        pyo3::types::PyBytes::new(py, &v)
+    };
     (
         o.rows,
         o.cols,
         pyo3::types::PyBytes::new(py, &o.cells),
-        pyo3::types::PyBytes::new(py, &alive),
+        bytes(&o.sensors_alive),
         o.actors,
         o.fires,
+        bytes(&o.sensors),
+        o.coverage,
     )
 }
 

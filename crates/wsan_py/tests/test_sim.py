@@ -275,6 +275,36 @@ def test_sensors_that_stand_anywhere_run_as_the_command_line_runs_them(tmp_path)
     assert sim.summary()["coverage"]["deployment"] == "uniform"
 
 
+def test_each_sensor_s_life_and_the_coverage_are_watched_as_sensors_burn(tmp_path):
+    # A random drop whose sensors die when their cell has burned 20 s: the coverage falls
+    # death by death, from what wsan.coverage measures to the summary's end.
+    text = (ROOT / "configs" / "random-drop.toml").read_text()
+    text = text.replace("sample_period_s = 1.0", "sample_period_s = 1.0\nsurvive_burning_s = 20.0")
+    text = text.replace("speed_mps = 1.0", "speed_mps = 0.2").replace("spread_s = 60.0", "spread_s = 10.0")
+    start = wsan.coverage(text)
+    sim = wsan.Sim(text, frames=False)
+    o = sim.observe()
+    assert o["sensors"].shape == (start["sensors"],) and o["sensors"].dtype == bool
+    assert o["sensors"].all() and o["coverage"] == start["covered"]
+    seen = [(int(o["sensors"].sum()), o["coverage"])]
+    while sim.step():
+        o = sim.observe()
+        alive = int(o["sensors"].sum())
+        if alive != seen[-1][0]:
+            assert alive < seen[-1][0] and o["coverage"] <= seen[-1][1]
+            seen.append((alive, o["coverage"]))
+        # Each cell's flag is whether one of its sensors lives.
+        cells = wsan.positions(text)[o["sensors"]] // 10.0
+        assert o["sensors_alive"].sum() == len({(int(y), int(x)) for x, y in cells})
+    s = sim.summary()
+    assert len(seen) > 3, seen
+    assert sim.observe()["coverage"] == s["coverage"]["end"] == seen[-1][1] < start["covered"]
+    # A scenario that names no deployment has no coverage to watch; its sensors are its cells'.
+    grid = wsan.Sim(PAPER).observe()
+    assert grid["coverage"] is None
+    assert (grid["sensors"] == grid["sensors_alive"].ravel()).all()
+
+
 def test_bad_arguments_fail_in_pythons_words():
     with pytest.raises(TypeError):
         wsan.Sim(42)

@@ -129,6 +129,12 @@ impl Coverage {
         self.summary
     }
 
+    /// The share of the domain the live sensors cover now (waits for the start's to be
+    /// found, the first time).
+    pub fn now(&mut self) -> f64 {
+        self.decay().covered()
+    }
+
     /// Sensor `i` died at `t`.
     pub fn die(&mut self, t: SimTime, i: usize) {
         let now = self.decay().die(i);

@@ -200,15 +200,23 @@ class Sim:
           refill, 4 refilling, 5 going home, 6 failed, 7 broken down), cells of water left
           (−1: unlimited), broken down (0/1);
         - ``fires``: int64, one row per fire the fleet knows of that still burns and that
-          nobody is putting out: row, col, when it was first heard (ns).
+          nobody is putting out: row, col, when it was first heard (ns);
+        - ``sensors``: bool, one per sensor in sensor order, whether it lives (the rows of
+          ``wsan.positions(scenario)`` say where each stands);
+        - ``coverage``: the share of the domain the live sensors cover, as the summary's
+          ``coverage`` keeps it (a float, for a scenario that names ``[sensors]
+          deployment`` or ``sensing_range_m``), else ``None``. The first look waits for the
+          coverage at the start to be found (a second or so for a million sensors).
         """
         np = _numpy()
-        rows, cols, cells, alive, actors, fires = self._native.observe()
+        rows, cols, cells, alive, actors, fires, sensors, coverage = self._native.observe()
         return {
             "cells": np.frombuffer(cells, dtype=np.uint8).reshape(rows, cols).copy(),
             "sensors_alive": np.frombuffer(alive, dtype=np.uint8).reshape(rows, cols).astype(bool),
             "actors": np.array(actors, dtype=np.int64).reshape(len(actors), 5),
             "fires": np.array(fires, dtype=np.int64).reshape(len(fires), 3),
+            "sensors": np.frombuffer(sensors, dtype=np.uint8).astype(bool),
+            "coverage": coverage,
         }
 
     def frame(self, size: Optional[int] = None):

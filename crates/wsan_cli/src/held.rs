@@ -113,15 +113,30 @@ impl wsan_kernel::Observer for Watch {
     }
 }
 
-/// A scenario's state at one instant, row-major where it is per cell.
+/// A cell as a row and a column, as the observation's arrays hold them.
+fn pair(c: Cell) -> (i64, i64) {
+    (i64::from(c.row), i64::from(c.col))
+}
+
+/// The grid and the actors at one instant (what a turn shows), row-major per cell.
 #[derive(Clone, Debug)]
-pub struct Observation {
+pub struct Scene {
     /// Rows of the grid.
     pub rows: u32,
     /// Columns of the grid.
     pub cols: u32,
     /// Every cell's code (`wsan_kernel::cell_code`).
     pub cells: Vec<u8>,
+    /// Per actor: row, column, what it is doing (`ActorView::doing`), water left (−1:
+    /// unlimited), broken down (0 or 1).
+    pub actors: Vec<[i64; 5]>,
+}
+
+/// A scenario's state at one instant, row-major where it is per cell.
+#[derive(Clone, Debug)]
+pub struct Observation {
+    /// The grid and the actors.
+    pub scene: Scene,
     /// Whether each cell's sensor lives (sensors that stand anywhere: whether a live one
     /// stands in the cell).
     pub sensors_alive: Vec<bool>,
@@ -130,9 +145,6 @@ pub struct Observation {
     /// The share of the domain the live sensors cover, for a scenario that names its
     /// deployment (the summary's `coverage`); `None` otherwise.
     pub coverage: Option<f64>,
-    /// Per actor: row, column, what it is doing (`ActorView::doing`), water left (−1:
-    /// unlimited), broken down (0 or 1).
-    pub actors: Vec<[i64; 5]>,
     /// The pending fires: row, column, when first heard (ns).
     pub fires: Vec<[i64; 3]>,
 }
@@ -152,8 +164,8 @@ struct How {
 pub struct Turn {
     /// Orders of the answer that could not be carried out (dropped).
     pub invalid: u32,
-    /// The state now.
-    pub observation: Observation,
+    /// The grid and the actors now.
+    pub scene: Scene,
     /// The pending decision, if one waits (as [`Held::pending_decision_json`] gives it).
     pub decision: Option<Decision>,
     /// The decision's costs, actor by actor, fire by fire (its first fires, in its `fires`
@@ -344,11 +356,9 @@ impl Held {
         self.sim.is_done()
     }
 
-    /// The state now.
-    pub fn observe(&mut self) -> Observation {
+    /// The grid and the actors now.
+    pub fn scene(&self) -> Scene {
         let layout = self.sim.layout();
-        let (rows, cols) = (layout.rows, layout.cols);
-        let pair = |c: Cell| (i64::from(c.row), i64::from(c.col));
         let actors = self
             .sim
             .actors()
@@ -359,6 +369,16 @@ impl Held {
                 [r, c, i64::from(a.doing), water, i64::from(a.broken)]
             })
             .collect();
+        Scene {
+            rows: layout.rows,
+            cols: layout.cols,
+            cells: self.sim.cells(),
+            actors,
+        }
+    }
+
+    /// The state now.
+    pub fn observe(&mut self) -> Observation {
         let fires = self
             .sim
             .fires()
@@ -369,13 +389,10 @@ impl Held {
             })
             .collect();
         Observation {
-            rows,
-            cols,
-            cells: self.sim.cells(),
+            scene: self.scene(),
             sensors_alive: self.sim.sensors_alive(),
             sensors: self.sim.each_sensor_alive(),
             coverage: self.coverage_now(),
-            actors,
             fires,
         }
     }
@@ -464,7 +481,7 @@ impl Held {
         Ok(Some(Turn {
             invalid,
             now_ns: self.sim.now(),
-            observation: self.observe(),
+            scene: self.scene(),
             costs,
             fire: self.fire_tally(),
             decision,

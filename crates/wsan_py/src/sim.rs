@@ -460,8 +460,9 @@ type PyTurn<'py> = (
     EnvArrays<'py>,
 );
 
-/// An observation as Python takes it: `(rows, cols, cells, sensors_alive, actors, fires)`,
-/// the two grids as bytes (row-major).
+/// An observation as Python takes it: `(rows, cols, cells, sensors_alive, actors, fires,
+/// sensors, coverage)`, the two grids and each sensor's life as bytes (row-major, and in
+/// sensor order).
 type PyObservation<'py> = (
     u32,
     u32,
@@ -478,15 +479,22 @@ fn py_observation<'py>(py: Python<'py>, o: Observation) -> PyObservation<'py> {
         let v: Vec<u8> = v.iter().map(|&b| u8::from(b)).collect();
         pyo3::types::PyBytes::new(py, &v)
     };
+    let Observation {
+        scene,
+        sensors_alive,
+        sensors,
+        coverage,
+        fires,
+    } = o;
     (
-        o.rows,
-        o.cols,
-        pyo3::types::PyBytes::new(py, &o.cells),
-        bytes(&o.sensors_alive),
-        o.actors,
-        o.fires,
-        bytes(&o.sensors),
-        o.coverage,
+        scene.rows,
+        scene.cols,
+        pyo3::types::PyBytes::new(py, &scene.cells),
+        bytes(&sensors_alive),
+        scene.actors,
+        fires,
+        bytes(&sensors),
+        coverage,
     )
 }
 
@@ -499,9 +507,9 @@ fn py_turn<'py>(py: Python<'py>, t: Turn, shown: usize) -> PyResult<PyTurn<'py>>
         .transpose()?;
     Ok((
         t.invalid,
-        t.observation.rows,
-        t.observation.cols,
-        pyo3::types::PyBytes::new(py, &t.observation.cells),
+        t.scene.rows,
+        t.scene.cols,
+        pyo3::types::PyBytes::new(py, &t.scene.cells),
         decision,
         cost_bytes(py, &t.costs),
         t.fire.ignited,
@@ -592,8 +600,8 @@ type EnvArrays<'py> = (
 
 fn env_arrays<'py>(py: Python<'py>, t: &Turn, shown: usize) -> EnvArrays<'py> {
     let bytes = |b: &[u8]| pyo3::types::PyBytes::new(py, b);
-    let mut actors = Vec::with_capacity(t.observation.actors.len() * 24);
-    for a in &t.observation.actors {
+    let mut actors = Vec::with_capacity(t.scene.actors.len() * 24);
+    for a in &t.scene.actors {
         let idle = f32::from(u8::from(a[2] == 0));
         for x in [
             a[0] as f32,
@@ -618,7 +626,7 @@ fn env_arrays<'py>(py: Python<'py>, t: &Turn, shown: usize) -> EnvArrays<'py> {
         }
         mask[i] = 1;
     }
-    let n = t.observation.actors.len();
+    let n = t.scene.actors.len();
     let weighed = t.costs.len().checked_div(n).unwrap_or(0);
     let mut costs = Vec::with_capacity(n * shown * 8);
     for j in 0..n {

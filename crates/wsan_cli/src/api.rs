@@ -45,17 +45,42 @@ pub enum Source<'a> {
     },
 }
 
+/// A scenario read from its [`Source`], validated: with the text it came from, what a
+/// trace records as its origin, and how messages name it.
+pub(crate) struct Loaded {
+    pub scn: wsan_model::Scenario,
+    pub text: String,
+    pub origin: String,
+    pub what: String,
+}
+
 impl Source<'_> {
+    /// The scenario, read as the command line reads it and held to `budget`.
+    pub(crate) fn load(self, budget: &wsan_model::budget::Budget) -> Result<Loaded, String> {
+        let line = |e: input::CliError| oneline(&e.to_string());
+        match self {
+            Source::File(path) => {
+                let (scn, text) = input::load_scenario(path, budget).map_err(line)?;
+                Ok(Loaded {
+                    scn,
+                    text,
+                    origin: path.display().to_string(),
+                    what: format!("scenario '{}'", input::shown(path)),
+                })
+            }
+            Source::Text { text, name, dir } => Ok(Loaded {
+                scn: input::parse_scenario_named(text, name, dir, budget).map_err(line)?,
+                text: text.to_string(),
+                origin: name.to_string(),
+                what: format!("scenario {name}"),
+            }),
+        }
+    }
+
     /// The scenario, validated, its seed overridden by `seed`.
     fn scenario(self, seed: Option<u64>) -> Result<wsan_model::Scenario, String> {
         let budget = input::budget(None, None, None).map_err(|e| oneline(&e.to_string()))?;
-        let mut scn = match self {
-            Source::File(path) => input::load_scenario(path, &budget).map(|(scn, _)| scn),
-            Source::Text { text, name, dir } => {
-                input::parse_scenario_named(text, name, dir, &budget)
-            }
-        }
-        .map_err(|e| oneline(&e.to_string()))?;
+        let mut scn = self.load(&budget)?.scn;
         if let Some(seed) = seed {
             scn.seed = seed;
         }

@@ -7,7 +7,6 @@
 //! keeps it on a thread of its own.
 
 use std::borrow::Cow;
-use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde_json::json;
@@ -198,43 +197,21 @@ pub enum Answer {
 }
 
 impl Held {
-    /// The scenario in the file at `path`, read as `wsan run` reads it.
-    pub fn open_file(
-        path: &Path,
+    /// The scenario from `source`, read as `wsan run` reads it.
+    pub fn open(
+        source: crate::api::Source<'_>,
         seed: Option<u64>,
         frames: bool,
         caller: bool,
     ) -> Result<Self, String> {
         let budget = budget()?;
-        let (scn, text) = input::load_scenario(path, &budget).map_err(line)?;
-        let what = format!("scenario '{}'", input::shown(path));
-        let origin = path.display().to_string();
+        let l = source.load(&budget)?;
         let how = How {
             seed,
             frames,
             caller,
         };
-        Self::start(scn, &text, &origin, &what, how, &budget)
-    }
-
-    /// The scenario `text` (`name` in messages; the files it names are read relative to
-    /// `dir`).
-    pub fn open_text(
-        text: &str,
-        name: &str,
-        dir: &Path,
-        seed: Option<u64>,
-        frames: bool,
-        caller: bool,
-    ) -> Result<Self, String> {
-        let budget = budget()?;
-        let scn = input::parse_scenario_named(text, name, dir, &budget).map_err(line)?;
-        let how = How {
-            seed,
-            frames,
-            caller,
-        };
-        Self::start(scn, text, name, &format!("scenario {name}"), how, &budget)
+        Self::start(l.scn, &l.text, &l.origin, &l.what, how, &budget)
     }
 
     fn start(

@@ -5,7 +5,6 @@
 //! that a step wakes a thread a core rather than one a Sim).
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender, SyncSender};
 use std::sync::{Arc, Mutex};
@@ -48,10 +47,7 @@ pub(crate) type Answered = (u64, Result<Reply, String>, u64, bool);
 
 /// How a run is opened: its scenario and the Sim's options.
 pub(crate) struct Opening {
-    pub path: Option<PathBuf>,
-    pub text: Option<String>,
-    pub name: String,
-    pub dir: PathBuf,
+    pub scenario: crate::Scenario,
     pub seed: Option<u64>,
     pub frames: bool,
     pub caller: bool,
@@ -59,12 +55,7 @@ pub(crate) struct Opening {
 
 impl Opening {
     fn open(&self) -> Result<Held, String> {
-        let (seed, frames, caller) = (self.seed, self.frames, self.caller);
-        match (&self.path, &self.text) {
-            (Some(p), _) => Held::open_file(p, seed, frames, caller),
-            (None, Some(t)) => Held::open_text(t, &self.name, &self.dir, seed, frames, caller),
-            (None, None) => Err("a Sim needs a scenario".to_string()),
-        }
+        Held::open(self.scenario.source()?, self.seed, self.frames, self.caller)
     }
 }
 

@@ -122,7 +122,7 @@ fn run_text(
 
 /// The scenario file `path`, or scenario `text` (`name` in messages, its files read
 /// relative to `dir`), owned, for a call on a thread of its own.
-struct Scenario {
+pub(crate) struct Scenario {
     path: Option<PathBuf>,
     text: Option<String>,
     name: String,

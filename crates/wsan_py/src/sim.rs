@@ -230,10 +230,12 @@ impl Sim {
         let stop = Arc::new(Stop::default());
         let id = NEXT_RUN.fetch_add(1, Ordering::Relaxed);
         let how = Box::new(Opening {
-            path,
-            text,
-            name,
-            dir,
+            scenario: crate::Scenario {
+                path,
+                text,
+                name,
+                dir,
+            },
             seed,
             frames,
             caller,

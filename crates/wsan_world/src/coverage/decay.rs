@@ -16,7 +16,9 @@ use std::sync::Arc;
 use super::clip::{Clip, Near, Reach};
 use super::*;
 
+mod block;
 mod rings;
+use block::{Block, LOCAL};
 use rings::{Rings, CROWDED};
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
@@ -45,11 +47,9 @@ pub struct Decay {
     area: f64,
     /// How far each part reaches, where they are found ring by ring.
     rings: Option<Rings>,
-    /// A polygon being cut, and live neighbours, reused.
-    cut: Clip,
-    near: Vec<Near>,
+    /// Scratch space for finding parts, and the live neighbours of a death, reused.
+    me: Helper,
     around: Vec<Near>,
-    ring: Vec<(f64, Near)>,
 }
 
 /// The parts are found in this many runs of sensors consecutive in bucket order, on as
@@ -125,10 +125,8 @@ impl Decay {
             covered: 0.0,
             area,
             rings: None,
-            cut: Clip::default(),
-            near: Vec::new(),
+            me: Helper::default(),
             around: Vec::new(),
-            ring: Vec::new(),
         };
         let keys = || pts.iter().map(|&p| d.bucket(p));
         if let Some(start) = crate::lists::starts_in_order(columns * rows, keys()) {
@@ -155,7 +153,7 @@ impl Decay {
         let part = if crowded {
             let mut both = vec![(0.0f64, 0.0f64); n];
             crate::par::fill(&mut both, &cuts, threads, |k, run| {
-                let mut me = d.helper();
+                let mut me = Helper::default();
                 for (out, m) in run.iter_mut().zip(cuts[k]..) {
                     *out = d.ringed(m, &mut me.cut, &mut me.ring);
                 }
@@ -169,9 +167,9 @@ impl Decay {
         } else {
             let mut part = vec![0.0f64; n];
             crate::par::fill(&mut part, &cuts, threads, |k, run| {
-                let mut me = d.helper();
+                let mut me = Helper::default();
                 for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                    *out = me.part(&d, m);
+                    *out = d.bucketed(m, &mut me);
                 }
             });
             part
@@ -179,15 +177,6 @@ impl Decay {
         d.covered = part.iter().sum();
         d.part = part;
         d
-    }
-
-    /// Scratch space for finding parts off this decay's own.
-    fn helper(&self) -> Helper {
-        Helper {
-            cut: Clip::default(),
-            near: Vec::new(),
-            ring: Vec::new(),
-        }
     }
 
     fn bucket(&self, (x, y): (f64, f64)) -> usize {
@@ -243,6 +232,17 @@ impl Decay {
     #[cfg(test)]
     pub(super) fn taken_as_they_came(&self) -> bool {
         self.place.is_none()
+    }
+
+    /// How many buckets hold so many sensors that their parts are found over small buckets
+    /// of their own ([`Block`]).
+    #[cfg(test)]
+    pub(super) fn crowded_buckets(&self) -> usize {
+        let crowded = |w: &[u32]| (w[1] - w[0]) as usize > LOCAL;
+        match self.rings {
+            Some(_) => 0,
+            None => self.start.windows(2).filter(|w| crowded(w)).count(),
+        }
     }
 
     /// Whether the parts are found ring by ring.
@@ -306,27 +306,36 @@ impl Decay {
             return self.covered();
         }
         // Its neighbours' cells grow into the ground it was nearest to.
-        let mut near = std::mem::take(&mut self.near);
+        let mut me = std::mem::take(&mut self.me);
+        // The small buckets laid while it lived hold it.
+        me.block.forget();
         let mut around = std::mem::take(&mut self.around);
         self.neighbours(k, &mut around);
-        let mut cut = std::mem::take(&mut self.cut);
         for n in &around {
-            let now = self.bucketed(n.k as usize, &mut cut, &mut near);
+            let now = self.bucketed(n.k as usize, &mut me);
             self.covered += now - self.part[n.k as usize];
             self.part[n.k as usize] = now;
         }
-        (self.cut, self.near, self.around) = (cut, near, around);
+        (self.me, self.around) = (me, around);
         self.covered()
     }
 
     /// The part of the sensor `k`-th in bucket order, cut by its live neighbours within 2r
-    /// in bucket order (where there are many, [`Decay::passing`]).
-    fn bucketed(&self, k: usize, cut: &mut Clip, near: &mut Vec<Near>) -> f64 {
-        self.neighbours(k, near);
-        if near.len() > MANY {
-            return self.passing(k, cut, near);
+    /// in bucket order (where there are many, [`Decay::passing`]), or, where its own bucket
+    /// is crowded, ring by ring over small buckets laid on the buckets round it
+    /// ([`Block`]).
+    fn bucketed(&self, k: usize, me: &mut Helper) -> f64 {
+        let b = self.bucket(self.at[k]);
+        if (self.start[b + 1] - self.start[b]) as usize > LOCAL {
+            me.block.lay(self, b);
+            return me.block.part(self, k, &mut me.cut);
         }
-        cut.part(k as u32, self.at[k], near, self.r, self.window)
+        self.neighbours(k, &mut me.near);
+        if me.near.len() > MANY {
+            return self.passing(k, &mut me.cut, &me.near);
+        }
+        me.cut
+            .part(k as u32, self.at[k], &me.near, self.r, self.window)
     }
 
     /// [`Decay::bucketed`] of a sensor with many neighbours (sensors crowded where they
@@ -359,16 +368,12 @@ impl Decay {
 /// what is left of it ([`Decay::passing`]).
 const MANY: usize = 48;
 
-/// A worker's scratch space.
+/// A worker's scratch space: a polygon being cut, live neighbours, a ring's of them, and
+/// the small buckets laid on a crowded bucket's block.
+#[derive(Clone, Debug, Default)]
 struct Helper {
     cut: Clip,
     near: Vec<Near>,
     ring: Vec<(f64, Near)>,
-}
-
-impl Helper {
-    /// The part of the sensor `k`-th in bucket order, all alive.
-    fn part(&mut self, d: &Decay, k: usize) -> f64 {
-        d.bucketed(k, &mut self.cut, &mut self.near)
-    }
+    block: Block,
 }

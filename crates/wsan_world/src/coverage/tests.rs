@@ -531,6 +531,61 @@ fn parts_found_ring_by_ring_are_those_from_every_neighbour_within_2r() {
     }
 }
 
+/// Sensors crowded along a road in a deployment sparse on the whole: the parts in the
+/// crowded buckets (found over small buckets of their own) are those every live sensor
+/// within 2r cuts, found by brute force, death after death among the crowd.
+#[test]
+fn parts_of_sensors_crowded_where_they_stand_are_those_every_neighbour_cuts() {
+    let scn = scenario(20, 30, 10.0, "deployment = \"uniform\"\ncount = 200\n", 9);
+    let mut pts = positions(&scn);
+    let sparse = pts.len();
+    // 500 along a road 3 m wide and 60 m long, at no point twice.
+    for k in 0..500u32 {
+        let a = f64::from(k * 7919 % 500) / 500.0;
+        let b = f64::from(k * 104_729 % 499) / 499.0;
+        pts.push((120.0 + 60.0 * a, 80.0 + 3.0 * b));
+    }
+    let (r, window) = (5.0, (0.0, 0.0, 300.0, 200.0));
+    let brute = |alive: &[bool]| -> f64 {
+        let mut cut = super::clip::Clip::default();
+        let mut sum = 0.0;
+        for (k, &p) in pts.iter().enumerate().filter(|(k, _)| alive[*k]) {
+            let near: Vec<super::clip::Near> = (0..pts.len())
+                .filter(|&m| m != k && alive[m])
+                .filter(|&m| (pts[m].0 - p.0).hypot(pts[m].1 - p.1) < 2.0 * r)
+                .map(|m| super::clip::Near {
+                    k: m as u32,
+                    at: pts[m],
+                })
+                .collect();
+            sum += cut.part(k as u32, p, &near, r, window);
+        }
+        sum / (300.0 * 200.0)
+    };
+    let mut decay = Decay::found(Arc::new(pts.clone()), r, window, 2, None);
+    assert!(!decay.ring_by_ring(), "sparse on the whole");
+    assert!(decay.crowded_buckets() >= 4, "{}", decay.crowded_buckets());
+    let mut alive = vec![true; pts.len()];
+    let want = brute(&alive);
+    assert!(
+        (decay.covered() - want).abs() < 1e-12,
+        "{} against {want}",
+        decay.covered()
+    );
+    for step in 0..400 {
+        let i = sparse + (step * 37 + 11) % 500;
+        let got = decay.die(i);
+        alive[i] = false;
+        if step % 50 == 0 || step == 399 {
+            let want = brute(&alive);
+            assert!(
+                (got - want).abs() < 1e-12,
+                "step {step}: {got} against {want}"
+            );
+        }
+    }
+}
+
 /// A range beyond the window's diagonal covers it all (a range whose square overflows
 /// included), whoever is left alive.
 #[test]

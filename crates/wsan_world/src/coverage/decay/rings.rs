@@ -31,41 +31,11 @@ impl Decay {
     /// Calls `f` with the place in bucket order of every sensor in the buckets `rho` rings
     /// out from bucket `home` (column, row); false when that ring lies wholly off the window.
     fn ring(&self, home: (usize, usize), rho: usize, mut f: impl FnMut(usize)) -> bool {
-        let (cols, rows) = (self.columns as isize, self.rows as isize);
-        let (bc, br, rho) = (home.0 as isize, home.1 as isize, rho as isize);
-        if bc - rho < 0 && br - rho < 0 && bc + rho >= cols && br + rho >= rows {
-            return false;
-        }
-        // The sensors of row `yy`'s buckets `c0` to `c1`, where they are on the window.
-        let mut run = |yy: isize, c0: isize, c1: isize| {
-            let (c0, c1) = (c0.max(0), c1.min(cols - 1));
-            if yy < 0 || yy >= rows || c0 > c1 {
-                return;
-            }
-            let row = yy as usize * self.columns;
-            let a = self.start[row + c0 as usize] as usize;
-            let b = self.start[row + c1 as usize + 1] as usize;
+        ring_runs(home, rho, (self.columns, self.rows), |row, c0, c1| {
+            let a = self.start[row * self.columns + c0] as usize;
+            let b = self.start[row * self.columns + c1 + 1] as usize;
             (a..b).for_each(&mut f);
-        };
-        if rho == 0 {
-            run(br, bc, bc);
-            return true;
-        }
-        run(br - rho, bc - rho, bc + rho);
-        for yy in br - rho + 1..br + rho {
-            run(yy, bc - rho, bc - rho);
-            run(yy, bc + rho, bc + rho);
-        }
-        run(br + rho, bc - rho, bc + rho);
-        true
-    }
-
-    /// Whether a ring `rho` out from a sensor's bucket is too far off to hold a sensor
-    /// nearer than twice `reach2`'s root: a sensor in it is at least `rho − 1` buckets
-    /// away.
-    fn beyond(&self, rho: usize, reach2: f64) -> bool {
-        let gap = rho.saturating_sub(1) as f64 * self.side;
-        rho > 0 && gap * gap >= 4.0 * reach2 * (1.0 + SLACK)
+        })
     }
 
     /// The part of the sensor `k`-th in bucket order and its reach², its live neighbours
@@ -86,7 +56,7 @@ impl Decay {
         let home = self.cell(p);
         let mut reach2 = cut.farthest2().min(r2);
         for rho in 0.. {
-            if self.beyond(rho, reach2) {
+            if beyond(rho, self.side, reach2) {
                 break;
             }
             near.clear();
@@ -100,14 +70,8 @@ impl Decay {
             if !on {
                 break;
             }
-            near.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.k.cmp(&b.1.k)));
-            for (d2, n) in near.iter() {
-                match cut.cut_reaching(k as u32, p, (*d2, n), r2, &mut reach2) {
-                    Reach::Cut => {}
-                    // This one and the rest of the ring are too far off to cut it.
-                    Reach::Passed => break,
-                    Reach::Nothing => return nothing,
-                }
+            if !nearest_first(cut, (k, p), near, r2, &mut reach2) {
+                return nothing;
             }
         }
         (cut.area(r), reach2)
@@ -123,7 +87,7 @@ impl Decay {
         let mut around = std::mem::take(&mut self.around);
         around.clear();
         for rho in 0.. {
-            if self.beyond(rho, rings.widest2) {
+            if beyond(rho, self.side, rings.widest2) {
                 break;
             }
             let on = self.ring(home, rho, |m| {
@@ -137,18 +101,78 @@ impl Decay {
                 break;
             }
         }
-        let (mut cut, mut near) = (
-            std::mem::take(&mut self.cut),
-            std::mem::take(&mut self.ring),
-        );
+        let mut me = std::mem::take(&mut self.me);
         for n in &around {
             let m = n.k as usize;
-            let (now, reach2) = self.ringed(m, &mut cut, &mut near);
+            let (now, reach2) = self.ringed(m, &mut me.cut, &mut me.ring);
             self.covered += now - self.part[m];
             self.part[m] = now;
             rings.reach2[m] = reach2;
             rings.widest2 = rings.widest2.max(reach2);
         }
-        (self.cut, self.ring, self.around) = (cut, near, around);
+        (self.me, self.around) = (me, around);
     }
+}
+
+/// Calls `run(row, c0, c1)` for each row's run of buckets `c0` to `c1` in the ring `rho`
+/// rings out from bucket `home` (column, row) on a grid of `columns` × `rows` buckets, the
+/// runs cut to the grid; false when the ring lies wholly off it.
+pub(super) fn ring_runs(
+    home: (usize, usize),
+    rho: usize,
+    (columns, rows): (usize, usize),
+    mut run: impl FnMut(usize, usize, usize),
+) -> bool {
+    let (cols, rows) = (columns as isize, rows as isize);
+    let (bc, br, rho) = (home.0 as isize, home.1 as isize, rho as isize);
+    if bc - rho < 0 && br - rho < 0 && bc + rho >= cols && br + rho >= rows {
+        return false;
+    }
+    let mut on = |yy: isize, c0: isize, c1: isize| {
+        let (c0, c1) = (c0.max(0), c1.min(cols - 1));
+        if yy >= 0 && yy < rows && c0 <= c1 {
+            run(yy as usize, c0 as usize, c1 as usize);
+        }
+    };
+    if rho == 0 {
+        on(br, bc, bc);
+        return true;
+    }
+    on(br - rho, bc - rho, bc + rho);
+    for yy in br - rho + 1..br + rho {
+        on(yy, bc - rho, bc - rho);
+        on(yy, bc + rho, bc + rho);
+    }
+    on(br + rho, bc - rho, bc + rho);
+    true
+}
+
+/// Whether a ring `rho` out from a sensor's bucket, on buckets `side` wide, is too far off
+/// to hold a sensor nearer than twice `reach2`'s root: a sensor in it is at least `rho − 1`
+/// buckets away.
+pub(super) fn beyond(rho: usize, side: f64, reach2: f64) -> bool {
+    let gap = rho.saturating_sub(1) as f64 * side;
+    rho > 0 && gap * gap >= 4.0 * reach2 * (1.0 + SLACK)
+}
+
+/// Cuts the part of the sensor `k`-th in bucket order at `p` by one ring's live neighbours
+/// within 2r (with the squares of their distances), nearest first (the lower-numbered first
+/// of two as near), until the rest are too far off to cut it: false when nothing is left.
+fn nearest_first(
+    cut: &mut Clip,
+    (k, p): (usize, (f64, f64)),
+    ring: &mut [(f64, Near)],
+    r2: f64,
+    reach2: &mut f64,
+) -> bool {
+    ring.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.k.cmp(&b.1.k)));
+    for (d2, n) in ring.iter() {
+        match cut.cut_reaching(k as u32, p, (*d2, n), r2, reach2) {
+            Reach::Cut => {}
+            // This one and the rest of the ring are too far off to cut it.
+            Reach::Passed => break,
+            Reach::Nothing => return false,
+        }
+    }
+    true
 }

@@ -287,17 +287,27 @@ fn band(
         }
         let mut depth = 0i32;
         let (mut at, mut area) = (x0, (strip.hi - strip.lo) * x0);
+        // Where the run of stretches at the depth (counted up to 3) began: the stretches
+        // between two ends cover the difference of their areas, so a run's sum is the
+        // difference at its ends — one addition where the depth changes, not one a stretch
+        // (where the discs overlap deeply, a run of thousands).
+        let mut from = area;
         gaps.clear();
         for e in &ends {
-            by_depth[depth.clamp(0, 3) as usize] += e.area - area;
             if depth == 0 && e.x - at > narrow {
                 gaps.push((at, e.x, e.area - area));
             }
-            depth += if e.start { 1 } else { -1 };
+            let next = depth + if e.start { 1 } else { -1 };
+            if next.clamp(0, 3) != depth.clamp(0, 3) {
+                by_depth[depth.clamp(0, 3) as usize] += e.area - from;
+                from = e.area;
+            }
+            depth = next;
             (at, area) = (e.x, e.area);
         }
+        // Every chord ends on the line: the depth is back to 0.
         let end = (strip.hi - strip.lo) * x1;
-        by_depth[0] += end - area;
+        by_depth[0] += end - from;
         if x1 - at > narrow {
             gaps.push((at, x1, end - area));
         }

@@ -80,8 +80,9 @@ struct Scan {
     holes: Holes,
 }
 
-/// The scan lines go in this many bands of consecutive lines, scanned on as many threads as
-/// the machine has and put together in order: the same sums whatever the threads.
+/// The scan lines go in this many bands of consecutive lines (of about as many discs each),
+/// scanned on as many threads as the machine has and put together in order: the same sums
+/// whatever the threads.
 const BANDS: usize = 16;
 
 fn scan(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> Scan {
@@ -113,9 +114,9 @@ fn scan_strips(
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     // Equal points are interchangeable, so an unstable sort gives the same order.
     by_y.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
-    let bands = bands.clamp(1, lines);
-    let cut = |b: usize| (b as u128 * lines as u128 / bands as u128) as usize;
-    let range = |b: usize| cut(b)..cut(b + 1);
+    let cuts = band_cuts(&by_y, (y0, h, lines), bands);
+    let bands = cuts.len() - 1;
+    let range = |b: usize| cuts[b]..cuts[b + 1];
     let threads = threads.min(bands);
     let mut done: Vec<Option<Band>> = (0..bands).map(|_| None).collect();
     if threads <= 1 {
@@ -162,6 +163,26 @@ fn scan_strips(
         area: (x1 - x0) * (y1 - y0),
         holes,
     }
+}
+
+/// Where `bands` bands of the `lines` scan lines `h` apart from `y0` are cut (the first line
+/// of each, then `lines`): about as many discs to a band, since a line costs the discs it
+/// crosses and sensors may crowd a few lines of many — cut where the sensors, `by_y` in y
+/// order, fall; the same bands whatever the threads. Fewer where several would start on
+/// one line.
+fn band_cuts(by_y: &[(f64, f64)], (y0, h, lines): (f64, f64, usize), bands: usize) -> Vec<usize> {
+    let n = by_y.len();
+    let want = if n == 0 { 1 } else { bands.clamp(1, lines) };
+    let mut cuts = vec![0usize];
+    for b in 1..want {
+        let y = by_y[b * n / want].1;
+        let line = (((y - y0) / h).floor().max(0.0) as usize).min(lines);
+        if line > *cuts.last().unwrap_or(&0) && line < lines {
+            cuts.push(line);
+        }
+    }
+    cuts.push(lines);
+    cuts
 }
 
 /// What a band of scan lines found: the area covered by exactly 0, 1, 2 and 3 or more

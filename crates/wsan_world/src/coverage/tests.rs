@@ -297,6 +297,51 @@ fn threads_and_bands_change_nothing() {
     }
 }
 
+/// Sensors crowding a few lines: the bands are cut where the sensors fall, so each holds
+/// about as many discs (and the two cores share the work), and the scan comes out as in
+/// one band.
+#[test]
+fn bands_hold_about_as_many_discs_where_sensors_crowd_a_few_lines() {
+    let scn = scenario(20, 30, 10.0, "deployment = \"uniform\"\ncount = 100\n", 4);
+    let mut pts = positions(&scn);
+    for k in 0..900u32 {
+        let a = f64::from(k * 7919 % 900) / 900.0;
+        pts.push((300.0 * a, 150.0 + 3.0 * f64::from(k % 31) / 31.0));
+    }
+    let (r, window) = (5.0, (0.0, 0.0, 300.0, 200.0));
+    let (lines, h) = lines_of(200.0, r, STRIPS_PER_R);
+    let mut by_y = pts.clone();
+    by_y.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let cuts = band_cuts(&by_y, (0.0, h, lines), BANDS);
+    assert_eq!((cuts[0], cuts[cuts.len() - 1]), (0, lines));
+    assert!(cuts.windows(2).all(|w| w[0] < w[1]), "{cuts:?}");
+    // Each band's sensors (by the line their centre is on): within one line's of a share.
+    let most_on_a_line = 900 / 31 + 100;
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0] as f64 * h, w[1] as f64 * h);
+        let held = pts.iter().filter(|p| p.1 >= lo && p.1 < hi).count();
+        assert!(
+            held <= 1000 / BANDS + most_on_a_line,
+            "{held} in {w:?} of {cuts:?}"
+        );
+    }
+    let one = scan_on(&pts, r, window, 1, 1);
+    let banded = scan_on(&pts, r, window, 2, BANDS);
+    for k in 0..3 {
+        assert!((one.covered[k] - banded.covered[k]).abs() <= 1e-9 * one.area);
+    }
+    let holes = |s: &Scan| {
+        let roots = (0..s.holes.parent.len()).filter(|&i| s.holes.parent[i] == i);
+        let largest = roots.clone().map(|i| s.holes.area[i]).fold(0.0, f64::max);
+        (roots.count(), largest)
+    };
+    let ((n1, a1), (n2, a2)) = (holes(&one), holes(&banded));
+    assert!(
+        n1 > 5 && n1 == n2 && (a1 - a2).abs() <= 1e-9 * a1,
+        "{n1} {a1} / {n2} {a2}"
+    );
+}
+
 /// Coverage as sensors die is the exact share of the survivors, death after death: on the
 /// paper's grid (discs that only touch, each death taking a whole disc) and on a uniform
 /// deployment (overlapping discs, clipped at the edges).

@@ -120,8 +120,9 @@ fn scan_strips(
     let threads = threads.min(bands);
     let mut done: Vec<Option<Band>> = (0..bands).map(|_| None).collect();
     if threads <= 1 {
+        let mut kept = Lines::default();
         for (b, slot) in done.iter_mut().enumerate() {
-            *slot = Some(band(&by_y, r, window, (h, lines), range(b)));
+            *slot = Some(band(&by_y, r, window, (h, lines), range(b), &mut kept));
         }
     } else {
         let next = std::sync::atomic::AtomicUsize::new(0);
@@ -130,12 +131,14 @@ fn scan_strips(
                 .map(|_| {
                     sc.spawn(|| {
                         let mut mine = Vec::new();
+                        let mut kept = Lines::default();
                         loop {
                             let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                             if b >= bands {
                                 return mine;
                             }
-                            mine.push((b, band(&by_y, r, window, (h, lines), range(b))));
+                            let got = band(&by_y, r, window, (h, lines), range(b), &mut kept);
+                            mine.push((b, got));
                         }
                     })
                 })
@@ -193,13 +196,30 @@ struct Band {
     first: Vec<(f64, f64, usize)>,
 }
 
-/// Scans `lines` (`by_y` the discs by y, the lines `h` apart from the window's top).
+/// What a scan line holds, kept from band to band on a thread (a band's lines grow them to
+/// the most discs a line crosses: in a crowded strip megabytes, which the allocator would
+/// otherwise keep a while after each band).
+#[derive(Default)]
+struct Lines {
+    /// The discs crossing the line, as their chords' ends in x order; those entering it,
+    /// and the two merged.
+    ends: Vec<End>,
+    entering: Vec<End>,
+    merged: Vec<End>,
+    chords: Vec<[(f64, f64); 2]>,
+    tops: Vec<f64>,
+    gaps: Vec<(f64, f64, f64)>,
+}
+
+/// Scans `lines` (`by_y` the discs by y, the lines `h` apart from the window's top), in
+/// the space `lines_kept` holds.
 fn band(
     by_y: &[(f64, f64)],
     r: f64,
     window: (f64, f64, f64, f64),
     (h, count): (f64, usize),
     lines: std::ops::Range<usize>,
+    lines_kept: &mut Lines,
 ) -> Band {
     let (x0, y0, x1, _) = window;
     let last = count - 1;
@@ -207,20 +227,24 @@ fn band(
     // next the ends move a little and keep their order but where two chords' ends cross,
     // so the last line's order, mended by insertion, is the next one's: linear in the ends
     // (a sort of every line would cost its logarithm, and most of the time).
-    let mut ends: Vec<End> = Vec::new();
-    let mut entering: Vec<End> = Vec::new();
-    let mut merged: Vec<End> = Vec::new();
+    let Lines {
+        ends,
+        entering,
+        merged,
+        chords,
+        tops,
+        gaps,
+    } = lines_kept;
+    ends.clear();
     // The discs crossing the line are `by_y[first..next]`; `chords` their ends on it.
     let y = |j: usize| middle(y0, h, j);
     let mut first = by_y.partition_point(|p| p.1 <= y(lines.start) - r);
     let mut next = first;
-    let mut chords: Vec<[(f64, f64); 2]> = Vec::new();
     // The primitive at the strip's top for `by_y[base..base + tops.len()]`: what the line
     // before left at the boundary they share.
-    let mut tops: Vec<f64> = Vec::new();
+    tops.clear();
     let mut base = first;
     let mut by_depth = [0.0f64; 4];
-    let mut gaps = Vec::new();
     let mut holes = Holes::default();
     let mut first_line = Vec::new();
     // Stretches narrower than this are in no hole (a quarter of a strip: the passage where
@@ -294,7 +318,7 @@ fn band(
             (e.x, e.area) = chords[k][usize::from(!e.start)];
             true
         });
-        mend(&mut ends);
+        mend(ends);
         entering.clear();
         for k in was..next {
             let [a, b] = chords[k - first];
@@ -303,8 +327,8 @@ fn band(
         }
         if !entering.is_empty() {
             entering.sort_unstable_by(|p, q| p.x.total_cmp(&q.x).then(q.start.cmp(&p.start)));
-            merge(&ends, &entering, &mut merged);
-            std::mem::swap(&mut ends, &mut merged);
+            merge(ends, entering, merged);
+            std::mem::swap(ends, merged);
         }
         let mut depth = 0i32;
         let (mut at, mut area) = (x0, (strip.hi - strip.lo) * x0);
@@ -314,7 +338,7 @@ fn band(
         // (where the discs overlap deeply, a run of thousands).
         let mut from = area;
         gaps.clear();
-        for e in &ends {
+        for e in ends.iter() {
             if depth == 0 && e.x - at > narrow {
                 gaps.push((at, e.x, e.area - area));
             }
@@ -332,7 +356,7 @@ fn band(
         if x1 - at > narrow {
             gaps.push((at, x1, end - area));
         }
-        holes.line(&gaps);
+        holes.line(gaps);
         if j == start {
             first_line = holes.prev.clone();
         }

@@ -568,3 +568,25 @@ fn files_saved_with_a_byte_order_mark_read_as_without() {
     assert_eq!(read[0], read[1]);
     assert_eq!(read[0].1, "x_m,y_m\n1.5,2\n0,7\n");
 }
+
+/// A range far beyond the domain covers it all and prints in a line, not in 301 digits.
+#[test]
+fn a_range_beyond_any_domain_covers_it_all_and_prints_short() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = dir.path().join("wide.toml");
+    std::fs::write(
+        &p,
+        "[grid]\nrows = 20\ncols = 20\ncell_size_m = 10.0\n[sensors]\ndeployment = \"triangular\"\nspacing_m = 30.0\nsensing_range_m = 1e300\n",
+    )
+    .expect("write");
+    let o = wsan(&["coverage", p.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let first = text.lines().next().unwrap_or_default();
+    assert!(
+        first.contains("sensing range 1e300 m, radio range"),
+        "{first}"
+    );
+    assert!(first.contains("cells of 10 m"), "{first}");
+    assert!(text.contains("100.000%, 100.000%, 100.000%"), "{text}");
+}

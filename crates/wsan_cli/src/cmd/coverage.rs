@@ -147,6 +147,16 @@ pub(crate) fn json_text(scn: &wsan_model::Scenario, c: &wsan_world::coverage::Co
 }
 
 /// The coverage as lines or one JSON object.
+/// A length as written, or in scientific notation where that would run to many digits
+/// (a range of 10³⁰⁰ m, which covers any domain, is 301 of them).
+fn metres(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 fn print(
     a: &Args,
     scn: &wsan_model::Scenario,
@@ -167,11 +177,11 @@ fn print(
              (covered once: exact; twice, three times and holes: scan lines r/{} apart, within 0.1% of the domain)\n",
             count(c.sensors, "sensor", "sensors"),
             d.deployment.name(),
-            d.sensing_range_m,
-            scn.radio.range_m,
+            metres(d.sensing_range_m),
+            metres(scn.radio.range_m),
             scn.grid.rows(),
             scn.grid.cols(),
-            scn.cell_size_m,
+            metres(scn.cell_size_m),
             pct(c.covered_k[0]),
             pct(c.covered_k[1]),
             pct(c.covered_k[2]),

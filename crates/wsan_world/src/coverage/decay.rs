@@ -234,6 +234,24 @@ impl Decay {
         self.place.is_none()
     }
 
+    /// Whether the sensors crowd so that many discs lie deep in ground three others cover,
+    /// which is then worth finding before a scan ([`super::deep`]): a sixteenth of them or
+    /// more stand where a bucket 2r wide holds more than [`DEEP`] (fewer, and hardly any
+    /// disc lies that deep: 10⁶ dropped uniformly at 10 to such a bucket, r = 16 m, leave
+    /// out 0.8% of the discs for 0.2 s of looking).
+    pub(super) fn crowds(&self) -> bool {
+        let n = self.at.len();
+        let side2 = 4.0 * self.r * self.r;
+        if self.rings.is_some() {
+            return n as f64 * side2 > DEEP * self.area;
+        }
+        let scale = side2 / (self.side * self.side);
+        let held = |w: &[u32]| (w[1] - w[0]) as usize;
+        let deep = |&c: &usize| c as f64 * scale > DEEP;
+        let crowded: usize = self.start.windows(2).map(held).filter(deep).sum();
+        crowded > 0 && crowded >= n / 16
+    }
+
     /// How many buckets hold so many sensors that their parts are found over small buckets
     /// of their own ([`Block`]).
     #[cfg(test)]
@@ -363,6 +381,11 @@ impl Decay {
         cut.area(r)
     }
 }
+
+/// Sensors to a bucket 2r wide past which a disc lies deep in ground three others cover
+/// often enough to look for it before a scan ([`Decay::crowds`]): 10⁶ dropped uniformly
+/// at 16 to such a bucket (r = 20 m) leave out 21% of the discs, at 36 (r = 30 m) 98.7%.
+const DEEP: f64 = 24.0;
 
 /// A part with more neighbours within 2r than this passes over those too far off to cut
 /// what is left of it ([`Decay::passing`]).

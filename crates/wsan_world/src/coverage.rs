@@ -65,16 +65,11 @@ pub struct Coverage {
 /// [`Decay`] has it), 2 and 3 (by the scan) of `pts`.
 pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [f64; 3] {
     let threads = crate::par::threads();
-    let exact = Decay::within(std::sync::Arc::new(pts.to_vec()), r, window, threads);
-    let one = exact.covered();
-    let s = scan_strips(
-        pts,
-        r,
-        window,
-        (threads, BANDS),
-        STRIPS_PER_R,
-        exact.crowds(),
-    );
+    let (one, crowd) = {
+        let exact = Decay::within(std::sync::Arc::new(pts.to_vec()), r, window, threads);
+        (exact.covered(), exact.crowds())
+    };
+    let s = scan_strips(pts, r, window, (threads, BANDS), STRIPS_PER_R, crowd);
     [
         one,
         (s.covered[1] / s.area).min(one),
@@ -87,16 +82,20 @@ pub fn covered_in(pts: &[(f64, f64)], r: f64, window: (f64, f64, f64, f64)) -> [
 pub fn coverage(scn: &Scenario, pts: &[(f64, f64)]) -> Coverage {
     let (w, h) = domain(scn);
     let r = scn.deployment.sensing_range_m;
-    let exact = Decay::new(scn, pts.to_vec());
-    let s = scan_crowded(pts, r, (0.0, 0.0, w, h), exact.crowds());
+    // The exact share, and whether the sensors crowd, found first and the parts let go
+    // before the scan, which needs its own copy of the positions.
+    let (one, covered_m2, crowd) = {
+        let exact = Decay::new(scn, pts.to_vec());
+        (exact.covered(), exact.covered_m2(), exact.crowds())
+    };
+    let s = scan_crowded(pts, r, (0.0, 0.0, w, h), crowd);
     let holes = &s.holes;
     let roots: Vec<f64> = (0..holes.parent.len())
         .filter(|&i| holes.parent[i] == i)
         .map(|i| holes.area[i])
         .collect();
     let cells = f64::from(scn.grid.rows()) * f64::from(scn.grid.cols());
-    let uncovered = (s.area - exact.covered_m2()).max(0.0);
-    let one = exact.covered();
+    let uncovered = (s.area - covered_m2).max(0.0);
     Coverage {
         sensors: pts.len() as u64,
         covered_k: [

@@ -364,10 +364,10 @@ fn band(
                 sweep.step(at, &mut by_depth, gaps, narrow);
             }
         }
-        let Sweep { at, area, from, .. } = sweep;
+        let Sweep { at, area, .. } = sweep;
         // Every chord ends on the line: the depth is back to 0.
         let end = (strip.hi - strip.lo) * x1;
-        by_depth[0] += end - from;
+        by_depth[0] += end - area;
         if x1 - at > narrow {
             gaps.push((at, x1, end - area));
         }
@@ -482,16 +482,12 @@ impl Strip {
     }
 }
 
-/// A sweep along a scan line: the depth so far, where the last end stood and the area it
-/// bounds, and where the run of stretches at the depth (counted up to 3) began — the
-/// stretches between two ends cover the difference of their areas, so a run's sum is the
-/// difference at its ends: one addition where the depth changes, not one a stretch (where
-/// the discs overlap deeply, a run of thousands).
+/// A sweep along a scan line: the depth so far, and where the last end stood and the area
+/// it bounds (a stretch between two ends covers the difference of their areas).
 struct Sweep {
     depth: i32,
     at: f64,
     area: f64,
-    from: f64,
 }
 
 impl Sweep {
@@ -500,7 +496,6 @@ impl Sweep {
             depth: 0,
             at: x,
             area,
-            from: area,
         }
     }
 
@@ -518,12 +513,8 @@ impl Sweep {
         if self.depth == 0 && x - self.at > narrow {
             gaps.push((self.at, x, area - self.area));
         }
-        let next = self.depth + weight;
-        if next.clamp(0, 3) != self.depth.clamp(0, 3) {
-            by_depth[self.depth.clamp(0, 3) as usize] += area - self.from;
-            self.from = area;
-        }
-        (self.depth, self.at, self.area) = (next, x, area);
+        by_depth[self.depth.clamp(0, 3) as usize] += area - self.area;
+        (self.depth, self.at, self.area) = (self.depth + weight, x, area);
     }
 }
 

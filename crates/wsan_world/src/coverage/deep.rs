@@ -43,6 +43,19 @@ impl Deep {
         window: (f64, f64, f64, f64),
         (h, lines): (f64, usize),
     ) -> Deep {
+        let parts = if by_y.len() < 1 << 14 { 1 } else { 16 };
+        Self::find_in(by_y, r, window, (h, lines), parts)
+    }
+
+    /// [`Deep::find`], the rows counted in `parts` parts of about as many sensors: the same
+    /// squares however many.
+    fn find_in(
+        by_y: &[(f64, f64)],
+        r: f64,
+        window: (f64, f64, f64, f64),
+        (h, lines): (f64, usize),
+        parts: usize,
+    ) -> Deep {
         let (x0, y0, x1, _) = window;
         let side = SQUARE_LINES as f64 * h;
         let rho = (r - side * FRAC_1_SQRT_2) * (1.0 - 1e-9);
@@ -57,16 +70,65 @@ impl Deep {
             return deep;
         }
         deep.columns = columns as usize;
+        // The rows in parts of about as many sensors, each counted on its own (on as many
+        // threads as the machine has) and put together in order.
+        let n = by_y.len();
+        let parts = parts.clamp(1, n.max(1));
+        let row_of = |y: f64| (((y - y0) / side).floor().max(0.0) as usize).min(deep.count);
+        let mut cuts = vec![0usize];
+        for k in 1..parts {
+            let q = row_of(by_y[k * n / parts].1);
+            if q > cuts[cuts.len() - 1] && q < deep.count {
+                cuts.push(q);
+            }
+        }
+        cuts.push(deep.count);
+        let mut found: Vec<Vec<(usize, Vec<u32>)>> = vec![Vec::new(); cuts.len() - 1];
+        let each: Vec<usize> = (0..found.len() + 1).collect();
+        let threads = crate::par::threads();
+        crate::par::fill(&mut found, &each, threads, |k, out| {
+            out[0] = deep.count_rows(by_y, rho, cuts[k]..cuts[k + 1]);
+        });
+        for (q, three) in found.into_iter().flatten() {
+            deep.rows.push(q);
+            deep.starts.push(deep.runs.len() as u32);
+            let mut run = (three[0], three[0]);
+            for &c in &three[1..] {
+                if c == run.1 + 1 {
+                    run.1 = c;
+                } else {
+                    deep.push(run);
+                    run = (c, c);
+                }
+            }
+            deep.push(run);
+        }
+        deep.starts.push(deep.runs.len() as u32);
+        deep
+    }
+
+    /// The rows `rows` of squares that three sensors of `by_y` (in y order) within `rho` of
+    /// their centres cover: each such row with its squares' columns, in order.
+    fn count_rows(
+        &self,
+        by_y: &[(f64, f64)],
+        rho: f64,
+        rows: std::ops::Range<usize>,
+    ) -> Vec<(usize, Vec<u32>)> {
+        let (x0, y0, _, _) = self.window;
+        let side = self.side;
+        let mut out = Vec::new();
         // How many sensors stand within ρ of each square's centre on the row being counted
         // (up to 3), where `stamp` says the count is this row's.
-        let mut stamp = vec![usize::MAX; deep.columns];
-        let mut held = vec![0u8; deep.columns];
-        let mut three = Vec::new();
-        let (mut lo, mut hi) = (0usize, 0usize);
-        let last_column = (deep.columns - 1) as f64;
-        let mut q = 0usize;
-        while q < deep.count {
-            let cy = y0 + (q as f64 + 0.5) * side;
+        let mut stamp = vec![usize::MAX; self.columns];
+        let mut held = vec![0u8; self.columns];
+        let last_column = (self.columns - 1) as f64;
+        let centre = |q: usize| y0 + (q as f64 + 0.5) * side;
+        let mut lo = by_y.partition_point(|p| p.1 < centre(rows.start) - rho);
+        let mut hi = lo;
+        let mut q = rows.start;
+        while q < rows.end {
+            let cy = centre(q);
             while lo < by_y.len() && by_y[lo].1 < cy - rho {
                 lo += 1;
             }
@@ -83,7 +145,7 @@ impl Deep {
                 q = if row > q as f64 { row as usize } else { q + 1 };
                 continue;
             }
-            three.clear();
+            let mut three = Vec::new();
             for p in &by_y[lo..hi] {
                 let dy = p.1 - cy;
                 let reach2 = rho * rho - dy * dy;
@@ -110,23 +172,11 @@ impl Deep {
             }
             if !three.is_empty() {
                 three.sort_unstable();
-                deep.rows.push(q);
-                deep.starts.push(deep.runs.len() as u32);
-                let mut run = (three[0], three[0]);
-                for &c in &three[1..] {
-                    if c == run.1 + 1 {
-                        run.1 = c;
-                    } else {
-                        deep.push(run);
-                        run = (c, c);
-                    }
-                }
-                deep.push(run);
+                out.push((q, three));
             }
             q += 1;
         }
-        deep.starts.push(deep.runs.len() as u32);
-        deep
+        out
     }
 
     fn push(&mut self, (a, b): (u32, u32)) {
@@ -335,5 +385,23 @@ mod tests {
         };
         assert!(decay(crowd()).crowds());
         assert!(!decay(crowd_of(0, 400)).crowds());
+    }
+
+    /// The rows counted in parts give the squares counted in one.
+    #[test]
+    fn squares_found_in_parts_are_those_found_in_one() {
+        let mut by_y = crowd_of(3000, 300);
+        by_y.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (lines, h) = lines_of(WINDOW.3 - WINDOW.1, R, STRIPS_PER_R);
+        let one = Deep::find_in(&by_y, R, WINDOW, (h, lines), 1);
+        assert!(one.runs.len() > 50, "{} runs", one.runs.len());
+        for parts in [2, 5, 16, 5000] {
+            let more = Deep::find_in(&by_y, R, WINDOW, (h, lines), parts);
+            assert_eq!(
+                (&one.rows, &one.starts, &one.runs),
+                (&more.rows, &more.starts, &more.runs),
+                "{parts} parts"
+            );
+        }
     }
 }

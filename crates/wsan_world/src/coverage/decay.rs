@@ -13,7 +13,7 @@
 
 use std::sync::Arc;
 
-use super::clip::{Clip, Near, Reach};
+use super::clip::{Clip, Near, Reach, SLACK};
 use super::*;
 
 mod block;
@@ -47,6 +47,11 @@ pub struct Decay {
     area: f64,
     /// How far each part reaches, where they are found ring by ring.
     rings: Option<Rings>,
+    /// Where some buckets are crowded ([`Block`]), by bucket order: the square of how far
+    /// each live sensor's part reaches where it was found over small buckets (as
+    /// [`Rings::reach2`]), or infinity where it was cut by every neighbour within 2r; so a
+    /// death finds the crowd's parts again only where it cut them. Empty otherwise.
+    reach2: Vec<f64>,
     /// Scratch space for finding parts, and the live neighbours of a death, reused.
     me: Helper,
     around: Vec<Near>,
@@ -125,6 +130,7 @@ impl Decay {
             covered: 0.0,
             area,
             rings: None,
+            reach2: Vec::new(),
             me: Helper::default(),
             around: Vec::new(),
         };
@@ -164,12 +170,22 @@ impl Decay {
                 reach2,
             });
             both.iter().map(|b| b.0).collect()
+        } else if d.start.windows(2).any(|w| (w[1] - w[0]) as usize > LOCAL) {
+            let mut both = vec![(0.0f64, 0.0f64); n];
+            crate::par::fill(&mut both, &cuts, threads, |k, run| {
+                let mut me = Helper::default();
+                for (out, m) in run.iter_mut().zip(cuts[k]..) {
+                    *out = d.bucketed(m, &mut me);
+                }
+            });
+            d.reach2 = both.iter().map(|b| b.1).collect();
+            both.iter().map(|b| b.0).collect()
         } else {
             let mut part = vec![0.0f64; n];
             crate::par::fill(&mut part, &cuts, threads, |k, run| {
                 let mut me = Helper::default();
                 for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                    *out = d.bucketed(m, &mut me);
+                    *out = d.bucketed(m, &mut me).0;
                 }
             });
             part
@@ -329,10 +345,22 @@ impl Decay {
         me.block.forget();
         let mut around = std::mem::take(&mut self.around);
         self.neighbours(k, &mut around);
+        let p = self.at[k];
         for n in &around {
-            let now = self.bucketed(n.k as usize, &mut me);
-            self.covered += now - self.part[n.k as usize];
-            self.part[n.k as usize] = now;
+            let m = n.k as usize;
+            if let Some(&reach2) = self.reach2.get(m) {
+                // Too far off to have cut its part (its reach is known where crowded).
+                let d2 = (n.at.0 - p.0).powi(2) + (n.at.1 - p.1).powi(2);
+                if d2 >= 4.0 * reach2 * (1.0 + SLACK) {
+                    continue;
+                }
+            }
+            let (now, reach2) = self.bucketed(m, &mut me);
+            self.covered += now - self.part[m];
+            self.part[m] = now;
+            if let Some(kept) = self.reach2.get_mut(m) {
+                *kept = reach2;
+            }
         }
         (self.me, self.around) = (me, around);
         self.covered()
@@ -341,19 +369,21 @@ impl Decay {
     /// The part of the sensor `k`-th in bucket order, cut by its live neighbours within 2r
     /// in bucket order (where there are many, [`Decay::passing`]), or, where its own bucket
     /// is crowded, ring by ring over small buckets laid on the buckets round it
-    /// ([`Block`]).
-    fn bucketed(&self, k: usize, me: &mut Helper) -> f64 {
+    /// ([`Block`]); with its reach² where found so (infinity where not).
+    fn bucketed(&self, k: usize, me: &mut Helper) -> (f64, f64) {
         let b = self.bucket(self.at[k]);
         if (self.start[b + 1] - self.start[b]) as usize > LOCAL {
             me.block.lay(self, b);
             return me.block.part(self, k, &mut me.cut);
         }
         self.neighbours(k, &mut me.near);
-        if me.near.len() > MANY {
-            return self.passing(k, &mut me.cut, &me.near);
-        }
-        me.cut
-            .part(k as u32, self.at[k], &me.near, self.r, self.window)
+        let part = if me.near.len() > MANY {
+            self.passing(k, &mut me.cut, &me.near)
+        } else {
+            me.cut
+                .part(k as u32, self.at[k], &me.near, self.r, self.window)
+        };
+        (part, f64::INFINITY)
     }
 
     /// [`Decay::bucketed`] of a sensor with many neighbours (sensors crowded where they

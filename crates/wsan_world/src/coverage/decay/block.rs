@@ -4,10 +4,12 @@
 //! nearest shape it. A crowded bucket's parts are found ring by ring as where the whole
 //! deployment is crowded ([`super::rings`]), over small buckets of about two sensors laid
 //! on the bucket and the eight round it — every sensor within 2r of one in it — once for
-//! all the bucket's sensors. Each ring is cut by in the order its sensors lie: the rings
-//! near the centre shrink the part to its few nearest, after which the rest are passed
-//! over, and sorting each ring's few cost more than the cuts it saved (10⁶ sensors in a
-//! 100 m strip: `wsan coverage` 2.1 s against 2.4 s).
+//! all the bucket's sensors, and each part keeps how far it reaches, so that a death finds
+//! again only the parts it cut (10⁶ in a 100 m strip: a death among them 38 µs, against
+//! 306 µs finding all some 300 within 2r again). Each ring is cut by in the order its
+//! sensors lie: the rings near the centre shrink the part to its few nearest, after which
+//! the rest are passed over, and sorting each ring's few cost more than the cuts it saved
+//! (10⁶ sensors in a 100 m strip: `wsan coverage` 2.1 s against 2.4 s).
 
 use super::super::clip::{Clip, Near, Reach};
 use super::rings::{beyond, ring_runs};
@@ -106,14 +108,16 @@ impl Block {
     }
 
     /// The part of `d`'s sensor `k`-th in bucket order, which stands in the bucket the
-    /// block is laid on: its live neighbours taken ring of small buckets by ring until none
+    /// block is laid on, and its reach² (r² where it is nothing, as the parts found ring by
+    /// ring keep it): its live neighbours taken ring of small buckets by ring until none
     /// farther off can cut it (or the block's sensors are all taken: those beyond are
     /// farther than 2r).
-    pub(super) fn part(&self, d: &Decay, k: usize, cut: &mut Clip) -> f64 {
+    pub(super) fn part(&self, d: &Decay, k: usize, cut: &mut Clip) -> (f64, f64) {
         let (p, r) = (d.at[k], d.r);
         let r2 = r * r;
+        let nothing = (0.0, r2);
         if !cut.begin(p, r, d.window) {
-            return 0.0;
+            return nothing;
         }
         let home = self.cell(p);
         let mut reach2 = cut.farthest2().min(r2);
@@ -121,25 +125,25 @@ impl Block {
             if beyond(rho, self.side, reach2) {
                 break;
             }
-            let mut nothing = false;
+            let mut gone = false;
             let on = ring_runs(home, rho, (self.columns, self.rows), |row, c0, c1| {
                 let a = self.start[row * self.columns + c0] as usize;
                 let b = self.start[row * self.columns + c1 + 1] as usize;
                 for n in &self.near[a..b] {
                     let d2 = (n.at.0 - p.0).powi(2) + (n.at.1 - p.1).powi(2);
-                    if !nothing && n.k as usize != k && d2 < 4.0 * r2 {
-                        nothing = cut.cut_reaching(k as u32, p, (d2, n), r2, &mut reach2)
+                    if !gone && n.k as usize != k && d2 < 4.0 * r2 {
+                        gone = cut.cut_reaching(k as u32, p, (d2, n), r2, &mut reach2)
                             == Reach::Nothing;
                     }
                 }
             });
-            if nothing {
-                return 0.0;
+            if gone {
+                return nothing;
             }
             if !on {
                 break;
             }
         }
-        cut.area(r)
+        (cut.area(r), reach2)
     }
 }

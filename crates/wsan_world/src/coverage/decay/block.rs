@@ -12,7 +12,7 @@
 //! (10⁶ sensors in a 100 m strip: `wsan coverage` 2.1 s against 2.4 s).
 
 use super::super::clip::{Clip, Near, Reach};
-use super::rings::{beyond, ring_runs};
+use super::rings::{by_rings, ring_runs, Ring};
 use super::Decay;
 use crate::lists::along;
 
@@ -115,16 +115,8 @@ impl Block {
     pub(super) fn part(&self, d: &Decay, k: usize, cut: &mut Clip) -> (f64, f64) {
         let (p, r) = (d.at[k], d.r);
         let r2 = r * r;
-        let nothing = (0.0, r2);
-        if !cut.begin(p, r, d.window) {
-            return nothing;
-        }
         let home = self.cell(p);
-        let mut reach2 = cut.farthest2().min(r2);
-        for rho in 0.. {
-            if beyond(rho, self.side, reach2) {
-                break;
-            }
+        by_rings(cut, p, (r, d.window, self.side), |cut, rho, reach2| {
             let mut gone = false;
             let on = ring_runs(home, rho, (self.columns, self.rows), |row, c0, c1| {
                 let a = self.start[row * self.columns + c0] as usize;
@@ -132,18 +124,15 @@ impl Block {
                 for n in &self.near[a..b] {
                     let d2 = (n.at.0 - p.0).powi(2) + (n.at.1 - p.1).powi(2);
                     if !gone && n.k as usize != k && d2 < 4.0 * r2 {
-                        gone = cut.cut_reaching(k as u32, p, (d2, n), r2, &mut reach2)
-                            == Reach::Nothing;
+                        gone = cut.cut_reaching(k as u32, p, (d2, n), r2, reach2) == Reach::Nothing;
                     }
                 }
             });
-            if gone {
-                return nothing;
+            match (gone, on) {
+                (true, _) => Ring::Nothing,
+                (false, true) => Ring::Cut,
+                (false, false) => Ring::Off,
             }
-            if !on {
-                break;
-            }
-        }
-        (cut.area(r), reach2)
+        })
     }
 }

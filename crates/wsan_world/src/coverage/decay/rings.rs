@@ -49,16 +49,8 @@ impl Decay {
     ) -> (f64, f64) {
         let (p, r) = (self.at[k], self.r);
         let r2 = r * r;
-        let nothing = (0.0, r2);
-        if !cut.begin(p, r, self.window) {
-            return nothing;
-        }
         let home = self.cell(p);
-        let mut reach2 = cut.farthest2().min(r2);
-        for rho in 0.. {
-            if beyond(rho, self.side, reach2) {
-                break;
-            }
+        by_rings(cut, p, (r, self.window, self.side), |cut, rho, reach2| {
             near.clear();
             let on = self.ring(home, rho, |m| {
                 let q = self.at[m];
@@ -67,14 +59,12 @@ impl Decay {
                     near.push((d2, Near { k: m as u32, at: q }));
                 }
             });
-            if !on {
-                break;
+            match on {
+                false => Ring::Off,
+                true if nearest_first(cut, (k, p), near, r2, reach2) => Ring::Cut,
+                true => Ring::Nothing,
             }
-            if !nearest_first(cut, (k, p), near, r2, &mut reach2) {
-                return nothing;
-            }
-        }
-        (cut.area(r), reach2)
+        })
     }
 
     /// After the death of the sensor `k`-th in bucket order, its part already taken off:
@@ -112,6 +102,45 @@ impl Decay {
         }
         (self.me, self.around) = (me, around);
     }
+}
+
+/// What cutting a part by the sensors of one ring of buckets did.
+pub(super) enum Ring {
+    /// The ring lies wholly off the buckets: no sensor is farther off.
+    Off,
+    /// Cut by those in it that could cut it; something left.
+    Cut,
+    /// Nothing left.
+    Nothing,
+}
+
+/// The part of the disc of radius `r` at `p` within `window`, and its reach² (its
+/// polygon's farthest corner, at most r; r² where it is nothing): cut by `ring(cut, rho,
+/// reach2)`, which cuts it by the sensors in the ring `rho` rings out on buckets `side`
+/// wide and keeps `reach2`, ring by ring until no sensor farther off can cut it.
+pub(super) fn by_rings(
+    cut: &mut Clip,
+    p: (f64, f64),
+    (r, window, side): (f64, (f64, f64, f64, f64), f64),
+    mut ring: impl FnMut(&mut Clip, usize, &mut f64) -> Ring,
+) -> (f64, f64) {
+    let r2 = r * r;
+    let nothing = (0.0, r2);
+    if !cut.begin(p, r, window) {
+        return nothing;
+    }
+    let mut reach2 = cut.farthest2().min(r2);
+    for rho in 0.. {
+        if beyond(rho, side, reach2) {
+            break;
+        }
+        match ring(cut, rho, &mut reach2) {
+            Ring::Off => break,
+            Ring::Cut => {}
+            Ring::Nothing => return nothing,
+        }
+    }
+    (cut.area(r), reach2)
 }
 
 /// Calls `run(row, c0, c1)` for each row's run of buckets `c0` to `c1` in the ring `rho`

@@ -146,7 +146,6 @@ pub(crate) fn json_text(scn: &wsan_model::Scenario, c: &wsan_world::coverage::Co
     .to_string()
 }
 
-/// The coverage as lines or one JSON object.
 /// A length as written, or in scientific notation where that would run to many digits
 /// (a range of 10³⁰⁰ m, which covers any domain, is 301 of them).
 fn metres(v: f64) -> String {
@@ -157,6 +156,7 @@ fn metres(v: f64) -> String {
     }
 }
 
+/// The coverage as lines or one JSON object.
 fn print(
     a: &Args,
     scn: &wsan_model::Scenario,

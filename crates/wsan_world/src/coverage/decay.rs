@@ -157,12 +157,8 @@ impl Decay {
         let runs = if n < 4096 { 1 } else { RUNS };
         let cuts: Vec<usize> = (0..=runs).map(|k| k * n / runs).collect();
         let part = if crowded {
-            let mut both = vec![(0.0f64, 0.0f64); n];
-            crate::par::fill(&mut both, &cuts, threads, |k, run| {
-                let mut me = Helper::default();
-                for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                    *out = d.ringed(m, &mut me.cut, &mut me.ring);
-                }
+            let both = d.each(&cuts, threads, |d, m, me| {
+                d.ringed(m, &mut me.cut, &mut me.ring)
             });
             let reach2: Vec<f64> = both.iter().map(|b| b.1).collect();
             d.rings = Some(Rings {
@@ -170,29 +166,45 @@ impl Decay {
                 reach2,
             });
             both.iter().map(|b| b.0).collect()
-        } else if d.start.windows(2).any(|w| (w[1] - w[0]) as usize > LOCAL) {
-            let mut both = vec![(0.0f64, 0.0f64); n];
-            crate::par::fill(&mut both, &cuts, threads, |k, run| {
-                let mut me = Helper::default();
-                for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                    *out = d.bucketed(m, &mut me);
-                }
-            });
+        } else if (0..columns * rows).any(|b| d.crowded(b)) {
+            let both = d.each(&cuts, threads, |d, m, me| d.bucketed(m, me));
             d.reach2 = both.iter().map(|b| b.1).collect();
             both.iter().map(|b| b.0).collect()
         } else {
-            let mut part = vec![0.0f64; n];
-            crate::par::fill(&mut part, &cuts, threads, |k, run| {
-                let mut me = Helper::default();
-                for (out, m) in run.iter_mut().zip(cuts[k]..) {
-                    *out = d.bucketed(m, &mut me).0;
-                }
-            });
-            part
+            d.each(&cuts, threads, |d, m, me| d.bucketed(m, me).0)
         };
         d.covered = part.iter().sum();
         d.part = part;
         d
+    }
+
+    /// `f(self, m, scratch)` for every sensor `m` in bucket order, in the runs `cuts` cuts
+    /// them into, on `threads` threads: in order, whatever the threads.
+    fn each<T: Clone + Default + Send>(
+        &self,
+        cuts: &[usize],
+        threads: usize,
+        f: impl Fn(&Decay, usize, &mut Helper) -> T + Sync,
+    ) -> Vec<T> {
+        let mut out = vec![T::default(); self.at.len()];
+        crate::par::fill(&mut out, cuts, threads, |k, run| {
+            let mut me = Helper::default();
+            for (o, m) in run.iter_mut().zip(cuts[k]..) {
+                *o = f(self, m, &mut me);
+            }
+        });
+        out
+    }
+
+    /// How many sensors, alive or not, bucket `b` holds.
+    fn held(&self, b: usize) -> usize {
+        (self.start[b + 1] - self.start[b]) as usize
+    }
+
+    /// Whether bucket `b` holds so many that its parts are found over small buckets of its
+    /// own ([`Block`]).
+    fn crowded(&self, b: usize) -> bool {
+        self.held(b) > LOCAL
     }
 
     fn bucket(&self, (x, y): (f64, f64)) -> usize {
@@ -262,9 +274,9 @@ impl Decay {
             return n as f64 * side2 > DEEP * self.area;
         }
         let scale = side2 / (self.side * self.side);
-        let held = |w: &[u32]| (w[1] - w[0]) as usize;
         let deep = |&c: &usize| c as f64 * scale > DEEP;
-        let crowded: usize = self.start.windows(2).map(held).filter(deep).sum();
+        let buckets = self.columns * self.rows;
+        let crowded: usize = (0..buckets).map(|b| self.held(b)).filter(deep).sum();
         crowded > 0 && crowded >= n / 16
     }
 
@@ -272,10 +284,11 @@ impl Decay {
     /// of their own ([`Block`]).
     #[cfg(test)]
     pub(super) fn crowded_buckets(&self) -> usize {
-        let crowded = |w: &[u32]| (w[1] - w[0]) as usize > LOCAL;
         match self.rings {
             Some(_) => 0,
-            None => self.start.windows(2).filter(|w| crowded(w)).count(),
+            None => (0..self.columns * self.rows)
+                .filter(|&b| self.crowded(b))
+                .count(),
         }
     }
 
@@ -372,7 +385,7 @@ impl Decay {
     /// ([`Block`]); with its reach² where found so (infinity where not).
     fn bucketed(&self, k: usize, me: &mut Helper) -> (f64, f64) {
         let b = self.bucket(self.at[k]);
-        if (self.start[b + 1] - self.start[b]) as usize > LOCAL {
+        if self.crowded(b) {
             me.block.lay(self, b);
             return me.block.part(self, k, &mut me.cut);
         }

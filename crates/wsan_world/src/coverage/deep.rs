@@ -11,6 +11,8 @@
 
 use std::f64::consts::FRAC_1_SQRT_2;
 
+use super::scan::band_cuts;
+
 /// Scan lines to a square's side.
 pub(super) const SQUARE_LINES: usize = 16;
 
@@ -70,19 +72,10 @@ impl Deep {
             return deep;
         }
         deep.columns = columns as usize;
-        // The rows in parts of about as many sensors, each counted on its own (on as many
-        // threads as the machine has) and put together in order.
-        let n = by_y.len();
-        let parts = parts.clamp(1, n.max(1));
-        let row_of = |y: f64| (((y - y0) / side).floor().max(0.0) as usize).min(deep.count);
-        let mut cuts = vec![0usize];
-        for k in 1..parts {
-            let q = row_of(by_y[k * n / parts].1);
-            if q > cuts[cuts.len() - 1] && q < deep.count {
-                cuts.push(q);
-            }
-        }
-        cuts.push(deep.count);
+        // The rows in parts of about as many sensors (cut as the scan's bands are), each
+        // counted on its own (on as many threads as the machine has) and put together in
+        // order.
+        let cuts = band_cuts(by_y, (y0, side, deep.count), parts);
         let mut found: Vec<Vec<(usize, Vec<u32>)>> = vec![Vec::new(); cuts.len() - 1];
         let each: Vec<usize> = (0..found.len() + 1).collect();
         let threads = crate::par::threads();

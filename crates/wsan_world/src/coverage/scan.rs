@@ -162,7 +162,7 @@ pub(super) fn scan_strips(
 /// of each, then `lines`): about as many discs to a band, since a line costs the discs it
 /// crosses and sensors may crowd a few lines of many — cut where the sensors, `by_y` in y
 /// order, fall; the same bands whatever the threads. Fewer where several would start on
-/// one line.
+/// one line. (Rows of squares `h` high are cut the same way, [`Deep`].)
 pub(super) fn band_cuts(
     by_y: &[(f64, f64)],
     (y0, h, lines): (f64, f64, usize),

@@ -27,7 +27,10 @@ pub(super) enum Reach {
 /// A convex polygon cut by half-planes, in coordinates about a disc's centre.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Clip {
+    /// The polygon's corners: the first `len` (the rest is room, kept from cut to cut).
     poly: Vec<(f64, f64)>,
+    len: usize,
+    /// Room for the next cut's corners.
     next: Vec<(f64, f64)>,
 }
 
@@ -68,8 +71,7 @@ impl Clip {
         if a >= b || c >= d {
             return false;
         }
-        self.poly.clear();
-        self.poly.extend([(a, c), (b, c), (b, d), (a, d)]);
+        self.start([(a, c), (b, c), (b, d), (a, d)]);
         true
     }
 
@@ -83,7 +85,21 @@ impl Clip {
         }
         // Nearer to the centre than to q: v · (dx, dy) <= |(dx, dy)|² / 2.
         self.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
-        self.poly.len() >= 3
+        self.len >= 3
+    }
+
+    /// Starts the polygon at the four `corners`.
+    fn start(&mut self, corners: [(f64, f64); 4]) {
+        if self.poly.len() < 4 {
+            self.poly.resize(4, (0.0, 0.0));
+        }
+        self.poly[..4].copy_from_slice(&corners);
+        self.len = 4;
+    }
+
+    /// The polygon's corners.
+    fn corners(&self) -> &[(f64, f64)] {
+        &self.poly[..self.len]
     }
 
     /// Cuts the part begun at `p` (the sensor `k`-th in bucket order) by `n`, `d2` the
@@ -112,7 +128,7 @@ impl Clip {
     /// The square of the distance from the centre to the polygon's farthest corner: a
     /// neighbour at least twice that far off cannot cut it.
     pub(super) fn farthest2(&self) -> f64 {
-        self.poly
+        self.corners()
             .iter()
             .map(|v| v.0 * v.0 + v.1 * v.1)
             .fold(0.0, f64::max)
@@ -120,26 +136,41 @@ impl Clip {
 
     /// The area of the disc of radius `r` within the polygon.
     pub(super) fn area(&self, r: f64) -> f64 {
-        disc_within(&self.poly, r)
+        disc_within(self.corners(), r)
     }
 
     /// Keeps the polygon's part where `v · (nx, ny) <= c`.
+    ///
+    /// Each corner and each crossing is written in turn and kept by whether it is one, with
+    /// no branch to guess: whether an edge crosses the line is as likely as not, and a
+    /// guess missed costs more than the few sums written in vain.
     fn keep_below(&mut self, nx: f64, ny: f64, c: f64) {
-        self.next.clear();
-        let n = self.poly.len();
+        let n = self.len;
+        if n == 0 {
+            return;
+        }
+        // At most one corner more than before, and room for the two written last: grown
+        // once, then kept.
+        if self.next.len() < n + 2 {
+            self.next.resize(n + 2, (0.0, 0.0));
+        }
+        let (poly, next) = (&self.poly[..n], &mut self.next[..n + 2]);
+        let f = |v: (f64, f64)| v.0 * nx + v.1 * ny - c;
+        let mut w = 0;
+        let mut fp = f(poly[0]);
         for k in 0..n {
-            let (p, q) = (self.poly[k], self.poly[(k + 1) % n]);
-            let (fp, fq) = (p.0 * nx + p.1 * ny - c, q.0 * nx + q.1 * ny - c);
-            if fp <= 0.0 {
-                self.next.push(p);
-            }
-            if (fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0) {
-                let t = fp / (fp - fq);
-                self.next
-                    .push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
-            }
+            let (p, q) = (poly[k], poly[if k + 1 == n { 0 } else { k + 1 }]);
+            let fq = f(q);
+            next[w] = p;
+            w += usize::from(fp <= 0.0);
+            // Where the edge crosses the line, written whether or not it does.
+            let t = fp / (fp - fq);
+            next[w] = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+            w += usize::from(((fp < 0.0) & (fq > 0.0)) | ((fp > 0.0) & (fq < 0.0)));
+            fp = fq;
         }
         std::mem::swap(&mut self.poly, &mut self.next);
+        self.len = w;
     }
 }
 
@@ -310,11 +341,11 @@ mod tests {
     /// A disc's square cut by the bisectors with `near`, as [`Clip::part`] cuts it.
     fn cut(r: f64, near: &[(f64, f64)]) -> Vec<(f64, f64)> {
         let mut c = Clip::default();
-        c.poly.extend([(-r, -r), (r, -r), (r, r), (-r, r)]);
+        c.start([(-r, -r), (r, -r), (r, r), (-r, r)]);
         for &(dx, dy) in near {
             c.keep_below(dx, dy, (dx * dx + dy * dy) / 2.0);
         }
-        c.poly
+        c.corners().to_vec()
     }
 
     #[test]
@@ -397,7 +428,7 @@ mod tests {
                     })
                     .collect();
                 let part = c.part(0, p, &near, r, (0.0, 0.0, 100.0, 100.0));
-                let summed = edge_by_edge(&c.poly, r);
+                let summed = edge_by_edge(c.corners(), r);
                 assert!((part - summed).abs() < 1e-12 * PI * r * r, "{p:?} {near:?}");
                 if near.is_empty() {
                     assert!(

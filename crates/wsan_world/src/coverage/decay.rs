@@ -61,6 +61,10 @@ pub struct Decay {
 /// many threads as the machine has, and added in order: the same sum whatever the threads.
 const RUNS: usize = 64;
 
+/// A row of buckets with at most this many sensors is searched in this many steps
+/// ([`Decay::neighbours`]).
+const SHORT: usize = 4;
+
 impl Decay {
     /// Every sensor of `scn` at `pts` alive, the parts found on every core.
     pub fn new(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>) -> Self {
@@ -235,17 +239,32 @@ impl Decay {
             // with no branch to mispredict.
             let base = near.len();
             near.resize(
-                base + (b - a),
+                base + (b - a).max(SHORT),
                 Near {
                     k: 0,
                     at: (0.0, 0.0),
                 },
             );
             let mut kept = base;
-            for (m, &q) in (a..b).zip(&self.at[a..b]) {
-                near[kept] = Near { k: m as u32, at: q };
+            let mut keep = |m: usize, q: (f64, f64), kept: &mut usize| {
+                near[*kept] = Near { k: m as u32, at: q };
                 let close = (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2) < side2;
-                kept += usize::from((m != k) & self.live[m] & close);
+                *kept += usize::from((m < b) & (m != k) & self.live[m] & close);
+            };
+            match self.at.get(a..a + SHORT) {
+                // A short row in a fixed number of steps, those past its end kept off by
+                // their place: no guess at where it ends. (A row of 2r-wide buckets holds
+                // three sensors on average; `kept` stays below `base + SHORT`.)
+                Some(win) if b - a <= SHORT => {
+                    for (j, &q) in win.iter().enumerate() {
+                        keep(a + j, q, &mut kept);
+                    }
+                }
+                _ => {
+                    for (m, &q) in (a..b).zip(&self.at[a..b]) {
+                        keep(m, q, &mut kept);
+                    }
+                }
             }
             near.truncate(kept);
         }

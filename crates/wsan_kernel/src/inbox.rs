@@ -59,13 +59,11 @@ impl SeenMore {
     /// Whether the node with seen word `word` has seen alarm `a`.
     #[inline]
     pub fn contains(&self, word: u32, a: u32) -> bool {
-        if word == NO_ALARM {
-            false
-        } else if word & MANY == 0 {
-            word == a
-        } else {
-            self.0[(word & !MANY) as usize].binary_search(&a).is_ok()
-        }
+        // Whether the node has seen one alarm or none is anyone's guess, so neither is
+        // branched on: `a` is never `NO_ALARM` nor tagged `MANY`, and only a list is looked
+        // into.
+        let listed = (word != NO_ALARM) & (word & MANY != 0);
+        (word == a) | (listed && self.0[(word & !MANY) as usize].binary_search(&a).is_ok())
     }
 
     /// Records alarm `a` in `word`; true when it was new (a first copy).
@@ -177,6 +175,8 @@ pub(crate) struct Round {
     /// Every receiver's mail, woken or not: `(node, range in mail, packets)` where a packet
     /// is mail from another node; filled by [`Round::group_with`] when receptions are paid.
     pub runs: Vec<(NodeId, u32, u32, u32)>,
+    /// Room for where each receiver's run of mail ends, kept from round to round.
+    pub ends: Vec<u32>,
 }
 
 impl Round {
@@ -189,33 +189,48 @@ impl Round {
     /// [`Round::group`], and with `RUNS` also every receiver's run of mail and its packet
     /// count in [`Round::runs`], in the same pass (a run whose receptions are paid for).
     pub fn group_with<const RUNS: bool>(&mut self, inboxes: &Inboxes) {
-        self.groups.clear();
-        self.passed.clear();
-        self.runs.clear();
+        // Each pass writes every entry in turn and keeps it by whether it is one, with no
+        // branch on where a receiver's mail ends or on whether a copy is stale: how many
+        // copies a receiver gets, and whether it had seen them, are anyone's guess on a
+        // graph less regular than the grid's.
         let mail = &self.mail;
-        let mut i = 0;
-        while i < mail.len() {
-            let dst = mail[i].dst;
-            let seen = inboxes.slots[dst as usize].seen;
-            let start = self.passed.len();
-            let first = i;
-            let mut packets = 0u32;
-            while i < mail.len() && mail[i].dst == dst {
-                if RUNS {
-                    packets += u32::from(mail[i].from != dst);
-                }
-                if !matches!(mail[i].kind, MailKind::Alarm(a) if inboxes.more.contains(seen, a)) {
-                    self.passed.push(i as u32);
-                }
-                i += 1;
+        self.passed.clear();
+        self.passed.resize(mail.len(), 0);
+        let mut kept = 0;
+        for (i, m) in mail.iter().enumerate() {
+            let seen = inboxes.slots[m.dst as usize].seen;
+            let stale = matches!(m.kind, MailKind::Alarm(a) if inboxes.more.contains(seen, a));
+            self.passed[kept] = i as u32;
+            kept += usize::from(!stale);
+        }
+        self.passed.truncate(kept);
+        // The receivers with mail passed on, each with its range in `passed`.
+        self.groups.clear();
+        self.groups.resize(kept, (0, 0, 0));
+        let (mut groups, mut start, mut prev) = (0, 0, None);
+        for (k, &i) in self.passed.iter().enumerate() {
+            let dst = mail[i as usize].dst;
+            let new = prev != Some(dst);
+            groups += usize::from(new);
+            start = if new { k as u32 } else { start };
+            self.groups[groups - 1] = (dst, start, k as u32 + 1);
+            prev = Some(dst);
+        }
+        self.groups.truncate(groups);
+        self.runs.clear();
+        if RUNS {
+            // Every receiver's run of mail and its packets.
+            self.runs.resize(mail.len(), (0, 0, 0, 0));
+            let (mut runs, mut first, mut packets, mut prev) = (0, 0, 0, None);
+            for (i, m) in mail.iter().enumerate() {
+                let new = prev != Some(m.dst);
+                runs += usize::from(new);
+                first = if new { i as u32 } else { first };
+                packets = if new { 0 } else { packets } + u32::from(m.from != m.dst);
+                self.runs[runs - 1] = (m.dst, first, i as u32 + 1, packets);
+                prev = Some(m.dst);
             }
-            if self.passed.len() > start {
-                self.groups
-                    .push((dst, start as u32, self.passed.len() as u32));
-            }
-            if RUNS {
-                self.runs.push((dst, first as u32, i as u32, packets));
-            }
+            self.runs.truncate(runs);
         }
         self.first.clear();
         self.first.resize(mail.len(), false);
@@ -301,5 +316,81 @@ mod tests {
         );
         assert_eq!(round.passed, vec![0, 3]);
         assert_eq!(round.first, vec![false; 4]);
+    }
+
+    /// The grouping written the plain way, a receiver's run at a time.
+    #[allow(clippy::type_complexity)]
+    fn grouped_plainly(
+        mail: &[Mail],
+        inboxes: &Inboxes,
+    ) -> (
+        Vec<u32>,
+        Vec<(NodeId, u32, u32)>,
+        Vec<(NodeId, u32, u32, u32)>,
+    ) {
+        let (mut passed, mut groups, mut runs) = (Vec::new(), Vec::new(), Vec::new());
+        let mut i = 0;
+        while i < mail.len() {
+            let dst = mail[i].dst;
+            let seen = inboxes.slots[dst as usize].seen;
+            let (start, first, mut packets) = (passed.len(), i, 0);
+            while i < mail.len() && mail[i].dst == dst {
+                packets += u32::from(mail[i].from != dst);
+                let stale = match mail[i].kind {
+                    MailKind::Alarm(a) => inboxes.more.contains(seen, a),
+                    _ => false,
+                };
+                if !stale {
+                    passed.push(i as u32);
+                }
+                i += 1;
+            }
+            if passed.len() > start {
+                groups.push((dst, start as u32, passed.len() as u32));
+            }
+            runs.push((dst, first as u32, i as u32, packets));
+        }
+        (passed, groups, runs)
+    }
+
+    proptest::proptest! {
+        /// Grouping with no branch on where a run ends or whether a copy is stale groups as
+        /// the plain way does: receivers that had seen none, one or several alarms, mail
+        /// from themselves (timers) and from others.
+        #[test]
+        fn grouping_without_guesses_groups_as_the_plain_way(
+            seen in proptest::collection::vec(proptest::collection::vec(0u32..6, 0..4), 12),
+            raw in proptest::collection::vec((0u32..12, 0u32..12, 0u32..8), 0..200),
+        ) {
+            let mut inboxes = Inboxes {
+                slots: (0..12).map(|_| Slot::new()).collect(),
+                more: SeenMore::default(),
+            };
+            for (node, alarms) in seen.iter().enumerate() {
+                for &a in alarms {
+                    inboxes.seen(node as NodeId).insert(a);
+                }
+            }
+            let mut mail: Vec<Mail> = raw
+                .iter()
+                .map(|&(dst, from, k)| Mail {
+                    dst,
+                    from,
+                    kind: if k < 6 { MailKind::Alarm(k) } else { MailKind::Timer },
+                })
+                .collect();
+            mail.sort_by_key(|m| (m.dst, m.from));
+            let (passed, groups, runs) = grouped_plainly(&mail, &inboxes);
+            let mut round = Round { mail, ..Round::default() };
+            round.group_with::<true>(&inboxes);
+            proptest::prop_assert_eq!(&round.passed, &passed);
+            proptest::prop_assert_eq!(&round.groups, &groups);
+            proptest::prop_assert_eq!(&round.runs, &runs);
+            round.group(&inboxes);
+            proptest::prop_assert_eq!(&round.passed, &passed);
+            proptest::prop_assert_eq!(&round.groups, &groups);
+            proptest::prop_assert!(round.runs.is_empty());
+            proptest::prop_assert_eq!(round.first.len(), round.mail.len());
+        }
     }
 }

@@ -428,6 +428,29 @@ impl SummaryObserver {
     }
 }
 
+impl SummaryObserver {
+    /// Copies delivered to a corner node or an actor, `fresh` when not all duplicates: the
+    /// first copies among them. (Out of line, so that whether a sensor's copies were all
+    /// duplicates, anyone's guess, is never asked first.)
+    #[inline(never)]
+    fn at_corner_or_actor(&mut self, t: SimTime, d: &Deliveries<'_>, fresh: bool) {
+        if !fresh {
+            return;
+        }
+        for ev in d.events() {
+            if let Event::Delivery {
+                to,
+                alarm,
+                duplicate: false,
+                ..
+            } = ev
+            {
+                self.first_copy(t, to, alarm);
+            }
+        }
+    }
+}
+
 impl Observer for SummaryObserver {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.layout = Some(*layout);
@@ -448,18 +471,8 @@ impl Observer for SummaryObserver {
         self.s.messages.delivered += n;
         self.s.messages.duplicates += dup;
         // Only first copies at corner nodes and actors change anything more.
-        if self.layout.is_some_and(|l| d.to() >= l.sensors()) && dup < n {
-            for ev in d.events() {
-                if let Event::Delivery {
-                    to,
-                    alarm,
-                    duplicate: false,
-                    ..
-                } = ev
-                {
-                    self.first_copy(t, to, alarm);
-                }
-            }
+        if self.layout.is_some_and(|l| d.to() >= l.sensors()) {
+            self.at_corner_or_actor(t, d, dup < n);
         }
     }
 

@@ -168,10 +168,13 @@ pub(crate) struct Round {
     /// Which of `mail` was a first copy (set by the receivers' handlers).
     pub first: Vec<bool>,
     /// Indices into `mail` of what the inboxes pass on: everything but copies of alarms a
-    /// node had already seen before the round, grouped by receiver.
+    /// node had already seen before the round, grouped by receiver — read through the
+    /// groups' ranges: past the last group's end is room kept from round to round.
     pub passed: Vec<u32>,
-    /// The woken receivers: `(node, range in passed)`, in id order.
-    pub groups: Vec<(NodeId, u32, u32)>,
+    /// The woken receivers: `(node, range in passed)`, in id order: the first `woken`
+    /// (the rest is room kept from round to round; [`Round::groups`]).
+    groups: Vec<(NodeId, u32, u32)>,
+    woken: usize,
     /// Every receiver's mail, woken or not: `(node, range in mail, packets)` where a packet
     /// is mail from another node; filled by [`Round::group_with`] when receptions are paid.
     pub runs: Vec<(NodeId, u32, u32, u32)>,
@@ -195,8 +198,10 @@ impl Round {
         // copies a receiver gets, and whether it had seen them, are anyone's guess on a
         // graph less regular than the grid's.
         let mail = &self.mail;
-        self.passed.clear();
-        self.passed.resize(mail.len(), 0);
+        // Room grown, never cleared: each entry is written before it is read.
+        if self.passed.len() < mail.len() {
+            self.passed.resize(mail.len(), 0);
+        }
         let mut kept = 0;
         for (i, m) in mail.iter().enumerate() {
             let seen = inboxes.slots[m.dst as usize].seen;
@@ -204,12 +209,12 @@ impl Round {
             self.passed[kept] = i as u32;
             kept += usize::from(!stale);
         }
-        self.passed.truncate(kept);
         // The receivers with mail passed on, each with its range in `passed`.
-        self.groups.clear();
-        self.groups.resize(kept, (0, 0, 0));
+        if self.groups.len() < kept {
+            self.groups.resize(kept, (0, 0, 0));
+        }
         let (mut groups, mut start, mut prev) = (0, 0, None);
-        for (k, &i) in self.passed.iter().enumerate() {
+        for (k, &i) in self.passed[..kept].iter().enumerate() {
             let dst = mail[i as usize].dst;
             let new = prev != Some(dst);
             groups += usize::from(new);
@@ -217,7 +222,7 @@ impl Round {
             self.groups[groups - 1] = (dst, start, k as u32 + 1);
             prev = Some(dst);
         }
-        self.groups.truncate(groups);
+        self.woken = groups;
         self.runs.clear();
         if RUNS {
             // Every receiver's run of mail and its packets.
@@ -240,8 +245,22 @@ impl Round {
     /// Group `g`'s indices into `passed`.
     #[inline]
     pub fn range(&self, g: u32) -> Range<usize> {
-        let (_, start, end) = self.groups[g as usize];
+        let (_, start, end) = self.groups()[g as usize];
         start as usize..end as usize
+    }
+
+    /// The woken receivers: `(node, range in passed)`, in id order.
+    #[inline]
+    pub fn groups(&self) -> &[(NodeId, u32, u32)] {
+        &self.groups[..self.woken]
+    }
+
+    /// Forgets the round's mail and groups, for the next run (the room is kept).
+    pub fn forget(&mut self) {
+        self.mail.clear();
+        self.first.clear();
+        self.woken = 0;
+        self.runs.clear();
     }
 }
 
@@ -345,11 +364,11 @@ mod tests {
         };
         round.group(&inboxes);
         assert_eq!(
-            round.groups,
-            vec![(0, 0, 1), (2, 1, 2)],
+            round.groups(),
+            [(0, 0, 1), (2, 1, 2)],
             "node 1 knew alarm 7"
         );
-        assert_eq!(round.passed, vec![0, 3]);
+        assert_eq!(round.passed[..2], [0, 3]);
         assert_eq!(round.first, vec![false; 4]);
     }
 
@@ -417,13 +436,18 @@ mod tests {
             mail.sort_by_key(|m| (m.dst, m.from));
             let (passed, groups, runs) = grouped_plainly(&mail, &inboxes);
             let mut round = Round { mail, ..Round::default() };
+            // Room left by a longer round before.
+            round.passed = vec![u32::MAX; 150];
+            round.groups = vec![(u32::MAX, 0, 0); 150];
             round.group_with::<true>(&inboxes);
-            proptest::prop_assert_eq!(&round.passed, &passed);
-            proptest::prop_assert_eq!(&round.groups, &groups);
+            // Every index passed on is in a group: the last group's end counts them.
+            let kept = |r: &Round| r.groups().last().map_or(0, |g| g.2 as usize);
+            proptest::prop_assert_eq!(&round.passed[..kept(&round)], &passed[..]);
+            proptest::prop_assert_eq!(round.groups(), &groups[..]);
             proptest::prop_assert_eq!(&round.runs, &runs);
             round.group(&inboxes);
-            proptest::prop_assert_eq!(&round.passed, &passed);
-            proptest::prop_assert_eq!(&round.groups, &groups);
+            proptest::prop_assert_eq!(&round.passed[..kept(&round)], &passed[..]);
+            proptest::prop_assert_eq!(round.groups(), &groups[..]);
             proptest::prop_assert!(round.runs.is_empty());
             proptest::prop_assert_eq!(round.first.len(), round.mail.len());
         }

@@ -204,11 +204,7 @@ impl<'s> Kernel<'s> {
             Some(mut s) => (std::mem::take(&mut s.round), emptied(&mut s.out)),
             None => (Round::default(), Vec::new()),
         };
-        round.mail.clear();
-        round.first.clear();
-        round.passed.clear();
-        round.groups.clear();
-        round.runs.clear();
+        round.forget();
         Buffers {
             queue,
             round,

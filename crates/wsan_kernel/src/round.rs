@@ -99,7 +99,7 @@ impl Kernel<'_> {
         // Nodes whose alarms go to the actor whose start is nearest learn it before they
         // run: the kernel finds each alarm's actor once, between rounds.
         self.dispatch.before_round(st);
-        Some(st.round.groups.len())
+        Some(st.round.groups().len())
     }
 
     /// Wakes the round's nodes in the order the options say (results never depend on it).
@@ -111,7 +111,7 @@ impl Kernel<'_> {
         let Some(st) = guard.as_ref() else {
             unreachable!("the state is installed by Kernel::new")
         };
-        let groups = &st.round.groups;
+        let groups = st.round.groups();
         match self.opts.wake_order {
             WakeOrder::Ascending => {
                 for (g, (node, ..)) in groups.iter().enumerate() {

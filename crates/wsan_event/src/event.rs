@@ -420,34 +420,17 @@ pub struct Deliveries<'a> {
     to: NodeId,
     mail: &'a [Mail],
     first: &'a [bool],
-    /// How many alarm copies, and how many of them duplicates.
-    counts: (u64, u64),
 }
 
 impl<'a> Deliveries<'a> {
     /// The copies among `mail` (all to `to`), with `first` telling first copies.
     pub fn new(layout: &'a Layout, to: NodeId, mail: &'a [Mail], first: &'a [bool]) -> Self {
-        Self::counted(layout, to, mail, first, count(mail, first))
-    }
-
-    /// [`Deliveries::new`] with its counts already made: `alarms` copies of alarms among
-    /// `mail`, `duplicates` of them not first copies (a kernel counts a whole round's in one
-    /// pass, with no guess at where each receiver's ends).
-    pub fn counted(
-        layout: &'a Layout,
-        to: NodeId,
-        mail: &'a [Mail],
-        first: &'a [bool],
-        (alarms, duplicates): (u64, u64),
-    ) -> Self {
         debug_assert_eq!(mail.len(), first.len());
-        debug_assert_eq!(count(mail, first), (alarms, duplicates));
         Deliveries {
             layout,
             to,
             mail,
             first,
-            counts: (alarms, duplicates),
         }
     }
 
@@ -458,12 +441,22 @@ impl<'a> Deliveries<'a> {
 
     /// Whether any alarm copy is among them (not just the node's own timers and detections).
     pub fn any_alarm(&self) -> bool {
-        self.counts.0 > 0
+        self.mail
+            .iter()
+            .any(|m| matches!(m.kind, MailKind::Alarm(_)))
     }
 
     /// How many copies were delivered, and how many of them were duplicates.
     pub fn counts(&self) -> (u64, u64) {
-        self.counts
+        let mut n = 0;
+        let mut dup = 0;
+        for (m, f) in self.mail.iter().zip(self.first) {
+            if matches!(m.kind, MailKind::Alarm(_)) {
+                n += 1;
+                dup += u64::from(!*f);
+            }
+        }
+        (n, dup)
     }
 
     /// The deliveries as events, in order.
@@ -493,19 +486,6 @@ impl<'a> Deliveries<'a> {
                 _ => None,
             })
     }
-}
-
-/// How many of `mail` are alarm copies, and how many of those are not first copies.
-fn count(mail: &[Mail], first: &[bool]) -> (u64, u64) {
-    let mut n = 0;
-    let mut dup = 0;
-    for (m, f) in mail.iter().zip(first) {
-        if matches!(m.kind, MailKind::Alarm(_)) {
-            n += 1;
-            dup += u64::from(!*f);
-        }
-    }
-    (n, dup)
 }
 
 /// How node ids map to cells, corners and actors.

@@ -178,9 +178,8 @@ pub(crate) struct Round {
     /// Every receiver's mail, woken or not: `(node, range in mail, packets)` where a packet
     /// is mail from another node; filled by [`Round::group_with`] when receptions are paid.
     pub runs: Vec<(NodeId, u32, u32, u32)>,
-    /// Room for each receiver's run of mail as the round is carried out, kept from round
-    /// to round.
-    pub carried: Vec<Run>,
+    /// Room for where each receiver's run of mail ends, kept from round to round.
+    pub ends: Vec<u32>,
 }
 
 impl Round {
@@ -277,40 +276,6 @@ impl Batch<'_> {
     pub fn first_copy(&mut self, i: usize) {
         self.first[i] = true;
     }
-}
-
-/// A receiver's run of a round's mail: where it ends, how many alarm copies it holds and
-/// how many of them are duplicates.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(crate) struct Run {
-    pub end: u32,
-    pub alarms: u32,
-    pub duplicates: u32,
-}
-
-/// Each receiver's run of the round's `mail` (sorted by receiver; `first` telling first
-/// copies), into the first entries of `runs` (room kept from round to round); how many
-/// runs. Each run is written at every place and kept by whether it ends there, with no
-/// branch on how long a run is: on a graph less regular than the grid's, anyone's guess.
-pub(crate) fn runs_of(mail: &[Mail], first: &[bool], runs: &mut Vec<Run>) -> usize {
-    if runs.len() < mail.len() {
-        runs.resize(mail.len(), Run::default());
-    }
-    let (mut r, mut alarms, mut duplicates) = (0, 0, 0);
-    for (i, (m, f)) in mail.iter().zip(first).enumerate() {
-        let alarm = matches!(m.kind, MailKind::Alarm(_));
-        alarms += u32::from(alarm);
-        duplicates += u32::from(alarm & !f);
-        runs[r] = Run {
-            end: i as u32 + 1,
-            alarms,
-            duplicates,
-        };
-        let ends = mail.get(i + 1).is_none_or(|next| next.dst != m.dst);
-        r += usize::from(ends);
-        (alarms, duplicates) = if ends { (0, 0) } else { (alarms, duplicates) };
-    }
-    r
 }
 
 #[cfg(test)]
@@ -450,43 +415,6 @@ mod tests {
             proptest::prop_assert_eq!(round.groups(), &groups[..]);
             proptest::prop_assert!(round.runs.is_empty());
             proptest::prop_assert_eq!(round.first.len(), round.mail.len());
-        }
-    }
-
-    proptest::proptest! {
-        /// Each run ends where the next receiver's mail starts, or at the end, and counts
-        /// its alarm copies and their duplicates as the deliveries do, with room kept from
-        /// a longer round before.
-        #[test]
-        fn runs_end_where_the_receiver_changes(
-            raw in proptest::collection::vec((0u32..9, 0u32..3, proptest::bool::ANY), 0..300),
-            kept in 0usize..400,
-        ) {
-            let mut raw = raw;
-            raw.sort_by_key(|&(dst, ..)| dst);
-            let mail: Vec<Mail> = raw
-                .iter()
-                .map(|&(dst, k, _)| Mail {
-                    dst,
-                    from: 0,
-                    kind: if k == 0 { MailKind::Timer } else { MailKind::Alarm(k) },
-                })
-                .collect();
-            let first: Vec<bool> = raw.iter().map(|&(.., f)| f).collect();
-            let layout = wsan_event::event::Layout { rows: 3, cols: 3, actors: 0, placed: None };
-            let mut want = Vec::new();
-            let mut start = 0;
-            for i in 1..=mail.len() {
-                if i == mail.len() || mail[i].dst != mail[i - 1].dst {
-                    let d = wsan_event::event::Deliveries::new(&layout, mail[start].dst, &mail[start..i], &first[start..i]);
-                    let (n, dup) = d.counts();
-                    want.push(Run { end: i as u32, alarms: n as u32, duplicates: dup as u32 });
-                    start = i;
-                }
-            }
-            let mut runs = vec![Run { end: 7, alarms: 7, duplicates: 7 }; kept];
-            let count = runs_of(&mail, &first, &mut runs);
-            proptest::prop_assert_eq!(&runs[..count], &want[..]);
         }
     }
 }

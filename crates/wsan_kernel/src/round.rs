@@ -10,7 +10,6 @@ use wsan_model::time::after;
 use wsan_model::SimTime;
 use wsan_world::rng::{Purpose, Streams};
 
-use crate::inbox::runs_of;
 use crate::kernel::Kernel;
 use crate::kernel::WakeOrder;
 use crate::ledger;
@@ -138,7 +137,7 @@ impl Kernel<'_> {
 
     /// Carries out a round, node by node in id order: the deliveries to it, then its outputs.
     pub fn carry_out(&mut self, t: SimTime, obs: &mut Stamped<'_>) {
-        let (mail, first, mut carried, mut out) = {
+        let (mail, first, mut ends, mut out) = {
             let mut st = self.tasks.shared.state.borrow_mut();
             let Some(st) = st.as_mut() else {
                 unreachable!("the state is installed by Kernel::new")
@@ -146,7 +145,7 @@ impl Kernel<'_> {
             (
                 std::mem::take(&mut st.round.mail),
                 std::mem::take(&mut st.round.first),
-                std::mem::take(&mut st.round.carried),
+                std::mem::take(&mut st.round.ends),
                 std::mem::take(&mut st.out),
             )
         };
@@ -154,14 +153,13 @@ impl Kernel<'_> {
             out.sort_by_key(|(id, _)| *id);
         }
         let mut outs = out.drain(..).peekable();
-        let runs = runs_of(&mail, &first, &mut carried);
+        let runs = run_ends(&mail, &mut ends);
         let mut i = 0;
-        for run in &carried[..runs] {
-            let (node, end) = (mail[i].dst, run.end as usize);
-            let counts = (u64::from(run.alarms), u64::from(run.duplicates));
+        for &end in &ends[..runs] {
+            let (node, end) = (mail[i].dst, end as usize);
             obs.deliveries(
                 t,
-                &Deliveries::counted(&self.layout, node, &mail[i..end], &first[i..end], counts),
+                &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
             );
             i = end;
             while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
@@ -178,7 +176,7 @@ impl Kernel<'_> {
             if let Some(st) = st.as_mut() {
                 st.round.mail = mail;
                 st.round.first = first;
-                st.round.carried = carried;
+                st.round.ends = ends;
                 st.out = out;
             }
         }
@@ -318,5 +316,56 @@ impl Kernel<'_> {
             }
         }
         self.dispatch.handed(actor, cell);
+    }
+}
+
+/// Where each receiver's run of the round's `mail` (sorted by receiver) ends, into the
+/// first entries of `ends` (room kept from round to round); how many runs. Each place is
+/// written in turn and kept by whether a run ends there, with no branch on how long a run
+/// is: on a graph less regular than the grid's, anyone's guess.
+fn run_ends(mail: &[Mail], ends: &mut Vec<u32>) -> usize {
+    if mail.is_empty() {
+        return 0;
+    }
+    if ends.len() < mail.len() {
+        ends.resize(mail.len(), 0);
+    }
+    let mut runs = 0;
+    for (i, pair) in mail.windows(2).enumerate() {
+        ends[runs] = i as u32 + 1;
+        runs += usize::from(pair[0].dst != pair[1].dst);
+    }
+    ends[runs] = mail.len() as u32;
+    runs + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    proptest::proptest! {
+        /// Each run ends where the next receiver's mail starts, or at the end, with room
+        /// kept from a longer round before.
+        #[test]
+        fn runs_end_where_the_receiver_changes(
+            dsts in proptest::collection::vec(0u32..9, 0..300),
+            kept in 0usize..400,
+        ) {
+            let mut dsts = dsts;
+            dsts.sort_unstable();
+            let mail: Vec<Mail> = dsts
+                .iter()
+                .map(|&dst| Mail { dst, from: 0, kind: MailKind::Timer })
+                .collect();
+            let mut want = Vec::new();
+            for i in 1..=mail.len() {
+                if i == mail.len() || mail[i].dst != mail[i - 1].dst {
+                    want.push(i as u32);
+                }
+            }
+            let mut ends = vec![7; kept];
+            let runs = run_ends(&mail, &mut ends);
+            proptest::prop_assert_eq!(&ends[..runs], &want[..]);
+        }
     }
 }

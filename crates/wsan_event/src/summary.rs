@@ -426,9 +426,7 @@ impl SummaryObserver {
             (s.fire.burned_cells > 0 && s.fire.burning_at_end == 0).then_some(self.last_out);
         self.s
     }
-}
 
-impl SummaryObserver {
     /// Copies delivered to a corner node or an actor, `fresh` when not all duplicates: the
     /// first copies among them. (Out of line, so that whether a sensor's copies were all
     /// duplicates, anyone's guess, is never asked first.)

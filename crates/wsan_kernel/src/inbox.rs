@@ -225,17 +225,14 @@ impl Round {
         self.runs.clear();
         if RUNS {
             // Every receiver's run of mail and its packets.
-            self.runs.resize(mail.len(), (0, 0, 0, 0));
-            let (mut runs, mut first, mut packets, mut prev) = (0, 0, 0, None);
-            for (i, m) in mail.iter().enumerate() {
-                let new = prev != Some(m.dst);
-                runs += usize::from(new);
-                first = if new { i as u32 } else { first };
-                packets = if new { 0 } else { packets } + u32::from(m.from != m.dst);
-                self.runs[runs - 1] = (m.dst, first, i as u32 + 1, packets);
-                prev = Some(m.dst);
+            let (runs, mut first) = (run_ends(mail, &mut self.ends), 0);
+            for &end in &self.ends[..runs] {
+                let (dst, end) = (mail[first].dst, end as usize);
+                let packets = mail[first..end].iter().filter(|m| m.from != dst).count();
+                self.runs
+                    .push((dst, first as u32, end as u32, packets as u32));
+                first = end;
             }
-            self.runs.truncate(runs);
         }
         self.first.clear();
         self.first.resize(mail.len(), false);
@@ -276,6 +273,26 @@ impl Batch<'_> {
     pub fn first_copy(&mut self, i: usize) {
         self.first[i] = true;
     }
+}
+
+/// Where each receiver's run of the round's `mail` (sorted by receiver) ends, into the
+/// first entries of `ends` (room kept from round to round); how many runs. Each place is
+/// written in turn and kept by whether a run ends there, with no branch on how long a run
+/// is: on a graph less regular than the grid's, anyone's guess.
+pub(crate) fn run_ends(mail: &[Mail], ends: &mut Vec<u32>) -> usize {
+    if mail.is_empty() {
+        return 0;
+    }
+    if ends.len() < mail.len() {
+        ends.resize(mail.len(), 0);
+    }
+    let mut runs = 0;
+    for (i, pair) in mail.windows(2).enumerate() {
+        ends[runs] = i as u32 + 1;
+        runs += usize::from(pair[0].dst != pair[1].dst);
+    }
+    ends[runs] = mail.len() as u32;
+    runs + 1
 }
 
 #[cfg(test)]
@@ -415,6 +432,32 @@ mod tests {
             proptest::prop_assert_eq!(round.groups(), &groups[..]);
             proptest::prop_assert!(round.runs.is_empty());
             proptest::prop_assert_eq!(round.first.len(), round.mail.len());
+        }
+    }
+
+    proptest::proptest! {
+        /// Each run ends where the next receiver's mail starts, or at the end, with room
+        /// kept from a longer round before.
+        #[test]
+        fn runs_end_where_the_receiver_changes(
+            dsts in proptest::collection::vec(0u32..9, 0..300),
+            kept in 0usize..400,
+        ) {
+            let mut dsts = dsts;
+            dsts.sort_unstable();
+            let mail: Vec<Mail> = dsts
+                .iter()
+                .map(|&dst| Mail { dst, from: 0, kind: MailKind::Timer })
+                .collect();
+            let mut want = Vec::new();
+            for i in 1..=mail.len() {
+                if i == mail.len() || mail[i].dst != mail[i - 1].dst {
+                    want.push(i as u32);
+                }
+            }
+            let mut ends = vec![7; kept];
+            let runs = run_ends(&mail, &mut ends);
+            proptest::prop_assert_eq!(&ends[..runs], &want[..]);
         }
     }
 }

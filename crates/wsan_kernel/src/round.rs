@@ -10,6 +10,7 @@ use wsan_model::time::after;
 use wsan_model::SimTime;
 use wsan_world::rng::{Purpose, Streams};
 
+use crate::inbox::run_ends;
 use crate::kernel::Kernel;
 use crate::kernel::WakeOrder;
 use crate::ledger;
@@ -316,56 +317,5 @@ impl Kernel<'_> {
             }
         }
         self.dispatch.handed(actor, cell);
-    }
-}
-
-/// Where each receiver's run of the round's `mail` (sorted by receiver) ends, into the
-/// first entries of `ends` (room kept from round to round); how many runs. Each place is
-/// written in turn and kept by whether a run ends there, with no branch on how long a run
-/// is: on a graph less regular than the grid's, anyone's guess.
-fn run_ends(mail: &[Mail], ends: &mut Vec<u32>) -> usize {
-    if mail.is_empty() {
-        return 0;
-    }
-    if ends.len() < mail.len() {
-        ends.resize(mail.len(), 0);
-    }
-    let mut runs = 0;
-    for (i, pair) in mail.windows(2).enumerate() {
-        ends[runs] = i as u32 + 1;
-        runs += usize::from(pair[0].dst != pair[1].dst);
-    }
-    ends[runs] = mail.len() as u32;
-    runs + 1
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    proptest::proptest! {
-        /// Each run ends where the next receiver's mail starts, or at the end, with room
-        /// kept from a longer round before.
-        #[test]
-        fn runs_end_where_the_receiver_changes(
-            dsts in proptest::collection::vec(0u32..9, 0..300),
-            kept in 0usize..400,
-        ) {
-            let mut dsts = dsts;
-            dsts.sort_unstable();
-            let mail: Vec<Mail> = dsts
-                .iter()
-                .map(|&dst| Mail { dst, from: 0, kind: MailKind::Timer })
-                .collect();
-            let mut want = Vec::new();
-            for i in 1..=mail.len() {
-                if i == mail.len() || mail[i].dst != mail[i - 1].dst {
-                    want.push(i as u32);
-                }
-            }
-            let mut ends = vec![7; kept];
-            let runs = run_ends(&mail, &mut ends);
-            proptest::prop_assert_eq!(&ends[..runs], &want[..]);
-        }
     }
 }

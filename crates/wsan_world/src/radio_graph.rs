@@ -54,6 +54,26 @@ impl Deref for Pts<'_> {
 /// A row of buckets with at most this many sensors is searched in this many steps.
 const SHORT: usize = 8;
 
+/// For each set of a short row's places (a byte, bit `j` for place `j`), the places in
+/// increasing order, and how many there are.
+const ORDER: [([u32; SHORT], usize); 1 << SHORT] = {
+    let mut table = [([0u32; SHORT], 0usize); 1 << SHORT];
+    let mut set = 0;
+    while set < 1 << SHORT {
+        let mut j = 0;
+        while j < SHORT {
+            if (set >> j) & 1 == 1 {
+                let n = table[set].1;
+                table[set].0[n] = j as u32;
+                table[set].1 = n + 1;
+            }
+            j += 1;
+        }
+        set += 1;
+    }
+    table
+};
+
 /// Within range: at most `range` apart, with a billionth of a billionth of slack so that a
 /// neighbour exactly at the range (as on a lattice) is in it.
 #[inline]
@@ -376,8 +396,7 @@ impl RadioGraph {
 
     /// The sensors sensor `i` hears (and that hear it), in increasing order: its list, or,
     /// when they are searched for, written to `room` (kept between calls, grown when it
-    /// must) without a branch to guess: each candidate written in turn and kept by whether
-    /// it is in range.
+    /// must) without a branch to guess: each candidate kept by whether it is in range.
     #[inline]
     pub fn neighbours<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
         let near = match &self.links {
@@ -408,14 +427,23 @@ impl RadioGraph {
             match at.get(lo..lo + SHORT) {
                 Some(win) if hi - lo <= SHORT => {
                     // A short row in a fixed number of steps, those past its end masked
-                    // off: no branch on where it ends.
-                    let out: &mut [u32] = &mut room[kept..kept + SHORT];
-                    for (j, &q) in win.iter().enumerate() {
-                        let k = lo + j;
-                        // n ≤ j < SHORT (a power of two): the mask keeps it as it is.
-                        out[n & (SHORT - 1)] = k as u32;
-                        n += usize::from(within(p, q, r2) & (k != m) & (k < hi));
+                    // off: no branch on where it ends. Which to keep is found first, as
+                    // bits (the distances side by side in the vector registers), and the
+                    // kept written by a table of where each set bit is.
+                    let mut bits = 0u32;
+                    for (j, q) in win.iter().enumerate() {
+                        let d2 = (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2);
+                        bits |= u32::from(d2 <= r2) << j;
                     }
+                    let me = m.wrapping_sub(lo);
+                    bits &=
+                        ((1u32 << (hi - lo)) - 1) & !(u32::from(me < SHORT) << (me & (SHORT - 1)));
+                    let (order, count) = &ORDER[bits as usize];
+                    let out: &mut [u32] = &mut room[kept..kept + SHORT];
+                    for (o, &j) in out.iter_mut().zip(order) {
+                        *o = lo as u32 + j;
+                    }
+                    n = *count;
                 }
                 _ => {
                     let out = &mut room[kept..kept + len];
@@ -531,15 +559,19 @@ mod tests {
     #[test]
     fn sensors_in_cell_order_are_searched_over_the_cells_for_the_same_graph() {
         let dom = (200.0, 120.0);
-        for (n, range, seed) in [
-            (240, 15.0, 5),
-            (2000, 16.0, 6),
-            (400, 10.0, 7),
-            (900, 45.0, 9),
+        for (dom, n, range, seed) in [
+            (dom, 240, 15.0, 5),
+            (dom, 2000, 16.0, 6),
+            (dom, 400, 10.0, 7),
+            (dom, 900, 45.0, 9),
+            // Two cells wide: a short row's window runs on into the next row's sensors,
+            // in range, which only the row's end keeps out.
+            ((20.0, 120.0), 60, 16.0, 10),
         ] {
             // Numbered by the 10 m cell they stand in, row-major, as random drops are.
             let mut pts = random(n, dom, seed);
-            pts.sort_by_key(|&p| crate::stands_in(p, 10.0, 12, 20));
+            let (rows, cols) = ((dom.1 / 10.0) as u32, (dom.0 / 10.0) as u32);
+            pts.sort_by_key(|&p| crate::stands_in(p, 10.0, rows, cols));
             let g = RadioGraph::shared(Arc::new(pts.clone()), range, dom, Some(10.0), None, false);
             assert!(
                 matches!(g.links, Links::Cells(_)),

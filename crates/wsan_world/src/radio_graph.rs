@@ -431,9 +431,8 @@ impl RadioGraph {
                     // bits (the distances side by side in the vector registers), and the
                     // kept written by a table of where each set bit is.
                     let mut bits = 0u32;
-                    for (j, q) in win.iter().enumerate() {
-                        let d2 = (q.0 - p.0).powi(2) + (q.1 - p.1).powi(2);
-                        bits |= u32::from(d2 <= r2) << j;
+                    for (j, &q) in win.iter().enumerate() {
+                        bits |= u32::from(within(p, q, r2)) << j;
                     }
                     let me = m.wrapping_sub(lo);
                     bits &=

@@ -64,6 +64,41 @@ fn alone(scn: &Scenario) -> (Summary, Vec<(Topic, SimTime, Vec<u8>)>) {
     both.finish()
 }
 
+/// A summary behind a wrapper that passes on receivers' copies but not whole rounds.
+struct Receivers(SummaryObserver);
+
+impl wsan_kernel::Observer for Receivers {
+    fn start(&mut self, layout: &wsan_kernel::Layout, fuel: &[bool]) {
+        self.0.start(layout, fuel);
+    }
+    fn event(&mut self, t: SimTime, ev: &wsan_kernel::Event<'_>) {
+        self.0.event(t, ev);
+    }
+    fn deliveries(&mut self, t: SimTime, d: &wsan_kernel::Deliveries<'_>) {
+        self.0.deliveries(t, d);
+    }
+}
+
+#[test]
+fn a_summary_totals_the_same_whether_rounds_reach_it_whole_or_not() {
+    for name in [
+        "configs/paper-20x20.toml",
+        "configs/fleet.toml",
+        "configs/falling-trees.toml",
+        "configs/random-drop.toml",
+        "configs/bench/flood-100.toml",
+    ] {
+        let scn = load(&root().join(name));
+        let mut whole = SummaryObserver::new(&scn);
+        wsan_kernel::run(&scn, &mut whole).expect("runs");
+        let mut apart = Receivers(SummaryObserver::new(&scn));
+        wsan_kernel::run(&scn, &mut apart).expect("runs");
+        let (whole, apart) = (whole.finish(), apart.0.finish());
+        assert!(whole.messages.delivered > 0, "{name}: copies delivered");
+        assert!(whole == apart, "{name}: the summaries differ");
+    }
+}
+
 fn full(mut scn: Scenario) -> Scenario {
     scn.trace.detail = TraceDetail::Full;
     scn

@@ -110,6 +110,14 @@ impl wsan_kernel::Observer for Watch {
             r.deliveries(t, d);
         }
     }
+    fn round_deliveries(&mut self, t: SimTime, rd: &wsan_kernel::RoundDeliveries<'_>) {
+        if let Some(s) = &mut self.summary {
+            s.round_deliveries(t, rd);
+        }
+        if let Some(r) = &mut self.recorder {
+            r.round_deliveries(t, rd);
+        }
+    }
 }
 
 /// A cell as a row and a column, as the observation's arrays hold them.

@@ -395,6 +395,12 @@ pub trait Observer {
             self.event(t, &ev);
         }
     }
+    /// Every copy delivered in one round at `t`, to every receiver, handed over once before
+    /// they go out receiver by receiver to [`Observer::deliveries`] (which still sees them
+    /// all). An observer that only totals them can total them here, in one pass over the
+    /// round instead of one a receiver; one that wraps others passes it on. By default,
+    /// nothing.
+    fn round_deliveries(&mut self, _t: SimTime, _r: &RoundDeliveries<'_>) {}
 }
 
 /// An observer borrowed is an observer: a run can report to one its caller keeps.
@@ -410,6 +416,9 @@ impl<T: Observer + ?Sized> Observer for &mut T {
     }
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
         (**self).deliveries(t, d);
+    }
+    fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
+        (**self).round_deliveries(t, r);
     }
 }
 
@@ -448,15 +457,7 @@ impl<'a> Deliveries<'a> {
 
     /// How many copies were delivered, and how many of them were duplicates.
     pub fn counts(&self) -> (u64, u64) {
-        let mut n = 0;
-        let mut dup = 0;
-        for (m, f) in self.mail.iter().zip(self.first) {
-            if matches!(m.kind, MailKind::Alarm(_)) {
-                n += 1;
-                dup += u64::from(!*f);
-            }
-        }
-        (n, dup)
+        alarm_counts(self.mail, self.first)
     }
 
     /// The deliveries as events, in order.
@@ -485,6 +486,46 @@ impl<'a> Deliveries<'a> {
                 }
                 _ => None,
             })
+    }
+}
+
+/// How many of `mail` are alarm copies, and how many of those were duplicates (not marked
+/// in `first`): each counted by whether it is one, with no branch to guess.
+fn alarm_counts(mail: &[Mail], first: &[bool]) -> (u64, u64) {
+    let (mut n, mut dup) = (0, 0);
+    for (m, f) in mail.iter().zip(first) {
+        let alarm = u64::from(matches!(m.kind, MailKind::Alarm(_)));
+        n += alarm;
+        dup += alarm & u64::from(!*f);
+    }
+    (n, dup)
+}
+
+/// Every copy one round delivered, to every receiver: sorted by receiver, then sender, with
+/// which were first copies.
+#[derive(Clone, Copy, Debug)]
+pub struct RoundDeliveries<'a> {
+    mail: &'a [Mail],
+    first: &'a [bool],
+}
+
+impl<'a> RoundDeliveries<'a> {
+    /// The round's copies `mail`, with `first` telling first copies.
+    pub fn new(mail: &'a [Mail], first: &'a [bool]) -> Self {
+        debug_assert_eq!(mail.len(), first.len());
+        RoundDeliveries { mail, first }
+    }
+
+    /// How many alarm copies were delivered, and how many of them were duplicates.
+    pub fn counts(&self) -> (u64, u64) {
+        alarm_counts(self.mail, self.first)
+    }
+
+    /// Whether any alarm copy is among them.
+    pub fn any_alarm(&self) -> bool {
+        self.mail
+            .iter()
+            .any(|m| matches!(m.kind, MailKind::Alarm(_)))
     }
 }
 
@@ -617,6 +658,10 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
         self.0.deliveries(t, d);
         self.1.deliveries(t, d);
+    }
+    fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
+        self.0.round_deliveries(t, r);
+        self.1.round_deliveries(t, r);
     }
 }
 

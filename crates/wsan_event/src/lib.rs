@@ -27,7 +27,7 @@ pub mod words;
 pub use account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
 pub use event::{
     Cause, Corner, Deliveries, Event, FleetEnd, Goal, Kind, Layout, Node, NodeId, NullObserver,
-    Observer, Reason, SensedCell, Tee, Unserved,
+    Observer, Reason, RoundDeliveries, SensedCell, Tee, Unserved,
 };
 pub use message::{MessageError, Msg};
 pub use summary::{CoverageSummary, Summary, SummaryObserver, UnservedFire};

@@ -6,7 +6,9 @@ use wsan_plan::path_length;
 use wsan_world::CellFire;
 
 pub use crate::account::{DeadBy, EnergySummary, MinMeanMax, Reports, SpentJ};
-use crate::event::{sensor_named, Cause, Deliveries, Event, Layout, Node, NodeId, Observer};
+use crate::event::{
+    sensor_named, Cause, Deliveries, Event, Layout, Node, NodeId, Observer, RoundDeliveries,
+};
 
 mod coverage;
 use coverage::Coverage;
@@ -268,6 +270,10 @@ pub struct SummaryObserver {
     cell_size_m: f64,
     /// When a cell last stopped burning.
     last_out: SimTime,
+    /// Whether rounds come whole ([`Observer::round_deliveries`]): then their copies are
+    /// totalled there, not receiver by receiver (an observer that wraps this one and does
+    /// not pass rounds on still gets them totalled).
+    rounds: bool,
 }
 
 /// A cell's alarm was raised.
@@ -363,6 +369,7 @@ impl SummaryObserver {
             cols: g.cols(),
             cell_size_m: scenario.cell_size_m,
             last_out: 0,
+            rounds: false,
         }
     }
 
@@ -449,6 +456,17 @@ impl SummaryObserver {
     }
 }
 
+impl SummaryObserver {
+    /// Adds `n` copies delivered at `t`, `dup` of them duplicates, to the totals.
+    fn total(&mut self, t: SimTime, (n, dup): (u64, u64)) {
+        if n > 0 {
+            self.s.end_ns = t;
+            self.s.messages.delivered += n;
+            self.s.messages.duplicates += dup;
+        }
+    }
+}
+
 impl Observer for SummaryObserver {
     fn start(&mut self, layout: &Layout, fuel: &[bool]) {
         self.layout = Some(*layout);
@@ -461,17 +479,26 @@ impl Observer for SummaryObserver {
     }
 
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
+        // Only first copies at corner nodes and actors change anything but the totals.
+        let further = self.layout.is_some_and(|l| d.to() >= l.sensors());
+        if self.rounds && !further {
+            return;
+        }
         let (n, dup) = d.counts();
         if n == 0 {
             return;
         }
-        self.s.end_ns = t;
-        self.s.messages.delivered += n;
-        self.s.messages.duplicates += dup;
-        // Only first copies at corner nodes and actors change anything more.
-        if self.layout.is_some_and(|l| d.to() >= l.sensors()) {
+        if !self.rounds {
+            self.total(t, (n, dup));
+        }
+        if further {
             self.at_corner_or_actor(t, d, dup < n);
         }
+    }
+
+    fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
+        self.rounds = true;
+        self.total(t, r.counts());
     }
 
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {

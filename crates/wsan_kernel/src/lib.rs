@@ -80,7 +80,7 @@ pub use sim::{
 };
 pub use wsan_event::{
     Cause, Corner, CoverageSummary, Deliveries, EnergySummary, Event, FleetEnd, Goal, Layout, Node,
-    NodeId, NullObserver, Observer, Reason, SensedCell, Summary, SummaryObserver, Tee, Unserved,
-    UnservedFire,
+    NodeId, NullObserver, Observer, Reason, RoundDeliveries, SensedCell, Summary, SummaryObserver,
+    Tee, Unserved, UnservedFire,
 };
 pub use wsan_model::SimTime;

@@ -4,7 +4,7 @@
 
 use std::rc::Rc;
 
-use wsan_event::event::{Deliveries, Event, Kind, Observer};
+use wsan_event::event::{Deliveries, Event, Kind, Observer, RoundDeliveries};
 use wsan_event::mail::{ActorMail, Mail, MailKind, NodeId};
 use wsan_model::time::after;
 use wsan_model::SimTime;
@@ -155,6 +155,7 @@ impl Kernel<'_> {
         }
         let mut outs = out.drain(..).peekable();
         let runs = run_ends(&mail, &mut ends);
+        obs.round_deliveries(t, &RoundDeliveries::new(&mail, &first));
         let mut i = 0;
         for &end in &ends[..runs] {
             let (node, end) = (mail[i].dst, end as usize);

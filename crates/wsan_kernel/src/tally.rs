@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use wsan_event::event::{Deliveries, Event, Layout, Observer};
+use wsan_event::event::{Deliveries, Event, Layout, Observer, RoundDeliveries};
 use wsan_event::mail::{Mail, MailKind};
 use wsan_model::{Cell, SimTime};
 use wsan_world::{Effects, Happened, WorldEvent};
@@ -122,10 +122,15 @@ impl Observer for Stamped<'_> {
         self.inner.event(t, ev);
     }
     fn deliveries(&mut self, t: SimTime, d: &Deliveries<'_>) {
-        if d.any_alarm() {
+        self.inner.deliveries(t, d);
+    }
+    /// The kernel hands every round over whole before its receivers, so an alarm copy's
+    /// time is noted here, once a round.
+    fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
+        if r.any_alarm() {
             self.tally.last = t;
         }
-        self.inner.deliveries(t, d);
+        self.inner.round_deliveries(t, r);
     }
 }
 

@@ -118,6 +118,14 @@ impl wsan_kernel::Observer for Watch {
             r.round_deliveries(t, rd);
         }
     }
+    fn receivers_from(&self) -> wsan_kernel::NodeId {
+        let s = self.summary.as_ref().map(|s| s.receivers_from());
+        let r = self.recorder.as_ref().map(|r| r.receivers_from());
+        s.into_iter()
+            .chain(r)
+            .min()
+            .unwrap_or(wsan_kernel::NodeId::MAX)
+    }
 }
 
 /// A cell as a row and a column, as the observation's arrays hold them.

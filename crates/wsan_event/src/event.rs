@@ -401,6 +401,12 @@ pub trait Observer {
     /// round instead of one a receiver; one that wraps others passes it on. By default,
     /// nothing.
     fn round_deliveries(&mut self, _t: SimTime, _r: &RoundDeliveries<'_>) {}
+    /// The lowest node whose copies this observer wants receiver by receiver
+    /// ([`Observer::deliveries`]), asked after each [`Observer::round_deliveries`]: no lower
+    /// node's are handed over. By default 0: every node's.
+    fn receivers_from(&self) -> NodeId {
+        0
+    }
 }
 
 /// An observer borrowed is an observer: a run can report to one its caller keeps.
@@ -419,6 +425,9 @@ impl<T: Observer + ?Sized> Observer for &mut T {
     }
     fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
         (**self).round_deliveries(t, r);
+    }
+    fn receivers_from(&self) -> NodeId {
+        (**self).receivers_from()
     }
 }
 
@@ -662,6 +671,9 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn round_deliveries(&mut self, t: SimTime, r: &RoundDeliveries<'_>) {
         self.0.round_deliveries(t, r);
         self.1.round_deliveries(t, r);
+    }
+    fn receivers_from(&self) -> NodeId {
+        self.0.receivers_from().min(self.1.receivers_from())
     }
 }
 

@@ -501,6 +501,15 @@ impl Observer for SummaryObserver {
         self.total(t, r.counts());
     }
 
+    /// With rounds totalled whole, only corner nodes' and actors' copies are wanted one
+    /// receiver at a time.
+    fn receivers_from(&self) -> NodeId {
+        match self.layout {
+            Some(l) if self.rounds => l.sensors(),
+            _ => 0,
+        }
+    }
+
     fn event(&mut self, t: SimTime, ev: &Event<'_>) {
         self.s.end_ns = t;
         match ev {

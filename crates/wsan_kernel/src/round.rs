@@ -156,13 +156,18 @@ impl Kernel<'_> {
         let mut outs = out.drain(..).peekable();
         let runs = run_ends(&mail, &mut ends);
         obs.round_deliveries(t, &RoundDeliveries::new(&mail, &first));
+        // The receivers the observer wants one at a time: on a random graph a call a
+        // receiver to one that wants none is dear.
+        let from = obs.receivers_from();
         let mut i = 0;
         for &end in &ends[..runs] {
             let (node, end) = (mail[i].dst, end as usize);
-            obs.deliveries(
-                t,
-                &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
-            );
+            if node >= from {
+                obs.deliveries(
+                    t,
+                    &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
+                );
+            }
             i = end;
             while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
                 self.output(t, node, o, obs);

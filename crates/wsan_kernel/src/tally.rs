@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use wsan_event::event::{Deliveries, Event, Layout, Observer, RoundDeliveries};
-use wsan_event::mail::{Mail, MailKind};
+use wsan_event::mail::{Mail, MailKind, NodeId};
 use wsan_model::{Cell, SimTime};
 use wsan_world::{Effects, Happened, WorldEvent};
 
@@ -131,6 +131,9 @@ impl Observer for Stamped<'_> {
             self.tally.last = t;
         }
         self.inner.round_deliveries(t, r);
+    }
+    fn receivers_from(&self) -> NodeId {
+        self.inner.receivers_from()
     }
 }
 

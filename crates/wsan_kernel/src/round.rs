@@ -136,7 +136,8 @@ impl Kernel<'_> {
         }
     }
 
-    /// Carries out a round, node by node in id order: the deliveries to it, then its outputs.
+    /// Carries out a round, node by node in id order: the deliveries to it (if the observer
+    /// wants them receiver by receiver), then its outputs.
     pub fn carry_out(&mut self, t: SimTime, obs: &mut Stamped<'_>) {
         let (mail, first, mut ends, mut out) = {
             let mut st = self.tasks.shared.state.borrow_mut();
@@ -154,20 +155,23 @@ impl Kernel<'_> {
             out.sort_by_key(|(id, _)| *id);
         }
         let mut outs = out.drain(..).peekable();
-        let runs = run_ends(&mail, &mut ends);
         obs.round_deliveries(t, &RoundDeliveries::new(&mail, &first));
-        // The receivers the observer wants one at a time: on a random graph a call a
-        // receiver to one that wants none is dear.
+        // The receivers the observer wants one at a time; below them, only their outputs,
+        // in id order, with no walk over their runs of mail (on a random graph whether a
+        // receiver has any is anyone's guess).
         let from = obs.receivers_from();
-        let mut i = 0;
+        while let Some((node, o)) = outs.next_if(|(id, _)| *id < from) {
+            self.output(t, node, o, obs);
+        }
+        let mut i = mail.partition_point(|m| m.dst < from);
+        let runs = run_ends(&mail[i..], &mut ends);
+        let base = i;
         for &end in &ends[..runs] {
-            let (node, end) = (mail[i].dst, end as usize);
-            if node >= from {
-                obs.deliveries(
-                    t,
-                    &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
-                );
-            }
+            let (node, end) = (mail[i].dst, base + end as usize);
+            obs.deliveries(
+                t,
+                &Deliveries::new(&self.layout, node, &mail[i..end], &first[i..end]),
+            );
             i = end;
             while let Some((_, o)) = outs.next_if(|(id, _)| *id == node) {
                 self.output(t, node, o, obs);

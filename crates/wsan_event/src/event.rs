@@ -459,9 +459,7 @@ impl<'a> Deliveries<'a> {
 
     /// Whether any alarm copy is among them (not just the node's own timers and detections).
     pub fn any_alarm(&self) -> bool {
-        self.mail
-            .iter()
-            .any(|m| matches!(m.kind, MailKind::Alarm(_)))
+        any_alarm(self.mail)
     }
 
     /// How many copies were delivered, and how many of them were duplicates.
@@ -498,6 +496,11 @@ impl<'a> Deliveries<'a> {
     }
 }
 
+/// Whether any of `mail` is an alarm copy.
+fn any_alarm(mail: &[Mail]) -> bool {
+    mail.iter().any(|m| matches!(m.kind, MailKind::Alarm(_)))
+}
+
 /// How many of `mail` are alarm copies, and how many of those were duplicates (not marked
 /// in `first`): each counted by whether it is one, with no branch to guess.
 fn alarm_counts(mail: &[Mail], first: &[bool]) -> (u64, u64) {
@@ -532,9 +535,7 @@ impl<'a> RoundDeliveries<'a> {
 
     /// Whether any alarm copy is among them.
     pub fn any_alarm(&self) -> bool {
-        self.mail
-            .iter()
-            .any(|m| matches!(m.kind, MailKind::Alarm(_)))
+        any_alarm(self.mail)
     }
 }
 

@@ -144,7 +144,7 @@ mod decay;
 mod deep;
 mod deploy;
 mod scan;
-pub use decay::Decay;
+pub use decay::{Decay, Pending};
 pub use deploy::{positions, shared_positions};
 #[cfg(test)]
 use scan::{band_cuts, lines_of, scan, scan_on, Scan};

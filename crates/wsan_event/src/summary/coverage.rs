@@ -1,9 +1,11 @@
 //! The summary's `coverage`: the share of the domain live sensors cover, as they die, and
 //! the cells no sensor detected.
 
+use std::sync::{Arc, OnceLock};
+
 use serde::{Deserialize, Serialize};
 use wsan_model::{Scenario, SimTime};
-use wsan_world::coverage::Decay;
+use wsan_world::coverage::{Decay, Pending};
 use wsan_world::CellFire;
 
 /// How much of the domain live sensors covered over the run (`coverage` in the summary).
@@ -39,27 +41,71 @@ pub(super) struct Coverage {
 }
 
 /// The coverage at the start, found on a thread of its own while the run sets up its world
-/// and kernel (it needs nothing of them), and waited for when first asked: what it finds
-/// does not depend on when.
+/// and kernel and runs (it needs nothing of them), and waited for when first asked — the
+/// asking thread then finds what is left of it alongside: what it finds does not depend on
+/// when, nor on who found which part.
 #[derive(Debug)]
 enum Later {
-    Finding(Option<std::thread::JoinHandle<Decay>>),
+    Finding {
+        /// The decay being found, once its sensors are laid out.
+        pending: Arc<OnceLock<Arc<Pending>>>,
+        thread: Option<std::thread::JoinHandle<()>>,
+    },
     Found(Box<Decay>),
 }
 
 impl Later {
+    /// On a thread of its own: the decay of `scenario`'s sensors at `pts`, or, with no
+    /// thread to be had, found here and now.
+    fn start(scenario: &Scenario, pts: &Arc<Vec<(f64, f64)>>) -> Self {
+        let (scn, mine) = (scenario.clone(), pts.clone());
+        let pending = Arc::new(OnceLock::new());
+        let theirs = pending.clone();
+        let thread = std::thread::Builder::new()
+            .name("wsan-coverage".into())
+            .spawn(move || {
+                let laid = theirs.get_or_init(|| Arc::new(Pending::new(&scn, mine)));
+                // On every core but the one the run sets up and runs on.
+                let helpers = wsan_world::par::threads().saturating_sub(1).max(1);
+                std::thread::scope(|sc| {
+                    for _ in 1..helpers {
+                        sc.spawn(|| laid.help());
+                    }
+                    laid.help();
+                });
+            });
+        match thread {
+            Ok(h) => Later::Finding {
+                pending,
+                thread: Some(h),
+            },
+            Err(_) => Later::Found(Box::new(Decay::new(scenario, pts.clone()))),
+        }
+    }
+
     fn get(&mut self) -> &mut Decay {
-        if let Later::Finding(h) = self {
-            let decay = match h.take().map(|h| h.join()) {
-                Some(Ok(d)) => d,
+        if let Later::Finding { pending, thread } = self {
+            // Help with what is left, if the sensors are laid out (else the thread finds
+            // it all), then wait for the run the thread is on.
+            if let Some(p) = pending.get() {
+                p.help();
+            }
+            match thread.take().map(|h| h.join()) {
+                Some(Ok(())) => {}
                 Some(Err(e)) => std::panic::resume_unwind(e),
                 None => unreachable!("a coverage being found has its thread"),
+            }
+            let laid = Arc::get_mut(pending)
+                .and_then(OnceLock::take)
+                .and_then(|p| Arc::try_unwrap(p).ok());
+            let Some(laid) = laid else {
+                unreachable!("the thread that laid the sensors out has ended")
             };
-            *self = Later::Found(Box::new(decay));
+            *self = Later::Found(Box::new(laid.finish()));
         }
         match self {
             Later::Found(d) => d,
-            Later::Finding(_) => unreachable!("found above"),
+            Later::Finding { .. } => unreachable!("found above"),
         }
     }
 }
@@ -67,22 +113,9 @@ impl Later {
 impl Coverage {
     /// Coverage of `scenario`'s deployment at the start (found while the run sets up).
     pub fn new(scenario: &Scenario) -> Self {
-        let scn = scenario.clone();
         // Drawn here, so that the run's world, drawing the same, is handed these.
         let pts = wsan_world::coverage::shared_positions(scenario);
-        let mine = pts.clone();
-        let found = std::thread::Builder::new()
-            .name("wsan-coverage".into())
-            // One core fewer than the machine's: the run sets up on the one left.
-            .spawn(move || {
-                let threads = wsan_world::par::threads().saturating_sub(1);
-                Decay::on(&scn, mine, threads)
-            });
-        let decay = match found {
-            Ok(h) => Later::Finding(Some(h)),
-            // No thread to be had: found here and now.
-            Err(_) => Later::Found(Box::new(Decay::new(scenario, pts.clone()))),
-        };
+        let decay = Later::start(scenario, &pts);
         Self {
             summary: CoverageSummary {
                 deployment: scenario.deployment.deployment.name().to_string(),
@@ -101,7 +134,7 @@ impl Coverage {
 
     /// The decay, the record's start filled in once it is found.
     fn decay(&mut self) -> &mut Decay {
-        let fresh = matches!(self.decay, Later::Finding(_));
+        let fresh = matches!(self.decay, Later::Finding { .. });
         let d = self.decay.get();
         if fresh {
             let start = d.covered();

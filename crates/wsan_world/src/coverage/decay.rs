@@ -17,8 +17,12 @@ use super::clip::{Clip, Near, Reach, SLACK};
 use super::*;
 
 mod block;
+mod parts;
+mod pending;
 mod rings;
 use block::{Block, LOCAL};
+use parts::Parts;
+pub use pending::Pending;
 use rings::{Rings, CROWDED};
 
 /// The sensors of a deployment, alive or not, and the part of the domain each live one is
@@ -42,7 +46,7 @@ pub struct Decay {
     side: f64,
     columns: usize,
     rows: usize,
-    part: Vec<f64>,
+    part: Parts,
     covered: f64,
     area: f64,
     /// How far each part reaches, where they are found ring by ring.
@@ -64,6 +68,24 @@ const RUNS: usize = 64;
 /// A row of buckets with at most this many sensors is searched in this many steps
 /// ([`Decay::neighbours`]).
 const SHORT: usize = 4;
+
+/// Where the parts of `n` sensors are cut into runs: each run's parts found by one worker.
+fn runs(n: usize) -> Vec<usize> {
+    let runs = if n < 4096 { 1 } else { RUNS };
+    (0..=runs).map(|k| k * n / runs).collect()
+}
+
+/// How a decay's parts are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Way {
+    /// Nearest neighbour first, each part's reach kept ([`rings`]).
+    Ringed,
+    /// Over the buckets, the crowded ones' parts over small buckets of their own, each
+    /// part's reach kept.
+    Crowded,
+    /// Over the buckets.
+    Plain,
+}
 
 impl Decay {
     /// Every sensor of `scn` at `pts` alive, the parts found on every core.
@@ -102,6 +124,25 @@ impl Decay {
         threads: usize,
         crowded: Option<bool>,
     ) -> Self {
+        let (d, way) = Self::laid(pts, r, window, crowded);
+        let cuts = runs(d.at.len());
+        if way == Way::Plain {
+            let part = d.each(&cuts, threads, |d, m, me| d.part_found(way, m, me).0);
+            return d.with_parts(way, Parts::whole(part), Vec::new());
+        }
+        let both = d.each(&cuts, threads, |d, m, me| d.part_found(way, m, me));
+        let (part, reach2) = both.into_iter().unzip();
+        d.with_parts(way, Parts::whole(part), reach2)
+    }
+
+    /// The sensors laid in their buckets, their parts still to be found, and how to find
+    /// them.
+    fn laid(
+        pts: Arc<Vec<(f64, f64)>>,
+        r: f64,
+        window: (f64, f64, f64, f64),
+        crowded: Option<bool>,
+    ) -> (Self, Way) {
         let (x0, y0, x1, y1) = window;
         let area = (x1 - x0) * (y1 - y0);
         // A disc as wide as the window's diagonal holds it all from anywhere in it.
@@ -130,7 +171,7 @@ impl Decay {
             side,
             columns,
             rows,
-            part: Vec::new(),
+            part: Parts::default(),
             covered: 0.0,
             area,
             rings: None,
@@ -156,30 +197,42 @@ impl Decay {
             }
             (d.at, d.place) = (Arc::new(at), Some(place));
         }
-        // The parts (and, crowded, their reach), in runs that each fill their own part of
-        // the output.
-        let runs = if n < 4096 { 1 } else { RUNS };
-        let cuts: Vec<usize> = (0..=runs).map(|k| k * n / runs).collect();
-        let part = if crowded {
-            let both = d.each(&cuts, threads, |d, m, me| {
-                d.ringed(m, &mut me.cut, &mut me.ring)
-            });
-            let reach2: Vec<f64> = both.iter().map(|b| b.1).collect();
-            d.rings = Some(Rings {
-                widest2: reach2.iter().copied().fold(0.0, f64::max),
-                reach2,
-            });
-            both.iter().map(|b| b.0).collect()
+        let way = if crowded {
+            Way::Ringed
         } else if (0..columns * rows).any(|b| d.crowded(b)) {
-            let both = d.each(&cuts, threads, |d, m, me| d.bucketed(m, me));
-            d.reach2 = both.iter().map(|b| b.1).collect();
-            both.iter().map(|b| b.0).collect()
+            Way::Crowded
         } else {
-            d.each(&cuts, threads, |d, m, me| d.bucketed(m, me).0)
+            Way::Plain
         };
-        d.covered = part.iter().sum();
-        d.part = part;
-        d
+        (d, way)
+    }
+
+    /// The part of the sensor `m`-th in bucket order, and its reach² (infinity where it is
+    /// not kept), found the way the decay's are.
+    #[inline]
+    fn part_found(&self, way: Way, m: usize, me: &mut Helper) -> (f64, f64) {
+        match way {
+            Way::Ringed => self.ringed(m, &mut me.cut, &mut me.ring),
+            Way::Crowded | Way::Plain => self.bucketed(m, me),
+        }
+    }
+
+    /// The decay with its parts and their reach² (none kept found [`Way::Plain`]), in
+    /// bucket order: the parts' sum, in that order, the ground covered.
+    fn with_parts(mut self, way: Way, part: Parts, reach2: Vec<f64>) -> Self {
+        match way {
+            Way::Ringed => {
+                self.rings = Some(Rings {
+                    widest2: reach2.iter().copied().fold(0.0, f64::max),
+                    reach2,
+                });
+            }
+            Way::Crowded => self.reach2 = reach2,
+            Way::Plain => {}
+        }
+        self.covered = part.sum();
+        self.part = part;
+        self
     }
 
     /// `f(self, m, scratch)` for every sensor `m` in bucket order, in the runs `cuts` cuts

@@ -75,6 +75,12 @@ fn runs(n: usize) -> Vec<usize> {
     (0..=runs).map(|k| k * n / runs).collect()
 }
 
+/// The sensing radius of `scn`'s sensors and the window their discs are cut to: the domain.
+fn discs_of(scn: &Scenario) -> (f64, (f64, f64, f64, f64)) {
+    let (w, h) = domain(scn);
+    (scn.deployment.sensing_range_m, (0.0, 0.0, w, h))
+}
+
 /// How a decay's parts are found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Way {
@@ -90,19 +96,8 @@ enum Way {
 impl Decay {
     /// Every sensor of `scn` at `pts` alive, the parts found on every core.
     pub fn new(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>) -> Self {
-        Self::on(scn, pts, crate::par::threads())
-    }
-
-    /// [`Decay::new`] on `threads` threads (at least one): the same decay on any number.
-    pub fn on(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>, threads: usize) -> Self {
-        let (w, h) = domain(scn);
-        let threads = threads.max(1);
-        Self::within(
-            pts.into(),
-            scn.deployment.sensing_range_m,
-            (0.0, 0.0, w, h),
-            threads,
-        )
+        let (r, window) = discs_of(scn);
+        Self::within(pts.into(), r, window, crate::par::threads())
     }
 
     /// The discs of radius `r` at `pts` within `window`, their parts found on `threads`.

@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 
 use wsan_model::Scenario;
 
-use super::{domain, runs, Decay, Helper, Parts, Way};
+use super::{discs_of, runs, Decay, Helper, Parts, Way};
 
 /// A run's parts, and their reach² where they are kept.
 type Run = (Vec<f64>, Vec<f64>);
@@ -29,8 +29,8 @@ impl Pending {
     /// The decay of every sensor of `scn` at `pts` alive, its sensors laid out in their
     /// buckets and none of its parts found yet.
     pub fn new(scn: &Scenario, pts: impl Into<Arc<Vec<(f64, f64)>>>) -> Self {
-        let (w, h) = domain(scn);
-        Self::within(pts.into(), scn.deployment.sensing_range_m, (0.0, 0.0, w, h))
+        let (r, window) = discs_of(scn);
+        Self::within(pts.into(), r, window)
     }
 
     /// The discs of radius `r` at `pts` within `window`, laid out ([`Decay::within`]).

@@ -10,6 +10,11 @@
 //! exact up to rounding, whatever the deployment. When a sensor dies only the parts of its
 //! neighbours within 2r change. Where the range is long beside the spacing, the parts are
 //! found nearest neighbour first ([`rings`]), in time that does not grow with the range.
+//! Where no bucket is crowded and every sensor stands in the window, each sensor's share of
+//! the rim of the ground covered stands in for its part ([`rim`]): it too changes only
+//! when a neighbour within 2r dies, and the shares sum to the same ground, found with a
+//! square root a neighbour and an `atan2` an arc left uncovered instead of a polygon cut
+//! by each neighbour and walked.
 
 use std::sync::Arc;
 
@@ -19,6 +24,7 @@ use super::*;
 mod block;
 mod parts;
 mod pending;
+mod rim;
 mod rings;
 use block::{Block, LOCAL};
 use parts::Parts;
@@ -34,7 +40,7 @@ pub struct Decay {
     place: Option<Vec<u32>>,
     /// By bucket order from here on: where the sensors stand (a bucket's side by side;
     /// the deployment's own table when they came in it), whether they live, and each
-    /// one's part, m² (0 once dead).
+    /// one's part, m² (0 once dead; its share of the rim where [`Decay::rimmed`]).
     at: Arc<Vec<(f64, f64)>>,
     live: Vec<bool>,
     alive: usize,
@@ -49,6 +55,9 @@ pub struct Decay {
     part: Parts,
     covered: f64,
     area: f64,
+    /// Whether the parts are shares of the rim of the ground covered ([`rim`]): where
+    /// they are found over the buckets, none crowded, and every sensor stands in the window.
+    rimmed: bool,
     /// How far each part reaches, where they are found ring by ring.
     rings: Option<Rings>,
     /// Where some buckets are crowded ([`Block`]), by bucket order: the square of how far
@@ -169,6 +178,7 @@ impl Decay {
             part: Parts::default(),
             covered: 0.0,
             area,
+            rimmed: false,
             rings: None,
             reach2: Vec::new(),
             me: Helper::default(),
@@ -199,6 +209,8 @@ impl Decay {
         } else {
             Way::Plain
         };
+        let inside = |&(x, y): &(f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+        d.rimmed = way == Way::Plain && d.at.iter().all(inside);
         (d, way)
     }
 
@@ -457,7 +469,16 @@ impl Decay {
             return me.block.part(self, k, &mut me.cut);
         }
         self.neighbours(k, &mut me.near);
-        let part = if me.near.len() > MANY {
+        let part = if self.rimmed {
+            rim::share(
+                k as u32,
+                self.at[k],
+                &me.near,
+                self.r,
+                self.window,
+                &mut me.spans,
+            )
+        } else if me.near.len() > MANY {
             self.passing(k, &mut me.cut, &me.near)
         } else {
             me.cut
@@ -509,4 +530,5 @@ struct Helper {
     near: Vec<Near>,
     ring: Vec<(f64, Near)>,
     block: Block,
+    spans: Vec<rim::Span>,
 }

@@ -129,12 +129,13 @@ fn disconnected(scn: &Scenario, pts: &[(f64, f64)], w: f64, h: f64) -> u64 {
             }
         });
     }
+    let mut room = Vec::new();
     while let Some(m) = stack.pop() {
-        near.each(near.at(m), |k| {
-            if std::mem::take(&mut cut[k]) {
-                stack.push(k);
+        for &k in near.around(m, &mut room) {
+            if std::mem::take(&mut cut[k as usize]) {
+                stack.push(k as usize);
             }
-        });
+        }
     }
     cut.iter().filter(|c| **c).count() as u64
 }

@@ -265,6 +265,62 @@ impl<'a> Near<'a> {
         });
     }
 
+    /// The places in bucket order of the sensors within range of the one `m`-th in it,
+    /// but that one, in increasing order: written to `room` (kept between calls, grown when
+    /// it must) without a branch to guess, each candidate kept by whether it is in range.
+    #[inline]
+    pub(crate) fn around<'s>(&self, m: usize, room: &'s mut Vec<u32>) -> &'s [u32] {
+        let (b, r2) = (&self.buckets, self.r2);
+        let (at, start): (&[(f64, f64)], &[u32]) = (&b.at, &b.start);
+        let p = at[m];
+        // The buckets that meet the square of side 2 far about `p`: a few more than hold its
+        // neighbours, whose distances are tested below.
+        let ((c0, c1), (r0, r1)) = b.spans(p, self.far);
+        let mut kept = 0;
+        for rr in r0..=r1 {
+            let row = rr * b.cols;
+            let (lo, hi) = (start[row + c0] as usize, start[row + c1 + 1] as usize);
+            if lo == hi {
+                continue;
+            }
+            let len = (hi - lo).max(SHORT);
+            if room.len() < kept + len {
+                room.resize(kept + len, 0);
+            }
+            let mut n = 0;
+            match at.get(lo..lo + SHORT) {
+                Some(win) if hi - lo <= SHORT => {
+                    // A short row in a fixed number of steps, those past its end masked
+                    // off: no branch on where it ends. Which to keep is found first, as
+                    // bits (the distances side by side in the vector registers), and the
+                    // kept written by a table of where each set bit is.
+                    let mut bits = 0u32;
+                    for (j, &q) in win.iter().enumerate() {
+                        bits |= u32::from(within(p, q, r2)) << j;
+                    }
+                    let me = m.wrapping_sub(lo);
+                    bits &=
+                        ((1u32 << (hi - lo)) - 1) & !(u32::from(me < SHORT) << (me & (SHORT - 1)));
+                    let (order, count) = &ORDER[bits as usize];
+                    let out: &mut [u32] = &mut room[kept..kept + SHORT];
+                    for (o, &j) in out.iter_mut().zip(order) {
+                        *o = lo as u32 + j;
+                    }
+                    n = *count;
+                }
+                _ => {
+                    let out = &mut room[kept..kept + len];
+                    for (k, &q) in (lo..hi).zip(&at[lo..hi]) {
+                        out[n] = k as u32;
+                        n += usize::from(within(p, q, r2) & (k != m));
+                    }
+                }
+            }
+            kept += n;
+        }
+        &room[..kept]
+    }
+
     /// How many sensors.
     pub(crate) fn len(&self) -> usize {
         self.buckets.at.len()
@@ -396,65 +452,16 @@ impl RadioGraph {
 
     /// The sensors sensor `i` hears (and that hear it), in increasing order: its list, or,
     /// when they are searched for, written to `room` (kept between calls, grown when it
-    /// must) without a branch to guess: each candidate kept by whether it is in range.
+    /// must) by [`Near::around`].
     #[inline]
     pub fn neighbours<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
-        let near = match &self.links {
+        match &self.links {
             Links::Listed { start, adj } => {
                 let (a, b) = (start[i as usize], start[i as usize + 1]);
-                return &adj[a as usize..b as usize];
+                &adj[a as usize..b as usize]
             }
-            Links::Cells(near) => near,
-        };
-        let (b, r2, m) = (&near.buckets, near.r2, i as usize);
-        let (at, start): (&[(f64, f64)], &[u32]) = (&b.at, &b.start);
-        let p = at[m];
-        // The buckets that meet the square of side 2 far about `p`: a few more than hold its
-        // neighbours, whose distances are tested below.
-        let ((c0, c1), (r0, r1)) = b.spans(p, near.far);
-        let mut kept = 0;
-        for rr in r0..=r1 {
-            let row = rr * b.cols;
-            let (lo, hi) = (start[row + c0] as usize, start[row + c1 + 1] as usize);
-            if lo == hi {
-                continue;
-            }
-            let len = (hi - lo).max(SHORT);
-            if room.len() < kept + len {
-                room.resize(kept + len, 0);
-            }
-            let mut n = 0;
-            match at.get(lo..lo + SHORT) {
-                Some(win) if hi - lo <= SHORT => {
-                    // A short row in a fixed number of steps, those past its end masked
-                    // off: no branch on where it ends. Which to keep is found first, as
-                    // bits (the distances side by side in the vector registers), and the
-                    // kept written by a table of where each set bit is.
-                    let mut bits = 0u32;
-                    for (j, &q) in win.iter().enumerate() {
-                        bits |= u32::from(within(p, q, r2)) << j;
-                    }
-                    let me = m.wrapping_sub(lo);
-                    bits &=
-                        ((1u32 << (hi - lo)) - 1) & !(u32::from(me < SHORT) << (me & (SHORT - 1)));
-                    let (order, count) = &ORDER[bits as usize];
-                    let out: &mut [u32] = &mut room[kept..kept + SHORT];
-                    for (o, &j) in out.iter_mut().zip(order) {
-                        *o = lo as u32 + j;
-                    }
-                    n = *count;
-                }
-                _ => {
-                    let out = &mut room[kept..kept + len];
-                    for (k, &q) in (lo..hi).zip(&at[lo..hi]) {
-                        out[n] = k as u32;
-                        n += usize::from(within(p, q, r2) & (k != m));
-                    }
-                }
-            }
-            kept += n;
+            Links::Cells(near) => near.around(i as usize, room),
         }
-        &room[..kept]
     }
 
     /// How many links (each pair once).

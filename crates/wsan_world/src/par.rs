@@ -43,3 +43,102 @@ pub(crate) fn fill<T: Send>(
         }
     });
 }
+
+/// Sorts `v` by `less` (a strict total order up to items that are interchangeable: equal
+/// under it and alike), in parts on up to `threads` threads, merged in turn: the order one
+/// sort would give, whatever the threads.
+pub(crate) fn sort_by<T: Copy + Send + Sync>(
+    v: &mut Vec<T>,
+    threads: usize,
+    less: impl Fn(&T, &T) -> bool + Sync,
+) {
+    let n = v.len();
+    let parts = if n < 1 << 16 { 1 } else { threads.clamp(1, 8) };
+    let order = |a: &T, b: &T| {
+        if less(a, b) {
+            std::cmp::Ordering::Less
+        } else if less(b, a) {
+            std::cmp::Ordering::Greater
+        } else {
+            std::cmp::Ordering::Equal
+        }
+    };
+    if parts == 1 {
+        v.sort_unstable_by(order);
+        return;
+    }
+    let mut cuts: Vec<usize> = (0..=parts).map(|k| k * n / parts).collect();
+    fill(v, &cuts, threads, |_, part| part.sort_unstable_by(order));
+    // Neighbouring runs merged two by two until one is left.
+    let mut out = v.clone();
+    while cuts.len() > 2 {
+        let mut next = vec![0];
+        for pair in cuts.windows(3).step_by(2) {
+            let (a, m, b) = (pair[0], pair[1], pair[2]);
+            merge(&v[a..m], &v[m..b], &mut out[a..b], &less);
+            next.push(b);
+        }
+        if cuts.len() % 2 == 0 {
+            // An odd run out, as it is.
+            let (a, b) = (cuts[cuts.len() - 2], cuts[cuts.len() - 1]);
+            out[a..b].copy_from_slice(&v[a..b]);
+            next.push(b);
+        }
+        std::mem::swap(v, &mut out);
+        cuts = next;
+    }
+}
+
+/// `a` and `b`, each in order, into `out` in order, `a`'s first where they tie.
+fn merge<T: Copy>(a: &[T], b: &[T], out: &mut [T], less: &impl Fn(&T, &T) -> bool) {
+    let (mut i, mut j) = (0, 0);
+    for o in out.iter_mut() {
+        let take_b = j < b.len() && (i == a.len() || less(&b[j], &a[i]));
+        if take_b {
+            *o = b[j];
+            j += 1;
+        } else {
+            *o = a[i];
+            i += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sort_in_parts_is_the_one_sort() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        for (n, threads) in [
+            (0, 2),
+            (5, 2),
+            (70_000, 2),
+            (100_003, 3),
+            (200_000, 8),
+            (65_536, 5),
+        ] {
+            // Points on a coarse lattice, so that many are equal.
+            let v: Vec<(f64, f64)> = (0..n)
+                .map(|_| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    (
+                        f64::from((x % 97) as u32),
+                        f64::from((x >> 20) as u32 % 1013) / 7.0,
+                    )
+                })
+                .collect();
+            let less = |a: &(f64, f64), b: &(f64, f64)| {
+                a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)).is_lt()
+            };
+            let mut one = v.clone();
+            one.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
+            let mut parts = v.clone();
+            sort_by(&mut parts, threads, less);
+            assert_eq!(parts, one, "{n} on {threads}");
+        }
+    }
+}

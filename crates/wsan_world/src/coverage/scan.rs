@@ -74,8 +74,10 @@ pub(super) fn scan_strips(
     let (x0, y0, x1, y1) = window;
     let (lines, h) = lines_of(y1 - y0, r, strips);
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
-    // Equal points are interchangeable, so an unstable sort gives the same order.
-    by_y.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
+    // Equal points are interchangeable, so a sort in parts gives the same order.
+    crate::par::sort_by(&mut by_y, threads, |a, b| {
+        a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)).is_lt()
+    });
     let deep = if deep {
         Deep::find(&by_y, r, window, (h, lines))
     } else {

@@ -78,7 +78,7 @@ pub(crate) fn sort_by<T: Copy + Send + Sync>(
             merge(&v[a..m], &v[m..b], &mut out[a..b], &less);
             next.push(b);
         }
-        if cuts.len() % 2 == 0 {
+        if cuts.len().is_multiple_of(2) {
             // An odd run out, as it is.
             let (a, b) = (cuts[cuts.len() - 2], cuts[cuts.len() - 1]);
             out[a..b].copy_from_slice(&v[a..b]);

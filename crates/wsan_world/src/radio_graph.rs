@@ -452,7 +452,7 @@ impl RadioGraph {
 
     /// The sensors sensor `i` hears (and that hear it), in increasing order: its list, or,
     /// when they are searched for, written to `room` (kept between calls, grown when it
-    /// must) by [`Near::around`].
+    /// must) without a branch to guess: each candidate kept by whether it is in range.
     #[inline]
     pub fn neighbours<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
         match &self.links {

@@ -57,6 +57,42 @@ fn replay_summary_equals_run_summary_for_every_shipped_scenario() {
     }
 }
 
+/// A trace's coverage is its summary's start: taken where it is the fresh decay of the run's
+/// sensors, found afresh where it is not (a sensor dead in it, another range's discs).
+#[test]
+fn a_summary_takes_a_fresh_decay_for_its_start_and_no_other() {
+    // `energy-hole.toml`'s sensors dropped at random, so that some die of their batteries.
+    let text = std::fs::read_to_string(root().join("configs/energy-hole.toml")).expect("config");
+    let text = text.replace(
+        "[sensors]\n",
+        "[sensors]\ndeployment = \"uniform\"\ncount = 300\n",
+    );
+    let scn = wsan_model::Scenario::from_toml_str(&text, "t.toml").expect("valid");
+    let pts = wsan_world::coverage::shared_positions(&scn);
+    let fresh = wsan_world::coverage::Decay::new(&scn, pts.clone());
+    assert!(fresh.is_fresh_for(&scn, &pts));
+    let mut one_dead = fresh.clone();
+    one_dead.die(0);
+    assert!(!one_dead.is_fresh_for(&scn, &pts));
+    let mut wider = scn.clone();
+    wider.deployment.sensing_range_m *= 2.0;
+    assert!(!fresh.is_fresh_for(&wider, &pts));
+    let plain = wsan_tests::run_summary(&scn, scn.seed);
+    assert!(
+        plain.coverage.as_ref().is_some_and(|c| c.end < c.start),
+        "sensors die"
+    );
+    for (scn, found) in [(&scn, Some(&fresh)), (&scn, Some(&one_dead)), (&scn, None)] {
+        let mut sum = wsan_kernel::SummaryObserver::with_start(scn, found);
+        wsan_kernel::run(scn, &mut sum).expect("runs");
+        assert_eq!(sum.finish(), plain);
+    }
+    // Another range's decay is not taken for this one's.
+    let mut sum = wsan_kernel::SummaryObserver::with_start(&wider, Some(&fresh));
+    wsan_kernel::run(&wider, &mut sum).expect("runs");
+    assert_eq!(sum.finish(), wsan_tests::run_summary(&wider, wider.seed));
+}
+
 #[test]
 fn two_runs_write_byte_identical_traces() {
     for p in shipped_configs() {

@@ -258,9 +258,12 @@ impl Held {
             .map_err(|e| oneline(&format!("{what}: {e}")))?;
         let meta = frames.then(|| RunMeta::new(text, origin, &scn));
         let external = scn.needs_caller();
+        // The trace's coverage, where it keeps one, is the summary's start too.
+        let recorder = frames.then(|| Recorder::new(Kept::default(), &scn));
+        let start = recorder.as_ref().and_then(Recorder::coverage_decay);
         let watch = Watch {
-            summary: Some(SummaryObserver::new(&scn)),
-            recorder: frames.then(|| Recorder::new(Kept::default(), &scn)),
+            summary: Some(SummaryObserver::with_start(&scn, start)),
+            recorder,
             fire: FireTally::default(),
         };
         let sim = Sim::from_cow(Cow::Owned(scn), watch, RunOptions::default())

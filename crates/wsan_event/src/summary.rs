@@ -286,6 +286,14 @@ const ACTORED: u8 = CellFire::SPARE[2];
 impl SummaryObserver {
     /// A builder for a run of `scenario` (with its seed).
     pub fn new(scenario: &Scenario) -> Self {
+        let coverage = scenario
+            .deployment
+            .named
+            .then(|| Coverage::new(scenario, None));
+        Self::built(scenario, coverage)
+    }
+
+    fn built(scenario: &Scenario, coverage: Option<Coverage>) -> Self {
         let seed = scenario.seed;
         let g = &scenario.grid;
         let actors = scenario
@@ -355,7 +363,7 @@ impl SummaryObserver {
                 energy: None,
                 coverage: None,
             },
-            coverage: scenario.deployment.named.then(|| Coverage::new(scenario)),
+            coverage,
             layout: None,
             configured: scenario
                 .fire

@@ -40,7 +40,8 @@ pub fn record_run<W: Write + Seek + Send + 'static>(
 /// number of messages.
 pub fn run_into<S: Sink>(scn: &Scenario, sink: S) -> Result<(Summary, S, u64), TraceError> {
     let mut rec = Recorder::new(sink, scn);
-    let mut sum = SummaryObserver::new(scn);
+    // The trace's coverage, found as it was made, is the summary's start too.
+    let mut sum = SummaryObserver::with_start(scn, rec.coverage_decay());
     wsan_kernel::run(scn, &mut Tee(&mut sum, &mut rec))
         .map_err(|e| TraceError::Write(e.to_string()))?;
     let summary = sum.finish();

@@ -271,6 +271,13 @@ impl<S: Sink> Recorder<S> {
         }
     }
 
+    /// The decay of the run's sensors the trace keeps (runs that measure coverage): as
+    /// found, until the run's first death, for a summary of the same run to take
+    /// ([`wsan_event::SummaryObserver::with_start`]).
+    pub fn coverage_decay(&self) -> Option<&Decay> {
+        self.coverage.as_ref().map(|(d, _)| d)
+    }
+
     /// The coverage message, when the run measures coverage.
     fn coverage_message(&mut self, t: SimTime) {
         if let Some((decay, _)) = &self.coverage {

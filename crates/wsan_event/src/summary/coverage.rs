@@ -111,12 +111,16 @@ impl Later {
 }
 
 impl Coverage {
-    /// Coverage of `scenario`'s deployment at the start (found while the run sets up).
-    pub fn new(scenario: &Scenario) -> Self {
+    /// Coverage of `scenario`'s deployment at the start (found while the run sets up), or
+    /// `found` already, where it is the fresh decay of the deployment's sensors.
+    pub fn new(scenario: &Scenario, found: Option<&Decay>) -> Self {
         // Drawn here, so that the run's world, drawing the same, is handed these.
         let pts = wsan_world::coverage::shared_positions(scenario);
-        let decay = Later::start(scenario, &pts);
-        Self {
+        let decay = match found.filter(|d| d.is_fresh_for(scenario, &pts)) {
+            Some(d) => Later::Found(Box::new(d.clone())),
+            None => Later::start(scenario, &pts),
+        };
+        let mut c = Self {
             summary: CoverageSummary {
                 deployment: scenario.deployment.deployment.name().to_string(),
                 sensing_range_m: scenario.deployment.sensing_range_m,
@@ -129,7 +133,12 @@ impl Coverage {
             decay,
             _drawn: pts,
             detected: vec![false; scenario.grid.len()],
+        };
+        if let Later::Found(d) = &c.decay {
+            let start = d.covered();
+            c.summary.began(start);
         }
+        c
     }
 
     /// The decay, the record's start filled in once it is found.
@@ -137,11 +146,7 @@ impl Coverage {
         let fresh = matches!(self.decay, Later::Finding { .. });
         let d = self.decay.get();
         if fresh {
-            let start = d.covered();
-            let s = &mut self.summary;
-            (s.start, s.end) = (start, start);
-            s.below_90_ns = (start < 0.9).then_some(0);
-            s.below_50_ns = (start < 0.5).then_some(0);
+            self.summary.began(d.covered());
         }
         d
     }
@@ -179,5 +184,28 @@ impl Coverage {
         if now < 0.5 && s.below_50_ns.is_none() {
             s.below_50_ns = Some(t);
         }
+    }
+}
+
+impl CoverageSummary {
+    /// The share covered at the start, `start`, filled in.
+    fn began(&mut self, start: f64) {
+        (self.start, self.end) = (start, start);
+        self.below_90_ns = (start < 0.9).then_some(0);
+        self.below_50_ns = (start < 0.5).then_some(0);
+    }
+}
+
+impl super::SummaryObserver {
+    /// [`super::SummaryObserver::new`], the coverage at the start taken from `found` (the
+    /// decay of the deployment's sensors as [`Decay::new`] found it, none dead: a trace's
+    /// of the same run, [`wsan_world::coverage::Decay::is_fresh_for`]) instead of found a
+    /// second time; found as `new` finds it where `found` is not that.
+    pub fn with_start(scenario: &Scenario, found: Option<&Decay>) -> Self {
+        let coverage = scenario
+            .deployment
+            .named
+            .then(|| Coverage::new(scenario, found));
+        Self::built(scenario, coverage)
     }
 }

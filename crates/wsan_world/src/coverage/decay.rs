@@ -109,6 +109,17 @@ impl Decay {
         Self::within(pts.into(), r, window, crate::par::threads())
     }
 
+    /// Whether this is the decay of `scn`'s sensors at `pts`, none of them dead: as
+    /// [`Decay::new`] found it, to be taken instead of found again.
+    pub fn is_fresh_for(&self, scn: &Scenario, pts: &[(f64, f64)]) -> bool {
+        let (r, window) = discs_of(scn);
+        let (x0, y0, x1, y1) = window;
+        self.at.len() == pts.len()
+            && self.alive == pts.len()
+            && self.window == window
+            && self.r == r.min((x1 - x0).hypot(y1 - y0))
+    }
+
     /// The discs of radius `r` at `pts` within `window`, their parts found on `threads`.
     pub(super) fn within(
         pts: Arc<Vec<(f64, f64)>>,

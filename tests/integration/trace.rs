@@ -77,6 +77,14 @@ fn a_summary_takes_a_fresh_decay_for_its_start_and_no_other() {
     let mut wider = scn.clone();
     wider.deployment.sensing_range_m *= 2.0;
     assert!(!fresh.is_fresh_for(&wider, &pts));
+    // Another seed's drop: as many sensors, elsewhere.
+    let other = wsan_model::Scenario {
+        seed: scn.seed + 1,
+        ..scn.clone()
+    };
+    let elsewhere = wsan_world::coverage::positions(&other);
+    assert!(!fresh.is_fresh_for(&other, &elsewhere));
+    assert!(fresh.is_fresh_for(&scn, &wsan_world::coverage::positions(&scn)));
     let plain = wsan_tests::run_summary(&scn, scn.seed);
     assert!(
         plain.coverage.as_ref().is_some_and(|c| c.end < c.start),

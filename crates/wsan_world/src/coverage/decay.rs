@@ -114,10 +114,16 @@ impl Decay {
     pub fn is_fresh_for(&self, scn: &Scenario, pts: &[(f64, f64)]) -> bool {
         let (r, window) = discs_of(scn);
         let (x0, y0, x1, y1) = window;
+        // The same table (as a run's summary and trace share), or the same positions.
+        let same = || {
+            std::ptr::eq(self.at.as_ptr(), pts.as_ptr())
+                || pts.iter().enumerate().all(|(i, &p)| self.position(i) == p)
+        };
         self.at.len() == pts.len()
             && self.alive == pts.len()
             && self.window == window
             && self.r == r.min((x1 - x0).hypot(y1 - y0))
+            && same()
     }
 
     /// The discs of radius `r` at `pts` within `window`, their parts found on `threads`.

@@ -44,38 +44,29 @@ pub(crate) fn fill<T: Send>(
     });
 }
 
-/// Sorts `v` by `less` (a strict total order up to items that are interchangeable: equal
-/// under it and alike), in parts on up to `threads` threads, merged in turn: the order one
-/// sort would give, whatever the threads.
+/// Sorts `v` by `order` (total up to items that are interchangeable: equal under it and
+/// alike), in parts on up to `threads` threads, merged in turn: the order one sort would
+/// give, whatever the threads.
 pub(crate) fn sort_by<T: Copy + Send + Sync>(
     v: &mut Vec<T>,
     threads: usize,
-    less: impl Fn(&T, &T) -> bool + Sync,
+    order: impl Fn(&T, &T) -> std::cmp::Ordering + Sync,
 ) {
     let n = v.len();
     let parts = if n < 1 << 16 { 1 } else { threads.clamp(1, 8) };
-    let order = |a: &T, b: &T| {
-        if less(a, b) {
-            std::cmp::Ordering::Less
-        } else if less(b, a) {
-            std::cmp::Ordering::Greater
-        } else {
-            std::cmp::Ordering::Equal
-        }
-    };
     if parts == 1 {
         v.sort_unstable_by(order);
         return;
     }
     let mut cuts: Vec<usize> = (0..=parts).map(|k| k * n / parts).collect();
-    fill(v, &cuts, threads, |_, part| part.sort_unstable_by(order));
+    fill(v, &cuts, threads, |_, part| part.sort_unstable_by(&order));
     // Neighbouring runs merged two by two until one is left.
     let mut out = v.clone();
     while cuts.len() > 2 {
         let mut next = vec![0];
         for pair in cuts.windows(3).step_by(2) {
             let (a, m, b) = (pair[0], pair[1], pair[2]);
-            merge(&v[a..m], &v[m..b], &mut out[a..b], &less);
+            merge(&v[a..m], &v[m..b], &mut out[a..b], &order);
             next.push(b);
         }
         if cuts.len().is_multiple_of(2) {
@@ -90,10 +81,10 @@ pub(crate) fn sort_by<T: Copy + Send + Sync>(
 }
 
 /// `a` and `b`, each in order, into `out` in order, `a`'s first where they tie.
-fn merge<T: Copy>(a: &[T], b: &[T], out: &mut [T], less: &impl Fn(&T, &T) -> bool) {
+fn merge<T: Copy>(a: &[T], b: &[T], out: &mut [T], order: &impl Fn(&T, &T) -> std::cmp::Ordering) {
     let (mut i, mut j) = (0, 0);
     for o in out.iter_mut() {
-        let take_b = j < b.len() && (i == a.len() || less(&b[j], &a[i]));
+        let take_b = j < b.len() && (i == a.len() || order(&b[j], &a[i]).is_lt());
         if take_b {
             *o = b[j];
             j += 1;
@@ -131,13 +122,12 @@ mod tests {
                     )
                 })
                 .collect();
-            let less = |a: &(f64, f64), b: &(f64, f64)| {
-                a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)).is_lt()
-            };
+            let order =
+                |a: &(f64, f64), b: &(f64, f64)| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0));
             let mut one = v.clone();
-            one.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
+            one.sort_unstable_by(order);
             let mut parts = v.clone();
-            sort_by(&mut parts, threads, less);
+            sort_by(&mut parts, threads, order);
             assert_eq!(parts, one, "{n} on {threads}");
         }
     }

@@ -76,7 +76,7 @@ pub(super) fn scan_strips(
     let mut by_y: Vec<(f64, f64)> = pts.to_vec();
     // Equal points are interchangeable, so a sort in parts gives the same order.
     crate::par::sort_by(&mut by_y, threads, |a, b| {
-        a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)).is_lt()
+        a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0))
     });
     let deep = if deep {
         Deep::find(&by_y, r, window, (h, lines))

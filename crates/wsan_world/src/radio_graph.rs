@@ -24,8 +24,14 @@ pub struct RadioGraph {
 /// How a graph keeps its links.
 #[derive(Clone, Debug)]
 enum Links {
-    /// Adjacency lists: where sensor `i`'s neighbours start in `adj` (`n + 1` entries).
-    Listed { start: Vec<u32>, adj: Vec<u32> },
+    /// Adjacency lists, in bucket order: where the neighbours of the sensor `m`-th in it
+    /// start in `adj` (`n + 1` entries), and, when that order is not the sensors' own,
+    /// where each sensor is in it.
+    Listed {
+        start: Vec<u32>,
+        adj: Vec<u32>,
+        places: Option<Vec<u32>>,
+    },
     /// Sensors in the cells' order, searched over the cells when asked.
     Cells(Near<'static>),
 }
@@ -331,12 +337,6 @@ impl<'a> Near<'a> {
         self.buckets.order.is_none()
     }
 
-    /// Where the sensor `m`-th in bucket order stands.
-    #[inline]
-    pub(crate) fn at(&self, m: usize) -> (f64, f64) {
-        self.buckets.at[m]
-    }
-
     /// The sensor `m`-th in bucket order.
     #[inline]
     pub(crate) fn sensor(&self, m: usize) -> u32 {
@@ -385,6 +385,7 @@ impl RadioGraph {
         if !lists {
             return searched;
         }
+        // In one pass, each list written once: the sensors' order is the buckets' own.
         let n = searched.sensors();
         let (mut start, mut adj, mut room) = (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
         start.push(0u32);
@@ -399,7 +400,11 @@ impl RadioGraph {
         RadioGraph {
             corners: searched.corners,
             beyond: searched.beyond,
-            links: Links::Listed { start, adj },
+            links: Links::Listed {
+                start,
+                adj,
+                places: None,
+            },
         }
     }
 
@@ -411,43 +416,68 @@ impl RadioGraph {
         }
     }
 
-    /// The lists, in two passes in bucket order, so that the search reads each bucket's
-    /// positions side by side: the degrees, then the lists, each sorted where it lands.
+    /// The lists, found by the search.
     fn listed(near: &Near<'_>, dom: (f64, f64)) -> Self {
+        RadioGraph {
+            corners: corners(near, dom),
+            beyond: near.far,
+            links: Self::found(near),
+        }
+    }
+
+    /// Every sensor's list, kept in bucket order, so that the search reads each bucket's
+    /// positions side by side (and writes each list where the last ended): in two passes
+    /// — the degrees, then the lists where the degrees put them, each sorted there — each
+    /// in parts at fixed places on every core.
+    fn found(near: &Near<'_>) -> Links {
+        Self::found_in(near, 1 << 14, crate::par::threads())
+    }
+
+    /// [`RadioGraph::found`] in parts of `part` sensors on up to `threads` threads.
+    fn found_in(near: &Near<'_>, part: usize, threads: usize) -> Links {
         let n = near.len();
         assert!(n < u32::MAX as usize, "sensors are numbered in 32 bits");
+        let cuts: Vec<usize> = (0..n.div_ceil(part)).map(|k| k * part).chain([n]).collect();
         let mut start = vec![0u32; n + 1];
-        for m in 0..n {
-            let mut degree = 0u32;
-            near.each(near.at(m), |k| degree += u32::from(k != m));
-            start[near.sensor(m) as usize + 1] = degree;
-        }
+        crate::par::fill(&mut start[1..], &cuts, threads, |k, degrees| {
+            let mut room = Vec::new();
+            for (d, m) in degrees.iter_mut().zip(cuts[k]..) {
+                *d = near.around(m, &mut room).len() as u32;
+            }
+        });
         let mut links = 0u64;
-        for i in 0..n {
-            links += u64::from(start[i + 1]);
+        for d in &mut start[1..] {
+            links += u64::from(*d);
             assert!(
                 links < u64::from(u32::MAX),
                 "radio links are numbered in 32 bits"
             );
-            start[i + 1] = links as u32;
+            *d = links as u32;
         }
         let mut adj = vec![0u32; links as usize];
-        for m in 0..n {
-            let i = near.sensor(m) as usize;
-            let mut at = start[i] as usize;
-            near.each(near.at(m), |k| {
-                if k != m {
-                    adj[at] = near.sensor(k);
-                    at += 1;
+        let at: Vec<usize> = cuts.iter().map(|&m| start[m] as usize).collect();
+        crate::par::fill(&mut adj, &at, threads, |k, lists| {
+            let (mut room, mut from) = (Vec::new(), 0);
+            for m in cuts[k]..cuts[k + 1] {
+                let found = near.around(m, &mut room);
+                let list = &mut lists[from..from + found.len()];
+                for (o, &j) in list.iter_mut().zip(found) {
+                    *o = near.sensor(j as usize);
                 }
-            });
-            adj[start[i] as usize..at].sort_unstable();
-        }
-        RadioGraph {
-            corners: corners(near, dom),
-            beyond: near.far,
-            links: Links::Listed { start, adj },
-        }
+                if !near.in_order() {
+                    list.sort_unstable();
+                }
+                from += found.len();
+            }
+        });
+        let places = (!near.in_order()).then(|| {
+            let mut places = vec![0u32; n];
+            for m in 0..n {
+                places[near.sensor(m) as usize] = m as u32;
+            }
+            places
+        });
+        Links::Listed { start, adj, places }
     }
 
     /// The sensors sensor `i` hears (and that hear it), in increasing order: its list, or,
@@ -456,9 +486,11 @@ impl RadioGraph {
     #[inline]
     pub fn neighbours<'s>(&'s self, i: u32, room: &'s mut Vec<u32>) -> &'s [u32] {
         match &self.links {
-            Links::Listed { start, adj } => {
-                let (a, b) = (start[i as usize], start[i as usize + 1]);
-                &adj[a as usize..b as usize]
+            Links::Listed { start, adj, places } => {
+                let m = places
+                    .as_ref()
+                    .map_or(i as usize, |p| p[i as usize] as usize);
+                &adj[start[m] as usize..start[m + 1] as usize]
             }
             Links::Cells(near) => near.around(i as usize, room),
         }
@@ -595,6 +627,32 @@ mod tests {
         let g = RadioGraph::shared(Arc::new(pts.clone()), 5.0, dom, Some(40.0), None, false);
         assert!(matches!(g.links, Links::Listed { .. }));
         is_brute(&g, &pts, 5.0, dom);
+    }
+
+    #[test]
+    fn lists_found_in_parts_on_many_threads_are_the_graph() {
+        let dom = (200.0, 120.0);
+        let (rows, cols) = (12, 20);
+        for (n, range, seed) in [(2000, 16.0, 11), (700, 30.0, 12), (5, 16.0, 13)] {
+            let drawn = random(n, dom, seed);
+            let mut in_cells = drawn.clone();
+            in_cells.sort_by_key(|&p| crate::stands_in(p, 10.0, rows, cols));
+            // Sensors in cell order (listed in theirs) and in the order drawn (listed in
+            // bucket order), cut in parts at and off the rows' ends.
+            for (pts, in_order) in [(in_cells, n >= 100), (drawn, false)] {
+                let near = Near::new(&pts, range, dom, Some(10.0));
+                assert_eq!(near.in_order(), in_order, "{n} sensors");
+                for (part, threads) in [(7, 1), (7, 3), (64, 2), (1, 2), (n + 1, 2)] {
+                    let g = RadioGraph {
+                        links: RadioGraph::found_in(&near, part, threads),
+                        corners: corners(&near, dom),
+                        beyond: near.far,
+                    };
+                    assert!(matches!(g.links, Links::Listed { .. }));
+                    is_brute(&g, &pts, range, dom);
+                }
+            }
+        }
     }
 
     #[test]

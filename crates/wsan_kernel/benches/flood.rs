@@ -4,10 +4,12 @@
 //! same counts; then each is timed, median of several runs.
 //!
 //! `cargo bench -p wsan_kernel --bench flood [-- SIZES…]` (default sizes 100 300 1000);
-//! `-- placed` times only the 10⁶ uniform deployment against the grid.
+//! `-- placed` times only the 10⁶ uniform deployment against the grid; `-- lists` times
+//! building those sensors' radio lists.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use wsan_kernel::SummaryObserver;
@@ -15,6 +17,7 @@ use wsan_kernel::SummaryObserver;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use wsan_model::Scenario;
+use wsan_world::RadioGraph;
 
 /// What a flood counts: sent, delivered, duplicates, first alarm at the actor (ns).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -220,6 +223,10 @@ fn main() {
         placed_against_grid(&root.join("bench"));
         return;
     }
+    if std::env::args().any(|a| a == "lists") {
+        lists(&root.join("bench"));
+        return;
+    }
     let paper = root.join("paper-20x20.toml");
     let text = std::fs::read_to_string(&paper).expect("paper scenario");
     let scn = Scenario::from_toml_str(&text, "paper-20x20.toml").expect("valid");
@@ -282,13 +289,10 @@ fn main() {
 /// left out — `wsan run` skips it and a batch parks the tasks for its next run — and the
 /// next run starts only once it is over, so that it never shares the machine with it.
 fn placed_against_grid(root: &std::path::Path) {
-    let load = |name: &str| {
-        let path = root.join(name);
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        Scenario::from_toml_str(&text, &path.display().to_string()).expect("valid bench scenario")
-    };
-    let (grid, placed) = (load("flood-1000.toml"), load("flood-1000-uniform.toml"));
+    let (grid, placed) = (
+        load(root, "flood-1000.toml"),
+        load(root, "flood-1000-uniform.toml"),
+    );
     let (mut tg, mut tp) = (Vec::new(), Vec::new());
     let mut counts = None;
     for _ in 0..7 {
@@ -304,6 +308,53 @@ fn placed_against_grid(root: &std::path::Path) {
         c.delivered,
         p / g
     );
+}
+
+/// The bench scenario `name` in `root`.
+fn load(root: &std::path::Path, name: &str) -> Scenario {
+    let path = root.join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Scenario::from_toml_str(&text, &path.display().to_string()).expect("valid bench scenario")
+}
+
+/// The radio lists of `flood-1000-uniform.toml`'s 10⁶ sensors, built whole at the start as
+/// a run that floods many times builds them: in the cells' order they are drawn in, and
+/// shuffled (as a `file` deployment may list them), medians of seven.
+fn lists(root: &std::path::Path) {
+    let scn = load(root, "flood-1000-uniform.toml");
+    let drawn = wsan_world::coverage::shared_positions(&scn);
+    // Fisher–Yates over a fixed splitmix64 stream: the same shuffle every time.
+    let mut shuffled = drawn.to_vec();
+    let mut z = 0x9e37_79b9_7f4a_7c15u64;
+    for i in (1..shuffled.len()).rev() {
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut x = z;
+        x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        shuffled.swap(i, ((x ^ (x >> 31)) % (i as u64 + 1)) as usize);
+    }
+    let l = scn.cell_size_m;
+    let dom = (
+        f64::from(scn.grid.cols()) * l,
+        f64::from(scn.grid.rows()) * l,
+    );
+    for (order, pts) in [
+        ("in the cells' order", drawn),
+        ("shuffled", Arc::new(shuffled)),
+    ] {
+        let mut times = Vec::new();
+        let mut links = 0;
+        for _ in 0..7 {
+            let start = Instant::now();
+            let g = RadioGraph::shared(pts.clone(), scn.radio.range_m, dom, Some(l), None, true);
+            times.push(start.elapsed());
+            links = g.links();
+        }
+        println!(
+            "radio lists of 10^6 sensors {order}: {links} links in {:.3} s",
+            median(times).as_secs_f64()
+        );
+    }
 }
 
 /// One run of `scn` on a fresh thread, timed from the observer's making to the summary's

@@ -16,9 +16,12 @@
 //! cross, and where they do the errors stay within 0.1% of the domain (a test: at most
 //! 0.06% on lattices, where they line up worst; a few millionths on random deployments).
 //! Holes are the uncovered stretches wider than `h/4`, joined from one line to the next
-//! where they overlap: a passage narrower than that does not join two holes, so two that
-//! touch only where two discs are tangent count apart (their hair-thin tips count in the
-//! uncovered area but in no hole, so a hole's area may come out up to 0.2% short). The
+//! where they overlap: the uncovered ground's topology at the lines' resolution, not its
+//! exact one. Two holes that touch only where two discs are tangent count apart, as they
+//! should, but so do two joined by a passage the lines miss (narrower than about `h`, or
+//! a sliver along the window's side), and a hole wholly between two lines is missed; on
+//! random deployments the count is often too high (the README gives it against an exact
+//! reference), while the shares covered are not affected. The
 //! lines go in a fixed number of bands, scanned on as many threads as there are cores and
 //! summed in order, so the result does not depend on the machine. Where the sensors crowd,
 //! the discs lying wholly within ground three others are sure to cover are left out of the

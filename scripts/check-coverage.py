@@ -9,10 +9,11 @@ sensors on small domains, writes each as a `file` deployment, and holds what `ws
 coverage --json` prints to the reference: the share covered at least once within 1e-5
 (the polygons' own error is a few millionths), at least twice and three times within
 1e-3 of the domain (the scan's stated bound), and the sensors with no radio path to a
-corner node exactly (a breadth-first search here). It prints the hole counts and the
-largest hole's area beside the reference's without holding them to it: wsan counts holes
-as its scan lines see them, which the README says is not the ground's exact topology.
-Exits 1 on the first field out of bounds.
+corner node exactly (a breadth-first search here), and the number of holes no fewer than
+the reference's holes two strips (2r/32) high or more, which a scan line surely crosses,
+and no more than one over all of the reference's (the README says what the scan misses:
+ground wholly between two of its lines). It prints the hole counts beside the
+reference's. Exits 1 on the first field out of bounds.
 """
 
 import json
@@ -74,6 +75,8 @@ def reference(pts, w, h, r, radio):
     share = lambda gs: unary_union(gs).intersection(dom).area / area if gs else 0.0
     uncovered = dom.difference(union)
     holes = [g for g in getattr(uncovered, "geoms", [uncovered]) if g.area > 1e-9]
+    # Those at least two of the scan's strips (r/32) high: a scan line surely crosses each.
+    tall = [g for g in holes if g.bounds[3] - g.bounds[1] >= 2 * r / 32]
     # Breadth-first from the sensors each corner node hears.
     slack = radio * (1 + 1e-12)
     corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)]
@@ -92,6 +95,7 @@ def reference(pts, w, h, r, radio):
         "twice": share(twice),
         "thrice": share(thrice),
         "holes": len(holes),
+        "tall_holes": len(tall),
         "largest": max((g.area for g in holes), default=0.0),
         "cut_off": len(pts) - len(reached),
     }
@@ -125,6 +129,10 @@ def main():
                 ("covered_k[2]", got["covered_k"][2], want["thrice"], 1e-3),
                 ("disconnected_sensors", got["disconnected_sensors"], want["cut_off"], 0),
             ]
+            if not want["tall_holes"] <= got["holes"] <= want["holes"] + 1:
+                sys.exit(f"case {case} ({n} sensors, r = {r} m, {rows} x {cols} cells of {l} m): "
+                         f"holes is {got['holes']}, the reference {want['holes']} "
+                         f"({want['tall_holes']} two strips high or more; expected from those to one over all)")
             for key, a, b, within in held:
                 if abs(a - b) > within:
                     sys.exit(f"case {case} ({n} sensors, r = {r} m, {rows} x {cols} cells of {l} m): "
@@ -133,8 +141,9 @@ def main():
             if want["largest"] > 0:
                 worst_largest = max(worst_largest, abs(got["largest_hole_m2"] - want["largest"]) / want["largest"])
             print(f"case {case:2}: {n:3} sensors, r = {r} m: covered {got['covered']:.6f} "
-                  f"(reference {want['covered']:.6f}), holes {got['holes']} (reference {want['holes']})")
-    print(f"{cases} deployments: the covered shares and the sensors cut off agree with the reference; "
+                  f"(reference {want['covered']:.6f}), holes {got['holes']} (reference {want['holes']}, "
+                  f"{want['tall_holes']} of them two strips high or more)")
+    print(f"{cases} deployments: the covered shares, the sensors cut off and the holes agree with the reference; "
           f"the hole count agrees in {same_holes}, the largest hole's area within "
           f"{100 * worst_largest:.2f}% at worst")
 

@@ -15,13 +15,14 @@
 //! its width while its ends stay on their circles: the scan is exact for discs that do not
 //! cross, and where they do the errors stay within 0.1% of the domain (a test: at most
 //! 0.06% on lattices, where they line up worst; a few millionths on random deployments).
-//! Holes are the uncovered stretches wider than `h/4`, joined from one line to the next
-//! where they overlap: the uncovered ground's topology at the lines' resolution, not its
-//! exact one. Two holes that touch only where two discs are tangent count apart, as they
-//! should, but so do two joined by a passage the lines miss (narrower than about `h`, or
-//! a sliver along the window's side), and a hole wholly between two lines is missed; on
-//! random deployments the count is often too high (the README gives it against an exact
-//! reference), while the shares covered are not affected. The
+//! Holes are the lines' uncovered stretches, each joined to the ones on the line before
+//! that it overlaps or that run along the same circle beside it, unless what bounds them
+//! (two circles, or a circle and the window's side) meets between the lines and so pinches
+//! the ground shut there: discs that only touch part holes, a passage however narrow or
+//! slanted joins them, and the window's top and bottom sides are lines of their own. What
+//! no line sees is ground wholly between two of them: a hole that small is missed, and so
+//! is a passage that runs wholly between two lines under the caps of discs that reach
+//! neither (the README gives the count against an exact reference). The
 //! lines go in a fixed number of bands, scanned on as many threads as there are cores and
 //! summed in order, so the result does not depend on the machine. Where the sensors crowd,
 //! the discs lying wholly within ground three others are sure to cover are left out of the
@@ -147,6 +148,7 @@ mod clip;
 mod decay;
 mod deep;
 mod deploy;
+mod holes;
 mod scan;
 pub use decay::{Decay, Pending};
 pub use deploy::{positions, shared_positions};

@@ -174,7 +174,7 @@ fn print(
              uncovered per cell     {:.4} m² ({:.4} r²)\n\
              holes                  {} (the largest {:.4} m²)\n\
              no radio path          {} no corner node\n\
-             (covered once: exact; twice, three times: scan lines r/{} apart, within 0.1% of the domain; holes: as those lines see them, passages narrower than their spacing unresolved)\n",
+             (covered once: exact; twice and three times: scan lines r/{} apart, within 0.1% of the domain; holes: on those lines, one smaller than their spacing missed)\n",
             count(c.sensors, "sensor", "sensors"),
             d.deployment.name(),
             metres(d.sensing_range_m),

@@ -2,6 +2,7 @@
 //! the module above for how and within what).
 
 use super::deep::{Deep, SQUARE_LINES};
+use super::holes::{open_between, side_gaps, Gap, Holes, Stretch, LEFT_SIDE, NO_DISC, RIGHT_SIDE};
 use super::STRIPS_PER_R;
 
 /// How many scan lines cross a window `height` high for discs of radius `r`, `strips` to a
@@ -146,11 +147,16 @@ pub(super) fn scan_strips(
     }
     let mut by_depth = [0.0f64; 4];
     let mut holes = Holes::default();
-    for got in done.into_iter().flatten() {
+    for (b, got) in done.into_iter().enumerate() {
+        let Some(got) = got else { continue };
         for (sum, part) in by_depth.iter_mut().zip(got.by_depth) {
             *sum += part;
         }
-        holes.append(got.holes, &got.first);
+        // The band's first line and the line before it, the last of the band above.
+        let at = cuts[b];
+        let before = middle(y0, h, at.saturating_sub(1));
+        let open = |bounds| open_between(&by_y, r, (x0, x1), (before, middle(y0, h, at)), bounds);
+        holes.append(got.holes, &got.first, open);
     }
     let [_, one, two, three] = by_depth;
     Scan {
@@ -189,7 +195,7 @@ pub(super) fn band_cuts(
 struct Band {
     by_depth: [f64; 4],
     holes: Holes,
-    first: Vec<(f64, f64, usize)>,
+    first: Vec<Stretch>,
 }
 
 /// What a scan line holds, kept from band to band on a thread (a band's lines grow them to
@@ -204,7 +210,7 @@ struct Lines {
     merged: Vec<End>,
     chords: Vec<[(f64, f64); 2]>,
     tops: Vec<f64>,
-    gaps: Vec<(f64, f64, f64)>,
+    gaps: Vec<Gap>,
 }
 
 /// Scans `lines` (`by_y` the discs by y, the lines `h` apart from the window's top, and
@@ -243,12 +249,25 @@ fn band(
     let mut by_depth = [0.0f64; 4];
     let mut holes = Holes::default();
     let mut first_line = Vec::new();
-    // Stretches narrower than this are in no hole (a quarter of a strip: the passage where
-    // two discs are tangent is far narrower on the lines round it).
-    let narrow = h / 4.0;
+    // Stretches no wider than this are in no hole: none but those rounding leaves where
+    // two ends stand at one point (where two discs meet, holes are parted by what bounds
+    // the stretches beside it, [`open_between`]).
+    let narrow = 1e-12 * (x1 - x0);
     let start = lines.start;
-    // Whether the line before met no disc (its one stretch the window's width).
+    // Whether the line before met no disc (its one stretch the window's width), and where
+    // it lay.
     let mut bare = false;
+    let mut before = y(start.saturating_sub(1));
+    if start == 0 {
+        // The window's top side, a line of no height before the first: what lies between
+        // it and the first line (a sliver under a disc that nearly reaches the side, a
+        // corner cut off by a disc) is joined through it.
+        let (y0, discs) = (window.1, by_y.partition_point(|p| p.1 <= window.1 + r));
+        let squares = deep.runs_x(0);
+        side_gaps(&by_y[..discs], 0, squares, r, (y0, x0, x1), gaps);
+        holes.line(gaps, |_| false);
+        before = y0;
+    }
     let mut j = start;
     while j < lines.end {
         let here = y(j);
@@ -282,6 +301,7 @@ fn band(
             let area = span * x1 - span * x0;
             by_depth[0] += area;
             holes.widen(area);
+            before = y(to - 1);
             j = to;
             continue;
         }
@@ -336,7 +356,13 @@ fn band(
         let mut sweep = Sweep::new(x0, tall * x0);
         if squares.is_empty() {
             for e in ends.iter() {
-                sweep.step((e.x, e.area, e.weight()), &mut by_depth, gaps, narrow);
+                sweep.step(
+                    (e.x, e.area, e.weight()),
+                    e.disc,
+                    &mut by_depth,
+                    gaps,
+                    narrow,
+                );
             }
         } else {
             // The squares covered three times stand for three discs each, their sides for
@@ -348,37 +374,49 @@ fn band(
                     0 => (a, 3),
                     _ => (b, -3),
                 });
-                let at = match (side, ends.get(i)) {
+                let (at, by) = match (side, ends.get(i)) {
                     (Some((x, w)), Some(e)) if x < e.x || (x == e.x && (w > 0 || !e.start)) => {
                         k += 1;
-                        (x, tall * x, w)
+                        ((x, tall * x, w), NO_DISC)
                     }
                     (Some((x, w)), None) => {
                         k += 1;
-                        (x, tall * x, w)
+                        ((x, tall * x, w), NO_DISC)
                     }
                     (_, Some(e)) => {
                         i += 1;
-                        (e.x, e.area, e.weight())
+                        ((e.x, e.area, e.weight()), e.disc)
                     }
                     (None, None) => break,
                 };
-                sweep.step(at, &mut by_depth, gaps, narrow);
+                sweep.step(at, by, &mut by_depth, gaps, narrow);
             }
         }
-        let Sweep { at, area, .. } = sweep;
+        let Sweep { at, area, from, .. } = sweep;
         // Every chord ends on the line: the depth is back to 0.
         let end = (strip.hi - strip.lo) * x1;
         by_depth[0] += end - area;
         if x1 - at > narrow {
-            gaps.push((at, x1, end - area));
+            gaps.push((at, x1, end - area, [from, RIGHT_SIDE]));
         }
-        holes.line(gaps);
+        holes.line(gaps, |bounds| {
+            open_between(by_y, r, (x0, x1), (before, here), bounds)
+        });
+        before = here;
         if j == start {
             first_line = holes.prev.clone();
         }
         bare = ends.is_empty() && squares.is_empty();
         j += 1;
+    }
+    if lines.end == count {
+        // And its bottom side, after the last line.
+        let (y1, discs) = (window.3, by_y.partition_point(|p| p.1 < window.3 - r));
+        let squares = deep.runs_x(last / SQUARE_LINES);
+        side_gaps(&by_y[discs..], discs, squares, r, (y1, x0, x1), gaps);
+        holes.line(gaps, |bounds| {
+            open_between(by_y, r, (x0, x1), (before, y1), bounds)
+        });
     }
     Band {
         by_depth,
@@ -490,6 +528,9 @@ struct Sweep {
     depth: i32,
     at: f64,
     area: f64,
+    /// What the last end belonged to: a disc (its place in y order), a square's side
+    /// ([`NO_DISC`]), or the window's left side before any.
+    from: u32,
 }
 
 impl Sweep {
@@ -498,25 +539,27 @@ impl Sweep {
             depth: 0,
             at: x,
             area,
+            from: LEFT_SIDE,
         }
     }
 
-    /// Passes an end at `x` bounding `area` that changes the depth by `weight`: the
-    /// stretch before it goes to its depth's total, and to `gaps` where it is uncovered and
-    /// wider than `narrow`.
+    /// Passes an end at `x` bounding `area` that changes the depth by `weight`, of `by`
+    /// (as [`Sweep::from`]): the stretch before it goes to its depth's total, and to `gaps`
+    /// where it is uncovered and wider than `narrow`, with what bounds it.
     #[inline]
     fn step(
         &mut self,
         (x, area, weight): (f64, f64, i32),
+        by: u32,
         by_depth: &mut [f64; 4],
-        gaps: &mut Vec<(f64, f64, f64)>,
+        gaps: &mut Vec<Gap>,
         narrow: f64,
     ) {
         if self.depth == 0 && x - self.at > narrow {
-            gaps.push((self.at, x, area - self.area));
+            gaps.push((self.at, x, area - self.area, [self.from, by]));
         }
         by_depth[self.depth.clamp(0, 3) as usize] += area - self.area;
-        (self.depth, self.at, self.area) = (self.depth + weight, x, area);
+        (self.depth, self.at, self.area, self.from) = (self.depth + weight, x, area, by);
     }
 }
 
@@ -590,97 +633,4 @@ fn merge(a: &[End], b: &[End], out: &mut Vec<End>) {
     }
     out.extend_from_slice(&a[i..]);
     out.extend_from_slice(&b[k..]);
-}
-
-fn find(parent: &mut [usize], mut i: usize) -> usize {
-    while parent[i] != i {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    i
-}
-
-/// Holes as the scan lines meet them: each line's stretches take the label of a stretch
-/// they overlap on the line before (labels that meet are joined), or a new one.
-#[derive(Default)]
-pub(super) struct Holes {
-    pub(super) prev: Vec<(f64, f64, usize)>,
-    pub(super) cur: Vec<(f64, f64, usize)>,
-    pub(super) parent: Vec<usize>,
-    pub(super) area: Vec<f64>,
-}
-
-impl Holes {
-    /// The next line's uncovered stretches wider than a strip, each with the area it
-    /// stands for on its strip.
-    fn line(&mut self, gaps: &[(f64, f64, f64)]) {
-        self.cur.clear();
-        let mut a = 0;
-        for &(lo, hi, area) in gaps {
-            while a < self.prev.len() && self.prev[a].1 <= lo {
-                a += 1;
-            }
-            let mut label = None;
-            let mut b = a;
-            while b < self.prev.len() && self.prev[b].0 < hi {
-                let other = find(&mut self.parent, self.prev[b].2);
-                match label {
-                    None => label = Some(other),
-                    Some(l) if l != other => {
-                        self.parent[other] = l;
-                        self.area[l] += self.area[other];
-                        self.area[other] = 0.0;
-                    }
-                    _ => {}
-                }
-                b += 1;
-            }
-            let l = label.unwrap_or_else(|| {
-                self.parent.push(self.parent.len());
-                self.area.push(0.0);
-                self.parent.len() - 1
-            });
-            self.area[l] += area;
-            self.cur.push((lo, hi, l));
-        }
-        std::mem::swap(&mut self.prev, &mut self.cur);
-    }
-
-    /// The last line's one stretch (the window's width) goes on, over `area` more.
-    fn widen(&mut self, area: f64) {
-        let l = find(&mut self.parent, self.prev[0].2);
-        self.area[l] += area;
-    }
-
-    /// Puts the holes of the band below after these: `first` is its first line's stretches
-    /// with its labels, joined to this band's last line where they overlap.
-    fn append(&mut self, below: Holes, first: &[(f64, f64, usize)]) {
-        let offset = self.parent.len();
-        self.parent.extend(below.parent.iter().map(|&p| p + offset));
-        self.area.extend_from_slice(&below.area);
-        let mut a = 0;
-        for &(lo, hi, l) in first {
-            while a < self.prev.len() && self.prev[a].1 <= lo {
-                a += 1;
-            }
-            let mut b = a;
-            while b < self.prev.len() && self.prev[b].0 < hi {
-                let (x, y) = (
-                    find(&mut self.parent, self.prev[b].2),
-                    find(&mut self.parent, l + offset),
-                );
-                if x != y {
-                    self.parent[y] = x;
-                    self.area[x] += self.area[y];
-                    self.area[y] = 0.0;
-                }
-                b += 1;
-            }
-        }
-        self.prev = below
-            .prev
-            .iter()
-            .map(|&(lo, hi, l)| (lo, hi, l + offset))
-            .collect();
-    }
 }

@@ -337,9 +337,13 @@ fn bands_hold_about_as_many_discs_where_sensors_crowd_a_few_lines() {
     };
     let ((n1, a1), (n2, a2)) = (holes(&one), holes(&banded));
     assert!(
-        n1 > 5 && n1 == n2 && (a1 - a2).abs() <= 1e-9 * a1,
+        n1 == n2 && (a1 - a2).abs() <= 1e-9 * a1,
         "{n1} {a1} / {n2} {a2}"
     );
+    // As Shapely's exact union of these discs (each a 1024-gon) has them: four holes, the
+    // largest 38 703.32 m².
+    assert_eq!(n1, 4);
+    assert!((a1 - 38_703.32).abs() < 1e-4 * a1, "{a1}");
 }
 
 /// Coverage as sensors die is the exact share of the survivors, death after death: on the
@@ -686,5 +690,54 @@ fn lines_that_meet_no_disc_are_passed_without_losing_ground() {
             (roots[0] - hole).abs() <= 2e-3 * hole,
             "r {r}: {roots:?} against {hole}"
         );
+    }
+}
+
+/// Holes are the uncovered ground's, as Shapely's exact union of the discs finds them
+/// (each a 1024-gon): a passage 8 cm wide between two discs joins the ground either side,
+/// a sliver 5 mm high between a disc and the domain's top side joins the corner it would
+/// cut off, and a corner a disc cuts off, 12 cm deep and wholly below the last line, is a
+/// hole of its own.
+#[test]
+fn holes_are_the_uncovered_ground_s_pieces_however_thin_what_joins_them() {
+    let scn = scenario(10, 10, 10.0, "sensing_range_m = 9.0\n", 0);
+    for (pts, holes) in [
+        (
+            vec![
+                (7.177514099545446, 38.57971030988813),
+                (38.963603665391446, 30.41182187261774),
+                (26.49304657510071, 98.8022754555764),
+                (42.869965824302305, 12.761009898428577),
+            ],
+            1,
+        ),
+        (
+            vec![
+                (59.225772036338874, 0.3656253999381409),
+                (3.0301702624801474, 9.05344338646138),
+            ],
+            1,
+        ),
+        (
+            vec![
+                (19.89070340501995, 78.21518967266971),
+                (21.189050404028787, 81.2722776088469),
+                (92.60479781475539, 94.67305425124037),
+                (11.157359604540872, 28.325306593643027),
+                (65.75108311478076, 15.26092002957149),
+            ],
+            2,
+        ),
+    ] {
+        let c = coverage(&scn, &pts);
+        assert_eq!(c.holes, holes, "{pts:?}");
+        let uncovered = c.uncovered_per_cell_m2 * 100.0;
+        if holes == 1 {
+            // All the uncovered ground in the one hole, within the scan's bound.
+            assert!(
+                (c.largest_hole_m2 - uncovered).abs() < 1e-3 * 1e4,
+                "{pts:?}"
+            );
+        }
     }
 }

@@ -99,9 +99,9 @@ impl Holes {
         }
     }
 
-    /// The next line's uncovered stretches wider than a strip, each with the area it
-    /// stands for on its strip; `open` as for [`Holes::join_before`], for the strip
-    /// between this line and the one before.
+    /// The next line's uncovered stretches, each with the area it stands for on its strip;
+    /// `open` as for [`Holes::join_before`], for the strip between this line and the one
+    /// before.
     pub(super) fn line(&mut self, gaps: &[Gap], open: impl Fn(Bounds) -> bool) {
         self.cur.clear();
         let mut a = 0;

@@ -39,9 +39,10 @@ pub struct Graph {
     graph: RadioGraph,
     at: std::sync::Arc<Vec<(f64, f64)>>,
     l: f64,
-    /// The domain, metres: a sensor farther than the graph's [`RadioGraph::beyond`] from
-    /// both sides along x (or y) hears no corner.
-    dom: (f64, f64),
+    /// Every sensor some corner hears, in increasing order (a few): a broadcast looks here
+    /// rather than at where its sensor stands, which a graph that keeps lists would read
+    /// for nothing else.
+    cornered: Vec<u32>,
 }
 
 /// The radio neighbourhood of the grid's cell-centre sensors.
@@ -155,11 +156,17 @@ impl Topology {
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
         let graph = RadioGraph::shared(pts.clone(), range_m, dom, Some(l), known, lists);
+        let mut cornered: Vec<u32> = (0..4)
+            .flat_map(|k| graph.corner_sensors(k))
+            .copied()
+            .collect();
+        cornered.sort_unstable();
+        cornered.dedup();
         Topology::Graph(Graph {
             graph,
             at: pts,
             l,
-            dom,
+            cornered,
         })
     }
 
@@ -226,13 +233,11 @@ impl Topology {
 }
 
 impl Graph {
-    /// The corners sensor `i` reaches: none for all but the few near the domain's corners
-    /// (a look at where it stands), found in the corners' lists for those.
+    /// The corners sensor `i` reaches: none for all but the few some corner hears, found
+    /// in the corners' lists for those.
     #[inline]
     fn corners_of(&self, i: u32) -> Corners {
-        let (x, y) = self.at[i as usize];
-        let ((w, h), d) = (self.dom, self.graph.beyond());
-        if (x > d && x < w - d) || (y > d && y < h - d) {
+        if self.cornered.binary_search(&i).is_err() {
             return Corners(0);
         }
         let heard = (0..4u8).filter(|&k| self.graph.corner_sensors(k).binary_search(&i).is_ok());

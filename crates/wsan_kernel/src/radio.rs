@@ -39,10 +39,10 @@ pub struct Graph {
     graph: RadioGraph,
     at: std::sync::Arc<Vec<(f64, f64)>>,
     l: f64,
-    /// Every sensor some corner hears, in increasing order (a few): a broadcast looks here
-    /// rather than at where its sensor stands, which a graph that keeps lists would read
-    /// for nothing else.
-    cornered: Vec<u32>,
+    /// Every sensor some corner hears (a few), in increasing order, with the corners that
+    /// hear it (bit `k` for corner `k`): a broadcast looks here rather than at where its
+    /// sensor stands, which a graph that keeps lists would read for nothing else.
+    cornered: Vec<(u32, u8)>,
 }
 
 /// The radio neighbourhood of the grid's cell-centre sensors.
@@ -156,12 +156,18 @@ impl Topology {
         };
         let dom = (f64::from(grid.cols()) * l, f64::from(grid.rows()) * l);
         let graph = RadioGraph::shared(pts.clone(), range_m, dom, Some(l), known, lists);
-        let mut cornered: Vec<u32> = (0..4)
-            .flat_map(|k| graph.corner_sensors(k))
-            .copied()
-            .collect();
+        let mut cornered: Vec<(u32, u8)> = Vec::new();
+        for k in 0..4u8 {
+            cornered.extend(graph.corner_sensors(k).iter().map(|&i| (i, 1 << k)));
+        }
         cornered.sort_unstable();
-        cornered.dedup();
+        cornered.dedup_by(|b, a| {
+            let same = a.0 == b.0;
+            if same {
+                a.1 |= b.1;
+            }
+            same
+        });
         Topology::Graph(Graph {
             graph,
             at: pts,
@@ -233,15 +239,11 @@ impl Topology {
 }
 
 impl Graph {
-    /// The corners sensor `i` reaches: none for all but the few some corner hears, found
-    /// in the corners' lists for those.
+    /// The corners sensor `i` reaches: none for all but the few some corner hears.
     #[inline]
     fn corners_of(&self, i: u32) -> Corners {
-        if self.cornered.binary_search(&i).is_err() {
-            return Corners(0);
-        }
-        let heard = (0..4u8).filter(|&k| self.graph.corner_sensors(k).binary_search(&i).is_ok());
-        Corners(heard.fold(0, |m, k| m | 1 << k))
+        let at = self.cornered.binary_search_by_key(&i, |&(j, _)| j);
+        Corners(at.map_or(0, |m| self.cornered[m].1))
     }
 }
 

@@ -17,8 +17,6 @@ pub struct RadioGraph {
     /// The sensors each corner hears, in increasing order: top-left (0, 0), top-right
     /// (w, 0), bottom-left (0, h), bottom-right (w, h).
     corners: [Vec<u32>; 4],
-    /// A distance surely beyond the range (the search's own margin).
-    beyond: f64,
 }
 
 /// How a graph keeps its links.
@@ -379,7 +377,6 @@ impl RadioGraph {
         }
         let searched = RadioGraph {
             corners: corners(&near, dom),
-            beyond: near.far,
             links: Links::Cells(near),
         };
         if !lists {
@@ -399,7 +396,6 @@ impl RadioGraph {
         }
         RadioGraph {
             corners: searched.corners,
-            beyond: searched.beyond,
             links: Links::Listed {
                 start,
                 adj,
@@ -420,7 +416,6 @@ impl RadioGraph {
     fn listed(near: &Near<'_>, dom: (f64, f64)) -> Self {
         RadioGraph {
             corners: corners(near, dom),
-            beyond: near.far,
             links: Self::found(near),
         }
     }
@@ -509,13 +504,6 @@ impl RadioGraph {
                     / 2
             }
         }
-    }
-
-    /// A distance surely beyond the radio range: farther than it by a margin far wider
-    /// than any rounding of where a sensor or a bucket stands. A sensor farther than it
-    /// along x (or y) from a point hears nothing there.
-    pub fn beyond(&self) -> f64 {
-        self.beyond
     }
 
     /// The sensors corner `k` hears, in increasing order.
@@ -646,7 +634,6 @@ mod tests {
                     let g = RadioGraph {
                         links: RadioGraph::found_in(&near, part, threads),
                         corners: corners(&near, dom),
-                        beyond: near.far,
                     };
                     assert!(matches!(g.links, Links::Listed { .. }));
                     is_brute(&g, &pts, range, dom);
